@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.18)
+project(beadmill VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(BM_WERROR "Treat warnings as errors" OFF)
+option(BM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+
+# Results must repeat bit for bit: no fused multiply-add contraction, no fast-math.
+# RelWithDebInfo keeps assertions on (programmer errors), so drop -DNDEBUG.
+set(BM_WARN -Wall -Wextra -pedantic -Wmissing-prototypes -Wshadow)
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g")
+set(BM_OPT -ffp-contract=off -fno-math-errno)
+if(BM_WERROR)
+  list(APPEND BM_WARN -Werror)
+endif()
+if(BM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Version and git hash stamped into every output.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE BM_GIT_HASH
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE BM_GIT_RC)
+if(NOT BM_GIT_RC EQUAL 0 OR BM_GIT_HASH STREQUAL "")
+  set(BM_GIT_HASH "unknown")
+endif()
+execute_process(COMMAND git status --porcelain --untracked-files=no
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE BM_GIT_DIRTY
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT BM_GIT_DIRTY STREQUAL "")
+  set(BM_GIT_HASH "${BM_GIT_HASH}-dirty")
+endif()
+configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+
+file(GLOB BM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+add_library(beadmill STATIC ${BM_LIB_SOURCES})
+target_include_directories(beadmill
+  PUBLIC ${CMAKE_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_compile_options(beadmill PRIVATE ${BM_WARN} ${BM_OPT})
+target_link_libraries(beadmill PUBLIC OpenMP::OpenMP_C PkgConfig::YAML m)
+
+add_executable(beadmill_cli apps/beadmill.c)
+set_target_properties(beadmill_cli PROPERTIES OUTPUT_NAME beadmill
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_options(beadmill_cli PRIVATE ${BM_WARN} ${BM_OPT})
+target_include_directories(beadmill_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(beadmill_cli PRIVATE beadmill)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,249 @@
+/* beadmill: Discrete Element simulation of the grinding beads in a wet bead mill.
+ *
+ * The public API. Units are SI everywhere (m, s, kg, N, Pa, rad) unless a name
+ * says otherwise. The simulation is an opaque handle built from a definition
+ * struct that starts from bm_sim_def_default(); bead data is read through const
+ * accessors. The library never prints and never exits: errors come back as codes
+ * with a message in a bm_error. */
+#ifndef BEADMILL_BEADMILL_H
+#define BEADMILL_BEADMILL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- errors */
+
+/* Errors a user can cause. The message names the file, line and key where
+ * there is one ("case.yaml:12: run.dt_s: must be > 0"). */
+typedef enum bm_error_code {
+  BM_OK = 0,
+  BM_ERR_CASE,        /* bad case file: syntax, unknown key, missing value, range */
+  BM_ERR_IO,          /* a file could not be read or written */
+  BM_ERR_MEMORY,      /* allocation failed */
+  BM_ERR_TIMESTEP,    /* the time step would make the run unstable */
+  BM_ERR_SETUP,       /* impossible set-up: beads overlapping, fill does not fit */
+  BM_ERR_ARGUMENT     /* bad command-line argument or API argument */
+} bm_error_code;
+
+#define BM_MESSAGE_MAX 1024
+
+typedef struct bm_error {
+  bm_error_code code;
+  char message[BM_MESSAGE_MAX];
+} bm_error;
+
+/* Short stable name of a code, e.g. "case" for BM_ERR_CASE. */
+const char *bm_error_name(bm_error_code code);
+
+/* Version and the git hash the library was built from ("unknown" outside git). */
+const char *bm_version(void);
+const char *bm_git_hash(void);
+
+/* ------------------------------------------------------------ definition */
+
+#define BM_NAME_MAX 32
+#define BM_MAX_MATERIALS 8
+#define BM_MAX_INTERACTIONS 36 /* one per unordered pair of 8 materials */
+#define BM_MAX_PLANES 32
+
+typedef enum bm_contact_model {
+  BM_CONTACT_HERTZ_MINDLIN = 0, /* Hertz normal, Mindlin tangential stiffness */
+  BM_CONTACT_LINEAR = 1         /* constant normal and tangential stiffness */
+} bm_contact_model;
+
+/* Elastic and inertial properties of one material. */
+typedef struct bm_material_def {
+  char name[BM_NAME_MAX];
+  double density_kg_m3;     /* default 6000 (yttria-stabilised zirconia) */
+  double youngs_modulus_pa; /* default 21e9 (seed Table 1) */
+  double poisson_ratio;     /* default 0.30 (seed Table 1) */
+} bm_material_def;
+
+/* Contact properties of a pair of materials. A pair that is not listed takes
+ * the default interaction (bm_sim_def.default_interaction). */
+typedef struct bm_interaction_def {
+  char a[BM_NAME_MAX], b[BM_NAME_MAX]; /* material names, order does not matter */
+  double restitution;      /* coefficient of restitution e, (0, 1]; default 0.8 */
+  double friction;         /* Coulomb sliding friction mu, >= 0; default 0.2 */
+  double rolling_friction; /* rolling resistance mu_r, >= 0 (constant directional
+                              torque mu_r R* F_n); default 0 = off */
+} bm_interaction_def;
+
+/* A plane wall: beads live on the side its normal points to. */
+typedef struct bm_plane_def {
+  char name[BM_NAME_MAX];
+  double point_m[3];
+  double normal[3]; /* any length > 0; normalised at set-up */
+  char material[BM_NAME_MAX];
+} bm_plane_def;
+
+/* One explicitly placed bead. */
+typedef struct bm_bead_def {
+  double position_m[3];
+  double velocity_m_s[3];
+  double angular_velocity_rad_s[3];
+  double diameter_m;
+  char material[BM_NAME_MAX];
+} bm_bead_def;
+
+/* A random, non-overlapping fill of an axis-aligned box. */
+typedef struct bm_fill_def {
+  int count;                   /* beads to place; 0 = no fill */
+  double diameter_m;           /* default 2e-3 */
+  char material[BM_NAME_MAX];  /* default: the first material */
+  double box_min_m[3], box_max_m[3];
+  double speed_m_s;            /* initial speed, random directions; default 0 */
+} bm_fill_def;
+
+typedef struct bm_sim_def {
+  double dt_s;         /* time step; default 1.1e-6 (seed Table 1) */
+  double duration_s;   /* simulated time of bm_sim_run; default 0.01 */
+  uint64_t seed;       /* random seed (fills, random velocities); default 1 */
+  int threads;         /* OpenMP threads; 0 = the OpenMP default */
+
+  bm_contact_model contact_model;  /* default hertz-mindlin */
+  double linear_stiffness_n_m;     /* linear model k_n; 0 = derived per contact so
+                                      that the peak overlap at impact_speed_m_s
+                                      matches Hertz */
+  double linear_tangential_ratio;  /* linear model k_t / k_n; default 2/7 */
+  double impact_speed_m_s;         /* fastest expected impact speed, for the
+                                      time-step check; 0 = estimated */
+  double skin_m;                   /* Verlet skin; 0 = 0.15 x smallest diameter */
+  double max_overlap_fraction;     /* stop when an overlap exceeds this fraction
+                                      of the smaller radius; default 0.2 */
+
+  double gravity_m_s2[3];          /* default (0, 0, -9.81) */
+
+  int n_materials;
+  bm_material_def materials[BM_MAX_MATERIALS];
+  bm_interaction_def default_interaction;
+  int n_interactions;
+  bm_interaction_def interactions[BM_MAX_INTERACTIONS];
+
+  int n_planes;
+  bm_plane_def planes[BM_MAX_PLANES];
+
+  int n_beads;               /* explicit beads (not owned: the caller keeps them) */
+  const bm_bead_def *beads;
+  bm_fill_def fill;
+
+  int record_contacts;       /* keep a bm_contact_record per finished contact */
+} bm_sim_def;
+
+/* The defaults listed above, with one material "zirconia" and no walls or beads. */
+bm_sim_def bm_sim_def_default(void);
+
+/* ------------------------------------------------------------ simulation */
+
+typedef struct bm_sim bm_sim;
+
+typedef enum bm_status {
+  BM_STATUS_RUNNING = 0,
+  BM_STATUS_FINISHED,
+  BM_STATUS_INTERRUPTED,      /* bm_sim_interrupt() was called */
+  BM_STATUS_BEAD_ESCAPED,     /* a bead crossed a wall */
+  BM_STATUS_OVERLAP_TOO_LARGE,
+  BM_STATUS_NON_FINITE        /* a position or velocity is NaN or infinite */
+} bm_status;
+
+const char *bm_status_name(bm_status status); /* "finished", "bead_escaped", ... */
+
+/* Time-step check made at creation. */
+typedef struct bm_timestep_report {
+  double impact_speed_m_s;     /* speed used for the check */
+  double contact_time_s;       /* shortest contact duration at that speed */
+  double steps_per_contact;    /* contact_time_s / dt_s */
+  double rayleigh_time_s;      /* Rayleigh wave time of the smallest bead */
+  int warning;                 /* 1 when steps_per_contact < 10 */
+} bm_timestep_report;
+
+/* Build a simulation. On failure returns NULL and fills err. Refuses a time
+ * step with fewer than 5 steps per contact (BM_ERR_TIMESTEP). */
+bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err);
+void bm_sim_free(bm_sim *sim);
+
+/* Advance by n steps, or fewer if the run stops; returns the status. */
+bm_status bm_sim_step(bm_sim *sim, int64_t n);
+/* Ask a running bm_sim_step to stop after the current step (signal-safe). */
+void bm_sim_interrupt(bm_sim *sim);
+
+bm_status bm_sim_status(const bm_sim *sim);
+/* Human-readable detail of a stop ("bead 12 at (0.1, 0, 0) behind wall floor"). */
+const char *bm_sim_status_detail(const bm_sim *sim);
+
+double bm_sim_time(const bm_sim *sim);      /* simulated time, s */
+int64_t bm_sim_steps(const bm_sim *sim);    /* steps taken */
+double bm_sim_dt(const bm_sim *sim);
+int bm_sim_threads(const bm_sim *sim);      /* threads actually used */
+bm_timestep_report bm_sim_timestep(const bm_sim *sim);
+
+/* Bead state: arrays of bm_sim_bead_count() entries, xyz interleaved for the
+ * vectors (3 per bead). Valid until the next step. */
+int bm_sim_bead_count(const bm_sim *sim);
+const double *bm_sim_positions(const bm_sim *sim);         /* m */
+const double *bm_sim_velocities(const bm_sim *sim);        /* m/s */
+const double *bm_sim_angular_velocities(const bm_sim *sim);/* rad/s */
+const double *bm_sim_radii(const bm_sim *sim);             /* m */
+const int32_t *bm_sim_ids(const bm_sim *sim);              /* stable bead ids */
+double bm_sim_bead_mass(const bm_sim *sim, int index);     /* kg */
+
+/* Energies, J. The elastic term is the normal spring energy stored in the
+ * contacts that are active now. */
+typedef struct bm_energy {
+  double kinetic_translational;
+  double kinetic_rotational;
+  double elastic;
+  double gravitational; /* -m g.x summed, relative to the origin */
+} bm_energy;
+bm_energy bm_sim_energy(const bm_sim *sim);
+
+/* Beads whose centre is behind a wall plane (lost from the domain). */
+int bm_sim_lost_beads(const bm_sim *sim);
+
+/* Number of contacts touching now: bead-bead and bead-wall. */
+void bm_sim_contact_counts(const bm_sim *sim, int64_t *bead_bead, int64_t *bead_wall);
+
+/* -------------------------------------------------------- contact records */
+
+/* One finished contact (kept when bm_sim_def.record_contacts is set). Speeds
+ * are of bead a relative to b (or to the wall) at the contact point: normal
+ * (positive approaching) and the magnitude of the tangential part. */
+typedef struct bm_contact_record {
+  int32_t a;            /* bead id */
+  int32_t b;            /* bead id, or -1 - wall index for a wall */
+  double t_begin_s, t_end_s;
+  double max_overlap_m;
+  double max_normal_force_n;
+  double vn_begin_m_s, vt_begin_m_s;
+  double vn_end_m_s, vt_end_m_s;
+} bm_contact_record;
+
+/* Records finished since the last call, in a deterministic order; the pointer
+ * is valid until the next step or call. */
+const bm_contact_record *bm_sim_take_contact_records(bm_sim *sim, size_t *count);
+
+/* Name of wall index w ("floor"). */
+const char *bm_sim_wall_name(const bm_sim *sim, int w);
+int bm_sim_wall_count(const bm_sim *sim);
+
+/* -------------------------------------------------------------- profile */
+
+/* Wall-clock seconds spent in each phase of the step since creation. */
+typedef struct bm_profile {
+  double neighbor_s;
+  double contact_s;
+  double wall_s;
+  double integrate_s;
+  double statistics_s;
+  int64_t rebuilds;
+} bm_profile;
+bm_profile bm_sim_profile(const bm_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,60 @@
+/* beadmill case files: YAML in, a bm_sim_def out, and the effective
+ * configuration back out as YAML.
+ *
+ * One table of keys (name, type, unit, default, range, doc) drives parsing,
+ * validation, `beadmill help case` and the effective configuration, so that a
+ * result always says how it was made. Errors name the file, line and key:
+ * "case.yaml:12: run.dt_s: must be > 0 (got -1)". Overrides from the command
+ * line ("run.dt_s=2e-6") are applied before validation; their errors name
+ * "--set" and the argument instead of a line. */
+#ifndef BEADMILL_CASE_H
+#define BEADMILL_CASE_H
+
+#include <stdio.h>
+
+#include "beadmill/beadmill.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What a run writes, besides config.yaml and summary.json (always). */
+typedef struct bm_output_def {
+  double interval_s;            /* progress and sampling interval; default duration / 100 */
+  int trajectory;               /* write trajectory.csv; default 0 */
+  double trajectory_interval_s; /* frame interval; 0 = interval_s */
+  int contacts;                 /* write contacts.csv; default 0 */
+} bm_output_def;
+
+typedef struct bm_case bm_case;
+
+/* Load a case file and apply overrides ("section.key=value", value in YAML
+ * syntax: 2e-6, true, [0, 0, -9.81]). NULL path: start from the defaults alone.
+ * On error returns NULL with err filled. */
+bm_case *bm_case_load(const char *path, const char *const *overrides, int n_overrides,
+                      bm_error *err);
+/* The same from text in memory; name stands for the file in messages. */
+bm_case *bm_case_load_string(const char *text, const char *name,
+                             const char *const *overrides, int n_overrides, bm_error *err);
+void bm_case_free(bm_case *c);
+
+/* The simulation definition (valid while the case lives; its beads pointer
+ * points into the case). */
+const bm_sim_def *bm_case_sim_def(const bm_case *c);
+const bm_output_def *bm_case_output(const bm_case *c);
+/* The path given to bm_case_load ("-" for a string case). */
+const char *bm_case_source(const bm_case *c);
+
+/* Write the effective configuration (every key, defaults filled in, with its
+ * unit as a comment, and the beadmill version and git hash) to path, through
+ * a temporary file renamed into place. The written file loads back to the same
+ * definition. */
+int bm_case_write_effective(const bm_case *c, const char *path, bm_error *err);
+
+/* `beadmill help case`: every key with type, unit, default, range and doc. */
+void bm_case_print_help(FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

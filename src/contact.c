@@ -1,0 +1,164 @@
+/* The bead-bead pair loop. Each pair is evaluated once, by the thread that owns
+ * its lower-index bead; that bead's sum is made in list order, the partner's
+ * share is stored with the pair and gathered in a second pass in ascending
+ * pair order. So every bead's force is summed in the same order whatever the
+ * number of threads, and results repeat bit for bit. */
+#include "contact.h"
+
+#include <limits.h>
+#include <omp.h>
+
+#include "sim.h"
+
+double bm_contact_elastic_energy(const bm_contact_law *law, const bm_pair_props *pp,
+                                 double r_star, double m_star, double delta) {
+  if (delta <= 0.0) return 0.0;
+  if (law->model == BM_CONTACT_HERTZ_MINDLIN)
+    return (8.0 / 15.0) * pp->y_star * sqrt(r_star) * pow(delta, 2.5);
+  return 0.5 * bm_linear_kn(law, pp, r_star, m_star) * delta * delta;
+}
+
+double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
+                           double r_star, double m_star, double v) {
+  if (law->model == BM_CONTACT_HERTZ_MINDLIN) {
+    /* Hertz: t_c = 2.8683 (m*^2 / (R* E*^2 v))^(1/5) */
+    return 2.86824 * pow(m_star * m_star / (r_star * pp->y_star * pp->y_star * v), 0.2);
+  }
+  return BM_PI * sqrt(m_star / bm_linear_kn(law, pp, r_star, m_star));
+}
+
+static void record_end(bm_sim *s, int thread, const bm_pairlist *l, int32_t p, int i, int j,
+                       double vn, double vt) {
+  const bm_contact_track *tr = &l->track[p];
+  bm_contact_record r = {
+      .a = s->beads.id[i], .b = s->beads.id[j], .t_begin_s = tr->t_begin, .t_end_s = s->time,
+      .max_overlap_m = tr->max_overlap, .max_normal_force_n = tr->max_fn,
+      .vn_begin_m_s = tr->vn_begin, .vt_begin_m_s = tr->vt_begin, .vn_end_m_s = vn,
+      .vt_end_m_s = vt};
+  bm_events_push(&s->events, thread, &r);
+}
+
+/* Relative velocity of i's contact point to j's, lever arms la and lb. */
+static inline void relative_velocity(const bm_beads *b, int i, int j, const double n[3],
+                                     double la, double lb, double vrel[3]) {
+  double wn_i[3], wn_j[3];
+  bm_cross(&b->w[3 * i], n, wn_i);
+  bm_cross(&b->w[3 * j], n, wn_j);
+  for (int k = 0; k < 3; ++k)
+    vrel[k] = b->v[3 * i + k] - b->v[3 * j + k] + la * wn_i[k] + lb * wn_j[k];
+}
+
+void bm_contact_beads(bm_sim *s) {
+  bm_beads *b = &s->beads;
+  bm_pairlist *l = &s->pairs[s->cur];
+  const int n = b->n, track = s->track;
+  const double frac = s->def.max_overlap_fraction;
+  const double gx = s->gravity[0], gy = s->gravity[1], gz = s->gravity[2];
+  int worst = INT_MAX;
+#pragma omp parallel num_threads(s->threads)
+  {
+    const int thread = omp_get_thread_num();
+#pragma omp for schedule(static) reduction(min : worst)
+    for (int i = 0; i < n; ++i) {
+      const double *xi = &b->x[3 * i];
+      const double ri = b->radius[i], mi = 1.0 / b->inv_mass[i];
+      double fi[3] = {mi * gx, mi * gy, mi * gz}, ti[3] = {0.0, 0.0, 0.0};
+      for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+        const int j = l->other[p];
+        const double *xj = &b->x[3 * j];
+        double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+        const double rsum = ri + b->radius[j];
+        const double dist2 = bm_dot(d, d);
+        if (dist2 >= rsum * rsum) {
+          if (l->touching[p]) {
+            l->touching[p] = 0;
+            l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
+            if (track) {
+              double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
+              relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
+              double vn = bm_dot(vr, nn);
+              double vt[3] = {vr[0] - vn * nn[0], vr[1] - vn * nn[1], vr[2] - vn * nn[2]};
+              record_end(s, thread, l, p, i, j, vn, bm_norm(vt));
+            }
+          }
+          continue;
+        }
+        const double dist = sqrt(dist2), inv = 1.0 / dist;
+        const double nn[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+        const double delta = rsum - dist;
+        const double la = ri - 0.5 * delta, lb = b->radius[j] - 0.5 * delta;
+        double vrel[3], wrel[3];
+        relative_velocity(b, i, j, nn, la, lb, vrel);
+        for (int k = 0; k < 3; ++k) wrel[k] = b->w[3 * i + k] - b->w[3 * j + k];
+        const double r_star = ri * b->radius[j] / rsum;
+        const double m_star = 1.0 / (b->inv_mass[i] + b->inv_mass[j]);
+        const bm_pair_props *pp = &s->mat.pair[b->material[i]][b->material[j]];
+        bm_contact_out out;
+        bm_contact_eval(&s->law, pp, r_star, m_star, delta, nn, vrel, wrel, &l->shear[3 * p], &out);
+        double nxft[3];
+        bm_cross(nn, out.ft, nxft);
+        for (int k = 0; k < 3; ++k) {
+          fi[k] += out.f[k];
+          ti[k] += la * nxft[k] + out.mr[k];
+          l->fj[3 * p + k] = -out.f[k];
+          l->tj[3 * p + k] = lb * nxft[k] - out.mr[k];
+        }
+        if (track) {
+          bm_contact_track *tr = &l->track[p];
+          if (!l->touching[p]) {
+            tr->t_begin = s->time;
+            tr->vn_begin = out.vn;
+            tr->vt_begin = out.vt;
+            tr->max_overlap = delta;
+            tr->max_fn = out.fn;
+          } else {
+            if (delta > tr->max_overlap) tr->max_overlap = delta;
+            if (out.fn > tr->max_fn) tr->max_fn = out.fn;
+          }
+        }
+        l->touching[p] = 1;
+        const double rmin = ri < b->radius[j] ? ri : b->radius[j];
+        if (delta > frac * rmin && i < worst) worst = i;
+      }
+      for (int k = 0; k < 3; ++k) {
+        b->f[3 * i + k] = fi[k];
+        b->t[3 * i + k] = ti[k];
+      }
+    }
+    /* the partners' shares, in ascending pair order */
+#pragma omp for schedule(static)
+    for (int j = 0; j < n; ++j) {
+      double fj[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
+      for (int32_t q = l->rstart[j]; q < l->rstart[j + 1]; ++q) {
+        const int32_t p = l->rpair[q];
+        if (!l->touching[p]) continue;
+        for (int k = 0; k < 3; ++k) {
+          fj[k] += l->fj[3 * p + k];
+          tj[k] += l->tj[3 * p + k];
+        }
+      }
+      for (int k = 0; k < 3; ++k) {
+        b->f[3 * j + k] += fj[k];
+        b->t[3 * j + k] += tj[k];
+      }
+    }
+  }
+  if (worst != INT_MAX && s->overlap_bead < 0) {
+    /* the largest overlap of that bead, for the message */
+    double dmax = 0.0;
+    int other = -1;
+    for (int32_t p = l->start[worst]; p < l->start[worst + 1]; ++p) {
+      int j = l->other[p];
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        double d = b->x[3 * j + k] - b->x[3 * worst + k];
+        d2 += d * d;
+      }
+      double delta = b->radius[worst] + b->radius[j] - sqrt(d2);
+      if (delta > dmax) { dmax = delta; other = j; }
+    }
+    s->overlap_bead = worst;
+    s->overlap_other = other;
+    s->overlap_value = dmax;
+  }
+}

@@ -1,0 +1,126 @@
+/* Internal: the contact force kernel (MODEL.md section 2), shared by bead-bead
+ * and bead-wall contacts, and the bead-bead pair loop. */
+#ifndef BM_CONTACT_H
+#define BM_CONTACT_H
+
+#include "material.h"
+#include "vec.h"
+
+struct bm_sim;
+
+/* Model-wide constants of the kernel. */
+typedef struct bm_contact_law {
+  bm_contact_model model;
+  double linear_kn;       /* N/m; 0 = derive from Hertz at v_ref */
+  double linear_kt_ratio; /* k_t / k_n */
+  double v_ref;           /* m/s, impact speed for the derived linear stiffness */
+  double dt;              /* s */
+} bm_contact_law;
+
+/* Normal stiffness of the linear model for a pair: given, or such that the
+ * peak overlap of a head-on impact at v_ref equals Hertz's. */
+static inline double bm_linear_kn(const bm_contact_law *law, const bm_pair_props *pp,
+                                  double r_star, double m_star) {
+  if (law->linear_kn > 0.0) return law->linear_kn;
+  double v2 = law->v_ref * law->v_ref;
+  double dmax = pow(15.0 * m_star * v2 / (16.0 * pp->y_star * sqrt(r_star)), 0.4);
+  return m_star * v2 / (dmax * dmax);
+}
+
+/* Result of one contact evaluation; forces act on bead a, torques are the
+ * caller's (lever arm x tangential force, plus rolling). */
+typedef struct bm_contact_out {
+  double fn;      /* normal force magnitude, N (>= 0) */
+  double f[3];    /* total force on a, N */
+  double ft[3];   /* tangential force on a, N */
+  double mr[3];   /* rolling-resistance torque on a, N m */
+  double vn;      /* normal approach speed, m/s (> 0 approaching) */
+  double vt;      /* tangential slip speed at the contact point, m/s */
+} bm_contact_out;
+
+/* Spring-dashpot-slider contact. n: unit normal from a to b; delta: overlap
+ * (> 0); vrel: velocity of a's contact point relative to b's; wrel: angular
+ * velocity of a minus b's; shear: the contact's tangential spring, m,
+ * updated in place. */
+static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_props *pp,
+                                   double r_star, double m_star, double delta,
+                                   const double n[3], const double vrel[3],
+                                   const double wrel[3], double shear[3],
+                                   bm_contact_out *out) {
+  double kn, gn, kt, gt;
+  if (law->model == BM_CONTACT_HERTZ_MINDLIN) {
+    double sq = sqrt(r_star * delta);
+    double sn = 2.0 * pp->y_star * sq;
+    kn = (2.0 / 3.0) * sn;
+    kt = 8.0 * pp->g_star * sq;
+    /* A of x'' = -x^1.5 - A x^0.25 x' maps to gamma = A/sqrt(3/2) sqrt(m* S). */
+    double alpha = pp->damping * 0.81649658092772603; /* sqrt(2/3) */
+    gn = alpha * sqrt(m_star * sn);
+    gt = alpha * sqrt(m_star * kt);
+  } else {
+    kn = bm_linear_kn(law, pp, r_star, m_star);
+    kt = law->linear_kt_ratio * kn;
+    gn = pp->damping * sqrt(kn * m_star);
+    gt = pp->damping * sqrt(kt * m_star);
+  }
+  double vn = bm_dot(vrel, n);
+  double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
+  double fn = kn * delta + gn * vn;
+  if (fn < 0.0) fn = 0.0; /* no tension at the end of a contact */
+
+  /* Keep the spring in the current tangent plane, with its length. */
+  double s_old2 = bm_dot(shear, shear);
+  if (s_old2 > 0.0) {
+    double sn_ = bm_dot(shear, n);
+    for (int k = 0; k < 3; ++k) shear[k] -= sn_ * n[k];
+    double s_new2 = bm_dot(shear, shear);
+    if (s_new2 > 0.0) {
+      double scale = sqrt(s_old2 / s_new2);
+      for (int k = 0; k < 3; ++k) shear[k] *= scale;
+    }
+  }
+  for (int k = 0; k < 3; ++k) shear[k] += vt[k] * law->dt;
+  double ft[3];
+  for (int k = 0; k < 3; ++k) ft[k] = -kt * shear[k] - gt * vt[k];
+  double ft2 = bm_dot(ft, ft), lim = pp->friction * fn;
+  if (ft2 > lim * lim) {
+    /* Coulomb slider: on the limit, spring truncated to match it. */
+    double s = lim / sqrt(ft2);
+    for (int k = 0; k < 3; ++k) {
+      ft[k] *= s;
+      shear[k] = kt > 0.0 ? -ft[k] / kt : 0.0;
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    out->ft[k] = ft[k];
+    out->f[k] = -fn * n[k] + ft[k];
+    out->mr[k] = 0.0;
+  }
+  if (pp->rolling_friction > 0.0) {
+    /* Constant directional torque against the rolling (not twisting) motion. */
+    double wn = bm_dot(wrel, n);
+    double wr[3] = {wrel[0] - wn * n[0], wrel[1] - wn * n[1], wrel[2] - wn * n[2]};
+    double wr_len = bm_norm(wr);
+    if (wr_len > 0.0) {
+      double m = pp->rolling_friction * r_star * fn / wr_len;
+      for (int k = 0; k < 3; ++k) out->mr[k] = -m * wr[k];
+    }
+  }
+  out->fn = fn;
+  out->vn = vn;
+  out->vt = bm_norm(vt);
+}
+
+/* Normal spring energy stored at overlap delta, J. */
+double bm_contact_elastic_energy(const bm_contact_law *law, const bm_pair_props *pp,
+                                 double r_star, double m_star, double delta);
+
+/* Elastic (undamped) head-on contact duration at approach speed v, s. */
+double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
+                           double r_star, double m_star, double v);
+
+/* Bead-bead forces of one step: every listed pair, own sums into f and t
+ * (which the caller has preset), the partner's share gathered afterwards. */
+void bm_contact_beads(struct bm_sim *s);
+
+#endif

@@ -1,0 +1,112 @@
+#include "fill.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "error.h"
+
+bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, double density,
+                          const bm_wall *walls, int n_walls, bm_rng *rng, bm_error *err) {
+  const double r = 0.5 * fill->diameter_m;
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = fill->box_min_m[k] + r;
+    hi[k] = fill->box_max_m[k] - r;
+    if (!(hi[k] >= lo[k]))
+      return bm_error_set(err, BM_ERR_SETUP,
+                          "beads.box_min_m/box_max_m: the box is smaller than one bead of "
+                          "%g mm along axis %c", 1e3 * fill->diameter_m, "xyz"[k]);
+  }
+  double rmax = r;
+  for (int i = 0; i < b->n; ++i)
+    if (b->radius[i] > rmax) rmax = b->radius[i];
+  const double cell = r + rmax;
+  int dim[3];
+  int64_t total = 1;
+  for (int k = 0; k < 3; ++k) {
+    dim[k] = (int)floor((hi[k] - lo[k]) / cell) + 3;
+    total *= dim[k];
+  }
+  if (total > 64 * (int64_t)(fill->count + b->n) + 4096)
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "beads.box_min_m/box_max_m: the fill box is too large for %d beads",
+                        fill->count);
+  if (bm_beads_reserve(b, b->n + fill->count))
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory placing %d beads", fill->count);
+  int32_t *head = malloc(sizeof(int32_t) * (size_t)total);
+  int32_t *next = malloc(sizeof(int32_t) * (size_t)(b->n + fill->count));
+  if (!head || !next) {
+    free(head);
+    free(next);
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory placing %d beads", fill->count);
+  }
+  for (int64_t c = 0; c < total; ++c) head[c] = -1;
+  /* grid index of a point; cell 0 along each axis starts one cell below lo */
+#define CELL_OF(x, k) ((int)floor(((x) - lo[k]) / cell) + 1)
+  for (int i = 0; i < b->n; ++i) {
+    int c[3], inside = 1;
+    for (int k = 0; k < 3; ++k) {
+      c[k] = CELL_OF(b->x[3 * i + k], k);
+      if (c[k] < 0 || c[k] >= dim[k]) inside = 0;
+    }
+    next[i] = -1;
+    if (!inside) continue;
+    int64_t id = ((int64_t)c[2] * dim[1] + c[1]) * dim[0] + c[0];
+    next[i] = head[id];
+    head[id] = i;
+  }
+  const int64_t max_attempts = 1000 * (int64_t)fill->count + 100000;
+  int placed = 0;
+  int64_t attempts = 0;
+  while (placed < fill->count && attempts < max_attempts) {
+    ++attempts;
+    double x[3];
+    for (int k = 0; k < 3; ++k) x[k] = lo[k] + (hi[k] - lo[k]) * bm_rng_uniform(rng);
+    int ok = 1;
+    for (int w = 0; w < n_walls && ok; ++w) {
+      double nrm[3];
+      if (bm_wall_distance(&walls[w], x, nrm) < r) ok = 0;
+    }
+    int c[3];
+    for (int k = 0; k < 3; ++k) c[k] = CELL_OF(x[k], k);
+    for (int dz = -1; dz <= 1 && ok; ++dz)
+      for (int dy = -1; dy <= 1 && ok; ++dy)
+        for (int dx = -1; dx <= 1 && ok; ++dx) {
+          int64_t id = ((int64_t)(c[2] + dz) * dim[1] + (c[1] + dy)) * dim[0] + (c[0] + dx);
+          for (int j = head[id]; j >= 0 && ok; j = next[j]) {
+            double d2 = 0.0;
+            for (int k = 0; k < 3; ++k) {
+              double d = b->x[3 * j + k] - x[k];
+              d2 += d * d;
+            }
+            double rs = r + b->radius[j];
+            if (d2 < rs * rs) ok = 0;
+          }
+        }
+    if (!ok) continue;
+    double v[3] = {0, 0, 0}, w0[3] = {0, 0, 0};
+    if (fill->speed_m_s > 0.0) {
+      bm_rng_unit_vector(rng, v);
+      for (int k = 0; k < 3; ++k) v[k] *= fill->speed_m_s;
+    }
+    int i = bm_beads_add(b, x, v, w0, r, density, material);
+    int64_t id = ((int64_t)c[2] * dim[1] + c[1]) * dim[0] + c[0];
+    next[i] = head[id];
+    head[id] = i;
+    ++placed;
+  }
+#undef CELL_OF
+  free(head);
+  free(next);
+  if (placed < fill->count) {
+    double vol = 1.0;
+    for (int k = 0; k < 3; ++k) vol *= fill->box_max_m[k] - fill->box_min_m[k];
+    double frac = fill->count * (4.0 / 3.0) * 3.14159265358979 * r * r * r / vol;
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "beads.count: placed only %d of %d beads of %g mm in the box (solid "
+                        "fraction asked %.3f; a random fill jams near 0.38): enlarge "
+                        "beads.box_min_m/box_max_m or lower beads.count",
+                        placed, fill->count, 1e3 * fill->diameter_m, frac);
+  }
+  return BM_OK;
+}

@@ -1,0 +1,39 @@
+/* Internal: materials and the per-pair contact constants derived from them. */
+#ifndef BM_MATERIAL_H
+#define BM_MATERIAL_H
+
+#include "beadmill/beadmill.h"
+
+/* Constants of a contact between materials a and b, ready for the force kernel. */
+typedef struct bm_pair_props {
+  double y_star;      /* effective Young's modulus 1/((1-nu_a^2)/E_a + (1-nu_b^2)/E_b), Pa */
+  double g_star;      /* effective shear modulus 1/(2(2-nu_a)(1+nu_a)/E_a + ...), Pa */
+  double damping;     /* dimensionless damping A of the model's contact equation,
+                         chosen so that a head-on impact returns restitution */
+  double restitution;
+  double friction;
+  double rolling_friction;
+} bm_pair_props;
+
+typedef struct bm_materials {
+  int n;
+  bm_material_def def[BM_MAX_MATERIALS];
+  bm_pair_props pair[BM_MAX_MATERIALS][BM_MAX_MATERIALS];
+} bm_materials;
+
+/* Build the table from the definition; the contact model decides the damping
+ * equation. Returns BM_OK or an error naming the material or pair. */
+bm_error_code bm_materials_init(bm_materials *m, const bm_sim_def *def, bm_error *err);
+
+/* Index of a material by name, or -1. */
+int bm_materials_find(const bm_materials *m, const char *name);
+
+/* The dimensionless damping A for which the contact equation
+ *   x'' = -x^p - A x^q x',  x(0) = 0, x'(0) = 1,
+ * with the force clamped at zero (no tension), rebounds with x' = -e. Hertz:
+ * p = 3/2, q = 1/4; linear spring-dashpot: p = 1, q = 0. */
+double bm_damping_for_restitution(double e, double p, double q);
+/* The restitution that damping A gives (the forward problem, for tests). */
+double bm_restitution_for_damping(double a, double p, double q);
+
+#endif

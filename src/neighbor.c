@@ -1,0 +1,227 @@
+/* Linked cells and the half Verlet list with carried contact state. */
+#include "neighbor.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int grow_array(void **p, size_t elem, size_t n) {
+  void *q = realloc(*p, elem * (n ? n : 1));
+  if (!q) return -1;
+  *p = q;
+  return 0;
+}
+
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int track) {
+  if (grow_array((void **)&l->start, sizeof(int32_t), (size_t)n_owner + 1)) return -1;
+  if (reverse && grow_array((void **)&l->rstart, sizeof(int32_t), (size_t)n_owner + 1)) return -1;
+  l->n_owner = n_owner;
+  if (n > l->cap || (track && !l->track) || (reverse && !l->fj)) {
+    int32_t cap = n > l->cap ? n + n / 4 + 64 : l->cap;
+    if (grow_array((void **)&l->other, sizeof(int32_t), (size_t)cap) ||
+        grow_array((void **)&l->shear, 3 * sizeof(double), (size_t)cap) ||
+        grow_array((void **)&l->touching, 1, (size_t)cap))
+      return -1;
+    if (track && grow_array((void **)&l->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
+    if (reverse && (grow_array((void **)&l->fj, 3 * sizeof(double), (size_t)cap) ||
+                    grow_array((void **)&l->tj, 3 * sizeof(double), (size_t)cap) ||
+                    grow_array((void **)&l->rpair, sizeof(int32_t), (size_t)cap)))
+      return -1;
+    l->cap = cap;
+  }
+  return 0;
+}
+
+void bm_pairlist_free(bm_pairlist *l) {
+  free(l->start); free(l->other); free(l->shear); free(l->touching); free(l->track);
+  free(l->fj); free(l->tj); free(l->rstart); free(l->rpair);
+  memset(l, 0, sizeof *l);
+}
+
+void bm_cells_free(bm_cells *c) {
+  free(c->cell_start); free(c->cell_beads); free(c->bead_cell);
+  memset(c, 0, sizeof *c);
+}
+
+/* Grid over the beads' bounding box with cells no smaller than the cutoff;
+ * cells grow when beads spread far, so memory stays O(N). */
+static int cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
+  int n = b->n;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  if (n == 0) lo[0] = lo[1] = lo[2] = hi[0] = hi[1] = hi[2] = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      double x = b->x[3 * i + k];
+      if (x < lo[k]) lo[k] = x;
+      if (x > hi[k]) hi[k] = x;
+    }
+  double size = cutoff;
+  int64_t limit = 4 * (int64_t)n + 1024, total;
+  for (;;) {
+    total = 1;
+    for (int k = 0; k < 3; ++k) {
+      c->dim[k] = (int)floor((hi[k] - lo[k]) / size) + 1;
+      total *= c->dim[k];
+    }
+    if (total <= limit) break;
+    size *= 1.05 * cbrt((double)total / (double)limit);
+  }
+  c->size = size;
+  for (int k = 0; k < 3; ++k) c->lo[k] = lo[k];
+  c->n_cells = total;
+  if (total + 1 > c->cap_cells) {
+    if (grow_array((void **)&c->cell_start, sizeof(int32_t), (size_t)total + 1)) return -1;
+    c->cap_cells = total + 1;
+  }
+  if (n > c->n_beads_cap) {
+    if (grow_array((void **)&c->cell_beads, sizeof(int32_t), (size_t)n) ||
+        grow_array((void **)&c->bead_cell, sizeof(int32_t), (size_t)n))
+      return -1;
+    c->n_beads_cap = n;
+  }
+  memset(c->cell_start, 0, sizeof(int32_t) * ((size_t)total + 1));
+  const double inv = 1.0 / size;
+  for (int i = 0; i < n; ++i) {
+    int ix = (int)((b->x[3 * i] - lo[0]) * inv), iy = (int)((b->x[3 * i + 1] - lo[1]) * inv),
+        iz = (int)((b->x[3 * i + 2] - lo[2]) * inv);
+    if (ix >= c->dim[0]) ix = c->dim[0] - 1;
+    if (iy >= c->dim[1]) iy = c->dim[1] - 1;
+    if (iz >= c->dim[2]) iz = c->dim[2] - 1;
+    int32_t cell = (int32_t)((iz * (int64_t)c->dim[1] + iy) * c->dim[0] + ix);
+    c->bead_cell[i] = cell;
+    c->cell_start[cell + 1]++;
+  }
+  for (int64_t k = 0; k < total; ++k) c->cell_start[k + 1] += c->cell_start[k];
+  /* stable placement: ascending bead index within each cell */
+  for (int i = 0; i < n; ++i) c->cell_beads[c->cell_start[c->bead_cell[i]]++] = i;
+  for (int64_t k = total; k > 0; --k) c->cell_start[k] = c->cell_start[k - 1];
+  c->cell_start[0] = 0;
+  return 0;
+}
+
+/* Visit the partners j > i of bead i within cutoff r_i + r_j + skin. With
+ * out == NULL only counts. Returns the number found. */
+static int32_t scan_bead(const bm_beads *b, const bm_cells *c, double skin, int i,
+                         int32_t *out) {
+  const double *xi = &b->x[3 * i];
+  const double ri = b->radius[i];
+  int32_t cell = c->bead_cell[i];
+  int ix = (int)(cell % c->dim[0]), iy = (int)((cell / c->dim[0]) % c->dim[1]),
+      iz = (int)(cell / ((int64_t)c->dim[0] * c->dim[1]));
+  int32_t found = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    int z = iz + dz;
+    if (z < 0 || z >= c->dim[2]) continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      int y = iy + dy;
+      if (y < 0 || y >= c->dim[1]) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        int x = ix + dx;
+        if (x < 0 || x >= c->dim[0]) continue;
+        int64_t cc = ((int64_t)z * c->dim[1] + y) * c->dim[0] + x;
+        for (int32_t q = c->cell_start[cc]; q < c->cell_start[cc + 1]; ++q) {
+          int j = c->cell_beads[q];
+          if (j <= i) continue;
+          const double *xj = &b->x[3 * j];
+          double d0 = xj[0] - xi[0], d1 = xj[1] - xi[1], d2 = xj[2] - xi[2];
+          double cut = ri + b->radius[j] + skin;
+          if (d0 * d0 + d1 * d1 + d2 * d2 < cut * cut) {
+            if (out) out[found] = j;
+            ++found;
+          }
+        }
+      }
+    }
+  }
+  return found;
+}
+
+static void sort_segment(int32_t *a, int32_t n) {
+  for (int32_t k = 1; k < n; ++k) {
+    int32_t v = a[k], m = k - 1;
+    while (m >= 0 && a[m] > v) { a[m + 1] = a[m]; --m; }
+    a[m + 1] = v;
+  }
+}
+
+void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads) {
+  int n = out->n_owner;
+  memset(out->touching, 0, (size_t)out->n);
+  memset(out->shear, 0, sizeof(double) * 3 * (size_t)out->n);
+  if (!old || old->n_owner != n || old->n == 0) return;
+  const int track = out->track && old->track;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    int32_t p = old->start[i], pe = old->start[i + 1];
+    for (int32_t q = out->start[i]; q < out->start[i + 1] && p < pe; ++q) {
+      while (p < pe && old->other[p] < out->other[q]) ++p;
+      if (p < pe && old->other[p] == out->other[q]) {
+        out->touching[q] = old->touching[p];
+        for (int k = 0; k < 3; ++k) out->shear[3 * q + k] = old->shear[3 * p + k];
+        if (track) out->track[q] = old->track[p];
+      }
+    }
+  }
+}
+
+int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
+                            const bm_pairlist *old, bm_pairlist *out, int track, int threads) {
+  int n = b->n;
+  double rmax = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (b->radius[i] > rmax) rmax = b->radius[i];
+  if (cells_build(b, 2.0 * rmax + skin, cells)) return -1;
+  if (bm_pairlist_reserve(out, n, 0, 1, track)) return -1;
+  int32_t *start = out->start;
+  start[0] = 0;
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
+  for (int i = 0; i < n; ++i) start[i + 1] = scan_bead(b, cells, skin, i, NULL);
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  if (bm_pairlist_reserve(out, n, start[n], 1, track)) return -1;
+  out->n = start[n];
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    int32_t *seg = out->other + start[i];
+    scan_bead(b, cells, skin, i, seg);
+    sort_segment(seg, start[i + 1] - start[i]);
+  }
+  /* partner index, ascending pair order per partner */
+  int32_t *rs = out->rstart;
+  memset(rs, 0, sizeof(int32_t) * ((size_t)n + 1));
+  for (int32_t p = 0; p < out->n; ++p) rs[out->other[p] + 1]++;
+  for (int i = 0; i < n; ++i) rs[i + 1] += rs[i];
+  for (int i = 0; i < n; ++i)
+    for (int32_t p = start[i]; p < start[i + 1]; ++p) out->rpair[rs[out->other[p]]++] = p;
+  for (int i = n; i > 0; --i) rs[i] = rs[i - 1];
+  rs[0] = 0;
+  bm_pairlist_carry(old, out, threads);
+  return 0;
+}
+
+int64_t bm_neighbor_brute_force(const bm_beads *b, double extra, int32_t **pairs) {
+  int64_t count = 0, cap = 1024;
+  int32_t *p = malloc(sizeof(int32_t) * 2 * (size_t)cap);
+  if (!p) return -1;
+  for (int i = 0; i < b->n; ++i)
+    for (int j = i + 1; j < b->n; ++j) {
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        double d = b->x[3 * j + k] - b->x[3 * i + k];
+        d2 += d * d;
+      }
+      double cut = b->radius[i] + b->radius[j] + extra;
+      if (d2 < cut * cut) {
+        if (count == cap) {
+          cap *= 2;
+          int32_t *q = realloc(p, sizeof(int32_t) * 2 * (size_t)cap);
+          if (!q) { free(p); return -1; }
+          p = q;
+        }
+        p[2 * count] = i;
+        p[2 * count + 1] = j;
+        ++count;
+      }
+    }
+  *pairs = p;
+  return count;
+}

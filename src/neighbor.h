@@ -1,0 +1,67 @@
+/* Internal: neighbour search. Linked cells give a half Verlet list (each pair
+ * once, owner = the lower index) with a skin; it is rebuilt when a bead has
+ * moved more than half the skin. Each listed pair carries its contact state
+ * (tangential spring, touching flag, event tracking), carried over from the
+ * previous list at every rebuild. The same list type holds bead-wall
+ * candidates (other = wall index). */
+#ifndef BM_NEIGHBOR_H
+#define BM_NEIGHBOR_H
+
+#include <stdint.h>
+
+#include "beads.h"
+
+/* Onset data of a touching contact, for contact records and statistics. */
+typedef struct bm_contact_track {
+  double t_begin;
+  double max_overlap;
+  double max_fn;
+  double vn_begin;
+  double vt_begin;
+} bm_contact_track;
+
+typedef struct bm_pairlist {
+  int n_owner;            /* beads */
+  int32_t n, cap;         /* pairs */
+  int32_t *start;         /* n_owner + 1 offsets: pairs of owner i are start[i]..start[i+1] */
+  int32_t *other;         /* partner bead (> owner) or wall index, ascending per owner */
+  double *shear;          /* 3 per pair: tangential spring, m */
+  uint8_t *touching;      /* 1 while in contact (overlap > 0) */
+  bm_contact_track *track;/* per pair when tracking, else NULL */
+  /* bead-bead only: the partner's share of the force and torque of this step,
+   * and the reverse index (pairs whose partner is b: rpair[rstart[b]..]) */
+  double *fj, *tj;
+  int32_t *rstart, *rpair;
+} bm_pairlist;
+
+typedef struct bm_cells {
+  double lo[3];       /* grid origin, m */
+  double size;        /* cell edge, m */
+  int dim[3];
+  int64_t n_cells, cap_cells;
+  int32_t *cell_start; /* n_cells + 1 */
+  int32_t *cell_beads; /* bead indices sorted by cell, ascending within a cell */
+  int32_t *bead_cell;
+  int n_beads_cap;
+} bm_cells;
+
+/* Build a new bead-bead list into out for cutoff r_i + r_j + skin, keeping
+ * contact state from old (may be empty). Uses cells as scratch. reverse: build
+ * the partner index and force buffers. track: keep bm_contact_track. Returns
+ * 0, or -1 when out of memory. */
+int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
+                            const bm_pairlist *old, bm_pairlist *out, int track, int threads);
+
+/* Carry the contact state of matching (owner, other) pairs from old to out. */
+void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads);
+
+/* Reserve room for n pairs and n_owner owners. 0 or -1. */
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int track);
+void bm_pairlist_free(bm_pairlist *l);
+void bm_cells_free(bm_cells *c);
+
+/* Reference O(N^2) search: all pairs i < j with d_ij < r_i + r_j + extra, as
+ * (i, j) in ascending order. Returns the count; *pairs is malloc'ed (2 per pair). */
+int64_t bm_neighbor_brute_force(const bm_beads *b, double extra, int32_t **pairs);
+
+#endif

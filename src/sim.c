@@ -1,0 +1,419 @@
+/* The simulation object: creation and checks, the step pipeline, accessors. */
+#include "sim.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "fill.h"
+#include "integrate.h"
+#include "rng.h"
+
+bm_sim_def bm_sim_def_default(void) {
+  bm_sim_def d;
+  memset(&d, 0, sizeof d);
+  d.dt_s = 1.1e-6;
+  d.duration_s = 0.01;
+  d.seed = 1;
+  d.contact_model = BM_CONTACT_HERTZ_MINDLIN;
+  d.linear_tangential_ratio = 2.0 / 7.0;
+  d.max_overlap_fraction = 0.2;
+  d.gravity_m_s2[2] = -9.81;
+  d.n_materials = 1;
+  snprintf(d.materials[0].name, BM_NAME_MAX, "zirconia");
+  d.materials[0].density_kg_m3 = 6000.0;
+  d.materials[0].youngs_modulus_pa = 21e9;
+  d.materials[0].poisson_ratio = 0.30;
+  d.default_interaction.restitution = 0.8;
+  d.default_interaction.friction = 0.2;
+  d.fill.diameter_m = 2e-3;
+  return d;
+}
+
+static const char *status_names[] = {"running", "finished", "interrupted", "bead_escaped",
+                                     "overlap_too_large", "non_finite"};
+
+const char *bm_status_name(bm_status status) {
+  if ((int)status < 0 || (size_t)status >= sizeof status_names / sizeof status_names[0])
+    return "unknown";
+  return status_names[status];
+}
+
+/* Material index by name; "" means the first material. */
+static int material_index(const bm_sim *s, const char *name, const char *what, bm_error *err) {
+  if (name[0] == '\0') return 0;
+  int m = bm_materials_find(&s->mat, name);
+  if (m < 0) bm_error_set(err, BM_ERR_CASE, "%s: unknown material '%s'", what, name);
+  return m;
+}
+
+static double bead_speed(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/* Fastest expected impact when the case gives none: twice the fastest initial
+ * bead (head-on), or the speed of a fall across the beads' extent. */
+static double estimate_impact_speed(const bm_sim *s) {
+  const bm_beads *b = &s->beads;
+  double vmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < b->n; ++i) {
+    double v = bead_speed(&b->v[3 * i]) + b->radius[i] * bead_speed(&b->w[3 * i]);
+    if (v > vmax) vmax = v;
+    for (int k = 0; k < 3; ++k) {
+      if (b->x[3 * i + k] < lo[k]) lo[k] = b->x[3 * i + k];
+      if (b->x[3 * i + k] > hi[k]) hi[k] = b->x[3 * i + k];
+    }
+  }
+  double extent = 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (b->n && hi[k] - lo[k] > extent) extent = hi[k] - lo[k];
+  double g = bead_speed(s->gravity);
+  double v = 2.0 * vmax;
+  double fall = sqrt(2.0 * g * extent);
+  if (fall > v) v = fall;
+  return v > 0.1 ? v : 0.1;
+}
+
+static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
+  bm_timestep_report *ts = &s->timestep;
+  const bm_beads *b = &s->beads;
+  ts->impact_speed_m_s = s->def.impact_speed_m_s > 0 ? s->def.impact_speed_m_s : estimate_impact_speed(s);
+  s->law.v_ref = ts->impact_speed_m_s;
+  ts->contact_time_s = INFINITY;
+  ts->rayleigh_time_s = INFINITY;
+  /* the smallest bead of each material, against itself and every wall material */
+  for (int m = 0; m < s->mat.n; ++m) {
+    int imin = -1;
+    for (int i = 0; i < b->n; ++i)
+      if (b->material[i] == m && (imin < 0 || b->radius[i] < b->radius[imin])) imin = i;
+    if (imin < 0) continue;
+    double r = b->radius[imin], mass = 1.0 / b->inv_mass[imin];
+    double tc = bm_contact_duration(&s->law, &s->mat.pair[m][m], 0.5 * r, 0.5 * mass, ts->impact_speed_m_s);
+    if (tc < ts->contact_time_s) ts->contact_time_s = tc;
+    for (int w = 0; w < s->n_walls; ++w) {
+      tc = bm_contact_duration(&s->law, &s->mat.pair[m][s->walls[w].material], r, mass,
+                               ts->impact_speed_m_s);
+      if (tc < ts->contact_time_s) ts->contact_time_s = tc;
+    }
+    const bm_material_def *md = &s->mat.def[m];
+    double shear = md->youngs_modulus_pa / (2.0 * (1.0 + md->poisson_ratio));
+    double tr = BM_PI * r * sqrt(md->density_kg_m3 / shear) / (0.1631 * md->poisson_ratio + 0.8766);
+    if (tr < ts->rayleigh_time_s) ts->rayleigh_time_s = tr;
+  }
+  if (!isfinite(ts->contact_time_s)) return BM_OK; /* no beads */
+  ts->steps_per_contact = ts->contact_time_s / s->dt;
+  ts->warning = ts->steps_per_contact < 10.0;
+  if (ts->steps_per_contact < 5.0)
+    return bm_error_set(err, BM_ERR_TIMESTEP,
+                        "run.dt_s: %g s resolves the shortest contact (%.3g s at the fastest "
+                        "expected impact, %.3g m/s) with only %.2f steps; at least 5 are needed "
+                        "for a stable run and 10 for accuracy: use run.dt_s <= %.2g",
+                        s->dt, ts->contact_time_s, ts->impact_speed_m_s, ts->steps_per_contact,
+                        ts->contact_time_s / 10.0);
+  return BM_OK;
+}
+
+static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
+  s->n_walls = s->def.n_planes;
+  for (int w = 0; w < s->def.n_planes; ++w) {
+    const bm_plane_def *pd = &s->def.planes[w];
+    bm_wall *wall = &s->walls[w];
+    wall->kind = BM_WALL_PLANE;
+    snprintf(wall->name, BM_NAME_MAX, "%s", pd->name[0] ? pd->name : "plane");
+    double len = bead_speed(pd->normal);
+    if (!(len > 0.0) || !isfinite(len))
+      return bm_error_set(err, BM_ERR_CASE, "walls.planes.%d.normal: must not be zero", w);
+    for (int k = 0; k < 3; ++k) {
+      wall->point[k] = pd->point_m[k];
+      wall->normal[k] = pd->normal[k] / len;
+    }
+    char what[64];
+    snprintf(what, sizeof what, "walls.planes.%d.material", w);
+    wall->material = material_index(s, pd->material, what, err);
+    if (wall->material < 0) return BM_ERR_CASE;
+  }
+  return BM_OK;
+}
+
+static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err) {
+  for (int i = 0; i < def->n_beads; ++i) {
+    const bm_bead_def *bd = &def->beads[i];
+    char what[64];
+    snprintf(what, sizeof what, "beads.list.%d.material", i);
+    int m = material_index(s, bd->material, what, err);
+    if (m < 0) return BM_ERR_CASE;
+    if (!(bd->diameter_m > 0.0))
+      return bm_error_set(err, BM_ERR_CASE, "beads.list.%d.diameter_mm: must be > 0", i);
+    if (bm_beads_add(&s->beads, bd->position_m, bd->velocity_m_s, bd->angular_velocity_rad_s,
+                     0.5 * bd->diameter_m, s->mat.def[m].density_kg_m3, m) < 0)
+      return bm_error_set(err, BM_ERR_MEMORY, "out of memory adding beads");
+  }
+  if (def->fill.count > 0) {
+    int m = material_index(s, def->fill.material, "beads.material", err);
+    if (m < 0) return BM_ERR_CASE;
+    if (!(def->fill.diameter_m > 0.0))
+      return bm_error_set(err, BM_ERR_CASE, "beads.diameter_mm: must be > 0");
+    bm_rng rng;
+    bm_rng_seed(&rng, def->seed);
+    bm_error_code rc = bm_fill_box(&s->beads, &def->fill, m, s->mat.def[m].density_kg_m3,
+                                   s->walls, s->n_walls, &rng, err);
+    if (rc) return rc;
+  }
+  return BM_OK;
+}
+
+int bm_sim_rebuild(bm_sim *s) {
+  const double t0 = omp_get_wtime();
+  const int next = 1 - s->cur;
+  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, &s->pairs[s->cur], &s->pairs[next],
+                              s->track, s->threads) ||
+      bm_walls_build_candidates(s->walls, s->n_walls, &s->beads, s->skin, &s->wpairs[s->cur],
+                                &s->wpairs[next], s->track, s->threads))
+    return -1;
+  s->cur = next;
+  memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
+  s->profile.rebuilds++;
+  s->profile.neighbor_s += omp_get_wtime() - t0;
+  return 0;
+}
+
+void bm_sim_compute_forces(bm_sim *s) {
+  double t0 = omp_get_wtime();
+  bm_contact_beads(s);
+  double t1 = omp_get_wtime();
+  bm_walls_forces(s);
+  double t2 = omp_get_wtime();
+  s->profile.contact_s += t1 - t0;
+  s->profile.wall_s += t2 - t1;
+}
+
+/* Initial overlaps beyond the limit mean a broken set-up, not a run to start. */
+static bm_error_code check_initial_overlaps(bm_sim *s, bm_error *err) {
+  if (s->overlap_bead < 0) return BM_OK;
+  const bm_beads *b = &s->beads;
+  if (s->overlap_other >= 0)
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "beads: beads %d and %d overlap by %.3g m at the start (limit %g of the "
+                        "radius, contact.max_overlap_fraction)",
+                        b->id[s->overlap_bead], b->id[s->overlap_other], s->overlap_value,
+                        s->def.max_overlap_fraction);
+  return bm_error_set(err, BM_ERR_SETUP,
+                      "beads: bead %d overlaps wall %s by %.3g m at the start (limit %g of the "
+                      "radius, contact.max_overlap_fraction)",
+                      b->id[s->overlap_bead], s->walls[-1 - s->overlap_other].name,
+                      s->overlap_value, s->def.max_overlap_fraction);
+}
+
+bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
+  if (err) { err->code = BM_OK; err->message[0] = '\0'; }
+  if (!(def->dt_s > 0.0) || !isfinite(def->dt_s)) {
+    bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 (got %g)", def->dt_s);
+    return NULL;
+  }
+  if (!(def->max_overlap_fraction > 0.0)) {
+    bm_error_set(err, BM_ERR_CASE, "contact.max_overlap_fraction: must be > 0");
+    return NULL;
+  }
+  bm_sim *s = calloc(1, sizeof *s);
+  if (!s) {
+    bm_error_set(err, BM_ERR_MEMORY, "out of memory creating the simulation");
+    return NULL;
+  }
+  s->def = *def;
+  s->def.beads = NULL;
+  s->dt = def->dt_s;
+  s->threads = def->threads > 0 ? def->threads : omp_get_max_threads();
+  s->track = def->record_contacts ? 1 : 0;
+  s->escaped_bead = s->overlap_bead = -1;
+  for (int k = 0; k < 3; ++k) s->gravity[k] = def->gravity_m_s2[k];
+  s->law.model = def->contact_model;
+  s->law.linear_kn = def->linear_stiffness_n_m;
+  s->law.linear_kt_ratio = def->linear_tangential_ratio;
+  s->law.dt = def->dt_s;
+  bm_error_code rc = bm_materials_init(&s->mat, def, err);
+  if (!rc) rc = setup_walls(s, err);
+  if (!rc) rc = setup_beads(s, def, err);
+  if (!rc && bm_events_init(&s->events, s->threads))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (!rc) {
+    double dmin = INFINITY;
+    for (int i = 0; i < s->beads.n; ++i)
+      if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
+    s->skin = def->skin_m > 0.0 ? def->skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
+    rc = check_timestep(s, err);
+  }
+  if (!rc && bm_sim_rebuild(s)) rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (!rc) {
+    bm_sim_compute_forces(s);
+    /* onset tracks started at t = 0 are real contacts; records are not. */
+    rc = check_initial_overlaps(s, err);
+    if (!rc && s->escaped_bead >= 0)
+      rc = bm_error_set(err, BM_ERR_SETUP, "beads: bead %d starts behind wall %s",
+                        s->beads.id[s->escaped_bead], s->walls[s->escaped_wall].name);
+  }
+  if (rc) {
+    bm_sim_free(s);
+    return NULL;
+  }
+  if (s->track) bm_events_merge(&s->events);
+  return s;
+}
+
+void bm_sim_free(bm_sim *s) {
+  if (!s) return;
+  bm_beads_free(&s->beads);
+  for (int k = 0; k < 2; ++k) {
+    bm_pairlist_free(&s->pairs[k]);
+    bm_pairlist_free(&s->wpairs[k]);
+  }
+  bm_cells_free(&s->cells);
+  bm_events_free(&s->events);
+  free(s);
+}
+
+static void check_stops(bm_sim *s, int bad) {
+  const bm_beads *b = &s->beads;
+  if (bad >= 0) {
+    s->status = BM_STATUS_NON_FINITE;
+    snprintf(s->detail, sizeof s->detail, "bead %d has a non-finite position or velocity at t = %.9g s",
+             b->id[bad], s->time);
+  } else if (s->escaped_bead >= 0) {
+    int i = s->escaped_bead;
+    s->status = BM_STATUS_BEAD_ESCAPED;
+    snprintf(s->detail, sizeof s->detail, "bead %d at (%.6g, %.6g, %.6g) m crossed wall %s at t = %.9g s",
+             b->id[i], b->x[3 * i], b->x[3 * i + 1], b->x[3 * i + 2], s->walls[s->escaped_wall].name,
+             s->time);
+  } else if (s->overlap_bead >= 0) {
+    int i = s->overlap_bead;
+    s->status = BM_STATUS_OVERLAP_TOO_LARGE;
+    if (s->overlap_other >= 0)
+      snprintf(s->detail, sizeof s->detail,
+               "beads %d and %d overlap by %.3g m at t = %.9g s (limit %g of the radius): "
+               "lower run.dt_s or check the set-up", b->id[i], b->id[s->overlap_other],
+               s->overlap_value, s->time, s->def.max_overlap_fraction);
+    else
+      snprintf(s->detail, sizeof s->detail,
+               "bead %d overlaps wall %s by %.3g m at t = %.9g s (limit %g of the radius): "
+               "lower run.dt_s or check the set-up", b->id[i], s->walls[-1 - s->overlap_other].name,
+               s->overlap_value, s->time, s->def.max_overlap_fraction);
+  }
+}
+
+bm_status bm_sim_step(bm_sim *s, int64_t n) {
+  const double half_skin2 = 0.25 * s->skin * s->skin;
+  for (int64_t k = 0; k < n && s->status == BM_STATUS_RUNNING; ++k) {
+    if (s->interrupt) {
+      s->status = BM_STATUS_INTERRUPTED;
+      snprintf(s->detail, sizeof s->detail, "interrupted at t = %.9g s", s->time);
+      break;
+    }
+    double t0 = omp_get_wtime();
+    double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads);
+    s->profile.integrate_s += omp_get_wtime() - t0;
+    if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
+      s->status = BM_STATUS_NON_FINITE; /* cannot go on without lists */
+      snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the neighbour list");
+      break;
+    }
+    s->step++;
+    s->time = (double)s->step * s->dt;
+    bm_sim_compute_forces(s);
+    t0 = omp_get_wtime();
+    int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads);
+    double t1 = omp_get_wtime();
+    s->profile.integrate_s += t1 - t0;
+    if (s->track) bm_events_merge(&s->events);
+    s->profile.statistics_s += omp_get_wtime() - t1;
+    check_stops(s, bad);
+  }
+  return s->status;
+}
+
+void bm_sim_interrupt(bm_sim *s) { s->interrupt = 1; }
+bm_status bm_sim_status(const bm_sim *s) { return s->status; }
+const char *bm_sim_status_detail(const bm_sim *s) { return s->detail; }
+double bm_sim_time(const bm_sim *s) { return s->time; }
+int64_t bm_sim_steps(const bm_sim *s) { return s->step; }
+double bm_sim_dt(const bm_sim *s) { return s->dt; }
+int bm_sim_threads(const bm_sim *s) { return s->threads; }
+bm_timestep_report bm_sim_timestep(const bm_sim *s) { return s->timestep; }
+int bm_sim_bead_count(const bm_sim *s) { return s->beads.n; }
+const double *bm_sim_positions(const bm_sim *s) { return s->beads.x; }
+const double *bm_sim_velocities(const bm_sim *s) { return s->beads.v; }
+const double *bm_sim_angular_velocities(const bm_sim *s) { return s->beads.w; }
+const double *bm_sim_radii(const bm_sim *s) { return s->beads.radius; }
+const int32_t *bm_sim_ids(const bm_sim *s) { return s->beads.id; }
+double bm_sim_bead_mass(const bm_sim *s, int i) { return 1.0 / s->beads.inv_mass[i]; }
+bm_profile bm_sim_profile(const bm_sim *s) { return s->profile; }
+int bm_sim_wall_count(const bm_sim *s) { return s->n_walls; }
+const char *bm_sim_wall_name(const bm_sim *s, int w) {
+  return w >= 0 && w < s->n_walls ? s->walls[w].name : "?";
+}
+
+bm_energy bm_sim_energy(const bm_sim *s) {
+  bm_energy e = {0, 0, 0, 0};
+  const bm_beads *b = &s->beads;
+  for (int i = 0; i < b->n; ++i) {
+    double m = 1.0 / b->inv_mass[i], inertia = 1.0 / b->inv_inertia[i];
+    const double *v = &b->v[3 * i], *w = &b->w[3 * i], *x = &b->x[3 * i];
+    e.kinetic_translational += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    e.kinetic_rotational += 0.5 * inertia * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    e.gravitational -= m * (s->gravity[0] * x[0] + s->gravity[1] * x[1] + s->gravity[2] * x[2]);
+  }
+  const bm_pairlist *l = &s->pairs[s->cur];
+  for (int i = 0; i < b->n; ++i)
+    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+      int j = l->other[p];
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        double d = b->x[3 * j + k] - b->x[3 * i + k];
+        d2 += d * d;
+      }
+      double rsum = b->radius[i] + b->radius[j], delta = rsum - sqrt(d2);
+      if (delta <= 0.0) continue;
+      e.elastic += bm_contact_elastic_energy(&s->law, &s->mat.pair[b->material[i]][b->material[j]],
+                                             b->radius[i] * b->radius[j] / rsum,
+                                             1.0 / (b->inv_mass[i] + b->inv_mass[j]), delta);
+    }
+  const bm_pairlist *wl = &s->wpairs[s->cur];
+  for (int i = 0; i < b->n; ++i)
+    for (int32_t p = wl->start[i]; p < wl->start[i + 1]; ++p) {
+      double nrm[3];
+      const bm_wall *w = &s->walls[wl->other[p]];
+      double delta = b->radius[i] - bm_wall_distance(w, &b->x[3 * i], nrm);
+      if (delta <= 0.0) continue;
+      e.elastic += bm_contact_elastic_energy(&s->law, &s->mat.pair[b->material[i]][w->material],
+                                             b->radius[i], 1.0 / b->inv_mass[i], delta);
+    }
+  return e;
+}
+
+int bm_sim_lost_beads(const bm_sim *s) {
+  int lost = 0;
+  for (int i = 0; i < s->beads.n; ++i)
+    for (int w = 0; w < s->n_walls; ++w) {
+      double nrm[3];
+      if (bm_wall_distance(&s->walls[w], &s->beads.x[3 * i], nrm) < 0.0) {
+        ++lost;
+        break;
+      }
+    }
+  return lost;
+}
+
+void bm_sim_contact_counts(const bm_sim *s, int64_t *bead_bead, int64_t *bead_wall) {
+  int64_t bb = 0, bw = 0;
+  const bm_pairlist *l = &s->pairs[s->cur], *wl = &s->wpairs[s->cur];
+  for (int32_t p = 0; p < l->n; ++p) bb += l->touching[p];
+  for (int32_t p = 0; p < wl->n; ++p) bw += wl->touching[p];
+  if (bead_bead) *bead_bead = bb;
+  if (bead_wall) *bead_wall = bw;
+}
+
+const bm_contact_record *bm_sim_take_contact_records(bm_sim *s, size_t *count) {
+  /* The buffer is reused from the next step on: hand it out, then empty it. */
+  *count = s->events.done.n;
+  s->events.done.n = 0;
+  return s->events.done.r;
+}

@@ -1,0 +1,54 @@
+/* Internal: the simulation object and its step pipeline. Tests may include
+ * this to reach the parts. */
+#ifndef BM_SIM_H
+#define BM_SIM_H
+
+#include <signal.h>
+
+#include "beadmill/beadmill.h"
+#include "beads.h"
+#include "contact.h"
+#include "events.h"
+#include "material.h"
+#include "neighbor.h"
+#include "walls.h"
+
+struct bm_sim {
+  bm_sim_def def;        /* copy; def.beads is not kept */
+  bm_beads beads;
+  bm_materials mat;
+  bm_contact_law law;
+  bm_wall walls[BM_MAX_PLANES];
+  int n_walls;
+
+  bm_cells cells;
+  bm_pairlist pairs[2];  /* bead-bead, double-buffered across rebuilds */
+  bm_pairlist wpairs[2]; /* bead-wall candidates */
+  int cur;               /* index of the current lists */
+
+  double gravity[3];
+  double skin;
+  double dt, time;
+  int64_t step;
+  int threads;
+  int track;             /* keep contact tracks and records */
+
+  bm_status status;
+  char detail[256];
+  volatile sig_atomic_t interrupt;
+  /* set by the force loops (lowest bead index wins, so it is deterministic) */
+  int escaped_bead, escaped_wall;
+  int overlap_bead, overlap_other;
+  double overlap_value;
+
+  bm_events events;
+  bm_timestep_report timestep;
+  bm_profile profile;
+};
+
+/* Compute all forces for the current positions and velocities. */
+void bm_sim_compute_forces(bm_sim *s);
+/* Rebuild neighbour and wall lists now. 0 or -1 (no memory). */
+int bm_sim_rebuild(bm_sim *s);
+
+#endif
