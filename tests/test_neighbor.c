@@ -1,0 +1,97 @@
+/* The cell-list Verlet search finds exactly the pairs of the O(N^2)
+ * reference on a random polydisperse bed, keeps finding every contact while
+ * beads move less than half the skin, and the bead-bead contacts the step
+ * computes are exactly the reference's overlapping pairs. */
+#include "check.h"
+#include "neighbor.h"
+#include "rng.h"
+#include "scene.h"
+#include "sim.h"
+
+static int pair_in_list(const bm_pairlist *l, int i, int j) {
+  for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p)
+    if (l->other[p] == j) return 1;
+  return 0;
+}
+
+int main(void) {
+  bm_beads b;
+  memset(&b, 0, sizeof b);
+  bm_rng rng;
+  bm_rng_seed(&rng, 42);
+  const int n = 3000;
+  const double L = 0.02; /* about 1.7 times denser than a packed bed: many overlaps */
+  for (int i = 0; i < n; ++i) {
+    double x[3], z[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) x[k] = L * bm_rng_uniform(&rng);
+    double r = 0.5e-3 * (1.5 + 1.5 * bm_rng_uniform(&rng)); /* 1.5 to 3 mm beads */
+    bm_beads_add(&b, x, z, z, r, 6000.0, 0);
+  }
+  const double skin = 0.3e-3;
+  bm_cells cells;
+  memset(&cells, 0, sizeof cells);
+  bm_pairlist list;
+  memset(&list, 0, sizeof list);
+  CHECK(bm_neighbor_build_beads(&b, skin, &cells, NULL, &list, 0, 2) == 0);
+  int32_t *ref = NULL;
+  int64_t nref = bm_neighbor_brute_force(&b, skin, &ref);
+  printf("  %d beads: %lld reference pairs, %lld listed\n", n, (long long)nref, (long long)list.n);
+  CHECK(nref == list.n);
+  int64_t missing = 0;
+  for (int64_t q = 0; q < nref; ++q) missing += !pair_in_list(&list, ref[2 * q], ref[2 * q + 1]);
+  CHECK(missing == 0);
+  /* ascending partners, each owner below its partner */
+  int bad_order = 0;
+  for (int i = 0; i < n; ++i)
+    for (int32_t p = list.start[i]; p < list.start[i + 1]; ++p) {
+      if (list.other[p] <= i) bad_order++;
+      if (p > list.start[i] && list.other[p] <= list.other[p - 1]) bad_order++;
+    }
+  CHECK(bad_order == 0);
+  free(ref);
+
+  /* move every bead by just under half the skin: the old list still holds
+   * every overlapping pair */
+  for (int i = 0; i < n; ++i) {
+    double u[3];
+    bm_rng_unit_vector(&rng, u);
+    for (int k = 0; k < 3; ++k) b.x[3 * i + k] += 0.499 * skin * u[k];
+  }
+  int64_t ntouch = bm_neighbor_brute_force(&b, 0.0, &ref);
+  missing = 0;
+  for (int64_t q = 0; q < ntouch; ++q) missing += !pair_in_list(&list, ref[2 * q], ref[2 * q + 1]);
+  printf("  after moving by 0.499 skin: %lld overlapping pairs, %lld not listed\n",
+         (long long)ntouch, (long long)missing);
+  CHECK(ntouch > 1000);
+  CHECK(missing == 0);
+  free(ref);
+  bm_pairlist_free(&list);
+  bm_cells_free(&cells);
+
+  /* through the whole pipeline: touching pairs after one force pass */
+  {
+    bm_sim_def def = scene_def(0.8, 0.2);
+    def.max_overlap_fraction = 10.0; /* a test bed, not a physical one */
+    bm_bead_def *beads = calloc((size_t)n, sizeof *beads);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) beads[i].position_m[k] = b.x[3 * i + k];
+      beads[i].diameter_m = 2.0 * b.radius[i];
+    }
+    def.beads = beads;
+    def.n_beads = n;
+    bm_error err;
+    bm_sim *s = bm_sim_create(&def, &err);
+    CHECK(s != NULL);
+    if (!s) fprintf(stderr, "%s\n", err.message);
+    if (s) {
+      int64_t bb, bw;
+      bm_sim_contact_counts(s, &bb, &bw);
+      printf("  pipeline: %lld touching pairs, reference %lld\n", (long long)bb, (long long)ntouch);
+      CHECK(bb == ntouch);
+      bm_sim_free(s);
+    }
+    free(beads);
+  }
+  bm_beads_free(&b);
+  return check_summary("test_neighbor");
+}

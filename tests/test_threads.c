@@ -1,0 +1,56 @@
+/* Results do not depend on the thread count: a bed of beads falling into a
+ * box with friction and rolling resistance, run with 1 and with 2 threads,
+ * ends in bit-identical positions, velocities and spins; and two runs with
+ * the same thread count are identical too. */
+#include <omp.h>
+
+#include "check.h"
+#include "scene.h"
+
+static bm_sim *run(int threads, size_t *collisions) {
+  bm_sim_def def = bm_sim_def_default();
+  def.threads = threads;
+  def.default_interaction.rolling_friction = 0.01;
+  def.dt_s = 1e-6;
+  const double L = 0.03;
+  def.fill = (bm_fill_def){.count = 2000, .diameter_m = 2e-3, .box_min_m = {0, 0, 0},
+                           .box_max_m = {L, L, L}, .speed_m_s = 1.0};
+  def.record_contacts = 1;
+  const double n[5][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  def.n_planes = 5;
+  for (int w = 0; w < 5; ++w) {
+    def.planes[w] = (bm_plane_def){.name = "side"};
+    for (int k = 0; k < 3; ++k) {
+      def.planes[w].normal[k] = n[w][k];
+      def.planes[w].point_m[k] = n[w][k] < 0 ? L : 0.0;
+    }
+  }
+  bm_sim *s = scene_create(&def);
+  for (int k = 0; k < 10; ++k) {
+    bm_sim_step(s, 300);
+    size_t got;
+    bm_sim_take_contact_records(s, &got);
+    *collisions += got;
+  }
+  return s;
+}
+
+int main(void) {
+  size_t ca = 0, cb = 0, cc = 0;
+  bm_sim *a = run(1, &ca), *b = run(2, &cb), *c = run(1, &cc);
+  const int n = bm_sim_bead_count(a);
+  const size_t bytes = sizeof(double) * 3 * (size_t)n;
+  printf("  %d beads, %zu collisions, threads used %d and %d\n", n, ca, bm_sim_threads(a),
+         bm_sim_threads(b));
+  CHECK(ca > 1000); /* the test means something only with many contacts */
+  CHECK(ca == cb && ca == cc);
+  CHECK(bm_sim_threads(b) == 2);
+  CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(b), bytes) == 0);
+  CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(b), bytes) == 0);
+  CHECK(memcmp(bm_sim_angular_velocities(a), bm_sim_angular_velocities(b), bytes) == 0);
+  CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(c), bytes) == 0);
+  bm_sim_free(a);
+  bm_sim_free(b);
+  bm_sim_free(c);
+  return check_summary("test_threads");
+}
