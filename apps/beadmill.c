@@ -1,1 +1,308 @@
-int main(void){return 0;}
+/* beadmill: the command-line tool. The library does the work; this file reads
+ * the command line, decides what to print, and where files go. */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+#include <dirent.h>
+
+#include "beadmill/beadmill.h"
+#include "beadmill/case.h"
+#include "beadmill/output.h"
+
+static const char usage[] =
+    "beadmill %s: Discrete Element simulation of the grinding beads in a wet bead mill\n"
+    "\n"
+    "Usage:\n"
+    "  beadmill run CASE.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--force] [--quiet]\n"
+    "      Run a case. DIR (default: runs/CASE) receives config.yaml (the effective\n"
+    "      configuration, every default filled in), summary.json, and trajectory.csv /\n"
+    "      contacts.csv when the case asks for them (output.trajectory, output.contacts).\n"
+    "  beadmill check CASE.yaml [--set KEY=VALUE]...\n"
+    "      Load and set up a case without running it: bead count, time-step check.\n"
+    "  beadmill help case     Every case-file key with unit, default, range and meaning.\n"
+    "  beadmill --version     Version and git hash.\n"
+    "\n"
+    "Options of run and check:\n"
+    "  --set KEY=VALUE  Override any case key, e.g. --set run.duration_s=0.05\n"
+    "                   --set run.dt_s=5e-7 --set run.seed=7 --set beads.count=800\n"
+    "                   --set run.gravity_m_s2=[0,0,-9.81] (repeatable; VALUE is YAML)\n"
+    "  --threads N      OpenMP threads (same as --set run.threads=N); results do not\n"
+    "                   depend on it, only the speed does\n"
+    "  --out DIR        Output folder; refused when it holds files, unless --force\n"
+    "  --force          Reuse an existing output folder (its files are replaced)\n"
+    "  --quiet          No progress lines\n"
+    "\n"
+    "Examples:\n"
+    "  beadmill run examples/box.yaml --out runs/box\n"
+    "  beadmill run examples/box.yaml --out runs/box2 --set run.duration_s=0.2 --threads 2\n"
+    "  beadmill help case | less\n"
+    "\n"
+    "Exit status: 0 finished, 1 the run stopped early (see summary.json status),\n"
+    "2 bad input (nothing written), 130 interrupted (Ctrl-C; results so far are kept).\n";
+
+static bm_sim *volatile g_sim = NULL;
+
+static void on_sigint(int sig) {
+  (void)sig;
+  if (g_sim) bm_sim_interrupt(g_sim);
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int fail(const bm_error *err) {
+  fprintf(stderr, "beadmill: error: %s\n", err->message);
+  return 2;
+}
+
+typedef struct options {
+  const char *case_path;
+  const char *out_dir;
+  const char *overrides[256];
+  int n_overrides;
+  char threads_override[64];
+  int force, quiet;
+} options;
+
+static int parse_options(int argc, char **argv, options *o) {
+  memset(o, 0, sizeof *o);
+  for (int i = 0; i < argc; ++i) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--threads")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "beadmill: error: %s needs a value\n", a);
+        return -1;
+      }
+      const char *v = argv[++i];
+      if (!strcmp(a, "--out")) o->out_dir = v;
+      else if (!strcmp(a, "--threads")) {
+        char *end;
+        long t = strtol(v, &end, 10);
+        if (*end || t < 1 || t > 1024) {
+          fprintf(stderr, "beadmill: error: --threads: expected a whole number 1..1024 (got '%s')\n", v);
+          return -1;
+        }
+        snprintf(o->threads_override, sizeof o->threads_override, "run.threads=%ld", t);
+      } else if (o->n_overrides < 255) o->overrides[o->n_overrides++] = v;
+    } else if (!strncmp(a, "--set=", 6)) {
+      if (o->n_overrides < 255) o->overrides[o->n_overrides++] = a + 6;
+    } else if (!strcmp(a, "--force")) o->force = 1;
+    else if (!strcmp(a, "--quiet")) o->quiet = 1;
+    else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "beadmill: error: unknown option %s (see beadmill --help)\n", a);
+      return -1;
+    } else if (!o->case_path) o->case_path = a;
+    else {
+      fprintf(stderr, "beadmill: error: unexpected argument '%s' (one case file only)\n", a);
+      return -1;
+    }
+  }
+  if (o->threads_override[0]) o->overrides[o->n_overrides++] = o->threads_override;
+  if (!o->case_path) {
+    fprintf(stderr, "beadmill: error: no case file given (see beadmill --help)\n");
+    return -1;
+  }
+  return 0;
+}
+
+/* mkdir -p; 0 or -1 with errno */
+static int make_dirs(const char *path) {
+  char buf[4096];
+  snprintf(buf, sizeof buf, "%s", path);
+  for (char *p = buf + 1; *p; ++p)
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+  return 0;
+}
+
+static int dir_has_files(const char *path) {
+  DIR *d = opendir(path);
+  if (!d) return 0;
+  struct dirent *e;
+  int any = 0;
+  while ((e = readdir(d)))
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) { any = 1; break; }
+  closedir(d);
+  return any;
+}
+
+static bm_case *load(const options *o, bm_error *err) {
+  return bm_case_load(o->case_path, o->overrides, o->n_overrides, err);
+}
+
+static void print_setup(const bm_sim *sim) {
+  bm_timestep_report ts = bm_sim_timestep(sim);
+  fprintf(stderr, "beadmill: %d beads, %d walls, dt %.3g s, %d threads\n", bm_sim_bead_count(sim),
+          bm_sim_wall_count(sim), bm_sim_dt(sim), bm_sim_threads(sim));
+  fprintf(stderr, "beadmill: time step: %.1f steps per contact at the fastest expected impact "
+          "(%.3g m/s, contact %.3g s); Rayleigh time %.3g s\n", ts.steps_per_contact,
+          ts.impact_speed_m_s, ts.contact_time_s, ts.rayleigh_time_s);
+  if (ts.warning)
+    fprintf(stderr, "beadmill: warning: fewer than 10 steps per contact: forces and restitution "
+            "are resolved coarsely; consider run.dt_s <= %.2g\n", ts.contact_time_s / 10.0);
+}
+
+static int cmd_check(int argc, char **argv) {
+  options o;
+  if (parse_options(argc, argv, &o)) return 2;
+  bm_error err;
+  bm_case *c = load(&o, &err);
+  if (!c) return fail(&err);
+  bm_sim *sim = bm_sim_create(bm_case_sim_def(c), &err);
+  if (!sim) {
+    bm_case_free(c);
+    return fail(&err);
+  }
+  print_setup(sim);
+  fprintf(stderr, "beadmill: %s is ready to run\n", o.case_path);
+  bm_sim_free(sim);
+  bm_case_free(c);
+  return 0;
+}
+
+static void progress(const bm_sim *sim, double t_end, double t_wall0, int64_t step0, int final) {
+  double wall = now_s() - t_wall0, t = bm_sim_time(sim);
+  double steps = (double)(bm_sim_steps(sim) - step0);
+  double rate = wall > 0 ? steps / wall : 0.0;
+  double frac = t_end > 0 ? t / t_end : 1.0;
+  double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
+  fprintf(stderr, "beadmill: t = %.6g s (%5.1f%%), %.0f steps/s, %.3g bead-steps/s, %s %.0f s\n",
+          t, 100.0 * frac, rate, rate * bm_sim_bead_count(sim), final ? "took" : "ETA",
+          final ? wall : eta);
+}
+
+static int cmd_run(int argc, char **argv) {
+  options o;
+  if (parse_options(argc, argv, &o)) return 2;
+  bm_error err;
+  bm_case *c = load(&o, &err);
+  if (!c) return fail(&err);
+  char out_default[4096];
+  if (!o.out_dir) {
+    const char *base = strrchr(o.case_path, '/');
+    base = base ? base + 1 : o.case_path;
+    snprintf(out_default, sizeof out_default, "runs/%.*s", (int)strcspn(base, "."), base);
+    o.out_dir = out_default;
+  }
+  /* everything that can fail on input fails before anything is written */
+  bm_sim *sim = bm_sim_create(bm_case_sim_def(c), &err);
+  if (!sim) {
+    bm_case_free(c);
+    return fail(&err);
+  }
+  if (dir_has_files(o.out_dir) && !o.force) {
+    fprintf(stderr, "beadmill: error: %s already holds files; use --force to reuse it or --out "
+            "to choose another folder (nothing was written)\n", o.out_dir);
+    bm_sim_free(sim);
+    bm_case_free(c);
+    return 2;
+  }
+  int rc = 0;
+  char path[4200];
+  bm_stream traj = {0}, cont = {0};
+  const bm_output_def *out = bm_case_output(c);
+  const bm_sim_def *def = bm_case_sim_def(c);
+  if (make_dirs(o.out_dir)) {
+    fprintf(stderr, "beadmill: error: cannot create %s: %s\n", o.out_dir, strerror(errno));
+    rc = 2;
+    goto done;
+  }
+  snprintf(path, sizeof path, "%s/config.yaml", o.out_dir);
+  if (bm_case_write_effective(c, path, &err)) { rc = fail(&err); goto done; }
+  if (out->trajectory) {
+    snprintf(path, sizeof path, "%s/trajectory.csv", o.out_dir);
+    if (bm_stream_open(&traj, path, &err)) { rc = fail(&err); goto done; }
+    bm_output_trajectory_header(traj.f);
+  }
+  if (out->contacts) {
+    snprintf(path, sizeof path, "%s/contacts.csv", o.out_dir);
+    if (bm_stream_open(&cont, path, &err)) { rc = fail(&err); goto done; }
+    bm_output_contacts_header(cont.f);
+  }
+  if (!o.quiet) print_setup(sim);
+
+  const double dt = bm_sim_dt(sim);
+  const int64_t total = (int64_t)ceil(def->duration_s / dt - 1e-9);
+  const int64_t every_progress = out->interval_s > 0 ? (int64_t)fmax(1.0, round(out->interval_s / dt)) : total;
+  const int64_t every_frame = (int64_t)fmax(1.0, round(out->trajectory_interval_s / dt));
+  g_sim = sim;
+  signal(SIGINT, on_sigint);
+  signal(SIGTERM, on_sigint);
+  const double t0 = now_s();
+  double last_print = t0;
+  if (traj.f) bm_output_trajectory_frame(traj.f, sim);
+  while (bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
+    int64_t s = bm_sim_steps(sim);
+    int64_t next = total;
+    if (traj.f && s / every_frame * every_frame + every_frame < next) next = s / every_frame * every_frame + every_frame;
+    if (s / every_progress * every_progress + every_progress < next) next = s / every_progress * every_progress + every_progress;
+    bm_sim_step(sim, next - s);
+    s = bm_sim_steps(sim);
+    if (cont.f) {
+      size_t n;
+      const bm_contact_record *r = bm_sim_take_contact_records(sim, &n);
+      bm_output_contacts(cont.f, sim, r, n);
+    }
+    if (traj.f && s % every_frame == 0) bm_output_trajectory_frame(traj.f, sim);
+    if (!o.quiet && s % every_progress == 0 && s < total && now_s() - last_print > 1.0) {
+      progress(sim, def->duration_s, t0, 0, 0);
+      last_print = now_s();
+    }
+  }
+  const double wall = now_s() - t0;
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  g_sim = NULL;
+  if (!o.quiet) progress(sim, def->duration_s, t0, 0, 1);
+  if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = fail(&err); goto done; }
+  bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall, .requested_s = def->duration_s};
+  snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
+  if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
+  bm_status st = bm_sim_status(sim);
+  if (st == BM_STATUS_RUNNING || st == BM_STATUS_FINISHED) {
+    fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, config.yaml%s%s)\n", o.out_dir,
+            out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
+  } else {
+    fprintf(stderr, "beadmill: stopped: %s: %s\nbeadmill: results so far in %s/\n",
+            bm_status_name(st), bm_sim_status_detail(sim), o.out_dir);
+    rc = st == BM_STATUS_INTERRUPTED ? 130 : 1;
+  }
+done:
+  if (traj.f) bm_stream_close(&traj, NULL);
+  if (cont.f) bm_stream_close(&cont, NULL);
+  bm_sim_free(sim);
+  bm_case_free(c);
+  return rc;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+    if (argc >= 3 && !strcmp(argv[1], "help") && !strcmp(argv[2], "case")) {
+      bm_case_print_help(stdout);
+      return 0;
+    }
+    printf(usage, bm_version());
+    return argc < 2 ? 2 : 0;
+  }
+  if (!strcmp(argv[1], "--version")) {
+    printf("beadmill %s (git %s)\n", bm_version(), bm_git_hash());
+    return 0;
+  }
+  if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "check")) return cmd_check(argc - 2, argv + 2);
+  fprintf(stderr, "beadmill: error: unknown command '%s' (see beadmill --help)\n", argv[1]);
+  return 2;
+}

@@ -1,0 +1,50 @@
+/* beadmill output files: summary.json, trajectory.csv, contacts.csv.
+ *
+ * Files that are complete at once (summary) are written to NAME.tmp and
+ * renamed into place, so a reader never sees half a file and an old result is
+ * replaced only by a whole new one. Streams (trajectory, contacts) grow as
+ * NAME.part and are renamed when the run stops. */
+#ifndef BEADMILL_OUTPUT_H
+#define BEADMILL_OUTPUT_H
+
+#include <stdio.h>
+
+#include "beadmill/beadmill.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What the caller knows about a run that the simulation does not. */
+typedef struct bm_run_info {
+  const char *case_path;   /* the case file */
+  double wall_time_s;      /* wall-clock time of the stepping loop */
+  double requested_s;      /* run.duration_s */
+} bm_run_info;
+
+/* summary.json, one key per line (timing keys: wall_time_s, bead_steps_per_s
+ * and the "profile_s" block). */
+int bm_output_write_summary(const bm_sim *sim, const bm_run_info *info, const char *path,
+                            bm_error *err);
+
+/* A stream file: opened as path.part, renamed to path by bm_stream_close. */
+typedef struct bm_stream {
+  FILE *f;
+  char path[4096];
+} bm_stream;
+int bm_stream_open(bm_stream *s, const char *path, bm_error *err);
+/* Flush, close and rename into place; 0 or -1 with err. Safe on a closed stream. */
+int bm_stream_close(bm_stream *s, bm_error *err);
+
+/* trajectory.csv: one row per bead per frame. */
+void bm_output_trajectory_header(FILE *f);
+void bm_output_trajectory_frame(FILE *f, const bm_sim *sim);
+
+/* contacts.csv: one row per finished contact. */
+void bm_output_contacts_header(FILE *f);
+void bm_output_contacts(FILE *f, const bm_sim *sim, const bm_contact_record *r, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

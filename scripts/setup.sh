@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Install every Debian package beadmill needs to build, test and run.
+# Idempotent: installs only what is missing. Run as root (or with sudo).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential  # gcc (C11, OpenMP via libgomp), make
+  cmake
+  pkg-config
+  libyaml-dev      # case files
+  python3          # the CLI tests read JSON and CSV with it
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all packages present (${PACKAGES[*]})"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "setup: need root to install: ${missing[*]}" >&2; exit 1; }
+  SUDO=sudo
+fi
+echo "setup: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,144 @@
+/* summary.json, CSV streams and whole-file replacement. */
+#include "beadmill/output.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "error.h"
+
+int bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
+  snprintf(s->path, sizeof s->path, "%s", path);
+  char part[4200];
+  snprintf(part, sizeof part, "%s.part", path);
+  s->f = fopen(part, "w");
+  if (!s->f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", part, strerror(errno)), -1;
+  return 0;
+}
+
+int bm_stream_close(bm_stream *s, bm_error *err) {
+  if (!s->f) return 0;
+  char part[4200];
+  snprintf(part, sizeof part, "%s.part", s->path);
+  int bad = ferror(s->f) | fclose(s->f);
+  s->f = NULL;
+  if (bad) return bm_error_set(err, BM_ERR_IO, "%s: write failed", part), -1;
+  if (rename(part, s->path))
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename to %s: %s", part, s->path,
+                        strerror(errno)), -1;
+  return 0;
+}
+
+/* JSON string with the few escapes a path or message can need. */
+static void json_string(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; *s; ++s) {
+    if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
+    else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
+    else fputc(*s, f);
+  }
+  fputc('"', f);
+}
+
+/* JSON has no inf or nan */
+static void json_number(FILE *f, double x) {
+  if (isfinite(x)) fprintf(f, "%.10g", x);
+  else fputs("null", f);
+}
+
+int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char *path,
+                            bm_error *err) {
+  char tmp[4200];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+  bm_status st = bm_sim_status(s);
+  if (st == BM_STATUS_RUNNING) st = BM_STATUS_FINISHED;
+  const int n = bm_sim_bead_count(s);
+  const int64_t steps = bm_sim_steps(s);
+  bm_energy e = bm_sim_energy(s);
+  bm_timestep_report ts = bm_sim_timestep(s);
+  bm_profile pr = bm_sim_profile(s);
+  int64_t bb, bw;
+  bm_sim_contact_counts(s, &bb, &bw);
+  fprintf(f, "{\n  \"status\": ");
+  json_string(f, bm_status_name(st));
+  fprintf(f, ",\n  \"status_detail\": ");
+  json_string(f, bm_sim_status_detail(s));
+  fprintf(f, ",\n  \"beadmill_version\": ");
+  json_string(f, bm_version());
+  fprintf(f, ",\n  \"git_hash\": ");
+  json_string(f, bm_git_hash());
+  fprintf(f, ",\n  \"case\": ");
+  json_string(f, info->case_path ? info->case_path : "");
+  fprintf(f, ",\n  \"beads\": %d,\n  \"steps\": %lld,\n  \"dt_s\": ", n, (long long)steps);
+  json_number(f, bm_sim_dt(s));
+  fprintf(f, ",\n  \"simulated_time_s\": ");
+  json_number(f, bm_sim_time(s));
+  fprintf(f, ",\n  \"requested_time_s\": ");
+  json_number(f, info->requested_s);
+  fprintf(f, ",\n  \"threads\": %d,\n  \"lost_beads\": %d,\n", bm_sim_threads(s), bm_sim_lost_beads(s));
+  fprintf(f, "  \"impact_speed_m_s\": ");
+  json_number(f, ts.impact_speed_m_s);
+  fprintf(f, ",\n  \"contact_time_s\": ");
+  json_number(f, ts.contact_time_s);
+  fprintf(f, ",\n  \"steps_per_contact\": ");
+  json_number(f, ts.steps_per_contact);
+  fprintf(f, ",\n  \"rayleigh_time_s\": ");
+  json_number(f, ts.rayleigh_time_s);
+  fprintf(f, ",\n  \"kinetic_energy_J\": ");
+  json_number(f, e.kinetic_translational);
+  fprintf(f, ",\n  \"rotational_energy_J\": ");
+  json_number(f, e.kinetic_rotational);
+  fprintf(f, ",\n  \"elastic_energy_J\": ");
+  json_number(f, e.elastic);
+  fprintf(f, ",\n  \"contacts_bead_bead\": %lld,\n  \"contacts_bead_wall\": %lld,\n",
+          (long long)bb, (long long)bw);
+  fprintf(f, "  \"neighbor_rebuilds\": %lld,\n", (long long)pr.rebuilds);
+  fprintf(f, "  \"wall_time_s\": ");
+  json_number(f, info->wall_time_s);
+  fprintf(f, ",\n  \"bead_steps_per_s\": ");
+  json_number(f, info->wall_time_s > 0 ? (double)n * (double)steps / info->wall_time_s : 0.0);
+  fprintf(f, ",\n  \"profile_s\": {\n");
+  fprintf(f, "    \"neighbor\": %.6g,\n    \"contact\": %.6g,\n    \"wall\": %.6g,\n",
+          pr.neighbor_s, pr.contact_s, pr.wall_s);
+  fprintf(f, "    \"integrate\": %.6g,\n    \"statistics\": %.6g\n  }\n}\n", pr.integrate_s,
+          pr.statistics_s);
+  int bad = ferror(f) | fclose(f);
+  if (bad) return bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
+  if (rename(tmp, path))
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
+  return 0;
+}
+
+void bm_output_trajectory_header(FILE *f) {
+  fputs("time_s,id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s\n", f);
+}
+
+void bm_output_trajectory_frame(FILE *f, const bm_sim *s) {
+  const int n = bm_sim_bead_count(s);
+  const double *x = bm_sim_positions(s), *v = bm_sim_velocities(s), *w = bm_sim_angular_velocities(s);
+  const int32_t *id = bm_sim_ids(s);
+  const double t = bm_sim_time(s);
+  for (int i = 0; i < n; ++i)
+    fprintf(f, "%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t, id[i],
+            x[3 * i], x[3 * i + 1], x[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2], w[3 * i],
+            w[3 * i + 1], w[3 * i + 2]);
+}
+
+void bm_output_contacts_header(FILE *f) {
+  fputs("bead,partner_bead,partner_wall,t_begin_s,t_end_s,max_overlap_m,max_normal_force_N,"
+        "vn_begin_m_s,vt_begin_m_s,vn_end_m_s,vt_end_m_s\n", f);
+}
+
+void bm_output_contacts(FILE *f, const bm_sim *s, const bm_contact_record *r, size_t n) {
+  for (size_t k = 0; k < n; ++k) {
+    const bm_contact_record *c = &r[k];
+    if (c->b >= 0) fprintf(f, "%d,%d,,", c->a, c->b);
+    else fprintf(f, "%d,,%s,", c->a, bm_sim_wall_name(s, -1 - c->b));
+    fprintf(f, "%.10g,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", c->t_begin_s, c->t_end_s,
+            c->max_overlap_m, c->max_normal_force_n, c->vn_begin_m_s, c->vt_begin_m_s,
+            c->vn_end_m_s, c->vt_end_m_s);
+  }
+}

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# beadmill run end to end: the output files, repeatability (same case and
+# thread count: byte-identical summaries less the timings), and 1 vs 2
+# threads: identical trajectories to the last printed digit.
+set -euo pipefail
+BM=$1; SRC=$2
+W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
+fails=0; checks=0
+check() { checks=$((checks+1)); if eval "$1"; then echo "  ok: $2"; else echo "  FAILED: $2"; fails=$((fails+1)); fi; }
+
+cat > "$W/case.yaml" <<'YAML'
+run: {duration_s: 0.004, dt_s: 1e-6, seed: 3}
+contact: {impact_speed_m_s: 2}
+walls:
+  planes:
+    - {name: floor, point_m: [0, 0, 0], normal: [0, 0, 1]}
+    - {name: west, point_m: [0, 0, 0], normal: [1, 0, 0]}
+    - {name: east, point_m: [0.02, 0, 0], normal: [-1, 0, 0]}
+beads:
+  count: 400
+  box_min_m: [0, 0, 0]
+  box_max_m: [0.02, 0.02, 0.02]
+  speed_m_s: 1.0
+  list:
+    - {position_m: [0.01, 0.01, 0.03], velocity_m_s: [0, 0, -1], diameter_mm: 3}
+output: {interval_s: 0.001, trajectory: true, trajectory_interval_s: 0.002, contacts: true}
+YAML
+
+"$BM" run "$W/case.yaml" --out "$W/a" --threads 1 --quiet
+"$BM" run "$W/case.yaml" --out "$W/b" --threads 1 --quiet
+"$BM" run "$W/case.yaml" --out "$W/c" --threads 2 --quiet
+
+for f in config.yaml summary.json trajectory.csv contacts.csv; do
+  check "[ -s '$W/a/$f' ]" "run writes $f"
+done
+check "! ls '$W/a' | grep -q -e '\.part$' -e '\.tmp$'" "no partial files left"
+strip() { grep -v -e '"wall_time_s"' -e '"bead_steps_per_s"' -e '"profile_s"' -e '"neighbor"' \
+  -e '"contact"' -e '"wall"' -e '"integrate"' -e '"statistics"' -e '^  }' "$1"; }
+check "cmp -s <(strip '$W/a/summary.json') <(strip '$W/b/summary.json')" "same case, same threads: identical summaries less the timings"
+check "cmp -s '$W/a/trajectory.csv' '$W/c/trajectory.csv'" "1 and 2 threads: identical trajectories"
+check "cmp -s '$W/a/contacts.csv' '$W/c/contacts.csv'" "1 and 2 threads: identical contact records"
+check "cmp -s <(strip '$W/a/summary.json' | grep -v '\"threads\"') <(strip '$W/c/summary.json' | grep -v '\"threads\"')" "1 and 2 threads: identical summaries less timings and thread count"
+
+python3 - "$W/a" <<'PY' || fails=$((fails+1))
+import csv, json, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+need = ["status", "beads", "steps", "dt_s", "simulated_time_s", "wall_time_s", "threads",
+        "bead_steps_per_s", "lost_beads"]
+missing = [k for k in need if k not in s]
+assert not missing, f"summary.json lacks {missing}"
+assert s["status"] == "finished", s["status"]
+assert s["beads"] == 401 and s["steps"] == 4000 and s["lost_beads"] == 0, s
+assert abs(s["simulated_time_s"] - 0.004) < 1e-12
+rows = list(csv.DictReader(open(d + "/trajectory.csv")))
+frames = sorted({float(r["time_s"]) for r in rows})
+assert frames == [0.0, 0.002, 0.004], frames
+assert len(rows) == 3 * 401
+c = list(csv.DictReader(open(d + "/contacts.csv")))
+assert len(c) > 50, len(c)
+walls = {r["partner_wall"] for r in c if r["partner_wall"]}
+assert walls <= {"floor", "west", "east"} and walls, walls
+for r in c:
+    assert float(r["t_end_s"]) > float(r["t_begin_s"])
+    assert float(r["max_overlap_m"]) > 0 and float(r["max_normal_force_N"]) > 0
+print("  ok: summary keys, trajectory frames, contact rows (%d)" % len(c))
+PY
+checks=$((checks+1))
+
+# the effective configuration loads back and describes the same run
+"$BM" run "$W/a/config.yaml" --out "$W/d" --threads 1 --quiet
+check "cmp -s '$W/a/trajectory.csv' '$W/d/trajectory.csv'" "config.yaml reruns the same trajectory"
+
+# --set overrides
+"$BM" run "$W/case.yaml" --out "$W/e" --quiet --set run.duration_s=0.001 --set beads.count=50
+check "grep -q '\"beads\": 51' '$W/e/summary.json' && grep -q '\"steps\": 1000' '$W/e/summary.json'" "--set changes duration and count"
+
+echo "cli_run: $((checks-fails)) passed, $fails failed"
+[ $fails -eq 0 ]
