@@ -19,10 +19,12 @@ static const char usage[] =
     "beadmill %s: Discrete Element simulation of the grinding beads in a wet bead mill\n"
     "\n"
     "Usage:\n"
-    "  beadmill run CASE.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--force] [--quiet]\n"
+    "  beadmill run CASE.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--force]\n"
+    "               [--restart DIR|FILE] [--quiet]\n"
     "      Run a case. DIR (default: runs/CASE) receives config.yaml (the effective\n"
-    "      configuration, every default filled in), summary.json, and trajectory.csv /\n"
-    "      contacts.csv when the case asks for them (output.trajectory, output.contacts).\n"
+    "      configuration, every default filled in), summary.json, checkpoint.bin, and\n"
+    "      trajectory.csv / contacts.csv when the case asks for them (output.trajectory,\n"
+    "      output.contacts).\n"
     "  beadmill check CASE.yaml [--set KEY=VALUE]...\n"
     "      Load and set up a case without running it: bead count, time-step check.\n"
     "  beadmill help case     Every case-file key with unit, default, range and meaning.\n"
@@ -36,11 +38,15 @@ static const char usage[] =
     "                   depend on it, only the speed does\n"
     "  --out DIR        Output folder; refused when it holds files, unless --force\n"
     "  --force          Reuse an existing output folder (its files are replaced)\n"
+    "  --restart P      Go on from P/checkpoint.bin (or the file P), written at the end of\n"
+    "                   every run, on Ctrl-C, and every output.checkpoint_interval_s; the\n"
+    "                   run continues bit for bit up to run.duration_s (raise it with --set)\n"
     "  --quiet          No progress lines\n"
     "\n"
     "Examples:\n"
     "  beadmill run examples/box.yaml --out runs/box\n"
     "  beadmill run examples/box.yaml --out runs/box2 --set run.duration_s=0.2 --threads 2\n"
+    "  beadmill run examples/box.yaml --out runs/box3 --restart runs/box --set run.duration_s=0.6\n"
     "  beadmill help case | less\n"
     "\n"
     "Exit status: 0 finished, 1 the run stopped early (see summary.json status),\n"
@@ -64,9 +70,16 @@ static int fail(const bm_error *err) {
   return 2;
 }
 
+/* Set-up errors found by the simulation name a key, not a file: add the file. */
+static int fail_setup(const char *case_path, const bm_error *err) {
+  fprintf(stderr, "beadmill: error: %s: %s\n", case_path, err->message);
+  return 2;
+}
+
 typedef struct options {
   const char *case_path;
   const char *out_dir;
+  const char *restart;
   const char *overrides[256];
   int n_overrides;
   char threads_override[64];
@@ -77,13 +90,15 @@ static int parse_options(int argc, char **argv, options *o) {
   memset(o, 0, sizeof *o);
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
-    if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--threads")) {
+    if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--threads") ||
+        !strcmp(a, "--restart")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "beadmill: error: %s needs a value\n", a);
         return -1;
       }
       const char *v = argv[++i];
       if (!strcmp(a, "--out")) o->out_dir = v;
+      else if (!strcmp(a, "--restart")) o->restart = v;
       else if (!strcmp(a, "--threads")) {
         char *end;
         long t = strtol(v, &end, 10);
@@ -164,7 +179,7 @@ static int cmd_check(int argc, char **argv) {
   bm_sim *sim = bm_sim_create(bm_case_sim_def(c), &err);
   if (!sim) {
     bm_case_free(c);
-    return fail(&err);
+    return fail_setup(o.case_path, &err);
   }
   print_setup(sim);
   fprintf(stderr, "beadmill: %s is ready to run\n", o.case_path);
@@ -184,6 +199,12 @@ static void progress(const bm_sim *sim, double t_end, double t_wall0, int64_t st
           final ? wall : eta);
 }
 
+/* The first multiple of every after s, or limit if that comes first. */
+static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
+  int64_t n = (s / every + 1) * every;
+  return n < limit ? n : limit;
+}
+
 static int cmd_run(int argc, char **argv) {
   options o;
   if (parse_options(argc, argv, &o)) return 2;
@@ -198,10 +219,29 @@ static int cmd_run(int argc, char **argv) {
     o.out_dir = out_default;
   }
   /* everything that can fail on input fails before anything is written */
-  bm_sim *sim = bm_sim_create(bm_case_sim_def(c), &err);
+  char restart_path[4200];
+  bm_sim *sim;
+  if (o.restart) {
+    struct stat st;
+    if (!stat(o.restart, &st) && S_ISDIR(st.st_mode))
+      snprintf(restart_path, sizeof restart_path, "%s/checkpoint.bin", o.restart);
+    else
+      snprintf(restart_path, sizeof restart_path, "%s", o.restart);
+    sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), restart_path, &err);
+  } else {
+    sim = bm_sim_create(bm_case_sim_def(c), &err);
+  }
   if (!sim) {
     bm_case_free(c);
-    return fail(&err);
+    return fail_setup(o.case_path, &err);
+  }
+  if (bm_sim_time(sim) >= bm_case_sim_def(c)->duration_s - 0.5 * bm_sim_dt(sim)) {
+    fprintf(stderr, "beadmill: error: the checkpoint is at t = %.9g s, at or past run.duration_s = "
+            "%g s: raise it to go on, e.g. --set run.duration_s=%g (nothing was written)\n",
+            bm_sim_time(sim), bm_case_sim_def(c)->duration_s, 2.0 * bm_sim_time(sim));
+    bm_sim_free(sim);
+    bm_case_free(c);
+    return 2;
   }
   if (dir_has_files(o.out_dir) && !o.force) {
     fprintf(stderr, "beadmill: error: %s already holds files; use --force to reuse it or --out "
@@ -235,9 +275,17 @@ static int cmd_run(int argc, char **argv) {
   if (!o.quiet) print_setup(sim);
 
   const double dt = bm_sim_dt(sim);
-  const int64_t total = (int64_t)ceil(def->duration_s / dt - 1e-9);
+  const int64_t step0 = bm_sim_steps(sim);
+  const int64_t total = step0 + (int64_t)ceil((def->duration_s - bm_sim_time(sim)) / dt - 1e-9);
   const int64_t every_progress = out->interval_s > 0 ? (int64_t)fmax(1.0, round(out->interval_s / dt)) : total;
   const int64_t every_frame = (int64_t)fmax(1.0, round(out->trajectory_interval_s / dt));
+  const int64_t every_ckpt = out->checkpoint_interval_s > 0
+                                 ? (int64_t)fmax(1.0, round(out->checkpoint_interval_s / dt)) : 0;
+  char ckpt_path[4200];
+  snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint.bin", o.out_dir);
+  if (o.restart && !o.quiet)
+    fprintf(stderr, "beadmill: restarting from %s at t = %.9g s (step %lld)\n", restart_path,
+            bm_sim_time(sim), (long long)step0);
   g_sim = sim;
   signal(SIGINT, on_sigint);
   signal(SIGTERM, on_sigint);
@@ -247,8 +295,9 @@ static int cmd_run(int argc, char **argv) {
   while (bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
     int64_t s = bm_sim_steps(sim);
     int64_t next = total;
-    if (traj.f && s / every_frame * every_frame + every_frame < next) next = s / every_frame * every_frame + every_frame;
-    if (s / every_progress * every_progress + every_progress < next) next = s / every_progress * every_progress + every_progress;
+    if (traj.f) next = next_multiple(s, every_frame, next);
+    next = next_multiple(s, every_progress, next);
+    if (every_ckpt) next = next_multiple(s, every_ckpt, next);
     bm_sim_step(sim, next - s);
     s = bm_sim_steps(sim);
     if (cont.f) {
@@ -257,8 +306,10 @@ static int cmd_run(int argc, char **argv) {
       bm_output_contacts(cont.f, sim, r, n);
     }
     if (traj.f && s % every_frame == 0) bm_output_trajectory_frame(traj.f, sim);
+    if (every_ckpt && s % every_ckpt == 0 && s < total && bm_sim_write_checkpoint(sim, ckpt_path, &err))
+      fprintf(stderr, "beadmill: warning: %s\n", err.message);
     if (!o.quiet && s % every_progress == 0 && s < total && now_s() - last_print > 1.0) {
-      progress(sim, def->duration_s, t0, 0, 0);
+      progress(sim, def->duration_s, t0, step0, 0);
       last_print = now_s();
     }
   }
@@ -266,14 +317,15 @@ static int cmd_run(int argc, char **argv) {
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   g_sim = NULL;
-  if (!o.quiet) progress(sim, def->duration_s, t0, 0, 1);
+  if (!o.quiet) progress(sim, def->duration_s, t0, step0, 1);
   if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = fail(&err); goto done; }
+  if (bm_sim_write_checkpoint(sim, ckpt_path, &err)) { rc = fail(&err); goto done; }
   bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall, .requested_s = def->duration_s};
   snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
   if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
   bm_status st = bm_sim_status(sim);
   if (st == BM_STATUS_RUNNING || st == BM_STATUS_FINISHED) {
-    fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, config.yaml%s%s)\n", o.out_dir,
+    fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, config.yaml, checkpoint.bin%s%s)\n", o.out_dir,
             out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
   } else {
     fprintf(stderr, "beadmill: stopped: %s: %s\nbeadmill: results so far in %s/\n",

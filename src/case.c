@@ -234,6 +234,10 @@ static const field top_fields[] = {
      AT_OUT(trajectory_interval_s), GE(0)},
     {.key = "output.contacts", .type = F_BOOL, .unit = "-", .def_text = "false",
      .doc = "write contacts.csv (one row per finished contact)", AT_OUT(contacts)},
+    {.key = "output.checkpoint_interval_s", .type = F_NUMBER, .unit = "s",
+     .def_text = "0 (= only at the end)",
+     .doc = "write checkpoint.bin this often (and always when the run stops), for --restart",
+     AT_OUT(checkpoint_interval_s), GE(0)},
 };
 
 enum { N_TOP = COUNT(top_fields) };

@@ -205,7 +205,9 @@ static bm_error_code check_initial_overlaps(bm_sim *s, bm_error *err) {
                       s->overlap_value, s->def.max_overlap_fraction);
 }
 
-bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
+/* The parts of a simulation that come from the definition alone: materials,
+ * walls, law; no beads yet. */
+bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   if (err) { err->code = BM_OK; err->message[0] = '\0'; }
   if (!(def->dt_s > 0.0) || !isfinite(def->dt_s)) {
     bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 (got %g)", def->dt_s);
@@ -233,20 +235,33 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
   s->law.dt = def->dt_s;
   bm_error_code rc = bm_materials_init(&s->mat, def, err);
   if (!rc) rc = setup_walls(s, err);
-  if (!rc) rc = setup_beads(s, def, err);
   if (!rc && bm_events_init(&s->events, s->threads))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
-  if (!rc) {
-    double dmin = INFINITY;
-    for (int i = 0; i < s->beads.n; ++i)
-      if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
-    s->skin = def->skin_m > 0.0 ? def->skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
-    rc = check_timestep(s, err);
+  if (rc) {
+    bm_sim_free(s);
+    return NULL;
   }
+  return s;
+}
+
+/* With the beads in place: skin, time-step check, first lists. */
+bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
+  double dmin = INFINITY;
+  for (int i = 0; i < s->beads.n; ++i)
+    if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
+  s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
+  bm_error_code rc = check_timestep(s, err);
   if (!rc && bm_sim_rebuild(s)) rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  return rc;
+}
+
+bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
+  bm_sim *s = bm_sim_new_empty(def, err);
+  if (!s) return NULL;
+  bm_error_code rc = setup_beads(s, def, err);
+  if (!rc) rc = bm_sim_finish_setup(s, err);
   if (!rc) {
     bm_sim_compute_forces(s);
-    /* onset tracks started at t = 0 are real contacts; records are not. */
     rc = check_initial_overlaps(s, err);
     if (!rc && s->escaped_bead >= 0)
       rc = bm_error_set(err, BM_ERR_SETUP, "beads: bead %d starts behind wall %s",
@@ -317,7 +332,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       break;
     }
     s->step++;
-    s->time = (double)s->step * s->dt;
+    s->time = s->time_base + (double)(s->step - s->step_base) * s->dt;
     bm_sim_compute_forces(s);
     t0 = omp_get_wtime();
     int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads);

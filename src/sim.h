@@ -30,6 +30,8 @@ struct bm_sim {
   double skin;
   double dt, time;
   int64_t step;
+  double time_base;      /* time = time_base + (step - step_base) dt; a restart sets them */
+  int64_t step_base;
   int threads;
   int track;             /* keep contact tracks and records */
 
@@ -45,6 +47,11 @@ struct bm_sim {
   bm_timestep_report timestep;
   bm_profile profile;
 };
+
+/* Set-up in two halves, for bm_sim_create and the checkpoint reader: the
+ * definition's parts (no beads), then skin, time-step check and lists. */
+bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err);
+bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err);
 
 /* Compute all forces for the current positions and velocities. */
 void bm_sim_compute_forces(bm_sim *s);

@@ -75,5 +75,29 @@ check "cmp -s '$W/a/trajectory.csv' '$W/d/trajectory.csv'" "config.yaml reruns t
 "$BM" run "$W/case.yaml" --out "$W/e" --quiet --set run.duration_s=0.001 --set beads.count=50
 check "grep -q '\"beads\": 51' '$W/e/summary.json' && grep -q '\"steps\": 1000' '$W/e/summary.json'" "--set changes duration and count"
 
+# stop half way, restart from the checkpoint: the same end state and records
+"$BM" run "$W/case.yaml" --out "$W/h1" --threads 2 --quiet --set run.duration_s=0.002
+"$BM" run "$W/case.yaml" --out "$W/h2" --threads 1 --quiet --restart "$W/h1"
+last() { awk -F, '$1 == "0.004"' "$1"; }
+check "[ -n \"\$(last '$W/a/trajectory.csv')\" ] && cmp -s <(last '$W/a/trajectory.csv') <(last '$W/h2/trajectory.csv')" "restart: final frame identical to the uninterrupted run"
+check "cmp -s <(awk -F, 'NR > 1 && \$5 > 0.002' '$W/a/contacts.csv') <(tail -n +2 '$W/h2/contacts.csv')" "restart: contacts finished after the checkpoint identical"
+check "grep -q '\"steps\": 4000' '$W/h2/summary.json'" "restart: step count continues"
+out=$("$BM" run "$W/case.yaml" --out "$W/h3" --quiet --restart "$W/a" 2>&1) && rc=0 || rc=$?
+check "[ $rc -eq 2 ] && grep -q 'run.duration_s' <<<\"\$out\" && [ ! -e '$W/h3' ]" "restart at the end asks for a longer duration, writes nothing"
+
+# Ctrl-C: status interrupted, exit 130, a checkpoint to go on from
+"$BM" run "$W/case.yaml" --out "$W/int" --quiet --set run.duration_s=50 --set output.trajectory=false --set output.contacts=false &
+pid=$!
+sleep 1.5
+kill -INT $pid
+wait $pid && rc=0 || rc=$?
+check "[ $rc -eq 130 ] && grep -q '\"status\": \"interrupted\"' '$W/int/summary.json' && [ -s '$W/int/checkpoint.bin' ]" "SIGINT: interrupted, exit 130, summary and checkpoint written"
+"$BM" run "$W/case.yaml" --out "$W/int2" --quiet --restart "$W/int" --set run.duration_s=50 --set output.trajectory=false --set output.contacts=false &
+pid=$!
+sleep 1
+kill -INT $pid
+wait $pid && rc=0 || rc=$?
+check "[ $rc -eq 130 ] && python3 -c \"import json,sys; a=json.load(open('$W/int/summary.json')); b=json.load(open('$W/int2/summary.json')); sys.exit(0 if b['steps'] > a['steps'] else 1)\"" "an interrupted run restarts and goes on"
+
 echo "cli_run: $((checks-fails)) passed, $fails failed"
 [ $fails -eq 0 ]

@@ -230,6 +230,18 @@ const bm_contact_record *bm_sim_take_contact_records(bm_sim *sim, size_t *count)
 const char *bm_sim_wall_name(const bm_sim *sim, int w);
 int bm_sim_wall_count(const bm_sim *sim);
 
+/* ----------------------------------------------------------- checkpoints */
+
+/* Write the complete state (beads, forces, contact springs and onset data,
+ * time) to path, through path.tmp renamed into place. Native byte order. */
+int bm_sim_write_checkpoint(const bm_sim *sim, const char *path, bm_error *err);
+
+/* A simulation from a definition (materials, walls, law, dt) and the beads
+ * and contact state of a checkpoint; the definition's own beads and fill are
+ * ignored. With the same definition the run continues bit for bit as if it
+ * had never stopped. */
+bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err);
+
 /* -------------------------------------------------------------- profile */
 
 /* Wall-clock seconds spent in each phase of the step since creation. */

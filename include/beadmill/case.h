@@ -24,6 +24,7 @@ typedef struct bm_output_def {
   int trajectory;               /* write trajectory.csv; default 0 */
   double trajectory_interval_s; /* frame interval; 0 = interval_s */
   int contacts;                 /* write contacts.csv; default 0 */
+  double checkpoint_interval_s; /* checkpoint.bin this often; 0 = only when the run stops */
 } bm_output_def;
 
 typedef struct bm_case bm_case;

@@ -1,0 +1,184 @@
+/* Checkpoints: the whole state of a run, so it can stop and go on bit for bit.
+ *
+ * Forces do not depend on when the neighbour list was rebuilt (pairs that do
+ * not touch add nothing, and sums run in ascending partner order), so the
+ * lists are rebuilt on reading; what must be saved is the beads (with the
+ * forces of the last step, used by the next half kick) and the state of every
+ * touching contact. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "sim.h"
+
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '1'};
+static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
+static const uint32_t byte_order = 0x01020304u;
+
+typedef struct ckpt_header {
+  char magic[8];
+  uint32_t byte_order;
+  int32_t n_beads, n_materials, n_walls;
+  int32_t track, pad;
+  double dt, time;
+  int64_t step;
+  int64_t n_bead_contacts, n_wall_contacts;
+} ckpt_header;
+
+typedef struct ckpt_contact {
+  int32_t owner, other;
+  double shear[3];
+  bm_contact_track track;
+} ckpt_contact;
+
+static int64_t count_touching(const bm_pairlist *l) {
+  int64_t c = 0;
+  for (int32_t p = 0; p < l->n; ++p) c += l->touching[p];
+  return c;
+}
+
+static int write_contacts(FILE *f, const bm_pairlist *l) {
+  for (int i = 0; i < l->n_owner; ++i)
+    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+      if (!l->touching[p]) continue;
+      ckpt_contact c;
+      memset(&c, 0, sizeof c);
+      c.owner = i;
+      c.other = l->other[p];
+      memcpy(c.shear, &l->shear[3 * p], sizeof c.shear);
+      if (l->track) c.track = l->track[p];
+      if (fwrite(&c, sizeof c, 1, f) != 1) return -1;
+    }
+  return 0;
+}
+
+int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
+  char tmp[4200];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "wb");
+  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+  const bm_beads *b = &s->beads;
+  const size_t n = (size_t)b->n;
+  ckpt_header h;
+  memset(&h, 0, sizeof h);
+  memcpy(h.magic, magic, sizeof magic);
+  h.byte_order = byte_order;
+  h.n_beads = b->n;
+  h.n_materials = s->mat.n;
+  h.n_walls = s->n_walls;
+  h.track = s->track;
+  h.dt = s->dt;
+  h.time = s->time;
+  h.step = s->step;
+  h.n_bead_contacts = count_touching(&s->pairs[s->cur]);
+  h.n_wall_contacts = count_touching(&s->wpairs[s->cur]);
+  int bad = fwrite(&h, sizeof h, 1, f) != 1;
+  const double *vec[5] = {b->x, b->v, b->w, b->f, b->t};
+  for (int k = 0; k < 5 && !bad; ++k) bad = fwrite(vec[k], sizeof(double) * 3, n, f) != n;
+  const double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
+  for (int k = 0; k < 3 && !bad; ++k) bad = fwrite(sc[k], sizeof(double), n, f) != n;
+  if (!bad) bad = fwrite(b->id, sizeof(int32_t), n, f) != n;
+  if (!bad) bad = fwrite(b->material, 1, n, f) != n;
+  if (!bad) bad = write_contacts(f, &s->pairs[s->cur]) || write_contacts(f, &s->wpairs[s->cur]);
+  if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
+  bad |= fclose(f);
+  if (bad) {
+    remove(tmp);
+    return bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
+  }
+  if (rename(tmp, path))
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
+  return 0;
+}
+
+/* Put a saved contact back on its list entry (found by binary search). */
+static int restore_contact(bm_pairlist *l, const ckpt_contact *c) {
+  if (c->owner < 0 || c->owner >= l->n_owner) return -1;
+  int32_t lo = l->start[c->owner], hi = l->start[c->owner + 1] - 1;
+  while (lo <= hi) {
+    int32_t mid = lo + (hi - lo) / 2;
+    if (l->other[mid] == c->other) {
+      l->touching[mid] = 1;
+      memcpy(&l->shear[3 * mid], c->shear, sizeof c->shear);
+      if (l->track) l->track[mid] = c->track;
+      return 0;
+    }
+    if (l->other[mid] < c->other) lo = mid + 1; else hi = mid - 1;
+  }
+  return -1;
+}
+
+static int read_contacts(FILE *f, bm_pairlist *l, int64_t n) {
+  for (int64_t k = 0; k < n; ++k) {
+    ckpt_contact c;
+    if (fread(&c, sizeof c, 1, f) != 1 || restore_contact(l, &c)) return -1;
+  }
+  return 0;
+}
+
+bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+    return NULL;
+  }
+  bm_sim *s = NULL;
+  ckpt_header h;
+  if (fread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, magic, sizeof magic) ||
+      h.byte_order != byte_order || h.n_beads < 0) {
+    bm_error_set(err, BM_ERR_IO, "%s: not a beadmill checkpoint of this version and byte order", path);
+    goto fail;
+  }
+  s = bm_sim_new_empty(def, err);
+  if (!s) goto fail;
+  if (h.n_walls != s->n_walls || h.n_materials != s->mat.n) {
+    bm_error_set(err, BM_ERR_SETUP,
+                 "%s: written for a case with %d walls and %d materials, this one has %d and %d",
+                 path, h.n_walls, h.n_materials, s->n_walls, s->mat.n);
+    goto fail;
+  }
+  bm_beads *b = &s->beads;
+  const size_t n = (size_t)h.n_beads;
+  if (bm_beads_reserve(b, h.n_beads > 0 ? h.n_beads : 1)) {
+    bm_error_set(err, BM_ERR_MEMORY, "out of memory reading %s", path);
+    goto fail;
+  }
+  b->n = h.n_beads;
+  int bad = 0;
+  double *vec[5] = {b->x, b->v, b->w, b->f, b->t};
+  for (int k = 0; k < 5 && !bad; ++k) bad = fread(vec[k], sizeof(double) * 3, n, f) != n;
+  double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
+  for (int k = 0; k < 3 && !bad; ++k) bad = fread(sc[k], sizeof(double), n, f) != n;
+  if (!bad) bad = fread(b->id, sizeof(int32_t), n, f) != n;
+  if (!bad) bad = fread(b->material, 1, n, f) != n;
+  for (size_t i = 0; i < n && !bad; ++i) bad = b->material[i] >= s->mat.n;
+  if (bad) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead data)", path);
+    goto fail;
+  }
+  memcpy(b->x_build, b->x, sizeof(double) * 3 * n);
+  /* the checkpoint's clock; with the same step, the same time = step * dt as
+   * a run that never stopped */
+  s->time = h.time;
+  s->step = h.step;
+  if (h.dt != s->dt) {
+    s->time_base = h.time;
+    s->step_base = h.step;
+  }
+  if (bm_sim_finish_setup(s, err)) goto fail;
+  char end[8];
+  if (read_contacts(f, &s->pairs[s->cur], h.n_bead_contacts) ||
+      read_contacts(f, &s->wpairs[s->cur], h.n_wall_contacts) || fread(end, sizeof end, 1, f) != 1 ||
+      memcmp(end, trailer, sizeof end)) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
+    goto fail;
+  }
+  fclose(f);
+  return s;
+fail:
+  fclose(f);
+  bm_sim_free(s);
+  return NULL;
+}

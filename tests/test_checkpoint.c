@@ -1,0 +1,125 @@
+/* A run stopped at a checkpoint and restarted continues bit for bit: same
+ * positions, velocities, spins and contact records as the run that never
+ * stopped. A damaged checkpoint is refused. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "scene.h"
+
+/* A squeezed lattice bed in a box: every neighbour pair touches from the
+ * start, and random velocities load the tangential springs. */
+static bm_bead_def beads[512];
+
+static bm_sim_def bed(void) {
+  bm_sim_def def = bm_sim_def_default();
+  def.threads = 2;
+  def.record_contacts = 1;
+  def.default_interaction.rolling_friction = 0.02;
+  const double d = 2e-3, a = 0.9995 * d;
+  unsigned seed = 12345;
+  for (int i = 0; i < 512; ++i) {
+    int ix = i % 8, iy = (i / 8) % 8, iz = i / 64;
+    bm_bead_def *bd = &beads[i];
+    memset(bd, 0, sizeof *bd);
+    bd->diameter_m = d;
+    bd->position_m[0] = 0.5 * d + ix * a;
+    bd->position_m[1] = 0.5 * d + iy * a;
+    bd->position_m[2] = 0.5 * d + iz * a;
+    for (int k = 0; k < 3; ++k) {
+      seed = seed * 1103515245u + 12345u;
+      bd->velocity_m_s[k] = 0.2 * ((double)(seed >> 8) / 16777216.0 - 0.5);
+    }
+  }
+  def.beads = beads;
+  def.n_beads = 512;
+  const double L = 8 * a + 0.0004 * d;
+  const double n[5][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  def.n_planes = 5;
+  for (int w = 0; w < 5; ++w) {
+    def.planes[w] = (bm_plane_def){.name = "side"};
+    for (int k = 0; k < 3; ++k) {
+      def.planes[w].normal[k] = n[w][k];
+      def.planes[w].point_m[k] = n[w][k] < 0 ? L : 0.0;
+    }
+  }
+  return def;
+}
+
+int main(void) {
+  char path[] = "/tmp/bm_test_checkpoint_XXXXXX";
+  int fd = mkstemp(path);
+  CHECK(fd >= 0);
+  close(fd);
+  const int64_t half = 2000;
+  bm_sim_def def = bed();
+
+  bm_sim *a = scene_create(&def);
+  bm_sim_step(a, half);
+  size_t na;
+  bm_sim_take_contact_records(a, &na);
+  bm_sim_step(a, half);
+  const bm_contact_record *ra = bm_sim_take_contact_records(a, &na);
+
+  bm_sim *b = scene_create(&def);
+  bm_sim_step(b, half);
+  size_t nb;
+  bm_sim_take_contact_records(b, &nb);
+  bm_error err;
+  CHECK(bm_sim_write_checkpoint(b, path, &err) == 0);
+  int64_t touching_before;
+  bm_sim_contact_counts(b, &touching_before, NULL);
+  bm_sim_free(b);
+  b = bm_sim_create_from_checkpoint(&def, path, &err);
+  CHECK(b != NULL);
+  if (!b) {
+    fprintf(stderr, "%s\n", err.message);
+    return check_summary("test_checkpoint");
+  }
+  int64_t touching_after;
+  bm_sim_contact_counts(b, &touching_after, NULL);
+  printf("  %lld contacts touching at the checkpoint, %lld after reading it\n",
+         (long long)touching_before, (long long)touching_after);
+  CHECK(touching_before > 100 && touching_after == touching_before);
+  CHECK(bm_sim_steps(b) == half);
+  bm_sim_step(b, half);
+  const bm_contact_record *rb = bm_sim_take_contact_records(b, &nb);
+  const int n = bm_sim_bead_count(a);
+  const size_t bytes = sizeof(double) * 3 * (size_t)n;
+  printf("  %zu contacts finished after the restart (%zu without it)\n", nb, na);
+  CHECK(bm_sim_bead_count(b) == n);
+  CHECK(bm_sim_time(a) == bm_sim_time(b));
+  CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(b), bytes) == 0);
+  CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(b), bytes) == 0);
+  CHECK(memcmp(bm_sim_angular_velocities(a), bm_sim_angular_velocities(b), bytes) == 0);
+  CHECK(na > 100 && na == nb);
+  size_t differ = 0;
+  for (size_t k = 0; k < na && k < nb; ++k)
+    if (memcmp(&ra[k], &rb[k], sizeof *ra) != 0) {
+      if (!differ++)
+        printf("  first difference: %d-%d t %.9g..%.9g vs %d-%d t %.9g..%.9g, ov %g vs %g\n", ra[k].a,
+               ra[k].b, ra[k].t_begin_s, ra[k].t_end_s, rb[k].a, rb[k].b, rb[k].t_begin_s,
+               rb[k].t_end_s, ra[k].max_overlap_m, rb[k].max_overlap_m);
+    }
+  printf("  %zu records differ\n", differ);
+  CHECK(na == nb && differ == 0);
+  bm_sim_free(a);
+  bm_sim_free(b);
+
+  /* truncate the file: refused with a message naming it */
+  FILE *f = fopen(path, "r+b");
+  CHECK(f != NULL);
+  if (f) {
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f);
+    fclose(f);
+    CHECK(truncate(path, size / 2) == 0);
+    bm_sim *c = bm_sim_create_from_checkpoint(&def, path, &err);
+    CHECK(c == NULL);
+    CHECK(err.code == BM_ERR_IO && strstr(err.message, path) != NULL);
+    printf("  damaged: %s\n", err.message);
+  }
+  remove(path);
+  return check_summary("test_checkpoint");
+}
