@@ -188,15 +188,25 @@ static int cmd_check(int argc, char **argv) {
   return 0;
 }
 
-static void progress(const bm_sim *sim, double t_end, double t_wall0, int64_t step0, int final) {
-  double wall = now_s() - t_wall0, t = bm_sim_time(sim);
-  double steps = (double)(bm_sim_steps(sim) - step0);
-  double rate = wall > 0 ? steps / wall : 0.0;
+/* Progress line: the rate over the last interval gives the ETA (a settling
+ * bed gets slower as contacts form); the final line gives the mean. */
+typedef struct progress_state {
+  double t_wall0, last_wall;
+  int64_t step0, last_step;
+} progress_state;
+
+static void progress(const bm_sim *sim, double t_end, progress_state *p, int final) {
+  double now = now_s(), t = bm_sim_time(sim);
+  int64_t step = bm_sim_steps(sim);
+  double rate = final ? (double)(step - p->step0) / fmax(now - p->t_wall0, 1e-9)
+                      : (double)(step - p->last_step) / fmax(now - p->last_wall, 1e-9);
   double frac = t_end > 0 ? t / t_end : 1.0;
-  double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
+  double remaining = (t_end - t) / bm_sim_dt(sim);
   fprintf(stderr, "beadmill: t = %.6g s (%5.1f%%), %.0f steps/s, %.3g bead-steps/s, %s %.0f s\n",
           t, 100.0 * frac, rate, rate * bm_sim_bead_count(sim), final ? "took" : "ETA",
-          final ? wall : eta);
+          final ? now - p->t_wall0 : (rate > 0 ? remaining / rate : 0.0));
+  p->last_wall = now;
+  p->last_step = step;
 }
 
 /* The first multiple of every after s, or limit if that comes first. */
@@ -290,7 +300,7 @@ static int cmd_run(int argc, char **argv) {
   signal(SIGINT, on_sigint);
   signal(SIGTERM, on_sigint);
   const double t0 = now_s();
-  double last_print = t0;
+  progress_state ps = {t0, t0, step0, step0};
   if (traj.f) bm_output_trajectory_frame(traj.f, sim);
   while (bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
     int64_t s = bm_sim_steps(sim);
@@ -308,19 +318,18 @@ static int cmd_run(int argc, char **argv) {
     if (traj.f && s % every_frame == 0) bm_output_trajectory_frame(traj.f, sim);
     if (every_ckpt && s % every_ckpt == 0 && s < total && bm_sim_write_checkpoint(sim, ckpt_path, &err))
       fprintf(stderr, "beadmill: warning: %s\n", err.message);
-    if (!o.quiet && s % every_progress == 0 && s < total && now_s() - last_print > 1.0) {
-      progress(sim, def->duration_s, t0, step0, 0);
-      last_print = now_s();
-    }
+    if (!o.quiet && s % every_progress == 0 && s < total && now_s() - ps.last_wall > 1.0)
+      progress(sim, def->duration_s, &ps, 0);
   }
   const double wall = now_s() - t0;
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   g_sim = NULL;
-  if (!o.quiet) progress(sim, def->duration_s, t0, step0, 1);
+  if (!o.quiet) progress(sim, def->duration_s, &ps, 1);
   if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = fail(&err); goto done; }
   if (bm_sim_write_checkpoint(sim, ckpt_path, &err)) { rc = fail(&err); goto done; }
-  bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall, .requested_s = def->duration_s};
+  bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall,
+                      .steps_run = bm_sim_steps(sim) - step0, .requested_s = def->duration_s};
   snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
   if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
   bm_status st = bm_sim_status(sim);

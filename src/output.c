@@ -99,7 +99,7 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   fprintf(f, "  \"wall_time_s\": ");
   json_number(f, info->wall_time_s);
   fprintf(f, ",\n  \"bead_steps_per_s\": ");
-  json_number(f, info->wall_time_s > 0 ? (double)n * (double)steps / info->wall_time_s : 0.0);
+  json_number(f, info->wall_time_s > 0 ? (double)n * (double)info->steps_run / info->wall_time_s : 0.0);
   fprintf(f, ",\n  \"profile_s\": {\n");
   fprintf(f, "    \"neighbor\": %.6g,\n    \"contact\": %.6g,\n    \"wall\": %.6g,\n",
           pr.neighbor_s, pr.contact_s, pr.wall_s);

@@ -19,6 +19,7 @@ extern "C" {
 typedef struct bm_run_info {
   const char *case_path;   /* the case file */
   double wall_time_s;      /* wall-clock time of the stepping loop */
+  int64_t steps_run;       /* steps taken in that time (fewer than the total after a restart) */
   double requested_s;      /* run.duration_s */
 } bm_run_info;
 

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Every case in examples/ loads, sets up and runs (shortened to a few hundred
+# steps) to status finished with no bead lost.
+set -euo pipefail
+BM=$1; SRC=$2
+W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
+fails=0; n=0
+for f in "$SRC"/examples/*.yaml; do
+  n=$((n+1)); name=$(basename "$f" .yaml)
+  dt=$(awk '/dt_s:/ {for (i=1;i<=NF;i++) if ($i ~ /dt_s:/) {v=$(i+1); gsub(/[,}]/,"",v); print v; exit}}' "$f")
+  dur=$(python3 -c "print(300 * float('${dt:-1.1e-6}'))")
+  if "$BM" run "$f" --out "$W/$name" --quiet --set run.duration_s="$dur" 2>"$W/$name.err" &&
+     grep -q '"status": "finished"' "$W/$name/summary.json" && grep -q '"lost_beads": 0' "$W/$name/summary.json"; then
+    echo "  ok: $name"
+  else
+    echo "  FAILED: $name: $(cat "$W/$name.err")"; fails=$((fails+1))
+  fi
+done
+# the two-bead example: its contact row gives the restitution it asks for
+"$BM" run "$SRC/examples/two_beads.yaml" --out "$W/full" --quiet
+python3 - "$W/full/contacts.csv" <<'PY' || fails=$((fails+1))
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 1, rows
+e = -float(rows[0]["vn_end_m_s"]) / float(rows[0]["vn_begin_m_s"])
+assert abs(e - 0.9) < 0.009, e
+print("  ok: two_beads restitution %.4f" % e)
+PY
+n=$((n+1))
+echo "cli_examples: $((n-fails)) passed, $fails failed"
+[ $fails -eq 0 ]
