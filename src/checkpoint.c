@@ -13,7 +13,7 @@
 #include "error.h"
 #include "sim.h"
 
-static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '1'};
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '2'};
 static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
 static const uint32_t byte_order = 0x01020304u;
 
@@ -25,6 +25,7 @@ typedef struct ckpt_header {
   double dt, time;
   int64_t step;
   int64_t n_bead_contacts, n_wall_contacts;
+  int64_t rebuilds; /* decides when beads are next sorted */
 } ckpt_header;
 
 typedef struct ckpt_contact {
@@ -74,9 +75,11 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   h.step = s->step;
   h.n_bead_contacts = count_touching(&s->pairs[s->cur]);
   h.n_wall_contacts = count_touching(&s->wpairs[s->cur]);
+  h.rebuilds = s->profile.rebuilds;
   int bad = fwrite(&h, sizeof h, 1, f) != 1;
-  const double *vec[5] = {b->x, b->v, b->w, b->f, b->t};
-  for (int k = 0; k < 5 && !bad; ++k) bad = fwrite(vec[k], sizeof(double) * 3, n, f) != n;
+  /* x_build too: the next rebuilds then come at the same steps */
+  const double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
+  for (int k = 0; k < 6 && !bad; ++k) bad = fwrite(vec[k], sizeof(double) * 3, n, f) != n;
   const double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
   for (int k = 0; k < 3 && !bad; ++k) bad = fwrite(sc[k], sizeof(double), n, f) != n;
   if (!bad) bad = fwrite(b->id, sizeof(int32_t), n, f) != n;
@@ -147,8 +150,8 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   }
   b->n = h.n_beads;
   int bad = 0;
-  double *vec[5] = {b->x, b->v, b->w, b->f, b->t};
-  for (int k = 0; k < 5 && !bad; ++k) bad = fread(vec[k], sizeof(double) * 3, n, f) != n;
+  double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
+  for (int k = 0; k < 6 && !bad; ++k) bad = fread(vec[k], sizeof(double) * 3, n, f) != n;
   double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
   for (int k = 0; k < 3 && !bad; ++k) bad = fread(sc[k], sizeof(double), n, f) != n;
   if (!bad) bad = fread(b->id, sizeof(int32_t), n, f) != n;
@@ -158,7 +161,11 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead data)", path);
     goto fail;
   }
-  memcpy(b->x_build, b->x, sizeof(double) * 3 * n);
+  for (size_t i = 0; i < n && !bad; ++i) bad = b->id[i] < 0 || (size_t)b->id[i] >= n;
+  if (bad) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead ids)", path);
+    goto fail;
+  }
   /* the checkpoint's clock; with the same step, the same time = step * dt as
    * a run that never stopped */
   s->time = h.time;
@@ -167,7 +174,11 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
     s->time_base = h.time;
     s->step_base = h.step;
   }
+  /* lists for the saved order and x_build, as they were */
+  s->no_sort = 1;
+  s->profile.rebuilds = h.rebuilds;
   if (bm_sim_finish_setup(s, err)) goto fail;
+  s->no_sort = 0;
   char end[8];
   if (read_contacts(f, &s->pairs[s->cur], h.n_bead_contacts) ||
       read_contacts(f, &s->wpairs[s->cur], h.n_wall_contacts) || fread(end, sizeof end, 1, f) != 1 ||

@@ -35,7 +35,7 @@ typedef struct bm_contact_out {
   double ft[3];   /* tangential force on a, N */
   double mr[3];   /* rolling-resistance torque on a, N m */
   double vn;      /* normal approach speed, m/s (> 0 approaching) */
-  double vt;      /* tangential slip speed at the contact point, m/s */
+  double vt2;     /* squared tangential slip speed at the contact point, m^2/s^2 */
 } bm_contact_out;
 
 /* Spring-dashpot-slider contact. n: unit normal from a to b; delta: overlap
@@ -49,14 +49,13 @@ static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_prop
                                    bm_contact_out *out) {
   double kn, gn, kt, gt;
   if (law->model == BM_CONTACT_HERTZ_MINDLIN) {
-    double sq = sqrt(r_star * delta);
-    double sn = 2.0 * pp->y_star * sq;
-    kn = (2.0 / 3.0) * sn;
+    const double sq = sqrt(r_star * delta), q4 = sqrt(sq), sm = sqrt(m_star);
+    kn = (4.0 / 3.0) * pp->y_star * sq;
     kt = 8.0 * pp->g_star * sq;
-    /* A of x'' = -x^1.5 - A x^0.25 x' maps to gamma = A/sqrt(3/2) sqrt(m* S). */
-    double alpha = pp->damping * 0.81649658092772603; /* sqrt(2/3) */
-    gn = alpha * sqrt(m_star * sn);
-    gt = alpha * sqrt(m_star * kt);
+    /* gamma = A sqrt(2/3) sqrt(m* S), S = 2 Y* sq (normal) or 8 G* sq (tangential);
+     * pp->gn_scale = A sqrt(2/3) sqrt(2 Y*), pp->gt_scale = A sqrt(2/3) sqrt(8 G*) */
+    gn = pp->gn_scale * sm * q4;
+    gt = pp->gt_scale * sm * q4;
   } else {
     kn = bm_linear_kn(law, pp, r_star, m_star);
     kt = law->linear_kt_ratio * kn;
@@ -68,16 +67,16 @@ static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_prop
   double fn = kn * delta + gn * vn;
   if (fn < 0.0) fn = 0.0; /* no tension at the end of a contact */
 
-  /* Keep the spring in the current tangent plane, with its length. */
-  double s_old2 = bm_dot(shear, shear);
+  /* Keep the spring in the current tangent plane, with its length: project,
+   * then rescale by 1/sqrt(1 - x), x = (s.n)^2/|s|^2, to second order in x
+   * (x is the square of the plane's turn in one step, ~1e-8: exact to
+   * round-off, and no square root). */
+  const double s_old2 = bm_dot(shear, shear);
   if (s_old2 > 0.0) {
-    double sn_ = bm_dot(shear, n);
-    for (int k = 0; k < 3; ++k) shear[k] -= sn_ * n[k];
-    double s_new2 = bm_dot(shear, shear);
-    if (s_new2 > 0.0) {
-      double scale = sqrt(s_old2 / s_new2);
-      for (int k = 0; k < 3; ++k) shear[k] *= scale;
-    }
+    const double sn_ = bm_dot(shear, n);
+    const double x = sn_ * sn_ / s_old2;
+    const double scale = x < 1e-3 ? 1.0 + x * (0.5 + 0.375 * x) : (x < 1.0 ? 1.0 / sqrt(1.0 - x) : 0.0);
+    for (int k = 0; k < 3; ++k) shear[k] = (shear[k] - sn_ * n[k]) * scale;
   }
   for (int k = 0; k < 3; ++k) shear[k] += vt[k] * law->dt;
   double ft[3];
@@ -108,7 +107,7 @@ static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_prop
   }
   out->fn = fn;
   out->vn = vn;
-  out->vt = bm_norm(vt);
+  out->vt2 = bm_dot(vt, vt);
 }
 
 /* Normal spring energy stored at overlap delta, J. */

@@ -125,6 +125,8 @@ bm_error_code bm_materials_init(bm_materials *m, const bm_sim_def *def, bm_error
           }
         }
       if (!reused) pp.damping = bm_damping_for_restitution(pp.restitution, p, q);
+      pp.gn_scale = pp.damping * sqrt(2.0 / 3.0) * sqrt(2.0 * pp.y_star);
+      pp.gt_scale = pp.damping * sqrt(2.0 / 3.0) * sqrt(8.0 * pp.g_star);
       m->pair[i][j] = m->pair[j][i] = pp;
     }
   return BM_OK;

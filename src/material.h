@@ -10,6 +10,8 @@ typedef struct bm_pair_props {
   double g_star;      /* effective shear modulus 1/(2(2-nu_a)(1+nu_a)/E_a + ...), Pa */
   double damping;     /* dimensionless damping A of the model's contact equation,
                          chosen so that a head-on impact returns restitution */
+  double gn_scale;    /* Hertz: A sqrt(2/3) sqrt(2 Y*), so gamma_n = gn_scale sqrt(m*) (R* delta)^1/4 */
+  double gt_scale;    /* Hertz: A sqrt(2/3) sqrt(8 G*) */
   double restitution;
   double friction;
   double rolling_friction;

@@ -45,7 +45,7 @@ void bm_cells_free(bm_cells *c) {
 
 /* Grid over the beads' bounding box with cells no smaller than the cutoff;
  * cells grow when beads spread far, so memory stays O(N). */
-static int cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
+int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
   int n = b->n;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   if (n == 0) lo[0] = lo[1] = lo[2] = hi[0] = hi[1] = hi[2] = 0.0;
@@ -170,7 +170,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   double rmax = 0.0;
   for (int i = 0; i < n; ++i)
     if (b->radius[i] > rmax) rmax = b->radius[i];
-  if (cells_build(b, 2.0 * rmax + skin, cells)) return -1;
+  if (bm_cells_build(b, 2.0 * rmax + skin, cells)) return -1;
   if (bm_pairlist_reserve(out, n, 0, 1, track)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
@@ -195,6 +195,61 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   for (int i = n; i > 0; --i) rs[i] = rs[i - 1];
   rs[0] = 0;
   bm_pairlist_carry(old, out, threads);
+  return 0;
+}
+
+int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead_partners,
+                      bm_pairlist *out) {
+  const int n = old->n_owner;
+  const int track = old->track != NULL;
+  int32_t touching = 0;
+  for (int32_t p = 0; p < old->n; ++p) touching += old->touching[p];
+  if (bm_pairlist_reserve(out, n, touching, 0, track)) return -1;
+  if (!track && out->track) { free(out->track); out->track = NULL; }
+  int32_t *start = out->start;
+  memset(start, 0, sizeof(int32_t) * ((size_t)n + 1));
+  /* new owner of each touching pair: the lower of the two new indices */
+  for (int i = 0; i < n; ++i)
+    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
+      if (!old->touching[p]) continue;
+      int32_t a = new_index[i];
+      if (bead_partners && new_index[old->other[p]] < a) a = new_index[old->other[p]];
+      start[a + 1]++;
+    }
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  out->n = touching;
+  int32_t *fill = malloc(sizeof(int32_t) * ((size_t)n + 1));
+  if (!fill) return -1;
+  memcpy(fill, start, sizeof(int32_t) * ((size_t)n + 1));
+  for (int i = 0; i < n; ++i)
+    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
+      if (!old->touching[p]) continue;
+      int32_t a = new_index[i], b = bead_partners ? new_index[old->other[p]] : old->other[p];
+      double sign = 1.0;
+      if (bead_partners && b < a) {
+        /* the spring is of the owner relative to its partner: swapping them turns it */
+        int32_t t = a; a = b; b = t;
+        sign = -1.0;
+      }
+      int32_t q = fill[a]++;
+      out->other[q] = b;
+      out->touching[q] = 1;
+      for (int k = 0; k < 3; ++k) out->shear[3 * q + k] = sign * old->shear[3 * p + k];
+      if (track) out->track[q] = old->track[p];
+    }
+  free(fill);
+  /* partners ascending within each owner, as bm_pairlist_carry needs */
+  for (int i = 0; i < n; ++i)
+    for (int32_t q = start[i] + 1; q < start[i + 1]; ++q)
+      for (int32_t m = q; m > start[i] && out->other[m - 1] > out->other[m]; --m) {
+        int32_t to = out->other[m]; out->other[m] = out->other[m - 1]; out->other[m - 1] = to;
+        for (int k = 0; k < 3; ++k) {
+          double ts = out->shear[3 * m + k];
+          out->shear[3 * m + k] = out->shear[3 * (m - 1) + k];
+          out->shear[3 * (m - 1) + k] = ts;
+        }
+        if (track) { bm_contact_track tt = out->track[m]; out->track[m] = out->track[m - 1]; out->track[m - 1] = tt; }
+      }
   return 0;
 }
 

@@ -55,6 +55,17 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
 /* Carry the contact state of matching (owner, other) pairs from old to out. */
 void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads);
 
+/* Linked cells over the beads with cells no smaller than cutoff (also the
+ * bead order by cell: cell_beads). 0 or -1 (no memory). */
+int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c);
+
+/* The touching contacts of old, renumbered for beads moved from index i to
+ * new_index[i]: owners and (bead_partners) partners renumbered, owner the
+ * lower index again (the spring turned when the two swap), partners
+ * ascending. out serves as `old` for the next build. 0 or -1. */
+int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead_partners,
+                      bm_pairlist *out);
+
 /* Reserve room for n pairs and n_owner owners. 0 or -1. */
 int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int track);
 void bm_pairlist_free(bm_pairlist *l);

@@ -121,10 +121,12 @@ void bm_output_trajectory_frame(FILE *f, const bm_sim *s) {
   const double *x = bm_sim_positions(s), *v = bm_sim_velocities(s), *w = bm_sim_angular_velocities(s);
   const int32_t *id = bm_sim_ids(s);
   const double t = bm_sim_time(s);
-  for (int i = 0; i < n; ++i)
+  for (int32_t k = 0; k < n; ++k) {
+    const int i = bm_sim_bead_index(s, k); /* rows in id order */
     fprintf(f, "%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t, id[i],
             x[3 * i], x[3 * i + 1], x[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2], w[3 * i],
             w[3 * i + 1], w[3 * i + 2]);
+  }
 }
 
 void bm_output_contacts_header(FILE *f) {

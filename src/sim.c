@@ -163,17 +163,45 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
   return BM_OK;
 }
 
+/* Sort beads into cell order, so that neighbours in space are neighbours in
+ * memory (cache) and the two halves of the bead range, one per thread, share
+ * few pairs. The contact state moves with the beads. Deterministic: the order
+ * depends on positions only. */
+static int sort_beads(bm_sim *s, const bm_pairlist **old_b, const bm_pairlist **old_w) {
+  bm_beads *b = &s->beads;
+  const int n = b->n;
+  double rmax = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (b->radius[i] > rmax) rmax = b->radius[i];
+  if (bm_cells_build(b, 2.0 * rmax + s->skin, &s->cells)) return -1;
+  memcpy(s->order, s->cells.cell_beads, sizeof(int32_t) * (size_t)n);
+  for (int k = 0; k < n; ++k) s->inverse[s->order[k]] = k;
+  if (bm_pairlist_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
+      bm_pairlist_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order))
+    return -1;
+  *old_b = &s->remap[0];
+  *old_w = &s->remap[1];
+  for (int k = 0; k < n; ++k) s->index_of_id[b->id[k]] = k;
+  return 0;
+}
+
 int bm_sim_rebuild(bm_sim *s) {
   const double t0 = omp_get_wtime();
   const int next = 1 - s->cur;
-  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, &s->pairs[s->cur], &s->pairs[next],
-                              s->track, s->threads) ||
-      bm_walls_build_candidates(s->walls, s->n_walls, &s->beads, s->skin, &s->wpairs[s->cur],
-                                &s->wpairs[next], s->track, s->threads))
+  const bm_pairlist *old_b = &s->pairs[s->cur], *old_w = &s->wpairs[s->cur];
+  if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0 &&
+      sort_beads(s, &old_b, &old_w))
+    return -1;
+  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs[next], s->track,
+                              s->threads) ||
+      bm_walls_build_candidates(s->walls, s->n_walls, &s->beads, s->skin, old_w, &s->wpairs[next],
+                                s->track, s->threads))
     return -1;
   s->cur = next;
-  memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
-  s->profile.rebuilds++;
+  if (!s->no_sort) {
+    memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
+    s->profile.rebuilds++;
+  }
   s->profile.neighbor_s += omp_get_wtime() - t0;
   return 0;
 }
@@ -228,6 +256,7 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   s->threads = def->threads > 0 ? def->threads : omp_get_max_threads();
   s->track = def->record_contacts ? 1 : 0;
   s->escaped_bead = s->overlap_bead = -1;
+  s->sort_every = 16;
   for (int k = 0; k < 3; ++k) s->gravity[k] = def->gravity_m_s2[k];
   s->law.model = def->contact_model;
   s->law.linear_kn = def->linear_stiffness_n_m;
@@ -251,6 +280,14 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
     if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
   s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
   bm_error_code rc = check_timestep(s, err);
+  const size_t n = (size_t)(s->beads.n > 0 ? s->beads.n : 1);
+  s->order = malloc(sizeof(int32_t) * n);
+  s->inverse = malloc(sizeof(int32_t) * n);
+  s->index_of_id = malloc(sizeof(int32_t) * n);
+  if (!rc && (!s->order || !s->inverse || !s->index_of_id))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (!rc)
+    for (int i = 0; i < s->beads.n; ++i) s->index_of_id[s->beads.id[i]] = i;
   if (!rc && bm_sim_rebuild(s)) rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   return rc;
 }
@@ -282,8 +319,13 @@ void bm_sim_free(bm_sim *s) {
     bm_pairlist_free(&s->pairs[k]);
     bm_pairlist_free(&s->wpairs[k]);
   }
+  bm_pairlist_free(&s->remap[0]);
+  bm_pairlist_free(&s->remap[1]);
   bm_cells_free(&s->cells);
   bm_events_free(&s->events);
+  free(s->order);
+  free(s->inverse);
+  free(s->index_of_id);
   free(s);
 }
 
@@ -360,6 +402,9 @@ const double *bm_sim_angular_velocities(const bm_sim *s) { return s->beads.w; }
 const double *bm_sim_radii(const bm_sim *s) { return s->beads.radius; }
 const int32_t *bm_sim_ids(const bm_sim *s) { return s->beads.id; }
 double bm_sim_bead_mass(const bm_sim *s, int i) { return 1.0 / s->beads.inv_mass[i]; }
+int bm_sim_bead_index(const bm_sim *s, int32_t id) {
+  return id >= 0 && id < s->beads.n ? s->index_of_id[id] : -1;
+}
 bm_profile bm_sim_profile(const bm_sim *s) { return s->profile; }
 int bm_sim_wall_count(const bm_sim *s) { return s->n_walls; }
 const char *bm_sim_wall_name(const bm_sim *s, int w) {

@@ -25,6 +25,10 @@ struct bm_sim {
   bm_pairlist pairs[2];  /* bead-bead, double-buffered across rebuilds */
   bm_pairlist wpairs[2]; /* bead-wall candidates */
   int cur;               /* index of the current lists */
+  bm_pairlist remap[2];  /* scratch: contact state renumbered by a bead sort */
+  int32_t *order, *inverse, *index_of_id; /* bead sort scratch; id -> index */
+  int sort_every;        /* sort beads by cell every this many rebuilds (0 = never) */
+  int no_sort;           /* set while a checkpoint is read: keep its order */
 
   double gravity[3];
   double skin;

@@ -96,7 +96,7 @@ void bm_walls_forces(bm_sim *s) {
           if (!l->touching[p]) {
             tr->t_begin = s->time;
             tr->vn_begin = out.vn;
-            tr->vt_begin = out.vt;
+            tr->vt_begin = sqrt(out.vt2);
             tr->max_overlap = delta;
             tr->max_fn = out.fn;
           } else {

@@ -182,7 +182,10 @@ int bm_sim_threads(const bm_sim *sim);      /* threads actually used */
 bm_timestep_report bm_sim_timestep(const bm_sim *sim);
 
 /* Bead state: arrays of bm_sim_bead_count() entries, xyz interleaved for the
- * vectors (3 per bead). Valid until the next step. */
+ * vectors (3 per bead). Valid until the next step. The order is the engine's
+ * (beads are sorted by space now and then, the same way for any thread
+ * count); bm_sim_ids gives each entry's stable id, bm_sim_bead_index the
+ * entry of an id. */
 int bm_sim_bead_count(const bm_sim *sim);
 const double *bm_sim_positions(const bm_sim *sim);         /* m */
 const double *bm_sim_velocities(const bm_sim *sim);        /* m/s */
@@ -190,6 +193,7 @@ const double *bm_sim_angular_velocities(const bm_sim *sim);/* rad/s */
 const double *bm_sim_radii(const bm_sim *sim);             /* m */
 const int32_t *bm_sim_ids(const bm_sim *sim);              /* stable bead ids */
 double bm_sim_bead_mass(const bm_sim *sim, int index);     /* kg */
+int bm_sim_bead_index(const bm_sim *sim, int32_t id);      /* -1 if no such id */
 
 /* Energies, J. The elastic term is the normal spring energy stored in the
  * contacts that are active now. */

@@ -1,5 +1,5 @@
 # beadmill effective configuration
-# version: 0.1.0  git: 5719cf8dd3df
+# version: 0.1.0  git: 5719cf8dd3df-dirty
 # source: examples/box.yaml
 # overrides: none
 run:
