@@ -13,8 +13,14 @@ static int grow_array(void **p, size_t elem, size_t n) {
 }
 
 int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int track) {
-  if (grow_array((void **)&l->start, sizeof(int32_t), (size_t)n_owner + 1)) return -1;
-  if (reverse && grow_array((void **)&l->rstart, sizeof(int32_t), (size_t)n_owner + 1)) return -1;
+  /* start must not move between the count and the fill pass of a build */
+  if (n_owner > l->owner_cap || !l->start || (reverse && !l->rstart)) {
+    int cap = n_owner > l->owner_cap ? n_owner : l->owner_cap;
+    if (grow_array((void **)&l->start, sizeof(int32_t), (size_t)cap + 1)) return -1;
+    if ((reverse || l->rstart) && grow_array((void **)&l->rstart, sizeof(int32_t), (size_t)cap + 1))
+      return -1;
+    l->owner_cap = cap;
+  }
   l->n_owner = n_owner;
   if (n > l->cap || (track && !l->track) || (reverse && !l->fj)) {
     int32_t cap = n > l->cap ? n + n / 4 + 64 : l->cap;
@@ -146,6 +152,7 @@ static void sort_segment(int32_t *a, int32_t n) {
 
 void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads) {
   int n = out->n_owner;
+  if (out->n == 0) return;
   memset(out->touching, 0, (size_t)out->n);
   memset(out->shear, 0, sizeof(double) * 3 * (size_t)out->n);
   if (!old || old->n_owner != n || old->n == 0) return;

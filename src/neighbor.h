@@ -22,6 +22,7 @@ typedef struct bm_contact_track {
 
 typedef struct bm_pairlist {
   int n_owner;            /* beads */
+  int owner_cap;          /* room in start (and rstart) */
   int32_t n, cap;         /* pairs */
   int32_t *start;         /* n_owner + 1 offsets: pairs of owner i are start[i]..start[i+1] */
   int32_t *other;         /* partner bead (> owner) or wall index, ascending per owner */
