@@ -27,17 +27,6 @@ double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
   return BM_PI * sqrt(m_star / bm_linear_kn(law, pp, r_star, m_star));
 }
 
-static void record_end(bm_sim *s, int thread, const bm_pairlist *l, int32_t p, int i, int j,
-                       double vn, double vt) {
-  const bm_contact_track *tr = &l->track[p];
-  bm_contact_record r = {
-      .a = s->beads.id[i], .b = s->beads.id[j], .t_begin_s = tr->t_begin, .t_end_s = s->time,
-      .max_overlap_m = tr->max_overlap, .max_normal_force_n = tr->max_fn,
-      .vn_begin_m_s = tr->vn_begin, .vt_begin_m_s = tr->vt_begin, .vn_end_m_s = vn,
-      .vt_end_m_s = vt};
-  bm_events_push(&s->events, thread, &r);
-}
-
 /* Relative velocity of i's contact point to j's, lever arms la and lb. */
 static inline void relative_velocity(const bm_beads *b, int i, int j, const double n[3],
                                      double la, double lb, double vrel[3]) {
@@ -76,9 +65,8 @@ void bm_contact_beads(bm_sim *s) {
             if (track) {
               double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
               relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
-              double vn = bm_dot(vr, nn);
-              double vt[3] = {vr[0] - vn * nn[0], vr[1] - vn * nn[1], vr[2] - vn * nn[2]};
-              record_end(s, thread, l, p, i, j, vn, bm_norm(vt));
+              bm_contact_record r = bm_track_record(&l->track[p], b->id[i], b->id[j], s->time, vr, nn);
+              bm_events_push(&s->events, thread, &r);
             }
           }
           continue;
@@ -103,19 +91,7 @@ void bm_contact_beads(bm_sim *s) {
           l->fj[3 * p + k] = -out.f[k];
           l->tj[3 * p + k] = lb * nxft[k] - out.mr[k];
         }
-        if (track) {
-          bm_contact_track *tr = &l->track[p];
-          if (!l->touching[p]) {
-            tr->t_begin = s->time;
-            tr->vn_begin = out.vn;
-            tr->vt_begin = sqrt(out.vt2);
-            tr->max_overlap = delta;
-            tr->max_fn = out.fn;
-          } else {
-            if (delta > tr->max_overlap) tr->max_overlap = delta;
-            if (out.fn > tr->max_fn) tr->max_fn = out.fn;
-          }
-        }
+        if (track) bm_track_touch(&l->track[p], l->touching[p], s->time, delta, &out);
         l->touching[p] = 1;
         const double rmin = ri < b->radius[j] ? ri : b->radius[j];
         if (delta > frac * rmin && i < worst) worst = i;

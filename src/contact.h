@@ -4,6 +4,7 @@
 #define BM_CONTACT_H
 
 #include "material.h"
+#include "neighbor.h"
 #include "vec.h"
 
 struct bm_sim;
@@ -108,6 +109,35 @@ static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_prop
   out->fn = fn;
   out->vn = vn;
   out->vt2 = bm_dot(vt, vt);
+}
+
+/* Onset data of a contact that touches this step (was_touching: it did the
+ * step before), for its record when it ends. */
+static inline void bm_track_touch(bm_contact_track *tr, int was_touching, double time,
+                                  double delta, const bm_contact_out *out) {
+  if (!was_touching) {
+    tr->t_begin = time;
+    tr->vn_begin = out->vn;
+    tr->vt_begin = sqrt(out->vt2);
+    tr->max_overlap = delta;
+    tr->max_fn = out->fn;
+  } else {
+    if (delta > tr->max_overlap) tr->max_overlap = delta;
+    if (out->fn > tr->max_fn) tr->max_fn = out->fn;
+  }
+}
+
+/* The record of a contact that ended at t_end; vrel and n as at the end. */
+static inline bm_contact_record bm_track_record(const bm_contact_track *tr, int32_t a, int32_t b,
+                                                double t_end, const double vrel[3],
+                                                const double n[3]) {
+  const double vn = bm_dot(vrel, n);
+  const double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
+  bm_contact_record r = {.a = a, .b = b, .t_begin_s = tr->t_begin, .t_end_s = t_end,
+                         .max_overlap_m = tr->max_overlap, .max_normal_force_n = tr->max_fn,
+                         .vn_begin_m_s = tr->vn_begin, .vt_begin_m_s = tr->vt_begin,
+                         .vn_end_m_s = vn, .vt_end_m_s = bm_norm(vt)};
+  return r;
 }
 
 /* Normal spring energy stored at overlap delta, J. */

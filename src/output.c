@@ -47,6 +47,17 @@ static void json_number(FILE *f, double x) {
   else fputs("null", f);
 }
 
+/* One "key": value line of the summary (two-space indent, comma before). */
+static void key_str(FILE *f, const char *key, const char *v) {
+  fprintf(f, ",\n  \"%s\": ", key);
+  json_string(f, v);
+}
+static void key_num(FILE *f, const char *key, double v) {
+  fprintf(f, ",\n  \"%s\": ", key);
+  json_number(f, v);
+}
+static void key_int(FILE *f, const char *key, long long v) { fprintf(f, ",\n  \"%s\": %lld", key, v); }
+
 int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char *path,
                             bm_error *err) {
   char tmp[4200];
@@ -56,7 +67,6 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   bm_status st = bm_sim_status(s);
   if (st == BM_STATUS_RUNNING) st = BM_STATUS_FINISHED;
   const int n = bm_sim_bead_count(s);
-  const int64_t steps = bm_sim_steps(s);
   bm_energy e = bm_sim_energy(s);
   bm_timestep_report ts = bm_sim_timestep(s);
   bm_profile pr = bm_sim_profile(s);
@@ -64,42 +74,30 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   bm_sim_contact_counts(s, &bb, &bw);
   fprintf(f, "{\n  \"status\": ");
   json_string(f, bm_status_name(st));
-  fprintf(f, ",\n  \"status_detail\": ");
-  json_string(f, bm_sim_status_detail(s));
-  fprintf(f, ",\n  \"beadmill_version\": ");
-  json_string(f, bm_version());
-  fprintf(f, ",\n  \"git_hash\": ");
-  json_string(f, bm_git_hash());
-  fprintf(f, ",\n  \"case\": ");
-  json_string(f, info->case_path ? info->case_path : "");
-  fprintf(f, ",\n  \"beads\": %d,\n  \"steps\": %lld,\n  \"dt_s\": ", n, (long long)steps);
-  json_number(f, bm_sim_dt(s));
-  fprintf(f, ",\n  \"simulated_time_s\": ");
-  json_number(f, bm_sim_time(s));
-  fprintf(f, ",\n  \"requested_time_s\": ");
-  json_number(f, info->requested_s);
-  fprintf(f, ",\n  \"threads\": %d,\n  \"lost_beads\": %d,\n", bm_sim_threads(s), bm_sim_lost_beads(s));
-  fprintf(f, "  \"impact_speed_m_s\": ");
-  json_number(f, ts.impact_speed_m_s);
-  fprintf(f, ",\n  \"contact_time_s\": ");
-  json_number(f, ts.contact_time_s);
-  fprintf(f, ",\n  \"steps_per_contact\": ");
-  json_number(f, ts.steps_per_contact);
-  fprintf(f, ",\n  \"rayleigh_time_s\": ");
-  json_number(f, ts.rayleigh_time_s);
-  fprintf(f, ",\n  \"kinetic_energy_J\": ");
-  json_number(f, e.kinetic_translational);
-  fprintf(f, ",\n  \"rotational_energy_J\": ");
-  json_number(f, e.kinetic_rotational);
-  fprintf(f, ",\n  \"elastic_energy_J\": ");
-  json_number(f, e.elastic);
-  fprintf(f, ",\n  \"contacts_bead_bead\": %lld,\n  \"contacts_bead_wall\": %lld,\n",
-          (long long)bb, (long long)bw);
-  fprintf(f, "  \"neighbor_rebuilds\": %lld,\n", (long long)pr.rebuilds);
-  fprintf(f, "  \"wall_time_s\": ");
-  json_number(f, info->wall_time_s);
-  fprintf(f, ",\n  \"bead_steps_per_s\": ");
-  json_number(f, info->wall_time_s > 0 ? (double)n * (double)info->steps_run / info->wall_time_s : 0.0);
+  key_str(f, "status_detail", bm_sim_status_detail(s));
+  key_str(f, "beadmill_version", bm_version());
+  key_str(f, "git_hash", bm_git_hash());
+  key_str(f, "case", info->case_path ? info->case_path : "");
+  key_int(f, "beads", n);
+  key_int(f, "steps", (long long)bm_sim_steps(s));
+  key_num(f, "dt_s", bm_sim_dt(s));
+  key_num(f, "simulated_time_s", bm_sim_time(s));
+  key_num(f, "requested_time_s", info->requested_s);
+  key_int(f, "threads", bm_sim_threads(s));
+  key_int(f, "lost_beads", bm_sim_lost_beads(s));
+  key_num(f, "impact_speed_m_s", ts.impact_speed_m_s);
+  key_num(f, "contact_time_s", ts.contact_time_s);
+  key_num(f, "steps_per_contact", ts.steps_per_contact);
+  key_num(f, "rayleigh_time_s", ts.rayleigh_time_s);
+  key_num(f, "kinetic_energy_J", e.kinetic_translational);
+  key_num(f, "rotational_energy_J", e.kinetic_rotational);
+  key_num(f, "elastic_energy_J", e.elastic);
+  key_int(f, "contacts_bead_bead", (long long)bb);
+  key_int(f, "contacts_bead_wall", (long long)bw);
+  key_int(f, "neighbor_rebuilds", (long long)pr.rebuilds);
+  key_num(f, "wall_time_s", info->wall_time_s);
+  key_num(f, "bead_steps_per_s",
+          info->wall_time_s > 0 ? (double)n * (double)info->steps_run / info->wall_time_s : 0.0);
   fprintf(f, ",\n  \"profile_s\": {\n");
   fprintf(f, "    \"neighbor\": %.6g,\n    \"contact\": %.6g,\n    \"wall\": %.6g,\n",
           pr.neighbor_s, pr.contact_s, pr.wall_s);

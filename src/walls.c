@@ -67,14 +67,8 @@ void bm_walls_forces(bm_sim *s) {
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
             if (track) {
               for (int k = 0; k < 3; ++k) vrel[k] = vi[k] + ri * wxn[k];
-              const bm_contact_track *tr = &l->track[p];
-              double vn = bm_dot(vrel, nn);
-              double vt[3] = {vrel[0] - vn * nn[0], vrel[1] - vn * nn[1], vrel[2] - vn * nn[2]};
-              bm_contact_record r = {
-                  .a = b->id[i], .b = -1 - l->other[p], .t_begin_s = tr->t_begin,
-                  .t_end_s = s->time, .max_overlap_m = tr->max_overlap,
-                  .max_normal_force_n = tr->max_fn, .vn_begin_m_s = tr->vn_begin,
-                  .vt_begin_m_s = tr->vt_begin, .vn_end_m_s = vn, .vt_end_m_s = bm_norm(vt)};
+              bm_contact_record r =
+                  bm_track_record(&l->track[p], b->id[i], -1 - l->other[p], s->time, vrel, nn);
               bm_events_push(&s->events, thread, &r);
             }
           }
@@ -91,19 +85,7 @@ void bm_walls_forces(bm_sim *s) {
           fi[k] += out.f[k];
           ti[k] += lever * nxft[k] + out.mr[k];
         }
-        if (track) {
-          bm_contact_track *tr = &l->track[p];
-          if (!l->touching[p]) {
-            tr->t_begin = s->time;
-            tr->vn_begin = out.vn;
-            tr->vt_begin = sqrt(out.vt2);
-            tr->max_overlap = delta;
-            tr->max_fn = out.fn;
-          } else {
-            if (delta > tr->max_overlap) tr->max_overlap = delta;
-            if (out.fn > tr->max_fn) tr->max_fn = out.fn;
-          }
-        }
+        if (track) bm_track_touch(&l->track[p], l->touching[p], s->time, delta, &out);
         l->touching[p] = 1;
         if (delta > frac * ri && i < worst) worst = i;
       }

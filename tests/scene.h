@@ -27,6 +27,20 @@ static inline bm_sim *scene_create(const bm_sim_def *d) {
   return s;
 }
 
+/* Plane walls of the cube [0, L]^3: the four sides and the floor, and the
+ * lid when closed. */
+static inline void scene_box(bm_sim_def *d, double L, int closed) {
+  const double n[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  d->n_planes = closed ? 6 : 5;
+  for (int w = 0; w < d->n_planes; ++w) {
+    d->planes[w] = (bm_plane_def){.name = "side"};
+    for (int k = 0; k < 3; ++k) {
+      d->planes[w].normal[k] = n[w][k];
+      d->planes[w].point_m[k] = n[w][k] < 0 ? L : 0.0;
+    }
+  }
+}
+
 /* Hertz for a head-on impact at approach speed v: peak overlap, peak force,
  * and duration t_c = 2.94322 delta_max / v (the integral of the elastic
  * equation, 2 * 1.47161). */

@@ -35,15 +35,7 @@ static bm_sim_def bed(void) {
   def.beads = beads;
   def.n_beads = 512;
   const double L = 8 * a + 0.0004 * d;
-  const double n[5][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
-  def.n_planes = 5;
-  for (int w = 0; w < 5; ++w) {
-    def.planes[w] = (bm_plane_def){.name = "side"};
-    for (int k = 0; k < 3; ++k) {
-      def.planes[w].normal[k] = n[w][k];
-      def.planes[w].point_m[k] = n[w][k] < 0 ? L : 0.0;
-    }
-  }
+  scene_box(&def, L, 0);
   return def;
 }
 

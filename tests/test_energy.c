@@ -11,15 +11,7 @@ int main(void) {
   def.record_contacts = 1;
   def.fill = (bm_fill_def){.count = 400, .diameter_m = 2e-3, .box_min_m = {0, 0, 0},
                            .box_max_m = {L, L, L}, .speed_m_s = 1.0};
-  const double n[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  def.n_planes = 6;
-  for (int w = 0; w < 6; ++w) {
-    def.planes[w] = (bm_plane_def){.name = "side"};
-    for (int k = 0; k < 3; ++k) {
-      def.planes[w].normal[k] = n[w][k];
-      def.planes[w].point_m[k] = n[w][k] < 0 ? L : 0.0;
-    }
-  }
+  scene_box(&def, L, 1);
   bm_sim *s = scene_create(&def);
   bm_energy e0 = bm_sim_energy(s);
   const double total0 = e0.kinetic_translational + e0.kinetic_rotational + e0.elastic;

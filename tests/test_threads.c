@@ -16,15 +16,7 @@ static bm_sim *run(int threads, size_t *collisions) {
   def.fill = (bm_fill_def){.count = 2000, .diameter_m = 2e-3, .box_min_m = {0, 0, 0},
                            .box_max_m = {L, L, L}, .speed_m_s = 1.0};
   def.record_contacts = 1;
-  const double n[5][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
-  def.n_planes = 5;
-  for (int w = 0; w < 5; ++w) {
-    def.planes[w] = (bm_plane_def){.name = "side"};
-    for (int k = 0; k < 3; ++k) {
-      def.planes[w].normal[k] = n[w][k];
-      def.planes[w].point_m[k] = n[w][k] < 0 ? L : 0.0;
-    }
-  }
+  scene_box(&def, L, 0);
   bm_sim *s = scene_create(&def);
   for (int k = 0; k < 10; ++k) {
     bm_sim_step(s, 300);
