@@ -30,6 +30,20 @@ bm_sim_def bm_sim_def_default(void) {
   d.default_interaction.restitution = 0.8;
   d.default_interaction.friction = 0.2;
   d.fill.diameter_m = 2e-3;
+  d.fill.packing_fraction = 0.6;
+  bm_mill_def *m = &d.mill;
+  m->axis[0] = 1.0;
+  m->chamber_diameter_m = 85e-3;
+  m->chamber_length_m = 80e-3;
+  m->shaft_diameter_m = 50e-3;
+  m->shaft_start_m = 13e-3;
+  m->shaft_end_m = 80e-3;
+  m->pin_diameter_m = 6e-3;
+  m->pin_reach_m = 37e-3;
+  m->n_pin_rows = 3;
+  for (int r = 0; r < 3; ++r)
+    m->pin_rows[r] = (bm_pin_row_def){.axial_m = 30e-3 + 20e-3 * r, .count = 3, .angle_deg = 60.0 * r};
+  m->speed_rpm = 1200.0;
   return d;
 }
 

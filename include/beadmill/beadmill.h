@@ -49,6 +49,8 @@ const char *bm_git_hash(void);
 #define BM_MAX_MATERIALS 8
 #define BM_MAX_INTERACTIONS 36 /* one per unordered pair of 8 materials */
 #define BM_MAX_PLANES 32
+#define BM_MAX_PIN_ROWS 16
+#define BM_MAX_DISCS 16
 
 typedef enum bm_contact_model {
   BM_CONTACT_HERTZ_MINDLIN = 0, /* Hertz normal, Mindlin tangential stiffness */
@@ -90,14 +92,66 @@ typedef struct bm_bead_def {
   char material[BM_NAME_MAX];
 } bm_bead_def;
 
-/* A random, non-overlapping fill of an axis-aligned box. */
+typedef enum bm_fill_region {
+  BM_FILL_BOX = 0, /* random sequential addition in an axis-aligned box */
+  BM_FILL_MILL = 1 /* the lowest sites of a jittered lattice in the mill's free volume */
+} bm_fill_region;
+
+/* A non-overlapping fill, clear of every wall. */
 typedef struct bm_fill_def {
-  int count;                   /* beads to place; 0 = no fill */
+  int count;                   /* beads to place; 0 = from bulk_volume_m3, or no fill */
+  double bulk_volume_m3;       /* bulk bead volume; with packing_fraction gives the
+                                  count round(V_bulk phi / V_bead) when count is 0 */
+  double packing_fraction;     /* phi of the bulk volume; default 0.6 */
   double diameter_m;           /* default 2e-3 */
   char material[BM_NAME_MAX];  /* default: the first material */
+  bm_fill_region region;       /* default BM_FILL_BOX; BM_FILL_MILL needs a mill */
   double box_min_m[3], box_max_m[3];
   double speed_m_s;            /* initial speed, random directions; default 0 */
 } bm_fill_def;
+
+/* One row of pins on the agitator shaft: count pins, equally spaced around,
+ * their axes radial. */
+typedef struct bm_pin_row_def {
+  double axial_m;   /* distance of the pins' axes from the front lid */
+  int count;        /* pins in the row */
+  double angle_deg; /* angle of the first pin, from e1 towards e2 (see bm_mill_def) */
+} bm_pin_row_def;
+
+/* A disc on the agitator shaft (a solid coaxial cylinder). */
+typedef struct bm_disc_def {
+  double axial_m;     /* mid-plane, from the front lid */
+  double diameter_m;
+  double thickness_m;
+} bm_disc_def;
+
+/* A horizontal stirred media mill (MODEL.md section 1), all walls analytic.
+ * The chamber axis runs from origin_m (centre of the front lid) along axis;
+ * angles around it go from e1 towards e2 = axis x e1, where e1 is +y made
+ * perpendicular to the axis (+z when the axis is along y). With the default
+ * axis +x: e1 = +y, e2 = +z, gravity -z across the axis. The agitator turns
+ * right-handed about the axis. Defaults: the seed's NETZSCH MiniZeta, with
+ * the pin layout of MODEL.md (3 rows x 3 pins). */
+typedef struct bm_mill_def {
+  int enabled;                        /* default 0: no mill */
+  double origin_m[3];                 /* default (0, 0, 0) */
+  double axis[3];                     /* default (1, 0, 0); any length > 0 */
+  double chamber_diameter_m;          /* inner diameter, default 85e-3 */
+  double chamber_length_m;            /* lid to lid, default 80e-3 */
+  char chamber_material[BM_NAME_MAX]; /* chamber wall and lids; default first material */
+  double shaft_diameter_m;            /* default 50e-3 */
+  double shaft_start_m;               /* front face, from the front lid; default 13e-3 */
+  double shaft_end_m;                 /* default 80e-3 (the back lid) */
+  double pin_diameter_m;              /* default 6e-3 */
+  double pin_reach_m;                 /* radius of the flat pin tips; default 37e-3 */
+  int n_pin_rows;                     /* default 3: 30, 50, 70 mm; 3 pins; 0, 60, 120 deg */
+  bm_pin_row_def pin_rows[BM_MAX_PIN_ROWS];
+  int n_discs;                        /* default 0 */
+  bm_disc_def discs[BM_MAX_DISCS];
+  char agitator_material[BM_NAME_MAX];/* default first material */
+  double speed_rpm;                   /* agitator speed; default 1200 */
+  double ramp_s;                      /* linear ramp-up from rest; default 0 (full speed at once) */
+} bm_mill_def;
 
 typedef struct bm_sim_def {
   double dt_s;         /* time step; default 1.1e-6 (seed Table 1) */
@@ -130,6 +184,7 @@ typedef struct bm_sim_def {
   int n_beads;               /* explicit beads (not owned: the caller keeps them) */
   const bm_bead_def *beads;
   bm_fill_def fill;
+  bm_mill_def mill;
 
   int record_contacts;       /* keep a bm_contact_record per finished contact */
 } bm_sim_def;
