@@ -13,6 +13,7 @@
 
 #include "beadmill/beadmill.h"
 #include "beadmill/case.h"
+#include "beadmill/geometry.h"
 #include "beadmill/output.h"
 
 static const char usage[] =
@@ -20,13 +21,16 @@ static const char usage[] =
     "\n"
     "Usage:\n"
     "  beadmill run CASE.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--force]\n"
-    "               [--restart DIR|FILE] [--quiet]\n"
+    "               [--restart DIR|FILE] [--beds DIR] [--quiet]\n"
     "      Run a case. DIR (default: runs/CASE) receives config.yaml (the effective\n"
     "      configuration, every default filled in), summary.json, checkpoint.bin, and\n"
     "      trajectory.csv / contacts.csv when the case asks for them (output.trajectory,\n"
     "      output.contacts).\n"
     "  beadmill check CASE.yaml [--set KEY=VALUE]...\n"
     "      Load and set up a case without running it: bead count, time-step check.\n"
+    "  beadmill geometry CASE.yaml [--out DIR] [--angle DEG] [--segments N]\n"
+    "      The mill's chamber and agitator (agitator turned by DEG) as STL and VTK\n"
+    "      surfaces for ParaView, in DIR (default geometry/), and its free volume.\n"
     "  beadmill help case     Every case-file key with unit, default, range and meaning.\n"
     "  beadmill --version     Version and git hash.\n"
     "\n"
@@ -41,6 +45,10 @@ static const char usage[] =
     "  --restart P      Go on from P/checkpoint.bin (or the file P), written at the end of\n"
     "                   every run, on Ctrl-C, and every output.checkpoint_interval_s; the\n"
     "                   run continues bit for bit up to run.duration_s (raise it with --set)\n"
+    "  --beds DIR       Where settled beds are kept (default: beside the output folder,\n"
+    "                   e.g. runs/beds): a filled mill settles once with the agitator at\n"
+    "                   rest, and every later run of the same geometry and fill (at any\n"
+    "                   agitator speed) starts from that bed\n"
     "  --quiet          No progress lines\n"
     "\n"
     "Examples:\n"
@@ -80,6 +88,7 @@ typedef struct options {
   const char *case_path;
   const char *out_dir;
   const char *restart;
+  const char *beds_dir;
   const char *overrides[256];
   int n_overrides;
   char threads_override[64];
@@ -91,7 +100,7 @@ static int parse_options(int argc, char **argv, options *o) {
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
     if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--threads") ||
-        !strcmp(a, "--restart")) {
+        !strcmp(a, "--restart") || !strcmp(a, "--beds")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "beadmill: error: %s needs a value\n", a);
         return -1;
@@ -99,6 +108,7 @@ static int parse_options(int argc, char **argv, options *o) {
       const char *v = argv[++i];
       if (!strcmp(a, "--out")) o->out_dir = v;
       else if (!strcmp(a, "--restart")) o->restart = v;
+      else if (!strcmp(a, "--beds")) o->beds_dir = v;
       else if (!strcmp(a, "--threads")) {
         char *end;
         long t = strtol(v, &end, 10);
@@ -182,6 +192,9 @@ static int cmd_check(int argc, char **argv) {
     return fail_setup(o.case_path, &err);
   }
   print_setup(sim);
+  if (bm_case_sim_def(c)->mill.enabled)
+    fprintf(stderr, "beadmill: mill free volume %.2f cm3, agitator %g rpm\n",
+            1e6 * bm_mill_free_volume(&bm_case_sim_def(c)->mill), bm_case_sim_def(c)->mill.speed_rpm);
   fprintf(stderr, "beadmill: %s is ready to run\n", o.case_path);
   bm_sim_free(sim);
   bm_case_free(c);
@@ -209,6 +222,90 @@ static void progress(const bm_sim *sim, double t_end, progress_state *p, int fin
   p->last_step = step;
 }
 
+/* A settled bed is kept for every run of the same mill, fill, materials,
+ * contact law, gravity, step and seed: the 64-bit FNV-1a hash of those parts
+ * of the definition names its file. The agitator's speed is not part of it. */
+static uint64_t bed_key(const bm_sim_def *d) {
+  bm_sim_def k = bm_sim_def_default();
+  k.dt_s = d->dt_s;
+  k.seed = d->seed;
+  k.contact_model = d->contact_model;
+  k.linear_stiffness_n_m = d->linear_stiffness_n_m;
+  k.linear_tangential_ratio = d->linear_tangential_ratio;
+  k.skin_m = d->skin_m;
+  k.max_overlap_fraction = d->max_overlap_fraction;
+  memcpy(k.gravity_m_s2, d->gravity_m_s2, sizeof k.gravity_m_s2);
+  k.n_materials = d->n_materials;
+  memcpy(k.materials, d->materials, sizeof k.materials);
+  k.default_interaction = d->default_interaction;
+  k.n_interactions = d->n_interactions;
+  memcpy(k.interactions, d->interactions, sizeof k.interactions);
+  k.n_planes = d->n_planes;
+  memcpy(k.planes, d->planes, sizeof k.planes);
+  k.fill = d->fill;
+  k.mill = d->mill;
+  k.mill.speed_rpm = 0.0;
+  k.mill.ramp_s = 0.0;
+  const unsigned char *p = (const unsigned char *)&k;
+  uint64_t h = 1469598103934665603ULL;
+  for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  return h;
+}
+
+typedef struct bed_info {
+  int used, reused;
+  double settle_s, settle_wall_s;
+} bed_info;
+
+/* The simulation to run: with a filled mill, from the settled bed of this
+ * set-up, reused when one was saved before, else settled now and saved. */
+static bm_sim *create_settled(const options *o, const bm_sim_def *def, char *bed_path, size_t size,
+                              bed_info *bed, bm_error *err) {
+  if (!def->mill.enabled || def->n_beads > 0 || (def->fill.count <= 0 && def->fill.bulk_volume_m3 <= 0))
+    return bm_sim_create(def, err);
+  char dir[4000];
+  if (o->beds_dir) snprintf(dir, sizeof dir, "%s", o->beds_dir);
+  else {
+    const char *slash = strrchr(o->out_dir, '/');
+    if (slash) snprintf(dir, sizeof dir, "%.*s/beds", (int)(slash - o->out_dir), o->out_dir);
+    else snprintf(dir, sizeof dir, "beds");
+  }
+  snprintf(bed_path, size, "%s/bed-%016llx.bin", dir, (unsigned long long)bed_key(def));
+  bed->used = 1;
+  struct stat st;
+  if (!stat(bed_path, &st)) {
+    bm_sim *sim = bm_sim_create_from_checkpoint(def, bed_path, err);
+    if (sim) {
+      bed->reused = 1;
+      if (!o->quiet) fprintf(stderr, "beadmill: starting from the settled bed %s\n", bed_path);
+      return sim;
+    }
+    fprintf(stderr, "beadmill: warning: %s; settling anew\n", err->message);
+  }
+  bm_sim *sim = bm_sim_create(def, err);
+  if (!sim) return NULL;
+  if (!o->quiet)
+    fprintf(stderr, "beadmill: settling %d beads with the agitator at rest...\n", bm_sim_bead_count(sim));
+  const double t0 = now_s();
+  bm_settle_report rep;
+  if (bm_sim_settle(sim, 0.5, 0.005, &rep, err)) {
+    bm_sim_free(sim);
+    return NULL;
+  }
+  bed->settle_s = rep.settle_time_s;
+  bed->settle_wall_s = now_s() - t0;
+  if (!o->quiet)
+    fprintf(stderr, "beadmill: settled in %.4g s simulated (%lld steps of %.3g s; mean speed %.2g m/s, "
+            "fastest %.2g m/s), %.0f s wall\n", rep.settle_time_s, (long long)rep.steps, rep.dt_s,
+            rep.mean_speed_m_s, rep.max_speed_m_s, bed->settle_wall_s);
+  bm_error werr;
+  if (make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr))
+    fprintf(stderr, "beadmill: warning: could not save the settled bed in %s\n", dir);
+  else if (!o->quiet)
+    fprintf(stderr, "beadmill: saved the settled bed as %s (reused by runs of the same set-up)\n", bed_path);
+  return sim;
+}
+
 /* The first multiple of every after s, or limit if that comes first. */
 static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
   int64_t n = (s / every + 1) * every;
@@ -229,7 +326,14 @@ static int cmd_run(int argc, char **argv) {
     o.out_dir = out_default;
   }
   /* everything that can fail on input fails before anything is written */
-  char restart_path[4200];
+  if (dir_has_files(o.out_dir) && !o.force) {
+    fprintf(stderr, "beadmill: error: %s already holds files; use --force to reuse it or --out "
+            "to choose another folder (nothing was written)\n", o.out_dir);
+    bm_case_free(c);
+    return 2;
+  }
+  char restart_path[4200], bed_path[4200];
+  bed_info bed = {0};
   bm_sim *sim;
   if (o.restart) {
     struct stat st;
@@ -239,7 +343,7 @@ static int cmd_run(int argc, char **argv) {
       snprintf(restart_path, sizeof restart_path, "%s", o.restart);
     sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), restart_path, &err);
   } else {
-    sim = bm_sim_create(bm_case_sim_def(c), &err);
+    sim = create_settled(&o, bm_case_sim_def(c), bed_path, sizeof bed_path, &bed, &err);
   }
   if (!sim) {
     bm_case_free(c);
@@ -249,13 +353,6 @@ static int cmd_run(int argc, char **argv) {
     fprintf(stderr, "beadmill: error: the checkpoint is at t = %.9g s, at or past run.duration_s = "
             "%g s: raise it to go on, e.g. --set run.duration_s=%g (nothing was written)\n",
             bm_sim_time(sim), bm_case_sim_def(c)->duration_s, 2.0 * bm_sim_time(sim));
-    bm_sim_free(sim);
-    bm_case_free(c);
-    return 2;
-  }
-  if (dir_has_files(o.out_dir) && !o.force) {
-    fprintf(stderr, "beadmill: error: %s already holds files; use --force to reuse it or --out "
-            "to choose another folder (nothing was written)\n", o.out_dir);
     bm_sim_free(sim);
     bm_case_free(c);
     return 2;
@@ -329,7 +426,9 @@ static int cmd_run(int argc, char **argv) {
   if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = fail(&err); goto done; }
   if (bm_sim_write_checkpoint(sim, ckpt_path, &err)) { rc = fail(&err); goto done; }
   bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall,
-                      .steps_run = bm_sim_steps(sim) - step0, .requested_s = def->duration_s};
+                      .steps_run = bm_sim_steps(sim) - step0, .requested_s = def->duration_s,
+                      .bed_path = bed.used ? bed_path : NULL, .bed_reused = bed.reused,
+                      .settle_s = bed.settle_s, .settle_wall_s = bed.settle_wall_s};
   snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
   if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
   bm_status st = bm_sim_status(sim);
@@ -349,6 +448,72 @@ done:
   return rc;
 }
 
+/* beadmill geometry: the chamber and agitator as STL and VTK surfaces. */
+static int cmd_geometry(int argc, char **argv) {
+  double angle_deg = 0.0;
+  long segments = 72;
+  int k = 0;
+  char *args[256];
+  for (int i = 0; i < argc && k < 250; ++i) {
+    if ((!strcmp(argv[i], "--angle") || !strcmp(argv[i], "--segments")) && i + 1 < argc) {
+      char *end;
+      if (!strcmp(argv[i], "--angle")) angle_deg = strtod(argv[i + 1], &end);
+      else segments = strtol(argv[i + 1], &end, 10);
+      if (*end || segments < 8 || segments > 100000) {
+        fprintf(stderr, "beadmill: error: %s: expected a number (got '%s')\n", argv[i], argv[i + 1]);
+        return 2;
+      }
+      ++i;
+    } else {
+      args[k++] = argv[i];
+    }
+  }
+  options o;
+  if (parse_options(k, args, &o)) return 2;
+  bm_error err;
+  bm_case *c = load(&o, &err);
+  if (!c) return fail(&err);
+  const bm_mill_def *m = &bm_case_sim_def(c)->mill;
+  if (!m->enabled) {
+    fprintf(stderr, "beadmill: error: %s has no mill (no chamber section)\n", o.case_path);
+    bm_case_free(c);
+    return 2;
+  }
+  if (bm_mill_check(m, &err)) {
+    bm_case_free(c);
+    return fail_setup(o.case_path, &err);
+  }
+  const char *dir = o.out_dir ? o.out_dir : "geometry";
+  if (make_dirs(dir)) {
+    fprintf(stderr, "beadmill: error: cannot create %s: %s\n", dir, strerror(errno));
+    bm_case_free(c);
+    return 2;
+  }
+  const double angle = angle_deg * 3.14159265358979323846 / 180.0;
+  const struct { int which; const char *name; } parts[3] = {
+      {BM_SURFACE_CHAMBER, "chamber"}, {BM_SURFACE_AGITATOR, "agitator"},
+      {BM_SURFACE_CHAMBER | BM_SURFACE_AGITATOR, "mill"}};
+  int rc = 0;
+  for (int p = 0; p < 3 && !rc; ++p) {
+    bm_surface surf;
+    char path[4200];
+    if (bm_mill_surface(m, angle, (int)segments, parts[p].which, &surf, &err)) { rc = fail(&err); break; }
+    snprintf(path, sizeof path, "%s/%s.stl", dir, parts[p].name);
+    if (p < 2 && bm_surface_write_stl(&surf, path, parts[p].name, &err)) rc = fail(&err);
+    snprintf(path, sizeof path, "%s/%s.vtp", dir, parts[p].name);
+    if (!rc && bm_surface_write_vtp(&surf, path, &err)) rc = fail(&err);
+    if (!rc)
+      fprintf(stderr, "beadmill: %s: %d triangles\n", parts[p].name, surf.n_triangles);
+    bm_surface_free(&surf);
+  }
+  if (!rc)
+    fprintf(stderr, "beadmill: wrote %s/chamber.stl, agitator.stl and chamber/agitator/mill.vtp at "
+            "agitator angle %g deg; free volume %.2f cm3\n", dir, angle_deg,
+            1e6 * bm_mill_free_volume(m));
+  bm_case_free(c);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
     if (argc >= 3 && !strcmp(argv[1], "help") && !strcmp(argv[2], "case")) {
@@ -364,6 +529,7 @@ int main(int argc, char **argv) {
   }
   if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
   if (!strcmp(argv[1], "check")) return cmd_check(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "geometry")) return cmd_geometry(argc - 2, argv + 2);
   fprintf(stderr, "beadmill: error: unknown command '%s' (see beadmill --help)\n", argv[1]);
   return 2;
 }

@@ -5,12 +5,14 @@
  * overrides can be spliced in before validation and keep their own origin
  * ("--set" instead of a line). One descriptor table (top_fields) lists every
  * key with type, unit, default, doc and where it is stored; the sections that
- * hold named maps or lists (materials, interactions, walls.planes, beads.list)
- * have small item tables of the same shape. The same tables drive reading,
- * `beadmill help case` and the effective configuration, so they cannot drift
- * apart. */
+ * hold named maps or lists (materials, interactions, walls.planes,
+ * agitator.pin_rows, agitator.discs, beads.list) have small item tables of the
+ * same shape. The same tables drive reading, `beadmill help case` and the
+ * effective configuration, so they cannot drift apart. Checks across keys
+ * (the mill's geometry) come from a small table of relations, pass 3. */
 #include "beadmill/case.h"
 
+#include <assert.h>
 #include <ctype.h>
 #include <errno.h>
 #include <inttypes.h>
@@ -71,19 +73,25 @@ typedef enum field_type {
   F_SEED,     /* uint64_t */
   F_BOOL,     /* int 0/1 */
   F_VEC3,     /* double[3] */
-  F_MODEL,    /* bm_contact_model */
+  F_ENUM,     /* an int-sized enum, by the names in field.names */
   F_NAME,     /* char[BM_NAME_MAX], free text */
   F_MATERIAL, /* char[BM_NAME_MAX], must name a material */
   /* sections with an item table of their own */
   F_MATERIALS,
   F_INTERACTIONS,
-  F_PLANES,
+  F_LIST,     /* a list of items in a fixed array of bm_sim_def (field.count_offset..) */
   F_BEADS
 } field_type;
+
+/* F_ENUM stores through an int. */
+_Static_assert(sizeof(bm_contact_model) == sizeof(int) && sizeof(bm_fill_region) == sizeof(int),
+               "enums read as int");
 
 typedef enum target { T_SIM, T_OUT, T_ITEM } target;
 typedef enum bound_kind { B_NONE, B_INCL, B_EXCL } bound_kind;
 enum { REQUIRED = 1, NONZERO = 2 };
+
+typedef struct ctx ctx;
 
 typedef struct field {
   const char *key;      /* full dotted path (top table) or item key */
@@ -97,9 +105,18 @@ typedef struct field {
   double lo, hi;
   double div; /* stored = value in the file / div (mm -> m); 0 = as is */
   unsigned flags;
+  const char *const *names; /* F_ENUM: the name of each value, by value */
+  int n_names;
   const struct field *items; /* F_MATERIALS .. F_BEADS */
   int n_items;
   const char *noun; /* item name in messages ("plane") */
+  /* F_LIST: where the item count lives, the item size, the most items, the
+   * values an item starts from (NULL: zeros; F_MATERIAL keys start from the
+   * first material), and a check of the whole list once read (or NULL). */
+  size_t count_offset, item_size;
+  int max_items;
+  const void *proto;
+  int (*check)(ctx *x, const struct field *f, const struct entry *e);
 } field;
 
 #define AT_SIM(m) .tgt = T_SIM, .offset = offsetof(bm_sim_def, m)
@@ -110,6 +127,14 @@ typedef struct field {
 #define LT(v) .hi_kind = B_EXCL, .hi = (v)
 #define LE(v) .hi_kind = B_INCL, .hi = (v)
 #define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
+#define CHOICES(a) .names = (a), .n_names = COUNT(a)
+#define AT_LIST(array, count, type, max)                                                 \
+  .tgt = T_SIM, .offset = offsetof(bm_sim_def, array),                                  \
+  .count_offset = offsetof(bm_sim_def, count), .item_size = sizeof(type), .max_items = (max)
+#define MM .div = 1000 /* a length given in mm, stored in m */
+
+static const char *const model_names[] = {"hertz-mindlin", "linear"}; /* by bm_contact_model */
+static const char *const region_names[] = {"box", "mill"};           /* by bm_fill_region */
 
 static const field material_items[] = {
     {.key = "density_kg_m3", .type = F_NUMBER, .unit = "kg/m3", .doc = "density",
@@ -143,6 +168,29 @@ static const field plane_items[] = {
      .doc = "wall material", AT_ITEM(bm_plane_def, material)},
 };
 
+static const field pin_row_items[] = {
+    {.key = "axial_mm", .type = F_NUMBER, .unit = "mm", .def_text = "required",
+     .doc = "distance of the pins' axes from the front lid, within the shaft",
+     AT_ITEM(bm_pin_row_def, axial_m), GE(0), MM, .flags = REQUIRED},
+    {.key = "count", .type = F_INT, .unit = "-", .doc = "pins in the row, equally spaced around",
+     AT_ITEM(bm_pin_row_def, count), GE(1), LE(1000)},
+    {.key = "angle_deg", .type = F_NUMBER, .unit = "deg",
+     .doc = "angle of the first pin around the axis, from e1 towards e2 (bm_mill_def)",
+     AT_ITEM(bm_pin_row_def, angle_deg), GE(-360), LE(360)},
+};
+static const bm_pin_row_def pin_row_proto = {.count = 3};
+
+static const field disc_items[] = {
+    {.key = "axial_mm", .type = F_NUMBER, .unit = "mm", .def_text = "required",
+     .doc = "mid-plane of the disc, from the front lid, within the shaft",
+     AT_ITEM(bm_disc_def, axial_m), GE(0), MM, .flags = REQUIRED},
+    {.key = "diameter_mm", .type = F_NUMBER, .unit = "mm", .def_text = "required",
+     .doc = "disc diameter, below the chamber's", AT_ITEM(bm_disc_def, diameter_m), GT(0), MM,
+     .flags = REQUIRED},
+    {.key = "thickness_mm", .type = F_NUMBER, .unit = "mm", .def_text = "required",
+     .doc = "disc thickness", AT_ITEM(bm_disc_def, thickness_m), GT(0), MM, .flags = REQUIRED},
+};
+
 static const field bead_items[] = {
     {.key = "position_m", .type = F_VEC3, .unit = "m", .def_text = "required",
      .doc = "centre position", AT_ITEM(bm_bead_def, position_m), .flags = REQUIRED},
@@ -151,15 +199,19 @@ static const field bead_items[] = {
     {.key = "angular_velocity_rad_s", .type = F_VEC3, .unit = "rad/s", .def_text = "[0, 0, 0]",
      .doc = "initial angular velocity", AT_ITEM(bm_bead_def, angular_velocity_rad_s)},
     {.key = "diameter_mm", .type = F_NUMBER, .unit = "mm", .def_text = "beads.diameter_mm",
-     .doc = "diameter", AT_ITEM(bm_bead_def, diameter_m), GT(0), LE(1000), .div = 1000},
+     .doc = "diameter", AT_ITEM(bm_bead_def, diameter_m), GT(0), LE(1000), MM},
     {.key = "material", .type = F_MATERIAL, .unit = "-", .def_text = "beads.material",
      .doc = "bead material", AT_ITEM(bm_bead_def, material)},
 };
 
+static int check_plane_names(ctx *x, const field *f, const entry *e);
+
 /* Every key of a case file, in the order of help and the effective file.
  * Materials come before the keys that name them, run before output (whose
  * intervals default from run.duration_s), beads.diameter_mm and
- * beads.material before beads.list (whose items default to them). */
+ * beads.material before beads.list (whose items default to them). The
+ * chamber and agitator sections make the mill; chamber.enabled comes first so
+ * that the effective file says outright whether there is one. */
 static const field top_fields[] = {
     {.key = "run.duration_s", .type = F_NUMBER, .unit = "s", .doc = "simulated time",
      AT_SIM(duration_s), GT(0), LE(1e6)},
@@ -172,8 +224,8 @@ static const field top_fields[] = {
     {.key = "run.gravity_m_s2", .type = F_VEC3, .unit = "m/s2", .doc = "gravity vector",
      AT_SIM(gravity_m_s2)},
 
-    {.key = "contact.model", .type = F_MODEL, .unit = "-",
-     .doc = "normal/tangential contact law", AT_SIM(contact_model)},
+    {.key = "contact.model", .type = F_ENUM, .unit = "-",
+     .doc = "normal/tangential contact law", AT_SIM(contact_model), CHOICES(model_names)},
     {.key = "contact.linear_stiffness_n_m", .type = F_NUMBER, .unit = "N/m",
      .doc = "linear model k_n; 0 = derived per contact from Hertz at "
             "contact.impact_speed_m_s",
@@ -202,22 +254,89 @@ static const field top_fields[] = {
      .items = interaction_items, .n_items = COUNT(interaction_items),
      .noun = "interaction"},
 
-    {.key = "walls.planes", .type = F_PLANES, .unit = "-", .def_text = "[] (no walls)",
+    {.key = "walls.planes", .type = F_LIST, .unit = "-", .def_text = "[] (no walls)",
      .doc = "a list of plane walls", .items = plane_items, .n_items = COUNT(plane_items),
-     .noun = "plane"},
+     .noun = "plane", AT_LIST(planes, n_planes, bm_plane_def, BM_MAX_PLANES),
+     .check = check_plane_names},
+
+    {.key = "chamber.enabled", .type = F_BOOL, .unit = "-",
+     .def_text = "true when the case has a chamber or an agitator section, else false",
+     .doc = "simulate the mill: a horizontal cylinder chamber with two lids, and the agitator "
+            "(shaft, pins, discs) turning inside it",
+     AT_SIM(mill.enabled)},
+    {.key = "chamber.diameter_mm", .type = F_NUMBER, .unit = "mm",
+     .doc = "inner diameter (seed: NETZSCH MiniZeta)", AT_SIM(mill.chamber_diameter_m), GT(0),
+     MM},
+    {.key = "chamber.length_mm", .type = F_NUMBER, .unit = "mm", .doc = "length, lid to lid",
+     AT_SIM(mill.chamber_length_m), GT(0), MM},
+    {.key = "chamber.origin_m", .type = F_VEC3, .unit = "m", .doc = "centre of the front lid",
+     AT_SIM(mill.origin_m)},
+    {.key = "chamber.axis", .type = F_VEC3, .unit = "-",
+     .doc = "axis direction, front lid to back lid, any length > 0; angles go from e1 (+y made "
+            "perpendicular to it, +z when it is along y) towards e2 = axis x e1",
+     AT_SIM(mill.axis), .flags = NONZERO},
+    {.key = "chamber.material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
+     .doc = "material of the chamber wall and lids", AT_SIM(mill.chamber_material)},
+
+    {.key = "agitator.speed_rpm", .type = F_NUMBER, .unit = "rpm",
+     .doc = "agitator speed, right-handed about chamber.axis", AT_SIM(mill.speed_rpm), GE(0),
+     LE(100000)},
+    {.key = "agitator.ramp_s", .type = F_NUMBER, .unit = "s",
+     .doc = "linear ramp-up from rest to agitator.speed_rpm; 0 = full speed at once",
+     AT_SIM(mill.ramp_s), GE(0)},
+    {.key = "agitator.material", .type = F_MATERIAL, .unit = "-",
+     .def_text = "the first material", .doc = "material of the shaft, pins and discs",
+     AT_SIM(mill.agitator_material)},
+    {.key = "agitator.shaft_diameter_mm", .type = F_NUMBER, .unit = "mm",
+     .doc = "shaft diameter, below chamber.diameter_mm", AT_SIM(mill.shaft_diameter_m), GT(0),
+     MM},
+    {.key = "agitator.shaft_start_mm", .type = F_NUMBER, .unit = "mm",
+     .doc = "front face of the shaft, from the front lid (the front gap)",
+     AT_SIM(mill.shaft_start_m), GE(0), MM},
+    {.key = "agitator.shaft_end_mm", .type = F_NUMBER, .unit = "mm",
+     .doc = "back end of the shaft, from the front lid; at most chamber.length_mm",
+     AT_SIM(mill.shaft_end_m), MM},
+    {.key = "agitator.pin_diameter_mm", .type = F_NUMBER, .unit = "mm",
+     .doc = "diameter of the cylindrical pins", AT_SIM(mill.pin_diameter_m), GE(0), MM},
+    {.key = "agitator.pin_reach_mm", .type = F_NUMBER, .unit = "mm",
+     .doc = "radius of the pins' flat tips: above the shaft radius, below the chamber radius",
+     AT_SIM(mill.pin_reach_m), MM},
+    {.key = "agitator.pin_rows", .type = F_LIST, .unit = "-",
+     .def_text = "3 rows at 30, 50, 70 mm, 3 pins each, at 0, 60, 120 deg ([] = no pins)",
+     .doc = "rows of radial pins on the shaft", .items = pin_row_items,
+     .n_items = COUNT(pin_row_items), .noun = "pin row",
+     AT_LIST(mill.pin_rows, mill.n_pin_rows, bm_pin_row_def, BM_MAX_PIN_ROWS),
+     .proto = &pin_row_proto},
+    {.key = "agitator.discs", .type = F_LIST, .unit = "-", .def_text = "[] (none)",
+     .doc = "solid coaxial discs on the shaft", .items = disc_items, .n_items = COUNT(disc_items),
+     .noun = "disc", AT_LIST(mill.discs, mill.n_discs, bm_disc_def, BM_MAX_DISCS)},
 
     {.key = "beads.material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
      .doc = "material of filled beads, and the default for listed beads",
      AT_SIM(fill.material)},
     {.key = "beads.diameter_mm", .type = F_NUMBER, .unit = "mm",
      .doc = "diameter of filled beads, and the default for listed beads",
-     AT_SIM(fill.diameter_m), GT(0), LE(1000), .div = 1000},
+     AT_SIM(fill.diameter_m), GT(0), LE(1000), MM},
     {.key = "beads.count", .type = F_INT, .unit = "-",
-     .doc = "random non-overlapping fill of the box", AT_SIM(fill.count), GE(0)},
-    {.key = "beads.box_min_m", .type = F_VEC3, .unit = "m", .doc = "fill box, low corner",
-     AT_SIM(fill.box_min_m)},
-    {.key = "beads.box_max_m", .type = F_VEC3, .unit = "m", .doc = "fill box, high corner",
-     AT_SIM(fill.box_max_m)},
+     .doc = "beads to fill into beads.region, clear of each other and of every wall; "
+            "0 = from beads.bulk_volume_cm3",
+     AT_SIM(fill.count), GE(0)},
+    {.key = "beads.bulk_volume_cm3", .type = F_NUMBER, .unit = "cm3",
+     .doc = "bulk volume of the fill when beads.count is 0: round(V phi / V_bead) beads, phi = "
+            "beads.packing_fraction; 0 = no fill",
+     AT_SIM(fill.bulk_volume_m3), GE(0), .div = 1e6},
+    {.key = "beads.packing_fraction", .type = F_NUMBER, .unit = "-",
+     .doc = "packing fraction phi of beads.bulk_volume_cm3", AT_SIM(fill.packing_fraction),
+     GT(0), LE(0.74)},
+    {.key = "beads.region", .type = F_ENUM, .unit = "-",
+     .def_text = "mill when the mill is enabled, else box",
+     .doc = "where the fill goes: box = at random in the box below; mill = the lowest sites of "
+            "a jittered lattice in the mill's free volume",
+     AT_SIM(fill.region), CHOICES(region_names)},
+    {.key = "beads.box_min_m", .type = F_VEC3, .unit = "m",
+     .doc = "fill box, low corner (beads.region: box)", AT_SIM(fill.box_min_m)},
+    {.key = "beads.box_max_m", .type = F_VEC3, .unit = "m",
+     .doc = "fill box, high corner (beads.region: box)", AT_SIM(fill.box_max_m)},
     {.key = "beads.speed_m_s", .type = F_NUMBER, .unit = "m/s",
      .doc = "initial speed of filled beads, random directions", AT_SIM(fill.speed_m_s), GE(0)},
     {.key = "beads.list", .type = F_BEADS, .unit = "-", .def_text = "[] (none)",
@@ -242,19 +361,18 @@ static const field top_fields[] = {
 
 enum { N_TOP = COUNT(top_fields) };
 
-static const char *const model_names[] = {"hertz-mindlin", "linear"}; /* by bm_contact_model */
-
 /* ================================================================ errors */
 
-typedef struct ctx {
+struct ctx {
   bm_error *err;
   const char *name; /* the file in messages */
   bm_sim_def *sim;
   bm_output_def *out;
   bm_case *c;
   bm_sim_def defaults;
-  const entry *found[N_TOP]; /* the entry of each top key; NULL = absent */
-} ctx;
+  const entry *found[N_TOP];   /* the entry of each top key; NULL = absent */
+  const entry *section[N_TOP]; /* the entry of each section, at its first key's index */
+};
 
 /* "FILE:LINE: PATH: msg", or "--set PATH: msg" for an override. */
 static int vfail(ctx *x, bm_error_code code, loc at, const char *path, const char *fmt,
@@ -448,6 +566,19 @@ static size_t head_len(const char *path) {
 }
 
 static int is_section_field(const field *f) { return f->type >= F_MATERIALS; }
+
+static int is_list_field(const field *f) { return f->type == F_LIST || f->type == F_BEADS; }
+
+/* The names of an F_ENUM joined by sep ("box|mill"). */
+static void join_names(char *buf, size_t size, const field *f, const char *sep) {
+  size_t k = 0;
+  buf[0] = '\0';
+  for (int i = 0; i < f->n_names && k < size; ++i) {
+    int j = snprintf(buf + k, size - k, "%s%s", i ? sep : "", f->names[i]);
+    if (j < 0) break;
+    k += (size_t)j;
+  }
+}
 
 /* ================================================================ tree building */
 
@@ -738,7 +869,7 @@ static int apply_override(ctx *x, node **root, const char *arg) {
     if (!cur || cur->kind == N_NULL) {
       /* What is missing is made as the schema has it: a list for the item
        * lists, a mapping otherwise. */
-      int list = lf && (lf->type == F_PLANES || lf->type == F_BEADS);
+      int list = lf && is_list_field(lf);
       node_free(cur);
       *slot = cur = node_new(x, list ? N_SEQ : N_MAP, set);
       if (!cur) {
@@ -884,6 +1015,7 @@ static int unknown_material(ctx *x, loc at, const char *path, const char *name) 
 }
 
 static int read_special(ctx *x, const field *f, const entry *e);
+static void fmt_value(char *buf, size_t size, const field *f, const void *base);
 
 /* The one reader: the value of entry e, checked against field f, stored
  * where f says (item is the struct of a map or list item). */
@@ -953,14 +1085,17 @@ static int read_field(ctx *x, const field *f, const entry *e, const char *path, 
     memcpy(p, w, sizeof w);
     return 0;
   }
-  case F_MODEL:
-    for (int i = 0; s && i < COUNT(model_names); ++i)
-      if (strcmp(s, model_names[i]) == 0) {
-        *(bm_contact_model *)p = (bm_contact_model)i;
+  case F_ENUM: {
+    for (int i = 0; s && i < f->n_names; ++i)
+      if (strcmp(s, f->names[i]) == 0) {
+        *(int *)p = i;
         return 0;
       }
-    return fail(x, at, path, "expected one of: hertz-mindlin, linear (got %s%s%s)",
-                s ? "'" : "", s ? s : kind_name(v), s ? "'" : "");
+    char names[160];
+    join_names(names, sizeof names, f, ", ");
+    return fail(x, at, path, "expected one of: %s (got %s%s%s)", names, s ? "'" : "",
+                s ? s : kind_name(v), s ? "'" : "");
+  }
   case F_NAME:
   case F_MATERIAL:
     if (!s) return fail(x, at, path, "expected a name (got %s)", kind_name(v));
@@ -1047,8 +1182,11 @@ static int read_materials(ctx *x, const field *f, const entry *e) {
     loc none = {NULL, 0};
     return fail(x, none, f->key, "at least one material is required");
   }
-  /* "The first material" is the default of the keys that follow. */
-  snprintf(s->fill.material, BM_NAME_MAX, "%s", s->materials[0].name);
+  /* "The first material" is the default of the keys that name one. */
+  for (int i = 0; i < N_TOP; ++i)
+    if (top_fields[i].type == F_MATERIAL)
+      snprintf((char *)field_base(x, &top_fields[i], NULL) + top_fields[i].offset, BM_NAME_MAX,
+               "%s", s->materials[0].name);
   return 0;
 }
 
@@ -1104,31 +1242,45 @@ static int read_interactions(ctx *x, const field *f, const entry *e) {
   return 0;
 }
 
-static int read_planes(ctx *x, const field *f, const entry *e) {
+/* An F_LIST section: absent keeps the default items, empty or null means
+ * none; each item starts from f->proto and the first material. */
+static int read_list(ctx *x, const field *f, const entry *e) {
+  if (!e) return 0;
   const node *v = container(e);
-  bm_sim_def *s = x->sim;
-  if (!v) return 0;
-  if (v->kind != N_SEQ) return fail(x, e->at, f->key, "expected a list of planes");
-  if (v->n > BM_MAX_PLANES)
-    return fail(x, v->items[BM_MAX_PLANES].at, f->key, "too many planes (%d, at most %d)", v->n,
-                BM_MAX_PLANES);
-  for (int i = 0; i < v->n; ++i) {
+  char *array = (char *)x->sim + f->offset;
+  int *count = (int *)((char *)x->sim + f->count_offset);
+  if (v && v->kind != N_SEQ) return fail(x, e->at, f->key, "expected a list of %ss", f->noun);
+  int n = v ? v->n : 0;
+  if (n > f->max_items)
+    return fail(x, v->items[f->max_items].at, f->key, "too many %ss (%d, at most %d)", f->noun,
+                n, f->max_items);
+  for (int i = 0; i < n; ++i) {
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s.%d", f->key, i);
-    bm_plane_def p;
-    memset(&p, 0, sizeof p);
-    snprintf(p.material, sizeof p.material, "%s", s->materials[0].name);
-    if (read_item(x, f->items, f->n_items, &v->items[i], path, &p)) return -1;
-    for (int k = 0; k < i; ++k)
-      if (strcmp(s->planes[k].name, p.name) == 0) {
-        char sub[PATH_MAX_LEN + 8], w[32];
-        snprintf(sub, sizeof sub, "%s.name", path);
-        return fail(x, v->items[i].at, sub, "duplicate plane name '%s' (first at %s)", p.name,
-                    describe_loc(v->items[k].at, w, sizeof w));
-      }
-    s->planes[i] = p;
+    void *item = array + (size_t)i * f->item_size;
+    if (f->proto)
+      memcpy(item, f->proto, f->item_size);
+    else
+      memset(item, 0, f->item_size);
+    for (int k = 0; k < f->n_items; ++k)
+      if (f->items[k].type == F_MATERIAL)
+        snprintf((char *)item + f->items[k].offset, BM_NAME_MAX, "%s", x->sim->materials[0].name);
+    if (read_item(x, f->items, f->n_items, &v->items[i], path, item)) return -1;
   }
-  s->n_planes = v->n;
+  *count = n;
+  return f->check ? f->check(x, f, e) : 0;
+}
+
+static int check_plane_names(ctx *x, const field *f, const entry *e) {
+  const bm_sim_def *s = x->sim;
+  for (int i = 0; i < s->n_planes; ++i)
+    for (int k = 0; k < i; ++k)
+      if (strcmp(s->planes[k].name, s->planes[i].name) == 0) {
+        char sub[PATH_MAX_LEN], w[32];
+        snprintf(sub, sizeof sub, "%s.%d.name", f->key, i);
+        return fail(x, e->val->items[i].at, sub, "duplicate plane name '%s' (first at %s)",
+                    s->planes[i].name, describe_loc(e->val->items[k].at, w, sizeof w));
+      }
   return 0;
 }
 
@@ -1159,7 +1311,7 @@ static int read_special(ctx *x, const field *f, const entry *e) {
   switch (f->type) {
   case F_MATERIALS: return read_materials(x, f, e);
   case F_INTERACTIONS: return read_interactions(x, f, e);
-  case F_PLANES: return read_planes(x, f, e);
+  case F_LIST: return read_list(x, f, e);
   case F_BEADS: return read_beads(x, f, e);
   default: return fail(x, e->at, f->key, "internal: not a section");
   }
@@ -1167,15 +1319,137 @@ static int read_special(ctx *x, const field *f, const entry *e) {
 
 /* ================================================================ validation */
 
-static loc found_loc(const ctx *x, int i) {
-  loc none = {NULL, 0};
-  return x->found[i] ? x->found[i]->at : none;
-}
-
 static int top_index(const char *key) {
   const field *f = top_find_path(key);
   return f ? (int)(f - top_fields) : -1;
 }
+
+/* One side of a check across keys: a top key ("chamber.diameter_mm") or the
+ * key of list item i ("agitator.pin_rows.N.axial_mm"), with its stored value
+ * (numbers), its text in the file's units, and where the case gives it. */
+typedef struct operand {
+  double v;
+  char text[64];
+  char path[PATH_MAX_LEN + 48];
+  loc at;
+  int given; /* 0: a default, at no line */
+} operand;
+
+static void operand_get(const ctx *x, const char *key, int item, operand *o) {
+  const char *n = strstr(key, ".N.");
+  const field *f;
+  const void *base;
+  memset(o, 0, sizeof *o);
+  if (!n) {
+    int i = top_index(key);
+    assert(i >= 0);
+    f = &top_fields[i];
+    base = f->tgt == T_OUT ? (const void *)x->out : (const void *)x->sim;
+    snprintf(o->path, sizeof o->path, "%s", key);
+    if (x->found[i]) o->at = x->found[i]->at, o->given = 1;
+  } else {
+    char list[PATH_MAX_LEN];
+    snprintf(list, sizeof list, "%.*s", (int)(n - key), key);
+    int li = top_index(list);
+    assert(li >= 0 && top_fields[li].type == F_LIST);
+    const field *lf = &top_fields[li];
+    int k = 0;
+    while (k < lf->n_items && strcmp(lf->items[k].key, n + 3) != 0) ++k;
+    assert(k < lf->n_items);
+    f = &lf->items[k];
+    base = (const char *)x->sim + lf->offset + (size_t)item * lf->item_size;
+    snprintf(o->path, sizeof o->path, "%s.%d.%s", list, item, f->key);
+    const node *v = container(x->found[li]);
+    if (v && v->kind == N_SEQ && item < v->n) {
+      const node *it = v->items[item].val;
+      const entry *ke = it && it->kind == N_MAP ? map_find(it, f->key) : NULL;
+      o->at = ke ? ke->at : v->items[item].at;
+      o->given = 1;
+    }
+  }
+  o->v = f->type == F_NUMBER ? *(const double *)((const char *)base + f->offset) : 0;
+  fmt_value(o->text, sizeof o->text, f, base);
+}
+
+/* A failed check across keys: the message goes to the first of the n
+ * operands that the case gives, else to the first one (with no line). */
+static int blame(ctx *x, const operand *o, int n, const char *fmt, ...) {
+  const operand *b = &o[0];
+  for (int i = n - 1; i >= 0; --i)
+    if (o[i].given) b = &o[i];
+  va_list ap;
+  va_start(ap, fmt);
+  vfail(x, BM_ERR_CASE, b->at, b->path, fmt, ap);
+  va_end(ap);
+  return -1;
+}
+
+/* The entry of a section ("chamber") in the case, or NULL. */
+static const entry *section_entry(const ctx *x, const char *name) {
+  size_t n = strlen(name);
+  for (int i = 0; i < N_TOP; ++i)
+    if (strncmp(top_fields[i].key, name, n) == 0 && top_fields[i].key[n] == '.')
+      return x->section[i];
+  return NULL;
+}
+
+typedef enum relation { R_LT, R_LE, R_GT, R_GE } relation;
+static const char *const rel_ops[] = {"<", "<=", ">", ">="};
+static const char *const rel_fails[] = {">=", ">", "<=", "<"};
+
+/* a OP b (or OP b / 2), a key or every item's key of a list ("L.N.k"). */
+typedef struct relation_check {
+  const char *a;
+  relation op;
+  const char *b;
+  int halve;   /* compare with b / 2: a radius with a diameter */
+  int if_pins; /* only when there are pins */
+} relation_check;
+
+/* The mill's geometry, checked when the mill is enabled. Physics is left to
+ * the set-up. */
+static const relation_check mill_checks[] = {
+    {"agitator.shaft_diameter_mm", R_LT, "chamber.diameter_mm", 0, 0},
+    {"agitator.shaft_start_mm", R_LT, "agitator.shaft_end_mm", 0, 0},
+    {"agitator.shaft_end_mm", R_LE, "chamber.length_mm", 0, 0},
+    {"agitator.pin_reach_mm", R_GT, "agitator.shaft_diameter_mm", 1, 1},
+    {"agitator.pin_reach_mm", R_LT, "chamber.diameter_mm", 1, 1},
+    {"agitator.pin_rows.N.axial_mm", R_GE, "agitator.shaft_start_mm", 0, 0},
+    {"agitator.pin_rows.N.axial_mm", R_LE, "agitator.shaft_end_mm", 0, 0},
+    {"agitator.discs.N.axial_mm", R_GE, "agitator.shaft_start_mm", 0, 0},
+    {"agitator.discs.N.axial_mm", R_LE, "agitator.shaft_end_mm", 0, 0},
+    {"agitator.discs.N.diameter_mm", R_LT, "chamber.diameter_mm", 0, 0},
+};
+
+static int check_mill(ctx *x) {
+  for (int c = 0; c < COUNT(mill_checks); ++c) {
+    const relation_check *r = &mill_checks[c];
+    if (r->if_pins && x->sim->mill.n_pin_rows == 0) continue;
+    int n_items = 1;
+    const char *n = strstr(r->a, ".N.");
+    if (n) {
+      char list[PATH_MAX_LEN];
+      snprintf(list, sizeof list, "%.*s", (int)(n - r->a), r->a);
+      const field *lf = &top_fields[top_index(list)];
+      n_items = *(const int *)((const char *)x->sim + lf->count_offset);
+    }
+    for (int i = 0; i < n_items; ++i) {
+      operand o[2];
+      operand_get(x, r->a, i, &o[0]);
+      operand_get(x, r->b, 0, &o[1]);
+      double a = o[0].v, b = r->halve ? o[1].v / 2 : o[1].v;
+      int ok = r->op == R_LT ? a < b : r->op == R_LE ? a <= b : r->op == R_GT ? a > b : a >= b;
+      if (ok) continue;
+      const char *half = r->halve ? " / 2" : "";
+      return blame(x, o, 2, "%s must be %s %s%s%s (%s %s %s%s)", o[0].path, rel_ops[r->op], r->b,
+                   half, r->if_pins ? " when there are pins" : "", o[0].text, rel_fails[r->op],
+                   o[1].text, half);
+    }
+  }
+  return 0;
+}
+
+static int check_across(ctx *x);
 
 static int validate(ctx *x, const node *root) {
   if (!root || root->kind == N_NULL) root = &empty_map;
@@ -1221,6 +1495,7 @@ static int validate(ctx *x, const node *root) {
         if (first < 0) first = i;
         cands[nc++] = top_fields[i].key + sl + 1;
       }
+    x->section[first] = se;
     if (!sec) continue;
     if (sec->kind != N_MAP) {
       char hint[BM_MESSAGE_MAX / 2];
@@ -1252,28 +1527,59 @@ static int validate(ctx *x, const node *root) {
     }
   }
 
-  /* Pass 3: checks across keys. */
+  /* Pass 3: defaults that depend on other keys, and checks across keys. */
+  return check_across(x);
+}
+
+static int check_across(ctx *x) {
   bm_sim_def *s = x->sim;
-  if (s->fill.count > 0) {
+  const entry *chamber = section_entry(x, "chamber"), *agitator = section_entry(x, "agitator");
+  if (!x->found[top_index("chamber.enabled")]) s->mill.enabled = chamber || agitator;
+  if (!x->found[top_index("beads.region")])
+    s->fill.region = s->mill.enabled ? BM_FILL_MILL : BM_FILL_BOX;
+
+  operand o[4];
+  char w[32], w2[32];
+  if (s->fill.region == BM_FILL_MILL && !s->mill.enabled) {
+    operand_get(x, "beads.region", 0, &o[0]);
+    operand_get(x, "chamber.enabled", 0, &o[1]);
+    if (o[1].given)
+      return blame(x, o, 1, "mill needs the mill, but chamber.enabled is false (%s)",
+                   describe_loc(o[1].at, w, sizeof w));
+    return blame(x, o, 1,
+                 "mill needs the mill: a chamber or agitator section, or chamber.enabled: true");
+  }
+  if (s->fill.count > 0 && s->fill.bulk_volume_m3 > 0) {
+    operand_get(x, "beads.bulk_volume_cm3", 0, &o[0]);
+    operand_get(x, "beads.count", 0, &o[1]);
+    return blame(x, o, 2,
+                 "give one of beads.count and beads.bulk_volume_cm3, not both (beads.count: %s "
+                 "at %s, beads.bulk_volume_cm3: %s at %s)",
+                 o[1].text, describe_loc(o[1].at, w, sizeof w), o[0].text,
+                 describe_loc(o[0].at, w2, sizeof w2));
+  }
+  if (s->mill.enabled && check_mill(x)) return -1;
+  if ((s->fill.count > 0 || s->fill.bulk_volume_m3 > 0) && s->fill.region == BM_FILL_BOX) {
     static const char axis[] = "xyz";
     for (int k = 0; k < 3; ++k) {
       if (s->fill.box_min_m[k] < s->fill.box_max_m[k]) continue;
-      int imax = top_index("beads.box_max_m"), imin = top_index("beads.box_min_m"),
-          icount = top_index("beads.count");
-      int which = x->found[imax] ? imax : x->found[imin] ? imin : icount;
+      operand_get(x, "beads.box_max_m", 0, &o[0]);
+      operand_get(x, "beads.box_min_m", 0, &o[1]);
+      operand_get(x, "beads.count", 0, &o[2]);
+      operand_get(x, "beads.bulk_volume_cm3", 0, &o[3]);
       char lo[40], hi[40];
       fmt_double(lo, sizeof lo, s->fill.box_min_m[k]);
       fmt_double(hi, sizeof hi, s->fill.box_max_m[k]);
-      return fail(x, found_loc(x, which), top_fields[which].key,
-                  "beads.box_min_m must be < beads.box_max_m in every coordinate when "
-                  "beads.count > 0 (%c: %s >= %s)",
-                  axis[k], lo, hi);
+      return blame(x, o, 4,
+                   "beads.box_min_m must be < beads.box_max_m in every coordinate when beads "
+                   "fill the box (%c: %s >= %s)",
+                   axis[k], lo, hi);
     }
   }
-  bm_output_def *o = x->out;
-  if (o->interval_s == 0) o->interval_s = s->duration_s / 100;
-  if (o->trajectory_interval_s == 0) o->trajectory_interval_s = o->interval_s;
-  s->record_contacts = o->contacts ? 1 : 0;
+  bm_output_def *out = x->out;
+  if (out->interval_s == 0) out->interval_s = s->duration_s / 100;
+  if (out->trajectory_interval_s == 0) out->trajectory_interval_s = out->interval_s;
+  s->record_contacts = out->contacts ? 1 : 0;
   return 0;
 }
 
@@ -1431,9 +1737,9 @@ static void fmt_value(char *buf, size_t size, const field *f, const void *base) 
     snprintf(buf, size, "[%s, %s, %s]", a, b, c);
     break;
   }
-  case F_MODEL: {
-    int m = (int)*(const bm_contact_model *)p;
-    snprintf(buf, size, "%s", m >= 0 && m < COUNT(model_names) ? model_names[m] : "?");
+  case F_ENUM: {
+    int m = *(const int *)p;
+    snprintf(buf, size, "%s", m >= 0 && m < f->n_names ? f->names[m] : "?");
     break;
   }
   case F_NAME:
@@ -1485,11 +1791,14 @@ static void write_special(FILE *fp, const field *f, const bm_case *c) {
       write_items_block(fp, 4, "", f->items, f->n_items, &s->interactions[i]);
     }
     break;
-  case F_PLANES:
-    fprintf(fp, "  planes:%s   # %s\n", s->n_planes ? "" : " []", f->doc);
-    for (int i = 0; i < s->n_planes; ++i)
-      write_items_block(fp, 4, "- ", f->items, f->n_items, &s->planes[i]);
+  case F_LIST: {
+    int n = *(const int *)((const char *)s + f->count_offset);
+    const char *array = (const char *)s + f->offset;
+    fprintf(fp, "  %s:%s   # %s\n", f->key + head_len(f->key) + 1, n ? "" : " []", f->doc);
+    for (int i = 0; i < n; ++i)
+      write_items_block(fp, 4, "- ", f->items, f->n_items, array + (size_t)i * f->item_size);
     break;
+  }
   case F_BEADS:
     /* One flow mapping per bead: a list can hold many thousands. */
     fprintf(fp, "  list:%s   # %s; keys:", s->n_beads ? "" : " []", f->doc);
@@ -1629,18 +1938,24 @@ static const char help_intro[] =
     "\n"
     "  --set run.dt_s=2e-6   --set contact.model=linear   --set run.gravity_m_s2=[0,0,0]\n"
     "  --set walls.planes.0.normal=[0,0,1]   --set beads.list.1.velocity_m_s=[1,0,0]\n"
+    "  --set agitator.speed_rpm=1800   --set beads.diameter_mm=1.5   --set agitator.pin_rows=[]\n"
+    "\n"
+    "The mill (a chamber with an agitator of shaft, pins and discs) is there when\n"
+    "the case has a chamber or an agitator section, or chamber.enabled: true; its\n"
+    "defaults are the seed's NETZSCH MiniZeta. Its beads fill it by bulk volume:\n"
+    "beads.bulk_volume_cm3 with beads.packing_fraction. See examples/minizeta.yaml.\n"
     "\n"
     "Every run writes config.yaml: the effective configuration, every key with\n"
     "its value, which loads back to the same run.\n";
 
-static const char *type_name(const field *f) {
+static const char *type_name(const field *f, char *buf, size_t size) {
   switch (f->type) {
   case F_NUMBER: return "number";
   case F_INT:
   case F_SEED: return "integer";
   case F_BOOL: return "true/false";
   case F_VEC3: return "3 numbers";
-  case F_MODEL: return "hertz-mindlin|linear";
+  case F_ENUM: join_names(buf, size, f, "|"); return buf;
   case F_NAME: return "text";
   case F_MATERIAL: return "material name";
   case F_MATERIALS:
@@ -1650,7 +1965,7 @@ static const char *type_name(const field *f) {
 }
 
 static void help_key(FILE *out, const char *path, const field *f, const void *defaults) {
-  char def[256], range[96];
+  char def[256], range[96], type[160];
   if (f->def_text)
     snprintf(def, sizeof def, "%s", f->def_text);
   else if (defaults)
@@ -1660,7 +1975,7 @@ static void help_key(FILE *out, const char *path, const field *f, const void *de
   fmt_bound(range, sizeof range, f);
   if (f->type == F_INT && f->lo_kind && f->hi_kind)
     snprintf(range, sizeof range, "%g..%g", f->lo, f->hi);
-  fprintf(out, "  %s  (%s%s%s)", path, type_name(f), strcmp(f->unit, "-") ? ", " : "",
+  fprintf(out, "  %s  (%s%s%s)", path, type_name(f, type, sizeof type), strcmp(f->unit, "-") ? ", " : "",
           strcmp(f->unit, "-") ? f->unit : "");
   if (def[0]) fprintf(out, "  %s%s", strcmp(def, "required") ? "default " : "", def);
   if (range[0]) fprintf(out, "  range %s", range);
@@ -1687,6 +2002,7 @@ void bm_case_print_help(FILE *out) {
     const char *item = "N";
     if (f->type == F_MATERIALS) item_defaults = &d.materials[0], item = "NAME";
     if (f->type == F_INTERACTIONS) item_defaults = &d.default_interaction, item = "default|A-B";
+    if (f->type == F_LIST) item_defaults = f->proto;
     for (int k = 0; k < f->n_items; ++k) {
       char path[PATH_MAX_LEN];
       snprintf(path, sizeof path, "%s.%s.%s", f->key, item, f->items[k].key);

@@ -13,7 +13,7 @@
 #include "error.h"
 #include "sim.h"
 
-static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '2'};
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '3'};
 static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
 static const uint32_t byte_order = 0x01020304u;
 
@@ -26,6 +26,7 @@ typedef struct ckpt_header {
   int64_t step;
   int64_t n_bead_contacts, n_wall_contacts;
   int64_t rebuilds; /* decides when beads are next sorted */
+  double agitator_angle;
 } ckpt_header;
 
 typedef struct ckpt_contact {
@@ -76,6 +77,7 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   h.n_bead_contacts = count_touching(&s->pairs[s->cur]);
   h.n_wall_contacts = count_touching(&s->wpairs[s->cur]);
   h.rebuilds = s->profile.rebuilds;
+  h.agitator_angle = s->agitator_angle;
   int bad = fwrite(&h, sizeof h, 1, f) != 1;
   /* x_build too: the next rebuilds then come at the same steps */
   const double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
@@ -174,6 +176,9 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
     s->time_base = h.time;
     s->step_base = h.step;
   }
+  s->agitator_angle = h.agitator_angle;
+  s->agitator_omega = bm_sim_agitator_speed_at(s, s->time);
+  bm_sim_update_walls(s);
   /* lists for the saved order and x_build, as they were */
   s->no_sort = 1;
   s->profile.rebuilds = h.rebuilds;

@@ -43,6 +43,7 @@ void bm_contact_beads(bm_sim *s) {
   const int n = b->n, track = s->track;
   const double frac = s->def.max_overlap_fraction;
   const double gx = s->gravity[0], gy = s->gravity[1], gz = s->gravity[2];
+  const double damp = s->settle_damping;
   int worst = INT_MAX;
 #pragma omp parallel num_threads(s->threads)
   {
@@ -52,6 +53,11 @@ void bm_contact_beads(bm_sim *s) {
       const double *xi = &b->x[3 * i];
       const double ri = b->radius[i], mi = 1.0 / b->inv_mass[i];
       double fi[3] = {mi * gx, mi * gy, mi * gz}, ti[3] = {0.0, 0.0, 0.0};
+      if (damp > 0.0) /* settling only: a viscous drag that takes the energy out quickly */
+        for (int k = 0; k < 3; ++k) {
+          fi[k] -= damp * mi * b->v[3 * i + k];
+          ti[k] -= damp * b->w[3 * i + k] / b->inv_inertia[i];
+        }
       for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
         const int j = l->other[p];
         const double *xj = &b->x[3 * j];

@@ -110,3 +110,86 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
   }
   return BM_OK;
 }
+
+int bm_fill_count(const bm_fill_def *fill) {
+  if (fill->count > 0) return fill->count;
+  if (!(fill->bulk_volume_m3 > 0.0) || !(fill->diameter_m > 0.0)) return 0;
+  const double r = 0.5 * fill->diameter_m;
+  const double v_bead = 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+  return (int)floor(fill->bulk_volume_m3 * fill->packing_fraction / v_bead + 0.5);
+}
+
+typedef struct site {
+  double x[3];
+  double height; /* along -gravity */
+  int64_t order; /* generation order: the tie-break */
+} site;
+
+static int site_order(const void *pa, const void *pb) {
+  const site *a = pa, *b = pb;
+  if (a->height != b->height) return a->height < b->height ? -1 : 1;
+  return a->order < b->order ? -1 : (a->order > b->order);
+}
+
+bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, double density,
+                           const bm_wall *walls, int n_walls, const bm_frame *frame,
+                           const bm_mill_def *mill, const double gravity[3], bm_rng *rng,
+                           bm_error *err) {
+  const int count = bm_fill_count(fill);
+  if (count <= 0) return BM_OK;
+  const double d = fill->diameter_m, r = 0.5 * d;
+  /* nearly touching: a dense start leaves little to fall, so settling is short */
+  const double nn = 1.02 * d, cube = nn * sqrt(2.0), jitter = 0.25 * (nn - d), clear = r + 0.02 * d;
+  const double rc = 0.5 * mill->chamber_diameter_m, len = mill->chamber_length_m;
+  const double basis[4][3] = {{0, 0, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}, {0.5, 0.5, 0}};
+  const int nt = (int)(len / cube) + 2, np = (int)(2.0 * rc / cube) + 2;
+  const int64_t max_sites = 4LL * nt * np * np;
+  site *sites = malloc(sizeof *sites * (size_t)max_sites);
+  if (!sites) return bm_error_set(err, BM_ERR_MEMORY, "out of memory filling the mill");
+  double down[3], gl = sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] + gravity[2] * gravity[2]);
+  for (int k = 0; k < 3; ++k) down[k] = gl > 0.0 ? gravity[k] / gl : (k == 2 ? -1.0 : 0.0);
+  int64_t n_sites = 0, generated = 0;
+  for (int it = 0; it < nt; ++it)
+    for (int ip = 0; ip < np; ++ip)
+      for (int iq = 0; iq < np; ++iq)
+        for (int bsi = 0; bsi < 4; ++bsi) {
+          const double t = (it + basis[bsi][0]) * cube + 0.5 * d;
+          const double p = -rc + (ip + basis[bsi][1]) * cube + 0.5 * d;
+          const double q = -rc + (iq + basis[bsi][2]) * cube + 0.5 * d;
+          site *s = &sites[n_sites];
+          for (int k = 0; k < 3; ++k)
+            s->x[k] = frame->origin[k] + t * frame->axis[k] + p * frame->e1[k] + q * frame->e2[k] +
+                      jitter * (2.0 * bm_rng_uniform(rng) - 1.0);
+          s->order = generated++;
+          int ok = 1;
+          for (int w = 0; w < n_walls && ok; ++w) {
+            double nrm[3];
+            if (bm_wall_distance(&walls[w], s->x, nrm) < clear) ok = 0;
+          }
+          if (!ok) continue;
+          s->height = -(down[0] * s->x[0] + down[1] * s->x[1] + down[2] * s->x[2]);
+          ++n_sites;
+        }
+  if (n_sites < count) {
+    free(sites);
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "beads.bulk_volume_cm3/beads.count: %d beads of %g mm do not fit the "
+                        "mill's free volume (room for %lld on the filling lattice)",
+                        count, 1e3 * d, (long long)n_sites);
+  }
+  qsort(sites, (size_t)n_sites, sizeof *sites, site_order);
+  if (bm_beads_reserve(b, b->n + count)) {
+    free(sites);
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory placing %d beads", count);
+  }
+  for (int i = 0; i < count; ++i) {
+    double v[3] = {0, 0, 0}, w0[3] = {0, 0, 0};
+    if (fill->speed_m_s > 0.0) {
+      bm_rng_unit_vector(rng, v);
+      for (int k = 0; k < 3; ++k) v[k] *= fill->speed_m_s;
+    }
+    bm_beads_add(b, sites[i].x, v, w0, r, density, material);
+  }
+  free(sites);
+  return BM_OK;
+}

@@ -13,4 +13,17 @@
 bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, double density,
                           const bm_wall *walls, int n_walls, bm_rng *rng, bm_error *err);
 
+/* Fill the mill's free volume: the sites of a face-centred cubic lattice
+ * (nearest-neighbour distance 1.02 d, each site jittered by up to 0.005 d) that
+ * are clear of every wall, lowest first along gravity, count of them (from
+ * fill->count or the bulk volume). BM_ERR_SETUP naming the key when they do
+ * not fit. *count_out: the beads placed. */
+bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, double density,
+                           const bm_wall *walls, int n_walls, const bm_frame *frame,
+                           const bm_mill_def *mill, const double gravity[3], bm_rng *rng,
+                           bm_error *err);
+
+/* Beads of fill: fill->count, or round(V_bulk phi / V_bead). */
+int bm_fill_count(const bm_fill_def *fill);
+
 #endif

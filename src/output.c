@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "beadmill/geometry.h"
 #include "error.h"
 
 int bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
@@ -85,6 +86,18 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   key_num(f, "requested_time_s", info->requested_s);
   key_int(f, "threads", bm_sim_threads(s));
   key_int(f, "lost_beads", bm_sim_lost_beads(s));
+  const bm_mill_def *mill = &bm_sim_definition(s)->mill;
+  if (mill->enabled) {
+    key_num(f, "free_volume_cm3", 1e6 * bm_mill_free_volume(mill));
+    key_num(f, "agitator_speed_rpm", mill->speed_rpm);
+    key_num(f, "agitator_angle_rad", bm_sim_agitator_angle(s));
+  }
+  if (info->bed_path) {
+    key_str(f, "settled_bed", info->bed_path);
+    key_int(f, "settled_bed_reused", info->bed_reused);
+    key_num(f, "settle_time_s", info->settle_s);
+    key_num(f, "settle_wall_time_s", info->settle_wall_s);
+  }
   key_num(f, "impact_speed_m_s", ts.impact_speed_m_s);
   key_num(f, "contact_time_s", ts.contact_time_s);
   key_num(f, "steps_per_contact", ts.steps_per_contact);

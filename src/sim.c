@@ -130,6 +130,8 @@ static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
 
 static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
   s->n_walls = s->def.n_planes;
+  if (s->def.n_planes > BM_MAX_PLANES)
+    return bm_error_set(err, BM_ERR_CASE, "walls.planes: at most %d planes", BM_MAX_PLANES);
   for (int w = 0; w < s->def.n_planes; ++w) {
     const bm_plane_def *pd = &s->def.planes[w];
     bm_wall *wall = &s->walls[w];
@@ -147,7 +149,30 @@ static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
     wall->material = material_index(s, pd->material, what, err);
     if (wall->material < 0) return BM_ERR_CASE;
   }
+  const bm_mill_def *m = &s->def.mill;
+  if (m->enabled) {
+    int cm = material_index(s, m->chamber_material, "chamber.material", err);
+    if (cm < 0) return BM_ERR_CASE;
+    int am = material_index(s, m->agitator_material, "agitator.material", err);
+    if (am < 0) return BM_ERR_CASE;
+    bm_error_code rc = bm_walls_add_mill(m, cm, am, s->walls, &s->n_walls, &s->frame, err);
+    if (rc) return rc;
+  }
+  for (int w = 0; w < s->n_walls; ++w)
+    for (int k = 0; k < 3; ++k) s->wall_axis[w][k] = s->walls[w].normal[k];
   return BM_OK;
+}
+
+double bm_sim_agitator_speed_at(const bm_sim *s, double t) {
+  const bm_mill_def *m = &s->def.mill;
+  if (!m->enabled || s->agitator_hold) return 0.0;
+  const double full = m->speed_rpm * 2.0 * BM_PI / 60.0;
+  return m->ramp_s > 0.0 && t < m->ramp_s ? full * t / m->ramp_s : full;
+}
+
+void bm_sim_update_walls(bm_sim *s) {
+  for (int w = 0; w < s->n_walls; ++w)
+    if (s->walls[w].swept) bm_wall_pin_axis(&s->walls[w], &s->frame, s->agitator_angle, s->wall_axis[w]);
 }
 
 static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err) {
@@ -163,15 +188,24 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
                      0.5 * bd->diameter_m, s->mat.def[m].density_kg_m3, m) < 0)
       return bm_error_set(err, BM_ERR_MEMORY, "out of memory adding beads");
   }
-  if (def->fill.count > 0) {
+  if (bm_fill_count(&def->fill) > 0) {
     int m = material_index(s, def->fill.material, "beads.material", err);
     if (m < 0) return BM_ERR_CASE;
     if (!(def->fill.diameter_m > 0.0))
       return bm_error_set(err, BM_ERR_CASE, "beads.diameter_mm: must be > 0");
     bm_rng rng;
     bm_rng_seed(&rng, def->seed);
-    bm_error_code rc = bm_fill_box(&s->beads, &def->fill, m, s->mat.def[m].density_kg_m3,
-                                   s->walls, s->n_walls, &rng, err);
+    bm_error_code rc;
+    if (def->fill.region == BM_FILL_MILL) {
+      if (!def->mill.enabled)
+        return bm_error_set(err, BM_ERR_CASE, "beads.region: 'mill' needs a mill (chamber section)");
+      rc = bm_fill_mill(&s->beads, &def->fill, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls,
+                        &s->frame, &def->mill, s->gravity, &rng, err);
+    } else {
+      bm_fill_def box = def->fill;
+      box.count = bm_fill_count(&def->fill);
+      rc = bm_fill_box(&s->beads, &box, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls, &rng, err);
+    }
     if (rc) return rc;
   }
   return BM_OK;
@@ -208,7 +242,7 @@ int bm_sim_rebuild(bm_sim *s) {
     return -1;
   if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs[next], s->track,
                               s->threads) ||
-      bm_walls_build_candidates(s->walls, s->n_walls, &s->beads, s->skin, old_w, &s->wpairs[next],
+      bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w, &s->wpairs[next],
                                 s->track, s->threads))
     return -1;
   s->cur = next;
@@ -310,6 +344,7 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
   bm_sim *s = bm_sim_new_empty(def, err);
   if (!s) return NULL;
   bm_error_code rc = setup_beads(s, def, err);
+  s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
   if (!rc) rc = bm_sim_finish_setup(s, err);
   if (!rc) {
     bm_sim_compute_forces(s);
@@ -387,8 +422,16 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the neighbour list");
       break;
     }
+    /* the agitator turns with the speed of mid-step, then stands at the new
+     * time's speed for the forces */
+    const double t_old = s->time;
     s->step++;
     s->time = s->time_base + (double)(s->step - s->step_base) * s->dt;
+    if (s->def.mill.enabled) {
+      s->agitator_angle += s->dt * bm_sim_agitator_speed_at(s, 0.5 * (t_old + s->time));
+      s->agitator_omega = bm_sim_agitator_speed_at(s, s->time);
+      bm_sim_update_walls(s);
+    }
     bm_sim_compute_forces(s);
     t0 = omp_get_wtime();
     int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads);
@@ -403,6 +446,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
 
 void bm_sim_interrupt(bm_sim *s) { s->interrupt = 1; }
 bm_status bm_sim_status(const bm_sim *s) { return s->status; }
+const bm_sim_def *bm_sim_definition(const bm_sim *s) { return &s->def; }
 const char *bm_sim_status_detail(const bm_sim *s) { return s->detail; }
 double bm_sim_time(const bm_sim *s) { return s->time; }
 int64_t bm_sim_steps(const bm_sim *s) { return s->step; }
@@ -455,7 +499,7 @@ bm_energy bm_sim_energy(const bm_sim *s) {
     for (int32_t p = wl->start[i]; p < wl->start[i + 1]; ++p) {
       double nrm[3];
       const bm_wall *w = &s->walls[wl->other[p]];
-      double delta = b->radius[i] - bm_wall_distance(w, &b->x[3 * i], nrm);
+      double delta = b->radius[i] - bm_wall_distance_at(w, s->wall_axis[wl->other[p]], &b->x[3 * i], nrm);
       if (delta <= 0.0) continue;
       e.elastic += bm_contact_elastic_energy(&s->law, &s->mat.pair[b->material[i]][w->material],
                                              b->radius[i], 1.0 / b->inv_mass[i], delta);
@@ -468,7 +512,7 @@ int bm_sim_lost_beads(const bm_sim *s) {
   for (int i = 0; i < s->beads.n; ++i)
     for (int w = 0; w < s->n_walls; ++w) {
       double nrm[3];
-      if (bm_wall_distance(&s->walls[w], &s->beads.x[3 * i], nrm) < 0.0) {
+      if (bm_wall_distance_at(&s->walls[w], s->wall_axis[w], &s->beads.x[3 * i], nrm) < 0.0) {
         ++lost;
         break;
       }
@@ -490,4 +534,115 @@ const bm_contact_record *bm_sim_take_contact_records(bm_sim *s, size_t *count) {
   *count = s->events.done.n;
   s->events.done.n = 0;
   return s->events.done.r;
+}
+
+double bm_sim_agitator_angle(const bm_sim *s) { return s->agitator_angle; }
+double bm_sim_agitator_omega(const bm_sim *s) { return s->agitator_omega; }
+
+static void bead_speeds(const bm_sim *s, double *vmax, double *vmean) {
+  double mx = 0.0, sum = 0.0;
+  for (int i = 0; i < s->beads.n; ++i) {
+    double v = bead_speed(&s->beads.v[3 * i]);
+    sum += v;
+    if (v > mx) mx = v;
+  }
+  *vmax = mx;
+  *vmean = s->beads.n ? sum / s->beads.n : 0.0;
+}
+
+/* A step change keeps the clock: the time runs on from now. */
+static void set_dt(bm_sim *s, double dt) {
+  s->time_base = s->time;
+  s->step_base = s->step;
+  s->dt = s->law.dt = dt;
+}
+
+/* The stiff pair table with moduli times f, and the longest accurate step
+ * for it: 15 steps per contact at 0.3 m/s (the speeds of settling), between
+ * one and ten run steps. The restitution is kept. */
+static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, double dt_run) {
+  s->mat = *stiff;
+  for (int i = 0; i < s->mat.n; ++i)
+    for (int j = 0; j < s->mat.n; ++j) {
+      bm_pair_props *pp = &s->mat.pair[i][j];
+      pp->y_star *= f;
+      pp->g_star *= f;
+      pp->gn_scale *= sqrt(f);
+      pp->gt_scale *= sqrt(f);
+    }
+  double dt = 10.0 * dt_run;
+  for (int m = 0; m < s->mat.n; ++m) {
+    double rmin = INFINITY, mass = 0.0;
+    for (int i = 0; i < s->beads.n; ++i)
+      if (s->beads.material[i] == m && s->beads.radius[i] < rmin) {
+        rmin = s->beads.radius[i];
+        mass = 1.0 / s->beads.inv_mass[i];
+      }
+    if (!isfinite(rmin)) continue;
+    double tc = bm_contact_duration(&s->law, &s->mat.pair[m][m], 0.5 * rmin, 0.5 * mass, 0.3);
+    for (int w = 0; w < s->n_walls; ++w) {
+      double tw = bm_contact_duration(&s->law, &s->mat.pair[m][s->walls[w].material], rmin, mass, 0.3);
+      if (tw < tc) tc = tw;
+    }
+    if (tc / 15.0 < dt) dt = tc / 15.0;
+  }
+  set_dt(s, dt < dt_run ? dt_run : dt);
+}
+
+bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s,
+                            bm_settle_report *rep, bm_error *err) {
+  const int64_t chunk = 1000;
+  const double dt_run = s->dt;
+  /* Settle soft: the moduli divided by 100 make contacts last 100^0.4 = 6.3
+   * times longer, so the step can be that much longer (15 steps per contact
+   * at 0.3 m/s, the speeds of settling, at most 10 run steps); the
+   * restitution is kept. Overlaps are 100^(2/3) = 22 times the stiff ones,
+   * still below 0.1% of a diameter under a bed's weight; the moduli then come
+   * back in steps (below). A viscous drag of rate 100/s takes the energy out. */
+  const bm_materials stiff = s->mat;
+  soften_contacts(s, &stiff, 0.01, dt_run);
+  const double settle_dt = s->dt;
+  s->agitator_hold = 1;
+  s->agitator_omega = 0.0;
+  s->settle_damping = 100.0;
+  /* Still: the mean bead speed below still_speed at every check of the last
+   * 5 ms, after at least 10 ms (a bed that has to compact is faster than
+   * that within half a millisecond of free fall). */
+  const double t_min = 10e-3, hold_s = 5e-3;
+  double vmax = 0.0, vmean = 0.0, still_since = -1.0;
+  int still = 0;
+  while (!still && s->time < max_time_s && s->status == BM_STATUS_RUNNING) {
+    bm_sim_step(s, chunk);
+    bead_speeds(s, &vmax, &vmean);
+    if (vmean >= still_speed_m_s) still_since = -1.0;
+    else if (still_since < 0.0) still_since = s->time;
+    still = still_since >= 0.0 && s->time - still_since >= hold_s && s->time >= t_min;
+  }
+  /* back to the true moduli by steps of sqrt(10), so the overlaps shrink
+   * gently and the drag takes what they release */
+  for (double f = 0.0316; f < 1.5 && s->status == BM_STATUS_RUNNING; f *= 3.1623) {
+    soften_contacts(s, &stiff, f < 1.0 ? f : 1.0, dt_run);
+    bm_sim_step(s, chunk);
+  }
+  s->mat = stiff;
+  set_dt(s, dt_run);
+  bead_speeds(s, &vmax, &vmean);
+  if (rep) *rep = (bm_settle_report){s->time, s->step, vmax, vmean, settle_dt};
+  s->agitator_hold = 0;
+  s->settle_damping = 0.0;
+  if (s->status != BM_STATUS_RUNNING)
+    return bm_error_set(err, BM_ERR_SETUP, "settling the beads stopped: %s: %s",
+                        bm_status_name(s->status), s->detail);
+  if (!still)
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "the beads did not settle in %g s: their mean speed is still %.3g m/s "
+                        "(the fastest %.3g m/s; still means a mean below %g m/s)",
+                        max_time_s, vmean, vmax, still_speed_m_s);
+  /* a fresh start from the settled bed */
+  s->time = s->time_base = 0.0;
+  s->step = s->step_base = 0;
+  s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
+  s->events.done.n = 0;
+  s->events.finished_bead_bead = s->events.finished_bead_wall = 0;
+  return BM_OK;
 }

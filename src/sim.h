@@ -18,8 +18,14 @@ struct bm_sim {
   bm_beads beads;
   bm_materials mat;
   bm_contact_law law;
-  bm_wall walls[BM_MAX_PLANES];
+  bm_wall walls[BM_MAX_WALLS];
   int n_walls;
+  bm_frame frame;              /* the mill's axis frame (when there is a mill) */
+  double wall_axis[BM_MAX_WALLS][3]; /* current axis of each wall (pins turn) */
+  double agitator_angle;       /* rad, right-handed about frame.axis */
+  double agitator_omega;       /* rad/s, now */
+  int agitator_hold;           /* 1: held at rest (settling) */
+  double settle_damping;       /* 1/s: a drag -m v rate on every bead while settling, else 0 */
 
   bm_cells cells;
   bm_pairlist pairs[2];  /* bead-bead, double-buffered across rebuilds */
@@ -56,6 +62,10 @@ struct bm_sim {
  * definition's parts (no beads), then skin, time-step check and lists. */
 bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err);
 bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err);
+
+/* Agitator speed at time t (ramp), and the pins' axes at the current angle. */
+double bm_sim_agitator_speed_at(const bm_sim *s, double t);
+void bm_sim_update_walls(bm_sim *s);
 
 /* Compute all forces for the current positions and velocities. */
 void bm_sim_compute_forces(bm_sim *s);

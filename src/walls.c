@@ -2,13 +2,97 @@
 #include "walls.h"
 
 #include <limits.h>
+#include <stdio.h>
 #include <omp.h>
 
+#include "beadmill/geometry.h"
+#include "error.h"
 #include "sim.h"
 
-int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_beads *b,
-                              double skin, const bm_pairlist *old, bm_pairlist *out,
-                              int track, int threads) {
+int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double x[3], double reach) {
+  double nrm[3];
+  if (!w->swept) return bm_wall_distance(w, x, nrm) < reach;
+  /* a pin sweeps the ring |axial - a| < pin radius, radius from the axis < tip */
+  const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
+  const double t = bm_dot(d, f->axis);
+  const double a = bm_dot((const double[3]){w->point[0] - f->origin[0], w->point[1] - f->origin[1],
+                                            w->point[2] - f->origin[2]},
+                          f->axis);
+  const double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
+  return fabs(t - a) < w->radius + reach && bm_norm(rv) < w->t1 + reach;
+}
+
+/* The one definition of the mill's frame is bm_mill_frame (geometry), so that
+ * walls, fill and exported surfaces agree. */
+static void frame_init(const bm_mill_def *m, bm_frame *f) {
+  for (int k = 0; k < 3; ++k) f->origin[k] = m->origin_m[k];
+  bm_mill_frame(m, f->axis, f->e1, f->e2);
+}
+
+static bm_wall *new_wall(bm_wall *walls, int *n, bm_wall_kind kind, bm_wall_part part, int index,
+                         const char *name, int material) {
+  bm_wall *w = &walls[(*n)++];
+  *w = (bm_wall){.kind = kind, .part = part, .index = index, .material = material};
+  snprintf(w->name, BM_NAME_MAX, "%s", name);
+  return w;
+}
+
+bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int agitator_material,
+                                bm_wall *walls, int *n, bm_frame *f, bm_error *err) {
+  int pins = 0;
+  for (int r = 0; r < m->n_pin_rows; ++r) pins += m->pin_rows[r].count;
+  if (*n + 4 + pins + m->n_discs > BM_MAX_WALLS)
+    return bm_error_set(err, BM_ERR_CASE, "agitator.pin_rows: more than %d wall parts in all",
+                        BM_MAX_WALLS);
+  if (bm_mill_check(m, err)) return BM_ERR_SETUP;
+  frame_init(m, f);
+  const double rc = 0.5 * m->chamber_diameter_m, rs = 0.5 * m->shaft_diameter_m;
+  bm_wall *w = new_wall(walls, n, BM_WALL_CYLINDER_INSIDE, BM_PART_CHAMBER, 0, "chamber", chamber_material);
+  for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+  w->radius = rc;
+  w = new_wall(walls, n, BM_WALL_PLANE, BM_PART_FRONT_LID, 0, "front_lid", chamber_material);
+  for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+  w = new_wall(walls, n, BM_WALL_PLANE, BM_PART_BACK_LID, 0, "back_lid", chamber_material);
+  for (int k = 0; k < 3; ++k) {
+    w->point[k] = f->origin[k] + m->chamber_length_m * f->axis[k];
+    w->normal[k] = -f->axis[k];
+  }
+  w = new_wall(walls, n, BM_WALL_SOLID_CYLINDER, BM_PART_SHAFT, 0, "shaft", agitator_material);
+  for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+  w->radius = rs;
+  w->t0 = m->shaft_start_m;
+  w->t1 = m->shaft_end_m;
+  w->rotating = 1;
+  int k_pin = 0;
+  for (int r = 0; r < m->n_pin_rows; ++r)
+    for (int j = 0; j < m->pin_rows[r].count; ++j) {
+      char name[BM_NAME_MAX];
+      snprintf(name, sizeof name, "pin%d", k_pin + 1);
+      w = new_wall(walls, n, BM_WALL_SOLID_CYLINDER, BM_PART_PIN, k_pin++, name, agitator_material);
+      for (int k = 0; k < 3; ++k) w->point[k] = f->origin[k] + m->pin_rows[r].axial_m * f->axis[k];
+      w->phi = (m->pin_rows[r].angle_deg + 360.0 * j / m->pin_rows[r].count) * BM_PI / 180.0;
+      bm_wall_pin_axis(w, f, 0.0, w->normal);
+      w->radius = 0.5 * m->pin_diameter_m;
+      w->t0 = 0.0; /* from the axis: the part inside the shaft is never reached */
+      w->t1 = m->pin_reach_m;
+      w->rotating = w->swept = 1;
+    }
+  for (int d = 0; d < m->n_discs; ++d) {
+    char name[BM_NAME_MAX];
+    snprintf(name, sizeof name, "disc%d", d + 1);
+    w = new_wall(walls, n, BM_WALL_SOLID_CYLINDER, BM_PART_DISC, d, name, agitator_material);
+    for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+    w->radius = 0.5 * m->discs[d].diameter_m;
+    w->t0 = m->discs[d].axial_m - 0.5 * m->discs[d].thickness_m;
+    w->t1 = m->discs[d].axial_m + 0.5 * m->discs[d].thickness_m;
+    w->rotating = 1;
+  }
+  return BM_OK;
+}
+
+int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame *frame,
+                              const bm_beads *b, double skin, const bm_pairlist *old,
+                              bm_pairlist *out, int track, int threads) {
   const int n = b->n;
   if (bm_pairlist_reserve(out, n, 0, 0, track)) return -1;
   int32_t *start = out->start;
@@ -16,21 +100,19 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_beads 
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i) {
     int32_t c = 0;
-    double nrm[3];
     for (int w = 0; w < n_walls; ++w)
-      if (bm_wall_distance(&walls[w], &b->x[3 * i], nrm) < b->radius[i] + skin) ++c;
+      c += bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin);
     start[i + 1] = c;
   }
   for (int i = 0; i < n; ++i) start[i + 1] += start[i];
   if (bm_pairlist_reserve(out, n, start[n], 0, track)) return -1;
+  start = out->start;
   out->n = start[n];
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i) {
     int32_t q = start[i];
-    double nrm[3];
     for (int w = 0; w < n_walls; ++w)
-      if (bm_wall_distance(&walls[w], &b->x[3 * i], nrm) < b->radius[i] + skin)
-        out->other[q++] = w;
+      if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) out->other[q++] = w;
   }
   bm_pairlist_carry(old, out, threads);
   return 0;
@@ -42,6 +124,7 @@ void bm_walls_forces(bm_sim *s) {
   const int n = b->n, track = s->track;
   const double frac = s->def.max_overlap_fraction;
   int escaped = INT_MAX, worst = INT_MAX;
+  const double omega = s->agitator_omega;
 #pragma omp parallel num_threads(s->threads)
   {
     const int thread = omp_get_thread_num();
@@ -53,20 +136,38 @@ void bm_walls_forces(bm_sim *s) {
       for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
         const bm_wall *wall = &s->walls[l->other[p]];
         double nw[3];
-        const double dist = bm_wall_distance(wall, &b->x[3 * i], nw);
+        const double dist = bm_wall_distance_at(wall, s->wall_axis[l->other[p]], &b->x[3 * i], nw);
         if (dist < 0.0 && i < escaped) escaped = i;
         /* contact normal from the bead to the wall */
         const double nn[3] = {-nw[0], -nw[1], -nw[2]};
         const double delta = ri - dist;
+        if (delta <= 0.0 && !l->touching[p]) continue; /* the common case: near, not touching */
         const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
-        double wxn[3], vrel[3];
+        /* velocity of the bead's contact point relative to the wall's, whose own
+         * velocity is omega axis x (c - origin) at the surface point c */
+        double wxn[3], vrel[3], wrel[3];
         bm_cross(wi, nn, wxn);
+        const double arm = delta > 0.0 ? lever : ri;
+        for (int k = 0; k < 3; ++k) {
+          vrel[k] = vi[k] + arm * wxn[k];
+          wrel[k] = wi[k];
+        }
+        if (wall->rotating && omega != 0.0) {
+          const double c[3] = {b->x[3 * i] - dist * nw[0] - s->frame.origin[0],
+                               b->x[3 * i + 1] - dist * nw[1] - s->frame.origin[1],
+                               b->x[3 * i + 2] - dist * nw[2] - s->frame.origin[2]};
+          double vw[3];
+          bm_cross(s->frame.axis, c, vw);
+          for (int k = 0; k < 3; ++k) {
+            vrel[k] -= omega * vw[k];
+            wrel[k] -= omega * s->frame.axis[k];
+          }
+        }
         if (delta <= 0.0) {
           if (l->touching[p]) {
             l->touching[p] = 0;
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
             if (track) {
-              for (int k = 0; k < 3; ++k) vrel[k] = vi[k] + ri * wxn[k];
               bm_contact_record r =
                   bm_track_record(&l->track[p], b->id[i], -1 - l->other[p], s->time, vrel, nn);
               bm_events_push(&s->events, thread, &r);
@@ -74,10 +175,9 @@ void bm_walls_forces(bm_sim *s) {
           }
           continue;
         }
-        for (int k = 0; k < 3; ++k) vrel[k] = vi[k] + lever * wxn[k]; /* static wall */
         const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
         bm_contact_out out;
-        bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wi,
+        bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel,
                         &l->shear[3 * p], &out);
         double nxft[3];
         bm_cross(nn, out.ft, nxft);
@@ -95,7 +195,7 @@ void bm_walls_forces(bm_sim *s) {
     s->escaped_bead = escaped;
     for (int32_t p = l->start[escaped]; p < l->start[escaped + 1]; ++p) {
       double nw[3];
-      if (bm_wall_distance(&s->walls[l->other[p]], &b->x[3 * escaped], nw) < 0.0) {
+      if (bm_wall_distance_at(&s->walls[l->other[p]], s->wall_axis[l->other[p]], &b->x[3 * escaped], nw) < 0.0) {
         s->escaped_wall = l->other[p];
         break;
       }
@@ -105,7 +205,7 @@ void bm_walls_forces(bm_sim *s) {
     double nw[3], dmax = 0.0;
     int other = -1;
     for (int32_t p = l->start[worst]; p < l->start[worst + 1]; ++p) {
-      double delta = b->radius[worst] - bm_wall_distance(&s->walls[l->other[p]], &b->x[3 * worst], nw);
+      double delta = b->radius[worst] - bm_wall_distance_at(&s->walls[l->other[p]], s->wall_axis[l->other[p]], &b->x[3 * worst], nw);
       if (delta > dmax) { dmax = delta; other = -1 - l->other[p]; }
     }
     s->overlap_bead = worst;

@@ -111,6 +111,36 @@ static void cmp_inter(const char *what, const bm_interaction_def *a, const bm_in
   cmp_d(what, a->rolling_friction, b->rolling_friction);
 }
 
+/* Every field of two mills, adding to n_diffs. */
+static void cmp_mill(const bm_mill_def *a, const bm_mill_def *b) {
+  cmp_i("mill.enabled", a->enabled, b->enabled);
+  cmp_v("mill.origin_m", a->origin_m, b->origin_m);
+  cmp_v("mill.axis", a->axis, b->axis);
+  cmp_d("mill.chamber_diameter_m", a->chamber_diameter_m, b->chamber_diameter_m);
+  cmp_d("mill.chamber_length_m", a->chamber_length_m, b->chamber_length_m);
+  cmp_s("mill.chamber_material", a->chamber_material, b->chamber_material);
+  cmp_d("mill.shaft_diameter_m", a->shaft_diameter_m, b->shaft_diameter_m);
+  cmp_d("mill.shaft_start_m", a->shaft_start_m, b->shaft_start_m);
+  cmp_d("mill.shaft_end_m", a->shaft_end_m, b->shaft_end_m);
+  cmp_d("mill.pin_diameter_m", a->pin_diameter_m, b->pin_diameter_m);
+  cmp_d("mill.pin_reach_m", a->pin_reach_m, b->pin_reach_m);
+  cmp_i("mill.n_pin_rows", a->n_pin_rows, b->n_pin_rows);
+  for (int i = 0; i < a->n_pin_rows && i < b->n_pin_rows; ++i) {
+    cmp_d("mill.pin_rows.axial_m", a->pin_rows[i].axial_m, b->pin_rows[i].axial_m);
+    cmp_i("mill.pin_rows.count", a->pin_rows[i].count, b->pin_rows[i].count);
+    cmp_d("mill.pin_rows.angle_deg", a->pin_rows[i].angle_deg, b->pin_rows[i].angle_deg);
+  }
+  cmp_i("mill.n_discs", a->n_discs, b->n_discs);
+  for (int i = 0; i < a->n_discs && i < b->n_discs; ++i) {
+    cmp_d("mill.discs.axial_m", a->discs[i].axial_m, b->discs[i].axial_m);
+    cmp_d("mill.discs.diameter_m", a->discs[i].diameter_m, b->discs[i].diameter_m);
+    cmp_d("mill.discs.thickness_m", a->discs[i].thickness_m, b->discs[i].thickness_m);
+  }
+  cmp_s("mill.agitator_material", a->agitator_material, b->agitator_material);
+  cmp_d("mill.speed_rpm", a->speed_rpm, b->speed_rpm);
+  cmp_d("mill.ramp_s", a->ramp_s, b->ramp_s);
+}
+
 /* Every field of two definitions; returns the number of differences. */
 static int compare_defs(const bm_sim_def *a, const bm_sim_def *b) {
   n_diffs = 0;
@@ -153,15 +183,20 @@ static int compare_defs(const bm_sim_def *a, const bm_sim_def *b) {
     cmp_s("bead.material", a->beads[i].material, b->beads[i].material);
   }
   cmp_i("fill.count", a->fill.count, b->fill.count);
+  cmp_d("fill.bulk_volume_m3", a->fill.bulk_volume_m3, b->fill.bulk_volume_m3);
+  cmp_d("fill.packing_fraction", a->fill.packing_fraction, b->fill.packing_fraction);
+  cmp_i("fill.region", a->fill.region, b->fill.region);
   cmp_d("fill.diameter_m", a->fill.diameter_m, b->fill.diameter_m);
   cmp_s("fill.material", a->fill.material, b->fill.material);
   cmp_v("fill.box_min_m", a->fill.box_min_m, b->fill.box_min_m);
   cmp_v("fill.box_max_m", a->fill.box_max_m, b->fill.box_max_m);
   cmp_d("fill.speed_m_s", a->fill.speed_m_s, b->fill.speed_m_s);
   cmp_i("record_contacts", a->record_contacts, b->record_contacts);
+  cmp_mill(&a->mill, &b->mill);
   printf("  compared every bm_sim_def field (%d materials, %d interactions, %d planes, "
-         "%d beads): %d differences\n",
-         a->n_materials, a->n_interactions, a->n_planes, a->n_beads, n_diffs);
+         "%d beads, mill %s with %d pin rows and %d discs): %d differences\n",
+         a->n_materials, a->n_interactions, a->n_planes, a->n_beads, a->mill.enabled ? "on" : "off",
+         a->mill.n_pin_rows, a->mill.n_discs, n_diffs);
   return n_diffs;
 }
 
@@ -261,6 +296,27 @@ static void test_full_case(void) {
   bm_case_free(c);
 }
 
+/* The mill of bm_sim_def_default() (MODEL.md section 1), its materials
+ * filled in, enabled or not as it is. */
+static void check_default_mill(const bm_mill_def *m, const char *material) {
+  bm_mill_def want = bm_sim_def_default().mill;
+  want.enabled = m->enabled;
+  snprintf(want.chamber_material, sizeof want.chamber_material, "%s", material);
+  snprintf(want.agitator_material, sizeof want.agitator_material, "%s", material);
+  n_diffs = 0;
+  cmp_mill(m, &want);
+  printf("  mill defaults (%s): %d differences\n", material, n_diffs);
+  CHECK(n_diffs == 0);
+  CHECK_REL(m->chamber_diameter_m, 85e-3, 0);
+  CHECK_REL(m->shaft_start_m, 13e-3, 0);
+  CHECK_REL(m->speed_rpm, 1200, 0);
+  check_int("mill.n_pin_rows", m->n_pin_rows, 3);
+  CHECK_REL(m->pin_rows[2].axial_m, 70e-3, 1e-15);
+  CHECK_REL(m->pin_rows[2].angle_deg, 120, 0);
+  check_int("mill.pin_rows[2].count", m->pin_rows[2].count, 3);
+  check_int("mill.n_discs", m->n_discs, 0);
+}
+
 static void check_defaults(const bm_case *c) {
   const bm_sim_def *d = bm_case_sim_def(c);
   const bm_output_def *o = bm_case_output(c);
@@ -290,6 +346,11 @@ static void check_defaults(const bm_case *c) {
   CHECK_REL(d->fill.diameter_m, 2e-3, 0);
   check_str("fill.material", d->fill.material, "zirconia");
   check_int("fill.speed_m_s == 0", d->fill.speed_m_s == 0, 1);
+  check_int("fill.bulk_volume_m3 == 0", d->fill.bulk_volume_m3 == 0, 1);
+  CHECK_REL(d->fill.packing_fraction, 0.6, 0);
+  check_int("fill.region (no mill: box)", d->fill.region, BM_FILL_BOX);
+  check_int("mill.enabled", d->mill.enabled, 0);
+  check_default_mill(&d->mill, "zirconia");
   CHECK_REL(o->interval_s, 0.01 / 100, 1e-15);
   CHECK_REL(o->trajectory_interval_s, 0.01 / 100, 1e-15);
   check_int("output.trajectory", o->trajectory, 0);
@@ -788,7 +849,34 @@ static void test_help(void) {
       "  beads.diameter_mm  (number, mm)  default 2  range (0, 1000]\n",
       "  output.interval_s  (number, s)  default 0 (= run.duration_s / 100)  range >= 0\n",
       "--set run.dt_s=2e-6",
+      "--set agitator.speed_rpm=1800",
       "\noutput:\n",
+      ("\nchamber:\n  chamber.enabled  (true/false)  default true when the case has a chamber or "
+       "an agitator section, else false\n"),
+      "  chamber.diameter_mm  (number, mm)  default 85  range > 0\n",
+      "  chamber.length_mm  (number, mm)  default 80  range > 0\n",
+      "  chamber.origin_m  (3 numbers, m)  default [0, 0, 0]\n",
+      "  chamber.axis  (3 numbers)  default [1, 0, 0]\n",
+      "  chamber.material  (material name)  default the first material\n",
+      "\nagitator:\n  agitator.speed_rpm  (number, rpm)  default 1200  range [0, 1e+05]\n",
+      "  agitator.ramp_s  (number, s)  default 0  range >= 0\n",
+      "  agitator.material  (material name)  default the first material\n",
+      "  agitator.shaft_diameter_mm  (number, mm)  default 50  range > 0\n",
+      "  agitator.shaft_start_mm  (number, mm)  default 13  range >= 0\n",
+      "  agitator.shaft_end_mm  (number, mm)  default 80\n",
+      "  agitator.pin_diameter_mm  (number, mm)  default 6  range >= 0\n",
+      "  agitator.pin_reach_mm  (number, mm)  default 37\n",
+      "  agitator.pin_rows  (list)  default 3 rows at 30, 50, 70 mm, 3 pins each, at 0, 60, 120 deg",
+      "  agitator.pin_rows.N.axial_mm  (number, mm)  required  range >= 0\n",
+      "  agitator.pin_rows.N.count  (integer)  default 3  range 1..1000\n",
+      "  agitator.pin_rows.N.angle_deg  (number, deg)  default 0  range [-360, 360]\n",
+      "  agitator.discs  (list)  default [] (none)\n",
+      "  agitator.discs.N.axial_mm  (number, mm)  required  range >= 0\n",
+      "  agitator.discs.N.diameter_mm  (number, mm)  required  range > 0\n",
+      "  agitator.discs.N.thickness_mm  (number, mm)  required  range > 0\n",
+      "  beads.bulk_volume_cm3  (number, cm3)  default 0  range >= 0\n",
+      "  beads.packing_fraction  (number)  default 0.6  range (0, 0.74]\n",
+      "  beads.region  (box|mill)  default mill when the mill is enabled, else box\n",
   };
   for (size_t i = 0; i < sizeof want / sizeof want[0]; ++i) {
     int ok = strstr(text, want[i]) != NULL;
@@ -827,6 +915,448 @@ static void test_help(void) {
   free(text);
 }
 
+/* ---------------------------------------------------------------- the mill */
+
+/* Every mill key, and the fill by bulk volume. Line numbers matter. */
+static const char mill_case[] =
+    "materials:\n"                                                  /* 1 */
+    "  zirconia: {}\n"                                              /* 2 */
+    "  steel: {density_kg_m3: 7900}\n"                              /* 3 */
+    "chamber:\n"                                                    /* 4 */
+    "  diameter_mm: 90\n"                                           /* 5 */
+    "  length_mm: 100\n"                                            /* 6 */
+    "  origin_m: [0.1, 0.2, 0.3]\n"                                 /* 7 */
+    "  axis: [0, 2, 0]\n"                                           /* 8 */
+    "  material: steel\n"                                           /* 9 */
+    "agitator:\n"                                                   /* 10 */
+    "  speed_rpm: 1800\n"                                           /* 11 */
+    "  ramp_s: 0.01\n"                                              /* 12 */
+    "  material: zirconia\n"                                        /* 13 */
+    "  shaft_diameter_mm: 40\n"                                     /* 14 */
+    "  shaft_start_mm: 10\n"                                        /* 15 */
+    "  shaft_end_mm: 95\n"                                          /* 16 */
+    "  pin_diameter_mm: 5\n"                                        /* 17 */
+    "  pin_reach_mm: 35\n"                                          /* 18 */
+    "  pin_rows:\n"                                                 /* 19 */
+    "    - {axial_mm: 20}\n"                                        /* 20 */
+    "    - axial_mm: 40\n"                                          /* 21 */
+    "      count: 4\n"                                              /* 22 */
+    "      angle_deg: 45\n"                                         /* 23 */
+    "  discs:\n"                                                    /* 24 */
+    "    - {axial_mm: 60, diameter_mm: 70, thickness_mm: 5}\n"      /* 25 */
+    "    - {axial_mm: 90, diameter_mm: 80, thickness_mm: 2.5}\n"    /* 26 */
+    "beads:\n"                                                      /* 27 */
+    "  diameter_mm: 1.5\n"                                          /* 28 */
+    "  bulk_volume_cm3: 150\n"                                      /* 29 */
+    "  packing_fraction: 0.55\n"                                    /* 30 */
+    "  region: mill\n";                                             /* 31 */
+
+static void test_mill_keys(void) {
+  printf("mill: every key\n");
+  bm_error err;
+  bm_case *c = bm_case_load_string(mill_case, "mill.yaml", NULL, 0, &err);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "  load failed: %s\n", err.message);
+    return;
+  }
+  const bm_sim_def *d = bm_case_sim_def(c);
+  const bm_mill_def *m = &d->mill;
+  check_int("mill.enabled (sections present)", m->enabled, 1);
+  CHECK_REL(m->chamber_diameter_m, 90e-3, 0); /* mm -> m, exactly the nearest double */
+  CHECK_REL(m->chamber_length_m, 100e-3, 0);
+  check_vec("mill.origin_m", m->origin_m, 0.1, 0.2, 0.3);
+  check_vec("mill.axis (as given)", m->axis, 0, 2, 0);
+  check_str("mill.chamber_material", m->chamber_material, "steel");
+  CHECK_REL(m->speed_rpm, 1800, 0); /* rpm stays rpm */
+  CHECK_REL(m->ramp_s, 0.01, 0);
+  check_str("mill.agitator_material", m->agitator_material, "zirconia");
+  CHECK_REL(m->shaft_diameter_m, 40e-3, 0);
+  CHECK_REL(m->shaft_start_m, 10e-3, 0);
+  CHECK_REL(m->shaft_end_m, 95e-3, 0);
+  CHECK_REL(m->pin_diameter_m, 5e-3, 0);
+  CHECK_REL(m->pin_reach_m, 35e-3, 0);
+  check_int("mill.n_pin_rows", m->n_pin_rows, 2);
+  CHECK_REL(m->pin_rows[0].axial_m, 20e-3, 0);
+  check_int("pin_rows[0].count (default)", m->pin_rows[0].count, 3);
+  check_int("pin_rows[0].angle_deg == 0 (default)", m->pin_rows[0].angle_deg == 0, 1);
+  CHECK_REL(m->pin_rows[1].axial_m, 40e-3, 0);
+  check_int("pin_rows[1].count", m->pin_rows[1].count, 4);
+  CHECK_REL(m->pin_rows[1].angle_deg, 45, 0); /* deg stays deg */
+  check_int("mill.n_discs", m->n_discs, 2);
+  CHECK_REL(m->discs[0].axial_m, 60e-3, 0);
+  CHECK_REL(m->discs[0].diameter_m, 70e-3, 0);
+  CHECK_REL(m->discs[0].thickness_m, 5e-3, 0);
+  CHECK_REL(m->discs[1].axial_m, 90e-3, 0);
+  CHECK_REL(m->discs[1].diameter_m, 80e-3, 0);
+  CHECK_REL(m->discs[1].thickness_m, 2.5e-3, 0);
+  CHECK_REL(d->fill.diameter_m, 1.5e-3, 0);
+  check_int("fill.count", d->fill.count, 0);
+  CHECK_REL(d->fill.bulk_volume_m3, 150e-6, 0); /* cm3 -> m3 */
+  CHECK_REL(d->fill.packing_fraction, 0.55, 0);
+  check_int("fill.region", d->fill.region, BM_FILL_MILL);
+  bm_case_free(c);
+}
+
+/* Load text (with overrides) and return the case, or NULL after a failed check. */
+static bm_case *load_ok(const char *what, const char *text, const char *const *sets, int n) {
+  bm_error err;
+  printf("%s\n", what);
+  bm_case *c = bm_case_load_string(text, "t.yaml", sets, n, &err);
+  CHECK(c != NULL);
+  if (!c) fprintf(stderr, "  %s: load failed: %s\n", what, err.message);
+  return c;
+}
+
+static void test_mill_defaults(void) {
+  bm_case *c = load_ok("mill: an empty chamber section turns it on", "chamber:\n", NULL, 0);
+  if (c) {
+    const bm_sim_def *d = bm_case_sim_def(c);
+    check_int("mill.enabled", d->mill.enabled, 1);
+    check_default_mill(&d->mill, "zirconia");
+    check_int("fill.region (mill by default)", d->fill.region, BM_FILL_MILL);
+  }
+  bm_case_free(c);
+
+  c = load_ok("mill: an agitator section alone turns it on; materials default to the first",
+              "materials:\n  steel: {}\n  zirconia: {}\nagitator: {speed_rpm: 600}\n", NULL, 0);
+  if (c) {
+    const bm_mill_def *m = &bm_case_sim_def(c)->mill;
+    check_int("mill.enabled", m->enabled, 1);
+    check_str("mill.chamber_material", m->chamber_material, "steel");
+    check_str("mill.agitator_material", m->agitator_material, "steel");
+    CHECK_REL(m->speed_rpm, 600, 0);
+  }
+  bm_case_free(c);
+
+  c = load_ok("mill: chamber.enabled false wins over the sections, and skips the geometry checks",
+              "chamber: {enabled: false, diameter_mm: 40}\nagitator: {shaft_start_mm: 79}\n",
+              NULL, 0);
+  if (c) {
+    const bm_sim_def *d = bm_case_sim_def(c);
+    check_int("mill.enabled", d->mill.enabled, 0);
+    CHECK_REL(d->mill.chamber_diameter_m, 40e-3, 0);
+    check_int("fill.region", d->fill.region, BM_FILL_BOX);
+  }
+  bm_case_free(c);
+
+  c = load_ok("mill: chamber.enabled true alone gives the default mill",
+              "run: {dt_s: 1e-6}\n", (const char *const[]){"chamber.enabled=true"}, 1);
+  if (c) {
+    check_int("mill.enabled", bm_case_sim_def(c)->mill.enabled, 1);
+    check_default_mill(&bm_case_sim_def(c)->mill, "zirconia");
+  }
+  bm_case_free(c);
+
+  c = load_ok("mill: an override that makes the agitator section turns the mill on", "",
+              (const char *const[]){"agitator.speed_rpm=2400"}, 1);
+  if (c) {
+    check_int("mill.enabled", bm_case_sim_def(c)->mill.enabled, 1);
+    CHECK_REL(bm_case_sim_def(c)->mill.speed_rpm, 2400, 0);
+  }
+  bm_case_free(c);
+
+  c = load_ok("mill: pin_rows: [] means no pins (and no pin checks)",
+              "agitator:\n  pin_rows: []\n  pin_reach_mm: 1\n", NULL, 0);
+  if (c) check_int("mill.n_pin_rows", bm_case_sim_def(c)->mill.n_pin_rows, 0);
+  bm_case_free(c);
+
+  c = load_ok("mill: pin_rows left empty means no pins", "agitator:\n  pin_rows:\n", NULL, 0);
+  if (c) check_int("mill.n_pin_rows", bm_case_sim_def(c)->mill.n_pin_rows, 0);
+  bm_case_free(c);
+
+  c = load_ok("mill: beads.region box with the mill; bulk volume fills the box",
+              "chamber:\nbeads:\n  region: box\n  bulk_volume_cm3: 1\n"
+              "  box_max_m: [0.01, 0.01, 0.01]\n",
+              NULL, 0);
+  if (c) {
+    check_int("fill.region", bm_case_sim_def(c)->fill.region, BM_FILL_BOX);
+    CHECK_REL(bm_case_sim_def(c)->fill.bulk_volume_m3, 1e-6, 0);
+  }
+  bm_case_free(c);
+
+  const char *sets[] = {"agitator.pin_rows.2={axial_mm: 41}", "agitator.pin_rows.0.count=5",
+                        "agitator.discs.2={axial_mm: 30, diameter_mm: 60, thickness_mm: 1}",
+                        "chamber.axis=[0, 0, 1]", "beads.packing_fraction=0.74"};
+  c = load_ok("mill: overrides of pin rows and discs", mill_case, sets, 5);
+  if (c) {
+    const bm_mill_def *m = &bm_case_sim_def(c)->mill;
+    check_int("mill.n_pin_rows (appended)", m->n_pin_rows, 3);
+    CHECK_REL(m->pin_rows[2].axial_m, 41e-3, 0);
+    check_int("pin_rows[2].count (default)", m->pin_rows[2].count, 3);
+    check_int("pin_rows[0].count", m->pin_rows[0].count, 5);
+    CHECK_REL(m->pin_rows[0].axial_m, 20e-3, 0);
+    check_int("mill.n_discs", m->n_discs, 3);
+    CHECK_REL(m->discs[2].diameter_m, 60e-3, 0);
+    check_vec("mill.axis", m->axis, 0, 0, 1);
+    CHECK_REL(bm_case_sim_def(c)->fill.packing_fraction, 0.74, 0);
+  }
+  bm_case_free(c);
+}
+
+static void test_mill_errors(void) {
+  printf("mill: errors\n");
+  /* single keys */
+  expect_error("chamber:\n  diameter_mm: 0\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.diameter_mm: ", "must be > 0 (got 0)");
+  expect_error("chamber:\n  length_mm: -80\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.length_mm: ", "must be > 0");
+  expect_error("chamber:\n  axis: [0, 0, 0]\n", NULL, 0, BM_ERR_CASE, "t.yaml:2: chamber.axis: ",
+               "must not be zero");
+  expect_error("chamber:\n  origin_m: [0, 0]\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.origin_m: ", "expected a list of 3 numbers");
+  expect_error("chamber:\n  enabled: perhaps\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.enabled: ", "expected true or false");
+  expect_error("chamber:\n  material: steel\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.material: ", "unknown material 'steel'");
+  expect_error("materials:\n  zirconia: {}\n  steel: {}\nagitator:\n  material: steal\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:5: agitator.material: ",
+               "unknown material 'steal' (did you mean 'steel'?)");
+  expect_error("agitator:\n  speed_rpm: 100001\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.speed_rpm: ", "must be <= 1e+05 (got 100001)");
+  expect_error("agitator:\n  speed_rpm: -1\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.speed_rpm: ", "must be >= 0 (got -1)");
+  expect_error("agitator:\n  ramp_s: -0.1\n", NULL, 0, BM_ERR_CASE, "t.yaml:2: agitator.ramp_s: ",
+               "must be >= 0");
+  expect_error("agitator:\n  shaft_start_mm: -1\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.shaft_start_mm: ", "must be >= 0 (got -1)");
+  expect_error("agitator:\n  pin_diameter_mm: -6\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.pin_diameter_mm: ", "must be >= 0");
+  expect_error("agitator:\n  spead_rpm: 1200\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.spead_rpm: ", "(did you mean 'speed_rpm'?)");
+  expect_error("agitator:\n  pin_rows:\n    - {count: 3}\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: agitator.pin_rows.0: ", "missing required key 'axial_mm'");
+  expect_error("agitator:\n  pin_rows:\n    - {axial_mm: 30, count: 0}\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: agitator.pin_rows.0.count: ", "must be >= 1 (got 0)");
+  expect_error("agitator:\n  pin_rows:\n    - {axial_mm: 30, angel_deg: 10}\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:3: agitator.pin_rows.0.angel_deg: ",
+               "(did you mean 'angle_deg'?)");
+  expect_error("agitator:\n  pin_rows: {axial_mm: 30}\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.pin_rows: ", "expected a list of pin rows");
+  expect_error("agitator:\n  discs:\n    - {axial_mm: 30, diameter_mm: 60}\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:3: agitator.discs.0: ", "missing required key 'thickness_mm'");
+  expect_error("agitator:\n  discs:\n    - {axial_mm: 30, diameter_mm: 60, thickness_mm: 0}\n",
+               NULL, 0, BM_ERR_CASE, "t.yaml:3: agitator.discs.0.thickness_mm: ", "must be > 0");
+  {
+    static char text[4096];
+    size_t k = (size_t)snprintf(text, sizeof text, "agitator:\n  pin_rows:\n");
+    for (int i = 0; i <= BM_MAX_PIN_ROWS; ++i)
+      k += (size_t)snprintf(text + k, sizeof text - k, "    - {axial_mm: %d}\n", 14 + i);
+    expect_error(text, NULL, 0, BM_ERR_CASE, "t.yaml:19: agitator.pin_rows: ",
+                 "too many pin rows (17, at most 16)");
+    k = (size_t)snprintf(text, sizeof text, "agitator:\n  discs:\n");
+    for (int i = 0; i <= BM_MAX_DISCS; ++i)
+      k += (size_t)snprintf(text + k, sizeof text - k,
+                            "    - {axial_mm: %d, diameter_mm: 60, thickness_mm: 1}\n", 14 + i);
+    expect_error(text, NULL, 0, BM_ERR_CASE, "t.yaml:19: agitator.discs: ",
+                 "too many discs (17, at most 16)");
+  }
+  expect_error("beads:\n  bulk_volume_cm3: -1\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: beads.bulk_volume_cm3: ", "must be >= 0 (got -1)");
+  expect_error("beads:\n  packing_fraction: 0.75\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: beads.packing_fraction: ", "must be <= 0.74 (got 0.75), range (0, 0.74]");
+  expect_error("beads:\n  packing_fraction: 0\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: beads.packing_fraction: ", "must be > 0");
+  expect_error("beads:\n  region: cube\n", NULL, 0, BM_ERR_CASE, "t.yaml:2: beads.region: ",
+               "expected one of: box, mill (got 'cube')");
+
+  /* across keys: each names the key the case gives, and its line */
+  expect_error("chamber:\n  diameter_mm: 85\nagitator:\n  shaft_diameter_mm: 85\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:4: agitator.shaft_diameter_mm: ",
+               "agitator.shaft_diameter_mm must be < chamber.diameter_mm (85 >= 85)");
+  expect_error("chamber:\n  diameter_mm: 45\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.diameter_mm: ",
+               "agitator.shaft_diameter_mm must be < chamber.diameter_mm (50 >= 45)");
+  expect_error("agitator:\n  pin_reach_mm: 25\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.pin_reach_mm: ",
+               "must be > agitator.shaft_diameter_mm / 2 when there are pins (25 <= 50 / 2)");
+  expect_error("agitator:\n  pin_reach_mm: 42.5\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.pin_reach_mm: ",
+               "must be < chamber.diameter_mm / 2 when there are pins (42.5 >= 85 / 2)");
+  expect_error("chamber:\n  diameter_mm: 70\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.diameter_mm: ",
+               "agitator.pin_reach_mm must be < chamber.diameter_mm / 2");
+  expect_error("agitator:\n  shaft_diameter_mm: 80\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.shaft_diameter_mm: ",
+               "agitator.pin_reach_mm must be > agitator.shaft_diameter_mm / 2");
+  expect_error("agitator:\n  shaft_start_mm: 80\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.shaft_start_mm: ",
+               "agitator.shaft_start_mm must be < agitator.shaft_end_mm (80 >= 80)");
+  expect_error("agitator:\n  shaft_end_mm: 10\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.shaft_end_mm: ",
+               "agitator.shaft_start_mm must be < agitator.shaft_end_mm (13 >= 10)");
+  expect_error("agitator:\n  shaft_end_mm: 81\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.shaft_end_mm: ",
+               "agitator.shaft_end_mm must be <= chamber.length_mm (81 > 80)");
+  expect_error("chamber:\n  length_mm: 75\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: chamber.length_mm: ",
+               "agitator.shaft_end_mm must be <= chamber.length_mm (80 > 75)");
+  expect_error("agitator:\n  pin_rows:\n    - {axial_mm: 30}\n    - {axial_mm: 12}\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:4: agitator.pin_rows.1.axial_mm: ",
+               "agitator.pin_rows.1.axial_mm must be >= agitator.shaft_start_mm (12 < 13)");
+  expect_error("agitator:\n  pin_rows:\n    - axial_mm: 30\n    - count: 2\n      axial_mm: 81\n",
+               NULL, 0, BM_ERR_CASE, "t.yaml:5: agitator.pin_rows.1.axial_mm: ",
+               "must be <= agitator.shaft_end_mm (81 > 80)");
+  expect_error("agitator:\n  shaft_start_mm: 35\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: agitator.shaft_start_mm: ", /* the default rows are not the case's */
+               "agitator.pin_rows.0.axial_mm must be >= agitator.shaft_start_mm (30 < 35)");
+  expect_error("agitator:\n  discs:\n    - {axial_mm: 5, diameter_mm: 60, thickness_mm: 1}\n",
+               NULL, 0, BM_ERR_CASE, "t.yaml:3: agitator.discs.0.axial_mm: ",
+               "must be >= agitator.shaft_start_mm (5 < 13)");
+  expect_error("agitator:\n  discs:\n    - {axial_mm: 20, diameter_mm: 60, thickness_mm: 1}\n"
+               "    - {axial_mm: 90, diameter_mm: 60, thickness_mm: 1}\n",
+               NULL, 0, BM_ERR_CASE, "t.yaml:4: agitator.discs.1.axial_mm: ",
+               "must be <= agitator.shaft_end_mm (90 > 80)");
+  expect_error("agitator:\n  discs:\n    - axial_mm: 20\n      diameter_mm: 85\n"
+               "      thickness_mm: 1\n",
+               NULL, 0, BM_ERR_CASE, "t.yaml:4: agitator.discs.0.diameter_mm: ",
+               "agitator.discs.0.diameter_mm must be < chamber.diameter_mm (85 >= 85)");
+  expect_error("beads:\n  region: mill\n", NULL, 0, BM_ERR_CASE, "t.yaml:2: beads.region: ",
+               "mill needs the mill: a chamber or agitator section, or chamber.enabled: true");
+  expect_error("chamber:\n  enabled: no\nbeads:\n  region: mill\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:4: beads.region: ", "chamber.enabled is false (line 2)");
+  expect_error("chamber:\nbeads:\n  count: 100\n  bulk_volume_cm3: 200\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:4: beads.bulk_volume_cm3: ",
+               "give one of beads.count and beads.bulk_volume_cm3, not both (beads.count: 100 at "
+               "line 3, beads.bulk_volume_cm3: 200 at line 4)");
+  expect_error("beads:\n  bulk_volume_cm3: 200\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: beads.bulk_volume_cm3: ",
+               "beads.box_min_m must be < beads.box_max_m in every coordinate");
+
+  /* the same through --set */
+  const char *s1[] = {"agitator.shaft_diameter_mm=90"};
+  expect_error(mill_case, s1, 1, BM_ERR_CASE, "--set agitator.shaft_diameter_mm: ",
+               "must be < chamber.diameter_mm (90 >= 90)");
+  const char *s2[] = {"agitator.pin_rows.1.axial_mm=99"};
+  expect_error(mill_case, s2, 1, BM_ERR_CASE, "--set agitator.pin_rows.1.axial_mm: ",
+               "must be <= agitator.shaft_end_mm (99 > 95)");
+  const char *s3[] = {"beads.count=10"};
+  expect_error(mill_case, s3, 1, BM_ERR_CASE, "t.yaml:29: beads.bulk_volume_cm3: ",
+               "(beads.count: 10 at --set, beads.bulk_volume_cm3: 150 at line 29)");
+  const char *s4[] = {"agitator.pin_rows.5={axial_mm: 30}"};
+  expect_error(mill_case, s4, 1, BM_ERR_CASE, "--set agitator.pin_rows.5: ",
+               "index 5 out of range (2 pin rows)");
+}
+
+static void test_mill_effective(void) {
+  const char *path = "test_case_mill_effective.yaml";
+  printf("effective configuration: the mill\n");
+  const char *sets[] = {"agitator.pin_rows.2={axial_mm: 77.7, count: 7, angle_deg: -12.5}",
+                        "agitator.speed_rpm=1234.5"};
+  round_trip(mill_case, sets, 2, path);
+  char *text = slurp(path);
+  CHECK(text != NULL);
+  if (text) {
+    char *ch = strstr(text, "\nchamber:\n");
+    if (ch) printf("----- %s (mill part)\n%.2400s\n-----\n", path, ch + 1);
+    CHECK(strstr(text, "\nchamber:\n  enabled: true ") != NULL);
+    CHECK(strstr(text, "  diameter_mm: 90 ") != NULL);
+    CHECK(strstr(text, "  speed_rpm: 1234.5 ") != NULL);
+    CHECK(strstr(text, "  pin_rows:   # ") != NULL);
+    CHECK(strstr(text, "    - axial_mm: 77.7 ") != NULL);
+    CHECK(strstr(text, "      angle_deg: -12.5 ") != NULL);
+    CHECK(strstr(text, "    - axial_mm: 90 ") != NULL); /* the second disc */
+    CHECK(strstr(text, "      thickness_mm: 2.5 ") != NULL);
+    CHECK(strstr(text, "  bulk_volume_cm3: 150 ") != NULL);
+    CHECK(strstr(text, "  region: mill ") != NULL);
+  }
+  free(text);
+
+  printf("effective configuration: no mill, its keys still written and read back\n");
+  round_trip("chamber: {enabled: false, diameter_mm: 70.3}\nagitator:\n  pin_rows: []\n"
+             "  discs: [{axial_mm: 33.3, diameter_mm: 0.1, thickness_mm: 0.3}]\n",
+             NULL, 0, path);
+  text = slurp(path);
+  if (text) {
+    CHECK(strstr(text, "\nchamber:\n  enabled: false ") != NULL);
+    CHECK(strstr(text, "  pin_rows: []   # ") != NULL);
+    CHECK(strstr(text, "  region: box ") != NULL);
+  }
+  free(text);
+
+  printf("effective configuration: the default mill, from chamber.enabled alone\n");
+  const char *on[] = {"chamber.enabled=true"};
+  round_trip("", on, 1, path);
+  remove(path);
+}
+
+/* examples/minizeta.yaml, found from this file's own path. */
+static void example_path(char *buf, size_t size, const char *name) {
+  const char *file = __FILE__;
+  const char *slash = strrchr(file, '/');
+  if (slash)
+    snprintf(buf, size, "%.*s/../examples/%s", (int)(slash - file), file, name);
+  else
+    snprintf(buf, size, "../examples/%s", name);
+}
+
+static void test_minizeta(void) {
+  char path[1024];
+  example_path(path, sizeof path, "minizeta.yaml");
+  printf("examples/minizeta.yaml (%s)\n", path);
+  bm_error err;
+  bm_case *c = bm_case_load(path, NULL, 0, &err);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "  load failed: %s\n", err.message);
+    return;
+  }
+  const bm_sim_def *d = bm_case_sim_def(c);
+  const bm_mill_def *m = &d->mill;
+  check_int("mill.enabled", m->enabled, 1);
+  check_int("fill.count", d->fill.count, 0);
+  CHECK_REL(d->fill.bulk_volume_m3, 200e-6, 0);
+  CHECK_REL(d->fill.packing_fraction, 0.6, 0);
+  check_int("fill.region", d->fill.region, BM_FILL_MILL);
+  CHECK_REL(d->fill.diameter_m, 2e-3, 0);
+  check_str("fill.material", d->fill.material, "zirconia");
+  CHECK_REL(m->speed_rpm, 1200, 0);
+  check_int("ramp_s == 0", m->ramp_s == 0, 1);
+  check_str("chamber_material", m->chamber_material, "steel");
+  check_str("agitator_material", m->agitator_material, "steel");
+  CHECK_REL(d->dt_s, 1.1e-6, 0);
+  CHECK_REL(d->duration_s, 0.05, 0);
+  CHECK_REL(d->impact_speed_m_s, 5, 0);
+  check_vec("gravity (default)", d->gravity_m_s2, 0, 0, -9.81);
+  check_int("n_planes", d->n_planes, 0);
+  check_int("n_materials", d->n_materials, 2);
+  CHECK_REL(d->materials[0].density_kg_m3, 6000, 0);
+  CHECK_REL(d->materials[1].density_kg_m3, 7900, 0);
+  CHECK_REL(d->materials[1].youngs_modulus_pa, 21e9, 0);
+  CHECK_REL(d->materials[1].poisson_ratio, 0.30, 0);
+  CHECK_REL(d->default_interaction.restitution, 0.8, 0);
+  CHECK_REL(d->default_interaction.friction, 0.2, 0);
+  check_int("n_interactions", d->n_interactions, 1);
+  CHECK_REL(d->interactions[0].friction, 0.25, 0);
+  CHECK_REL(d->interactions[0].restitution, 0.8, 0);
+  /* the geometry is the default one (MODEL.md section 1), written out */
+  bm_mill_def want = bm_sim_def_default().mill;
+  want.enabled = 1;
+  snprintf(want.chamber_material, sizeof want.chamber_material, "steel");
+  snprintf(want.agitator_material, sizeof want.agitator_material, "steel");
+  n_diffs = 0;
+  cmp_mill(m, &want);
+  printf("  mill geometry vs bm_sim_def_default(): %d differences\n", n_diffs);
+  CHECK(n_diffs == 0);
+  const bm_output_def *o = bm_case_output(c);
+  CHECK_REL(o->interval_s, 0.005, 0);
+  check_int("output.trajectory", o->trajectory, 0);
+  check_int("output.contacts", o->contacts, 0);
+  bm_case_free(c);
+
+  printf("examples/minizeta.yaml with the seed's other conditions\n");
+  const char *sets[] = {"agitator.speed_rpm=2400", "beads.diameter_mm=3.0"};
+  c = bm_case_load(path, sets, 2, &err);
+  CHECK(c != NULL);
+  if (c) {
+    CHECK_REL(bm_case_sim_def(c)->mill.speed_rpm, 2400, 0);
+    CHECK_REL(bm_case_sim_def(c)->fill.diameter_m, 3e-3, 0);
+  } else {
+    fprintf(stderr, "  %s\n", err.message);
+  }
+  bm_case_free(c);
+}
+
 int main(void) {
   test_full_case();
   test_defaults();
@@ -836,5 +1366,10 @@ int main(void) {
   test_effective();
   test_files();
   test_help();
+  test_mill_keys();
+  test_mill_defaults();
+  test_mill_errors();
+  test_mill_effective();
+  test_minizeta();
   return check_summary("test_case");
 }

@@ -227,6 +227,8 @@ bm_status bm_sim_step(bm_sim *sim, int64_t n);
 void bm_sim_interrupt(bm_sim *sim);
 
 bm_status bm_sim_status(const bm_sim *sim);
+/* The definition the simulation was made from (its beads pointer is NULL). */
+const bm_sim_def *bm_sim_definition(const bm_sim *sim);
 /* Human-readable detail of a stop ("bead 12 at (0.1, 0, 0) behind wall floor"). */
 const char *bm_sim_status_detail(const bm_sim *sim);
 
@@ -265,6 +267,30 @@ int bm_sim_lost_beads(const bm_sim *sim);
 
 /* Number of contacts touching now: bead-bead and bead-wall. */
 void bm_sim_contact_counts(const bm_sim *sim, int64_t *bead_bead, int64_t *bead_wall);
+
+/* Let the beads settle with the agitator held at rest, under gravity and a
+ * viscous drag of rate 100/s (settling only), with the moduli divided by 100
+ * and a step up to 10 times the run's (15 steps per contact at 0.3 m/s),
+ * until they are still: the mean bead speed below still_speed_m_s at every
+ * check (each 1000 steps) over the last 5 ms, after at least 10 ms; or until
+ * max_time_s has passed. Then the moduli come back in four steps of sqrt(10),
+ * 1000 steps each, so the overlaps shrink gently, and the clock starts again at
+ * t = 0 with the agitator at its speed at t = 0; records made while settling
+ * are dropped. Returns BM_OK, or BM_ERR_SETUP when a bead escapes or the
+ * beads are not still by max_time_s (the message says how fast they were). */
+typedef struct bm_settle_report {
+  double settle_time_s;    /* simulated */
+  int64_t steps;
+  double max_speed_m_s;    /* at the end */
+  double mean_speed_m_s;
+  double dt_s;             /* the step used */
+} bm_settle_report;
+bm_error_code bm_sim_settle(bm_sim *sim, double max_time_s, double still_speed_m_s,
+                            bm_settle_report *report, bm_error *err);
+
+/* Agitator state: angle (rad, right-handed about the axis) and speed (rad/s). */
+double bm_sim_agitator_angle(const bm_sim *sim);
+double bm_sim_agitator_omega(const bm_sim *sim);
 
 /* -------------------------------------------------------- contact records */
 

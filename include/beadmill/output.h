@@ -21,6 +21,10 @@ typedef struct bm_run_info {
   double wall_time_s;      /* wall-clock time of the stepping loop */
   int64_t steps_run;       /* steps taken in that time (fewer than the total after a restart) */
   double requested_s;      /* run.duration_s */
+  const char *bed_path;    /* the settled bed the run started from, or NULL */
+  int bed_reused;          /* 1: read from bed_path; 0: settled now and saved there */
+  double settle_s;         /* simulated settling time (when settled now) */
+  double settle_wall_s;    /* its wall-clock time */
 } bm_run_info;
 
 /* summary.json, one key per line (timing keys: wall_time_s, bead_steps_per_s
