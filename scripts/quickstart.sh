@@ -17,7 +17,7 @@ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBM_WERROR=$WERROR
 cmake --build "$BUILD_DIR" -j "$JOBS"
 
 if [ "$what" = run ]; then
-  "$BUILD_DIR"/beadmill run examples/box.yaml --out runs/box --force
+  "$BUILD_DIR"/beadmill run examples/minizeta.yaml --out runs/minizeta --force
 else
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE long
 fi

@@ -51,6 +51,7 @@ const char *bm_git_hash(void);
 #define BM_MAX_PLANES 32
 #define BM_MAX_PIN_ROWS 16
 #define BM_MAX_DISCS 16
+#define BM_MAX_SIZES 8
 
 typedef enum bm_contact_model {
   BM_CONTACT_HERTZ_MINDLIN = 0, /* Hertz normal, Mindlin tangential stiffness */
@@ -97,9 +98,18 @@ typedef enum bm_fill_region {
   BM_FILL_MILL = 1 /* the lowest sites of a jittered lattice in the mill's free volume */
 } bm_fill_region;
 
+/* One size class of a mixed fill. */
+typedef struct bm_size_def {
+  double diameter_m;
+  double fraction; /* share of the bead volume (fractions are normalised to sum 1) */
+} bm_size_def;
+
 /* A non-overlapping fill, clear of every wall. */
 typedef struct bm_fill_def {
   int count;                   /* beads to place; 0 = from bulk_volume_m3, or no fill */
+  int n_sizes;                 /* 0: one diameter, diameter_m; else a mixture of sizes[] by
+                                  volume (count, if given, is split the same way) */
+  bm_size_def sizes[BM_MAX_SIZES];
   double bulk_volume_m3;       /* bulk bead volume; with packing_fraction gives the
                                   count round(V_bulk phi / V_bead) when count is 0 */
   double packing_fraction;     /* phi of the bulk volume; default 0.6 */

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The mill end to end on a small charge: the first run settles the bed and
+# saves it, the second (another speed) starts from it; the summary reports the
+# free volume and no lost bead; `beadmill geometry` writes STL and VTK files.
+set -euo pipefail
+BM=$1; SRC=$2
+W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
+fails=0; checks=0
+check() { checks=$((checks+1)); if eval "$1"; then echo "  ok: $2"; else echo "  FAILED: $2"; fails=$((fails+1)); fi; }
+small=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.duration_s=0.003)
+
+"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/a" "${small[@]}" 2> "$W/a.err"
+check "grep -q 'saved the settled bed' '$W/a.err' && ls '$W/runs/beds/'bed-*.bin >/dev/null" "first run settles and saves the bed beside the output"
+"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/b" "${small[@]}" --set agitator.speed_rpm=2400 2> "$W/b.err"
+check "grep -q 'starting from the settled bed' '$W/b.err'" "a run at another speed starts from the saved bed"
+check "[ \$(ls '$W/runs/beds' | wc -l) -eq 1 ]" "one bed for both speeds"
+python3 - "$W/runs/a/summary.json" "$W/runs/b/summary.json" <<'PY' || fails=$((fails+1))
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for s in (a, b):
+    assert s["status"] == "finished" and s["lost_beads"] == 0, s
+    assert abs(s["free_volume_cm3"] - 319.34) < 0.01, s["free_volume_cm3"]
+n = round(15e-6 * 0.6 / (4 / 3 * 3.141592653589793 * 1.5e-3 ** 3))
+assert a["beads"] == n == b["beads"], (a["beads"], n)
+assert a["settled_bed_reused"] == 0 and b["settled_bed_reused"] == 1
+assert a["settle_time_s"] > 0.01
+# the agitator turned as asked: angle = omega t
+for s, rpm in ((a, 1200), (b, 2400)):
+    want = rpm * 2 * 3.141592653589793 / 60 * s["simulated_time_s"]
+    assert abs(s["agitator_angle_rad"] - want) < 1e-9 * want, (s["agitator_angle_rad"], want)
+print("  ok: summaries: %d beads, free volume %.2f cm3, settled %.3f s, angles" % (a["beads"], a["free_volume_cm3"], a["settle_time_s"]))
+PY
+checks=$((checks+1))
+
+"$BM" geometry "$SRC/examples/minizeta.yaml" --out "$W/geo" --angle 30 2> "$W/g.err"
+check "[ -s '$W/geo/chamber.stl' ] && [ -s '$W/geo/agitator.stl' ] && [ -s '$W/geo/mill.vtp' ]" "geometry writes STL and VTK"
+check "grep -q '319.34 cm3' '$W/g.err'" "geometry reports the free volume"
+check "[ \$(grep -c 'facet normal' '$W/geo/agitator.stl') -gt 1000 ]" "agitator STL has its facets"
+echo "cli_mill: $((checks-fails)) passed, $fails failed"
+[ $fails -eq 0 ]
