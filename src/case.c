@@ -6,10 +6,11 @@
  * ("--set" instead of a line). One descriptor table (top_fields) lists every
  * key with type, unit, default, doc and where it is stored; the sections that
  * hold named maps or lists (materials, interactions, walls.planes,
- * agitator.pin_rows, agitator.discs, beads.list) have small item tables of the
- * same shape. The same tables drive reading, `beadmill help case` and the
- * effective configuration, so they cannot drift apart. Checks across keys
- * (the mill's geometry) come from a small table of relations, pass 3. */
+ * agitator.pin_rows, agitator.discs, beads.sizes, beads.list) have small item
+ * tables of the same shape. The same tables drive reading, `beadmill help
+ * case` and the effective configuration, so they cannot drift apart. Checks
+ * across keys (the mill's geometry) come from a small table of relations,
+ * pass 3. */
 #include "beadmill/case.h"
 
 #include <assert.h>
@@ -191,6 +192,16 @@ static const field disc_items[] = {
      .doc = "disc thickness", AT_ITEM(bm_disc_def, thickness_m), GT(0), MM, .flags = REQUIRED},
 };
 
+static const field size_items[] = {
+    {.key = "diameter_mm", .type = F_NUMBER, .unit = "mm", .def_text = "required",
+     .doc = "bead diameter of this size", AT_ITEM(bm_size_def, diameter_m), GT(0), LE(1000), MM,
+     .flags = REQUIRED},
+    {.key = "fraction", .type = F_NUMBER, .unit = "-",
+     .doc = "share of the bead volume (the shares are normalised to sum 1)",
+     AT_ITEM(bm_size_def, fraction), GT(0)},
+};
+static const bm_size_def size_proto = {.fraction = 1};
+
 static const field bead_items[] = {
     {.key = "position_m", .type = F_VEC3, .unit = "m", .def_text = "required",
      .doc = "centre position", AT_ITEM(bm_bead_def, position_m), .flags = REQUIRED},
@@ -317,6 +328,12 @@ static const field top_fields[] = {
     {.key = "beads.diameter_mm", .type = F_NUMBER, .unit = "mm",
      .doc = "diameter of filled beads, and the default for listed beads",
      AT_SIM(fill.diameter_m), GT(0), LE(1000), MM},
+    {.key = "beads.sizes", .type = F_LIST, .unit = "-",
+     .def_text = "[] (one size, beads.diameter_mm)",
+     .doc = "a mixture of bead sizes by volume; when given, beads.diameter_mm is not used for the "
+            "fill (listed beads still default to it)",
+     .items = size_items, .n_items = COUNT(size_items), .noun = "size",
+     AT_LIST(fill.sizes, fill.n_sizes, bm_size_def, BM_MAX_SIZES), .proto = &size_proto},
     {.key = "beads.count", .type = F_INT, .unit = "-",
      .doc = "beads to fill into beads.region, clear of each other and of every wall; "
             "0 = from beads.bulk_volume_cm3",

@@ -111,12 +111,38 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
   return BM_OK;
 }
 
+static double sphere_volume(double d) { return 3.14159265358979323846 / 6.0 * d * d * d; }
+
+int bm_fill_classes(const bm_fill_def *fill, double diameter[BM_MAX_SIZES], int count[BM_MAX_SIZES]) {
+  if (fill->n_sizes <= 0) {
+    diameter[0] = fill->diameter_m;
+    count[0] = fill->count > 0 ? fill->count
+               : fill->bulk_volume_m3 > 0.0 && fill->diameter_m > 0.0
+                   ? (int)floor(fill->bulk_volume_m3 * fill->packing_fraction / sphere_volume(fill->diameter_m) + 0.5)
+                   : 0;
+    return 1;
+  }
+  /* volume shares f_k: by number, n_k ~ f_k / V_k */
+  double fsum = 0.0, nsum = 0.0;
+  for (int k = 0; k < fill->n_sizes; ++k) fsum += fill->sizes[k].fraction;
+  for (int k = 0; k < fill->n_sizes; ++k)
+    nsum += fill->sizes[k].fraction / fsum / sphere_volume(fill->sizes[k].diameter_m);
+  for (int k = 0; k < fill->n_sizes; ++k) {
+    const double d = fill->sizes[k].diameter_m, share = fill->sizes[k].fraction / fsum;
+    diameter[k] = d;
+    count[k] = fill->count > 0
+                   ? (int)floor(fill->count * (share / sphere_volume(d)) / nsum + 0.5)
+                   : (int)floor(fill->bulk_volume_m3 * fill->packing_fraction * share / sphere_volume(d) + 0.5);
+  }
+  return fill->n_sizes;
+}
+
 int bm_fill_count(const bm_fill_def *fill) {
-  if (fill->count > 0) return fill->count;
-  if (!(fill->bulk_volume_m3 > 0.0) || !(fill->diameter_m > 0.0)) return 0;
-  const double r = 0.5 * fill->diameter_m;
-  const double v_bead = 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
-  return (int)floor(fill->bulk_volume_m3 * fill->packing_fraction / v_bead + 0.5);
+  double d[BM_MAX_SIZES];
+  int c[BM_MAX_SIZES], total = 0;
+  const int n = bm_fill_classes(fill, d, c);
+  for (int k = 0; k < n; ++k) total += c[k];
+  return total;
 }
 
 typedef struct site {
@@ -135,9 +161,16 @@ bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, d
                            const bm_wall *walls, int n_walls, const bm_frame *frame,
                            const bm_mill_def *mill, const double gravity[3], bm_rng *rng,
                            bm_error *err) {
-  const int count = bm_fill_count(fill);
+  double cd[BM_MAX_SIZES];
+  int cc[BM_MAX_SIZES], count = 0;
+  const int n_classes = bm_fill_classes(fill, cd, cc);
+  double d = 0.0; /* the lattice is for the largest bead */
+  for (int k = 0; k < n_classes; ++k) {
+    count += cc[k];
+    if (cd[k] > d) d = cd[k];
+  }
   if (count <= 0) return BM_OK;
-  const double d = fill->diameter_m, r = 0.5 * d;
+  const double r = 0.5 * d;
   /* nearly touching: a dense start leaves little to fall, so settling is short */
   const double nn = 1.02 * d, cube = nn * sqrt(2.0), jitter = 0.25 * (nn - d), clear = r + 0.02 * d;
   const double rc = 0.5 * mill->chamber_diameter_m, len = mill->chamber_length_m;
@@ -173,8 +206,8 @@ bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, d
   if (n_sites < count) {
     free(sites);
     return bm_error_set(err, BM_ERR_SETUP,
-                        "beads.bulk_volume_cm3/beads.count: %d beads of %g mm do not fit the "
-                        "mill's free volume (room for %lld on the filling lattice)",
+                        "beads.bulk_volume_cm3/beads.count: %d beads of up to %g mm do not fit "
+                        "the mill's free volume (room for %lld on the filling lattice)",
                         count, 1e3 * d, (long long)n_sites);
   }
   qsort(sites, (size_t)n_sites, sizeof *sites, site_order);
@@ -182,14 +215,27 @@ bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, d
     free(sites);
     return bm_error_set(err, BM_ERR_MEMORY, "out of memory placing %d beads", count);
   }
+  /* the sizes mixed at random over the sites (Fisher-Yates on the labels) */
+  int *label = malloc(sizeof(int) * (size_t)count);
+  if (!label) {
+    free(sites);
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory placing %d beads", count);
+  }
+  for (int k = 0, i = 0; k < n_classes; ++k)
+    for (int j = 0; j < cc[k]; ++j) label[i++] = k;
+  for (int i = count - 1; i > 0; --i) {
+    int j = (int)(bm_rng_uniform(rng) * (i + 1));
+    int t = label[i]; label[i] = label[j]; label[j] = t;
+  }
   for (int i = 0; i < count; ++i) {
     double v[3] = {0, 0, 0}, w0[3] = {0, 0, 0};
     if (fill->speed_m_s > 0.0) {
       bm_rng_unit_vector(rng, v);
       for (int k = 0; k < 3; ++k) v[k] *= fill->speed_m_s;
     }
-    bm_beads_add(b, sites[i].x, v, w0, r, density, material);
+    bm_beads_add(b, sites[i].x, v, w0, 0.5 * cd[label[i]], density, material);
   }
+  free(label);
   free(sites);
   return BM_OK;
 }

@@ -191,8 +191,13 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
   if (bm_fill_count(&def->fill) > 0) {
     int m = material_index(s, def->fill.material, "beads.material", err);
     if (m < 0) return BM_ERR_CASE;
-    if (!(def->fill.diameter_m > 0.0))
-      return bm_error_set(err, BM_ERR_CASE, "beads.diameter_mm: must be > 0");
+    double cd[BM_MAX_SIZES];
+    int cc[BM_MAX_SIZES];
+    const int n_classes = bm_fill_classes(&def->fill, cd, cc);
+    for (int k = 0; k < n_classes; ++k)
+      if (!(cd[k] > 0.0))
+        return bm_error_set(err, BM_ERR_CASE, "%s: must be > 0",
+                            def->fill.n_sizes ? "beads.sizes.diameter_mm" : "beads.diameter_mm");
     bm_rng rng;
     bm_rng_seed(&rng, def->seed);
     bm_error_code rc;
@@ -202,9 +207,20 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
       rc = bm_fill_mill(&s->beads, &def->fill, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls,
                         &s->frame, &def->mill, s->gravity, &rng, err);
     } else {
-      bm_fill_def box = def->fill;
-      box.count = bm_fill_count(&def->fill);
-      rc = bm_fill_box(&s->beads, &box, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls, &rng, err);
+      /* random sequential addition, largest beads first */
+      int order[BM_MAX_SIZES];
+      for (int k = 0; k < n_classes; ++k) order[k] = k;
+      for (int k = 1; k < n_classes; ++k)
+        for (int j = k; j > 0 && cd[order[j]] > cd[order[j - 1]]; --j) {
+          int t = order[j]; order[j] = order[j - 1]; order[j - 1] = t;
+        }
+      rc = BM_OK;
+      for (int k = 0; k < n_classes && !rc; ++k) {
+        bm_fill_def box = def->fill;
+        box.diameter_m = cd[order[k]];
+        box.count = cc[order[k]];
+        rc = bm_fill_box(&s->beads, &box, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls, &rng, err);
+      }
     }
     if (rc) return rc;
   }
@@ -591,7 +607,7 @@ static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, doub
 
 bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s,
                             bm_settle_report *rep, bm_error *err) {
-  const int64_t chunk = 1000;
+  const int64_t chunk = 500;
   const double dt_run = s->dt;
   /* Settle soft: the moduli divided by 100 make contacts last 100^0.4 = 6.3
    * times longer, so the step can be that much longer (15 steps per contact

@@ -187,6 +187,11 @@ static int compare_defs(const bm_sim_def *a, const bm_sim_def *b) {
   cmp_d("fill.packing_fraction", a->fill.packing_fraction, b->fill.packing_fraction);
   cmp_i("fill.region", a->fill.region, b->fill.region);
   cmp_d("fill.diameter_m", a->fill.diameter_m, b->fill.diameter_m);
+  cmp_i("fill.n_sizes", a->fill.n_sizes, b->fill.n_sizes);
+  for (int i = 0; i < a->fill.n_sizes && i < b->fill.n_sizes; ++i) {
+    cmp_d("fill.sizes.diameter_m", a->fill.sizes[i].diameter_m, b->fill.sizes[i].diameter_m);
+    cmp_d("fill.sizes.fraction", a->fill.sizes[i].fraction, b->fill.sizes[i].fraction);
+  }
   cmp_s("fill.material", a->fill.material, b->fill.material);
   cmp_v("fill.box_min_m", a->fill.box_min_m, b->fill.box_min_m);
   cmp_v("fill.box_max_m", a->fill.box_max_m, b->fill.box_max_m);
@@ -344,6 +349,7 @@ static void check_defaults(const bm_case *c) {
   check_int("n_beads", d->n_beads, 0);
   check_int("fill.count", d->fill.count, 0);
   CHECK_REL(d->fill.diameter_m, 2e-3, 0);
+  check_int("fill.n_sizes (one size)", d->fill.n_sizes, 0);
   check_str("fill.material", d->fill.material, "zirconia");
   check_int("fill.speed_m_s == 0", d->fill.speed_m_s == 0, 1);
   check_int("fill.bulk_volume_m3 == 0", d->fill.bulk_volume_m3 == 0, 1);
@@ -780,6 +786,27 @@ static void test_effective(void) {
              " normal: [1e-300, 0, 0], material: 'null'}\n");
     round_trip(big, NULL, 0, path);
   }
+
+  printf("effective configuration: a mixture of two bead sizes\n");
+  round_trip("beads:\n  diameter_mm: 1\n  sizes:\n"
+             "    - {diameter_mm: 0.30000000000000004, fraction: 0.25}\n"
+             "    - {diameter_mm: 1.7}\n",
+             NULL, 0, path);
+  text = slurp(path);
+  CHECK(text != NULL);
+  if (text) {
+    CHECK(strstr(text, "  sizes:   # ") != NULL);
+    CHECK(strstr(text, "    - diameter_mm: 0.30000000000000004 ") != NULL);
+    CHECK(strstr(text, "      fraction: 0.25 ") != NULL);
+    CHECK(strstr(text, "    - diameter_mm: 1.7 ") != NULL);
+  }
+  free(text);
+
+  printf("effective configuration: no mixture\n");
+  round_trip("beads: {sizes: []}\n", NULL, 0, path);
+  text = slurp(path);
+  if (text) CHECK(strstr(text, "  sizes: []   # ") != NULL);
+  free(text);
   remove(path);
 
   printf("effective configuration: write errors\n");
@@ -847,6 +874,9 @@ static void test_help(void) {
       "  walls.planes.N.normal  (3 numbers)  required\n",
       "  beads.list.N.diameter_mm  (number, mm)  default beads.diameter_mm  range (0, 1000]\n",
       "  beads.diameter_mm  (number, mm)  default 2  range (0, 1000]\n",
+      "  beads.sizes  (list)  default [] (one size, beads.diameter_mm)\n",
+      "  beads.sizes.N.diameter_mm  (number, mm)  required  range (0, 1000]\n",
+      "  beads.sizes.N.fraction  (number)  default 1  range > 0\n",
       "  output.interval_s  (number, s)  default 0 (= run.duration_s / 100)  range >= 0\n",
       "--set run.dt_s=2e-6",
       "--set agitator.speed_rpm=1800",
@@ -1357,6 +1387,65 @@ static void test_minizeta(void) {
   bm_case_free(c);
 }
 
+/* ------------------------------------------------------ mixtures of bead sizes */
+
+static void test_sizes(void) {
+  bm_case *c = load_ok("sizes: a mixture of two bead sizes",
+                       "beads:\n"                 /* 1 */
+                       "  diameter_mm: 2\n"       /* 2 */
+                       "  sizes:\n"               /* 3 */
+                       "    - diameter_mm: 1.5\n" /* 4 */
+                       "      fraction: 3\n"      /* 5 */
+                       "    - {diameter_mm: 0.3}\n", /* 6 */
+                       NULL, 0);
+  if (c) {
+    const bm_fill_def *f = &bm_case_sim_def(c)->fill;
+    check_int("fill.n_sizes", f->n_sizes, 2);
+    CHECK(f->sizes[0].diameter_m == 1.5 / 1000);
+    CHECK(f->sizes[1].diameter_m == 0.3 / 1000);
+    CHECK_REL(f->sizes[0].fraction, 3, 0); /* as given: the fill normalises */
+    CHECK_REL(f->sizes[1].fraction, 1, 0); /* the default */
+    CHECK_REL(f->diameter_m, 2e-3, 0);     /* kept, for listed beads */
+  }
+  bm_case_free(c);
+
+  const char *sets[] = {"beads.sizes.1.fraction=0.5", "beads.sizes.2={diameter_mm: 4}"};
+  c = load_ok("sizes: overrides", "beads:\n  sizes: [{diameter_mm: 1}, {diameter_mm: 2}]\n",
+              sets, 2);
+  if (c) {
+    const bm_fill_def *f = &bm_case_sim_def(c)->fill;
+    check_int("fill.n_sizes", f->n_sizes, 3);
+    CHECK_REL(f->sizes[1].fraction, 0.5, 0);
+    CHECK(f->sizes[2].diameter_m == 4.0 / 1000);
+    CHECK_REL(f->sizes[2].fraction, 1, 0);
+  }
+  bm_case_free(c);
+
+  c = load_ok("sizes: an empty list is one size", "beads:\n  sizes: []\n", NULL, 0);
+  if (c) check_int("fill.n_sizes", bm_case_sim_def(c)->fill.n_sizes, 0);
+  bm_case_free(c);
+
+  printf("sizes: errors\n");
+  expect_error("beads:\n  sizes:\n    - {diameter_mm: 1}\n    - {fraction: 0.5}\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:4: beads.sizes.1: ", "missing required key 'diameter_mm'");
+  expect_error("beads:\n  sizes:\n    - diameter_mm: 1\n      fraction: -0.5\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:4: beads.sizes.0.fraction: ", "must be > 0 (got -0.5)");
+  expect_error("beads:\n  sizes:\n    - {diameter_mm: 1, fraction: 0}\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: beads.sizes.0.fraction: ", "must be > 0");
+  expect_error("beads:\n  sizes:\n    - {diameter_mm: -1}\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: beads.sizes.0.diameter_mm: ", "must be > 0");
+  expect_error("beads:\n  sizes: {diameter_mm: 1}\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: beads.sizes: ", "expected a list of sizes");
+  {
+    static char text[1024];
+    size_t k = (size_t)snprintf(text, sizeof text, "beads:\n  sizes:\n");
+    for (int i = 0; i <= BM_MAX_SIZES; ++i)
+      k += (size_t)snprintf(text + k, sizeof text - k, "    - {diameter_mm: %d}\n", 1 + i);
+    expect_error(text, NULL, 0, BM_ERR_CASE, "t.yaml:11: beads.sizes: ",
+                 "too many sizes (9, at most 8)");
+  }
+}
+
 int main(void) {
   test_full_case();
   test_defaults();
@@ -1371,5 +1460,6 @@ int main(void) {
   test_mill_errors();
   test_mill_effective();
   test_minizeta();
+  test_sizes();
   return check_summary("test_case");
 }

@@ -252,6 +252,42 @@ int main(void) {
     printf("  too many: %s\n", err.message);
   }
 
+  printf("a mixture of sizes fills by volume share, mixed, clear of walls and of each other\n");
+  {
+    bm_sim_def d = mill_def(1200.0);
+    d.fill.region = BM_FILL_MILL;
+    d.fill.bulk_volume_m3 = 100e-6;
+    d.fill.n_sizes = 2;
+    d.fill.sizes[0] = (bm_size_def){.diameter_m = 2e-3, .fraction = 1.0};
+    d.fill.sizes[1] = (bm_size_def){.diameter_m = 3e-3, .fraction = 3.0};
+    bm_error err;
+    bm_sim *s = bm_sim_create(&d, &err);
+    CHECK(s != NULL);
+    if (s) {
+      const double v2 = BM_PI / 6 * 8e-9, v3 = BM_PI / 6 * 27e-9;
+      const int want2 = (int)floor(100e-6 * 0.6 * 0.25 / v2 + 0.5);
+      const int want3 = (int)floor(100e-6 * 0.6 * 0.75 / v3 + 0.5);
+      int n2 = 0, n3 = 0;
+      double z2 = 0.0, z3 = 0.0;
+      for (int i = 0; i < bm_sim_bead_count(s); ++i) {
+        if (s->beads.radius[i] < 1.25e-3) { ++n2; z2 += s->beads.x[3 * i + 2]; }
+        else { ++n3; z3 += s->beads.x[3 * i + 2]; }
+      }
+      printf("  %d of 2 mm (want %d), %d of 3 mm (want %d); mean heights %.4f and %.4f m\n", n2,
+             want2, n3, want3, z2 / n2, z3 / n3);
+      CHECK(n2 == want2 && n3 == want3);
+      CHECK(fabs(z2 / n2 - z3 / n3) < 1.5e-3); /* mixed, not layered */
+      int32_t *pairs = NULL;
+      int64_t overlapping = bm_neighbor_brute_force(&s->beads, 0.0, &pairs);
+      free(pairs);
+      CHECK(overlapping == 0);
+      CHECK(bm_sim_lost_beads(s) == 0);
+      bm_sim_free(s);
+    } else {
+      fprintf(stderr, "%s\n", err.message);
+    }
+  }
+
   printf("a bead inside a pin stops the run at once\n");
   {
     const double x0[3] = {0.006, 0.0, -0.03}, v0[3] = {0, 0, 0};

@@ -282,9 +282,9 @@ void bm_sim_contact_counts(const bm_sim *sim, int64_t *bead_bead, int64_t *bead_
  * viscous drag of rate 100/s (settling only), with the moduli divided by 100
  * and a step up to 10 times the run's (15 steps per contact at 0.3 m/s),
  * until they are still: the mean bead speed below still_speed_m_s at every
- * check (each 1000 steps) over the last 5 ms, after at least 10 ms; or until
+ * check (each 500 steps) over the last 5 ms, after at least 10 ms; or until
  * max_time_s has passed. Then the moduli come back in four steps of sqrt(10),
- * 1000 steps each, so the overlaps shrink gently, and the clock starts again at
+ * 500 steps each, so the overlaps shrink gently, and the clock starts again at
  * t = 0 with the agitator at its speed at t = 0; records made while settling
  * are dropped. Returns BM_OK, or BM_ERR_SETUP when a bead escapes or the
  * beads are not still by max_time_s (the message says how fast they were). */
