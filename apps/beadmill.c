@@ -249,7 +249,7 @@ static uint64_t bed_key(const bm_sim_def *d) {
   const unsigned char *p = (const unsigned char *)&k;
   uint64_t h = 1469598103934665603ULL;
   /* the settling procedure's version: a changed procedure makes new beds */
-  for (const char *v = "settle-2"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
+  for (const char *v = "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
   for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
   return h;
 }

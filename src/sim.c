@@ -636,8 +636,9 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   }
   /* back to the true moduli by steps of sqrt(10), so the overlaps shrink
    * gently and the drag takes what they release */
-  for (double f = 0.0316; f < 1.5 && s->status == BM_STATUS_RUNNING; f *= 3.1623) {
-    soften_contacts(s, &stiff, f < 1.0 ? f : 1.0, dt_run);
+  const double stages[4] = {0.0316227766, 0.1, 0.316227766, 1.0};
+  for (int k = 0; k < 4 && s->status == BM_STATUS_RUNNING; ++k) {
+    soften_contacts(s, &stiff, stages[k], dt_run);
     bm_sim_step(s, chunk);
   }
   s->mat = stiff;
