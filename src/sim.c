@@ -44,6 +44,10 @@ bm_sim_def bm_sim_def_default(void) {
   for (int r = 0; r < 3; ++r)
     m->pin_rows[r] = (bm_pin_row_def){.axial_m = 30e-3 + 20e-3 * r, .count = 3, .angle_deg = 60.0 * r};
   m->speed_rpm = 1200.0;
+  d.slurry.density_kg_m3 = 1029.0;
+  d.slurry.viscosity_pa_s = 1.1e-3;
+  d.slurry.lid_layer_m = 5e-3;
+  d.slurry.buoyancy = 1;
   return d;
 }
 

@@ -163,6 +163,31 @@ typedef struct bm_mill_def {
   double ramp_s;                      /* linear ramp-up from rest; default 0 (full speed at once) */
 } bm_mill_def;
 
+typedef enum bm_flow_field {
+  BM_FLOW_COUETTE = 0, /* the seed's Eq. 6 between shaft and wall, reduced at the lids */
+  BM_FLOW_STILL,       /* slurry at rest */
+  BM_FLOW_SOLID_BODY   /* rotating with the agitator as a rigid body */
+} bm_flow_field;
+
+typedef enum bm_drag_law {
+  BM_DRAG_SEED = 0,        /* C_d = 23.5/Re + 4.6/sqrt(Re) + 0.3 (seed Eq. 4) */
+  BM_DRAG_SCHILLER_NAUMANN /* C_d = 24/Re (1 + 0.15 Re^0.687), 0.44 above Re = 1000 */
+} bm_drag_law;
+
+/* The slurry (MODEL.md section 4): drag and buoyancy on every bead. */
+typedef struct bm_slurry_def {
+  int enabled;             /* default 0 (dry) */
+  double density_kg_m3;    /* default 1029 (seed Table 1) */
+  double viscosity_pa_s;   /* dynamic viscosity; default 1.1e-3 (seed Table 1) */
+  bm_flow_field field;     /* default couette (needs the mill; without it: still) */
+  double lid_layer_m;      /* the circular flow falls linearly to 0 at each lid over this
+                              length; default 5e-3 (an assumption; the seed gives none) */
+  double flow_rate_m3_s;   /* axial through-flow Q, added as Q / free cross-section; default 0 */
+  bm_drag_law drag_law;    /* default seed */
+  int buoyancy;            /* default 1: -rho_s V g */
+  int pressure_gradient;   /* default 0: the force V rho_s (u.grad)u of the rotating slurry */
+} bm_slurry_def;
+
 typedef struct bm_sim_def {
   double dt_s;         /* time step; default 1.1e-6 (seed Table 1) */
   double duration_s;   /* simulated time of bm_sim_run; default 0.01 */
@@ -195,6 +220,7 @@ typedef struct bm_sim_def {
   const bm_bead_def *beads;
   bm_fill_def fill;
   bm_mill_def mill;
+  bm_slurry_def slurry;
 
   int record_contacts;       /* keep a bm_contact_record per finished contact */
 } bm_sim_def;
