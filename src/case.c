@@ -85,7 +85,8 @@ typedef enum field_type {
 } field_type;
 
 /* F_ENUM stores through an int. */
-_Static_assert(sizeof(bm_contact_model) == sizeof(int) && sizeof(bm_fill_region) == sizeof(int),
+_Static_assert(sizeof(bm_contact_model) == sizeof(int) && sizeof(bm_fill_region) == sizeof(int) &&
+                   sizeof(bm_flow_field) == sizeof(int) && sizeof(bm_drag_law) == sizeof(int),
                "enums read as int");
 
 typedef enum target { T_SIM, T_OUT, T_ITEM } target;
@@ -136,6 +137,8 @@ typedef struct field {
 
 static const char *const model_names[] = {"hertz-mindlin", "linear"}; /* by bm_contact_model */
 static const char *const region_names[] = {"box", "mill"};           /* by bm_fill_region */
+static const char *const flow_field_names[] = {"couette", "still", "solid-body"}; /* bm_flow_field */
+static const char *const drag_law_names[] = {"seed", "schiller-naumann"};          /* bm_drag_law */
 
 static const field material_items[] = {
     {.key = "density_kg_m3", .type = F_NUMBER, .unit = "kg/m3", .doc = "density",
@@ -222,7 +225,8 @@ static int check_plane_names(ctx *x, const field *f, const entry *e);
  * intervals default from run.duration_s), beads.diameter_mm and
  * beads.material before beads.list (whose items default to them). The
  * chamber and agitator sections make the mill; chamber.enabled comes first so
- * that the effective file says outright whether there is one. */
+ * that the effective file says outright whether there is one, and so does
+ * slurry.enabled for the slurry. */
 static const field top_fields[] = {
     {.key = "run.duration_s", .type = F_NUMBER, .unit = "s", .doc = "simulated time",
      AT_SIM(duration_s), GT(0), LE(1e6)},
@@ -321,6 +325,38 @@ static const field top_fields[] = {
     {.key = "agitator.discs", .type = F_LIST, .unit = "-", .def_text = "[] (none)",
      .doc = "solid coaxial discs on the shaft", .items = disc_items, .n_items = COUNT(disc_items),
      .noun = "disc", AT_LIST(mill.discs, mill.n_discs, bm_disc_def, BM_MAX_DISCS)},
+
+    {.key = "slurry.enabled", .type = F_BOOL, .unit = "-",
+     .def_text = "true when the case has a slurry section, else false",
+     .doc = "simulate the slurry around the beads: drag and buoyancy on every bead",
+     AT_SIM(slurry.enabled)},
+    {.key = "slurry.density_kg_m3", .type = F_NUMBER, .unit = "kg/m3",
+     .doc = "slurry density rho_s (seed Table 1)", AT_SIM(slurry.density_kg_m3), GT(0)},
+    {.key = "slurry.viscosity_pa_s", .type = F_NUMBER, .unit = "Pa s",
+     .doc = "dynamic viscosity of the slurry (seed Table 1)", AT_SIM(slurry.viscosity_pa_s),
+     GT(0)},
+    {.key = "slurry.field", .type = F_ENUM, .unit = "-",
+     .doc = "circular flow of the slurry: Couette between shaft and wall (seed Eq. 6), at rest, "
+            "or turning with the agitator",
+     AT_SIM(slurry.field), CHOICES(flow_field_names)},
+    {.key = "slurry.lid_layer_mm", .type = F_NUMBER, .unit = "mm",
+     .doc = "the circular flow falls linearly to zero at each lid over this length (an "
+            "assumption)",
+     AT_SIM(slurry.lid_layer_m), GE(0), MM},
+    {.key = "slurry.flow_rate_l_min", .type = F_NUMBER, .unit = "l/min",
+     .doc = "axial through-flow of the recirculation, added as a uniform axial velocity Q / free "
+            "cross-section",
+     AT_SIM(slurry.flow_rate_m3_s), GE(0), .div = 60000},
+    {.key = "slurry.drag_law", .type = F_ENUM, .unit = "-",
+     .doc = "seed: C_d = 23.5/Re + 4.6/sqrt(Re) + 0.3 (Eq. 4); schiller-naumann: 24/Re (1 + 0.15 "
+            "Re^0.687)",
+     AT_SIM(slurry.drag_law), CHOICES(drag_law_names)},
+    {.key = "slurry.buoyancy", .type = F_BOOL, .unit = "-",
+     .doc = "buoyancy -rho_s V g (seed Eq. 7)", AT_SIM(slurry.buoyancy)},
+    {.key = "slurry.pressure_gradient", .type = F_BOOL, .unit = "-",
+     .doc = "the force V rho_s (u.grad)u of the rotating slurry, which pushes beads inward "
+            "(beyond the seed)",
+     AT_SIM(slurry.pressure_gradient)},
 
     {.key = "beads.material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
      .doc = "material of filled beads, and the default for listed beads",
@@ -1552,6 +1588,8 @@ static int check_across(ctx *x) {
   bm_sim_def *s = x->sim;
   const entry *chamber = section_entry(x, "chamber"), *agitator = section_entry(x, "agitator");
   if (!x->found[top_index("chamber.enabled")]) s->mill.enabled = chamber || agitator;
+  const entry *slurry = section_entry(x, "slurry");
+  if (!x->found[top_index("slurry.enabled")]) s->slurry.enabled = slurry != NULL;
   if (!x->found[top_index("beads.region")])
     s->fill.region = s->mill.enabled ? BM_FILL_MILL : BM_FILL_BOX;
 
@@ -1565,6 +1603,19 @@ static int check_across(ctx *x) {
                    describe_loc(o[1].at, w, sizeof w));
     return blame(x, o, 1,
                  "mill needs the mill: a chamber or agitator section, or chamber.enabled: true");
+  }
+  if (s->slurry.enabled && s->slurry.field != BM_FLOW_STILL && !s->mill.enabled) {
+    /* Named as slurry.field, at its line, else at slurry.enabled's or the section's. */
+    operand_get(x, "slurry.field", 0, &o[0]);
+    operand_get(x, "slurry.enabled", 0, &o[1]);
+    operand_get(x, "chamber.enabled", 0, &o[2]);
+    loc at = o[0].given ? o[0].at : o[1].given ? o[1].at : slurry ? slurry->at : o[0].at;
+    if (o[2].given)
+      return fail(x, at, o[0].path,
+                  "%s needs a mill, but chamber.enabled is false (%s); use field: still",
+                  o[0].text, describe_loc(o[2].at, w, sizeof w));
+    return fail(x, at, o[0].path, "%s needs a mill (chamber section); use field: still",
+                o[0].text);
   }
   if (s->fill.count > 0 && s->fill.bulk_volume_m3 > 0) {
     operand_get(x, "beads.bulk_volume_cm3", 0, &o[0]);
@@ -1961,6 +2012,10 @@ static const char help_intro[] =
     "the case has a chamber or an agitator section, or chamber.enabled: true; its\n"
     "defaults are the seed's NETZSCH MiniZeta. Its beads fill it by bulk volume:\n"
     "beads.bulk_volume_cm3 with beads.packing_fraction. See examples/minizeta.yaml.\n"
+    "\n"
+    "The slurry (drag and buoyancy on the beads) is there when the case has a\n"
+    "slurry section, or slurry.enabled: true; its circular flow (couette or\n"
+    "solid-body) needs the mill, slurry.field: still does not.\n"
     "\n"
     "Every run writes config.yaml: the effective configuration, every key with\n"
     "its value, which loads back to the same run.\n";

@@ -102,6 +102,19 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   key_num(f, "contact_time_s", ts.contact_time_s);
   key_num(f, "steps_per_contact", ts.steps_per_contact);
   key_num(f, "rayleigh_time_s", ts.rayleigh_time_s);
+  const bm_slurry_def *sl = &bm_sim_definition(s)->slurry;
+  key_int(f, "slurry_enabled", sl->enabled);
+  if (sl->enabled) {
+    static const char *fields[] = {"couette", "still", "solid-body"};
+    static const char *laws[] = {"seed", "schiller-naumann"};
+    key_num(f, "slurry_density_kg_m3", sl->density_kg_m3);
+    key_num(f, "slurry_viscosity_pa_s", sl->viscosity_pa_s);
+    key_str(f, "slurry_field", fields[sl->field]);
+    key_str(f, "slurry_drag_law", laws[sl->drag_law]);
+    key_num(f, "drag_work_J", bm_sim_drag_work(s));
+    /* the mean rate over the stepped time of this run */
+    key_num(f, "drag_power_W", info->steps_run > 0 ? bm_sim_drag_work(s) / ((double)info->steps_run * bm_sim_dt(s)) : 0.0);
+  }
   key_num(f, "kinetic_energy_J", e.kinetic_translational);
   key_num(f, "rotational_energy_J", e.kinetic_rotational);
   key_num(f, "elastic_energy_J", e.elastic);

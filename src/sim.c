@@ -332,6 +332,7 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   s->law.dt = def->dt_s;
   bm_error_code rc = bm_materials_init(&s->mat, def, err);
   if (!rc) rc = setup_walls(s, err);
+  if (!rc) rc = bm_slurry_init(&s->slurry, def, &s->frame, err);
   if (!rc && bm_events_init(&s->events, s->threads))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   if (rc) {
@@ -349,6 +350,8 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
   bm_error_code rc = check_timestep(s, err);
   const size_t n = (size_t)(s->beads.n > 0 ? s->beads.n : 1);
+  if (s->slurry.enabled && !(s->drag_work = calloc(n, sizeof(double))))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   s->order = malloc(sizeof(int32_t) * n);
   s->inverse = malloc(sizeof(int32_t) * n);
   s->index_of_id = malloc(sizeof(int32_t) * n);
@@ -393,6 +396,7 @@ void bm_sim_free(bm_sim *s) {
   bm_cells_free(&s->cells);
   bm_events_free(&s->events);
   free(s->order);
+  free(s->drag_work);
   free(s->inverse);
   free(s->index_of_id);
   free(s);
@@ -557,6 +561,13 @@ const bm_contact_record *bm_sim_take_contact_records(bm_sim *s, size_t *count) {
 }
 
 double bm_sim_agitator_angle(const bm_sim *s) { return s->agitator_angle; }
+
+double bm_sim_drag_work(const bm_sim *s) {
+  double w = 0.0;
+  if (s->drag_work)
+    for (int i = 0; i < s->beads.n; ++i) w += s->drag_work[i];
+  return w;
+}
 double bm_sim_agitator_omega(const bm_sim *s) { return s->agitator_omega; }
 
 static void bead_speeds(const bm_sim *s, double *vmax, double *vmean) {

@@ -11,6 +11,7 @@
 #include "events.h"
 #include "material.h"
 #include "neighbor.h"
+#include "slurry.h"
 #include "walls.h"
 
 struct bm_sim {
@@ -26,6 +27,8 @@ struct bm_sim {
   double agitator_omega;       /* rad/s, now */
   int agitator_hold;           /* 1: held at rest (settling) */
   double settle_damping;       /* 1/s: a drag -m v rate on every bead while settling, else 0 */
+  bm_slurry slurry;            /* off while settling */
+  double *drag_work;           /* per bead: work the slurry's drag did on it, J (wet runs) */
 
   bm_cells cells;
   bm_pairlist pairs[2];  /* bead-bead, double-buffered across rebuilds */

@@ -141,6 +141,19 @@ static void cmp_mill(const bm_mill_def *a, const bm_mill_def *b) {
   cmp_d("mill.ramp_s", a->ramp_s, b->ramp_s);
 }
 
+/* Every field of two slurries, adding to n_diffs. */
+static void cmp_slurry(const bm_slurry_def *a, const bm_slurry_def *b) {
+  cmp_i("slurry.enabled", a->enabled, b->enabled);
+  cmp_d("slurry.density_kg_m3", a->density_kg_m3, b->density_kg_m3);
+  cmp_d("slurry.viscosity_pa_s", a->viscosity_pa_s, b->viscosity_pa_s);
+  cmp_i("slurry.field", a->field, b->field);
+  cmp_d("slurry.lid_layer_m", a->lid_layer_m, b->lid_layer_m);
+  cmp_d("slurry.flow_rate_m3_s", a->flow_rate_m3_s, b->flow_rate_m3_s);
+  cmp_i("slurry.drag_law", a->drag_law, b->drag_law);
+  cmp_i("slurry.buoyancy", a->buoyancy, b->buoyancy);
+  cmp_i("slurry.pressure_gradient", a->pressure_gradient, b->pressure_gradient);
+}
+
 /* Every field of two definitions; returns the number of differences. */
 static int compare_defs(const bm_sim_def *a, const bm_sim_def *b) {
   n_diffs = 0;
@@ -198,10 +211,11 @@ static int compare_defs(const bm_sim_def *a, const bm_sim_def *b) {
   cmp_d("fill.speed_m_s", a->fill.speed_m_s, b->fill.speed_m_s);
   cmp_i("record_contacts", a->record_contacts, b->record_contacts);
   cmp_mill(&a->mill, &b->mill);
+  cmp_slurry(&a->slurry, &b->slurry);
   printf("  compared every bm_sim_def field (%d materials, %d interactions, %d planes, "
-         "%d beads, mill %s with %d pin rows and %d discs): %d differences\n",
+         "%d beads, mill %s with %d pin rows and %d discs, slurry %s): %d differences\n",
          a->n_materials, a->n_interactions, a->n_planes, a->n_beads, a->mill.enabled ? "on" : "off",
-         a->mill.n_pin_rows, a->mill.n_discs, n_diffs);
+         a->mill.n_pin_rows, a->mill.n_discs, a->slurry.enabled ? "on" : "off", n_diffs);
   return n_diffs;
 }
 
@@ -322,6 +336,16 @@ static void check_default_mill(const bm_mill_def *m, const char *material) {
   check_int("mill.n_discs", m->n_discs, 0);
 }
 
+/* Differences of s from the default slurry, enabled or not. */
+static int compare_slurry_defaults(const bm_slurry_def *s, int enabled) {
+  bm_slurry_def want = bm_sim_def_default().slurry;
+  want.enabled = enabled;
+  n_diffs = 0;
+  cmp_slurry(s, &want);
+  printf("  slurry vs bm_sim_def_default() (enabled %d): %d differences\n", enabled, n_diffs);
+  return n_diffs;
+}
+
 static void check_defaults(const bm_case *c) {
   const bm_sim_def *d = bm_case_sim_def(c);
   const bm_output_def *o = bm_case_output(c);
@@ -357,6 +381,8 @@ static void check_defaults(const bm_case *c) {
   check_int("fill.region (no mill: box)", d->fill.region, BM_FILL_BOX);
   check_int("mill.enabled", d->mill.enabled, 0);
   check_default_mill(&d->mill, "zirconia");
+  check_int("slurry.enabled", d->slurry.enabled, 0);
+  CHECK(compare_slurry_defaults(&d->slurry, 0) == 0);
   CHECK_REL(o->interval_s, 0.01 / 100, 1e-15);
   CHECK_REL(o->trajectory_interval_s, 0.01 / 100, 1e-15);
   check_int("output.trajectory", o->trajectory, 0);
@@ -900,6 +926,16 @@ static void test_help(void) {
       "  agitator.pin_rows.N.axial_mm  (number, mm)  required  range >= 0\n",
       "  agitator.pin_rows.N.count  (integer)  default 3  range 1..1000\n",
       "  agitator.pin_rows.N.angle_deg  (number, deg)  default 0  range [-360, 360]\n",
+      ("\nslurry:\n  slurry.enabled  (true/false)  default true when the case has a slurry "
+       "section, else false\n"),
+      "  slurry.density_kg_m3  (number, kg/m3)  default 1029  range > 0\n",
+      "  slurry.viscosity_pa_s  (number, Pa s)  default 0.0011  range > 0\n",
+      "  slurry.field  (couette|still|solid-body)  default couette\n",
+      "  slurry.lid_layer_mm  (number, mm)  default 5  range >= 0\n",
+      "  slurry.flow_rate_l_min  (number, l/min)  default 0  range >= 0\n",
+      "  slurry.drag_law  (seed|schiller-naumann)  default seed\n",
+      "  slurry.buoyancy  (true/false)  default true\n",
+      "  slurry.pressure_gradient  (true/false)  default false\n",
       "  agitator.discs  (list)  default [] (none)\n",
       "  agitator.discs.N.axial_mm  (number, mm)  required  range >= 0\n",
       "  agitator.discs.N.diameter_mm  (number, mm)  required  range > 0\n",
@@ -1446,6 +1482,250 @@ static void test_sizes(void) {
   }
 }
 
+/* ------------------------------------------------------ the slurry */
+
+static const char slurry_case[] =
+    "chamber:\n"                                                    /* 1 */
+    "  diameter_mm: 85\n"                                           /* 2 */
+    "slurry:\n"                                                     /* 3 */
+    "  density_kg_m3: 1100.5\n"                                     /* 4 */
+    "  viscosity_pa_s: 2.5e-3\n"                                    /* 5 */
+    "  field: solid-body\n"                                         /* 6 */
+    "  lid_layer_mm: 7.3\n"                                         /* 7 */
+    "  flow_rate_l_min: 2.3\n"                                      /* 8 */
+    "  drag_law: schiller-naumann\n"                                /* 9 */
+    "  buoyancy: false\n"                                           /* 10 */
+    "  pressure_gradient: yes\n";                                   /* 11 */
+
+static void test_slurry_keys(void) {
+  bm_case *c = load_ok("slurry: every key", slurry_case, NULL, 0);
+  if (c) {
+    const bm_slurry_def *s = &bm_case_sim_def(c)->slurry;
+    check_int("slurry.enabled (section present)", s->enabled, 1);
+    CHECK_REL(s->density_kg_m3, 1100.5, 0);
+    CHECK_REL(s->viscosity_pa_s, 2.5e-3, 0);
+    check_int("slurry.field", s->field, BM_FLOW_SOLID_BODY);
+    CHECK(s->lid_layer_m == 7.3 / 1000);         /* mm -> m, as the other mm keys */
+    CHECK(s->flow_rate_m3_s == 2.3 / 60000);     /* l/min -> m3/s */
+    check_int("slurry.drag_law", s->drag_law, BM_DRAG_SCHILLER_NAUMANN);
+    check_int("slurry.buoyancy", s->buoyancy, 0);
+    check_int("slurry.pressure_gradient", s->pressure_gradient, 1);
+    check_int("mill.enabled", bm_case_sim_def(c)->mill.enabled, 1);
+  }
+  bm_case_free(c);
+
+  c = load_ok("slurry: the other names", "chamber:\nslurry: {field: couette, drag_law: seed}\n",
+              NULL, 0);
+  if (c) {
+    check_int("slurry.field", bm_case_sim_def(c)->slurry.field, BM_FLOW_COUETTE);
+    check_int("slurry.drag_law", bm_case_sim_def(c)->slurry.drag_law, BM_DRAG_SEED);
+  }
+  bm_case_free(c);
+}
+
+static void test_slurry_defaults(void) {
+  bm_case *c = load_ok("slurry: an empty section turns it on with the defaults", "chamber:\nslurry:\n",
+                       NULL, 0);
+  if (c) {
+    const bm_slurry_def *s = &bm_case_sim_def(c)->slurry;
+    check_int("slurry.enabled", s->enabled, 1);
+    CHECK(compare_slurry_defaults(s, 1) == 0);
+    CHECK_REL(s->density_kg_m3, 1029, 0);
+    CHECK_REL(s->viscosity_pa_s, 1.1e-3, 0);
+    check_int("slurry.field (couette)", s->field, BM_FLOW_COUETTE);
+    CHECK_REL(s->lid_layer_m, 5e-3, 0);
+    check_int("flow_rate_m3_s == 0", s->flow_rate_m3_s == 0, 1);
+    check_int("slurry.drag_law (seed)", s->drag_law, BM_DRAG_SEED);
+    check_int("slurry.buoyancy", s->buoyancy, 1);
+    check_int("slurry.pressure_gradient", s->pressure_gradient, 0);
+  }
+  bm_case_free(c);
+
+  c = load_ok("slurry: no section, no slurry (even with the mill)", "chamber:\n", NULL, 0);
+  if (c) {
+    check_int("slurry.enabled", bm_case_sim_def(c)->slurry.enabled, 0);
+    CHECK(compare_slurry_defaults(&bm_case_sim_def(c)->slurry, 0) == 0);
+  }
+  bm_case_free(c);
+
+  c = load_ok("slurry: still needs no mill", "slurry: {field: still}\n", NULL, 0);
+  if (c) {
+    check_int("slurry.enabled", bm_case_sim_def(c)->slurry.enabled, 1);
+    check_int("slurry.field", bm_case_sim_def(c)->slurry.field, BM_FLOW_STILL);
+    check_int("mill.enabled", bm_case_sim_def(c)->mill.enabled, 0);
+  }
+  bm_case_free(c);
+
+  c = load_ok("slurry: enabled false wins over the section, and skips the mill check",
+              "slurry: {enabled: false, field: couette, density_kg_m3: 1200}\n", NULL, 0);
+  if (c) {
+    check_int("slurry.enabled", bm_case_sim_def(c)->slurry.enabled, 0);
+    CHECK_REL(bm_case_sim_def(c)->slurry.density_kg_m3, 1200, 0);
+  }
+  bm_case_free(c);
+
+  c = load_ok("slurry: an override that makes the section turns it on", "chamber:\n",
+              (const char *const[]){"slurry.flow_rate_l_min=1.5"}, 1);
+  if (c) {
+    check_int("slurry.enabled", bm_case_sim_def(c)->slurry.enabled, 1);
+    CHECK(bm_case_sim_def(c)->slurry.flow_rate_m3_s == 1.5 / 60000);
+  }
+  bm_case_free(c);
+
+  c = load_ok("slurry: slurry.enabled=true alone", "agitator: {speed_rpm: 600}\n",
+              (const char *const[]){"slurry.enabled=true"}, 1);
+  if (c) {
+    check_int("slurry.enabled", bm_case_sim_def(c)->slurry.enabled, 1);
+    CHECK(compare_slurry_defaults(&bm_case_sim_def(c)->slurry, 1) == 0);
+  }
+  bm_case_free(c);
+
+  const char *sets[] = {"slurry.field=still", "slurry.drag_law=schiller-naumann",
+                        "slurry.lid_layer_mm=0", "slurry.buoyancy=off"};
+  c = load_ok("slurry: overrides of every kind", slurry_case, sets, 4);
+  if (c) {
+    const bm_slurry_def *s = &bm_case_sim_def(c)->slurry;
+    check_int("slurry.field", s->field, BM_FLOW_STILL);
+    check_int("slurry.drag_law", s->drag_law, BM_DRAG_SCHILLER_NAUMANN);
+    check_int("lid_layer_m == 0", s->lid_layer_m == 0, 1);
+    check_int("slurry.buoyancy", s->buoyancy, 0);
+    CHECK_REL(s->density_kg_m3, 1100.5, 0);
+  }
+  bm_case_free(c);
+}
+
+static void test_slurry_errors(void) {
+  printf("slurry: errors\n");
+  /* enums */
+  expect_error("chamber:\nslurry:\n  field: taylor\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.field: ",
+               "expected one of: couette, still, solid-body (got 'taylor')");
+  expect_error("chamber:\nslurry:\n  density_kg_m3: 1000\n  drag_law: stokes\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:4: slurry.drag_law: ",
+               "expected one of: seed, schiller-naumann (got 'stokes')");
+  expect_error("chamber:\nslurry:\n  drag_law: [seed]\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.drag_law: ", "expected one of: seed, schiller-naumann");
+  const char *bad_enum[] = {"slurry.field=Couette"};
+  expect_error("chamber:\n", bad_enum, 1, BM_ERR_CASE, "--set slurry.field: ",
+               "expected one of: couette, still, solid-body (got 'Couette')");
+  /* booleans, keys */
+  expect_error("slurry:\n  field: still\n  buoyancy: 1\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.buoyancy: ", "expected true or false (got '1')");
+  expect_error("slurry:\n  field: still\n  density: 1000\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.density: ", "(did you mean 'density_kg_m3'?)");
+  expect_error("slurry:\n  field: still\n  flow_rate_m3_s: 1\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.flow_rate_m3_s: ", "unknown key 'flow_rate_m3_s'");
+  expect_error("slurry: still\n", NULL, 0, BM_ERR_CASE, "t.yaml:1: slurry: ",
+               "expected a mapping");
+  /* ranges, with their lines */
+  expect_error(slurry_case, (const char *const[]){"slurry.density_kg_m3=0"}, 1, BM_ERR_CASE,
+               "--set slurry.density_kg_m3: ", "must be > 0 (got 0)");
+  expect_error("chamber:\nslurry:\n  field: still\n  density_kg_m3: -5\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:4: slurry.density_kg_m3: ", "must be > 0 (got -5)");
+  expect_error("chamber:\nslurry:\n  viscosity_pa_s: 0\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.viscosity_pa_s: ", "must be > 0 (got 0)");
+  expect_error("chamber:\nslurry:\n\n  lid_layer_mm: -0.1\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:4: slurry.lid_layer_mm: ", "must be >= 0 (got -0.1)");
+  expect_error("chamber:\nslurry:\n  flow_rate_l_min: -2\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.flow_rate_l_min: ", "must be >= 0 (got -2)");
+  expect_error("chamber:\nslurry:\n  flow_rate_l_min: fast\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.flow_rate_l_min: ", "expected a number (got 'fast')");
+  /* a circular flow needs the mill */
+  expect_error("run: {dt_s: 1e-6}\nslurry:\n  density_kg_m3: 1000\n  field: couette\n", NULL, 0,
+               BM_ERR_CASE, "t.yaml:4: slurry.field: ",
+               "couette needs a mill (chamber section); use field: still");
+  expect_error("run: {dt_s: 1e-6}\nslurry:\n  field: solid-body\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.field: ",
+               "solid-body needs a mill (chamber section); use field: still");
+  expect_error("run: {dt_s: 1e-6}\nslurry:\n  density_kg_m3: 1000\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:2: slurry.field: ",
+               "couette needs a mill (chamber section); use field: still");
+  expect_error("slurry:\n  density_kg_m3: 1000\n  enabled: true\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:3: slurry.field: ", "couette needs a mill");
+  expect_error("chamber:\n  enabled: false\nslurry:\n  field: couette\n", NULL, 0, BM_ERR_CASE,
+               "t.yaml:4: slurry.field: ",
+               "couette needs a mill, but chamber.enabled is false (line 2); use field: still");
+  expect_error("", (const char *const[]){"slurry.enabled=true"}, 1, BM_ERR_CASE,
+               "--set slurry.field: ", "couette needs a mill (chamber section)");
+  expect_error(slurry_case, (const char *const[]){"chamber.enabled=false"}, 1, BM_ERR_CASE,
+               "t.yaml:6: slurry.field: ",
+               "solid-body needs a mill, but chamber.enabled is false (--set)");
+}
+
+static void test_slurry_effective(void) {
+  const char *path = "test_case_slurry_effective.yaml";
+  printf("effective configuration: the slurry\n");
+  const char *sets[] = {"slurry.viscosity_pa_s=1.0000000000000002e-3",
+                        "slurry.lid_layer_mm=0.30000000000000004"};
+  round_trip(slurry_case, sets, 2, path);
+  char *text = slurp(path);
+  CHECK(text != NULL);
+  if (text) {
+    char *sl = strstr(text, "\nslurry:\n");
+    if (sl) printf("----- %s (slurry part)\n%.1600s\n-----\n", path, sl + 1);
+    CHECK(strstr(text, "\nslurry:\n  enabled: true ") != NULL);
+    CHECK(strstr(text, "  density_kg_m3: 1100.5 ") != NULL);
+    CHECK(strstr(text, "  field: solid-body ") != NULL);
+    CHECK(strstr(text, "  lid_layer_mm: 0.30000000000000004 ") != NULL);
+    CHECK(strstr(text, "  flow_rate_l_min: 2.3 ") != NULL);
+    CHECK(strstr(text, "  drag_law: schiller-naumann ") != NULL);
+    CHECK(strstr(text, "  buoyancy: false ") != NULL);
+    CHECK(strstr(text, "  pressure_gradient: true ") != NULL);
+    CHECK(strstr(text, "# l/min; axial through-flow") != NULL);
+  }
+  free(text);
+
+  printf("effective configuration: awkward l/min and mm values\n");
+  {
+    static char buf[1 << 14];
+    unsigned long long st = 987;
+    for (int i = 0; i < 40; ++i) {
+      st = st * 6364136223846793005ULL + 1442695040888963407ULL;
+      double q = 100.0 * (double)(st >> 11) / 9007199254740992.0;
+      double mm = 20.0 * (double)(st >> 13) / 2251799813685248.0;
+      snprintf(buf, sizeof buf, "chamber:\nslurry: {flow_rate_l_min: %.17g, lid_layer_mm: %.17g}\n",
+               q, mm);
+      bm_error err;
+      bm_case *a = bm_case_load_string(buf, "rt.yaml", NULL, 0, &err);
+      bm_case *b = NULL;
+      if (a && bm_case_write_effective(a, path, &err) == 0) b = bm_case_load(path, NULL, 0, &err);
+      CHECK(a != NULL && b != NULL);
+      if (a && b) {
+        n_diffs = 0;
+        cmp_slurry(&bm_case_sim_def(a)->slurry, &bm_case_sim_def(b)->slurry);
+        if (n_diffs) fprintf(stderr, "  round trip of %s", buf);
+        CHECK(n_diffs == 0);
+      }
+      bm_case_free(a);
+      bm_case_free(b);
+    }
+    printf("  40 random slurry values written and read back\n");
+  }
+
+  printf("effective configuration: no slurry, its keys still written and read back\n");
+  round_trip("slurry: {enabled: false, density_kg_m3: 998, field: still}\n", NULL, 0, path);
+  text = slurp(path);
+  if (text) {
+    CHECK(strstr(text, "\nslurry:\n  enabled: false ") != NULL);
+    CHECK(strstr(text, "  field: still ") != NULL);
+  }
+  free(text);
+
+  printf("effective configuration: defaults write slurry.enabled: false\n");
+  round_trip("", NULL, 0, path);
+  text = slurp(path);
+  if (text) CHECK(strstr(text, "\nslurry:\n  enabled: false ") != NULL);
+  free(text);
+
+  printf("effective configuration: the default slurry, from slurry.enabled alone\n");
+  const char *on[] = {"slurry.enabled=true", "chamber.enabled=true"};
+  round_trip("", on, 2, path);
+  text = slurp(path);
+  if (text) CHECK(strstr(text, "\nslurry:\n  enabled: true ") != NULL);
+  free(text);
+  remove(path);
+}
+
 int main(void) {
   test_full_case();
   test_defaults();
@@ -1461,5 +1741,9 @@ int main(void) {
   test_mill_effective();
   test_minizeta();
   test_sizes();
+  test_slurry_keys();
+  test_slurry_defaults();
+  test_slurry_errors();
+  test_slurry_effective();
   return check_summary("test_case");
 }

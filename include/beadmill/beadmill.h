@@ -324,6 +324,10 @@ typedef struct bm_settle_report {
 bm_error_code bm_sim_settle(bm_sim *sim, double max_time_s, double still_speed_m_s,
                             bm_settle_report *report, bm_error *err);
 
+/* Work the slurry's drag has done on the beads since the start (or the
+ * restart), J: positive when the slurry drives them, negative when it brakes. */
+double bm_sim_drag_work(const bm_sim *sim);
+
 /* Agitator state: angle (rad, right-handed about the axis) and speed (rad/s). */
 double bm_sim_agitator_angle(const bm_sim *sim);
 double bm_sim_agitator_omega(const bm_sim *sim);

@@ -1,0 +1,91 @@
+/* Internal: the slurry (MODEL.md section 4): its circular flow, and the drag,
+ * buoyancy and pressure-gradient forces it puts on a bead. */
+#ifndef BM_SLURRY_H
+#define BM_SLURRY_H
+
+#include "beadmill/beadmill.h"
+#include "vec.h"
+#include "walls.h"
+
+typedef struct bm_slurry {
+  int enabled;
+  double rho, mu;          /* kg/m3, Pa s */
+  bm_flow_field field;
+  bm_drag_law drag_law;
+  int buoyancy, pressure_gradient;
+  bm_frame frame;          /* the mill's axis */
+  double r_i, r_o;         /* shaft and chamber radius, m */
+  double t_s, length;      /* front gap (shaft start) and chamber length, m */
+  double lid_layer;        /* m */
+  double u_gap, u_annulus; /* axial through-flow speed in the gap and beside the shaft, m/s */
+} bm_slurry;
+
+/* From the definition; field couette or solid-body need the mill. */
+bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame *frame,
+                             bm_error *err);
+
+/* Circular speed v_theta (m/s, along axis x r) at radius r and axial position
+ * t from the front lid, agitator at omega (rad/s):
+ * - beside the shaft (t >= t_s): Couette, omega r_i^2 (r_o^2/r - r)/(r_o^2 - r_i^2),
+ *   times min(1, (L - t)/lid_layer) towards the back lid;
+ * - in the front gap (t < t_s): rotor-stator, omega r (r <= r_i) or the Couette
+ *   profile (r > r_i), times t / t_s, from 0 at the lid to 1 at the agitator face;
+ * - still: 0; solid-body: omega r. */
+static inline double bm_slurry_vtheta(const bm_slurry *s, double r, double t, double omega) {
+  if (s->field == BM_FLOW_STILL || omega == 0.0) return 0.0;
+  if (s->field == BM_FLOW_SOLID_BODY) return omega * r;
+  const double ri2 = s->r_i * s->r_i, ro2 = s->r_o * s->r_o;
+  double v = r <= s->r_i ? omega * r : (r > 0.0 ? omega * ri2 * (ro2 / r - r) / (ro2 - ri2) : 0.0);
+  if (r > s->r_o) v = 0.0;
+  double f;
+  if (t < s->t_s) f = t / s->t_s;
+  else if (s->lid_layer > 0.0) {
+    f = (s->length - t) / s->lid_layer;
+    if (s->t_s <= 0.0 && t / s->lid_layer < f) f = t / s->lid_layer; /* no gap: the front lid too */
+    if (f > 1.0) f = 1.0;
+  } else f = 1.0;
+  return f > 0.0 ? v * f : 0.0;
+}
+
+/* Slurry velocity at x, m/s, and (for the pressure-gradient force) the
+ * centripetal acceleration (u.grad)u = -v_theta^2/r r_hat, m/s2. */
+static inline void bm_slurry_velocity(const bm_slurry *s, const double x[3], double omega,
+                                      double u[3], double accel[3]) {
+  const bm_frame *f = &s->frame;
+  const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
+  const double t = bm_dot(d, f->axis);
+  double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
+  const double r = bm_norm(rv);
+  const double vt = r > 0.0 ? bm_slurry_vtheta(s, r, t, omega) : 0.0;
+  double th[3] = {0.0, 0.0, 0.0};
+  if (r > 0.0) {
+    for (int k = 0; k < 3; ++k) rv[k] /= r;
+    bm_cross(f->axis, rv, th);
+  }
+  const double ua = t < s->t_s ? s->u_gap : s->u_annulus;
+  const double ca = r > 0.0 ? -vt * vt / r : 0.0;
+  for (int k = 0; k < 3; ++k) {
+    u[k] = vt * th[k] + ua * f->axis[k];
+    accel[k] = ca * rv[k];
+  }
+}
+
+/* Drag on a sphere of diameter d, relative velocity ur = slurry - bead:
+ * seed: F = 1/2 C_d (pi d^2/4) rho |ur| ur with C_d = 23.5/Re + 4.6/sqrt(Re) + 0.3,
+ * written as 1/2 A [23.5 mu/d + 4.6 sqrt(mu rho |ur|/d) + 0.3 rho |ur|] ur so that
+ * it is finite, and linear (Stokes-like, 2.94 pi mu d ur), as ur -> 0. */
+static inline void bm_slurry_drag(const bm_slurry *s, double d, const double ur[3], double f[3]) {
+  const double speed = bm_norm(ur);
+  double c; /* force per unit relative velocity, N s/m */
+  if (s->drag_law == BM_DRAG_SEED) {
+    c = 0.125 * BM_PI * d * d *
+        (23.5 * s->mu / d + 4.6 * sqrt(s->mu * s->rho * speed / d) + 0.3 * s->rho * speed);
+  } else {
+    const double re = d * speed * s->rho / s->mu;
+    c = re < 1000.0 ? 3.0 * BM_PI * s->mu * d * (1.0 + 0.15 * pow(re, 0.687))
+                    : 0.125 * BM_PI * d * d * 0.44 * s->rho * speed;
+  }
+  for (int k = 0; k < 3; ++k) f[k] = c * ur[k];
+}
+
+#endif
