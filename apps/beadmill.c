@@ -31,6 +31,11 @@ static const char usage[] =
     "  beadmill geometry CASE.yaml [--out DIR] [--angle DEG] [--segments N]\n"
     "      The mill's chamber and agitator (agitator turned by DEG) as STL and VTK\n"
     "      surfaces for ParaView, in DIR (default geometry/), and its free volume.\n"
+    "  beadmill flow CASE.yaml [--out FILE.csv] [--axial-mm T] [--radius-mm R] [--points N]\n"
+    "               [--time S]\n"
+    "      The slurry's circular and axial velocity along a radius at T mm from the front\n"
+    "      lid and along the axis at radius R mm (defaults: mid-shaft, mid-annulus), at\n"
+    "      simulated time S (default: full speed), as CSV (default flow.csv).\n"
     "  beadmill help case     Every case-file key with unit, default, range and meaning.\n"
     "  beadmill --version     Version and git hash.\n"
     "\n"
@@ -450,6 +455,102 @@ done:
   return rc;
 }
 
+/* beadmill flow: the slurry field along a radius and along the axis, CSV. */
+static int cmd_flow(int argc, char **argv) {
+  double axial_mm = NAN, radius_mm = NAN, time_s = INFINITY;
+  long points = 201;
+  int k = 0;
+  char *args[256];
+  for (int i = 0; i < argc && k < 250; ++i) {
+    const char *a = argv[i];
+    if ((!strcmp(a, "--axial-mm") || !strcmp(a, "--radius-mm") || !strcmp(a, "--time") ||
+         !strcmp(a, "--points")) && i + 1 < argc) {
+      char *end;
+      double v = strtod(argv[i + 1], &end);
+      if (*end || !(v >= 0.0)) {
+        fprintf(stderr, "beadmill: error: %s: expected a number >= 0 (got '%s')\n", a, argv[i + 1]);
+        return 2;
+      }
+      if (!strcmp(a, "--axial-mm")) axial_mm = v;
+      else if (!strcmp(a, "--radius-mm")) radius_mm = v;
+      else if (!strcmp(a, "--time")) time_s = v;
+      else points = (long)v;
+      ++i;
+    } else {
+      args[k++] = argv[i];
+    }
+  }
+  if (points < 2 || points > 1000000) {
+    fprintf(stderr, "beadmill: error: --points: 2 to 1000000\n");
+    return 2;
+  }
+  options o;
+  if (parse_options(k, args, &o)) return 2;
+  bm_error err;
+  bm_case *c = load(&o, &err);
+  if (!c) return fail(&err);
+  const bm_sim_def *def = bm_case_sim_def(c);
+  const bm_mill_def *m = &def->mill;
+  if (!m->enabled || !def->slurry.enabled) {
+    fprintf(stderr, "beadmill: error: %s: the flow needs a mill and a slurry (chamber and slurry "
+            "sections)\n", o.case_path);
+    bm_case_free(c);
+    return 2;
+  }
+  const double ro = 0.5 * m->chamber_diameter_m, ri = 0.5 * m->shaft_diameter_m;
+  const double t_ax = isnan(axial_mm) ? 0.5 * (m->shaft_start_m + m->chamber_length_m) : 1e-3 * axial_mm;
+  const double r_ax = isnan(radius_mm) ? 0.5 * (ri + ro) : 1e-3 * radius_mm;
+  double ax[3], e1[3], e2[3];
+  bm_mill_frame(m, ax, e1, e2);
+  const int n = (int)points;
+  double *x = malloc(sizeof(double) * 6 * (size_t)n), *u = malloc(sizeof(double) * 6 * (size_t)n);
+  if (!x || !u) { free(x); free(u); bm_case_free(c); return 2; }
+  for (int i = 0; i < n; ++i) {
+    const double f = (double)i / (n - 1);
+    for (int j = 0; j < 3; ++j) {
+      /* the radial line along e1 at axial t_ax; the axial line at radius r_ax along e1 */
+      x[3 * i + j] = m->origin_m[j] + t_ax * ax[j] + f * ro * e1[j];
+      x[3 * (n + i) + j] = m->origin_m[j] + f * m->chamber_length_m * ax[j] + r_ax * e1[j];
+    }
+  }
+  int rc = 0;
+  if (bm_slurry_field(def, time_s, 2 * n, x, u, &err)) rc = fail_setup(o.case_path, &err);
+  const char *path = o.out_dir ? o.out_dir : "flow.csv";
+  char tmp[4200];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = rc ? NULL : fopen(tmp, "w");
+  if (!rc && !f) {
+    fprintf(stderr, "beadmill: error: %s: cannot write: %s\n", tmp, strerror(errno));
+    rc = 2;
+  }
+  if (f) {
+    fprintf(f, "line,r_m,axial_m,v_theta_m_s,u_axial_m_s\n");
+    for (int i = 0; i < 2 * n; ++i) {
+      const double *ui = &u[3 * i];
+      double d[3], th[3], rv[3];
+      for (int j = 0; j < 3; ++j) d[j] = x[3 * i + j] - m->origin_m[j];
+      const double t = d[0] * ax[0] + d[1] * ax[1] + d[2] * ax[2];
+      for (int j = 0; j < 3; ++j) rv[j] = d[j] - t * ax[j];
+      const double r = sqrt(rv[0] * rv[0] + rv[1] * rv[1] + rv[2] * rv[2]);
+      /* theta direction = axis x e1 = e2 on these lines */
+      for (int j = 0; j < 3; ++j) th[j] = e2[j];
+      fprintf(f, "%s,%.9g,%.9g,%.9g,%.9g\n", i < n ? "radial" : "axial", r, t,
+              ui[0] * th[0] + ui[1] * th[1] + ui[2] * th[2], ui[0] * ax[0] + ui[1] * ax[1] + ui[2] * ax[2]);
+    }
+    if (ferror(f) | fclose(f) || rename(tmp, path)) {
+      fprintf(stderr, "beadmill: error: %s: write failed\n", path);
+      rc = 2;
+    } else {
+      fprintf(stderr, "beadmill: wrote %s: %d points along a radius at %.4g mm from the front lid "
+              "and %d along the axis at radius %.4g mm\n", path, n, 1e3 * t_ax, n, 1e3 * r_ax);
+    }
+  }
+  free(x);
+  free(u);
+  bm_case_free(c);
+  return rc;
+}
+
 /* beadmill geometry: the chamber and agitator as STL and VTK surfaces. */
 static int cmd_geometry(int argc, char **argv) {
   double angle_deg = 0.0;
@@ -532,6 +633,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
   if (!strcmp(argv[1], "check")) return cmd_check(argc - 2, argv + 2);
   if (!strcmp(argv[1], "geometry")) return cmd_geometry(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "flow")) return cmd_flow(argc - 2, argv + 2);
   fprintf(stderr, "beadmill: error: unknown command '%s' (see beadmill --help)\n", argv[1]);
   return 2;
 }

@@ -1,6 +1,6 @@
 # beadmill example: the seed's mill, a NETZSCH MiniZeta (Gudin, Kano, Saito,
 # section 3 and Tables 1-2; MODEL.md section 1), at its reference condition:
-# 200 cm3 of 2.0 mm zirconia beads, agitator at 1200 rpm.
+# 200 cm3 of 2.0 mm zirconia beads, agitator at 1200 rpm, in the seed's slurry.
 #   beadmill run examples/minizeta.yaml --out runs/minizeta
 # The seed's other conditions are overrides of this file:
 #   speeds:         --set agitator.speed_rpm=600   (also 800, 1000, 1800, 2400)
@@ -57,6 +57,16 @@ agitator:
     - {axial_mm: 50, count: 3, angle_deg: 60}
     - {axial_mm: 70, count: 3, angle_deg: 120}
   discs: []               # the MiniZeta has pins only
+
+slurry:                   # the seed's slurry: 5 wt% gibbsite in water (Table 1); dry: --set slurry.enabled=false
+  density_kg_m3: 1029
+  viscosity_pa_s: 1.1e-3
+  field: couette          # circular flow between shaft and wall (seed Eq. 6)
+  lid_layer_mm: 5         # the flow falls to zero at the lids over 5 mm (an assumption)
+  flow_rate_l_min: 0      # recirculation through the chamber (not simulated by the seed)
+  drag_law: seed          # C_d = 23.5/Re + 4.6/sqrt(Re) + 0.3 (Eq. 4)
+  buoyancy: true          # seed Eq. 7
+  pressure_gradient: false  # beyond the seed: V rho_s (u.grad)u pushes beads inward
 
 beads:
   material: zirconia

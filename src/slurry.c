@@ -2,6 +2,7 @@
 
 #include <string.h>
 
+#include "beadmill/geometry.h"
 #include "error.h"
 
 bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame *frame,
@@ -36,5 +37,27 @@ bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame
   const double q = d->flow_rate_m3_s;
   s->u_gap = q / (BM_PI * s->r_o * s->r_o);
   s->u_annulus = q / (BM_PI * (s->r_o * s->r_o - s->r_i * s->r_i));
+  return BM_OK;
+}
+
+bm_error_code bm_slurry_field(const bm_sim_def *def, double t, int n, const double *x, double *u,
+                              bm_error *err) {
+  bm_frame frame = {{0.0}, {1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+  if (def->mill.enabled) {
+    for (int k = 0; k < 3; ++k) frame.origin[k] = def->mill.origin_m[k];
+    bm_mill_frame(&def->mill, frame.axis, frame.e1, frame.e2);
+  }
+  bm_slurry s;
+  bm_error_code rc = bm_slurry_init(&s, def, &frame, err);
+  if (rc) return rc;
+  if (!s.enabled) return bm_error_set(err, BM_ERR_CASE, "slurry.enabled: the case is dry");
+  /* the agitator's speed as the simulation has it (bm_sim_agitator_speed_at) */
+  const bm_mill_def *m = &def->mill;
+  const double full = m->enabled ? m->speed_rpm * 2.0 * BM_PI / 60.0 : 0.0;
+  const double omega = m->ramp_s > 0.0 && t < m->ramp_s ? full * t / m->ramp_s : full;
+  for (int i = 0; i < n; ++i) {
+    double acc[3];
+    bm_slurry_velocity(&s, &x[3 * i], omega, &u[3 * i], acc);
+  }
   return BM_OK;
 }

@@ -36,5 +36,40 @@ checks=$((checks+1))
 check "[ -s '$W/geo/chamber.stl' ] && [ -s '$W/geo/agitator.stl' ] && [ -s '$W/geo/mill.vtp' ]" "geometry writes STL and VTK"
 check "grep -q '319.34 cm3' '$W/g.err'" "geometry reports the free volume"
 check "[ \$(grep -c 'facet normal' '$W/geo/agitator.stl') -gt 1000 ]" "agitator STL has its facets"
+# wet: the summary reports the slurry and the drag power; dry on request
+python3 - "$W/runs/a/summary.json" <<'PY' || fails=$((fails+1))
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+assert s["slurry_enabled"] == 1 and s["slurry_field"] == "couette" and s["slurry_drag_law"] == "seed", s
+assert s["slurry_density_kg_m3"] == 1029 and abs(s["slurry_viscosity_pa_s"] - 1.1e-3) < 1e-15
+assert math.isfinite(s["drag_power_W"]) and s["drag_work_J"] != 0
+print("  ok: wet summary: drag power %.4g W" % s["drag_power_W"])
+PY
+checks=$((checks+1))
+"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/dry" "${small[@]}" --set slurry.enabled=false --quiet 2>/dev/null
+check "grep -q '\"slurry_enabled\": 0' '$W/runs/dry/summary.json' && ! grep -q drag_power '$W/runs/dry/summary.json'" "dry on request"
+
+# beadmill flow: the Couette profile's ends along the radius, the lids along the axis
+"$BM" flow "$SRC/examples/minizeta.yaml" --out "$W/flow.csv" --points 101 2> /dev/null
+python3 - "$W/flow.csv" <<'PY' || fails=$((fails+1))
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+rad = [r for r in rows if r["line"] == "radial"]
+axl = [r for r in rows if r["line"] == "axial"]
+assert len(rad) == 101 and len(axl) == 101
+w = 1200 * 2 * math.pi / 60
+wall = rad[-1]
+assert abs(float(wall["r_m"]) - 0.0425) < 1e-12 and abs(float(wall["v_theta_m_s"])) < 1e-9
+# at the shaft surface the slurry moves with it; between, Couette's A r + B / r
+ri, ro = 0.025, 0.0425
+for r in rad:
+    x = float(r["r_m"])
+    if ri <= x <= ro:
+        want = w * ri * ri * (ro * ro / x - x) / (ro * ro - ri * ri)
+        assert abs(float(r["v_theta_m_s"]) - want) < 1e-6 * w * ri, (x, r["v_theta_m_s"], want)
+assert float(axl[0]["v_theta_m_s"]) == 0 and abs(float(axl[-1]["v_theta_m_s"])) < 1e-12
+print("  ok: flow.csv: Couette profile, zero at the wall and the lids")
+PY
+checks=$((checks+1))
 echo "cli_mill: $((checks-fails)) passed, $fails failed"
 [ $fails -eq 0 ]

@@ -225,6 +225,12 @@ typedef struct bm_sim_def {
   int record_contacts;       /* keep a bm_contact_record per finished contact */
 } bm_sim_def;
 
+/* The slurry's velocity (m/s, 3 per point) at n points x (m, 3 per point) at
+ * simulated time t (the agitator's speed with its ramp), as the simulation of
+ * def sees it; for `beadmill flow`. BM_OK or an error naming the key. */
+bm_error_code bm_slurry_field(const bm_sim_def *def, double t, int n, const double *x, double *u,
+                              bm_error *err);
+
 /* The defaults listed above, with one material "zirconia" and no walls or beads. */
 bm_sim_def bm_sim_def_default(void);
 
