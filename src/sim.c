@@ -268,7 +268,7 @@ int bm_sim_rebuild(bm_sim *s) {
     return -1;
   s->cur = next;
   if (!s->no_sort) {
-    memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
+    if (s->beads.n > 0) memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
     s->profile.rebuilds++;
   }
   s->profile.neighbor_s += omp_get_wtime() - t0;
