@@ -238,7 +238,7 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
 static int sort_beads(bm_sim *s, const bm_pairlist **old_b, const bm_pairlist **old_w) {
   bm_beads *b = &s->beads;
   const int n = b->n;
-  if (n == 0) return 0;
+  if (n <= 0) return 0;
   double rmax = 0.0;
   for (int i = 0; i < n; ++i)
     if (b->radius[i] > rmax) rmax = b->radius[i];
