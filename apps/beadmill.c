@@ -455,31 +455,40 @@ done:
   return rc;
 }
 
+/* Take the numeric options names[k] ("--angle 30") out of argv into
+ * values[k] (left as they are when absent); the other arguments go to rest.
+ * -1 (with a message) for a value that is not a number >= 0. */
+static int take_number_options(int argc, char **argv, const char *const *names, int n_names,
+                               double *values, char **rest, int *n_rest) {
+  *n_rest = 0;
+  for (int i = 0; i < argc && *n_rest < 250; ++i) {
+    int k = 0;
+    while (k < n_names && strcmp(argv[i], names[k])) ++k;
+    if (k == n_names || i + 1 >= argc) {
+      rest[(*n_rest)++] = argv[i];
+      continue;
+    }
+    char *end;
+    double v = strtod(argv[i + 1], &end);
+    if (*end || !(v >= 0.0) || !isfinite(v)) {
+      fprintf(stderr, "beadmill: error: %s: expected a number >= 0 (got '%s')\n", argv[i], argv[i + 1]);
+      return -1;
+    }
+    values[k] = v;
+    ++i;
+  }
+  return 0;
+}
+
 /* beadmill flow: the slurry field along a radius and along the axis, CSV. */
 static int cmd_flow(int argc, char **argv) {
-  double axial_mm = NAN, radius_mm = NAN, time_s = INFINITY;
-  long points = 201;
-  int k = 0;
+  static const char *const names[4] = {"--axial-mm", "--radius-mm", "--time", "--points"};
+  double val[4] = {NAN, NAN, INFINITY, 201};
   char *args[256];
-  for (int i = 0; i < argc && k < 250; ++i) {
-    const char *a = argv[i];
-    if ((!strcmp(a, "--axial-mm") || !strcmp(a, "--radius-mm") || !strcmp(a, "--time") ||
-         !strcmp(a, "--points")) && i + 1 < argc) {
-      char *end;
-      double v = strtod(argv[i + 1], &end);
-      if (*end || !(v >= 0.0)) {
-        fprintf(stderr, "beadmill: error: %s: expected a number >= 0 (got '%s')\n", a, argv[i + 1]);
-        return 2;
-      }
-      if (!strcmp(a, "--axial-mm")) axial_mm = v;
-      else if (!strcmp(a, "--radius-mm")) radius_mm = v;
-      else if (!strcmp(a, "--time")) time_s = v;
-      else points = (long)v;
-      ++i;
-    } else {
-      args[k++] = argv[i];
-    }
-  }
+  int k;
+  if (take_number_options(argc, argv, names, 4, val, args, &k)) return 2;
+  const double axial_mm = val[0], radius_mm = val[1], time_s = val[2];
+  const long points = (long)val[3];
   if (points < 2 || points > 1000000) {
     fprintf(stderr, "beadmill: error: --points: 2 to 1000000\n");
     return 2;
@@ -553,23 +562,16 @@ static int cmd_flow(int argc, char **argv) {
 
 /* beadmill geometry: the chamber and agitator as STL and VTK surfaces. */
 static int cmd_geometry(int argc, char **argv) {
-  double angle_deg = 0.0;
-  long segments = 72;
-  int k = 0;
+  static const char *const names[2] = {"--angle", "--segments"};
+  double val[2] = {0.0, 72};
   char *args[256];
-  for (int i = 0; i < argc && k < 250; ++i) {
-    if ((!strcmp(argv[i], "--angle") || !strcmp(argv[i], "--segments")) && i + 1 < argc) {
-      char *end;
-      if (!strcmp(argv[i], "--angle")) angle_deg = strtod(argv[i + 1], &end);
-      else segments = strtol(argv[i + 1], &end, 10);
-      if (*end || segments < 8 || segments > 100000) {
-        fprintf(stderr, "beadmill: error: %s: expected a number (got '%s')\n", argv[i], argv[i + 1]);
-        return 2;
-      }
-      ++i;
-    } else {
-      args[k++] = argv[i];
-    }
+  int k;
+  if (take_number_options(argc, argv, names, 2, val, args, &k)) return 2;
+  const double angle_deg = val[0];
+  const long segments = (long)val[1];
+  if (segments < 8 || segments > 100000) {
+    fprintf(stderr, "beadmill: error: --segments: 8 to 100000 (got %ld)\n", segments);
+    return 2;
   }
   options o;
   if (parse_options(k, args, &o)) return 2;
