@@ -677,5 +677,9 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
   s->events.done.n = 0;
   s->events.finished_bead_bead = s->events.finished_bead_wall = 0;
+  /* the profile describes the run; the rebuild count stays (it times the sorts) */
+  const int64_t rebuilds = s->profile.rebuilds;
+  memset(&s->profile, 0, sizeof s->profile);
+  s->profile.rebuilds = rebuilds;
   return BM_OK;
 }
