@@ -169,8 +169,14 @@ static int dir_has_files(const char *path) {
   return any;
 }
 
-static bm_case *load(const options *o, bm_error *err) {
-  return bm_case_load(o->case_path, o->overrides, o->n_overrides, err);
+/* Options, then the case they name with their overrides; NULL after printing
+ * why (the command then exits with 2). */
+static bm_case *load_case(int argc, char **argv, options *o) {
+  if (parse_options(argc, argv, o)) return NULL;
+  bm_error err;
+  bm_case *c = bm_case_load(o->case_path, o->overrides, o->n_overrides, &err);
+  if (!c) fail(&err);
+  return c;
 }
 
 static void print_setup(const bm_sim *sim) {
@@ -187,10 +193,9 @@ static void print_setup(const bm_sim *sim) {
 
 static int cmd_check(int argc, char **argv) {
   options o;
-  if (parse_options(argc, argv, &o)) return 2;
+  bm_case *c = load_case(argc, argv, &o);
+  if (!c) return 2;
   bm_error err;
-  bm_case *c = load(&o, &err);
-  if (!c) return fail(&err);
   bm_sim *sim = bm_sim_create(bm_case_sim_def(c), &err);
   if (!sim) {
     bm_case_free(c);
@@ -321,10 +326,9 @@ static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
 
 static int cmd_run(int argc, char **argv) {
   options o;
-  if (parse_options(argc, argv, &o)) return 2;
+  bm_case *c = load_case(argc, argv, &o);
+  if (!c) return 2;
   bm_error err;
-  bm_case *c = load(&o, &err);
-  if (!c) return fail(&err);
   char out_default[4096];
   if (!o.out_dir) {
     const char *base = strrchr(o.case_path, '/');
@@ -494,10 +498,9 @@ static int cmd_flow(int argc, char **argv) {
     return 2;
   }
   options o;
-  if (parse_options(k, args, &o)) return 2;
+  bm_case *c = load_case(k, args, &o);
+  if (!c) return 2;
   bm_error err;
-  bm_case *c = load(&o, &err);
-  if (!c) return fail(&err);
   const bm_sim_def *def = bm_case_sim_def(c);
   const bm_mill_def *m = &def->mill;
   if (!m->enabled || !def->slurry.enabled) {
@@ -574,10 +577,9 @@ static int cmd_geometry(int argc, char **argv) {
     return 2;
   }
   options o;
-  if (parse_options(k, args, &o)) return 2;
+  bm_case *c = load_case(k, args, &o);
+  if (!c) return 2;
   bm_error err;
-  bm_case *c = load(&o, &err);
-  if (!c) return fail(&err);
   const bm_mill_def *m = &bm_case_sim_def(c)->mill;
   if (!m->enabled) {
     fprintf(stderr, "beadmill: error: %s has no mill (no chamber section)\n", o.case_path);
