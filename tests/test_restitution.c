@@ -5,7 +5,9 @@
 #include "material.h"
 #include "scene.h"
 
-static double bead_bead(bm_contact_model model, double e, double v) {
+/* Rebound speed over approach speed of a head-on impact at v: two equal beads
+ * (wall = 0) or a bead on a floor (wall = 1). */
+static double rebound(bm_contact_model model, double e, double v, int wall) {
   bm_sim_def def = scene_def(e, 0.0);
   def.contact_model = model;
   def.impact_speed_m_s = v;
@@ -14,31 +16,18 @@ static double bead_bead(bm_contact_model model, double e, double v) {
   bm_bead_def beads[2] = {
       {.position_m = {0, 0, 0}, .velocity_m_s = {0.5 * v, 0, 0}, .diameter_m = d},
       {.position_m = {d + 1e-6, 0, 0}, .velocity_m_s = {-0.5 * v, 0, 0}, .diameter_m = d}};
+  if (wall) {
+    def.n_planes = 1;
+    def.planes[0] = (bm_plane_def){.name = "floor", .point_m = {0, 0, 0}, .normal = {0, 0, 1}};
+    beads[0] = (bm_bead_def){.position_m = {0, 0, 0.5 * d + 1e-6}, .velocity_m_s = {0, 0, -v},
+                             .diameter_m = d};
+  }
   def.beads = beads;
-  def.n_beads = 2;
+  def.n_beads = wall ? 1 : 2;
   bm_sim *s = scene_create(&def);
   bm_sim_step(s, 3000);
   const double *vel = bm_sim_velocities(s);
-  double out = (vel[3] - vel[0]) / v;
-  bm_sim_free(s);
-  return out;
-}
-
-static double bead_wall(bm_contact_model model, double e, double v) {
-  bm_sim_def def = scene_def(e, 0.0);
-  def.contact_model = model;
-  def.impact_speed_m_s = v;
-  def.dt_s = 2e-8;
-  const double d = 2e-3;
-  def.n_planes = 1;
-  def.planes[0] = (bm_plane_def){.name = "floor", .point_m = {0, 0, 0}, .normal = {0, 0, 1}};
-  bm_bead_def bead = {.position_m = {0, 0, 0.5 * d + 1e-6}, .velocity_m_s = {0, 0, -v},
-                      .diameter_m = d};
-  def.beads = &bead;
-  def.n_beads = 1;
-  bm_sim *s = scene_create(&def);
-  bm_sim_step(s, 3000);
-  double out = bm_sim_velocities(s)[2] / v;
+  double out = wall ? vel[2] / v : (vel[3] - vel[0]) / v;
   bm_sim_free(s);
   return out;
 }
@@ -50,8 +39,8 @@ int main(void) {
       for (int l = 0; l < 2; ++l) {
         bm_contact_model model = m ? BM_CONTACT_LINEAR : BM_CONTACT_HERTZ_MINDLIN;
         printf("%s, e = %g, v = %g m/s\n", m ? "linear" : "hertz-mindlin", es[k], vs[l]);
-        CHECK_REL(bead_bead(model, es[k], vs[l]), es[k], 0.01);
-        CHECK_REL(bead_wall(model, es[k], vs[l]), es[k], 0.01);
+        CHECK_REL(rebound(model, es[k], vs[l], 0), es[k], 0.01);
+        CHECK_REL(rebound(model, es[k], vs[l], 1), es[k], 0.01);
       }
   /* the scaled equation: for the linear model without clamping, the known
    * closed form e = exp(-pi zeta / sqrt(1 - zeta^2)), A = 2 zeta, must hold
