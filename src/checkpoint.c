@@ -4,7 +4,8 @@
  * not touch add nothing, and sums run in ascending partner order), so the
  * lists are rebuilt on reading; what must be saved is the beads (with the
  * forces of the last step, used by the next half kick) and the state of every
- * touching contact. */
+ * touching contact, and the collision statistics so far (a run that goes on
+ * reports the same window as one that never stopped). */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,7 +14,7 @@
 #include "error.h"
 #include "sim.h"
 
-static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '3'};
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '4'};
 static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
 static const uint32_t byte_order = 0x01020304u;
 
@@ -21,7 +22,8 @@ typedef struct ckpt_header {
   char magic[8];
   uint32_t byte_order;
   int32_t n_beads, n_materials, n_walls;
-  int32_t track, pad;
+  int32_t n_rows;   /* collision statistics: time-series rows */
+  int32_t has_drag; /* per-bead drag work follows */
   double dt, time;
   int64_t step;
   int64_t n_bead_contacts, n_wall_contacts;
@@ -70,7 +72,8 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   h.n_beads = b->n;
   h.n_materials = s->mat.n;
   h.n_walls = s->n_walls;
-  h.track = s->track;
+  h.n_rows = s->events.n_rows;
+  h.has_drag = s->drag_work != NULL;
   h.dt = s->dt;
   h.time = s->time;
   h.step = s->step;
@@ -87,6 +90,10 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   if (!bad) bad = fwrite(b->id, sizeof(int32_t), n, f) != n;
   if (!bad) bad = fwrite(b->material, 1, n, f) != n;
   if (!bad) bad = write_contacts(f, &s->pairs[s->cur]) || write_contacts(f, &s->wpairs[s->cur]);
+  if (!bad) bad = fwrite(&s->events.stats, sizeof s->events.stats, 1, f) != 1;
+  if (!bad && h.n_rows)
+    bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
+  if (!bad && h.has_drag) bad = fwrite(s->drag_work, sizeof(double), n, f) != n;
   if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
   bad |= fclose(f);
   if (bad) {
@@ -186,10 +193,37 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   s->no_sort = 0;
   char end[8];
   if (read_contacts(f, &s->pairs[s->cur], h.n_bead_contacts) ||
-      read_contacts(f, &s->wpairs[s->cur], h.n_wall_contacts) || fread(end, sizeof end, 1, f) != 1 ||
-      memcmp(end, trailer, sizeof end)) {
+      read_contacts(f, &s->wpairs[s->cur], h.n_wall_contacts)) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
     goto fail;
+  }
+  /* the statistics: a settled bed (step 0) starts them afresh with this
+   * case's intervals; a run that goes on keeps its own */
+  bm_stats st;
+  bad = fread(&st, sizeof st, 1, f) != 1 || h.n_rows < 0;
+  if (!bad && h.n_rows > 0) {
+    bm_stats_row *rows = realloc(s->events.rows, sizeof *rows * (size_t)h.n_rows);
+    bad = !rows;
+    if (rows) {
+      s->events.rows = rows;
+      s->events.cap_rows = h.n_rows;
+      bad = fread(rows, sizeof *rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
+    }
+  }
+  double *drag = h.has_drag ? malloc(sizeof(double) * (n ? n : 1)) : NULL;
+  if (!bad && h.has_drag) bad = !drag || fread(drag, sizeof(double), n, f) != n;
+  if (bad || fread(end, sizeof end, 1, f) != 1 || memcmp(end, trailer, sizeof end)) {
+    free(drag);
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (statistics)", path);
+    goto fail;
+  }
+  if (drag && s->drag_work) memcpy(s->drag_work, drag, sizeof(double) * n);
+  free(drag);
+  if (h.step > 0) {
+    s->events.stats = st;
+    s->events.n_rows = h.n_rows;
+  } else {
+    bm_sim_start_stats(s);
   }
   fclose(f);
   return s;

@@ -40,7 +40,8 @@ static inline void relative_velocity(const bm_beads *b, int i, int j, const doub
 void bm_contact_beads(bm_sim *s) {
   bm_beads *b = &s->beads;
   bm_pairlist *l = &s->pairs[s->cur];
-  const int n = b->n, track = s->track;
+  const int n = b->n, records = s->records, stats = s->stats_on;
+  const double h = s->dt;
   const double frac = s->def.max_overlap_fraction;
   const double gx = s->gravity[0], gy = s->gravity[1], gz = s->gravity[2];
   const double damp = s->settle_damping;
@@ -79,14 +80,20 @@ void bm_contact_beads(bm_sim *s) {
         const double rsum = ri + b->radius[j];
         const double dist2 = bm_dot(d, d);
         if (dist2 >= rsum * rsum) {
-          if (l->touching[p]) {
+          if (l->touching[p]) { /* the contact ends */
             l->touching[p] = 0;
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
-            if (track) {
+            if (stats) {
+              const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
+                                        .dissipated = -l->track[p].work};
+              bm_events_push(&s->events, thread, &it);
+            }
+            if (records) {
               double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
               relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
-              bm_contact_record r = bm_track_record(&l->track[p], b->id[i], b->id[j], s->time, vr, nn);
-              bm_events_push(&s->events, thread, &r);
+              bm_contact_record r = bm_track_record(&l->track[p], b->id[i], b->id[j], BM_EVENT_BEAD,
+                                                    mi, 1.0 / b->inv_mass[j], s->time, vr, nn);
+              bm_events_push_record(&s->events, thread, &r);
             }
           }
           continue;
@@ -111,7 +118,24 @@ void bm_contact_beads(bm_sim *s) {
           l->fj[3 * p + k] = -out.f[k];
           l->tj[3 * p + k] = lb * nxft[k] - out.mr[k];
         }
-        if (track) bm_track_touch(&l->track[p], l->touching[p], s->time, delta, &out);
+        bm_contact_track *tr = &l->track[p];
+        if (!l->touching[p]) { /* onset: a collision event */
+          const double *vj = &b->v[3 * j];
+          const double dv[3] = {b->v[3 * i] - vj[0], b->v[3 * i + 1] - vj[1], b->v[3 * i + 2] - vj[2]};
+          const double xc[3] = {xi[0] + la * nn[0], xi[1] + la * nn[1], xi[2] + la * nn[2]};
+          const double v = bm_norm(dv);
+          bm_track_begin(tr, s->time, xc, v, delta, &out);
+          if (stats) {
+            const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 0,
+                                      .mass = 2.0 * m_star, .v = v, .vn = out.vn};
+            bm_events_push(&s->events, thread, &it);
+          }
+        } else {
+          bm_track_continue(tr, delta, &out);
+        }
+        const double inv_mn = b->inv_mass[i] + b->inv_mass[j];
+        tr->work += bm_contact_work(&out, vrel, wrel, h, inv_mn,
+                                    inv_mn + la * la * b->inv_inertia[i] + lb * lb * b->inv_inertia[j]);
         l->touching[p] = 1;
         const double rmin = ri < b->radius[j] ? ri : b->radius[j];
         if (delta > frac * rmin && i < worst) worst = i;

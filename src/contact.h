@@ -111,32 +111,53 @@ static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_prop
   out->vt2 = bm_dot(vt, vt);
 }
 
-/* Onset data of a contact that touches this step (was_touching: it did the
- * step before), for its record when it ends. */
-static inline void bm_track_touch(bm_contact_track *tr, int was_touching, double time,
+/* Onset data of a contact touching for the first time: time, contact point
+ * xc, the centres' relative speed v. */
+static inline void bm_track_begin(bm_contact_track *tr, double time, const double xc[3], double v,
                                   double delta, const bm_contact_out *out) {
-  if (!was_touching) {
-    tr->t_begin = time;
-    tr->vn_begin = out->vn;
-    tr->vt_begin = sqrt(out->vt2);
-    tr->max_overlap = delta;
-    tr->max_fn = out->fn;
-  } else {
-    if (delta > tr->max_overlap) tr->max_overlap = delta;
-    if (out->fn > tr->max_fn) tr->max_fn = out->fn;
-  }
+  tr->t_begin = time;
+  tr->work = 0.0;
+  for (int k = 0; k < 3; ++k) tr->x_begin[k] = (float)xc[k];
+  tr->vn_begin = (float)out->vn;
+  tr->vt_begin = (float)sqrt(out->vt2);
+  tr->v_begin = (float)v;
+  tr->max_overlap = (float)delta;
+  tr->max_fn = (float)out->fn;
+}
+
+static inline void bm_track_continue(bm_contact_track *tr, double delta, const bm_contact_out *out) {
+  if (delta > tr->max_overlap) tr->max_overlap = (float)delta;
+  if (out->fn > tr->max_fn) tr->max_fn = (float)out->fn;
+}
+
+/* Work of one step's contact forces on the relative motion, J. The forces act
+ * at the new positions with the half-step velocities; the sum of h F.v over
+ * the steps of an impact falls short of the kinetic energy change by
+ * (h^2 / 2) F.M^-1.F per step, M^-1 the contact's inverse mass for a push
+ * along the normal (inv_mn = 1/m*) and across it (inv_mt = 1/m* + l_a^2/I_a
+ * + l_b^2/I_b), which is added (velocity Verlet's energy identity; exact for
+ * an isolated pair). */
+static inline double bm_contact_work(const bm_contact_out *out, const double vrel[3],
+                                     const double wrel[3], double h, double inv_mn,
+                                     double inv_mt) {
+  const double p = bm_dot(out->f, vrel) + bm_dot(out->mr, wrel);
+  return h * p + 0.5 * h * h * (out->fn * out->fn * inv_mn + bm_dot(out->ft, out->ft) * inv_mt);
 }
 
 /* The record of a contact that ended at t_end; vrel and n as at the end. */
 static inline bm_contact_record bm_track_record(const bm_contact_track *tr, int32_t a, int32_t b,
+                                                int32_t kind, double mass_a, double mass_b,
                                                 double t_end, const double vrel[3],
                                                 const double n[3]) {
   const double vn = bm_dot(vrel, n);
   const double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
-  bm_contact_record r = {.a = a, .b = b, .t_begin_s = tr->t_begin, .t_end_s = t_end,
+  bm_contact_record r = {.a = a, .b = b, .kind = kind, .t_begin_s = tr->t_begin, .t_end_s = t_end,
+                         .x_begin_m = {tr->x_begin[0], tr->x_begin[1], tr->x_begin[2]},
+                         .mass_a_kg = mass_a, .mass_b_kg = mass_b,
                          .max_overlap_m = tr->max_overlap, .max_normal_force_n = tr->max_fn,
                          .vn_begin_m_s = tr->vn_begin, .vt_begin_m_s = tr->vt_begin,
-                         .vn_end_m_s = vn, .vt_end_m_s = bm_norm(vt)};
+                         .v_begin_m_s = tr->v_begin, .vn_end_m_s = vn, .vt_end_m_s = bm_norm(vt),
+                         .dissipated_j = -tr->work};
   return r;
 }
 

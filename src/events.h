@@ -1,6 +1,10 @@
-/* Internal: contact events. Finished contacts are collected per thread during
- * the force loops and merged in a fixed order after them, so the records do
- * not depend on the thread count. */
+/* Internal: collision events and their statistics (MODEL.md section 5).
+ *
+ * The force loops push the onsets and ends of contacts into per-thread
+ * buffers; after the loops the buffers are merged and sorted by pair, and the
+ * statistics are summed serially in that order, so every figure is the same
+ * for any thread count. Sums over time go into sample intervals (time-series
+ * rows); the spectra count the events of the measured window. */
 #ifndef BM_EVENTS_H
 #define BM_EVENTS_H
 
@@ -8,23 +12,81 @@
 
 #include "beadmill/beadmill.h"
 
+/* An onset or an end, as the force loop sees it. */
+typedef struct bm_event_item {
+  int32_t a, b;      /* bead index; partner bead index or -1 - wall (the sort key) */
+  int32_t kind;      /* bm_event_kind */
+  int32_t end;       /* 0: onset, 1: end */
+  double mass;       /* onset: m of E = 1/2 m v^2, kg */
+  double v, vn;      /* onset: relative speed of the centres, normal approach speed, m/s */
+  double dissipated; /* end: J */
+} bm_event_item;
+
+typedef struct bm_item_buffer {
+  bm_event_item *e;
+  size_t n, cap;
+} bm_item_buffer;
+
 typedef struct bm_record_buffer {
   bm_contact_record *r;
   size_t n, cap;
 } bm_record_buffer;
 
+/* The statistics of a run: fixed-size, so a checkpoint saves it whole (the
+ * rows apart). */
+typedef struct bm_stats {
+  int64_t steps_per_row;   /* sample interval in steps */
+  int64_t window_step;     /* events of later steps are in the window */
+  double window_time;      /* s, the window's start */
+  double drag_work_start;  /* J, total drag work at the interval's start */
+  double sample_mass;      /* W, kg */
+  bm_stats_row row;        /* the interval under way: sums, and integrals over time
+                              in torque_nm, power_w (N m s, J) */
+  double row_force[3];     /* integral of the chamber force over the interval, N s */
+  int64_t row_steps;
+  double window_force[3];  /* integral over the window's finished rows, N s */
+  int64_t spectra[BM_N_EVENT_KINDS][BM_N_SPECTRA][BM_SPECTRUM_BINS];
+  int64_t lost_items;      /* pushes that failed (no memory): figures are then short */
+} bm_stats;
+
 typedef struct bm_events {
   int n_threads;
-  bm_record_buffer *per_thread; /* filled during a step */
-  bm_record_buffer done;        /* merged, waiting to be taken */
-  int64_t finished_bead_bead, finished_bead_wall;
+  bm_item_buffer *items;        /* per thread, filled during a step */
+  bm_record_buffer *records;    /* per thread, when records are kept */
+  bm_item_buffer merged;        /* scratch */
+  bm_record_buffer done;        /* merged records, waiting to be taken */
+  bm_stats stats;
+  bm_stats_row *rows;           /* finished intervals */
+  int n_rows, cap_rows;
 } bm_events;
 
 int bm_events_init(bm_events *e, int n_threads);
 void bm_events_free(bm_events *e);
-/* Called from inside a force loop by thread `thread`. */
-void bm_events_push(bm_events *e, int thread, const bm_contact_record *r);
-/* After the force loops: sort this step's records by (a, b) and append them. */
-int bm_events_merge(bm_events *e);
+
+/* From inside a force loop, by thread `thread`. A failed push loses the item,
+ * never the run (counted in stats.lost_items). */
+void bm_events_push(bm_events *e, int thread, const bm_event_item *item);
+void bm_events_push_record(bm_events *e, int thread, const bm_contact_record *r);
+
+/* Start the statistics afresh: intervals of steps_per_row, window after
+ * window_step, sample mass W. */
+void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, double dt,
+                     double sample_mass);
+
+/* After a step's force loops: merge and count its events (step = the step
+ * just taken), and add dt of torque (N m), power (W) and chamber force (N). */
+int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
+                   const double chamber_force[3]);
+
+/* Whether the interval ends with this step; then close it with the state at
+ * its end. */
+int bm_events_row_due(const bm_events *e, int64_t step);
+int bm_events_close_row(bm_events *e, double t_end, double kinetic, double drag_work);
+
+/* The window's figures, with the interval under way counted in. */
+void bm_events_summary(const bm_events *e, bm_collision_summary *out);
+
+/* The event kind of a mill part (bm_wall_part). */
+bm_event_kind bm_event_kind_of_part(int part);
 
 #endif

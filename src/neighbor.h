@@ -11,13 +11,16 @@
 
 #include "beads.h"
 
-/* Onset data of a touching contact, for contact records and statistics. */
+/* The running record of a touching contact: kept for every contact (the
+ * collision statistics need the onset time and the work), the onset data in
+ * single precision (they only feed contact records). */
 typedef struct bm_contact_track {
-  double t_begin;
-  double max_overlap;
-  double max_fn;
-  double vn_begin;
-  double vt_begin;
+  double t_begin;     /* s, the onset step's time */
+  double work;        /* J, work of the contact forces on the relative motion so far */
+  float x_begin[3];   /* contact point at onset, m */
+  float vn_begin, vt_begin, v_begin; /* m/s */
+  float max_overlap;  /* m */
+  float max_fn;       /* N */
 } bm_contact_track;
 
 typedef struct bm_pairlist {

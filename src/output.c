@@ -115,6 +115,48 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
     /* the mean rate over the stepped time of this run */
     key_num(f, "drag_power_W", info->steps_run > 0 ? bm_sim_drag_work(s) / ((double)info->steps_run * bm_sim_dt(s)) : 0.0);
   }
+  bm_collision_summary cs;
+  bm_sim_collision_summary(s, &cs);
+  /* collision statistics over the measured window (MODEL.md section 5) */
+  key_num(f, "warmup_s", cs.warmup_s);
+  key_num(f, "measured_s", cs.measured_s);
+  key_num(f, "sample_mass_kg", cs.sample_mass_kg);
+  key_num(f, "E_w_J_per_kg_s", cs.e_w);
+  key_num(f, "E_w_stderr", cs.e_w_stderr);
+  key_num(f, "E_w_normal_J_per_kg_s", cs.e_w_normal);
+  key_num(f, "E_w_normal_stderr", cs.e_w_normal_stderr);
+  key_num(f, "impact_power_W", cs.impact_power_w);
+  key_int(f, "error_batches", cs.batches);
+  const double ts_s = cs.measured_s;
+  fprintf(f, ",\n  \"E_w_by_kind\": {");
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+    fprintf(f, "%s\"%s\": ", k ? ", " : "", bm_event_kind_name((bm_event_kind)k));
+    json_number(f, cs.e_w_kind[k]);
+  }
+  fprintf(f, "}");
+  fprintf(f, ",\n  \"collisions_per_s\": {");
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+    fprintf(f, "%s\"%s\": ", k ? ", " : "", bm_event_kind_name((bm_event_kind)k));
+    json_number(f, ts_s > 0 ? (double)cs.events[k] / ts_s : NAN);
+  }
+  fprintf(f, "}");
+  fprintf(f, ",\n  \"dissipated_power_W\": {");
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+    fprintf(f, "%s\"%s\": ", k ? ", " : "", bm_event_kind_name((bm_event_kind)k));
+    json_number(f, ts_s > 0 ? cs.dissipated_j[k] / ts_s : NAN);
+  }
+  fprintf(f, "}");
+  key_num(f, "torque_Nm", cs.torque_nm);
+  key_num(f, "torque_stderr_Nm", cs.torque_stderr_nm);
+  key_num(f, "power_W", cs.power_w);
+  key_num(f, "power_stderr_W", cs.power_stderr_w);
+  if (sl->enabled) key_num(f, "drag_power_window_W", cs.drag_power_w);
+  fprintf(f, ",\n  \"chamber_force_N\": [");
+  for (int k = 0; k < 3; ++k) {
+    if (k) fputs(", ", f);
+    json_number(f, cs.chamber_force_n[k]);
+  }
+  fputs("]", f);
   key_num(f, "kinetic_energy_J", e.kinetic_translational);
   key_num(f, "rotational_energy_J", e.kinetic_rotational);
   key_num(f, "elastic_energy_J", e.elastic);
@@ -155,7 +197,8 @@ void bm_output_trajectory_frame(FILE *f, const bm_sim *s) {
 
 void bm_output_contacts_header(FILE *f) {
   fputs("bead,partner_bead,partner_wall,t_begin_s,t_end_s,max_overlap_m,max_normal_force_N,"
-        "vn_begin_m_s,vt_begin_m_s,vn_end_m_s,vt_end_m_s\n", f);
+        "vn_begin_m_s,vt_begin_m_s,vn_end_m_s,vt_end_m_s,kind,x_m,y_m,z_m,mass_kg,"
+        "partner_mass_kg,v_begin_m_s,duration_s,impact_energy_J,dissipated_J\n", f);
 }
 
 void bm_output_contacts(FILE *f, const bm_sim *s, const bm_contact_record *r, size_t n) {
@@ -163,8 +206,96 @@ void bm_output_contacts(FILE *f, const bm_sim *s, const bm_contact_record *r, si
     const bm_contact_record *c = &r[k];
     if (c->b >= 0) fprintf(f, "%d,%d,,", c->a, c->b);
     else fprintf(f, "%d,,%s,", c->a, bm_sim_wall_name(s, -1 - c->b));
-    fprintf(f, "%.10g,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", c->t_begin_s, c->t_end_s,
-            c->max_overlap_m, c->max_normal_force_n, c->vn_begin_m_s, c->vt_begin_m_s,
-            c->vn_end_m_s, c->vt_end_m_s);
+    const double m = c->mass_b_kg > 0.0 ? 2.0 * c->mass_a_kg * c->mass_b_kg / (c->mass_a_kg + c->mass_b_kg)
+                                         : c->mass_a_kg;
+    fprintf(f, "%.10g,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%.7g,%.7g,%.7g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+            c->t_begin_s, c->t_end_s, c->max_overlap_m, c->max_normal_force_n, c->vn_begin_m_s,
+            c->vt_begin_m_s, c->vn_end_m_s, c->vt_end_m_s, bm_event_kind_name((bm_event_kind)c->kind),
+            c->x_begin_m[0], c->x_begin_m[1], c->x_begin_m[2], c->mass_a_kg, c->mass_b_kg,
+            c->v_begin_m_s, c->t_end_s - c->t_begin_s, 0.5 * m * c->v_begin_m_s * c->v_begin_m_s,
+            c->dissipated_j);
   }
+}
+
+/* A whole file through path.tmp, renamed into place. */
+static FILE *whole_open(const char *path, char *tmp, size_t size, bm_error *err) {
+  snprintf(tmp, size, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+  return f;
+}
+
+static int whole_close(FILE *f, const char *tmp, const char *path, bm_error *err) {
+  int bad = ferror(f) | fclose(f);
+  if (bad) return remove(tmp), bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
+  if (rename(tmp, path))
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
+  return 0;
+}
+
+static void timeseries_row(FILE *f, const bm_stats_row *r, int in_window, double w) {
+  double imp = 0.0, imp_n = 0.0, diss = 0.0;
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+    imp += r->impact_j[k];
+    imp_n += r->impact_normal_j[k];
+    diss += r->dissipated_j[k];
+  }
+  fprintf(f, "%.10g,%.6g,%d,%.6g", r->t_end_s, r->duration_s, in_window, r->kinetic_j);
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) fprintf(f, ",%lld", (long long)r->events[k]);
+  fprintf(f, ",%.6g,%.6g,", imp, diss);
+  if (w > 0.0) fprintf(f, "%.6g,%.6g", imp / (w * r->duration_s), imp_n / (w * r->duration_s));
+  else fputs(",", f);
+  fprintf(f, ",%.6g,%.6g,%.6g\n", r->torque_nm, r->power_w, r->drag_power_w);
+}
+
+int bm_output_write_timeseries(const bm_sim *s, const char *path, bm_error *err) {
+  char tmp[4200];
+  FILE *f = whole_open(path, tmp, sizeof tmp, err);
+  if (!f) return -1;
+  fputs("t_end_s,duration_s,in_window,kinetic_J", f);
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) fprintf(f, ",events_%s", bm_event_kind_name((bm_event_kind)k));
+  fputs(",impact_J,dissipated_J,E_w_J_per_kg_s,E_w_normal_J_per_kg_s,torque_Nm,power_W,drag_power_W\n", f);
+  bm_collision_summary cs;
+  bm_sim_collision_summary(s, &cs);
+  int n;
+  const bm_stats_row *rows = bm_sim_stats_rows(s, &n);
+  const double w = bm_sim_sample_mass(s), t0 = cs.warmup_s;
+  for (int r = 0; r < n; ++r)
+    timeseries_row(f, &rows[r], rows[r].t_end_s - rows[r].duration_s >= t0 - 1e-3 * rows[r].duration_s, w);
+  bm_stats_row partial;
+  if (bm_sim_stats_partial_row(s, &partial))
+    timeseries_row(f, &partial, partial.t_end_s - partial.duration_s >= t0 - 1e-3 * partial.duration_s, w);
+  return whole_close(f, tmp, path, err);
+}
+
+int bm_output_write_spectra(const bm_sim *s, const char *path, bm_error *err) {
+  static const char *quantity[BM_N_SPECTRA] = {"impact", "impact_normal", "stress", "dissipated"};
+  char tmp[4200];
+  FILE *f = whole_open(path, tmp, sizeof tmp, err);
+  if (!f) return -1;
+  const int64_t *c = bm_sim_spectra(s);
+  /* only the kinds that had events, so the columns are the mill's parts */
+  int used[BM_N_EVENT_KINDS];
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+    used[k] = 0;
+    for (int b = 0; b < BM_SPECTRUM_BINS; ++b) used[k] |= c[(k * BM_N_SPECTRA + BM_SPECTRUM_IMPACT) * BM_SPECTRUM_BINS + b] > 0;
+  }
+  used[BM_EVENT_BEAD] = 1;
+  fputs("bin,E_low_J,E_high_J", f);
+  for (int q = 0; q < BM_N_SPECTRA; ++q)
+    for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
+      if (used[k]) fprintf(f, ",%s_%s", quantity[q], bm_event_kind_name((bm_event_kind)k));
+  fputc('\n', f);
+  for (int b = 0; b < BM_SPECTRUM_BINS; ++b) {
+    /* the end bins are open: they hold everything beyond the range */
+    fprintf(f, "%d,", b);
+    if (b > 0) fprintf(f, "%.6g", bm_spectrum_edge(b));
+    fputc(',', f);
+    if (b + 1 < BM_SPECTRUM_BINS) fprintf(f, "%.6g", bm_spectrum_edge(b + 1));
+    for (int q = 0; q < BM_N_SPECTRA; ++q)
+      for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
+        if (used[k]) fprintf(f, ",%lld", (long long)c[(k * BM_N_SPECTRA + q) * BM_SPECTRUM_BINS + b]);
+    fputc('\n', f);
+  }
+  return whole_close(f, tmp, path, err);
 }

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "beadmill/geometry.h"
 #include "error.h"
 #include "fill.h"
 #include "integrate.h"
@@ -162,8 +163,10 @@ static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
     bm_error_code rc = bm_walls_add_mill(m, cm, am, s->walls, &s->n_walls, &s->frame, err);
     if (rc) return rc;
   }
-  for (int w = 0; w < s->n_walls; ++w)
+  for (int w = 0; w < s->n_walls; ++w) {
     for (int k = 0; k < 3; ++k) s->wall_axis[w][k] = s->walls[w].normal[k];
+    s->walls[w].event_kind = bm_event_kind_of_part(s->walls[w].part);
+  }
   return BM_OK;
 }
 
@@ -261,10 +264,10 @@ int bm_sim_rebuild(bm_sim *s) {
   if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0 &&
       sort_beads(s, &old_b, &old_w))
     return -1;
-  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs[next], s->track,
+  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs[next], 1,
                               s->threads) ||
       bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w, &s->wpairs[next],
-                                s->track, s->threads))
+                                1, s->threads))
     return -1;
   s->cur = next;
   if (!s->no_sort) {
@@ -323,7 +326,8 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   s->def.beads = NULL;
   s->dt = def->dt_s;
   s->threads = def->threads > 0 ? def->threads : omp_get_max_threads();
-  s->track = def->record_contacts ? 1 : 0;
+  s->records = def->record_contacts ? 1 : 0;
+  s->stats_on = 1;
   s->escaped_bead = s->overlap_bead = -1;
   s->sort_every = 16;
   for (int k = 0; k < 3; ++k) s->gravity[k] = def->gravity_m_s2[k];
@@ -356,8 +360,10 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   s->order = malloc(sizeof(int32_t) * n);
   s->inverse = malloc(sizeof(int32_t) * n);
   s->index_of_id = malloc(sizeof(int32_t) * n);
-  if (!rc && (!s->order || !s->inverse || !s->index_of_id))
+  s->wall_blocks = malloc(sizeof(bm_wall_sums) * (n / BM_WALL_BLOCK + 1));
+  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (!rc) bm_sim_start_stats(s);
   if (!rc)
     for (int i = 0; i < s->beads.n; ++i) s->index_of_id[s->beads.id[i]] = i;
   if (!rc && bm_sim_rebuild(s)) rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
@@ -371,7 +377,9 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
   s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
   if (!rc) rc = bm_sim_finish_setup(s, err);
   if (!rc) {
+    s->stats_on = 0; /* contacts present at the start are not collisions */
     bm_sim_compute_forces(s);
+    s->stats_on = 1;
     rc = check_initial_overlaps(s, err);
     if (!rc && s->escaped_bead >= 0)
       rc = bm_error_set(err, BM_ERR_SETUP, "beads: bead %d starts behind wall %s",
@@ -381,7 +389,6 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
     bm_sim_free(s);
     return NULL;
   }
-  if (s->track) bm_events_merge(&s->events);
   return s;
 }
 
@@ -398,9 +405,51 @@ void bm_sim_free(bm_sim *s) {
   bm_events_free(&s->events);
   free(s->order);
   free(s->drag_work);
+  free(s->wall_blocks);
   free(s->inverse);
   free(s->index_of_id);
   free(s);
+}
+
+/* Translational and rotational kinetic energy of the beads, J. */
+static double kinetic_energy(const bm_sim *s) {
+  const bm_beads *b = &s->beads;
+  double e = 0.0;
+  for (int i = 0; i < b->n; ++i) {
+    const double *v = &b->v[3 * i], *w = &b->w[3 * i];
+    e += 0.5 * (bm_dot(v, v) / b->inv_mass[i] + bm_dot(w, w) / b->inv_inertia[i]);
+  }
+  return e;
+}
+
+/* W: given, or the powder in the slurry that fills the free volume. */
+static double sample_mass(const bm_sim *s) {
+  const bm_slurry_def *sd = &s->def.slurry;
+  if (sd->sample_mass_kg > 0.0) return sd->sample_mass_kg;
+  if (!s->def.mill.enabled || !(sd->solids_mass_fraction > 0.0)) return 0.0;
+  double beads = 0.0;
+  for (int i = 0; i < s->beads.n; ++i) beads += 4.0 / 3.0 * BM_PI * pow(s->beads.radius[i], 3.0);
+  const double v = bm_mill_free_volume(&s->def.mill) - beads;
+  return v > 0.0 ? sd->solids_mass_fraction * sd->density_kg_m3 * v : 0.0;
+}
+
+void bm_sim_start_stats(bm_sim *s) {
+  const bm_stats_def *sd = &s->def.stats;
+  const double interval = sd->sample_interval_s > 0.0 ? sd->sample_interval_s : s->def.duration_s / 100.0;
+  int64_t per_row = (int64_t)llround(interval / s->dt);
+  if (per_row < 1) per_row = 1;
+  const double warmup = sd->warmup_s >= 0.0 ? sd->warmup_s : 0.25 * s->def.duration_s;
+  int64_t rows = (int64_t)ceil(warmup / s->dt / (double)per_row - 1e-9);
+  if (rows < 0) rows = 0;
+  bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s));
+  s->events.stats.window_time = s->time + (double)(rows * per_row) * s->dt;
+  s->events.stats.drag_work_start = bm_sim_drag_work(s);
+  /* contacts under way count their work from now */
+  for (int k = 0; k < 2; ++k) {
+    bm_pairlist *l = k ? &s->wpairs[s->cur] : &s->pairs[s->cur];
+    if (l->track)
+      for (int32_t p = 0; p < l->n; ++p) l->track[p].work = 0.0;
+  }
 }
 
 static void check_stops(bm_sim *s, int bad) {
@@ -462,7 +511,12 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads);
     double t1 = omp_get_wtime();
     s->profile.integrate_s += t1 - t0;
-    if (s->track) bm_events_merge(&s->events);
+    if (s->stats_on) {
+      bm_events_step(&s->events, s->step, s->dt, s->agitator_torque,
+                     s->agitator_torque * s->agitator_omega, s->chamber_force);
+      if (bm_events_row_due(&s->events, s->step))
+        bm_events_close_row(&s->events, s->time, kinetic_energy(s), bm_sim_drag_work(s));
+    }
     s->profile.statistics_s += omp_get_wtime() - t1;
     check_stops(s, bad);
   }
@@ -570,6 +624,28 @@ double bm_sim_drag_work(const bm_sim *s) {
   return w;
 }
 double bm_sim_agitator_omega(const bm_sim *s) { return s->agitator_omega; }
+double bm_sim_agitator_torque(const bm_sim *s) { return s->agitator_torque; }
+double bm_sim_sample_mass(const bm_sim *s) { return s->events.stats.sample_mass; }
+void bm_sim_collision_summary(const bm_sim *s, bm_collision_summary *out) {
+  bm_events_summary(&s->events, out);
+}
+const bm_stats_row *bm_sim_stats_rows(const bm_sim *s, int *count) {
+  *count = s->events.n_rows;
+  return s->events.rows;
+}
+int bm_sim_stats_partial_row(const bm_sim *s, bm_stats_row *row) {
+  const bm_stats *st = &s->events.stats;
+  if (st->row_steps == 0) return 0;
+  *row = st->row;
+  const double d = row->duration_s;
+  row->t_end_s = s->time;
+  row->kinetic_j = kinetic_energy(s);
+  row->torque_nm /= d;
+  row->power_w /= d;
+  row->drag_power_w = (bm_sim_drag_work(s) - st->drag_work_start) / d;
+  return 1;
+}
+const int64_t *bm_sim_spectra(const bm_sim *s) { return &s->events.stats.spectra[0][0][0]; }
 
 static void bead_speeds(const bm_sim *s, double *vmax, double *vmean) {
   double mx = 0.0, sum = 0.0;
@@ -637,6 +713,7 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   s->agitator_hold = 1;
   s->agitator_omega = 0.0;
   s->settle_damping = 100.0;
+  s->stats_on = 0;
   /* Still: the mean bead speed below still_speed at every check of the last
    * 5 ms, after at least 10 ms (a bed that has to compact is faster than
    * that within half a millisecond of free fall). */
@@ -663,6 +740,7 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   if (rep) *rep = (bm_settle_report){s->time, s->step, vmax, vmean, settle_dt};
   s->agitator_hold = 0;
   s->settle_damping = 0.0;
+  s->stats_on = 1;
   if (s->status != BM_STATUS_RUNNING)
     return bm_error_set(err, BM_ERR_SETUP, "settling the beads stopped: %s: %s",
                         bm_status_name(s->status), s->detail);
@@ -675,8 +753,8 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   s->time = s->time_base = 0.0;
   s->step = s->step_base = 0;
   s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
-  s->events.done.n = 0;
-  s->events.finished_bead_bead = s->events.finished_bead_wall = 0;
+  s->stats_on = 1;
+  bm_sim_start_stats(s);
   /* the profile describes the run; the rebuild count stays (it times the sorts) */
   const int64_t rebuilds = s->profile.rebuilds;
   memset(&s->profile, 0, sizeof s->profile);

@@ -46,7 +46,11 @@ struct bm_sim {
   double time_base;      /* time = time_base + (step - step_base) dt; a restart sets them */
   int64_t step_base;
   int threads;
-  int track;             /* keep contact tracks and records */
+  int records;           /* keep a bm_contact_record per finished contact */
+  int stats_on;          /* count collision events (off while settling) */
+  bm_wall_sums *wall_blocks; /* per block of beads, this step */
+  double agitator_torque;    /* N m, given to the beads about the axis, this step */
+  double chamber_force[3];   /* N, of the beads on the chamber and lids, this step */
 
   bm_status status;
   char detail[256];
@@ -69,6 +73,9 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err);
 /* Agitator speed at time t (ramp), and the pins' axes at the current angle. */
 double bm_sim_agitator_speed_at(const bm_sim *s, double t);
 void bm_sim_update_walls(bm_sim *s);
+
+/* Start the collision statistics afresh at the current step. */
+void bm_sim_start_stats(bm_sim *s);
 
 /* Compute all forces for the current positions and velocities. */
 void bm_sim_compute_forces(bm_sim *s);

@@ -121,75 +121,120 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
 void bm_walls_forces(bm_sim *s) {
   bm_beads *b = &s->beads;
   bm_pairlist *l = &s->wpairs[s->cur];
-  const int n = b->n, track = s->track;
-  const double frac = s->def.max_overlap_fraction;
+  const int n = b->n, records = s->records, stats = s->stats_on;
+  const double frac = s->def.max_overlap_fraction, h = s->dt;
   int escaped = INT_MAX, worst = INT_MAX;
   const double omega = s->agitator_omega;
+  const double *o = s->frame.origin, *ax = s->frame.axis;
+  /* The agitator's torque and the chamber's force are summed per fixed block
+   * of beads, then over the blocks in order: the same sums for any number of
+   * threads. */
+  const int n_blocks = (n + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK;
 #pragma omp parallel num_threads(s->threads)
   {
     const int thread = omp_get_thread_num();
 #pragma omp for schedule(static) reduction(min : escaped, worst)
-    for (int i = 0; i < n; ++i) {
-      const double ri = b->radius[i];
-      double *fi = &b->f[3 * i], *ti = &b->t[3 * i];
-      const double *vi = &b->v[3 * i], *wi = &b->w[3 * i];
-      for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
-        const bm_wall *wall = &s->walls[l->other[p]];
-        double nw[3];
-        const double dist = bm_wall_distance_at(wall, s->wall_axis[l->other[p]], &b->x[3 * i], nw);
-        if (dist < 0.0 && i < escaped) escaped = i;
-        /* contact normal from the bead to the wall */
-        const double nn[3] = {-nw[0], -nw[1], -nw[2]};
-        const double delta = ri - dist;
-        if (delta <= 0.0 && !l->touching[p]) continue; /* the common case: near, not touching */
-        const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
-        /* velocity of the bead's contact point relative to the wall's, whose own
-         * velocity is omega axis x (c - origin) at the surface point c */
-        double wxn[3], vrel[3], wrel[3];
-        bm_cross(wi, nn, wxn);
-        const double arm = delta > 0.0 ? lever : ri;
-        for (int k = 0; k < 3; ++k) {
-          vrel[k] = vi[k] + arm * wxn[k];
-          wrel[k] = wi[k];
-        }
-        if (wall->rotating && omega != 0.0) {
-          const double c[3] = {b->x[3 * i] - dist * nw[0] - s->frame.origin[0],
-                               b->x[3 * i + 1] - dist * nw[1] - s->frame.origin[1],
-                               b->x[3 * i + 2] - dist * nw[2] - s->frame.origin[2]};
-          double vw[3];
-          bm_cross(s->frame.axis, c, vw);
+    for (int blk = 0; blk < n_blocks; ++blk) {
+      double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
+      const int i_end = (blk + 1) * BM_WALL_BLOCK < n ? (blk + 1) * BM_WALL_BLOCK : n;
+      for (int i = blk * BM_WALL_BLOCK; i < i_end; ++i) {
+        const double ri = b->radius[i];
+        double *fi = &b->f[3 * i], *ti = &b->t[3 * i];
+        const double *vi = &b->v[3 * i], *wi = &b->w[3 * i], *xi = &b->x[3 * i];
+        for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+          const bm_wall *wall = &s->walls[l->other[p]];
+          double nw[3];
+          const double dist = bm_wall_distance_at(wall, s->wall_axis[l->other[p]], xi, nw);
+          if (dist < 0.0 && i < escaped) escaped = i;
+          /* contact normal from the bead to the wall */
+          const double nn[3] = {-nw[0], -nw[1], -nw[2]};
+          const double delta = ri - dist;
+          if (delta <= 0.0 && !l->touching[p]) continue; /* the common case: near, not touching */
+          const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
+          /* velocity of the bead's contact point relative to the wall's, whose own
+           * velocity is omega axis x (c - origin) at the surface point c */
+          double wxn[3], vrel[3], wrel[3], vc[3];
+          bm_cross(wi, nn, wxn);
+          const double arm = delta > 0.0 ? lever : ri;
           for (int k = 0; k < 3; ++k) {
-            vrel[k] -= omega * vw[k];
-            wrel[k] -= omega * s->frame.axis[k];
+            vrel[k] = vi[k] + arm * wxn[k];
+            wrel[k] = wi[k];
+            vc[k] = vi[k];
           }
-        }
-        if (delta <= 0.0) {
-          if (l->touching[p]) {
-            l->touching[p] = 0;
-            l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
-            if (track) {
-              bm_contact_record r =
-                  bm_track_record(&l->track[p], b->id[i], -1 - l->other[p], s->time, vrel, nn);
-              bm_events_push(&s->events, thread, &r);
+          if (wall->rotating && omega != 0.0) {
+            const double c[3] = {xi[0] - dist * nw[0] - o[0], xi[1] - dist * nw[1] - o[1],
+                                 xi[2] - dist * nw[2] - o[2]};
+            double vw[3];
+            bm_cross(ax, c, vw);
+            for (int k = 0; k < 3; ++k) {
+              vrel[k] -= omega * vw[k];
+              vc[k] -= omega * vw[k];
+              wrel[k] -= omega * ax[k];
             }
           }
-          continue;
+          const int kind = wall->event_kind;
+          if (delta <= 0.0) { /* the contact ends */
+            l->touching[p] = 0;
+            l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
+            if (stats) {
+              const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
+                                        .dissipated = -l->track[p].work};
+              bm_events_push(&s->events, thread, &it);
+            }
+            if (records) {
+              bm_contact_record r = bm_track_record(&l->track[p], b->id[i], -1 - l->other[p], kind,
+                                                    1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn);
+              bm_events_push_record(&s->events, thread, &r);
+            }
+            continue;
+          }
+          const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
+          bm_contact_out out;
+          bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel,
+                          &l->shear[3 * p], &out);
+          double nxft[3], tq[3];
+          bm_cross(nn, out.ft, nxft);
+          for (int k = 0; k < 3; ++k) {
+            tq[k] = lever * nxft[k] + out.mr[k];
+            fi[k] += out.f[k];
+            ti[k] += tq[k];
+          }
+          if (wall->rotating) {
+            /* the agitator gives the bead this angular momentum about its axis */
+            const double r[3] = {xi[0] - o[0], xi[1] - o[1], xi[2] - o[2]};
+            double rxf[3];
+            bm_cross(r, out.f, rxf);
+            torque += bm_dot(rxf, ax) + bm_dot(tq, ax);
+          } else if (kind == BM_EVENT_CHAMBER || kind == BM_EVENT_LID) {
+            for (int k = 0; k < 3; ++k) force[k] -= out.f[k];
+          }
+          bm_contact_track *tr = &l->track[p];
+          if (!l->touching[p]) { /* onset: a collision event */
+            const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
+            const double v = bm_norm(vc);
+            bm_track_begin(tr, s->time, xc, v, delta, &out);
+            if (stats) {
+              const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 0,
+                                        .mass = 1.0 / b->inv_mass[i], .v = v, .vn = out.vn};
+              bm_events_push(&s->events, thread, &it);
+            }
+          } else {
+            bm_track_continue(tr, delta, &out);
+          }
+          tr->work += bm_contact_work(&out, vrel, wrel, h, b->inv_mass[i],
+                                      b->inv_mass[i] + lever * lever * b->inv_inertia[i]);
+          l->touching[p] = 1;
+          if (delta > frac * ri && i < worst) worst = i;
         }
-        const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
-        bm_contact_out out;
-        bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel,
-                        &l->shear[3 * p], &out);
-        double nxft[3];
-        bm_cross(nn, out.ft, nxft);
-        for (int k = 0; k < 3; ++k) {
-          fi[k] += out.f[k];
-          ti[k] += lever * nxft[k] + out.mr[k];
-        }
-        if (track) bm_track_touch(&l->track[p], l->touching[p], s->time, delta, &out);
-        l->touching[p] = 1;
-        if (delta > frac * ri && i < worst) worst = i;
       }
+      s->wall_blocks[blk] = (bm_wall_sums){torque, {force[0], force[1], force[2]}};
     }
+  }
+  s->agitator_torque = 0.0;
+  for (int k = 0; k < 3; ++k) s->chamber_force[k] = 0.0;
+  for (int blk = 0; blk < n_blocks; ++blk) {
+    s->agitator_torque += s->wall_blocks[blk].torque;
+    for (int k = 0; k < 3; ++k) s->chamber_force[k] += s->wall_blocks[blk].force[k];
   }
   if (escaped != INT_MAX && s->escaped_bead < 0) {
     s->escaped_bead = escaped;

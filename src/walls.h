@@ -35,6 +35,7 @@ typedef struct bm_wall {
   int index;        /* pin k or disc k within its part */
   char name[BM_NAME_MAX];
   int material;
+  int event_kind;   /* bm_event_kind of its contacts */
   int rotating;     /* part of the agitator: surface velocity omega x r */
   int swept;        /* rotating and not axisymmetric (a pin): the surface moves */
   double point[3];  /* plane: a point on it; cylinders: a point on the axis, m */
@@ -154,7 +155,17 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
                               const bm_beads *b, double skin, const bm_pairlist *old,
                               bm_pairlist *out, int track, int threads);
 
-/* Bead-wall forces of one step, added to f and t; flags escaped beads. */
+/* Beads per block of the wall loop's fixed-order sums. */
+#define BM_WALL_BLOCK 256
+
+/* One block's share of the agitator's torque and of the chamber's force. */
+typedef struct bm_wall_sums {
+  double torque;   /* N m about the mill axis, given to the beads */
+  double force[3]; /* N, of the beads on the chamber wall and lids */
+} bm_wall_sums;
+
+/* Bead-wall forces of one step, added to f and t; flags escaped beads; the
+ * agitator's torque and the chamber's force into the simulation. */
 void bm_walls_forces(struct bm_sim *s);
 
 #endif

@@ -186,7 +186,21 @@ typedef struct bm_slurry_def {
   bm_drag_law drag_law;    /* default seed */
   int buoyancy;            /* default 1: -rho_s V g */
   int pressure_gradient;   /* default 0: the force V rho_s (u.grad)u of the rotating slurry */
+  /* The powder in it, for the specific impact energy E_w (seed Eq. 9). Used
+   * wet or dry: a dry run still reports E_w per kg of the same sample. */
+  double solids_mass_fraction; /* powder / slurry mass; default 0.05 (seed: 5.0 wt.%) */
+  double sample_mass_kg;   /* W given directly; 0 = solids_mass_fraction x density x the
+                              slurry volume (free volume less the beads' own volume) */
 } bm_slurry_def;
+
+/* Collision statistics (MODEL.md section 5). The run is cut into sample
+ * intervals (one time-series row each); the measured window is the whole
+ * intervals after the warm-up. */
+typedef struct bm_stats_def {
+  double warmup_s;          /* excluded from the window; < 0 (default) = a quarter of
+                               duration_s, rounded up to whole intervals */
+  double sample_interval_s; /* time-series row length; 0 (default) = duration_s / 100 */
+} bm_stats_def;
 
 typedef struct bm_sim_def {
   double dt_s;         /* time step; default 1.1e-6 (seed Table 1) */
@@ -221,6 +235,7 @@ typedef struct bm_sim_def {
   bm_fill_def fill;
   bm_mill_def mill;
   bm_slurry_def slurry;
+  bm_stats_def stats;
 
   int record_contacts;       /* keep a bm_contact_record per finished contact */
 } bm_sim_def;
@@ -340,22 +355,128 @@ double bm_sim_agitator_omega(const bm_sim *sim);
 
 /* -------------------------------------------------------- contact records */
 
-/* One finished contact (kept when bm_sim_def.record_contacts is set). Speeds
- * are of bead a relative to b (or to the wall) at the contact point: normal
- * (positive approaching) and the magnitude of the tangential part. */
+/* What a bead touches in a collision event. */
+typedef enum bm_event_kind {
+  BM_EVENT_BEAD = 0, /* another bead */
+  BM_EVENT_CHAMBER,  /* the chamber's cylindrical wall */
+  BM_EVENT_LID,      /* the front or the back lid */
+  BM_EVENT_SHAFT,
+  BM_EVENT_PIN,
+  BM_EVENT_DISC,
+  BM_EVENT_PLANE,    /* a plane wall of the scene */
+  BM_N_EVENT_KINDS
+} bm_event_kind;
+
+/* "bead", "chamber", "lid", "shaft", "pin", "disc", "plane". */
+const char *bm_event_kind_name(bm_event_kind kind);
+
+/* One finished contact (kept when bm_sim_def.record_contacts is set): a
+ * collision event from its onset (the first step with an overlap) to its end.
+ * Speeds are of bead a relative to b (or to the wall's moving surface): the
+ * normal part at the contact point (positive approaching), the tangential
+ * slip at the contact point, and the whole relative velocity of the centres
+ * (v_begin, for the impact energy). */
 typedef struct bm_contact_record {
   int32_t a;            /* bead id */
   int32_t b;            /* bead id, or -1 - wall index for a wall */
+  int32_t kind;         /* bm_event_kind */
   double t_begin_s, t_end_s;
+  double x_begin_m[3];  /* contact point at onset */
+  double mass_a_kg, mass_b_kg;  /* mass_b 0 for a wall */
   double max_overlap_m;
   double max_normal_force_n;
-  double vn_begin_m_s, vt_begin_m_s;
+  double vn_begin_m_s, vt_begin_m_s, v_begin_m_s;
   double vn_end_m_s, vt_end_m_s;
+  double dissipated_j;  /* mechanical energy the contact took out of the beads */
 } bm_contact_record;
 
 /* Records finished since the last call, in a deterministic order; the pointer
  * is valid until the next step or call. */
 const bm_contact_record *bm_sim_take_contact_records(bm_sim *sim, size_t *count);
+
+/* ------------------------------------------------- collision statistics */
+
+/* Kept in every run (not while settling), whether or not records are. An
+ * event is a new contact; its impact energy is E = 1/2 m v^2 (seed Eq. 9) with
+ * v the relative speed of the centres at onset (or its normal part, for the
+ * "normal" variant) and m the bead's mass against a wall, 2 m1 m2 / (m1 + m2)
+ * against a bead (the bead's mass for equal beads). The stress energy of
+ * Kwade's model is SE = d^3 rho v^2 = (6 / pi) m v^2. The dissipated energy
+ * of a contact is the work its forces did on the relative motion, counted
+ * when it ends. */
+
+#define BM_SPECTRUM_BINS 80        /* 5 log bins per decade, */
+#define BM_SPECTRUM_MIN_J 1e-16    /* from 1e-16 J to 1 J; the end bins take
+                                      everything beyond */
+#define BM_SPECTRUM_PER_DECADE 5
+
+typedef enum bm_spectrum_quantity {
+  BM_SPECTRUM_IMPACT = 0,   /* 1/2 m v^2, J */
+  BM_SPECTRUM_IMPACT_NORMAL,/* 1/2 m vn^2, J */
+  BM_SPECTRUM_STRESS,       /* SE = (6 / pi) m v^2, J */
+  BM_SPECTRUM_DISSIPATED,   /* per finished contact, J */
+  BM_N_SPECTRA
+} bm_spectrum_quantity;
+
+/* Lower edge of spectrum bin k (bin k holds [edge(k), edge(k + 1))), J. */
+double bm_spectrum_edge(int k);
+/* The bin of energy e (the end bins for e beyond the range or <= 0). */
+int bm_spectrum_bin(double e);
+
+/* One sample interval of the run. Sums are over the events of the interval;
+ * means are over its steps. */
+typedef struct bm_stats_row {
+  double t_end_s, duration_s;
+  double kinetic_j;                          /* translational + rotational, at t_end */
+  int64_t events[BM_N_EVENT_KINDS];          /* onsets */
+  double impact_j[BM_N_EVENT_KINDS];         /* sum of 1/2 m v^2 */
+  double impact_normal_j[BM_N_EVENT_KINDS];  /* sum of 1/2 m vn^2 */
+  double dissipated_j[BM_N_EVENT_KINDS];     /* contacts that ended */
+  double torque_nm;      /* mean torque the agitator needs (against the beads) */
+  double power_w;        /* mean of torque x omega */
+  double drag_power_w;   /* mean power of the slurry's drag on the beads */
+} bm_stats_row;
+
+/* The measured window and what was measured in it. */
+typedef struct bm_collision_summary {
+  double warmup_s;        /* the window starts here */
+  double measured_s;      /* its length t_s (0: the run ended in the warm-up) */
+  int rows;               /* sample intervals in it */
+  double sample_mass_kg;  /* W */
+  int64_t events[BM_N_EVENT_KINDS];
+  double impact_j[BM_N_EVENT_KINDS], impact_normal_j[BM_N_EVENT_KINDS];
+  double dissipated_j[BM_N_EVENT_KINDS];
+  /* E_w = sum E / (W t_s), J/(kg s), with the standard error of batch means;
+   * NaN without a window or with W = 0 */
+  double e_w, e_w_stderr, e_w_normal, e_w_normal_stderr;
+  double e_w_kind[BM_N_EVENT_KINDS];
+  double impact_power_w;  /* sum E / t_s, the same without W */
+  double torque_nm, torque_stderr_nm;
+  double power_w, power_stderr_w;
+  double drag_power_w;
+  double chamber_force_n[3]; /* mean force of the beads on the chamber wall and lids */
+  int batches;               /* batches of the error estimates */
+} bm_collision_summary;
+
+/* The window's statistics so far. */
+void bm_sim_collision_summary(const bm_sim *sim, bm_collision_summary *out);
+/* Time-series rows so far (every finished interval, warm-up included). */
+const bm_stats_row *bm_sim_stats_rows(const bm_sim *sim, int *count);
+/* The interval under way (means so far, t_end_s = now): 1, or 0 when none. */
+int bm_sim_stats_partial_row(const bm_sim *sim, bm_stats_row *row);
+/* Histogram counts of the window: [kind][quantity][bin]. */
+const int64_t *bm_sim_spectra(const bm_sim *sim);
+/* Torque the agitator needs now (N m, positive against the beads' drag on it
+ * when it turns forward) and the sample mass W. */
+double bm_sim_agitator_torque(const bm_sim *sim);
+double bm_sim_sample_mass(const bm_sim *sim);
+
+/* Mean of x[0..n) and its standard error by batch means: the series is cut
+ * into `batches` equal consecutive batches (the first n % batches values are
+ * left out), and the error is the standard deviation of the batch means over
+ * sqrt(batches). Needs batches >= 2 and n >= batches; else the error is NaN.
+ * Returns the batches used. */
+int bm_batch_means(const double *x, int n, int batches, double *mean, double *stderr_out);
 
 /* Name of wall index w ("floor"). */
 const char *bm_sim_wall_name(const bm_sim *sim, int w);

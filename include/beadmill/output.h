@@ -1,4 +1,5 @@
-/* beadmill output files: summary.json, trajectory.csv, contacts.csv.
+/* beadmill output files: summary.json, timeseries.csv, spectra.csv,
+ * trajectory.csv, contacts.csv.
  *
  * Files that are complete at once (summary) are written to NAME.tmp and
  * renamed into place, so a reader never sees half a file and an old result is
@@ -45,7 +46,16 @@ int bm_stream_close(bm_stream *s, bm_error *err);
 void bm_output_trajectory_header(FILE *f);
 void bm_output_trajectory_frame(FILE *f, const bm_sim *sim);
 
-/* contacts.csv: one row per finished contact. */
+/* timeseries.csv: one row per sample interval (the one under way last),
+ * in_window 1 for the rows of the measured window. Whole file. */
+int bm_output_write_timeseries(const bm_sim *sim, const char *path, bm_error *err);
+
+/* spectra.csv: counts of the window's events per log energy bin, one column
+ * per quantity and kind (kinds without events left out, beads always in).
+ * Whole file. */
+int bm_output_write_spectra(const bm_sim *sim, const char *path, bm_error *err);
+
+/* contacts.csv: one row per finished contact (a collision event). */
 void bm_output_contacts_header(FILE *f);
 void bm_output_contacts(FILE *f, const bm_sim *sim, const bm_contact_record *r, size_t n);
 
