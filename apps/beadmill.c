@@ -23,9 +23,11 @@ static const char usage[] =
     "  beadmill run CASE.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--force]\n"
     "               [--restart DIR|FILE] [--beds DIR] [--quiet]\n"
     "      Run a case. DIR (default: runs/CASE) receives config.yaml (the effective\n"
-    "      configuration, every default filled in), summary.json, checkpoint.bin, and\n"
-    "      trajectory.csv / contacts.csv when the case asks for them (output.trajectory,\n"
-    "      output.contacts).\n"
+    "      configuration, every default filled in), summary.json (E_w, collision rates,\n"
+    "      agitator torque and power over the measured window), timeseries.csv (one row\n"
+    "      per output.interval_s), spectra.csv (collision-energy histograms),\n"
+    "      checkpoint.bin, and trajectory.csv / contacts.csv when the case asks for them\n"
+    "      (output.trajectory, output.contacts).\n"
     "  beadmill check CASE.yaml [--set KEY=VALUE]...\n"
     "      Load and set up a case without running it: bead count, time-step check.\n"
     "  beadmill geometry CASE.yaml [--out DIR] [--angle DEG] [--segments N]\n"
@@ -440,11 +442,16 @@ static int cmd_run(int argc, char **argv) {
                       .steps_run = bm_sim_steps(sim) - step0, .requested_s = def->duration_s,
                       .bed_path = bed.used ? bed_path : NULL, .bed_reused = bed.reused,
                       .settle_s = bed.settle_s, .settle_wall_s = bed.settle_wall_s};
+  snprintf(path, sizeof path, "%s/timeseries.csv", o.out_dir);
+  if (bm_output_write_timeseries(sim, path, &err)) { rc = fail(&err); goto done; }
+  snprintf(path, sizeof path, "%s/spectra.csv", o.out_dir);
+  if (bm_output_write_spectra(sim, path, &err)) { rc = fail(&err); goto done; }
   snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
   if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
   bm_status st = bm_sim_status(sim);
   if (st == BM_STATUS_RUNNING || st == BM_STATUS_FINISHED) {
-    fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, config.yaml, checkpoint.bin%s%s)\n", o.out_dir,
+    fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, timeseries.csv, spectra.csv, "
+            "config.yaml, checkpoint.bin%s%s)\n", o.out_dir,
             out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
   } else {
     fprintf(stderr, "beadmill: stopped: %s: %s\nbeadmill: results so far in %s/\n",

@@ -67,6 +67,7 @@ slurry:                   # the seed's slurry: 5 wt% gibbsite in water (Table 1)
   drag_law: seed          # C_d = 23.5/Re + 4.6/sqrt(Re) + 0.3 (Eq. 4)
   buoyancy: true          # seed Eq. 7
   pressure_gradient: false  # beyond the seed: V rho_s (u.grad)u pushes beads inward
+  solids_mass_fraction: 0.05  # 5 wt% powder: W = 0.05 x slurry mass in the chamber (about 10 g)
 
 beads:
   material: zirconia
@@ -76,7 +77,10 @@ beads:
   packing_fraction: 0.6   # (68,000 of 1.5 mm, 8,500 of 3.0 mm)
   region: mill            # the lowest sites of a lattice in the chamber's free volume
 
+statistics:
+  warmup_s: 0.0125        # a quarter revolution from rest, left out of E_w, torque, spectra
+
 output:
-  interval_s: 0.005       # progress and sampling, s: ten per revolution
+  interval_s: 0.0005      # one timeseries.csv row (and E_w sample) per 0.5 ms
   trajectory: false       # trajectory.csv: large at this many beads
-  contacts: false         # contacts.csv: one row per finished contact, very large here
+  contacts: false         # contacts.csv: one row per collision event, very large here

@@ -357,6 +357,20 @@ static const field top_fields[] = {
      .doc = "the force V rho_s (u.grad)u of the rotating slurry, which pushes beads inward "
             "(beyond the seed)",
      AT_SIM(slurry.pressure_gradient)},
+    {.key = "slurry.solids_mass_fraction", .type = F_NUMBER, .unit = "-",
+     .doc = "mass fraction of powder in the slurry (seed: 5.0 wt.%); with the slurry volume "
+            "(free volume less the beads' own) it gives the sample mass W of E_w",
+     AT_SIM(slurry.solids_mass_fraction), GE(0), LT(1)},
+    {.key = "slurry.sample_mass_g", .type = F_NUMBER, .unit = "g",
+     .def_text = "0 (= from slurry.solids_mass_fraction)",
+     .doc = "the powder sample's mass W in the mill, given directly", AT_SIM(slurry.sample_mass_kg),
+     GE(0), .div = 1000},
+
+    {.key = "statistics.warmup_s", .type = F_NUMBER, .unit = "s",
+     .def_text = "run.duration_s / 4",
+     .doc = "simulated time left out of the measured window of E_w, torque and spectra; rounded "
+            "up to whole output.interval_s",
+     AT_SIM(stats.warmup_s), GE(0)},
 
     {.key = "beads.material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
      .doc = "material of filled beads, and the default for listed beads",
@@ -397,7 +411,9 @@ static const field top_fields[] = {
      .noun = "bead"},
 
     {.key = "output.interval_s", .type = F_NUMBER, .unit = "s",
-     .def_text = "0 (= run.duration_s / 100)", .doc = "progress and sampling interval",
+     .def_text = "0 (= run.duration_s / 100)",
+     .doc = "progress interval and sample interval of the statistics (one timeseries.csv row "
+            "each)",
      AT_OUT(interval_s), GE(0)},
     {.key = "output.trajectory", .type = F_BOOL, .unit = "-", .def_text = "false",
      .doc = "write trajectory.csv", AT_OUT(trajectory)},
@@ -405,7 +421,8 @@ static const field top_fields[] = {
      .def_text = "0 (= output.interval_s)", .doc = "trajectory frame interval",
      AT_OUT(trajectory_interval_s), GE(0)},
     {.key = "output.contacts", .type = F_BOOL, .unit = "-", .def_text = "false",
-     .doc = "write contacts.csv (one row per finished contact)", AT_OUT(contacts)},
+     .doc = "write contacts.csv: one row per collision event (contact), written when it ends",
+     AT_OUT(contacts)},
     {.key = "output.checkpoint_interval_s", .type = F_NUMBER, .unit = "s",
      .def_text = "0 (= only at the end)",
      .doc = "write checkpoint.bin this often (and always when the run stops), for --restart",
@@ -1648,6 +1665,8 @@ static int check_across(ctx *x) {
   if (out->interval_s == 0) out->interval_s = s->duration_s / 100;
   if (out->trajectory_interval_s == 0) out->trajectory_interval_s = out->interval_s;
   s->record_contacts = out->contacts ? 1 : 0;
+  if (s->stats.warmup_s < 0) s->stats.warmup_s = 0.25 * s->duration_s;
+  s->stats.sample_interval_s = out->interval_s;
   return 0;
 }
 

@@ -83,15 +83,17 @@ void bm_contact_beads(bm_sim *s) {
           if (l->touching[p]) { /* the contact ends */
             l->touching[p] = 0;
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
+            double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
+            relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
+            bm_contact_track *tr = &l->track[p];
+            tr->work += bm_contact_work(tr, NULL, NULL, vr, NULL, h);
             if (stats) {
               const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
-                                        .dissipated = -l->track[p].work};
+                                        .dissipated = -tr->work};
               bm_events_push(&s->events, thread, &it);
             }
             if (records) {
-              double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
-              relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
-              bm_contact_record r = bm_track_record(&l->track[p], b->id[i], b->id[j], BM_EVENT_BEAD,
+              bm_contact_record r = bm_track_record(tr, b->id[i], b->id[j], BM_EVENT_BEAD,
                                                     mi, 1.0 / b->inv_mass[j], s->time, vr, nn);
               bm_events_push_record(&s->events, thread, &r);
             }
@@ -133,9 +135,7 @@ void bm_contact_beads(bm_sim *s) {
         } else {
           bm_track_continue(tr, delta, &out);
         }
-        const double inv_mn = b->inv_mass[i] + b->inv_mass[j];
-        tr->work += bm_contact_work(&out, vrel, wrel, h, inv_mn,
-                                    inv_mn + la * la * b->inv_inertia[i] + lb * lb * b->inv_inertia[j]);
+        tr->work += bm_contact_work(tr, out.f, out.mr, vrel, wrel, h);
         l->touching[p] = 1;
         const double rmin = ri < b->radius[j] ? ri : b->radius[j];
         if (delta > frac * rmin && i < worst) worst = i;

@@ -123,6 +123,7 @@ static inline void bm_track_begin(bm_contact_track *tr, double time, const doubl
   tr->v_begin = (float)v;
   tr->max_overlap = (float)delta;
   tr->max_fn = (float)out->fn;
+  tr->f_prev[0] = tr->f_prev[1] = tr->f_prev[2] = 0.0f;
 }
 
 static inline void bm_track_continue(bm_contact_track *tr, double delta, const bm_contact_out *out) {
@@ -130,18 +131,23 @@ static inline void bm_track_continue(bm_contact_track *tr, double delta, const b
   if (out->fn > tr->max_fn) tr->max_fn = (float)out->fn;
 }
 
-/* Work of one step's contact forces on the relative motion, J. The forces act
- * at the new positions with the half-step velocities; the sum of h F.v over
- * the steps of an impact falls short of the kinetic energy change by
- * (h^2 / 2) F.M^-1.F per step, M^-1 the contact's inverse mass for a push
- * along the normal (inv_mn = 1/m*) and across it (inv_mt = 1/m* + l_a^2/I_a
- * + l_b^2/I_b), which is added (velocity Verlet's energy identity; exact for
- * an isolated pair). */
-static inline double bm_contact_work(const bm_contact_out *out, const double vrel[3],
-                                     const double wrel[3], double h, double inv_mn,
-                                     double inv_mt) {
-  const double p = bm_dot(out->f, vrel) + bm_dot(out->mr, wrel);
-  return h * p + 0.5 * h * h * (out->fn * out->fn * inv_mn + bm_dot(out->ft, out->ft) * inv_mt);
+/* Work of the contact forces on the relative motion over the last step, J,
+ * by the trapezoid rule: (h/2) (F_old + F_new).v_rel with the half-step
+ * velocity, which is velocity Verlet's own energy balance (exact for an
+ * isolated pair), plus h M.w_rel of the rolling torque; F_old becomes
+ * f_new (the force on the owner; NULL: the contact has ended, no force). */
+static inline double bm_contact_work(bm_contact_track *tr, const double f_new[3],
+                                     const double m_new[3], const double vrel[3],
+                                     const double wrel[3], double h) {
+  double fsum[3] = {tr->f_prev[0], tr->f_prev[1], tr->f_prev[2]}, w = 0.0;
+  if (f_new) {
+    for (int k = 0; k < 3; ++k) {
+      fsum[k] += f_new[k];
+      tr->f_prev[k] = (float)f_new[k];
+    }
+    w = h * bm_dot(m_new, wrel);
+  }
+  return w + 0.5 * h * bm_dot(fsum, vrel);
 }
 
 /* The record of a contact that ended at t_end; vrel and n as at the end. */

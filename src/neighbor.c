@@ -242,7 +242,10 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
       out->other[q] = b;
       out->touching[q] = 1;
       for (int k = 0; k < 3; ++k) out->shear[3 * q + k] = sign * old->shear[3 * p + k];
-      if (track) out->track[q] = old->track[p];
+      if (track) {
+        out->track[q] = old->track[p];
+        for (int k = 0; k < 3; ++k) out->track[q].f_prev[k] = (float)sign * old->track[p].f_prev[k];
+      }
     }
   free(fill);
   /* partners ascending within each owner, as bm_pairlist_carry needs */

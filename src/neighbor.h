@@ -21,6 +21,7 @@ typedef struct bm_contact_track {
   float vn_begin, vt_begin, v_begin; /* m/s */
   float max_overlap;  /* m */
   float max_fn;       /* N */
+  float f_prev[3];    /* N, contact force on the owner at the last step (for the work) */
 } bm_contact_track;
 
 typedef struct bm_pairlist {

@@ -49,6 +49,8 @@ bm_sim_def bm_sim_def_default(void) {
   d.slurry.viscosity_pa_s = 1.1e-3;
   d.slurry.lid_layer_m = 5e-3;
   d.slurry.buoyancy = 1;
+  d.slurry.solids_mass_fraction = 0.05;
+  d.stats.warmup_s = -1.0;
   return d;
 }
 

@@ -176,6 +176,7 @@ void bm_walls_forces(bm_sim *s) {
           if (delta <= 0.0) { /* the contact ends */
             l->touching[p] = 0;
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
+            l->track[p].work += bm_contact_work(&l->track[p], NULL, NULL, vrel, NULL, h);
             if (stats) {
               const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
                                         .dissipated = -l->track[p].work};
@@ -221,8 +222,7 @@ void bm_walls_forces(bm_sim *s) {
           } else {
             bm_track_continue(tr, delta, &out);
           }
-          tr->work += bm_contact_work(&out, vrel, wrel, h, b->inv_mass[i],
-                                      b->inv_mass[i] + lever * lever * b->inv_inertia[i]);
+          tr->work += bm_contact_work(tr, out.f, out.mr, vrel, wrel, h);
           l->touching[p] = 1;
           if (delta > frac * ri && i < worst) worst = i;
         }

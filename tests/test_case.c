@@ -1405,7 +1405,10 @@ static void test_minizeta(void) {
   printf("  mill geometry vs bm_sim_def_default(): %d differences\n", n_diffs);
   CHECK(n_diffs == 0);
   const bm_output_def *o = bm_case_output(c);
-  CHECK_REL(o->interval_s, 0.005, 0);
+  CHECK_REL(o->interval_s, 0.0005, 0);
+  CHECK_REL(bm_case_sim_def(c)->stats.warmup_s, 0.0125, 0);
+  CHECK_REL(bm_case_sim_def(c)->stats.sample_interval_s, 0.0005, 0);
+  CHECK_REL(bm_case_sim_def(c)->slurry.solids_mass_fraction, 0.05, 0);
   check_int("output.trajectory", o->trajectory, 0);
   check_int("output.contacts", o->contacts, 0);
   bm_case_free(c);

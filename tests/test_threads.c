@@ -1,7 +1,8 @@
 /* Results do not depend on the thread count: a bed of beads falling into a
  * box with friction and rolling resistance, run with 1 and with 2 threads,
  * ends in bit-identical positions, velocities and spins; and two runs with
- * the same thread count are identical too. */
+ * the same thread count are identical too, and so are the collision
+ * statistics (event counts, impact energies, spectra). */
 #include <omp.h>
 
 #include "check.h"
@@ -16,6 +17,7 @@ static bm_sim *run(int threads, size_t *collisions) {
   def.fill = (bm_fill_def){.count = 2000, .diameter_m = 2e-3, .box_min_m = {0, 0, 0},
                            .box_max_m = {L, L, L}, .speed_m_s = 1.0};
   def.record_contacts = 1;
+  def.stats.warmup_s = 0.0;
   scene_box(&def, L, 0);
   bm_sim *s = scene_create(&def);
   for (int k = 0; k < 10; ++k) {
@@ -41,6 +43,15 @@ int main(void) {
   CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(b), bytes) == 0);
   CHECK(memcmp(bm_sim_angular_velocities(a), bm_sim_angular_velocities(b), bytes) == 0);
   CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(c), bytes) == 0);
+  bm_collision_summary sa, sb;
+  bm_sim_collision_summary(a, &sa);
+  bm_sim_collision_summary(b, &sb);
+  printf("  window: %lld bead and %lld wall events\n", (long long)sa.events[BM_EVENT_BEAD],
+         (long long)sa.events[BM_EVENT_PLANE]);
+  CHECK(sa.events[BM_EVENT_BEAD] > 1000);
+  CHECK(memcmp(&sa, &sb, sizeof sa) == 0);
+  CHECK(memcmp(bm_sim_spectra(a), bm_sim_spectra(b),
+               sizeof(int64_t) * BM_N_EVENT_KINDS * BM_N_SPECTRA * BM_SPECTRUM_BINS) == 0);
   bm_sim_free(a);
   bm_sim_free(b);
   bm_sim_free(c);

@@ -1,0 +1,290 @@
+/* Collision events and their statistics against what the set-up prescribes:
+ * - a head-on collision is one event, with the prescribed relative speed;
+ * - a set of prescribed collisions (beads of three sizes, and beads on a
+ *   floor) sums to the analytic E_w = sum 1/2 m v^2 / (W t_s);
+ * - the energy a contact dissipates equals the kinetic energy the beads lost
+ *   (head-on and oblique with friction and spin, bead-bead and bead-wall);
+ * - a bead resting on a pin gives the agitator the torque -m g z, and a bead
+ *   resting on the chamber wall puts its weight on it;
+ * - W from the solids fraction is the powder in the slurry volume;
+ * - the batch-means error of a steady correlated series is the true standard
+ *   error, and shrinks like 1/sqrt(time);
+ * - spectrum bins hold their edges. */
+#include "check.h"
+#include "rng.h"
+#include "scene.h"
+#include "vec.h"
+
+#include "beadmill/geometry.h"
+
+static double bead_mass(double d) { return 6000.0 * BM_PI / 6.0 * d * d * d; }
+
+/* Kinetic energy, translational and rotational, J. */
+static double kinetic(const bm_sim *s) {
+  bm_energy e = bm_sim_energy(s);
+  return e.kinetic_translational + e.kinetic_rotational;
+}
+
+/* A definition for collisions prescribed in code: no gravity, W given, the
+ * whole run measured. */
+static bm_sim_def event_def(double e, double friction, double dt, int64_t steps) {
+  bm_sim_def d = scene_def(e, friction);
+  d.dt_s = dt;
+  d.duration_s = (double)steps * dt;
+  d.stats.warmup_s = 0.0;
+  d.slurry.sample_mass_kg = 1e-3;
+  d.record_contacts = 1;
+  return d;
+}
+
+static void head_on(void) {
+  printf("head-on collision of two 2 mm beads at 1 m/s, e = 0.5\n");
+  const double d = 2e-3, v = 1.0;
+  bm_sim_def def = event_def(0.5, 0.0, 2e-8, 3000);
+  bm_bead_def beads[2] = {
+      {.position_m = {0, 0, 0}, .velocity_m_s = {0.5 * v, 0, 0}, .diameter_m = d},
+      {.position_m = {d + 1e-6, 0, 0}, .velocity_m_s = {-0.5 * v, 0, 0}, .diameter_m = d}};
+  def.beads = beads;
+  def.n_beads = 2;
+  bm_sim *s = scene_create(&def);
+  const double ke0 = kinetic(s);
+  bm_sim_step(s, 3000);
+  bm_collision_summary cs;
+  bm_sim_collision_summary(s, &cs);
+  const double m = bead_mass(d);
+  printf("  events: %lld bead-bead, %lld others\n", (long long)cs.events[BM_EVENT_BEAD],
+         (long long)(cs.events[BM_EVENT_PLANE] + cs.events[BM_EVENT_CHAMBER]));
+  CHECK(cs.events[BM_EVENT_BEAD] == 1);
+  for (int k = 1; k < BM_N_EVENT_KINDS; ++k) CHECK(cs.events[k] == 0);
+  CHECK_REL(cs.impact_j[BM_EVENT_BEAD], 0.5 * m * v * v, 1e-12);
+  CHECK_REL(cs.impact_normal_j[BM_EVENT_BEAD], 0.5 * m * v * v, 1e-12);
+  CHECK_REL(cs.measured_s, 3000 * 2e-8, 1e-9);
+  CHECK_REL(cs.e_w, 0.5 * m * v * v / (1e-3 * 3000 * 2e-8), 1e-9);
+  size_t n;
+  const bm_contact_record *r = bm_sim_take_contact_records(s, &n);
+  CHECK(n == 1);
+  if (n == 1) {
+    CHECK_REL(r[0].v_begin_m_s, v, 1e-7);
+    CHECK_REL(r[0].vn_begin_m_s, v, 1e-7);
+    CHECK(r[0].kind == BM_EVENT_BEAD);
+    printf("  dissipated by the contact vs kinetic energy lost:\n");
+    CHECK_REL(r[0].dissipated_j, ke0 - kinetic(s), 0.01);
+    CHECK_REL(r[0].dissipated_j, 0.5 * (0.5 * m) * v * v * (1.0 - 0.25), 0.01);
+    CHECK_REL(cs.dissipated_j[BM_EVENT_BEAD], r[0].dissipated_j, 1e-12);
+  }
+  bm_sim_free(s);
+}
+
+/* Beads of three sizes in pairs, and beads falling onto a floor, each
+ * colliding once; the pairs' relative velocity has a part across the line
+ * of centres, so the normal variant is smaller. */
+static void prescribed_set(void) {
+  printf("a set of prescribed collisions: 6 pairs of 1, 2 and 3 mm beads, 3 beads on a floor\n");
+  bm_sim_def def = event_def(0.6, 0.0, 2e-8, 4000);
+  def.n_planes = 1;
+  def.planes[0] = (bm_plane_def){.name = "floor", .point_m = {0, 0, 0}, .normal = {0, 0, 1}};
+  bm_bead_def beads[15];
+  int n = 0;
+  double want = 0.0, want_n = 0.0, want_bead = 0.0, want_floor = 0.0;
+  const double sizes[6][2] = {{1e-3, 1e-3}, {2e-3, 2e-3}, {3e-3, 3e-3},
+                              {1e-3, 3e-3}, {2e-3, 3e-3}, {1e-3, 2e-3}};
+  for (int p = 0; p < 6; ++p) {
+    const double da = sizes[p][0], db = sizes[p][1], va = 0.3 + 0.2 * p, vb = -0.4, vy = 0.1 * p;
+    const double y = 0.01 * p, z = 0.01;
+    beads[n++] = (bm_bead_def){.position_m = {0, y, z}, .velocity_m_s = {va, vy, 0}, .diameter_m = da};
+    beads[n++] = (bm_bead_def){.position_m = {0.5 * (da + db) + 1e-6, y, z},
+                               .velocity_m_s = {vb, 0, 0}, .diameter_m = db};
+    const double ma = bead_mass(da), mb = bead_mass(db), me = 2.0 * ma * mb / (ma + mb);
+    const double vr2 = (va - vb) * (va - vb) + vy * vy;
+    want_bead += 0.5 * me * vr2;
+    want_n += 0.5 * me * (va - vb) * (va - vb);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double dd = 1e-3 * (k + 1), v = 0.5 + k;
+    beads[n++] = (bm_bead_def){.position_m = {0.1, 0.01 * k, 0.5 * dd + 1e-6},
+                               .velocity_m_s = {0.2, 0, -v}, .diameter_m = dd};
+    want_floor += 0.5 * bead_mass(dd) * (v * v + 0.04);
+    want_n += 0.5 * bead_mass(dd) * v * v;
+  }
+  want = want_bead + want_floor;
+  def.beads = beads;
+  def.n_beads = n;
+  bm_sim *s = scene_create(&def);
+  bm_sim_step(s, 4000);
+  bm_collision_summary cs;
+  bm_sim_collision_summary(s, &cs);
+  const double wts = 1e-3 * 4000 * 2e-8;
+  CHECK(cs.events[BM_EVENT_BEAD] == 6);
+  CHECK(cs.events[BM_EVENT_PLANE] == 3);
+  CHECK_REL(cs.e_w, want / wts, 1e-9);
+  CHECK_REL(cs.e_w_kind[BM_EVENT_BEAD], want_bead / wts, 1e-9);
+  CHECK_REL(cs.e_w_kind[BM_EVENT_PLANE], want_floor / wts, 1e-9);
+  /* the line of centres turns a little before the first overlap */
+  CHECK_REL(cs.e_w_normal, want_n / wts, 1e-3);
+  CHECK_REL(cs.impact_power_w, want / (4000 * 2e-8), 1e-9);
+  /* the spectra count every event once, in the bin of its energy */
+  const int64_t *sp = bm_sim_spectra(s);
+  int64_t total = 0;
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
+    for (int b = 0; b < BM_SPECTRUM_BINS; ++b)
+      total += sp[(k * BM_N_SPECTRA + BM_SPECTRUM_IMPACT) * BM_SPECTRUM_BINS + b];
+  CHECK(total == 9);
+  const double m1 = bead_mass(1e-3), e0 = 0.5 * m1 * (0.3 + 0.4) * (0.3 + 0.4);
+  CHECK(sp[(BM_EVENT_BEAD * BM_N_SPECTRA + BM_SPECTRUM_IMPACT) * BM_SPECTRUM_BINS + bm_spectrum_bin(e0)] >= 1);
+  bm_sim_free(s);
+}
+
+/* An oblique impact with friction and spin: the contact's dissipated energy
+ * against the kinetic energy lost, translational and rotational. */
+static void oblique(int wall) {
+  printf("oblique impact with friction 0.3 and spin, e = 0.7, %s\n", wall ? "on a floor" : "two beads");
+  const double d = 2e-3;
+  bm_sim_def def = event_def(0.7, 0.3, 1e-8, 6000);
+  bm_bead_def beads[2] = {
+      {.position_m = {0, 0, 0}, .velocity_m_s = {0.8, 0.3, 0.1}, .angular_velocity_rad_s = {50, -120, 300},
+       .diameter_m = d},
+      {.position_m = {d * 0.95, d * 0.3, 0}, .velocity_m_s = {-0.4, 0, 0}, .diameter_m = 1.5e-3}};
+  beads[1].position_m[0] = sqrt(pow(0.5 * (d + 1.5e-3) + 1e-6, 2) - pow(d * 0.3, 2));
+  if (wall) {
+    def.n_planes = 1;
+    def.planes[0] = (bm_plane_def){.name = "floor", .point_m = {0, 0, 0}, .normal = {0, 0, 1}};
+    beads[0] = (bm_bead_def){.position_m = {0, 0, 0.5 * d + 1e-6}, .velocity_m_s = {0.6, -0.2, -1.0},
+                             .angular_velocity_rad_s = {100, 40, -200}, .diameter_m = d};
+  }
+  def.beads = beads;
+  def.n_beads = wall ? 1 : 2;
+  bm_sim *s = scene_create(&def);
+  const double ke0 = kinetic(s);
+  bm_sim_step(s, 6000);
+  size_t n;
+  const bm_contact_record *r = bm_sim_take_contact_records(s, &n);
+  CHECK(n == 1);
+  if (n == 1) {
+    printf("  %s contact of %.3g s, slip at onset %.3g m/s\n", bm_event_kind_name((bm_event_kind)r[0].kind),
+           r[0].t_end_s - r[0].t_begin_s, r[0].vt_begin_m_s);
+    CHECK(r[0].vt_begin_m_s > 0.1);
+    CHECK_REL(r[0].dissipated_j, ke0 - kinetic(s), 0.01);
+  }
+  bm_sim_free(s);
+}
+
+/* The default mill with one pin pointing up (+z) at 30 mm and the agitator
+ * at rest; gravity along -y holds one bead against the pin's side at height
+ * z0 and another against the chamber wall. */
+static void torque_and_wall_force(void) {
+  printf("a bead resting on a pin, another on the chamber wall (gravity -y)\n");
+  bm_sim_def def = bm_sim_def_default();
+  def.threads = 1;
+  def.gravity_m_s2[1] = -9.81;
+  def.gravity_m_s2[2] = 0.0;
+  def.default_interaction.restitution = 0.3;
+  def.default_interaction.friction = 0.5;
+  def.dt_s = 1e-6;
+  def.duration_s = 0.03;
+  def.stats.warmup_s = 0.015;
+  def.mill.enabled = 1;
+  def.mill.speed_rpm = 0.0;
+  def.mill.n_pin_rows = 1;
+  def.mill.pin_rows[0] = (bm_pin_row_def){.axial_m = 30e-3, .count = 1, .angle_deg = 90.0};
+  const double d = 2e-3, z0 = 31e-3, r_pin = 3e-3, r_ch = 42.5e-3;
+  bm_bead_def beads[2] = {
+      {.position_m = {30e-3, r_pin + 0.5 * d + 1e-7, z0}, .diameter_m = d},
+      {.position_m = {60e-3, -(r_ch - 0.5 * d - 1e-7), 0}, .diameter_m = d}};
+  def.beads = beads;
+  def.n_beads = 2;
+  bm_sim *s = scene_create(&def);
+  bm_sim_step(s, 30000);
+  bm_collision_summary cs;
+  bm_sim_collision_summary(s, &cs);
+  const double m = bead_mass(d), g = 9.81;
+  const int i = bm_sim_bead_index(s, 0);
+  const double z = bm_sim_positions(s)[3 * i + 2];
+  printf("  bead on the pin at z = %.6g m\n", z);
+  CHECK_REL(z, z0, 1e-4);
+  CHECK_REL(cs.torque_nm, -m * g * z, 1e-4);
+  CHECK(fabs(cs.power_w) == 0.0);
+  CHECK_REL(cs.chamber_force_n[1], -m * g, 1e-4);
+  CHECK(fabs(cs.chamber_force_n[0]) < 1e-6 * m * g && fabs(cs.chamber_force_n[2]) < 1e-6 * m * g);
+  CHECK(cs.torque_stderr_nm < 1e-4 * m * g * z);
+  bm_sim_free(s);
+}
+
+static void sample_mass_from_fraction(void) {
+  printf("sample mass W from the solids fraction\n");
+  bm_sim_def def = bm_sim_def_default();
+  def.threads = 1;
+  def.mill.enabled = 1;
+  def.fill = (bm_fill_def){.count = 200, .diameter_m = 2e-3, .packing_fraction = 0.6,
+                           .region = BM_FILL_MILL};
+  def.slurry.solids_mass_fraction = 0.05;
+  bm_sim *s = scene_create(&def);
+  const double vb = 200 * BM_PI / 6.0 * 8e-9;
+  CHECK_REL(bm_sim_sample_mass(s), 0.05 * 1029.0 * (bm_mill_free_volume(&def.mill) - vb), 1e-12);
+  bm_sim_free(s);
+}
+
+static double gauss(bm_rng *r) {
+  double u = bm_rng_uniform(r), v = bm_rng_uniform(r);
+  return sqrt(-2.0 * log(1.0 - u)) * cos(2.0 * BM_PI * v);
+}
+
+/* AR(1), x_t = phi x_(t-1) + eps: the standard error of the mean of n
+ * values is 1 / ((1 - phi) sqrt(n)) for large n. Compared in root mean
+ * square over the series: the mean of a standard deviation from 10 values
+ * is 2.7% low by itself (c4), its square is not; what is left is the
+ * finite-batch bias, about 1% at 100 values a batch. */
+static void batch_means(void) {
+  printf("batch means of a steady AR(1) series, phi = 0.5, 10 batches, 400 series\n");
+  const double phi = 0.5;
+  const int n1 = 1000, n4 = 4000, seeds = 400;
+  double *x = malloc(sizeof(double) * n4);
+  double s1 = 0.0, s4 = 0.0;
+  for (int k = 0; k < seeds; ++k) {
+    bm_rng r;
+    bm_rng_seed(&r, 1000 + k);
+    double y = gauss(&r) / sqrt(1.0 - phi * phi);
+    for (int t = 0; t < n4; ++t) {
+      x[t] = y;
+      y = phi * y + gauss(&r);
+    }
+    double mean, e1, e4;
+    CHECK(bm_batch_means(x, n1, 10, &mean, &e1) == 10);
+    bm_batch_means(x, n4, 10, &mean, &e4);
+    s1 += e1 * e1 / seeds;
+    s4 += e4 * e4 / seeds;
+  }
+  free(x);
+  s1 = sqrt(s1);
+  s4 = sqrt(s4);
+  CHECK_REL(s1, 1.0 / ((1.0 - phi) * sqrt(n1)), 0.05);
+  CHECK_REL(s4, 1.0 / ((1.0 - phi) * sqrt(n4)), 0.05);
+  CHECK_REL(s1 / s4, 2.0, 0.05);
+  double mean, e;
+  CHECK(bm_batch_means((const double[3]){1, 2, 3}, 3, 10, &mean, &e) == 0 && isnan(e));
+  CHECK_REL(mean, 2.0, 1e-15);
+}
+
+static void spectrum_bins(void) {
+  printf("spectrum bins\n");
+  int ok = 1;
+  for (int k = 0; k < BM_SPECTRUM_BINS; ++k) {
+    ok &= bm_spectrum_bin(bm_spectrum_edge(k)) == k;
+    if (k + 1 < BM_SPECTRUM_BINS) ok &= bm_spectrum_bin(0.999999 * bm_spectrum_edge(k + 1)) == k;
+  }
+  CHECK(ok);
+  CHECK(bm_spectrum_bin(0.0) == 0 && bm_spectrum_bin(1e-30) == 0);
+  CHECK(bm_spectrum_bin(1e9) == BM_SPECTRUM_BINS - 1);
+  CHECK_REL(bm_spectrum_edge(BM_SPECTRUM_BINS), 1.0, 1e-12);
+}
+
+int main(void) {
+  head_on();
+  prescribed_set();
+  oblique(0);
+  oblique(1);
+  torque_and_wall_force();
+  sample_mass_from_fraction();
+  batch_means();
+  spectrum_bins();
+  return check_summary("test_events");
+}
