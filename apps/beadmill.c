@@ -227,9 +227,20 @@ static void progress(const bm_sim *sim, double t_end, progress_state *p, int fin
                       : (double)(step - p->last_step) / fmax(now - p->last_wall, 1e-9);
   double frac = t_end > 0 ? t / t_end : 1.0;
   double remaining = (t_end - t) / bm_sim_dt(sim);
-  fprintf(stderr, "beadmill: t = %.6g s (%5.1f%%), %.0f steps/s, %.3g bead-steps/s, %s %.0f s\n",
+  bm_collision_summary cs;
+  bm_sim_collision_summary(sim, &cs);
+  char ew[96];
+  if (cs.measured_s > 0 && isfinite(cs.e_w))
+    snprintf(ew, sizeof ew, ", E_w %.4g J/(kg s), %.3g W", cs.e_w, cs.power_w);
+  else if (cs.measured_s > 0 && bm_sim_definition(sim)->mill.enabled)
+    snprintf(ew, sizeof ew, ", %.3g W", cs.power_w);
+  else if (cs.measured_s > 0)
+    ew[0] = '\0';
+  else
+    snprintf(ew, sizeof ew, ", warm-up to %.4g s", cs.warmup_s);
+  fprintf(stderr, "beadmill: t = %.6g s (%5.1f%%), %.0f steps/s, %.3g bead-steps/s, %s %.0f s%s\n",
           t, 100.0 * frac, rate, rate * bm_sim_bead_count(sim), final ? "took" : "ETA",
-          final ? now - p->t_wall0 : (rate > 0 ? remaining / rate : 0.0));
+          final ? now - p->t_wall0 : (rate > 0 ? remaining / rate : 0.0), ew);
   p->last_wall = now;
   p->last_step = step;
 }

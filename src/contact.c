@@ -27,6 +27,20 @@ double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
   return BM_PI * sqrt(m_star / bm_linear_kn(law, pp, r_star, m_star));
 }
 
+/* The power of a bead pair's force of the last step (bm_contact_old_power):
+ * the last step's centre line is d - h (v_j - v_i), since the positions
+ * moved with the half-step velocities. */
+static inline double pair_old_power(const bm_beads *b, int i, int j, const double d[3],
+                                    double rsum, double h, const bm_contact_track *tr) {
+  const double *vi = &b->v[3 * i], *vj = &b->v[3 * j];
+  const double dv[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
+  const double dold[3] = {d[0] + h * dv[0], d[1] + h * dv[1], d[2] + h * dv[2]};
+  const double dist = bm_norm(dold), delta = rsum - dist;
+  const double n_old[3] = {dold[0] / dist, dold[1] / dist, dold[2] / dist};
+  return bm_contact_old_power(tr->f_prev, n_old, b->radius[i] - 0.5 * delta,
+                              b->radius[j] - 0.5 * delta, dv, &b->w[3 * i], &b->w[3 * j]);
+}
+
 /* Relative velocity of i's contact point to j's, lever arms la and lb. */
 static inline void relative_velocity(const bm_beads *b, int i, int j, const double n[3],
                                      double la, double lb, double vrel[3]) {
@@ -86,7 +100,7 @@ void bm_contact_beads(bm_sim *s) {
             double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
             relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
             bm_contact_track *tr = &l->track[p];
-            tr->work += bm_contact_work(tr, NULL, NULL, vr, NULL, h);
+            tr->work += bm_contact_work(tr, pair_old_power(b, i, j, d, rsum, h, tr), NULL, NULL, vr, NULL, h);
             if (stats) {
               const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
                                         .dissipated = -tr->work};
@@ -121,6 +135,7 @@ void bm_contact_beads(bm_sim *s) {
           l->tj[3 * p + k] = lb * nxft[k] - out.mr[k];
         }
         bm_contact_track *tr = &l->track[p];
+        const double p_old = l->touching[p] ? pair_old_power(b, i, j, d, rsum, h, tr) : 0.0;
         if (!l->touching[p]) { /* onset: a collision event */
           const double *vj = &b->v[3 * j];
           const double dv[3] = {b->v[3 * i] - vj[0], b->v[3 * i + 1] - vj[1], b->v[3 * i + 2] - vj[2]};
@@ -135,7 +150,7 @@ void bm_contact_beads(bm_sim *s) {
         } else {
           bm_track_continue(tr, delta, &out);
         }
-        tr->work += bm_contact_work(tr, out.f, out.mr, vrel, wrel, h);
+        tr->work += bm_contact_work(tr, p_old, out.f, out.mr, vrel, wrel, h);
         l->touching[p] = 1;
         const double rmin = ri < b->radius[j] ? ri : b->radius[j];
         if (delta > frac * rmin && i < worst) worst = i;

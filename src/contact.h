@@ -132,22 +132,44 @@ static inline void bm_track_continue(bm_contact_track *tr, double delta, const b
 }
 
 /* Work of the contact forces on the relative motion over the last step, J,
- * by the trapezoid rule: (h/2) (F_old + F_new).v_rel with the half-step
- * velocity, which is velocity Verlet's own energy balance (exact for an
- * isolated pair), plus h M.w_rel of the rolling torque; F_old becomes
- * f_new (the force on the owner; NULL: the contact has ended, no force). */
-static inline double bm_contact_work(bm_contact_track *tr, const double f_new[3],
+ * by the trapezoid rule, which is velocity Verlet's own energy balance: the
+ * kinetic energy of the beads changes over a step by (h/2) (F_old + F_new)
+ * applied to the half-step velocities, each force with its own lever arms.
+ * p_old: the power of the last step's force in the last step's geometry
+ * (bm_contact_old_power; 0 at onset); f_new, m_new: this step's force on
+ * the owner and rolling torque (NULL when the contact has ended), vrel,
+ * wrel: the relative velocity of the contact points and the relative spin
+ * now. Stores f_new for the next step. */
+static inline double bm_contact_work(bm_contact_track *tr, double p_old, const double f_new[3],
                                      const double m_new[3], const double vrel[3],
                                      const double wrel[3], double h) {
-  double fsum[3] = {tr->f_prev[0], tr->f_prev[1], tr->f_prev[2]}, w = 0.0;
+  double p_new = 0.0;
   if (f_new) {
-    for (int k = 0; k < 3; ++k) {
-      fsum[k] += f_new[k];
-      tr->f_prev[k] = (float)f_new[k];
-    }
-    w = h * bm_dot(m_new, wrel);
+    p_new = bm_dot(f_new, vrel) + 2.0 * bm_dot(m_new, wrel); /* rolling: h M.w, one-sided */
+    for (int k = 0; k < 3; ++k) tr->f_prev[k] = (float)f_new[k];
   }
-  return w + 0.5 * h * bm_dot(fsum, vrel);
+  return 0.5 * h * (p_old + p_new);
+}
+
+/* The power of the last step's contact force f_prev at the half-step
+ * velocities, in the last step's geometry: unit normal n_old from a to b,
+ * lever arms la, lb; dv = v_a - v_b (centres), wa, wb the spins (wb NULL
+ * for a wall, whose own surface velocity is in dv). */
+static inline double bm_contact_old_power(const float f_prev[3], const double n_old[3], double la,
+                                          double lb, const double dv[3], const double wa[3],
+                                          const double *wb) {
+  const double f[3] = {f_prev[0], f_prev[1], f_prev[2]};
+  const double fn = bm_dot(f, n_old);
+  const double ft[3] = {f[0] - fn * n_old[0], f[1] - fn * n_old[1], f[2] - fn * n_old[2]};
+  double wa_n[3], arm[3];
+  bm_cross(wa, n_old, wa_n);
+  for (int k = 0; k < 3; ++k) arm[k] = la * wa_n[k];
+  if (wb) {
+    double wb_n[3];
+    bm_cross(wb, n_old, wb_n);
+    for (int k = 0; k < 3; ++k) arm[k] += lb * wb_n[k];
+  }
+  return bm_dot(f, dv) + bm_dot(ft, arm);
 }
 
 /* The record of a contact that ended at t_end; vrel and n as at the end. */

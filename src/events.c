@@ -178,12 +178,15 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
   if (e->done.n - first > 1)
     qsort(e->done.r + first, e->done.n - first, sizeof *e->done.r, record_order);
   if (dt > 0.0) {
-    st->row.torque_nm += torque * dt;
-    st->row.power_w += power * dt;
-    for (int k = 0; k < 3; ++k) st->row_force[k] += chamber_force[k] * dt;
+    st->row.torque_nm += 0.5 * dt * (st->last_torque + torque);
+    st->row.power_w += 0.5 * dt * (st->last_power + power);
+    for (int k = 0; k < 3; ++k) st->row_force[k] += 0.5 * dt * (st->last_force[k] + chamber_force[k]);
     st->row.duration_s += dt;
     st->row_steps++;
   }
+  st->last_torque = torque;
+  st->last_power = power;
+  for (int k = 0; k < 3; ++k) st->last_force[k] = chamber_force[k];
   return rc;
 }
 

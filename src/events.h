@@ -43,6 +43,7 @@ typedef struct bm_stats {
   bm_stats_row row;        /* the interval under way: sums, and integrals over time
                               in torque_nm, power_w (N m s, J) */
   double row_force[3];     /* integral of the chamber force over the interval, N s */
+  double last_torque, last_power, last_force[3]; /* the last step's, for the trapezoid rule */
   int64_t row_steps;
   double window_force[3];  /* integral over the window's finished rows, N s */
   int64_t spectra[BM_N_EVENT_KINDS][BM_N_SPECTRA][BM_SPECTRUM_BINS];
@@ -74,7 +75,8 @@ void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, d
                      double sample_mass);
 
 /* After a step's force loops: merge and count its events (step = the step
- * just taken), and add dt of torque (N m), power (W) and chamber force (N). */
+ * just taken), and add the step's integrals of torque (N m), power (W) and
+ * chamber force (N) by the trapezoid rule with the last step's values. */
 int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
                    const double chamber_force[3]);
 

@@ -446,6 +446,9 @@ void bm_sim_start_stats(bm_sim *s) {
   bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s));
   s->events.stats.window_time = s->time + (double)(rows * per_row) * s->dt;
   s->events.stats.drag_work_start = bm_sim_drag_work(s);
+  s->events.stats.last_torque = s->agitator_torque;
+  s->events.stats.last_power = s->agitator_torque * s->agitator_omega;
+  for (int k = 0; k < 3; ++k) s->events.stats.last_force[k] = s->chamber_force[k];
   /* contacts under way count their work from now */
   for (int k = 0; k < 2; ++k) {
     bm_pairlist *l = k ? &s->wpairs[s->cur] : &s->pairs[s->cur];
@@ -503,6 +506,8 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     const double t_old = s->time;
     s->step++;
     s->time = s->time_base + (double)(s->step - s->step_base) * s->dt;
+    s->last_angle = s->agitator_angle;
+    s->last_omega = s->agitator_omega;
     if (s->def.mill.enabled) {
       s->agitator_angle += s->dt * bm_sim_agitator_speed_at(s, 0.5 * (t_old + s->time));
       s->agitator_omega = bm_sim_agitator_speed_at(s, s->time);

@@ -118,6 +118,34 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
   return 0;
 }
 
+/* The power of a wall contact's force of the last step (bm_contact_old_power)
+ * in the last step's geometry: the bead back where it was (x - h v), the
+ * agitator at its last angle and speed. */
+static inline double wall_old_power(const bm_sim *s, const bm_wall *wall, const bm_contact_track *tr,
+                                    const double xi[3], const double vi[3],
+                                    const double wi[3], double h) {
+  const double xo[3] = {xi[0] - h * vi[0], xi[1] - h * vi[1], xi[2] - h * vi[2]};
+  double axis[3], nw[3];
+  if (wall->swept) bm_wall_pin_axis(wall, &s->frame, s->last_angle, axis);
+  else for (int k = 0; k < 3; ++k) axis[k] = wall->normal[k];
+  const double dist = bm_wall_distance_at(wall, axis, xo, nw);
+  const double nn[3] = {-nw[0], -nw[1], -nw[2]};
+  double dv[3] = {vi[0], vi[1], vi[2]}, wa[3] = {wi[0], wi[1], wi[2]};
+  const double omega = s->last_omega;
+  if (wall->rotating && omega != 0.0) {
+    const double *o = s->frame.origin, *ax = s->frame.axis;
+    const double c[3] = {xo[0] - dist * nw[0] - o[0], xo[1] - dist * nw[1] - o[1],
+                         xo[2] - dist * nw[2] - o[2]};
+    double vw[3];
+    bm_cross(ax, c, vw);
+    for (int k = 0; k < 3; ++k) {
+      dv[k] -= omega * vw[k];
+      wa[k] -= omega * ax[k];
+    }
+  }
+  return bm_contact_old_power(tr->f_prev, nn, dist > 0.0 ? dist : 0.0, 0.0, dv, wa, NULL);
+}
+
 void bm_walls_forces(bm_sim *s) {
   bm_beads *b = &s->beads;
   bm_pairlist *l = &s->wpairs[s->cur];
@@ -176,7 +204,8 @@ void bm_walls_forces(bm_sim *s) {
           if (delta <= 0.0) { /* the contact ends */
             l->touching[p] = 0;
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
-            l->track[p].work += bm_contact_work(&l->track[p], NULL, NULL, vrel, NULL, h);
+            l->track[p].work += bm_contact_work(&l->track[p], wall_old_power(s, wall, &l->track[p], xi, vi, wi, h),
+                                                NULL, NULL, vrel, NULL, h);
             if (stats) {
               const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
                                         .dissipated = -l->track[p].work};
@@ -210,6 +239,7 @@ void bm_walls_forces(bm_sim *s) {
             for (int k = 0; k < 3; ++k) force[k] -= out.f[k];
           }
           bm_contact_track *tr = &l->track[p];
+          const double p_old = l->touching[p] ? wall_old_power(s, wall, tr, xi, vi, wi, h) : 0.0;
           if (!l->touching[p]) { /* onset: a collision event */
             const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
             const double v = bm_norm(vc);
@@ -222,7 +252,7 @@ void bm_walls_forces(bm_sim *s) {
           } else {
             bm_track_continue(tr, delta, &out);
           }
-          tr->work += bm_contact_work(tr, out.f, out.mr, vrel, wrel, h);
+          tr->work += bm_contact_work(tr, p_old, out.f, out.mr, vrel, wrel, h);
           l->touching[p] = 1;
           if (delta > frac * ri && i < worst) worst = i;
         }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # beadmill run end to end: the output files, repeatability (same case and
 # thread count: byte-identical summaries less the timings), and 1 vs 2
-# threads: identical trajectories to the last printed digit.
+# threads: identical trajectories to the last printed digit; the collision
+# statistics agree with the contact records and survive a restart.
 set -euo pipefail
 BM=$1; SRC=$2
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
@@ -23,14 +24,16 @@ beads:
   speed_m_s: 1.0
   list:
     - {position_m: [0.01, 0.01, 0.03], velocity_m_s: [0, 0, -1], diameter_mm: 3}
-output: {interval_s: 0.001, trajectory: true, trajectory_interval_s: 0.002, contacts: true}
+slurry: {enabled: false, sample_mass_g: 1}
+statistics: {warmup_s: 0.001}
+output: {interval_s: 0.0005, trajectory: true, trajectory_interval_s: 0.002, contacts: true}
 YAML
 
 "$BM" run "$W/case.yaml" --out "$W/a" --threads 1 --quiet
 "$BM" run "$W/case.yaml" --out "$W/b" --threads 1 --quiet
 "$BM" run "$W/case.yaml" --out "$W/c" --threads 2 --quiet
 
-for f in config.yaml summary.json trajectory.csv contacts.csv; do
+for f in config.yaml summary.json timeseries.csv spectra.csv trajectory.csv contacts.csv; do
   check "[ -s '$W/a/$f' ]" "run writes $f"
 done
 check "! ls '$W/a' | grep -q -e '\.part$' -e '\.tmp$'" "no partial files left"
@@ -64,6 +67,37 @@ for r in c:
     assert float(r["t_end_s"]) > float(r["t_begin_s"])
     assert float(r["max_overlap_m"]) > 0 and float(r["max_normal_force_N"]) > 0
 print("  ok: summary keys, trajectory frames, contact rows (%d)" % len(c))
+# the statistics: the issue's keys, and agreement with the records
+need = ["E_w_J_per_kg_s", "E_w_stderr", "E_w_normal_J_per_kg_s", "warmup_s", "measured_s",
+        "collisions_per_s", "torque_Nm", "power_W", "power_stderr_W", "sample_mass_kg"]
+missing = [k for k in need if k not in s]
+assert not missing, f"summary.json lacks {missing}"
+assert abs(s["sample_mass_kg"] - 1e-3) < 1e-15 and abs(s["warmup_s"] - 0.001) < 1e-12, s
+assert abs(s["measured_s"] - 0.003) < 1e-9, s["measured_s"]
+assert s["E_w_J_per_kg_s"] > s["E_w_normal_J_per_kg_s"] > 0 and s["E_w_stderr"] > 0, s
+assert s["collisions_per_s"]["bead"] > 0 and s["collisions_per_s"]["plane"] > 0, s["collisions_per_s"]
+ts = list(csv.DictReader(open(d + "/timeseries.csv")))
+assert len(ts) == 8, len(ts)
+win = [r for r in ts if r["in_window"] == "1"]
+assert len(win) == 6, len(win)
+kinds = ["bead", "chamber", "lid", "shaft", "pin", "disc", "plane"]
+onsets = sum(int(r["events_" + k]) for r in ts for k in kinds)
+# every onset has ended (a record) or is still touching at the end
+assert onsets == len(c) + s["contacts_bead_bead"] + s["contacts_bead_wall"], (onsets, len(c))
+ew = sum(float(r["impact_J"]) for r in win) / (1e-3 * s["measured_s"])
+assert abs(ew / s["E_w_J_per_kg_s"] - 1) < 1e-5, (ew, s["E_w_J_per_kg_s"])
+rate = sum(int(r["events_bead"]) for r in win) / s["measured_s"]
+assert abs(rate / s["collisions_per_s"]["bead"] - 1) < 1e-9, rate
+diss_rows = sum(float(r["dissipated_J"]) for r in ts)
+diss_records = sum(float(r["dissipated_J"]) for r in c)
+assert abs(diss_rows / diss_records - 1) < 1e-5, (diss_rows, diss_records)
+sp = list(csv.DictReader(open(d + "/spectra.csv")))
+assert len(sp) == 80 and "impact_bead" in sp[0] and "stress_plane" in sp[0], list(sp[0])
+n_win = sum(int(r["events_bead"]) for r in win)
+assert sum(int(r["impact_bead"]) for r in sp) == n_win
+assert sum(int(r["stress_bead"]) for r in sp) == n_win
+print("  ok: statistics keys; onsets = records + open contacts (%d); E_w, rates, dissipation and "
+      "spectra agree with the rows and records" % onsets)
 PY
 checks=$((checks+1))
 
@@ -82,6 +116,8 @@ last() { awk -F, '$1 == "0.004"' "$1"; }
 check "[ -n \"\$(last '$W/a/trajectory.csv')\" ] && cmp -s <(last '$W/a/trajectory.csv') <(last '$W/h2/trajectory.csv')" "restart: final frame identical to the uninterrupted run"
 check "cmp -s <(awk -F, 'NR > 1 && \$5 > 0.002' '$W/a/contacts.csv') <(tail -n +2 '$W/h2/contacts.csv')" "restart: contacts finished after the checkpoint identical"
 check "grep -q '\"steps\": 4000' '$W/h2/summary.json'" "restart: step count continues"
+check "cmp -s '$W/a/timeseries.csv' '$W/h2/timeseries.csv' && cmp -s '$W/a/spectra.csv' '$W/h2/spectra.csv'" "restart: time series and spectra identical to the uninterrupted run"
+check "cmp -s <(grep -e E_w -e torque -e power -e collisions '$W/a/summary.json') <(grep -e E_w -e torque -e power -e collisions '$W/h2/summary.json')" "restart: E_w, torque, power, collision rates identical"
 out=$("$BM" run "$W/case.yaml" --out "$W/h3" --quiet --restart "$W/a" 2>&1) && rc=0 || rc=$?
 check "[ $rc -eq 2 ] && grep -q 'run.duration_s' <<<\"\$out\" && [ ! -e '$W/h3' ]" "restart at the end asks for a longer duration, writes nothing"
 

@@ -6,6 +6,9 @@
  *   (head-on and oblique with friction and spin, bead-bead and bead-wall);
  * - a bead resting on a pin gives the agitator the torque -m g z, and a bead
  *   resting on the chamber wall puts its weight on it;
+ * - the energy balance of a turning agitator closes: the power it puts in
+ *   equals the beads' gain of kinetic and potential energy plus what their
+ *   contacts dissipated;
  * - W from the solids fraction is the powder in the slurry volume;
  * - the batch-means error of a steady correlated series is the true standard
  *   error, and shrinks like 1/sqrt(time);
@@ -13,6 +16,7 @@
 #include "check.h"
 #include "rng.h"
 #include "scene.h"
+#include "sim.h"
 #include "vec.h"
 
 #include "beadmill/geometry.h"
@@ -209,6 +213,58 @@ static void torque_and_wall_force(void) {
   bm_sim_free(s);
 }
 
+/* Work of the contacts under way (internal: their running work), J. */
+static double open_contact_work(const bm_sim *s) {
+  double w = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const bm_pairlist *l = k ? &s->wpairs[s->cur] : &s->pairs[s->cur];
+    for (int32_t p = 0; p < l->n; ++p)
+      if (l->touching[p]) w += l->track[p].work;
+  }
+  return w;
+}
+
+static void energy_balance(void) {
+  printf("energy balance: 4000 beads of 2 mm in the mill, agitator at 1200 rpm from the start, dry\n");
+  bm_sim_def def = bm_sim_def_default();
+  def.threads = 2;
+  def.mill.enabled = 1;
+  def.fill = (bm_fill_def){.count = 4000, .diameter_m = 2e-3, .packing_fraction = 0.6,
+                           .region = BM_FILL_MILL};
+  def.duration_s = 0.005;
+  def.stats.warmup_s = 0.0;
+  def.stats.sample_interval_s = 0.0005;
+  bm_sim *s = scene_create(&def);
+  const bm_energy e0 = bm_sim_energy(s);
+  bm_sim_step(s, (int64_t)llround(def.duration_s / def.dt_s));
+  const bm_energy e1 = bm_sim_energy(s);
+  int n;
+  const bm_stats_row *rows = bm_sim_stats_rows(s, &n);
+  double input = 0.0, dissipated = 0.0;
+  int64_t events = 0;
+  bm_stats_row last;
+  const int partial = bm_sim_stats_partial_row(s, &last);
+  for (int r = 0; r < n + partial; ++r) {
+    const bm_stats_row *row = r < n ? &rows[r] : &last;
+    input += row->power_w * row->duration_s;
+    for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+      dissipated += row->dissipated_j[k];
+      events += row->events[k];
+    }
+  }
+  const double gain = (e1.kinetic_translational + e1.kinetic_rotational + e1.gravitational) -
+                      (e0.kinetic_translational + e0.kinetic_rotational + e0.gravitational);
+  printf("  %d rows, %lld events; in %.6g J = gain %.6g J + dissipated %.6g J + open contacts %.6g J\n",
+         n, (long long)events, input, gain, dissipated, -open_contact_work(s));
+  CHECK(n == 9 && partial && events > 1000);
+  CHECK(input > 0.0 && dissipated > 0.1 * input);
+  /* the trapezoid sums are the integrator's own balance: what is left is
+   * O(dt) from the single-precision force kept per contact and the like
+   * (3e-5 at this step, 1.8e-4 at twice the step) */
+  CHECK_REL(gain + dissipated - open_contact_work(s), input, 1e-4);
+  bm_sim_free(s);
+}
+
 static void sample_mass_from_fraction(void) {
   printf("sample mass W from the solids fraction\n");
   bm_sim_def def = bm_sim_def_default();
@@ -283,6 +339,7 @@ int main(void) {
   oblique(0);
   oblique(1);
   torque_and_wall_force();
+  energy_balance();
   sample_mass_from_fraction();
   batch_means();
   spectrum_bins();
