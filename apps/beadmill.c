@@ -460,6 +460,20 @@ static int cmd_run(int argc, char **argv) {
   snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
   if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
   bm_status st = bm_sim_status(sim);
+  bm_collision_summary cs;
+  bm_sim_collision_summary(sim, &cs);
+  if (!o.quiet && isfinite(cs.e_w)) {
+    fprintf(stderr, "beadmill: E_w = %.4g +- %.2g J/(kg s) over %.4g s after a warm-up of %.4g s; "
+            "power %.4g +- %.2g W\n", cs.e_w, cs.e_w_stderr, cs.measured_s, cs.warmup_s, cs.power_w,
+            cs.power_stderr_w);
+    /* each half has sqrt(2) times the error, their difference 2 times: a
+     * steady run keeps it within twice that */
+    const double change = cs.e_w_second_half - cs.e_w_first_half;
+    if (isfinite(change) && isfinite(cs.e_w_stderr) && fabs(change) > 4.0 * cs.e_w_stderr)
+      fprintf(stderr, "beadmill: note: E_w changed by %+.0f%% from the first to the second half of the "
+              "window, more than its error allows: the mill is not steady yet; a longer warm-up "
+              "(statistics.warmup_s) or run would tell\n", 100.0 * change / cs.e_w);
+  }
   if (st == BM_STATUS_RUNNING || st == BM_STATUS_FINISHED) {
     fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, timeseries.csv, spectra.csv, "
             "config.yaml, checkpoint.bin%s%s)\n", o.out_dir,

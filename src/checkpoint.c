@@ -24,6 +24,7 @@ typedef struct ckpt_header {
   int32_t n_beads, n_materials, n_walls;
   int32_t n_rows;   /* collision statistics: time-series rows */
   int32_t has_drag; /* per-bead drag work follows */
+  int32_t stats_bytes, row_bytes; /* sizes of the statistics' records, checked on reading */
   double dt, time;
   int64_t step;
   int64_t n_bead_contacts, n_wall_contacts;
@@ -34,6 +35,7 @@ typedef struct ckpt_header {
 typedef struct ckpt_contact {
   int32_t owner, other;
   double shear[3];
+  double fj[3], ti[3], tj[3], pw, work; /* the last step's forces and the work so far */
   bm_contact_track track;
 } ckpt_contact;
 
@@ -52,6 +54,11 @@ static int write_contacts(FILE *f, const bm_pairlist *l) {
       c.owner = i;
       c.other = l->other[p];
       memcpy(c.shear, &l->shear[3 * p], sizeof c.shear);
+      memcpy(c.fj, &l->fj[3 * p], sizeof c.fj);
+      memcpy(c.ti, &l->ti[3 * p], sizeof c.ti);
+      if (l->tj) memcpy(c.tj, &l->tj[3 * p], sizeof c.tj);
+      if (l->pw) c.pw = l->pw[p];
+      c.work = l->work[p];
       if (l->track) c.track = l->track[p];
       if (fwrite(&c, sizeof c, 1, f) != 1) return -1;
     }
@@ -74,6 +81,8 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   h.n_walls = s->n_walls;
   h.n_rows = s->events.n_rows;
   h.has_drag = s->drag_work != NULL;
+  h.stats_bytes = (int32_t)sizeof(bm_stats);
+  h.row_bytes = (int32_t)sizeof(bm_stats_row);
   h.dt = s->dt;
   h.time = s->time;
   h.step = s->step;
@@ -114,6 +123,11 @@ static int restore_contact(bm_pairlist *l, const ckpt_contact *c) {
     if (l->other[mid] == c->other) {
       l->touching[mid] = 1;
       memcpy(&l->shear[3 * mid], c->shear, sizeof c->shear);
+      memcpy(&l->fj[3 * mid], c->fj, sizeof c->fj);
+      memcpy(&l->ti[3 * mid], c->ti, sizeof c->ti);
+      if (l->tj) memcpy(&l->tj[3 * mid], c->tj, sizeof c->tj);
+      if (l->pw) l->pw[mid] = c->pw;
+      l->work[mid] = c->work;
       if (l->track) l->track[mid] = c->track;
       return 0;
     }
@@ -141,6 +155,11 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   if (fread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, magic, sizeof magic) ||
       h.byte_order != byte_order || h.n_beads < 0) {
     bm_error_set(err, BM_ERR_IO, "%s: not a beadmill checkpoint of this version and byte order", path);
+    goto fail;
+  }
+  if (h.stats_bytes != (int32_t)sizeof(bm_stats) || h.row_bytes != (int32_t)sizeof(bm_stats_row)) {
+    bm_error_set(err, BM_ERR_IO, "%s: written by another build of beadmill (its statistics records "
+                 "differ); rerun from the start", path);
     goto fail;
   }
   s = bm_sim_new_empty(def, err);

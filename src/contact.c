@@ -27,20 +27,6 @@ double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
   return BM_PI * sqrt(m_star / bm_linear_kn(law, pp, r_star, m_star));
 }
 
-/* The power of a bead pair's force of the last step (bm_contact_old_power):
- * the last step's centre line is d - h (v_j - v_i), since the positions
- * moved with the half-step velocities. */
-static inline double pair_old_power(const bm_beads *b, int i, int j, const double d[3],
-                                    double rsum, double h, const bm_contact_track *tr) {
-  const double *vi = &b->v[3 * i], *vj = &b->v[3 * j];
-  const double dv[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
-  const double dold[3] = {d[0] + h * dv[0], d[1] + h * dv[1], d[2] + h * dv[2]};
-  const double dist = bm_norm(dold), delta = rsum - dist;
-  const double n_old[3] = {dold[0] / dist, dold[1] / dist, dold[2] / dist};
-  return bm_contact_old_power(tr->f_prev, n_old, b->radius[i] - 0.5 * delta,
-                              b->radius[j] - 0.5 * delta, dv, &b->w[3 * i], &b->w[3 * j]);
-}
-
 /* Relative velocity of i's contact point to j's, lever arms la and lb. */
 static inline void relative_velocity(const bm_beads *b, int i, int j, const double n[3],
                                      double la, double lb, double vrel[3]) {
@@ -94,21 +80,23 @@ void bm_contact_beads(bm_sim *s) {
         const double rsum = ri + b->radius[j];
         const double dist2 = bm_dot(d, d);
         if (dist2 >= rsum * rsum) {
-          if (l->touching[p]) { /* the contact ends */
+          if (l->touching[p]) { /* the contact ends: the last half of its last step's work */
             l->touching[p] = 0;
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
-            double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
-            relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
-            bm_contact_track *tr = &l->track[p];
-            tr->work += bm_contact_work(tr, pair_old_power(b, i, j, d, rsum, h, tr), NULL, NULL, vr, NULL, h);
+            const double work = l->work[p] + 0.5 * h * bm_contact_power(&l->fj[3 * p], &l->ti[3 * p],
+                                                                        &l->tj[3 * p], 0.0, &b->v[3 * i],
+                                                                        &b->v[3 * j], &b->w[3 * i],
+                                                                        &b->w[3 * j]);
             if (stats) {
               const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
-                                        .dissipated = -tr->work};
+                                        .dissipated = -work};
               bm_events_push(&s->events, thread, &it);
             }
             if (records) {
-              bm_contact_record r = bm_track_record(tr, b->id[i], b->id[j], BM_EVENT_BEAD,
-                                                    mi, 1.0 / b->inv_mass[j], s->time, vr, nn);
+              double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
+              relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
+              bm_contact_record r = bm_track_record(&l->track[p], b->id[i], b->id[j], BM_EVENT_BEAD,
+                                                    mi, 1.0 / b->inv_mass[j], s->time, vr, nn, work);
               bm_events_push_record(&s->events, thread, &r);
             }
           }
@@ -126,31 +114,36 @@ void bm_contact_beads(bm_sim *s) {
         const bm_pair_props *pp = &s->mat.pair[b->material[i]][b->material[j]];
         bm_contact_out out;
         bm_contact_eval(&s->law, pp, r_star, m_star, delta, nn, vrel, wrel, &l->shear[3 * p], &out);
+        double *fj = &l->fj[3 * p], *tij = &l->ti[3 * p], *tj = &l->tj[3 * p];
+        const double *vj = &b->v[3 * j], *wj = &b->w[3 * j];
+        const int was = l->touching[p];
+        const double p_old = was ? bm_contact_power(fj, tij, tj, 0.0, &b->v[3 * i], vj, &b->w[3 * i], wj) : 0.0;
         double nxft[3];
         bm_cross(nn, out.ft, nxft);
         for (int k = 0; k < 3; ++k) {
           fi[k] += out.f[k];
-          ti[k] += la * nxft[k] + out.mr[k];
-          l->fj[3 * p + k] = -out.f[k];
-          l->tj[3 * p + k] = lb * nxft[k] - out.mr[k];
+          tij[k] = la * nxft[k] + out.mr[k];
+          ti[k] += tij[k];
+          fj[k] = -out.f[k];
+          tj[k] = lb * nxft[k] - out.mr[k];
         }
-        bm_contact_track *tr = &l->track[p];
-        const double p_old = l->touching[p] ? pair_old_power(b, i, j, d, rsum, h, tr) : 0.0;
-        if (!l->touching[p]) { /* onset: a collision event */
-          const double *vj = &b->v[3 * j];
+        const double p_new = bm_contact_power(fj, tij, tj, 0.0, &b->v[3 * i], vj, &b->w[3 * i], wj);
+        l->work[p] = (was ? l->work[p] : 0.0) + 0.5 * h * (p_old + p_new);
+        if (!was) { /* onset: a collision event */
           const double dv[3] = {b->v[3 * i] - vj[0], b->v[3 * i + 1] - vj[1], b->v[3 * i + 2] - vj[2]};
-          const double xc[3] = {xi[0] + la * nn[0], xi[1] + la * nn[1], xi[2] + la * nn[2]};
           const double v = bm_norm(dv);
-          bm_track_begin(tr, s->time, xc, v, delta, &out);
           if (stats) {
             const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 0,
                                       .mass = 2.0 * m_star, .v = v, .vn = out.vn};
             bm_events_push(&s->events, thread, &it);
           }
-        } else {
-          bm_track_continue(tr, delta, &out);
+          if (records) {
+            const double xc[3] = {xi[0] + la * nn[0], xi[1] + la * nn[1], xi[2] + la * nn[2]};
+            bm_track_begin(&l->track[p], s->time, xc, v, delta, &out);
+          }
+        } else if (records) {
+          bm_track_continue(&l->track[p], delta, &out);
         }
-        tr->work += bm_contact_work(tr, p_old, out.f, out.mr, vrel, wrel, h);
         l->touching[p] = 1;
         const double rmin = ri < b->radius[j] ? ri : b->radius[j];
         if (delta > frac * rmin && i < worst) worst = i;

@@ -116,14 +116,12 @@ static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_prop
 static inline void bm_track_begin(bm_contact_track *tr, double time, const double xc[3], double v,
                                   double delta, const bm_contact_out *out) {
   tr->t_begin = time;
-  tr->work = 0.0;
   for (int k = 0; k < 3; ++k) tr->x_begin[k] = (float)xc[k];
   tr->vn_begin = (float)out->vn;
   tr->vt_begin = (float)sqrt(out->vt2);
   tr->v_begin = (float)v;
   tr->max_overlap = (float)delta;
   tr->max_fn = (float)out->fn;
-  tr->f_prev[0] = tr->f_prev[1] = tr->f_prev[2] = 0.0f;
 }
 
 static inline void bm_track_continue(bm_contact_track *tr, double delta, const bm_contact_out *out) {
@@ -131,52 +129,31 @@ static inline void bm_track_continue(bm_contact_track *tr, double delta, const b
   if (out->fn > tr->max_fn) tr->max_fn = (float)out->fn;
 }
 
-/* Work of the contact forces on the relative motion over the last step, J,
- * by the trapezoid rule, which is velocity Verlet's own energy balance: the
- * kinetic energy of the beads changes over a step by (h/2) (F_old + F_new)
- * applied to the half-step velocities, each force with its own lever arms.
- * p_old: the power of the last step's force in the last step's geometry
- * (bm_contact_old_power; 0 at onset); f_new, m_new: this step's force on
- * the owner and rolling torque (NULL when the contact has ended), vrel,
- * wrel: the relative velocity of the contact points and the relative spin
- * now. Stores f_new for the next step. */
-static inline double bm_contact_work(bm_contact_track *tr, double p_old, const double f_new[3],
-                                     const double m_new[3], const double vrel[3],
-                                     const double wrel[3], double h) {
-  double p_new = 0.0;
-  if (f_new) {
-    p_new = bm_dot(f_new, vrel) + 2.0 * bm_dot(m_new, wrel); /* rolling: h M.w, one-sided */
-    for (int k = 0; k < 3; ++k) tr->f_prev[k] = (float)f_new[k];
+/* The power of a contact's forces on the relative motion, W, from what the
+ * pair list keeps of them (src/neighbor.h): -fj.(v_a - v_b) + ti.w_a +
+ * tj.w_b - pw, with vb, wb, tj NULL for a wall (pw: the power of the
+ * wall's own motion, F.v_wall + M.omega). A contact's work over a step is
+ * the trapezoid (h/2) (P_old + P_new), both at the half-step velocities and
+ * each with the forces, lever arms and wall motion of its own step: that is
+ * velocity Verlet's own energy balance, exact for an isolated pair. */
+static inline double bm_contact_power(const double fj[3], const double ti[3], const double *tj,
+                                      double pw, const double va[3], const double *vb,
+                                      const double wa[3], const double *wb) {
+  double p = ti[0] * wa[0] + ti[1] * wa[1] + ti[2] * wa[2] - pw;
+  if (vb) {
+    p -= fj[0] * (va[0] - vb[0]) + fj[1] * (va[1] - vb[1]) + fj[2] * (va[2] - vb[2]);
+    p += tj[0] * wb[0] + tj[1] * wb[1] + tj[2] * wb[2];
+  } else {
+    p -= fj[0] * va[0] + fj[1] * va[1] + fj[2] * va[2];
   }
-  return 0.5 * h * (p_old + p_new);
-}
-
-/* The power of the last step's contact force f_prev at the half-step
- * velocities, in the last step's geometry: unit normal n_old from a to b,
- * lever arms la, lb; dv = v_a - v_b (centres), wa, wb the spins (wb NULL
- * for a wall, whose own surface velocity is in dv). */
-static inline double bm_contact_old_power(const float f_prev[3], const double n_old[3], double la,
-                                          double lb, const double dv[3], const double wa[3],
-                                          const double *wb) {
-  const double f[3] = {f_prev[0], f_prev[1], f_prev[2]};
-  const double fn = bm_dot(f, n_old);
-  const double ft[3] = {f[0] - fn * n_old[0], f[1] - fn * n_old[1], f[2] - fn * n_old[2]};
-  double wa_n[3], arm[3];
-  bm_cross(wa, n_old, wa_n);
-  for (int k = 0; k < 3; ++k) arm[k] = la * wa_n[k];
-  if (wb) {
-    double wb_n[3];
-    bm_cross(wb, n_old, wb_n);
-    for (int k = 0; k < 3; ++k) arm[k] += lb * wb_n[k];
-  }
-  return bm_dot(f, dv) + bm_dot(ft, arm);
+  return p;
 }
 
 /* The record of a contact that ended at t_end; vrel and n as at the end. */
 static inline bm_contact_record bm_track_record(const bm_contact_track *tr, int32_t a, int32_t b,
                                                 int32_t kind, double mass_a, double mass_b,
                                                 double t_end, const double vrel[3],
-                                                const double n[3]) {
+                                                const double n[3], double work) {
   const double vn = bm_dot(vrel, n);
   const double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
   bm_contact_record r = {.a = a, .b = b, .kind = kind, .t_begin_s = tr->t_begin, .t_end_s = t_end,
@@ -185,7 +162,7 @@ static inline bm_contact_record bm_track_record(const bm_contact_track *tr, int3
                          .max_overlap_m = tr->max_overlap, .max_normal_force_n = tr->max_fn,
                          .vn_begin_m_s = tr->vn_begin, .vt_begin_m_s = tr->vt_begin,
                          .v_begin_m_s = tr->v_begin, .vn_end_m_s = vn, .vt_end_m_s = bm_norm(vt),
-                         .dissipated_j = -tr->work};
+                         .dissipated_j = -work};
   return r;
 }
 

@@ -300,6 +300,18 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
     out->chamber_force_n[k] = ok ? (st->window_force[k] + (has_partial ? st->row_force[k] : 0.0)) / ts : NAN;
   /* errors from the finished rows (equal lengths) */
   out->e_w_stderr = out->e_w_normal_stderr = out->torque_stderr_nm = out->power_stderr_w = NAN;
+  out->e_w_first_half = out->e_w_second_half = NAN;
+  if (n_full >= 2 && w > 0.0) {
+    double en[2] = {0.0, 0.0}, t[2] = {0.0, 0.0};
+    for (int r = 0; r < n_full / 2 * 2; ++r) {
+      const bm_stats_row *row = &e->rows[first + r];
+      const int half = r >= n_full / 2;
+      for (int k = 0; k < BM_N_EVENT_KINDS; ++k) en[half] += row->impact_j[k];
+      t[half] += row->duration_s;
+    }
+    out->e_w_first_half = en[0] / (w * t[0]);
+    out->e_w_second_half = en[1] / (w * t[1]);
+  }
   const int nb = batch_count(n_full);
   double *x = n_full > 0 ? malloc(sizeof(double) * (size_t)n_full) : NULL;
   if (x && nb >= 2) {

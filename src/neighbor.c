@@ -22,17 +22,21 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int
     l->owner_cap = cap;
   }
   l->n_owner = n_owner;
-  if (n > l->cap || (track && !l->track) || (reverse && !l->fj)) {
+  if (n > l->cap || (track && !l->track) || !l->fj || (reverse && !l->tj) || (!reverse && !l->pw)) {
     int32_t cap = n > l->cap ? n + n / 4 + 64 : l->cap;
     if (grow_array((void **)&l->other, sizeof(int32_t), (size_t)cap) ||
         grow_array((void **)&l->shear, 3 * sizeof(double), (size_t)cap) ||
         grow_array((void **)&l->touching, 1, (size_t)cap))
       return -1;
     if (track && grow_array((void **)&l->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
-    if (reverse && (grow_array((void **)&l->fj, 3 * sizeof(double), (size_t)cap) ||
-                    grow_array((void **)&l->tj, 3 * sizeof(double), (size_t)cap) ||
+    if (grow_array((void **)&l->fj, 3 * sizeof(double), (size_t)cap) ||
+        grow_array((void **)&l->ti, 3 * sizeof(double), (size_t)cap) ||
+        grow_array((void **)&l->work, sizeof(double), (size_t)cap))
+      return -1;
+    if (reverse && (grow_array((void **)&l->tj, 3 * sizeof(double), (size_t)cap) ||
                     grow_array((void **)&l->rpair, sizeof(int32_t), (size_t)cap)))
       return -1;
+    if (!reverse && grow_array((void **)&l->pw, sizeof(double), (size_t)cap)) return -1;
     l->cap = cap;
   }
   return 0;
@@ -40,7 +44,7 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int
 
 void bm_pairlist_free(bm_pairlist *l) {
   free(l->start); free(l->other); free(l->shear); free(l->touching); free(l->track);
-  free(l->fj); free(l->tj); free(l->rstart); free(l->rpair);
+  free(l->fj); free(l->ti); free(l->tj); free(l->pw); free(l->work); free(l->rstart); free(l->rpair);
   memset(l, 0, sizeof *l);
 }
 
@@ -162,9 +166,16 @@ void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads) {
     int32_t p = old->start[i], pe = old->start[i + 1];
     for (int32_t q = out->start[i]; q < out->start[i + 1] && p < pe; ++q) {
       while (p < pe && old->other[p] < out->other[q]) ++p;
-      if (p < pe && old->other[p] == out->other[q]) {
-        out->touching[q] = old->touching[p];
-        for (int k = 0; k < 3; ++k) out->shear[3 * q + k] = old->shear[3 * p + k];
+      if (p < pe && old->other[p] == out->other[q] && old->touching[p]) {
+        out->touching[q] = 1;
+        for (int k = 0; k < 3; ++k) {
+          out->shear[3 * q + k] = old->shear[3 * p + k];
+          out->fj[3 * q + k] = old->fj[3 * p + k];
+          out->ti[3 * q + k] = old->ti[3 * p + k];
+          if (out->tj && old->tj) out->tj[3 * q + k] = old->tj[3 * p + k];
+        }
+        if (out->pw && old->pw) out->pw[q] = old->pw[p];
+        out->work[q] = old->work[p];
         if (track) out->track[q] = old->track[p];
       }
     }
@@ -211,7 +222,7 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
   const int track = old->track != NULL;
   int32_t touching = 0;
   for (int32_t p = 0; p < old->n; ++p) touching += old->touching[p];
-  if (bm_pairlist_reserve(out, n, touching, 0, track)) return -1;
+  if (bm_pairlist_reserve(out, n, touching, bead_partners, track)) return -1;
   if (!track && out->track) { free(out->track); out->track = NULL; }
   int32_t *start = out->start;
   memset(start, 0, sizeof(int32_t) * ((size_t)n + 1));
@@ -241,11 +252,17 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
       int32_t q = fill[a]++;
       out->other[q] = b;
       out->touching[q] = 1;
-      for (int k = 0; k < 3; ++k) out->shear[3 * q + k] = sign * old->shear[3 * p + k];
-      if (track) {
-        out->track[q] = old->track[p];
-        for (int k = 0; k < 3; ++k) out->track[q].f_prev[k] = (float)sign * old->track[p].f_prev[k];
+      /* swapped: the partner's force is the old owner's, and the torques trade places */
+      const double *ti = sign > 0 ? old->ti : old->tj, *tj = sign > 0 ? old->tj : old->ti;
+      for (int k = 0; k < 3; ++k) {
+        out->shear[3 * q + k] = sign * old->shear[3 * p + k];
+        out->fj[3 * q + k] = sign * old->fj[3 * p + k];
+        out->ti[3 * q + k] = ti[3 * p + k];
+        if (bead_partners) out->tj[3 * q + k] = tj[3 * p + k];
       }
+      if (!bead_partners) out->pw[q] = old->pw[p];
+      out->work[q] = old->work[p];
+      if (track) out->track[q] = old->track[p];
     }
   free(fill);
   /* partners ascending within each owner, as bm_pairlist_carry needs */
@@ -253,11 +270,16 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
     for (int32_t q = start[i] + 1; q < start[i + 1]; ++q)
       for (int32_t m = q; m > start[i] && out->other[m - 1] > out->other[m]; --m) {
         int32_t to = out->other[m]; out->other[m] = out->other[m - 1]; out->other[m - 1] = to;
-        for (int k = 0; k < 3; ++k) {
-          double ts = out->shear[3 * m + k];
-          out->shear[3 * m + k] = out->shear[3 * (m - 1) + k];
-          out->shear[3 * (m - 1) + k] = ts;
-        }
+        double *vec[4] = {out->shear, out->fj, out->ti, bead_partners ? out->tj : NULL};
+        for (int v = 0; v < 4; ++v)
+          if (vec[v])
+            for (int k = 0; k < 3; ++k) {
+              double ts = vec[v][3 * m + k];
+              vec[v][3 * m + k] = vec[v][3 * (m - 1) + k];
+              vec[v][3 * (m - 1) + k] = ts;
+            }
+        double tw = out->work[m]; out->work[m] = out->work[m - 1]; out->work[m - 1] = tw;
+        if (!bead_partners) { double tp = out->pw[m]; out->pw[m] = out->pw[m - 1]; out->pw[m - 1] = tp; }
         if (track) { bm_contact_track tt = out->track[m]; out->track[m] = out->track[m - 1]; out->track[m - 1] = tt; }
       }
   return 0;

@@ -11,17 +11,14 @@
 
 #include "beads.h"
 
-/* The running record of a touching contact: kept for every contact (the
- * collision statistics need the onset time and the work), the onset data in
- * single precision (they only feed contact records). */
+/* Onset data of a touching contact, for contact records: written at onset
+ * (and the maxima while records are kept), in single precision. */
 typedef struct bm_contact_track {
   double t_begin;     /* s, the onset step's time */
-  double work;        /* J, work of the contact forces on the relative motion so far */
   float x_begin[3];   /* contact point at onset, m */
   float vn_begin, vt_begin, v_begin; /* m/s */
   float max_overlap;  /* m */
   float max_fn;       /* N */
-  float f_prev[3];    /* N, contact force on the owner at the last step (for the work) */
 } bm_contact_track;
 
 typedef struct bm_pairlist {
@@ -32,10 +29,15 @@ typedef struct bm_pairlist {
   int32_t *other;         /* partner bead (> owner) or wall index, ascending per owner */
   double *shear;          /* 3 per pair: tangential spring, m */
   uint8_t *touching;      /* 1 while in contact (overlap > 0) */
+  /* The forces of the last step a pair touched (the partner's share, and the
+   * contact's work by the trapezoid rule, src/contact.h). */
+  double *fj;             /* 3 per pair: force on the partner (bead or wall), N: minus the owner's */
+  double *ti;             /* 3 per pair: torque on the owner, N m */
+  double *tj;             /* bead-bead: 3 per pair: torque on the partner, N m */
+  double *pw;             /* bead-wall: power of the wall's motion into the contact, W */
+  double *work;           /* work of the contact forces on the relative motion since onset, J */
   bm_contact_track *track;/* per pair when tracking, else NULL */
-  /* bead-bead only: the partner's share of the force and torque of this step,
-   * and the reverse index (pairs whose partner is b: rpair[rstart[b]..]) */
-  double *fj, *tj;
+  /* bead-bead: the reverse index (pairs whose partner is b: rpair[rstart[b]..]) */
   int32_t *rstart, *rpair;
 } bm_pairlist;
 

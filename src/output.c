@@ -125,6 +125,8 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   key_num(f, "E_w_stderr", cs.e_w_stderr);
   key_num(f, "E_w_normal_J_per_kg_s", cs.e_w_normal);
   key_num(f, "E_w_normal_stderr", cs.e_w_normal_stderr);
+  key_num(f, "E_w_first_half_J_per_kg_s", cs.e_w_first_half);
+  key_num(f, "E_w_second_half_J_per_kg_s", cs.e_w_second_half);
   key_num(f, "impact_power_W", cs.impact_power_w);
   key_int(f, "error_batches", cs.batches);
   const double ts_s = cs.measured_s;

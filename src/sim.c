@@ -266,10 +266,10 @@ int bm_sim_rebuild(bm_sim *s) {
   if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0 &&
       sort_beads(s, &old_b, &old_w))
     return -1;
-  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs[next], 1,
+  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs[next], s->records,
                               s->threads) ||
       bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w, &s->wpairs[next],
-                                1, s->threads))
+                                s->records, s->threads))
     return -1;
   s->cur = next;
   if (!s->no_sort) {
@@ -452,8 +452,8 @@ void bm_sim_start_stats(bm_sim *s) {
   /* contacts under way count their work from now */
   for (int k = 0; k < 2; ++k) {
     bm_pairlist *l = k ? &s->wpairs[s->cur] : &s->pairs[s->cur];
-    if (l->track)
-      for (int32_t p = 0; p < l->n; ++p) l->track[p].work = 0.0;
+    if (l->work)
+      for (int32_t p = 0; p < l->n; ++p) l->work[p] = 0.0;
   }
 }
 
@@ -506,8 +506,6 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     const double t_old = s->time;
     s->step++;
     s->time = s->time_base + (double)(s->step - s->step_base) * s->dt;
-    s->last_angle = s->agitator_angle;
-    s->last_omega = s->agitator_omega;
     if (s->def.mill.enabled) {
       s->agitator_angle += s->dt * bm_sim_agitator_speed_at(s, 0.5 * (t_old + s->time));
       s->agitator_omega = bm_sim_agitator_speed_at(s, s->time);

@@ -25,7 +25,6 @@ struct bm_sim {
   double wall_axis[BM_MAX_WALLS][3]; /* current axis of each wall (pins turn) */
   double agitator_angle;       /* rad, right-handed about frame.axis */
   double agitator_omega;       /* rad/s, now */
-  double last_angle, last_omega; /* the same at the last step (for the contacts' work) */
   int agitator_hold;           /* 1: held at rest (settling) */
   double settle_damping;       /* 1/s: a drag -m v rate on every bead while settling, else 0 */
   bm_slurry slurry;            /* off while settling */

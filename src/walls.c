@@ -118,34 +118,6 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
   return 0;
 }
 
-/* The power of a wall contact's force of the last step (bm_contact_old_power)
- * in the last step's geometry: the bead back where it was (x - h v), the
- * agitator at its last angle and speed. */
-static inline double wall_old_power(const bm_sim *s, const bm_wall *wall, const bm_contact_track *tr,
-                                    const double xi[3], const double vi[3],
-                                    const double wi[3], double h) {
-  const double xo[3] = {xi[0] - h * vi[0], xi[1] - h * vi[1], xi[2] - h * vi[2]};
-  double axis[3], nw[3];
-  if (wall->swept) bm_wall_pin_axis(wall, &s->frame, s->last_angle, axis);
-  else for (int k = 0; k < 3; ++k) axis[k] = wall->normal[k];
-  const double dist = bm_wall_distance_at(wall, axis, xo, nw);
-  const double nn[3] = {-nw[0], -nw[1], -nw[2]};
-  double dv[3] = {vi[0], vi[1], vi[2]}, wa[3] = {wi[0], wi[1], wi[2]};
-  const double omega = s->last_omega;
-  if (wall->rotating && omega != 0.0) {
-    const double *o = s->frame.origin, *ax = s->frame.axis;
-    const double c[3] = {xo[0] - dist * nw[0] - o[0], xo[1] - dist * nw[1] - o[1],
-                         xo[2] - dist * nw[2] - o[2]};
-    double vw[3];
-    bm_cross(ax, c, vw);
-    for (int k = 0; k < 3; ++k) {
-      dv[k] -= omega * vw[k];
-      wa[k] -= omega * ax[k];
-    }
-  }
-  return bm_contact_old_power(tr->f_prev, nn, dist > 0.0 ? dist : 0.0, 0.0, dv, wa, NULL);
-}
-
 void bm_walls_forces(bm_sim *s) {
   bm_beads *b = &s->beads;
   bm_pairlist *l = &s->wpairs[s->cur];
@@ -181,7 +153,7 @@ void bm_walls_forces(bm_sim *s) {
           const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
           /* velocity of the bead's contact point relative to the wall's, whose own
            * velocity is omega axis x (c - origin) at the surface point c */
-          double wxn[3], vrel[3], wrel[3], vc[3];
+          double wxn[3], vrel[3], wrel[3], vc[3], vc_wall[3] = {0.0, 0.0, 0.0};
           bm_cross(wi, nn, wxn);
           const double arm = delta > 0.0 ? lever : ri;
           for (int k = 0; k < 3; ++k) {
@@ -192,28 +164,27 @@ void bm_walls_forces(bm_sim *s) {
           if (wall->rotating && omega != 0.0) {
             const double c[3] = {xi[0] - dist * nw[0] - o[0], xi[1] - dist * nw[1] - o[1],
                                  xi[2] - dist * nw[2] - o[2]};
-            double vw[3];
-            bm_cross(ax, c, vw);
+            bm_cross(ax, c, vc_wall);
             for (int k = 0; k < 3; ++k) {
-              vrel[k] -= omega * vw[k];
-              vc[k] -= omega * vw[k];
+              vrel[k] -= omega * vc_wall[k];
+              vc[k] -= omega * vc_wall[k];
               wrel[k] -= omega * ax[k];
             }
           }
           const int kind = wall->event_kind;
-          if (delta <= 0.0) { /* the contact ends */
+          if (delta <= 0.0) { /* the contact ends: the last half of its last step's work */
             l->touching[p] = 0;
             l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
-            l->track[p].work += bm_contact_work(&l->track[p], wall_old_power(s, wall, &l->track[p], xi, vi, wi, h),
-                                                NULL, NULL, vrel, NULL, h);
+            const double work = l->work[p] + 0.5 * h * bm_contact_power(&l->fj[3 * p], &l->ti[3 * p], NULL,
+                                                                        l->pw[p], vi, NULL, wi, NULL);
             if (stats) {
               const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
-                                        .dissipated = -l->track[p].work};
+                                        .dissipated = -work};
               bm_events_push(&s->events, thread, &it);
             }
             if (records) {
               bm_contact_record r = bm_track_record(&l->track[p], b->id[i], -1 - l->other[p], kind,
-                                                    1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn);
+                                                    1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn, work);
               bm_events_push_record(&s->events, thread, &r);
             }
             continue;
@@ -222,37 +193,46 @@ void bm_walls_forces(bm_sim *s) {
           bm_contact_out out;
           bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel,
                           &l->shear[3 * p], &out);
-          double nxft[3], tq[3];
+          double nxft[3];
+          double *fj = &l->fj[3 * p], *tq = &l->ti[3 * p];
+          const int was = l->touching[p];
+          const double p_old = was ? bm_contact_power(fj, tq, NULL, l->pw[p], vi, NULL, wi, NULL) : 0.0;
           bm_cross(nn, out.ft, nxft);
           for (int k = 0; k < 3; ++k) {
             tq[k] = lever * nxft[k] + out.mr[k];
             fi[k] += out.f[k];
             ti[k] += tq[k];
+            fj[k] = -out.f[k];
           }
+          double pw = 0.0;
           if (wall->rotating) {
             /* the agitator gives the bead this angular momentum about its axis */
             const double r[3] = {xi[0] - o[0], xi[1] - o[1], xi[2] - o[2]};
             double rxf[3];
             bm_cross(r, out.f, rxf);
             torque += bm_dot(rxf, ax) + bm_dot(tq, ax);
+            /* and this power, F.v_wall(c) + M_roll.omega (= torque x omega) */
+            pw = omega * (bm_dot(out.f, vc_wall) + bm_dot(out.mr, ax));
           } else if (kind == BM_EVENT_CHAMBER || kind == BM_EVENT_LID) {
             for (int k = 0; k < 3; ++k) force[k] -= out.f[k];
           }
-          bm_contact_track *tr = &l->track[p];
-          const double p_old = l->touching[p] ? wall_old_power(s, wall, tr, xi, vi, wi, h) : 0.0;
-          if (!l->touching[p]) { /* onset: a collision event */
-            const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
+          l->pw[p] = pw;
+          const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
+          l->work[p] = (was ? l->work[p] : 0.0) + 0.5 * h * (p_old + p_new);
+          if (!was) { /* onset: a collision event */
             const double v = bm_norm(vc);
-            bm_track_begin(tr, s->time, xc, v, delta, &out);
             if (stats) {
               const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 0,
                                         .mass = 1.0 / b->inv_mass[i], .v = v, .vn = out.vn};
               bm_events_push(&s->events, thread, &it);
             }
-          } else {
-            bm_track_continue(tr, delta, &out);
+            if (records) {
+              const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
+              bm_track_begin(&l->track[p], s->time, xc, v, delta, &out);
+            }
+          } else if (records) {
+            bm_track_continue(&l->track[p], delta, &out);
           }
-          tr->work += bm_contact_work(tr, p_old, out.f, out.mr, vrel, wrel, h);
           l->touching[p] = 1;
           if (delta > frac * ri && i < worst) worst = i;
         }

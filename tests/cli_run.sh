@@ -69,7 +69,8 @@ for r in c:
 print("  ok: summary keys, trajectory frames, contact rows (%d)" % len(c))
 # the statistics: the keys, and agreement with the records
 need = ["E_w_J_per_kg_s", "E_w_stderr", "E_w_normal_J_per_kg_s", "warmup_s", "measured_s",
-        "collisions_per_s", "torque_Nm", "power_W", "power_stderr_W", "sample_mass_kg"]
+        "collisions_per_s", "torque_Nm", "power_W", "power_stderr_W", "sample_mass_kg",
+        "E_w_first_half_J_per_kg_s", "E_w_second_half_J_per_kg_s"]
 missing = [k for k in need if k not in s]
 assert not missing, f"summary.json lacks {missing}"
 assert abs(s["sample_mass_kg"] - 1e-3) < 1e-15 and abs(s["warmup_s"] - 0.001) < 1e-12, s
@@ -86,6 +87,8 @@ onsets = sum(int(r["events_" + k]) for r in ts for k in kinds)
 assert onsets == len(c) + s["contacts_bead_bead"] + s["contacts_bead_wall"], (onsets, len(c))
 ew = sum(float(r["impact_J"]) for r in win) / (1e-3 * s["measured_s"])
 assert abs(ew / s["E_w_J_per_kg_s"] - 1) < 1e-5, (ew, s["E_w_J_per_kg_s"])
+halves = 0.5 * (s["E_w_first_half_J_per_kg_s"] + s["E_w_second_half_J_per_kg_s"])
+assert abs(halves / s["E_w_J_per_kg_s"] - 1) < 1e-9, (halves, s["E_w_J_per_kg_s"])
 rate = sum(int(r["events_bead"]) for r in win) / s["measured_s"]
 assert abs(rate / s["collisions_per_s"]["bead"] - 1) < 1e-9, rate
 diss_rows = sum(float(r["dissipated_J"]) for r in ts)

@@ -219,7 +219,7 @@ static double open_contact_work(const bm_sim *s) {
   for (int k = 0; k < 2; ++k) {
     const bm_pairlist *l = k ? &s->wpairs[s->cur] : &s->pairs[s->cur];
     for (int32_t p = 0; p < l->n; ++p)
-      if (l->touching[p]) w += l->track[p].work;
+      if (l->touching[p]) w += l->work[p];
   }
   return w;
 }
@@ -258,9 +258,7 @@ static void energy_balance(void) {
          n, (long long)events, input, gain, dissipated, -open_contact_work(s));
   CHECK(n == 9 && partial && events > 1000);
   CHECK(input > 0.0 && dissipated > 0.1 * input);
-  /* the trapezoid sums are the integrator's own balance: what is left is
-   * O(dt) from the single-precision force kept per contact and the like
-   * (3e-5 at this step, 1.8e-4 at twice the step) */
+  /* the trapezoid sums are the integrator's own balance (measured 1.7e-5) */
   CHECK_REL(gain + dissipated - open_contact_work(s), input, 1e-4);
   bm_sim_free(s);
 }

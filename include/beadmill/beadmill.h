@@ -450,6 +450,10 @@ typedef struct bm_collision_summary {
    * NaN without a window or with W = 0 */
   double e_w, e_w_stderr, e_w_normal, e_w_normal_stderr;
   double e_w_kind[BM_N_EVENT_KINDS];
+  /* E_w over the first and the second half of the window's full intervals:
+   * in a steady run their difference has a standard deviation of about
+   * 2 e_w_stderr; a larger drift says the run is not steady yet */
+  double e_w_first_half, e_w_second_half;
   double impact_power_w;  /* sum E / t_s, the same without W */
   double torque_nm, torque_stderr_nm;
   double power_w, power_stderr_w;
