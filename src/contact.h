@@ -3,6 +3,8 @@
 #ifndef BM_CONTACT_H
 #define BM_CONTACT_H
 
+#include <string.h>
+
 #include "material.h"
 #include "neighbor.h"
 #include "vec.h"
@@ -156,13 +158,24 @@ static inline bm_contact_record bm_track_record(const bm_contact_track *tr, int3
                                                 const double n[3], double work) {
   const double vn = bm_dot(vrel, n);
   const double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
-  bm_contact_record r = {.a = a, .b = b, .kind = kind, .t_begin_s = tr->t_begin, .t_end_s = t_end,
-                         .x_begin_m = {tr->x_begin[0], tr->x_begin[1], tr->x_begin[2]},
-                         .mass_a_kg = mass_a, .mass_b_kg = mass_b,
-                         .max_overlap_m = tr->max_overlap, .max_normal_force_n = tr->max_fn,
-                         .vn_begin_m_s = tr->vn_begin, .vt_begin_m_s = tr->vt_begin,
-                         .v_begin_m_s = tr->v_begin, .vn_end_m_s = vn, .vt_end_m_s = bm_norm(vt),
-                         .dissipated_j = -work};
+  bm_contact_record r;
+  memset(&r, 0, sizeof r); /* padding too: records compare and are written whole */
+  r.a = a;
+  r.b = b;
+  r.kind = kind;
+  r.t_begin_s = tr->t_begin;
+  r.t_end_s = t_end;
+  for (int k = 0; k < 3; ++k) r.x_begin_m[k] = tr->x_begin[k];
+  r.mass_a_kg = mass_a;
+  r.mass_b_kg = mass_b;
+  r.max_overlap_m = tr->max_overlap;
+  r.max_normal_force_n = tr->max_fn;
+  r.vn_begin_m_s = tr->vn_begin;
+  r.vt_begin_m_s = tr->vt_begin;
+  r.v_begin_m_s = tr->v_begin;
+  r.vn_end_m_s = vn;
+  r.vt_end_m_s = bm_norm(vt);
+  r.dissipated_j = -work;
   return r;
 }
 

@@ -153,7 +153,7 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
     } else {
       size_t m = 0;
       for (int t = 0; t < e->n_threads; ++t) {
-        memcpy(e->merged.e + m, e->items[t].e, e->items[t].n * sizeof *e->merged.e);
+        if (e->items[t].n) memcpy(e->merged.e + m, e->items[t].e, e->items[t].n * sizeof *e->merged.e);
         m += e->items[t].n;
       }
       if (n > 1) qsort(e->merged.e, n, sizeof *e->merged.e, item_order);
