@@ -14,6 +14,7 @@ option(BM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # PNG pictures
 
 # Results must repeat bit for bit: no fused multiply-add contraction, no fast-math.
 # RelWithDebInfo keeps assertions on (programmer errors), so drop -DNDEBUG.
@@ -49,7 +50,7 @@ target_include_directories(beadmill
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_options(beadmill PRIVATE ${BM_WARN} ${BM_OPT})
-target_link_libraries(beadmill PUBLIC OpenMP::OpenMP_C PkgConfig::YAML m)
+target_link_libraries(beadmill PUBLIC OpenMP::OpenMP_C PkgConfig::YAML PkgConfig::CAIRO m)
 
 add_executable(beadmill_cli apps/beadmill.c)
 set_target_properties(beadmill_cli PROPERTIES OUTPUT_NAME beadmill

@@ -8,6 +8,7 @@ PACKAGES=(
   cmake
   pkg-config
   libyaml-dev      # case files
+  libcairo2-dev    # PNG pictures
   python3          # the CLI tests read JSON and CSV with it
 )
 
