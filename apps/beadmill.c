@@ -11,6 +11,9 @@
 #include <unistd.h>
 #include <dirent.h>
 
+#include "beadmill/pictures.h"
+#include "beadmill/probes.h"
+#include "beadmill/vtk.h"
 #include "beadmill/beadmill.h"
 #include "beadmill/case.h"
 #include "beadmill/geometry.h"
@@ -26,8 +29,11 @@ static const char usage[] =
     "      configuration, every default filled in), summary.json (E_w, collision rates,\n"
     "      agitator torque and power over the measured window), timeseries.csv (one row\n"
     "      per output.interval_s), spectra.csv (collision-energy histograms),\n"
-    "      checkpoint.bin, and trajectory.csv / contacts.csv when the case asks for them\n"
-    "      (output.trajectory, output.contacts).\n"
+    "      probe_bottom.csv / probe_front.csv (bead speeds where the seed's cameras\n"
+    "      looked), field.csv / field.vts (binned fields), PNG pictures (front_view.png,\n"
+    "      bottom_view.png, profile_*.png, ew.png, power.png, spectra.png), ParaView\n"
+    "      frames (beads.pvd, vtk/), checkpoint.bin, and trajectory.csv / contacts.csv\n"
+    "      when the case asks for them (output.trajectory, output.contacts).\n"
     "  beadmill check CASE.yaml [--set KEY=VALUE]...\n"
     "      Load and set up a case without running it: bead count, time-step check.\n"
     "  beadmill geometry CASE.yaml [--out DIR] [--angle DEG] [--segments N]\n"
@@ -38,6 +44,9 @@ static const char usage[] =
     "      The slurry's circular and axial velocity along a radius at T mm from the front\n"
     "      lid and along the axis at radius R mm (defaults: mid-shaft, mid-annulus), at\n"
     "      simulated time S (default: full speed), as CSV (default flow.csv).\n"
+    "  beadmill plot DIR\n"
+    "      Remake the pictures of a finished run in DIR (front and bottom views coloured\n"
+    "      by speed, probe profiles, E_w and power, spectra) from its files.\n"
     "  beadmill help case     Every case-file key with unit, default, range and meaning.\n"
     "  beadmill --version     Version and git hash.\n"
     "\n"
@@ -337,6 +346,88 @@ static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
   return n < limit ? n : limit;
 }
 
+/* ParaView frames: vtk/beads_NNNN.vtp and vtk/agitator_NNNN.vtp, listed in
+ * beads.pvd (rewritten whole at every frame, so it is always complete). */
+typedef struct vtk_frames {
+  int n, cap;
+  double *times;
+  int *parts;
+  char (*files)[64];
+} vtk_frames;
+
+static int vtk_add(vtk_frames *v, double t, int part, const char *file) {
+  if (v->n == v->cap) {
+    int cap = v->cap ? 2 * v->cap : 32;
+    double *tt = realloc(v->times, sizeof(double) * cap);
+    if (tt) v->times = tt;
+    int *pp = realloc(v->parts, sizeof(int) * cap);
+    if (pp) v->parts = pp;
+    char(*ff)[64] = realloc(v->files, sizeof *ff * cap);
+    if (ff) v->files = ff;
+    if (!tt || !pp || !ff) return -1;
+    v->cap = cap;
+  }
+  v->times[v->n] = t;
+  v->parts[v->n] = part;
+  snprintf(v->files[v->n], 64, "%s", file);
+  v->n++;
+  return 0;
+}
+
+static int vtk_frame(const bm_sim *sim, const char *out_dir, vtk_frames *v, bm_error *err) {
+  char path[4200], file[64];
+  const int k = v->n / 2;
+  const double *ev, *en;
+  bm_sim_bead_impacts(sim, &ev, &en);
+  const int n = bm_sim_bead_count(sim);
+  double *energy = malloc(sizeof(double) * (n ? n : 1));
+  if (!energy) {
+    err->code = BM_ERR_MEMORY;
+    snprintf(err->message, sizeof err->message, "out of memory writing a ParaView frame");
+    return -1;
+  }
+  const int32_t *id = bm_sim_ids(sim);
+  for (int i = 0; i < n; ++i) energy[i] = en ? en[id[i]] : 0.0;
+  bm_vtk_beads b = {.n = n, .x = bm_sim_positions(sim), .v = bm_sim_velocities(sim),
+                    .w = bm_sim_angular_velocities(sim), .radius = bm_sim_radii(sim), .id = id,
+                    .impact_energy = energy};
+  snprintf(file, sizeof file, "vtk/beads_%04d.vtp", k);
+  snprintf(path, sizeof path, "%s/%s", out_dir, file);
+  int rc = bm_vtk_write_beads(path, &b, err);
+  free(energy);
+  if (rc || vtk_add(v, bm_sim_time(sim), 0, file)) return -1;
+  const bm_mill_def *m = &bm_sim_definition(sim)->mill;
+  if (m->enabled) {
+    bm_surface surf = {0};
+    snprintf(file, sizeof file, "vtk/agitator_%04d.vtp", k);
+    snprintf(path, sizeof path, "%s/%s", out_dir, file);
+    if (bm_mill_surface(m, bm_sim_agitator_angle(sim), 48, BM_SURFACE_AGITATOR, &surf, err) ||
+        bm_vtk_write_surface(path, &surf, err)) {
+      bm_surface_free(&surf);
+      return -1;
+    }
+    bm_surface_free(&surf);
+    if (vtk_add(v, bm_sim_time(sim), 1, file)) return -1;
+  }
+  const char *files[4096];
+  const int nf = v->n < 4096 ? v->n : 4096;
+  for (int i = 0; i < nf; ++i) files[i] = v->files[i];
+  snprintf(path, sizeof path, "%s/beads.pvd", out_dir);
+  return bm_vtk_write_pvd(path, nf, v->times, v->parts, files, err) ? -1 : 0;
+}
+
+/* The chamber as one surface (it does not move). */
+static int vtk_chamber(const bm_sim *sim, const char *out_dir, bm_error *err) {
+  const bm_mill_def *m = &bm_sim_definition(sim)->mill;
+  if (!m->enabled) return 0;
+  char path[4200];
+  snprintf(path, sizeof path, "%s/vtk/chamber.vtp", out_dir);
+  bm_surface surf = {0};
+  int rc = bm_mill_surface(m, 0.0, 48, BM_SURFACE_CHAMBER, &surf, err) || bm_vtk_write_surface(path, &surf, err);
+  bm_surface_free(&surf);
+  return rc ? -1 : 0;
+}
+
 static int cmd_run(int argc, char **argv) {
   options o;
   bm_case *c = load_case(argc, argv, &o);
@@ -384,6 +475,8 @@ static int cmd_run(int argc, char **argv) {
   int rc = 0;
   char path[4200];
   bm_stream traj = {0}, cont = {0};
+  bm_probes *probes = NULL;
+  vtk_frames frames = {0};
   const bm_output_def *out = bm_case_output(c);
   const bm_sim_def *def = bm_case_sim_def(c);
   if (make_dirs(o.out_dir)) {
@@ -404,6 +497,15 @@ static int cmd_run(int argc, char **argv) {
     bm_output_contacts_header(cont.f);
   }
   if (!o.quiet) print_setup(sim);
+  if (out->probes) {
+    bm_probes_def pdef = bm_probes_def_default();
+    probes = bm_probes_create(&pdef, sim, &err);
+    if (!probes) fprintf(stderr, "beadmill: warning: no probes: %s\n", err.message);
+  }
+  if (out->vtk) {
+    snprintf(path, sizeof path, "%s/vtk", o.out_dir);
+    if (make_dirs(path) || vtk_chamber(sim, o.out_dir, &err)) { rc = fail(&err); goto done; }
+  }
 
   const double dt = bm_sim_dt(sim);
   const int64_t step0 = bm_sim_steps(sim);
@@ -412,6 +514,11 @@ static int cmd_run(int argc, char **argv) {
   const int64_t every_frame = (int64_t)fmax(1.0, round(out->trajectory_interval_s / dt));
   const int64_t every_ckpt = out->checkpoint_interval_s > 0
                                  ? (int64_t)fmax(1.0, round(out->checkpoint_interval_s / dt)) : 0;
+  const int64_t every_probe = (int64_t)fmax(1.0, round(out->interval_s / 10.0 / dt));
+  const int64_t every_vtk = (int64_t)fmax(1.0, round(out->vtk_interval_s / dt));
+  bm_collision_summary cs0;
+  bm_sim_collision_summary(sim, &cs0);
+  const double warmup = cs0.warmup_s;
   char ckpt_path[4200];
   snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint.bin", o.out_dir);
   if (o.restart && !o.quiet)
@@ -423,10 +530,13 @@ static int cmd_run(int argc, char **argv) {
   const double t0 = now_s();
   progress_state ps = {t0, t0, step0, step0};
   if (traj.f) bm_output_trajectory_frame(traj.f, sim);
+  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = fail(&err); goto done; }
   while (bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
     int64_t s = bm_sim_steps(sim);
     int64_t next = total;
     if (traj.f) next = next_multiple(s, every_frame, next);
+    if (probes && bm_sim_time(sim) + every_probe * dt > warmup) next = next_multiple(s, every_probe, next);
+    if (out->vtk) next = next_multiple(s, every_vtk, next);
     next = next_multiple(s, every_progress, next);
     if (every_ckpt) next = next_multiple(s, every_ckpt, next);
     bm_sim_step(sim, next - s);
@@ -437,6 +547,10 @@ static int cmd_run(int argc, char **argv) {
       bm_output_contacts(cont.f, sim, r, n);
     }
     if (traj.f && s % every_frame == 0) bm_output_trajectory_frame(traj.f, sim);
+    if (probes && s % every_probe == 0 && bm_sim_time(sim) > warmup + 0.5 * dt)
+      bm_probes_sample(probes, sim, every_probe * dt);
+    if (out->vtk && s % every_vtk == 0 && s < total && vtk_frame(sim, o.out_dir, &frames, &err))
+      fprintf(stderr, "beadmill: warning: %s\n", err.message);
     if (every_ckpt && s % every_ckpt == 0 && s < total && bm_sim_write_checkpoint(sim, ckpt_path, &err))
       fprintf(stderr, "beadmill: warning: %s\n", err.message);
     if (!o.quiet && s % every_progress == 0 && s < total && now_s() - ps.last_wall > 1.0)
@@ -459,6 +573,12 @@ static int cmd_run(int argc, char **argv) {
   if (bm_output_write_spectra(sim, path, &err)) { rc = fail(&err); goto done; }
   snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
   if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
+  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = fail(&err); goto done; }
+  if (probes && bm_probes_write(probes, o.out_dir, &err)) { rc = fail(&err); goto done; }
+  if (out->pictures && (bm_pictures_views(sim, o.out_dir, &err) || bm_pictures_plots(o.out_dir, &err))) {
+    rc = fail(&err);
+    goto done;
+  }
   bm_status st = bm_sim_status(sim);
   bm_collision_summary cs;
   bm_sim_collision_summary(sim, &cs);
@@ -486,6 +606,10 @@ static int cmd_run(int argc, char **argv) {
 done:
   if (traj.f) bm_stream_close(&traj, NULL);
   if (cont.f) bm_stream_close(&cont, NULL);
+  bm_probes_free(probes);
+  free(frames.times);
+  free(frames.parts);
+  free(frames.files);
   bm_sim_free(sim);
   bm_case_free(c);
   return rc;
@@ -596,6 +720,29 @@ static int cmd_flow(int argc, char **argv) {
 }
 
 /* beadmill geometry: the chamber and agitator as STL and VTK surfaces. */
+/* beadmill plot DIR: the pictures of a finished run again, from its
+ * config.yaml and checkpoint.bin (the views) and its CSV files (the plots). */
+static int cmd_plot(int argc, char **argv) {
+  if (argc != 1 || argv[0][0] == '-') {
+    fprintf(stderr, "beadmill: error: usage: beadmill plot DIR (a folder written by beadmill run)\n");
+    return 2;
+  }
+  const char *dir = argv[0];
+  char cfg[4200], ckpt[4200];
+  snprintf(cfg, sizeof cfg, "%s/config.yaml", dir);
+  snprintf(ckpt, sizeof ckpt, "%s/checkpoint.bin", dir);
+  bm_error err;
+  bm_case *c = bm_case_load(cfg, NULL, 0, &err);
+  if (!c) return fail(&err);
+  int rc = 0;
+  bm_sim *sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), ckpt, &err);
+  if (!sim || bm_pictures_views(sim, dir, &err) || bm_pictures_plots(dir, &err)) rc = fail(&err);
+  else fprintf(stderr, "beadmill: pictures remade in %s/\n", dir);
+  bm_sim_free(sim);
+  bm_case_free(c);
+  return rc;
+}
+
 static int cmd_geometry(int argc, char **argv) {
   static const char *const names[2] = {"--angle", "--segments"};
   double val[2] = {0.0, 72};
@@ -670,6 +817,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "check")) return cmd_check(argc - 2, argv + 2);
   if (!strcmp(argv[1], "geometry")) return cmd_geometry(argc - 2, argv + 2);
   if (!strcmp(argv[1], "flow")) return cmd_flow(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "plot")) return cmd_plot(argc - 2, argv + 2);
   fprintf(stderr, "beadmill: error: unknown command '%s' (see beadmill --help)\n", argv[1]);
   return 2;
 }

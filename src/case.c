@@ -427,6 +427,21 @@ static const field top_fields[] = {
      .def_text = "0 (= only at the end)",
      .doc = "write checkpoint.bin this often (and always when the run stops), for --restart",
      AT_OUT(checkpoint_interval_s), GE(0)},
+    {.key = "output.pictures", .type = F_BOOL, .unit = "-", .def_text = "true",
+     .doc = "write the PNG pictures when the run ends: front and bottom views coloured by speed, "
+            "probe profiles, E_w and power, spectra (beadmill plot DIR remakes them)",
+     AT_OUT(pictures)},
+    {.key = "output.vtk", .type = F_BOOL, .unit = "-", .def_text = "true",
+     .doc = "write ParaView frames: vtk/beads_NNNN.vtp and vtk/agitator_NNNN.vtp, listed in "
+            "beads.pvd, and vtk/chamber.vtp",
+     AT_OUT(vtk)},
+    {.key = "output.vtk_interval_s", .type = F_NUMBER, .unit = "s",
+     .def_text = "0 (= run.duration_s / 10)", .doc = "ParaView frame interval",
+     AT_OUT(vtk_interval_s), GE(0)},
+    {.key = "output.probes", .type = F_BOOL, .unit = "-", .def_text = "true",
+     .doc = "sample the probes ten times per output.interval_s in the measured window: "
+            "probe_bottom.csv, probe_front.csv (the seed's camera lines), field.csv and field.vts",
+     AT_OUT(probes)},
 };
 
 enum { N_TOP = COUNT(top_fields) };
@@ -1664,6 +1679,7 @@ static int check_across(ctx *x) {
   bm_output_def *out = x->out;
   if (out->interval_s == 0) out->interval_s = s->duration_s / 100;
   if (out->trajectory_interval_s == 0) out->trajectory_interval_s = out->interval_s;
+  if (out->vtk_interval_s == 0) out->vtk_interval_s = s->duration_s / 10;
   s->record_contacts = out->contacts ? 1 : 0;
   if (s->stats.warmup_s < 0) s->stats.warmup_s = 0.25 * s->duration_s;
   s->stats.sample_interval_s = out->interval_s;
@@ -1722,6 +1738,7 @@ static bm_case *load_text(const char *text, size_t len, const char *name, const 
   x.out = &c->out;
   x.defaults = bm_sim_def_default();
   c->sim = x.defaults;
+  c->out.pictures = c->out.vtk = c->out.probes = 1;
 
   node *root = NULL;
   int rc = parse_yaml(&x, text, len, name, 0, NULL, &root);

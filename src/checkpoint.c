@@ -103,6 +103,8 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   if (!bad && h.n_rows)
     bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
   if (!bad && h.has_drag) bad = fwrite(s->drag_work, sizeof(double), n, f) != n;
+  if (!bad) bad = fwrite(s->events.bead_events, sizeof(double), n, f) != n ||
+                  fwrite(s->events.bead_energy, sizeof(double), n, f) != n;
   if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
   bad |= fclose(f);
   if (bad) {
@@ -231,6 +233,14 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   }
   double *drag = h.has_drag ? malloc(sizeof(double) * (n ? n : 1)) : NULL;
   if (!bad && h.has_drag) bad = !drag || fread(drag, sizeof(double), n, f) != n;
+  double *be = malloc(sizeof(double) * (n ? n : 1)), *bi = malloc(sizeof(double) * (n ? n : 1));
+  if (!bad) bad = !be || !bi || fread(be, sizeof(double), n, f) != n || fread(bi, sizeof(double), n, f) != n;
+  if (!bad && h.step > 0 && s->events.bead_events) {
+    memcpy(s->events.bead_events, be, sizeof(double) * n);
+    memcpy(s->events.bead_energy, bi, sizeof(double) * n);
+  }
+  free(be);
+  free(bi);
   if (bad || fread(end, sizeof end, 1, f) != 1 || memcmp(end, trailer, sizeof end)) {
     free(drag);
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (statistics)", path);

@@ -62,7 +62,18 @@ void bm_events_free(bm_events *e) {
   free(e->merged.e);
   free(e->done.r);
   free(e->rows);
+  free(e->bead_events);
+  free(e->bead_energy);
   memset(e, 0, sizeof *e);
+}
+
+int bm_events_alloc_beads(bm_events *e, int n) {
+  free(e->bead_events);
+  free(e->bead_energy);
+  e->n_beads = n;
+  e->bead_events = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+  e->bead_energy = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+  return e->bead_events && e->bead_energy ? 0 : -1;
 }
 
 static int grow(void **p, size_t *cap, size_t need, size_t size) {
@@ -105,6 +116,8 @@ void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, d
   e->stats.sample_mass = sample_mass;
   e->n_rows = 0;
   e->done.n = 0;
+  if (e->bead_events) memset(e->bead_events, 0, sizeof(double) * (size_t)e->n_beads);
+  if (e->bead_energy) memset(e->bead_energy, 0, sizeof(double) * (size_t)e->n_beads);
   for (int t = 0; t < e->n_threads; ++t) e->items[t].n = e->records[t].n = 0;
 }
 
@@ -122,7 +135,8 @@ static int record_order(const void *pa, const void *pb) {
   return 0;
 }
 
-static void count_item(bm_stats *st, const bm_event_item *it, int in_window) {
+static void count_item(bm_events *ev, const bm_event_item *it, int in_window, const int32_t *ids) {
+  bm_stats *st = &ev->stats;
   const int k = it->kind;
   if (it->end) {
     st->row.dissipated_j[k] += it->dissipated;
@@ -133,6 +147,15 @@ static void count_item(bm_stats *st, const bm_event_item *it, int in_window) {
   st->row.events[k]++;
   st->row.impact_j[k] += e;
   st->row.impact_normal_j[k] += en;
+  if (in_window && ids && ev->bead_events) {
+    const double share = it->b >= 0 ? 0.5 : 1.0;
+    ev->bead_events[ids[it->a]] += share;
+    ev->bead_energy[ids[it->a]] += share * e;
+    if (it->b >= 0) {
+      ev->bead_events[ids[it->b]] += share;
+      ev->bead_energy[ids[it->b]] += share * e;
+    }
+  }
   if (in_window) {
     st->spectra[k][BM_SPECTRUM_IMPACT][bm_spectrum_bin(e)]++;
     st->spectra[k][BM_SPECTRUM_IMPACT_NORMAL][bm_spectrum_bin(en)]++;
@@ -141,7 +164,7 @@ static void count_item(bm_stats *st, const bm_event_item *it, int in_window) {
 }
 
 int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
-                   const double chamber_force[3]) {
+                   const double chamber_force[3], const int32_t *ids) {
   bm_stats *st = &e->stats;
   int rc = 0;
   size_t n = 0;
@@ -158,7 +181,7 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
       }
       if (n > 1) qsort(e->merged.e, n, sizeof *e->merged.e, item_order);
       const int in_window = step > st->window_step;
-      for (size_t k = 0; k < n; ++k) count_item(st, &e->merged.e[k], in_window);
+      for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[k], in_window, ids);
     }
     for (int t = 0; t < e->n_threads; ++t) e->items[t].n = 0;
   }

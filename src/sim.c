@@ -365,6 +365,8 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   s->wall_blocks = malloc(sizeof(bm_wall_sums) * (n / BM_WALL_BLOCK + 1));
   if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (!rc && bm_events_alloc_beads(&s->events, s->beads.n))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   if (!rc) bm_sim_start_stats(s);
   if (!rc)
     for (int i = 0; i < s->beads.n; ++i) s->index_of_id[s->beads.id[i]] = i;
@@ -518,7 +520,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     s->profile.integrate_s += t1 - t0;
     if (s->stats_on) {
       bm_events_step(&s->events, s->step, s->dt, s->agitator_torque,
-                     s->agitator_torque * s->agitator_omega, s->chamber_force);
+                     s->agitator_torque * s->agitator_omega, s->chamber_force, s->beads.id);
       if (bm_events_row_due(&s->events, s->step))
         bm_events_close_row(&s->events, s->time, kinetic_energy(s), bm_sim_drag_work(s));
     }
@@ -649,6 +651,10 @@ int bm_sim_stats_partial_row(const bm_sim *s, bm_stats_row *row) {
   row->power_w /= d;
   row->drag_power_w = (bm_sim_drag_work(s) - st->drag_work_start) / d;
   return 1;
+}
+void bm_sim_bead_impacts(const bm_sim *s, const double **events, const double **energy) {
+  *events = s->events.bead_events;
+  *energy = s->events.bead_energy;
 }
 const int64_t *bm_sim_spectra(const bm_sim *s) { return &s->events.stats.spectra[0][0][0]; }
 

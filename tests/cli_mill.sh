@@ -7,13 +7,42 @@ BM=$1; SRC=$2
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 fails=0; checks=0
 check() { checks=$((checks+1)); if eval "$1"; then echo "  ok: $2"; else echo "  FAILED: $2"; fails=$((fails+1)); fi; }
-small=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.duration_s=0.003)
+small=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.duration_s=0.003 --set statistics.warmup_s=0.001)
 
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/a" "${small[@]}" 2> "$W/a.err"
 check "grep -q 'saved the settled bed' '$W/a.err' && ls '$W/runs/beds/'bed-*.bin >/dev/null" "first run settles and saves the bed beside the output"
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/b" "${small[@]}" --set agitator.speed_rpm=2400 2> "$W/b.err"
 check "grep -q 'starting from the settled bed' '$W/b.err'" "a run at another speed starts from the saved bed"
 check "[ \$(ls '$W/runs/beds' | wc -l) -eq 1 ]" "one bed for both speeds"
+# what a user looks at: pictures, ParaView frames, probes; beadmill plot remakes the pictures
+for f in front_view.png bottom_view.png profile_bottom.png power.png spectra.png \
+         beads.pvd vtk/chamber.vtp vtk/beads_0000.vtp vtk/agitator_0000.vtp probe_bottom.csv \
+         probe_front.csv field.csv field.vts; do
+  check "[ -s '$W/runs/b/$f' ]" "run writes $f"
+done
+python3 - "$W/runs/b" <<'PY' || fails=$((fails+1))
+import sys, struct, xml.etree.ElementTree as ET
+d = sys.argv[1]
+pvd = ET.parse(d + "/beads.pvd").getroot()
+sets = pvd.findall("./Collection/DataSet")
+assert len(sets) >= 4 and {s.get("part") for s in sets} == {"0", "1"}, len(sets)
+for s in sets:
+    root = ET.parse(d + "/" + s.get("file")).getroot()
+    assert root.get("type") == "PolyData", s.get("file")
+beads = ET.parse(d + "/" + sets[0].get("file")).getroot()
+n = int(beads.find("./PolyData/Piece").get("NumberOfPoints"))
+names = {a.get("Name") for a in beads.iter("DataArray")}
+assert {"velocity", "speed", "angular_velocity", "diameter", "id", "impact_energy"} <= names, names
+png = open(d + "/front_view.png", "rb").read(24)
+assert png[:8] == b"\x89PNG\r\n\x1a\n"
+w, h = struct.unpack(">II", png[16:24])
+assert w > 500 and h > 500, (w, h)
+print("  ok: beads.pvd lists %d datasets that parse; a frame of %d beads with every array; front view %dx%d" % (len(sets), n, w, h))
+PY
+checks=$((checks+1))
+rm "$W/runs/b/front_view.png" "$W/runs/b/spectra.png"
+"$BM" plot "$W/runs/b" 2> "$W/plot.err"
+check "[ -s '$W/runs/b/front_view.png' ] && [ -s '$W/runs/b/spectra.png' ]" "beadmill plot remakes the pictures"
 python3 - "$W/runs/a/summary.json" "$W/runs/b/summary.json" <<'PY' || fails=$((fails+1))
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])

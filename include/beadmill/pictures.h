@@ -1,0 +1,33 @@
+/* beadmill pictures of a run (PNG, through plot.h).
+ *
+ * Views, from the bead state, coloured by speed on one scale from 0 to the
+ * pins' tip speed (so runs at different speeds compare):
+ *   front_view.png   through the front lid along the axis, the layers within
+ *                    three bead diameters of the lid (the seed's Fig. 3a/b)
+ *   bottom_view.png  through the chamber wall from below, the wall unrolled
+ *                    (axial distance across, arc length from the bottom up),
+ *                    the beads within three diameters of the wall (Fig. 3c/d)
+ * Plots, from a run folder's CSV files:
+ *   profile_bottom.png, profile_front.png  the probe profiles (Fig. 4)
+ *   ew.png, power.png                      E_w and the power per sample interval
+ *   spectra.png                            impact-energy spectra by kind
+ * Whole files (tmp + rename). */
+#ifndef BEADMILL_PICTURES_H
+#define BEADMILL_PICTURES_H
+
+#include "beadmill/beadmill.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The two views of sim's beads now, into dir (a mill only; else nothing). */
+int bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err);
+
+/* The plots from the CSV files in dir (those that are there). */
+int bm_pictures_plots(const char *dir, bm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,121 @@
+/* beadmill pictures: PNG line plots (time series, spectra, histograms) and
+ * views of beads coloured by a value, drawn with cairo.
+ *
+ * Every picture is written to PATH.tmp and renamed to PATH, so a reader never
+ * sees half a file and an old picture is replaced only by a whole new one.
+ * A failure leaves no file behind and its message names PATH, e.g.
+ * "runs/x/speed.png: cannot write: Permission denied".
+ *
+ * Sizes are in pixels; text, margins and line widths scale with the picture
+ * (the defaults are the 1x size). Coordinates in a bead view are metres. */
+#ifndef BEADMILL_PLOT_H
+#define BEADMILL_PLOT_H
+
+#include "beadmill/beadmill.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Picture sizes accepted: 0 (the default) or BM_PLOT_MIN_PX .. BM_PLOT_MAX_PX. */
+#define BM_PLOT_MIN_PX 64
+#define BM_PLOT_MAX_PX 16384
+
+/* One curve of an XY plot. */
+typedef struct bm_series {
+  const char *name;      /* legend text; NULL or "" = no legend entry */
+  int n;                 /* points */
+  const double *x, *y;   /* n each; non-finite points are skipped (gaps) */
+  const double *y_err;   /* optional: error bars (NULL = none) */
+} bm_series;
+
+typedef struct bm_plot_def {
+  const char *title, *x_label, *y_label;
+  int log_x, log_y;      /* logarithmic axes (points <= 0 skipped) */
+  int steps;             /* draw as steps (histograms): each y holds from x[k] to x[k+1] */
+  int width_px, height_px; /* 0 = 960 x 640 */
+} bm_plot_def;
+
+/* An XY line plot with axes, ticks with round numbers (decades on log axes),
+ * axis labels, title, and a legend when more than one series is named. Axis
+ * ranges come from the data (with a small margin). BM_OK, or BM_ERR_IO /
+ * BM_ERR_ARGUMENT (no finite point at all) with err naming the path.
+ *
+ * Details:
+ * - A point counts when x and y are finite (and > 0 on a log axis). A point
+ *   that does not count breaks the curve; a point alone between gaps is drawn
+ *   as a dot.
+ * - y_err[k] (finite, > 0) draws a bar from y - y_err to y + y_err with caps;
+ *   on a log axis a bar reaching 0 or below runs off the bottom. The bar ends
+ *   are part of the y range.
+ * - steps: x are bin edges, "steps-post": y[k] holds from x[k] to x[k+1] and
+ *   the curve drops (or rises) to y[n-1] at x[n-1], which holds no further;
+ *   so pass n = bins + 1 with y[n-1] = 0 (or a repeat of y[n-2]). Error bars
+ *   sit in the middle of their bin (geometric middle on a log x axis).
+ * - Series colours cycle through 8 distinct colours in series order.
+ * - Also BM_ERR_ARGUMENT for a NULL path or def, n_series < 0, a series with
+ *   n < 0 or n > 0 and x or y NULL, a bad size; BM_ERR_MEMORY when cairo runs
+ *   out of memory. */
+int bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
+                  int n_series, bm_error *err);
+
+/* A view of beads as filled circles, coloured by value. */
+typedef struct bm_view_def {
+  const char *title;          /* e.g. "front view through the lid, 1200 rpm, t = 0.050 s" */
+  const char *value_label;    /* colour bar label, e.g. "speed, m/s" */
+  double u_min, u_max, v_min, v_max; /* the window shown, m (u to the right, v up) */
+  double value_min, value_max;/* colour range; value_min >= value_max = from the data (min..max) */
+  int width_px, height_px;    /* 0 = 900 x 900 (plus room for the colour bar) */
+  int n_circles;              /* outlines drawn on top as thin lines: circles (u, v, r), m */
+  const double *circles;      /* 3 per circle */
+  int n_rects;                /* and rectangles (u0, v0, u1, v1), m */
+  const double *rects;        /* 4 per rectangle */
+} bm_view_def;
+
+/* Beads at (u[i], v[i]) with radius[i] (m), drawn far to near (largest
+ * depth[i] first; depth NULL = in index order), filled with the colour of
+ * value[i] on a perceptually uniform blue-green-yellow map (your own control
+ * points, viridis-like), with a colour bar (ticks, label) at the right and
+ * the title on top. Keeps the aspect ratio (1 m in u = 1 m in v).
+ *
+ * Details:
+ * - The picture is bm_plot_view_size() pixels: width_px x height_px for the
+ *   view, a strip at the right for the colour bar and a band on top for the
+ *   title. The window is fitted into the view (less a small margin) and
+ *   centred; bm_plot_view_pixel() tells where a point lands.
+ * - Values outside the colour range take the end colours. From the data, the
+ *   range is the finite values' min..max, widened by 5 % of |value| (or by 1
+ *   at 0) when they are all equal, 0..1 when there is none.
+ * - Beads with a non-finite u, v or radius, or radius <= 0, are skipped; a
+ *   non-finite value is drawn grey. Ties in depth keep index order, and a
+ *   non-finite depth counts as farthest. Beads are drawn at least half a
+ *   pixel in radius, so none vanishes; beads over 2.5 px in radius get a thin
+ *   darker rim, so touching beads of one colour stay apart.
+ * - n = 0 (arrays may be NULL) draws the window, outlines and colour bar.
+ * - BM_OK; BM_ERR_ARGUMENT for a NULL path or def, an empty or non-finite
+ *   window, n < 0, missing arrays, a bad size; BM_ERR_IO when the file cannot
+ *   be written (err names the path); BM_ERR_MEMORY. */
+int bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
+                  const double *v, const double *depth, const double *radius,
+                  const double *value, bm_error *err);
+
+/* The colour of t in [0, 1] on that map (r, g, b in [0, 1]); t is clamped
+ * (NaN counts as 0). Dark blue-violet at 0 through blue, teal and green to
+ * yellow at 1; the lightness rises all the way and about evenly (CIE L*
+ * about 15 at 0, 91 at 1). */
+void bm_plot_colormap(double t, double rgb[3]);
+
+/* The size in pixels of the picture bm_plot_beads draws for def (view plus
+ * colour bar strip plus title band). */
+void bm_plot_view_size(const bm_view_def *def, int *width_px, int *height_px);
+
+/* Where the point (u, v), m, lands in that picture: pixel coordinates from the
+ * top-left corner (x right, y down; pixel (i, j) covers x in [i, i + 1)). */
+void bm_plot_view_pixel(const bm_view_def *def, double u, double v, double *x_px,
+                        double *y_px);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

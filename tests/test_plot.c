@@ -1,0 +1,369 @@
+/* PNG pictures: line plots, step histograms and bead views are written, read
+ * back with cairo and looked at (size, not blank, colours where they must
+ * be); the colour map is dark-to-light; failures are the documented ones. */
+#define _POSIX_C_SOURCE 200809L
+#include <cairo.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "beadmill/plot.h"
+#include "check.h"
+
+/* fontconfig (under cairo's toy text) loses a few hundred bytes of its own
+ * for good; LeakSanitizer, in the sanitizer build, reads this hook and skips
+ * leaks allocated inside fontconfig only, so leaks of ours still fail. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libfontconfig.so\n"; }
+
+static char dir[64];
+
+static const char *in_dir(const char *name) {
+  static char buf[8][256];
+  static int k = 0;
+  char *b = buf[k++ % 8];
+  snprintf(b, sizeof buf[0], "%s/%s", dir, name);
+  return b;
+}
+
+/* Small LCG (Knuth's 64-bit constants): the test's own stream in [0, 1). */
+static uint64_t lcg_state = 20240611u;
+static double lcg(void) {
+  lcg_state = lcg_state * 6364136223846793005u + 1442695040888963407u;
+  return (double)(lcg_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static int exists(const char *path) { return access(path, F_OK) == 0; }
+
+/* A PNG read back: size and the pixel at (x, y) as 0..255 channels. */
+typedef struct picture {
+  cairo_surface_t *sf;
+  int w, h, stride;
+  const unsigned char *data;
+} picture;
+
+static int picture_read(const char *path, picture *p) {
+  p->sf = cairo_image_surface_create_from_png(path);
+  cairo_status_t st = cairo_surface_status(p->sf);
+  printf("  %s: read status %s\n", path, cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS) return 0;
+  cairo_surface_flush(p->sf);
+  p->w = cairo_image_surface_get_width(p->sf);
+  p->h = cairo_image_surface_get_height(p->sf);
+  p->stride = cairo_image_surface_get_stride(p->sf);
+  p->data = cairo_image_surface_get_data(p->sf);
+  return 1;
+}
+
+/* Opaque pictures: premultiplied = plain, and the 0xffRRGGBB word of
+ * ARGB32/RGB24 in native byte order. */
+static uint32_t pixel(const picture *p, int x, int y) {
+  uint32_t w;
+  memcpy(&w, p->data + (size_t)y * p->stride + 4 * (size_t)x, 4);
+  return w & 0xffffffu;
+}
+
+/* Not blank: at least 3 distinct colours and 1 % pixels that are not white. */
+static void check_not_blank(const char *name, const picture *p) {
+  uint32_t seen[64];
+  int n_seen = 0;
+  long non_white = 0;
+  for (int y = 0; y < p->h; ++y)
+    for (int x = 0; x < p->w; ++x) {
+      uint32_t c = pixel(p, x, y);
+      if (c != 0xffffffu) ++non_white;
+      int k = 0;
+      while (k < n_seen && seen[k] != c) ++k;
+      if (k == n_seen && n_seen < 64) seen[n_seen++] = c;
+    }
+  double frac = (double)non_white / ((double)p->w * p->h);
+  printf("  %s: %d x %d px, %s%d distinct colours, %.2f %% not white\n", name, p->w, p->h,
+         n_seen == 64 ? ">= " : "", n_seen, 100 * frac);
+  CHECK(n_seen >= 3);
+  CHECK(frac >= 0.01);
+}
+
+/* The pixel at picture coordinates (x, y) has colour rgb (0..1) within 2/255. */
+static void check_colour_at(const char *what, const picture *p, double x, double y,
+                            const double rgb[3]) {
+  int ix = (int)floor(x), iy = (int)floor(y);
+  CHECK(ix >= 0 && ix < p->w && iy >= 0 && iy < p->h);
+  if (!(ix >= 0 && ix < p->w && iy >= 0 && iy < p->h)) return;
+  uint32_t c = pixel(p, ix, iy);
+  int got[3] = {(int)(c >> 16 & 255), (int)(c >> 8 & 255), (int)(c & 255)};
+  int maxdiff = 0;
+  for (int k = 0; k < 3; ++k) {
+    int d = abs(got[k] - (int)lround(255 * rgb[k]));
+    if (d > maxdiff) maxdiff = d;
+  }
+  printf("  %s: pixel (%d, %d) = (%d, %d, %d), want (%.1f, %.1f, %.1f): max diff %d/255 "
+         "(tol 2)\n",
+         what, ix, iy, got[0], got[1], got[2], 255 * rgb[0], 255 * rgb[1], 255 * rgb[2],
+         maxdiff);
+  CHECK(maxdiff <= 2);
+}
+
+static double srgb_linear(double c) {
+  return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+static double luminance(const double c[3]) {
+  return 0.2126 * srgb_linear(c[0]) + 0.7152 * srgb_linear(c[1]) + 0.0722 * srgb_linear(c[2]);
+}
+
+static void test_colormap(void) {
+  printf("colour map\n");
+  double c0[3], c1[3], c[3];
+  bm_plot_colormap(0, c0);
+  bm_plot_colormap(1, c1);
+  printf("  t = 0: (%.3f, %.3f, %.3f) luminance %.4f; t = 1: (%.3f, %.3f, %.3f) luminance %.4f\n",
+         c0[0], c0[1], c0[2], luminance(c0), c1[0], c1[1], c1[2], luminance(c1));
+  CHECK(luminance(c0) < 0.05);             /* dark */
+  CHECK(c0[2] > c0[0] && c0[2] > c0[1]);   /* blue-violet */
+  CHECK(luminance(c1) > 0.6);              /* bright */
+  CHECK(c1[0] > 0.85 && c1[1] > 0.8 && c1[2] < 0.3); /* yellow */
+  bm_plot_colormap(-1, c);
+  CHECK(c[0] == c0[0] && c[1] == c0[1] && c[2] == c0[2]);
+  bm_plot_colormap(NAN, c);
+  CHECK(c[0] == c0[0] && c[1] == c0[1] && c[2] == c0[2]);
+  bm_plot_colormap(7, c);
+  CHECK(c[0] == c1[0] && c[1] == c1[1] && c[2] == c1[2]);
+  double prev = -1, min_step = 1;
+  int rising = 1, in_range = 1;
+  for (int i = 0; i <= 1000; ++i) {
+    bm_plot_colormap(i / 1000.0, c);
+    for (int k = 0; k < 3; ++k) in_range &= c[k] >= 0 && c[k] <= 1;
+    double l = luminance(c);
+    if (i > 0) {
+      rising &= l > prev;
+      if (l - prev < min_step) min_step = l - prev;
+    }
+    prev = l;
+  }
+  printf("  luminance over 1001 steps: rising %d, smallest step %.2e; channels in [0, 1] %d\n",
+         rising, min_step, in_range);
+  CHECK(rising);
+  CHECK(in_range);
+}
+
+static void test_lines(void) {
+  printf("line plots\n");
+  enum { N = 60 };
+  double x[N], y1[N], y2[N], e2[N];
+  for (int k = 0; k < N; ++k) {
+    x[k] = 1e-9 * pow(10, 6.0 * k / (N - 1)); /* 1 nJ .. 1 mJ */
+    y1[k] = 1e4 * pow(x[k] / 1e-9, -0.8);
+    y2[k] = 3e3 * pow(x[k] / 1e-9, -1.1) * (1 + 0.2 * lcg());
+    e2[k] = 0.3 * y2[k];
+  }
+  y1[20] = NAN; /* a gap */
+  y2[N - 1] = 0; /* skipped on a log axis */
+  e2[5] = 2 * y2[5]; /* a bar reaching below 0 */
+  bm_series s[2] = {{"impact", N, x, y1, NULL}, {"stress", N, x, y2, e2}};
+  bm_plot_def def = {"collision energy spectra", "energy, J", "collisions per bin", 1, 1, 0, 0, 0};
+  bm_error err = {0};
+  const char *path = in_dir("spectra.png");
+  int rc = bm_plot_lines(path, &def, s, 2, &err);
+  printf("  log-log plot: rc %d (%s)\n", rc, rc ? err.message : "ok");
+  CHECK(rc == BM_OK);
+  CHECK(!exists(in_dir("spectra.png.tmp")));
+  picture p;
+  int ok = picture_read(path, &p);
+  CHECK(ok);
+  if (ok) {
+    CHECK(p.w == 960 && p.h == 640);
+    check_not_blank("spectra.png", &p);
+  }
+  cairo_surface_destroy(p.sf);
+
+  /* A histogram: 20 bins, edges in x, the last y closing the last bin. */
+  enum { B = 20 };
+  double edge[B + 1], count[B + 1], cerr[B + 1];
+  for (int k = 0; k <= B; ++k) {
+    edge[k] = 0.1 * k;
+    double mid = 0.1 * k + 0.05;
+    count[k] = k < B ? floor(500 * exp(-(mid - 0.8) * (mid - 0.8) / 0.18)) : 0;
+    cerr[k] = sqrt(count[k]);
+  }
+  bm_series h = {"", B + 1, edge, count, cerr};
+  bm_plot_def hd = {"bead speeds", "speed, m/s", "beads", 0, 0, 1, 640, 480};
+  path = in_dir("hist.png");
+  rc = bm_plot_lines(path, &hd, &h, 1, &err);
+  printf("  step histogram: rc %d (%s)\n", rc, rc ? err.message : "ok");
+  CHECK(rc == BM_OK);
+  ok = picture_read(path, &p);
+  CHECK(ok);
+  if (ok) {
+    CHECK(p.w == 640 && p.h == 480);
+    check_not_blank("hist.png", &p);
+  }
+  cairo_surface_destroy(p.sf);
+
+  /* Nothing to draw. */
+  double nan_y[3] = {NAN, INFINITY, NAN}, neg_y[3] = {-1, 0, -2};
+  bm_series bad = {"nothing", 3, x, nan_y, NULL};
+  path = in_dir("nothing.png");
+  rc = bm_plot_lines(path, &hd, &bad, 1, &err);
+  printf("  no finite point: rc %d, want %d: %s\n", rc, BM_ERR_ARGUMENT, err.message);
+  CHECK(rc == BM_ERR_ARGUMENT);
+  CHECK(strstr(err.message, path) != NULL);
+  CHECK(!exists(path));
+  bad.y = neg_y;
+  rc = bm_plot_lines(path, &def, &bad, 1, &err);
+  printf("  no positive point on log axes: rc %d, want %d\n", rc, BM_ERR_ARGUMENT);
+  CHECK(rc == BM_ERR_ARGUMENT);
+  rc = bm_plot_lines(path, &def, NULL, 0, &err);
+  printf("  no series: rc %d, want %d\n", rc, BM_ERR_ARGUMENT);
+  CHECK(rc == BM_ERR_ARGUMENT);
+  CHECK(!exists(path));
+}
+
+static void test_beads(void) {
+  printf("bead views\n");
+  enum { N = 2000 };
+  static double u[N], v[N], depth[N], radius[N], value[N];
+  for (int i = 0; i < N; ++i) {
+    double r = 0.044 * sqrt(lcg()), phi = 2 * 3.14159265358979 * lcg();
+    u[i] = r * cos(phi);
+    v[i] = r * sin(phi);
+    depth[i] = 0.1 * lcg();
+    radius[i] = 0.8e-3 + 0.4e-3 * lcg();
+    value[i] = 3.0 * r / 0.044 * (0.7 + 0.3 * lcg()); /* a speed rising outwards */
+  }
+  value[7] = NAN;   /* drawn grey */
+  u[8] = INFINITY;  /* skipped */
+  const double circles[] = {0, 0, 0.046, 0, 0, 0.012};
+  const double rects[] = {0.012, -0.002, 0.036, 0.002};
+  bm_view_def def = {0};
+  def.title = "front view through the lid, 1200 rpm, t = 0.050 s";
+  def.value_label = "speed, m/s";
+  def.u_min = -0.05, def.u_max = 0.05, def.v_min = -0.05, def.v_max = 0.05;
+  def.n_circles = 2, def.circles = circles;
+  def.n_rects = 1, def.rects = rects;
+  int W, H;
+  bm_plot_view_size(&def, &W, &H);
+  printf("  view size for 900 x 900: %d x %d px\n", W, H);
+  CHECK(W > 900 && H >= 900);
+  bm_error err = {0};
+  const char *path = in_dir("view.png");
+  int rc = bm_plot_beads(path, &def, N, u, v, depth, radius, value, &err);
+  printf("  2000 beads: rc %d (%s)\n", rc, rc ? err.message : "ok");
+  CHECK(rc == BM_OK);
+  CHECK(!exists(in_dir("view.png.tmp")));
+  picture p;
+  int ok = picture_read(path, &p);
+  CHECK(ok);
+  if (ok) {
+    printf("  size %d x %d, want %d x %d\n", p.w, p.h, W, H);
+    CHECK(p.w == W && p.h == H);
+    check_not_blank("view.png", &p);
+  }
+  cairo_surface_destroy(p.sf);
+
+  /* n = 0: window, outlines and colour bar only. */
+  path = in_dir("empty.png");
+  rc = bm_plot_beads(path, &def, 0, NULL, NULL, NULL, NULL, NULL, &err);
+  printf("  no beads: rc %d (%s)\n", rc, rc ? err.message : "ok");
+  CHECK(rc == BM_OK);
+  CHECK(exists(path));
+
+  /* One big bead of known value in a wide window: its colour at its centre,
+   * round (1 m in u = 1 m in v), white outside. */
+  bm_view_def one = {0};
+  one.title = "one bead";
+  one.value_label = "value";
+  one.u_min = 0, one.u_max = 0.1, one.v_min = 0, one.v_max = 0.05;
+  one.value_min = 0, one.value_max = 10;
+  one.width_px = 600, one.height_px = 400;
+  double bu = 0.03, bv = 0.02, br = 0.01, bval = 3, bdepth = 0;
+  path = in_dir("one.png");
+  rc = bm_plot_beads(path, &one, 1, &bu, &bv, &bdepth, &br, &bval, &err);
+  CHECK(rc == BM_OK);
+  ok = picture_read(path, &p);
+  CHECK(ok);
+  if (ok) {
+    bm_plot_view_size(&one, &W, &H);
+    printf("  size %d x %d, want %d x %d\n", p.w, p.h, W, H);
+    CHECK(p.w == W && p.h == H);
+    double want[3], white[3] = {1, 1, 1}, px, py, qx, qy;
+    bm_plot_colormap(0.3, want);
+    bm_plot_view_pixel(&one, bu, bv, &px, &py);
+    check_colour_at("bead centre", &p, px, py, want);
+    bm_plot_view_pixel(&one, bu + 0.9 * br, bv, &qx, &qy);
+    check_colour_at("bead at +0.9 r in u", &p, qx, qy, want);
+    double ru = (qx - px) / 0.9;
+    bm_plot_view_pixel(&one, bu, bv + 0.9 * br, &qx, &qy);
+    check_colour_at("bead at +0.9 r in v", &p, qx, qy, want);
+    double rv = (py - qy) / 0.9;
+    CHECK_REL(rv, ru, 1e-9); /* px per m the same both ways */
+    bm_plot_view_pixel(&one, bu + 1.15 * br, bv, &qx, &qy);
+    check_colour_at("outside at +1.15 r in u", &p, qx, qy, white);
+    bm_plot_view_pixel(&one, bu, bv - 1.15 * br, &qx, &qy);
+    check_colour_at("outside at -1.15 r in v", &p, qx, qy, white);
+  }
+  cairo_surface_destroy(p.sf);
+
+  /* Far to near: the nearer bead (smaller depth) covers the farther one,
+   * whatever their index order. */
+  double tu[2] = {bu, bu}, tv[2] = {bv, bv}, tr[2] = {br, br}, tval[2] = {10, 0}, td[2] = {0, 1};
+  path = in_dir("two.png");
+  rc = bm_plot_beads(path, &one, 2, tu, tv, td, tr, tval, &err);
+  CHECK(rc == BM_OK);
+  ok = picture_read(path, &p);
+  CHECK(ok);
+  if (ok) {
+    double want[3], px, py;
+    bm_plot_colormap(1.0, want);
+    bm_plot_view_pixel(&one, bu, bv, &px, &py);
+    check_colour_at("nearer bead on top", &p, px, py, want);
+  }
+  cairo_surface_destroy(p.sf);
+
+  /* A directory that does not exist: BM_ERR_IO naming the path, no file. */
+  char missing[300];
+  snprintf(missing, sizeof missing, "%s/no_such_dir/view.png", dir);
+  char missing_tmp[310];
+  snprintf(missing_tmp, sizeof missing_tmp, "%s.tmp", missing);
+  memset(&err, 0, sizeof err);
+  rc = bm_plot_beads(missing, &one, 1, &bu, &bv, &bdepth, &br, &bval, &err);
+  printf("  missing directory: rc %d, want %d: %s\n", rc, BM_ERR_IO, err.message);
+  CHECK(rc == BM_ERR_IO);
+  CHECK(err.code == BM_ERR_IO);
+  CHECK(strstr(err.message, missing) != NULL);
+  CHECK(!exists(missing) && !exists(missing_tmp));
+  bm_plot_def ld = {"t", "x", "y", 0, 0, 0, 0, 0};
+  double lx[2] = {0, 1}, ly[2] = {1, 2};
+  bm_series ls = {"a", 2, lx, ly, NULL};
+  rc = bm_plot_lines(missing, &ld, &ls, 1, &err);
+  printf("  missing directory, line plot: rc %d, want %d: %s\n", rc, BM_ERR_IO, err.message);
+  CHECK(rc == BM_ERR_IO);
+  CHECK(strstr(err.message, missing) != NULL);
+  CHECK(!exists(missing) && !exists(missing_tmp));
+
+  /* An empty window is refused. */
+  bm_view_def flat = one;
+  flat.u_max = flat.u_min;
+  rc = bm_plot_beads(in_dir("flat.png"), &flat, 1, &bu, &bv, &bdepth, &br, &bval, &err);
+  printf("  empty window: rc %d, want %d\n", rc, BM_ERR_ARGUMENT);
+  CHECK(rc == BM_ERR_ARGUMENT);
+}
+
+int main(void) {
+  snprintf(dir, sizeof dir, "/tmp/test_plot.XXXXXX");
+  if (!mkdtemp(dir)) {
+    perror("mkdtemp");
+    return 1;
+  }
+  printf("pictures in %s\n", dir);
+  test_colormap();
+  test_lines();
+  test_beads();
+  /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
+  if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
+    const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) remove(in_dir(names[i]));
+    rmdir(dir);
+  }
+  cairo_debug_reset_static_data();
+  return check_summary("test_plot");
+}
