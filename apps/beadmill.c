@@ -222,8 +222,9 @@ static int cmd_check(int argc, char **argv) {
   return 0;
 }
 
-/* Progress line: the rate over the last interval gives the ETA (a settling
- * bed gets slower as contacts form); the final line gives the mean. */
+/* Progress: a bar redrawn in place on a terminal, plain lines otherwise (a
+ * log file). The rate over the last interval gives the ETA (a settling bed
+ * gets slower as contacts form); the final line gives the mean. */
 typedef struct progress_state {
   double t_wall0, last_wall;
   int64_t step0, last_step;
@@ -247,9 +248,22 @@ static void progress(const bm_sim *sim, double t_end, progress_state *p, int fin
     ew[0] = '\0';
   else
     snprintf(ew, sizeof ew, ", warm-up to %.4g s", cs.warmup_s);
-  fprintf(stderr, "beadmill: t = %.6g s (%5.1f%%), %.0f steps/s, %.3g bead-steps/s, %s %.0f s%s\n",
-          t, 100.0 * frac, rate, rate * bm_sim_bead_count(sim), final ? "took" : "ETA",
-          final ? now - p->t_wall0 : (rate > 0 ? remaining / rate : 0.0), ew);
+  const double eta = rate > 0 ? remaining / rate : 0.0;
+  if (isatty(STDERR_FILENO) && !final) {
+    /* on a terminal: one bar, redrawn in place */
+    const int width = 30, done = (int)fmin(width, fmax(0.0, frac * width));
+    char bar[64];
+    for (int k = 0; k < width; ++k) bar[k] = k < done ? '#' : '.';
+    bar[width] = '\0';
+    fprintf(stderr, "\r[%s] %5.1f%%  t = %.5g s  %.0f steps/s  ETA %.0f s%s\033[K", bar, 100.0 * frac,
+            t, rate, eta, ew);
+    fflush(stderr);
+  } else {
+    if (isatty(STDERR_FILENO)) fputs("\r\033[K", stderr);
+    fprintf(stderr, "beadmill: t = %.6g s (%5.1f%%), %.0f steps/s, %.3g bead-steps/s, %s %.0f s%s\n",
+            t, 100.0 * frac, rate, rate * bm_sim_bead_count(sim), final ? "took" : "ETA",
+            final ? now - p->t_wall0 : eta, ew);
+  }
   p->last_wall = now;
   p->last_step = step;
 }
