@@ -512,8 +512,7 @@ static int cmd_run(int argc, char **argv) {
   }
   if (!o.quiet) print_setup(sim);
   if (out->probes) {
-    bm_probes_def pdef = bm_probes_def_default();
-    probes = bm_probes_create(&pdef, sim, &err);
+    probes = bm_probes_create(&bm_case_sim_def(c)->probes, sim, &err);
     if (!probes) fprintf(stderr, "beadmill: warning: no probes: %s\n", err.message);
   }
   if (out->vtk) {

@@ -205,6 +205,29 @@ static const field size_items[] = {
 };
 static const bm_size_def size_proto = {.fraction = 1};
 
+static const field probe_line_items[] = {
+    {.key = "name", .type = F_NAME, .unit = "-", .def_text = "\"\"", .doc = "the line's name in probe_lines.csv",
+     AT_ITEM(bm_probe_line_def, name)},
+    {.key = "a_m", .type = F_VEC3, .unit = "m", .def_text = "required", .doc = "start of the line",
+     AT_ITEM(bm_probe_line_def, a_m), .flags = REQUIRED},
+    {.key = "b_m", .type = F_VEC3, .unit = "m", .def_text = "required", .doc = "end of the line",
+     AT_ITEM(bm_probe_line_def, b_m), .flags = REQUIRED},
+    {.key = "width_mm", .type = F_NUMBER, .unit = "mm", .def_text = "0 (= one bead diameter)",
+     .doc = "beads whose centre is within this distance of the line count", AT_ITEM(bm_probe_line_def, width_m),
+     GE(0), MM},
+    {.key = "bins", .type = F_INT, .unit = "-", .def_text = "0 (= 20)", .doc = "bins along the line",
+     AT_ITEM(bm_probe_line_def, bins), GE(0)},
+};
+
+static const field probe_box_items[] = {
+    {.key = "name", .type = F_NAME, .unit = "-", .def_text = "\"\"", .doc = "the box's name in probe_boxes.csv",
+     AT_ITEM(bm_probe_box_def, name)},
+    {.key = "min_m", .type = F_VEC3, .unit = "m", .def_text = "required", .doc = "low corner",
+     AT_ITEM(bm_probe_box_def, min_m), .flags = REQUIRED},
+    {.key = "max_m", .type = F_VEC3, .unit = "m", .def_text = "required", .doc = "high corner",
+     AT_ITEM(bm_probe_box_def, max_m), .flags = REQUIRED},
+};
+
 static const field bead_items[] = {
     {.key = "position_m", .type = F_VEC3, .unit = "m", .def_text = "required",
      .doc = "centre position", AT_ITEM(bm_bead_def, position_m), .flags = REQUIRED},
@@ -365,6 +388,18 @@ static const field top_fields[] = {
      .def_text = "0 (= from slurry.solids_mass_fraction)",
      .doc = "the powder sample's mass W in the mill, given directly", AT_SIM(slurry.sample_mass_kg),
      GE(0), .div = 1000},
+
+    {.key = "probes.wall_bins", .type = F_INT, .unit = "-", .def_text = "0 (= 40)",
+     .doc = "bins of the bottom line along the chamber wall and of the front lid's radial line",
+     AT_SIM(probes.wall_bins), GE(0)},
+    {.key = "probes.lines", .type = F_LIST, .unit = "-", .def_text = "[] (none)",
+     .doc = "probe lines: mean bead velocities binned along each (probe_lines.csv)",
+     .items = probe_line_items, .n_items = COUNT(probe_line_items), .noun = "line",
+     AT_LIST(probes.lines, probes.n_lines, bm_probe_line_def, BM_MAX_PROBE_LINES)},
+    {.key = "probes.boxes", .type = F_LIST, .unit = "-", .def_text = "[] (none)",
+     .doc = "probe boxes: mean bead velocities inside each (probe_boxes.csv)",
+     .items = probe_box_items, .n_items = COUNT(probe_box_items), .noun = "box",
+     AT_LIST(probes.boxes, probes.n_boxes, bm_probe_box_def, BM_MAX_PROBE_BOXES)},
 
     {.key = "statistics.warmup_s", .type = F_NUMBER, .unit = "s",
      .def_text = "run.duration_s / 4",

@@ -44,12 +44,7 @@ struct bm_probes {
   double *last_events, *last_energy; /* per bead id at the last sample */
 };
 
-bm_probes_def bm_probes_def_default(void) {
-  bm_probes_def d;
-  memset(&d, 0, sizeof d);
-  d.front_angle_deg = NAN;
-  return d;
-}
+bm_probes_def bm_probes_def_default(void) { return bm_sim_def_default().probes; }
 
 void bm_probes_free(bm_probes *p) {
   if (!p) return;
@@ -162,37 +157,37 @@ void bm_probes_sample(bm_probes *p, const bm_sim *sim, double dt_s) {
   for (int i = 0; i < n; ++i) {
     const double *xi = &x[3 * i], *vi = &v[3 * i], r = rad[i];
     const double speed = bm_norm(vi);
+    /* cylindrical coordinates and components (without a mill: the lab's x, y, z) */
+    const double q[3] = {xi[0] - p->origin[0], xi[1] - p->origin[1], xi[2] - p->origin[2]};
+    const double t = bm_dot(q, p->axis), u1 = bm_dot(q, p->e1), u2 = bm_dot(q, p->e2);
+    const double rho = sqrt(u1 * u1 + u2 * u2), theta = atan2(u2, u1);
+    const double c = rho > 0.0 ? u1 / rho : 1.0, sn = rho > 0.0 ? u2 / rho : 0.0;
+    const double va = bm_dot(vi, p->axis), v1 = bm_dot(vi, p->e1), v2 = bm_dot(vi, p->e2);
+    double cyl[3] = {va, c * v1 + sn * v2, -sn * v1 + c * v2}; /* axial, radial, theta */
+    if (!p->mill)
+      for (int k = 0; k < 3; ++k) cyl[k] = vi[k];
     /* user lines and boxes, in the lab frame */
     for (int l = 0; l < p->def.n_lines; ++l) {
       const bm_probe_line_def *ld = &p->def.lines[l];
       const profile *pr = &p->prof[2 + l];
       const double d[3] = {ld->b_m[0] - ld->a_m[0], ld->b_m[1] - ld->a_m[1], ld->b_m[2] - ld->a_m[2]};
-      const double q[3] = {xi[0] - ld->a_m[0], xi[1] - ld->a_m[1], xi[2] - ld->a_m[2]};
-      const double s = bm_dot(q, d) / pr->length;
+      const double qa[3] = {xi[0] - ld->a_m[0], xi[1] - ld->a_m[1], xi[2] - ld->a_m[2]};
+      const double s = bm_dot(qa, d) / pr->length;
       if (s < 0.0 || s >= pr->length) continue;
-      const double off[3] = {q[0] - s * d[0] / pr->length, q[1] - s * d[1] / pr->length,
-                             q[2] - s * d[2] / pr->length};
+      const double off[3] = {qa[0] - s * d[0] / pr->length, qa[1] - s * d[1] / pr->length,
+                             qa[2] - s * d[2] / pr->length};
       const double w = ld->width_m > 0.0 ? ld->width_m : p->band;
       if (bm_norm(off) > w) continue;
-      const double lab[3] = {vi[0], vi[1], vi[2]};
-      add(&pr->s[(int)(s / pr->length * pr->bins)], speed, speed, lab);
+      add(&pr->s[(int)(s / pr->length * pr->bins)], speed, speed, cyl);
     }
     for (int k = 0; k < p->def.n_boxes; ++k) {
       const bm_probe_box_def *bd = &p->def.boxes[k];
       if (xi[0] < bd->min_m[0] || xi[0] >= bd->max_m[0] || xi[1] < bd->min_m[1] ||
           xi[1] >= bd->max_m[1] || xi[2] < bd->min_m[2] || xi[2] >= bd->max_m[2])
         continue;
-      const double lab[3] = {vi[0], vi[1], vi[2]};
-      add(&p->box[k], speed, speed, lab);
+      add(&p->box[k], speed, speed, cyl);
     }
     if (!p->mill) continue;
-    /* cylindrical coordinates and components */
-    const double q[3] = {xi[0] - p->origin[0], xi[1] - p->origin[1], xi[2] - p->origin[2]};
-    const double t = bm_dot(q, p->axis), u1 = bm_dot(q, p->e1), u2 = bm_dot(q, p->e2);
-    const double rho = sqrt(u1 * u1 + u2 * u2), theta = atan2(u2, u1);
-    const double c = rho > 0.0 ? u1 / rho : 1.0, sn = rho > 0.0 ? u2 / rho : 0.0;
-    const double va = bm_dot(vi, p->axis), v1 = bm_dot(vi, p->e1), v2 = bm_dot(vi, p->e2);
-    const double cyl[3] = {va, c * v1 + sn * v2, -sn * v1 + c * v2}; /* axial, radial, theta */
     /* the bottom line: beads at the wall, within the band of the bottom */
     if (p->radius - (rho + r) < 0.5 * r && fabs(wrap(theta - p->theta_bottom)) * p->radius < p->band &&
         t >= 0.0 && t < p->length) {

@@ -51,6 +51,7 @@ bm_sim_def bm_sim_def_default(void) {
   d.slurry.buoyancy = 1;
   d.slurry.solids_mass_fraction = 0.05;
   d.stats.warmup_s = -1.0;
+  d.probes.front_angle_deg = NAN; /* the bottom */
   return d;
 }
 

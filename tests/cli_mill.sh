@@ -11,7 +11,9 @@ small=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.durati
 
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/a" "${small[@]}" 2> "$W/a.err"
 check "grep -q 'saved the settled bed' '$W/a.err' && ls '$W/runs/beds/'bed-*.bin >/dev/null" "first run settles and saves the bed beside the output"
-"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/b" "${small[@]}" --set agitator.speed_rpm=2400 2> "$W/b.err"
+"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/b" "${small[@]}" --set agitator.speed_rpm=2400 \
+  --set 'probes.lines=[{name: rise, a_m: [0.03, 0, -0.042], b_m: [0.03, 0, 0.042], width_mm: 4, bins: 6}]' \
+  --set 'probes.boxes=[{name: low, min_m: [0, -0.02, -0.043], max_m: [0.08, 0.02, -0.03]}]' 2> "$W/b.err"
 check "grep -q 'starting from the settled bed' '$W/b.err'" "a run at another speed starts from the saved bed"
 check "[ \$(ls '$W/runs/beds' | wc -l) -eq 1 ]" "one bed for both speeds"
 # what a user looks at: pictures, ParaView frames, probes; beadmill plot remakes the pictures
@@ -43,6 +45,7 @@ checks=$((checks+1))
 rm "$W/runs/b/front_view.png" "$W/runs/b/spectra.png"
 "$BM" plot "$W/runs/b" 2> "$W/plot.err"
 check "[ -s '$W/runs/b/front_view.png' ] && [ -s '$W/runs/b/spectra.png' ]" "beadmill plot remakes the pictures"
+check "[ \$(grep -c '^rise,' '$W/runs/b/probe_lines.csv') -eq 6 ] && awk -F, '\$1 == \"low\" && \$3 > 0 {ok = 1} END {exit !ok}' '$W/runs/b/probe_boxes.csv'" "user probe line (6 bins) and box (beads counted) from the case"
 python3 - "$W/runs/a/summary.json" "$W/runs/b/summary.json" <<'PY' || fails=$((fails+1))
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])

@@ -202,6 +202,38 @@ typedef struct bm_stats_def {
   double sample_interval_s; /* time-series row length; 0 (default) = duration_s / 100 */
 } bm_stats_def;
 
+/* ---------------------------------------------------------------- probes */
+/* What the probes of probes.h sample (they are made from this part of the
+ * definition; the simulation itself does not use it). */
+#define BM_MAX_PROBE_LINES 8
+#define BM_MAX_PROBE_BOXES 8
+
+/* A probe line from a to b: beads whose centre lies within width of the
+ * segment, binned along it. */
+typedef struct bm_probe_line_def {
+  char name[BM_NAME_MAX];
+  double a_m[3], b_m[3];
+  double width_m; /* 0 = one bead diameter */
+  int bins;       /* 0 = 20 */
+} bm_probe_line_def;
+
+/* An axis-aligned box: the mean over the beads whose centre is inside. */
+typedef struct bm_probe_box_def {
+  char name[BM_NAME_MAX];
+  double min_m[3], max_m[3];
+} bm_probe_box_def;
+
+typedef struct bm_probes_def {
+  int wall_bins;          /* bins of the bottom line (axial) and the lid line (radial); 0 = 40 */
+  double band_m;          /* half-width of the band around those lines; 0 = one bead diameter */
+  double front_angle_deg; /* direction of the lid's radial line from e1; NaN = the bottom */
+  int field_bins[3];      /* cylindrical field bins in r, theta, z; 0 = 8, 24, 16 */
+  int n_lines;
+  bm_probe_line_def lines[BM_MAX_PROBE_LINES];
+  int n_boxes;
+  bm_probe_box_def boxes[BM_MAX_PROBE_BOXES];
+} bm_probes_def;
+
 typedef struct bm_sim_def {
   double dt_s;         /* time step; default 1.1e-6 (seed Table 1) */
   double duration_s;   /* simulated time of bm_sim_run; default 0.01 */
@@ -236,6 +268,7 @@ typedef struct bm_sim_def {
   bm_mill_def mill;
   bm_slurry_def slurry;
   bm_stats_def stats;
+  bm_probes_def probes;
 
   int record_contacts;       /* keep a bm_contact_record per finished contact */
 } bm_sim_def;

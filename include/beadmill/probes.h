@@ -15,34 +15,8 @@
 extern "C" {
 #endif
 
-#define BM_MAX_PROBE_LINES 8
-#define BM_MAX_PROBE_BOXES 8
-
-/* A probe line from a to b: beads whose centre lies within width of the
- * segment, binned along it. */
-typedef struct bm_probe_line_def {
-  char name[BM_NAME_MAX];
-  double a_m[3], b_m[3];
-  double width_m; /* 0 = one bead diameter */
-  int bins;       /* 0 = 20 */
-} bm_probe_line_def;
-
-/* An axis-aligned box: the mean over the beads whose centre is inside. */
-typedef struct bm_probe_box_def {
-  char name[BM_NAME_MAX];
-  double min_m[3], max_m[3];
-} bm_probe_box_def;
-
-typedef struct bm_probes_def {
-  int wall_bins;          /* bins of the bottom line (axial) and the lid line (radial); 0 = 40 */
-  double band_m;          /* half-width of the band around those lines; 0 = one bead diameter */
-  double front_angle_deg; /* direction of the lid's radial line from e1; NaN = the bottom */
-  int field_bins[3];      /* cylindrical field bins in r, theta, z; 0 = 8, 24, 16 */
-  int n_lines;
-  bm_probe_line_def lines[BM_MAX_PROBE_LINES];
-  int n_boxes;
-  bm_probe_box_def boxes[BM_MAX_PROBE_BOXES];
-} bm_probes_def;
+/* The probe definitions (bm_probes_def, lines, boxes) are in beadmill.h,
+ * part of bm_sim_def. */
 
 /* bm_probes_def with every default. */
 bm_probes_def bm_probes_def_default(void);
@@ -54,7 +28,8 @@ typedef struct bm_probe_bin {
   double speed_m_s;      /* mean |v| */
   double view_speed_m_s; /* mean speed in the camera's plane (lid: across the axis; wall:
                             along the wall surface); user lines and boxes: |v| */
-  double v_axial_m_s, v_radial_m_s, v_theta_m_s; /* mean cylindrical components */
+  double v_axial_m_s, v_radial_m_s, v_theta_m_s; /* mean cylindrical components (without a
+                                                    mill: the lab's vx, vy, vz) */
 } bm_probe_bin;
 
 typedef struct bm_probes bm_probes;
