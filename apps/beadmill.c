@@ -347,11 +347,18 @@ static bm_sim *create_settled(const options *o, const bm_sim_def *def, char *bed
             "fastest %.2g m/s), %.0f s wall\n", rep.settle_time_s, (long long)rep.steps, rep.dt_s,
             rep.mean_speed_m_s, rep.max_speed_m_s, bed->settle_wall_s);
   bm_error werr;
-  if (make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr))
+  if (make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr)) {
     fprintf(stderr, "beadmill: warning: could not save the settled bed in %s\n", dir);
-  else if (!o->quiet)
+    return sim;
+  }
+  if (!o->quiet)
     fprintf(stderr, "beadmill: saved the settled bed as %s (reused by runs of the same set-up)\n", bed_path);
-  return sim;
+  /* go on from the saved bed, as every later run will: the first run is then
+   * the same, bit for bit, as a rerun (the bed's lists are rebuilt on reading) */
+  bm_sim *again = bm_sim_create_from_checkpoint(def, bed_path, &werr);
+  if (!again) return sim;
+  bm_sim_free(sim);
+  return again;
 }
 
 /* The first multiple of every after s, or limit if that comes first. */

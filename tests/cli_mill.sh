@@ -16,6 +16,8 @@ check "grep -q 'saved the settled bed' '$W/a.err' && ls '$W/runs/beds/'bed-*.bin
   --set 'probes.boxes=[{name: low, min_m: [0, -0.02, -0.043], max_m: [0.08, 0.02, -0.03]}]' 2> "$W/b.err"
 check "grep -q 'starting from the settled bed' '$W/b.err'" "a run at another speed starts from the saved bed"
 check "[ \$(ls '$W/runs/beds' | wc -l) -eq 1 ]" "one bed for both speeds"
+"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/a2" "${small[@]}" --quiet 2>/dev/null
+check "cmp -s '$W/runs/a/checkpoint.bin' '$W/runs/a2/checkpoint.bin' && cmp -s '$W/runs/a/timeseries.csv' '$W/runs/a2/timeseries.csv'" "the run that settled and a rerun from the saved bed end identical"
 # what a user looks at: pictures, ParaView frames, probes; beadmill plot remakes the pictures
 for f in front_view.png bottom_view.png profile_bottom.png power.png spectra.png \
          beads.pvd vtk/chamber.vtp vtk/beads_0000.vtp vtk/agitator_0000.vtp probe_bottom.csv \
