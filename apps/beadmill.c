@@ -616,7 +616,8 @@ static int cmd_run(int argc, char **argv) {
   }
   if (st == BM_STATUS_RUNNING || st == BM_STATUS_FINISHED) {
     fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, timeseries.csv, spectra.csv, "
-            "config.yaml, checkpoint.bin%s%s)\n", o.out_dir,
+            "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, probes ? ", probe_*.csv, field.*" : "",
+            out->pictures ? ", *.png" : "", out->vtk ? ", beads.pvd + vtk/" : "",
             out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
   } else {
     fprintf(stderr, "beadmill: stopped: %s: %s\nbeadmill: results so far in %s/\n",
