@@ -521,6 +521,15 @@ static int cmd_run(int argc, char **argv) {
   if (out->probes) {
     probes = bm_probes_create(&bm_case_sim_def(c)->probes, sim, &err);
     if (!probes) fprintf(stderr, "beadmill: warning: no probes: %s\n", err.message);
+    if (probes && o.restart) { /* go on with the probes of the run restarted from */
+      char pp[4300];
+      const char *slash = strrchr(restart_path, '/');
+      snprintf(pp, sizeof pp, "%.*s%sprobes.bin", slash ? (int)(slash - restart_path) : 0, restart_path,
+               slash ? "/" : "");
+      struct stat pst;
+      if (!stat(pp, &pst) && bm_probes_load(probes, pp, &err))
+        fprintf(stderr, "beadmill: warning: %s; the probes start afresh\n", err.message);
+    }
   }
   if (out->vtk) {
     snprintf(path, sizeof path, "%s/vtk", o.out_dir);
@@ -539,8 +548,9 @@ static int cmd_run(int argc, char **argv) {
   bm_collision_summary cs0;
   bm_sim_collision_summary(sim, &cs0);
   const double warmup = cs0.warmup_s;
-  char ckpt_path[4200];
+  char ckpt_path[4200], probes_path[4200];
   snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint.bin", o.out_dir);
+  snprintf(probes_path, sizeof probes_path, "%s/probes.bin", o.out_dir);
   if (o.restart && !o.quiet)
     fprintf(stderr, "beadmill: restarting from %s at t = %.9g s (step %lld)\n", restart_path,
             bm_sim_time(sim), (long long)step0);
@@ -571,7 +581,8 @@ static int cmd_run(int argc, char **argv) {
       bm_probes_sample(probes, sim, every_probe * dt);
     if (out->vtk && s % every_vtk == 0 && s < total && vtk_frame(sim, o.out_dir, &frames, &err))
       fprintf(stderr, "beadmill: warning: %s\n", err.message);
-    if (every_ckpt && s % every_ckpt == 0 && s < total && bm_sim_write_checkpoint(sim, ckpt_path, &err))
+    if (every_ckpt && s % every_ckpt == 0 && s < total &&
+        (bm_sim_write_checkpoint(sim, ckpt_path, &err) || (probes && bm_probes_save(probes, probes_path, &err))))
       fprintf(stderr, "beadmill: warning: %s\n", err.message);
     if (!o.quiet && s % every_progress == 0 && s < total && now_s() - ps.last_wall > 1.0)
       progress(sim, def->duration_s, &ps, 0);
@@ -582,7 +593,10 @@ static int cmd_run(int argc, char **argv) {
   g_sim = NULL;
   if (!o.quiet) progress(sim, def->duration_s, &ps, 1);
   if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = fail(&err); goto done; }
-  if (bm_sim_write_checkpoint(sim, ckpt_path, &err)) { rc = fail(&err); goto done; }
+  if (bm_sim_write_checkpoint(sim, ckpt_path, &err) || (probes && bm_probes_save(probes, probes_path, &err))) {
+    rc = fail(&err);
+    goto done;
+  }
   bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall,
                       .steps_run = bm_sim_steps(sim) - step0, .requested_s = def->duration_s,
                       .bed_path = bed.used ? bed_path : NULL, .bed_reused = bed.reused,

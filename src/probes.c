@@ -388,3 +388,82 @@ done:
   free(pts);
   return rc;
 }
+
+/* The arrays of the sums, in file order: (pointer, bytes). */
+static int sums_layout(const bm_probes *p, void **ptr, size_t *bytes) {
+  int k = 0;
+  const size_t nb = (size_t)p->nf[0] * p->nf[1] * p->nf[2];
+  for (int q = 0; q < p->n_prof; ++q) {
+    ptr[k] = p->prof[q].s;
+    bytes[k++] = sizeof(bin_sums) * (size_t)p->prof[q].bins;
+  }
+  ptr[k] = (void *)p->box;
+  bytes[k++] = sizeof p->box;
+  if (p->mill) {
+    ptr[k] = p->f_volume; bytes[k++] = sizeof(double) * nb;
+    ptr[k] = p->f_events; bytes[k++] = sizeof(double) * nb;
+    ptr[k] = p->f_energy; bytes[k++] = sizeof(double) * nb;
+    ptr[k] = p->f_v; bytes[k++] = sizeof(bin_sums) * nb;
+  }
+  ptr[k] = p->last_events; bytes[k++] = sizeof(double) * (size_t)p->n_beads;
+  ptr[k] = p->last_energy; bytes[k++] = sizeof(double) * (size_t)p->n_beads;
+  return k;
+}
+
+static const char probes_magic[8] = {'B', 'M', 'P', 'R', 'O', 'B', '0', '1'};
+
+int bm_probes_save(const bm_probes *p, const char *path, bm_error *err) {
+  void *ptr[2 + BM_MAX_PROBE_LINES + 8];
+  size_t bytes[2 + BM_MAX_PROBE_LINES + 8], total = 0;
+  const int n = sums_layout(p, ptr, bytes);
+  for (int k = 0; k < n; ++k) total += bytes[k];
+  char tmp[4300];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "wb");
+  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+  const uint64_t head[2] = {(uint64_t)total, (uint64_t)p->samples};
+  int bad = fwrite(probes_magic, sizeof probes_magic, 1, f) != 1 || fwrite(head, sizeof head, 1, f) != 1 ||
+            fwrite(&p->time, sizeof p->time, 1, f) != 1;
+  for (int k = 0; k < n && !bad; ++k) bad = bytes[k] && fwrite(ptr[k], bytes[k], 1, f) != 1;
+  if (bad) {
+    fclose(f);
+    remove(tmp);
+    return bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
+  }
+  return close_tmp(f, path, tmp, err);
+}
+
+int bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
+  void *ptr[2 + BM_MAX_PROBE_LINES + 8];
+  size_t bytes[2 + BM_MAX_PROBE_LINES + 8], total = 0;
+  const int n = sums_layout(p, ptr, bytes);
+  for (int k = 0; k < n; ++k) total += bytes[k];
+  FILE *f = fopen(path, "rb");
+  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno)), -1;
+  char magic[8];
+  uint64_t head[2];
+  double time;
+  char *buf = malloc(total ? total : 1);
+  int bad = !buf || fread(magic, sizeof magic, 1, f) != 1 || memcmp(magic, probes_magic, sizeof magic) ||
+            fread(head, sizeof head, 1, f) != 1 || fread(&time, sizeof time, 1, f) != 1;
+  if (!bad && head[0] != total) {
+    fclose(f);
+    free(buf);
+    return bm_error_set(err, BM_ERR_SETUP, "%s: written for other probes or beads", path), -1;
+  }
+  if (!bad && total) bad = fread(buf, total, 1, f) != 1;
+  fclose(f);
+  if (bad) {
+    free(buf);
+    return bm_error_set(err, BM_ERR_IO, "%s: truncated or not a probes file", path), -1;
+  }
+  size_t off = 0;
+  for (int k = 0; k < n; ++k) {
+    memcpy(ptr[k], buf + off, bytes[k]);
+    off += bytes[k];
+  }
+  free(buf);
+  p->samples = (int)head[1];
+  p->time = time;
+  return 0;
+}

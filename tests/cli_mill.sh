@@ -18,6 +18,9 @@ check "grep -q 'starting from the settled bed' '$W/b.err'" "a run at another spe
 check "[ \$(ls '$W/runs/beds' | wc -l) -eq 1 ]" "one bed for both speeds"
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/a2" "${small[@]}" --quiet 2>/dev/null
 check "cmp -s '$W/runs/a/checkpoint.bin' '$W/runs/a2/checkpoint.bin' && cmp -s '$W/runs/a/timeseries.csv' '$W/runs/a2/timeseries.csv'" "the run that settled and a rerun from the saved bed end identical"
+"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/h1" "${small[@]}" --set run.duration_s=0.002 --quiet 2>/dev/null
+"$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/h2" "${small[@]}" --restart "$W/runs/h1" --quiet 2>/dev/null
+check "[ -s '$W/runs/h1/probes.bin' ] && cmp -s '$W/runs/a/probe_bottom.csv' '$W/runs/h2/probe_bottom.csv' && cmp -s '$W/runs/a/field.csv' '$W/runs/h2/field.csv'" "a restarted run's probes and field equal the uninterrupted run's"
 # what a user looks at: pictures, ParaView frames, probes; beadmill plot remakes the pictures
 for f in front_view.png bottom_view.png profile_bottom.png power.png spectra.png \
          beads.pvd vtk/chamber.vtp vtk/beads_0000.vtp vtk/agitator_0000.vtp probe_bottom.csv \

@@ -48,6 +48,12 @@ void bm_probes_sample(bm_probes *p, const bm_sim *sim, double dt_s);
 
 int bm_probes_samples(const bm_probes *p);
 
+/* The sums so far to path (through path.tmp), and back into probes made from
+ * the same definition and beads (a restarted run goes on with them). Load
+ * refuses a file of other sizes (BM_ERR_SETUP) and leaves p as it was. */
+int bm_probes_save(const bm_probes *p, const char *path, bm_error *err);
+int bm_probes_load(bm_probes *p, const char *path, bm_error *err);
+
 /* The means of a profile into out (room for max bins): which = 0 the bottom
  * line along the chamber wall (axial), 1 the radial line on the front lid,
  * 2 + k user line k. Returns the bins written (0: no such profile). */
