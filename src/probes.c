@@ -459,7 +459,7 @@ int bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
   }
   size_t off = 0;
   for (int k = 0; k < n; ++k) {
-    memcpy(ptr[k], buf + off, bytes[k]);
+    if (bytes[k]) memcpy(ptr[k], buf + off, bytes[k]); /* a scene without a mill has empty parts */
     off += bytes[k];
   }
   free(buf);
