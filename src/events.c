@@ -229,6 +229,13 @@ static bm_stats_row row_as_finished(const bm_stats *st, double t_end, double kin
   return r;
 }
 
+int bm_events_partial_row(const bm_events *e, double t_end, double kinetic, double drag_work,
+                          bm_stats_row *row) {
+  if (e->stats.row_steps == 0) return 0;
+  *row = row_as_finished(&e->stats, t_end, kinetic, drag_work);
+  return 1;
+}
+
 int bm_events_close_row(bm_events *e, double t_end, double kinetic, double drag_work) {
   bm_stats *st = &e->stats;
   if (e->n_rows == e->cap_rows) {

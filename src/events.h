@@ -91,6 +91,9 @@ int bm_events_alloc_beads(bm_events *e, int n);
  * its end. */
 int bm_events_row_due(const bm_events *e, int64_t step);
 int bm_events_close_row(bm_events *e, double t_end, double kinetic, double drag_work);
+/* The interval under way as such a row (means so far): 1, or 0 when none. */
+int bm_events_partial_row(const bm_events *e, double t_end, double kinetic, double drag_work,
+                          bm_stats_row *row);
 
 /* The window's figures, with the interval under way counted in. */
 void bm_events_summary(const bm_events *e, bm_collision_summary *out);

@@ -8,6 +8,7 @@
 
 #include "beadmill/geometry.h"
 #include "error.h"
+#include "wholefile.h"
 
 int bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
   snprintf(s->path, sizeof s->path, "%s", path);
@@ -61,10 +62,9 @@ static void key_int(FILE *f, const char *key, long long v) { fprintf(f, ",\n  \"
 
 int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char *path,
                             bm_error *err) {
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+  bm_whole_file wf;
+  FILE *f = bm_whole_open(&wf, path, "w", err);
+  if (!f) return -1;
   bm_status st = bm_sim_status(s);
   if (st == BM_STATUS_RUNNING) st = BM_STATUS_FINISHED;
   const int n = bm_sim_bead_count(s);
@@ -173,11 +173,7 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
           pr.neighbor_s, pr.contact_s, pr.wall_s);
   fprintf(f, "    \"integrate\": %.6g,\n    \"statistics\": %.6g\n  }\n}\n", pr.integrate_s,
           pr.statistics_s);
-  int bad = ferror(f) | fclose(f);
-  if (bad) return bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
-  if (rename(tmp, path))
-    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
-  return 0;
+  return bm_whole_close(&wf, 0, err);
 }
 
 void bm_output_trajectory_header(FILE *f) {
@@ -219,22 +215,6 @@ void bm_output_contacts(FILE *f, const bm_sim *s, const bm_contact_record *r, si
   }
 }
 
-/* A whole file through path.tmp, renamed into place. */
-static FILE *whole_open(const char *path, char *tmp, size_t size, bm_error *err) {
-  snprintf(tmp, size, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
-  return f;
-}
-
-static int whole_close(FILE *f, const char *tmp, const char *path, bm_error *err) {
-  int bad = ferror(f) | fclose(f);
-  if (bad) return remove(tmp), bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
-  if (rename(tmp, path))
-    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
-  return 0;
-}
-
 static void timeseries_row(FILE *f, const bm_stats_row *r, int in_window, double w) {
   double imp = 0.0, imp_n = 0.0, diss = 0.0;
   for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
@@ -251,8 +231,8 @@ static void timeseries_row(FILE *f, const bm_stats_row *r, int in_window, double
 }
 
 int bm_output_write_timeseries(const bm_sim *s, const char *path, bm_error *err) {
-  char tmp[4200];
-  FILE *f = whole_open(path, tmp, sizeof tmp, err);
+  bm_whole_file wf;
+  FILE *f = bm_whole_open(&wf, path, "w", err);
   if (!f) return -1;
   fputs("t_end_s,duration_s,in_window,kinetic_J", f);
   for (int k = 0; k < BM_N_EVENT_KINDS; ++k) fprintf(f, ",events_%s", bm_event_kind_name((bm_event_kind)k));
@@ -267,13 +247,13 @@ int bm_output_write_timeseries(const bm_sim *s, const char *path, bm_error *err)
   bm_stats_row partial;
   if (bm_sim_stats_partial_row(s, &partial))
     timeseries_row(f, &partial, partial.t_end_s - partial.duration_s >= t0 - 1e-3 * partial.duration_s, w);
-  return whole_close(f, tmp, path, err);
+  return bm_whole_close(&wf, 0, err);
 }
 
 int bm_output_write_spectra(const bm_sim *s, const char *path, bm_error *err) {
   static const char *quantity[BM_N_SPECTRA] = {"impact", "impact_normal", "stress", "dissipated"};
-  char tmp[4200];
-  FILE *f = whole_open(path, tmp, sizeof tmp, err);
+  bm_whole_file wf;
+  FILE *f = bm_whole_open(&wf, path, "w", err);
   if (!f) return -1;
   const int64_t *c = bm_sim_spectra(s);
   /* only the kinds that had events, so the columns are the mill's parts */
@@ -299,5 +279,5 @@ int bm_output_write_spectra(const bm_sim *s, const char *path, bm_error *err) {
         if (used[k]) fprintf(f, ",%lld", (long long)c[(k * BM_N_SPECTRA + q) * BM_SPECTRUM_BINS + b]);
     fputc('\n', f);
   }
-  return whole_close(f, tmp, path, err);
+  return bm_whole_close(&wf, 0, err);
 }

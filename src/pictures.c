@@ -164,49 +164,53 @@ static int plot(const char *path, const bm_plot_def *d, const bm_series *s, int 
   return rc ? -1 : 0;
 }
 
-static int plot_profiles(const char *dir, bm_error *err) {
+/* dir/name as a table: its rows, or 0 (nothing kept) when it is missing or empty. */
+static int table_read_in(const char *dir, const char *name, table *t) {
   char path[4200];
-  table tb, tf;
-  snprintf(path, sizeof path, "%s/probe_bottom.csv", dir);
-  int ok_b = table_read(path, &tb) > 0;
-  snprintf(path, sizeof path, "%s/probe_front.csv", dir);
-  int ok_f = table_read(path, &tf) > 0;
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  if (table_read(path, t) > 0) return t->rows;
+  free(t->v);
+  t->v = NULL;
+  return 0;
+}
+
+/* One probe profile: its CSV, picture and labels. */
+typedef struct profile_plot {
+  const char *csv, *png, *series, *title, *x_label, *y_label;
+} profile_plot;
+
+static const profile_plot profile_plots[2] = {
+    {"probe_bottom.csv", "profile_bottom.png", "beads at the wall",
+     "bottom view: bead speed along the chamber bottom (seed Fig. 4)", "distance from the front lid, mm",
+     "mean speed along the wall, m/s"},
+    {"probe_front.csv", "profile_front.png", "beads at the lid",
+     "front view: bead speed along the lid's radius (seed Fig. 4)", "radius, mm",
+     "mean speed in the lid's plane, m/s"}};
+
+static int plot_profiles(const char *dir, bm_error *err) {
   int rc = 0;
-  if (ok_b) {
-    double *x = table_column(&tb, table_col(&tb, "position_m")), *y = table_column(&tb, table_col(&tb, "view_speed_m_s"));
-    for (int r = 0; r < tb.rows; ++r) x[r] *= 1e3;
-    bm_series s = {.name = "beads at the wall", .n = tb.rows, .x = x, .y = y};
-    bm_plot_def d = {.title = "bottom view: bead speed along the chamber bottom (seed Fig. 4)",
-                     .x_label = "distance from the front lid, mm", .y_label = "mean speed along the wall, m/s"};
-    snprintf(path, sizeof path, "%s/profile_bottom.png", dir);
+  for (int k = 0; k < 2 && !rc; ++k) {
+    const profile_plot *pp = &profile_plots[k];
+    table t;
+    if (!table_read_in(dir, pp->csv, &t)) continue;
+    double *x = table_column(&t, table_col(&t, "position_m")), *y = table_column(&t, table_col(&t, "view_speed_m_s"));
+    for (int r = 0; r < t.rows; ++r) x[r] *= 1e3;
+    bm_series s = {.name = pp->series, .n = t.rows, .x = x, .y = y};
+    bm_plot_def d = {.title = pp->title, .x_label = pp->x_label, .y_label = pp->y_label};
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, pp->png);
     rc = plot(path, &d, &s, 1, err);
     free(x);
     free(y);
+    free(t.v);
   }
-  if (ok_f && !rc) {
-    double *x = table_column(&tf, table_col(&tf, "position_m")), *y = table_column(&tf, table_col(&tf, "view_speed_m_s"));
-    for (int r = 0; r < tf.rows; ++r) x[r] *= 1e3;
-    bm_series s = {.name = "beads at the lid", .n = tf.rows, .x = x, .y = y};
-    bm_plot_def d = {.title = "front view: bead speed along the lid's radius (seed Fig. 4)",
-                     .x_label = "radius, mm", .y_label = "mean speed in the lid's plane, m/s"};
-    snprintf(path, sizeof path, "%s/profile_front.png", dir);
-    rc = plot(path, &d, &s, 1, err);
-    free(x);
-    free(y);
-  }
-  free(tb.v);
-  free(tf.v);
   return rc;
 }
 
 static int plot_timeseries(const char *dir, bm_error *err) {
   char path[4200];
   table t;
-  snprintf(path, sizeof path, "%s/timeseries.csv", dir);
-  if (table_read(path, &t) <= 0) {
-    free(t.v);
-    return 0;
-  }
+  if (!table_read_in(dir, "timeseries.csv", &t)) return 0;
   double *x = table_column(&t, table_col(&t, "t_end_s")), *ew = table_column(&t, table_col(&t, "E_w_J_per_kg_s")),
          *pw = table_column(&t, table_col(&t, "power_W"));
   int rc = 0;
@@ -229,11 +233,7 @@ static int plot_timeseries(const char *dir, bm_error *err) {
 static int plot_spectra(const char *dir, bm_error *err) {
   char path[4200];
   table t;
-  snprintf(path, sizeof path, "%s/spectra.csv", dir);
-  if (table_read(path, &t) <= 0) {
-    free(t.v);
-    return 0;
-  }
+  if (!table_read_in(dir, "spectra.csv", &t)) return 0;
   /* impact energy spectra, one curve per kind, against the bin's centre */
   bm_series s[16];
   double *col[16], *x = malloc(sizeof(double) * (size_t)t.rows);

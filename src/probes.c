@@ -12,6 +12,7 @@
 #include "beadmill/geometry.h"
 #include "beadmill/vtk.h"
 #include "error.h"
+#include "wholefile.h"
 #include "vec.h"
 
 /* Sums of one bin. */
@@ -253,20 +254,11 @@ static int max_bins(const bm_probes *p) {
   return m;
 }
 
-static FILE *open_tmp(const char *dir, const char *name, char *path, char *tmp, bm_error *err) {
-  snprintf(path, 4200, "%s/%s", dir, name);
-  snprintf(tmp, 4300, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
-  return f;
-}
-
-static int close_tmp(FILE *f, const char *path, const char *tmp, bm_error *err) {
-  int bad = ferror(f) | fclose(f);
-  if (bad) return remove(tmp), bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
-  if (rename(tmp, path))
-    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
-  return 0;
+/* dir/name, opened as a whole file. */
+static FILE *open_in(const char *dir, const char *name, bm_whole_file *wf, bm_error *err) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  return bm_whole_open(wf, path, "w", err);
 }
 
 static void bin_row(FILE *f, const char *name, const bm_probe_bin *b) {
@@ -292,45 +284,46 @@ int bm_probes_write(const bm_probes *p, const char *dir, bm_error *err) {
 }
 
 static int write_profiles(const bm_probes *p, const char *dir, bm_probe_bin *b, int mb, bm_error *err) {
-  char path[4200], tmp[4300];
+  bm_whole_file wf;
   FILE *f;
   if (p->mill) {
     const char *names[2] = {"probe_bottom.csv", "probe_front.csv"};
     for (int w = 0; w < 2; ++w) {
-      if (!(f = open_tmp(dir, names[w], path, tmp, err))) return -1;
+      if (!(f = open_in(dir, names[w], &wf, err))) return -1;
       fprintf(f, "# %s: beads adjacent to the %s, %d samples; position: %s\n", names[w],
               w ? "front lid along its radial line" : "chamber wall along its bottom line", p->samples,
               w ? "radius from the axis" : "axial distance from the front lid");
       fputs(bin_header, f);
       const int nb = bm_probes_profile(p, w, b, mb);
       for (int k = 0; k < nb; ++k) bin_row(f, "", &b[k]);
-      if (close_tmp(f, path, tmp, err)) return -1;
+      if (bm_whole_close(&wf, 0, err)) return -1;
     }
   }
   if (p->def.n_lines) {
-    if (!(f = open_tmp(dir, "probe_lines.csv", path, tmp, err))) return -1;
+    if (!(f = open_in(dir, "probe_lines.csv", &wf, err))) return -1;
     fprintf(f, "line,%s", bin_header);
     for (int l = 0; l < p->def.n_lines; ++l) {
       const int nb = bm_probes_profile(p, 2 + l, b, mb);
       for (int k = 0; k < nb; ++k) bin_row(f, p->def.lines[l].name, &b[k]);
     }
-    if (close_tmp(f, path, tmp, err)) return -1;
+    if (bm_whole_close(&wf, 0, err)) return -1;
   }
   if (p->def.n_boxes) {
-    if (!(f = open_tmp(dir, "probe_boxes.csv", path, tmp, err))) return -1;
+    if (!(f = open_in(dir, "probe_boxes.csv", &wf, err))) return -1;
     fprintf(f, "box,%s", bin_header);
     for (int k = 0; k < p->def.n_boxes; ++k) {
       bm_probe_bin m = mean_of(&p->box[k], 0.0);
       bin_row(f, p->def.boxes[k].name, &m);
     }
-    if (close_tmp(f, path, tmp, err)) return -1;
+    if (bm_whole_close(&wf, 0, err)) return -1;
   }
   return 0;
 }
 
 /* The field: CSV and a structured grid for ParaView. */
 static int write_field(const bm_probes *p, const char *dir, bm_error *err) {
-  char path[4200], tmp[4300];
+  char path[4200];
+  bm_whole_file wf;
   FILE *f;
   const int nr = p->nf[0], nt = p->nf[1], nz = p->nf[2];
   const size_t nb = (size_t)nr * nt * nz;
@@ -342,7 +335,7 @@ static int write_field(const bm_probes *p, const char *dir, bm_error *err) {
     bm_error_set(err, BM_ERR_MEMORY, "out of memory (probes)");
     goto done;
   }
-  if (!(f = open_tmp(dir, "field.csv", path, tmp, err))) goto done;
+  if (!(f = open_in(dir, "field.csv", &wf, err))) goto done;
   fprintf(f, "# field.csv: cylindrical bins over %d samples (%.6g s); theta from e1 towards e2\n",
           p->samples, p->time);
   fputs("r_m,theta_rad,t_m,solid_fraction,bead_samples,speed_m_s,v_axial_m_s,v_radial_m_s,"
@@ -364,7 +357,7 @@ static int write_field(const bm_probes *p, const char *dir, bm_error *err) {
                 -BM_PI + (it + 0.5) * dth, (iz + 0.5) * dz, frac[b], m.bead_samples, m.speed_m_s,
                 m.v_axial_m_s, m.v_radial_m_s, m.v_theta_m_s, rate[b], power[b]);
       }
-  if (close_tmp(f, path, tmp, err)) goto done;
+  if (bm_whole_close(&wf, 0, err)) goto done;
   size_t q = 0;
   for (int iz = 0; iz <= nz; ++iz)
     for (int it = 0; it <= nt; ++it)
@@ -417,20 +410,14 @@ int bm_probes_save(const bm_probes *p, const char *path, bm_error *err) {
   size_t bytes[2 + BM_MAX_PROBE_LINES + 8], total = 0;
   const int n = sums_layout(p, ptr, bytes);
   for (int k = 0; k < n; ++k) total += bytes[k];
-  char tmp[4300];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "wb");
-  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+  bm_whole_file wf;
+  FILE *f = bm_whole_open(&wf, path, "wb", err);
+  if (!f) return -1;
   const uint64_t head[2] = {(uint64_t)total, (uint64_t)p->samples};
   int bad = fwrite(probes_magic, sizeof probes_magic, 1, f) != 1 || fwrite(head, sizeof head, 1, f) != 1 ||
             fwrite(&p->time, sizeof p->time, 1, f) != 1;
   for (int k = 0; k < n && !bad; ++k) bad = bytes[k] && fwrite(ptr[k], bytes[k], 1, f) != 1;
-  if (bad) {
-    fclose(f);
-    remove(tmp);
-    return bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
-  }
-  return close_tmp(f, path, tmp, err);
+  return bm_whole_close(&wf, bad, err);
 }
 
 int bm_probes_load(bm_probes *p, const char *path, bm_error *err) {

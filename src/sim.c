@@ -642,16 +642,7 @@ const bm_stats_row *bm_sim_stats_rows(const bm_sim *s, int *count) {
   return s->events.rows;
 }
 int bm_sim_stats_partial_row(const bm_sim *s, bm_stats_row *row) {
-  const bm_stats *st = &s->events.stats;
-  if (st->row_steps == 0) return 0;
-  *row = st->row;
-  const double d = row->duration_s;
-  row->t_end_s = s->time;
-  row->kinetic_j = kinetic_energy(s);
-  row->torque_nm /= d;
-  row->power_w /= d;
-  row->drag_power_w = (bm_sim_drag_work(s) - st->drag_work_start) / d;
-  return 1;
+  return bm_events_partial_row(&s->events, s->time, kinetic_energy(s), bm_sim_drag_work(s), row);
 }
 void bm_sim_bead_impacts(const bm_sim *s, const double **events, const double **energy) {
   *events = s->events.bead_events;

@@ -1,0 +1,25 @@
+/* Internal: files that appear whole or not at all. Written to PATH.tmp and
+ * renamed to PATH when complete, so a reader never sees half a file and an
+ * old result is replaced only by a whole new one. */
+#ifndef BM_WHOLEFILE_H
+#define BM_WHOLEFILE_H
+
+#include <stdio.h>
+
+#include "beadmill/beadmill.h"
+
+typedef struct bm_whole_file {
+  FILE *f;
+  char path[4200];
+  char tmp[4300];
+} bm_whole_file;
+
+/* Open PATH.tmp with fopen mode ("w", "wb"); the stream, or NULL with err
+ * naming the file. */
+FILE *bm_whole_open(bm_whole_file *w, const char *path, const char *mode, bm_error *err);
+
+/* Close and rename into place; on any failure (failed: the caller's own
+ * write failed) the temporary file is removed. 0 or -1 with err. */
+int bm_whole_close(bm_whole_file *w, int failed, bm_error *err);
+
+#endif
