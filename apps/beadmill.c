@@ -17,6 +17,7 @@
 #include "beadmill/beadmill.h"
 #include "beadmill/case.h"
 #include "beadmill/geometry.h"
+#include "cli.h"
 #include "beadmill/output.h"
 
 static const char usage[] =
@@ -46,7 +47,10 @@ static const char usage[] =
     "      simulated time S (default: full speed), as CSV (default flow.csv).\n"
     "  beadmill plot DIR\n"
     "      Remake the pictures of a finished run in DIR (front and bottom views coloured\n"
-    "      by speed, probe profiles, E_w and power, spectra) from its files.\n"
+    "      by speed, probe profiles, E_w and power, spectra) from its files.\n";
+
+/* After the kinetics commands (apps/kinetics.c). */
+static const char usage_end[] =
     "  beadmill help case     Every case-file key with unit, default, range and meaning.\n"
     "  beadmill --version     Version and git hash.\n"
     "\n"
@@ -72,6 +76,9 @@ static const char usage[] =
     "  beadmill run examples/box.yaml --out runs/box2 --set run.duration_s=0.2 --threads 2\n"
     "  beadmill run examples/box.yaml --out runs/box3 --restart runs/box --set run.duration_s=0.6\n"
     "  beadmill help case | less\n"
+    "  beadmill fit examples/kinetics/sizes_synthetic.csv\n"
+    "  beadmill correlate kinetics/fit/fits.json runs/n600 runs/n1200 runs/n2400\n"
+    "  beadmill predict kinetics/model/model.json runs/n1800 --times 0:60:61\n"
     "\n"
     "Exit status: 0 finished, 1 the run stopped early (see summary.json status),\n"
     "2 bad input (nothing written), 130 interrupted (Ctrl-C; results so far are kept).\n";
@@ -87,11 +94,6 @@ static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int fail(const bm_error *err) {
-  fprintf(stderr, "beadmill: error: %s\n", err->message);
-  return 2;
 }
 
 /* Set-up errors found by the simulation name a key, not a file: add the file. */
@@ -155,38 +157,13 @@ static int parse_options(int argc, char **argv, options *o) {
   return 0;
 }
 
-/* mkdir -p; 0 or -1 with errno */
-static int make_dirs(const char *path) {
-  char buf[4096];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *p = buf + 1; *p; ++p)
-    if (*p == '/') {
-      *p = '\0';
-      if (mkdir(buf, 0777) && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  if (mkdir(buf, 0777) && errno != EEXIST) return -1;
-  return 0;
-}
-
-static int dir_has_files(const char *path) {
-  DIR *d = opendir(path);
-  if (!d) return 0;
-  struct dirent *e;
-  int any = 0;
-  while ((e = readdir(d)))
-    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) { any = 1; break; }
-  closedir(d);
-  return any;
-}
-
 /* Options, then the case they name with their overrides; NULL after printing
  * why (the command then exits with 2). */
 static bm_case *load_case(int argc, char **argv, options *o) {
   if (parse_options(argc, argv, o)) return NULL;
   bm_error err;
   bm_case *c = bm_case_load(o->case_path, o->overrides, o->n_overrides, &err);
-  if (!c) fail(&err);
+  if (!c) bm_cli_fail(&err);
   return c;
 }
 
@@ -347,7 +324,7 @@ static bm_sim *create_settled(const options *o, const bm_sim_def *def, char *bed
             "fastest %.2g m/s), %.0f s wall\n", rep.settle_time_s, (long long)rep.steps, rep.dt_s,
             rep.mean_speed_m_s, rep.max_speed_m_s, bed->settle_wall_s);
   bm_error werr;
-  if (make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr)) {
+  if (bm_cli_make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr)) {
     fprintf(stderr, "beadmill: warning: could not save the settled bed in %s\n", dir);
     return sim;
   }
@@ -462,7 +439,7 @@ static int cmd_run(int argc, char **argv) {
     o.out_dir = out_default;
   }
   /* everything that can fail on input fails before anything is written */
-  if (dir_has_files(o.out_dir) && !o.force) {
+  if (bm_cli_dir_has_files(o.out_dir) && !o.force) {
     fprintf(stderr, "beadmill: error: %s already holds files; use --force to reuse it or --out "
             "to choose another folder (nothing was written)\n", o.out_dir);
     bm_case_free(c);
@@ -500,21 +477,21 @@ static int cmd_run(int argc, char **argv) {
   vtk_frames frames = {0};
   const bm_output_def *out = bm_case_output(c);
   const bm_sim_def *def = bm_case_sim_def(c);
-  if (make_dirs(o.out_dir)) {
+  if (bm_cli_make_dirs(o.out_dir)) {
     fprintf(stderr, "beadmill: error: cannot create %s: %s\n", o.out_dir, strerror(errno));
     rc = 2;
     goto done;
   }
   snprintf(path, sizeof path, "%s/config.yaml", o.out_dir);
-  if (bm_case_write_effective(c, path, &err)) { rc = fail(&err); goto done; }
+  if (bm_case_write_effective(c, path, &err)) { rc = bm_cli_fail(&err); goto done; }
   if (out->trajectory) {
     snprintf(path, sizeof path, "%s/trajectory.csv", o.out_dir);
-    if (bm_stream_open(&traj, path, &err)) { rc = fail(&err); goto done; }
+    if (bm_stream_open(&traj, path, &err)) { rc = bm_cli_fail(&err); goto done; }
     bm_output_trajectory_header(traj.f);
   }
   if (out->contacts) {
     snprintf(path, sizeof path, "%s/contacts.csv", o.out_dir);
-    if (bm_stream_open(&cont, path, &err)) { rc = fail(&err); goto done; }
+    if (bm_stream_open(&cont, path, &err)) { rc = bm_cli_fail(&err); goto done; }
     bm_output_contacts_header(cont.f);
   }
   if (!o.quiet) print_setup(sim);
@@ -533,7 +510,7 @@ static int cmd_run(int argc, char **argv) {
   }
   if (out->vtk) {
     snprintf(path, sizeof path, "%s/vtk", o.out_dir);
-    if (make_dirs(path) || vtk_chamber(sim, o.out_dir, &err)) { rc = fail(&err); goto done; }
+    if (bm_cli_make_dirs(path) || vtk_chamber(sim, o.out_dir, &err)) { rc = bm_cli_fail(&err); goto done; }
   }
 
   const double dt = bm_sim_dt(sim);
@@ -560,7 +537,7 @@ static int cmd_run(int argc, char **argv) {
   const double t0 = now_s();
   progress_state ps = {t0, t0, step0, step0};
   if (traj.f) bm_output_trajectory_frame(traj.f, sim);
-  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = fail(&err); goto done; }
+  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = bm_cli_fail(&err); goto done; }
   while (bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
     int64_t s = bm_sim_steps(sim);
     int64_t next = total;
@@ -592,9 +569,9 @@ static int cmd_run(int argc, char **argv) {
   signal(SIGTERM, SIG_DFL);
   g_sim = NULL;
   if (!o.quiet) progress(sim, def->duration_s, &ps, 1);
-  if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = fail(&err); goto done; }
+  if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = bm_cli_fail(&err); goto done; }
   if (bm_sim_write_checkpoint(sim, ckpt_path, &err) || (probes && bm_probes_save(probes, probes_path, &err))) {
-    rc = fail(&err);
+    rc = bm_cli_fail(&err);
     goto done;
   }
   bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall,
@@ -602,15 +579,15 @@ static int cmd_run(int argc, char **argv) {
                       .bed_path = bed.used ? bed_path : NULL, .bed_reused = bed.reused,
                       .settle_s = bed.settle_s, .settle_wall_s = bed.settle_wall_s};
   snprintf(path, sizeof path, "%s/timeseries.csv", o.out_dir);
-  if (bm_output_write_timeseries(sim, path, &err)) { rc = fail(&err); goto done; }
+  if (bm_output_write_timeseries(sim, path, &err)) { rc = bm_cli_fail(&err); goto done; }
   snprintf(path, sizeof path, "%s/spectra.csv", o.out_dir);
-  if (bm_output_write_spectra(sim, path, &err)) { rc = fail(&err); goto done; }
+  if (bm_output_write_spectra(sim, path, &err)) { rc = bm_cli_fail(&err); goto done; }
   snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
-  if (bm_output_write_summary(sim, &info, path, &err)) { rc = fail(&err); goto done; }
-  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = fail(&err); goto done; }
-  if (probes && bm_probes_write(probes, o.out_dir, &err)) { rc = fail(&err); goto done; }
+  if (bm_output_write_summary(sim, &info, path, &err)) { rc = bm_cli_fail(&err); goto done; }
+  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = bm_cli_fail(&err); goto done; }
+  if (probes && bm_probes_write(probes, o.out_dir, &err)) { rc = bm_cli_fail(&err); goto done; }
   if (out->pictures && (bm_pictures_views(sim, o.out_dir, &err) || bm_pictures_plots(o.out_dir, &err))) {
-    rc = fail(&err);
+    rc = bm_cli_fail(&err);
     goto done;
   }
   bm_status st = bm_sim_status(sim);
@@ -768,10 +745,10 @@ static int cmd_plot(int argc, char **argv) {
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint.bin", dir);
   bm_error err;
   bm_case *c = bm_case_load(cfg, NULL, 0, &err);
-  if (!c) return fail(&err);
+  if (!c) return bm_cli_fail(&err);
   int rc = 0;
   bm_sim *sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), ckpt, &err);
-  if (!sim || bm_pictures_views(sim, dir, &err) || bm_pictures_plots(dir, &err)) rc = fail(&err);
+  if (!sim || bm_pictures_views(sim, dir, &err) || bm_pictures_plots(dir, &err)) rc = bm_cli_fail(&err);
   else fprintf(stderr, "beadmill: pictures remade in %s/\n", dir);
   bm_sim_free(sim);
   bm_case_free(c);
@@ -805,7 +782,7 @@ static int cmd_geometry(int argc, char **argv) {
     return fail_setup(o.case_path, &err);
   }
   const char *dir = o.out_dir ? o.out_dir : "geometry";
-  if (make_dirs(dir)) {
+  if (bm_cli_make_dirs(dir)) {
     fprintf(stderr, "beadmill: error: cannot create %s: %s\n", dir, strerror(errno));
     bm_case_free(c);
     return 2;
@@ -818,11 +795,11 @@ static int cmd_geometry(int argc, char **argv) {
   for (int p = 0; p < 3 && !rc; ++p) {
     bm_surface surf;
     char path[4200];
-    if (bm_mill_surface(m, angle, (int)segments, parts[p].which, &surf, &err)) { rc = fail(&err); break; }
+    if (bm_mill_surface(m, angle, (int)segments, parts[p].which, &surf, &err)) { rc = bm_cli_fail(&err); break; }
     snprintf(path, sizeof path, "%s/%s.stl", dir, parts[p].name);
-    if (p < 2 && bm_surface_write_stl(&surf, path, parts[p].name, &err)) rc = fail(&err);
+    if (p < 2 && bm_surface_write_stl(&surf, path, parts[p].name, &err)) rc = bm_cli_fail(&err);
     snprintf(path, sizeof path, "%s/%s.vtp", dir, parts[p].name);
-    if (!rc && bm_surface_write_vtp(&surf, path, &err)) rc = fail(&err);
+    if (!rc && bm_surface_write_vtp(&surf, path, &err)) rc = bm_cli_fail(&err);
     if (!rc)
       fprintf(stderr, "beadmill: %s: %d triangles\n", parts[p].name, surf.n_triangles);
     bm_surface_free(&surf);
@@ -842,6 +819,8 @@ int main(int argc, char **argv) {
       return 0;
     }
     printf(usage, bm_version());
+    fputs(bm_kinetics_usage, stdout);
+    fputs(usage_end, stdout);
     return argc < 2 ? 2 : 0;
   }
   if (!strcmp(argv[1], "--version")) {
@@ -853,6 +832,9 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "geometry")) return cmd_geometry(argc - 2, argv + 2);
   if (!strcmp(argv[1], "flow")) return cmd_flow(argc - 2, argv + 2);
   if (!strcmp(argv[1], "plot")) return cmd_plot(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "fit")) return bm_cmd_fit(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "correlate")) return bm_cmd_correlate(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "predict")) return bm_cmd_predict(argc - 2, argv + 2);
   fprintf(stderr, "beadmill: error: unknown command '%s' (see beadmill --help)\n", argv[1]);
   return 2;
 }

@@ -12,7 +12,7 @@ static const struct {
 } error_names[] = {
     {BM_OK, "ok"},           {BM_ERR_CASE, "case"},         {BM_ERR_IO, "io"},
     {BM_ERR_MEMORY, "memory"}, {BM_ERR_TIMESTEP, "timestep"}, {BM_ERR_SETUP, "setup"},
-    {BM_ERR_ARGUMENT, "argument"},
+    {BM_ERR_ARGUMENT, "argument"}, {BM_ERR_DATA, "data"},
 };
 
 const char *bm_error_name(bm_error_code code) {

@@ -8,6 +8,7 @@
 
 #include "beadmill/geometry.h"
 #include "error.h"
+#include "json.h"
 #include "wholefile.h"
 
 int bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
@@ -32,27 +33,12 @@ int bm_stream_close(bm_stream *s, bm_error *err) {
   return 0;
 }
 
-/* JSON string with the few escapes a path or message can need. */
-static void json_string(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; *s; ++s) {
-    if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
-    else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
-    else fputc(*s, f);
-  }
-  fputc('"', f);
-}
-
-/* JSON has no inf or nan */
-static void json_number(FILE *f, double x) {
-  if (isfinite(x)) fprintf(f, "%.10g", x);
-  else fputs("null", f);
-}
+static void json_number(FILE *f, double x) { bm_json_number(f, x, 10); }
 
 /* One "key": value line of the summary (two-space indent, comma before). */
 static void key_str(FILE *f, const char *key, const char *v) {
   fprintf(f, ",\n  \"%s\": ", key);
-  json_string(f, v);
+  bm_json_string(f, v);
 }
 static void key_num(FILE *f, const char *key, double v) {
   fprintf(f, ",\n  \"%s\": ", key);
@@ -74,7 +60,7 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   int64_t bb, bw;
   bm_sim_contact_counts(s, &bb, &bw);
   fprintf(f, "{\n  \"status\": ");
-  json_string(f, bm_status_name(st));
+  bm_json_string(f, bm_status_name(st));
   key_str(f, "status_detail", bm_sim_status_detail(s));
   key_str(f, "beadmill_version", bm_version());
   key_str(f, "git_hash", bm_git_hash());

@@ -309,11 +309,28 @@ static double err_x(const bm_series *s, int k, const bm_plot_def *def) {
   return def->log_x ? sqrt(s->x[k] * s->x[k + 1]) : 0.5 * (s->x[k] + s->x[k + 1]);
 }
 
+static const double *series_color(const bm_series *s, int i) {
+  return series_rgb[(s->color >= 1 ? s->color - 1 : i) % 8];
+}
+
+static void draw_markers(cairo_t *cr, const bm_plot_def *def, const bm_series *s, const axis *ax,
+                         const axis *ay, double sc) {
+  for (int k = 0; k < s->n; ++k) {
+    if (!point_ok(s->x[k], s->y[k], def->log_x, def->log_y)) continue;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, ax_px(ax, s->x[k]), ax_px(ay, s->y[k]), 4.0 * sc, 0, 2 * PLOT_PI);
+  }
+  cairo_stroke(cr);
+}
+
 static void draw_series(cairo_t *cr, const bm_plot_def *def, const bm_series *s, const axis *ax,
                         const axis *ay, double sc) {
+  double dash[2] = {7.0 * sc, 4.0 * sc};
+  cairo_set_dash(cr, dash, s->style == BM_PLOT_DASHED ? 2 : 0, 0);
+  if (s->style == BM_PLOT_MARKERS) draw_markers(cr, def, s, ax, ay, sc);
   int run = 0; /* points in the current unbroken piece */
   double last_px = 0, last_py = 0;
-  for (int k = 0; k <= s->n; ++k) {
+  for (int k = 0; k <= s->n && s->style != BM_PLOT_MARKERS; ++k) {
     int ok = k < s->n && point_ok(s->x[k], s->y[k], def->log_x, def->log_y);
     if (!ok) {
       if (run == 1) { /* a point alone: a dot, or it would not show */
@@ -336,6 +353,7 @@ static void draw_series(cairo_t *cr, const bm_plot_def *def, const bm_series *s,
     last_py = py;
   }
   cairo_stroke(cr);
+  cairo_set_dash(cr, NULL, 0, 0);
   if (!s->y_err) return;
   double cap = 3.0 * sc;
   for (int k = 0; k < s->n; ++k) {
@@ -436,7 +454,7 @@ int bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *ser
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   for (int i = 0; i < n_series; ++i) {
-    const double *c = series_rgb[i % 8];
+    const double *c = series_color(&series[i], i);
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
     cairo_set_line_width(cr, 1.8 * sc);
     draw_series(cr, def, &series[i], &ax, &ay, sc);
@@ -494,12 +512,19 @@ int bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *ser
     for (int i = 0; i < n_series; ++i) {
       if (!series[i].name || !*series[i].name) continue;
       double y = by + pad + (r++ + 0.5) * row - 2 * sc;
-      const double *c = series_rgb[i % 8];
+      const double *c = series_color(&series[i], i);
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
       cairo_set_line_width(cr, 2.2 * sc);
-      cairo_move_to(cr, bx + pad, y);
-      cairo_line_to(cr, bx + pad + line, y);
+      if (series[i].style == BM_PLOT_MARKERS) {
+        cairo_arc(cr, bx + pad + 0.5 * line, y, 4.0 * sc, 0, 2 * PLOT_PI);
+      } else {
+        double dash[2] = {7.0 * sc, 4.0 * sc};
+        cairo_set_dash(cr, dash, series[i].style == BM_PLOT_DASHED ? 2 : 0, 0);
+        cairo_move_to(cr, bx + pad, y);
+        cairo_line_to(cr, bx + pad + line, y);
+      }
       cairo_stroke(cr);
+      cairo_set_dash(cr, NULL, 0, 0);
       cairo_set_source_rgb(cr, 0, 0, 0);
       text_at(cr, series[i].name, bx + pad + line + 8 * sc, y, 0, 0.5, 0);
     }

@@ -159,7 +159,7 @@ static void test_lines(void) {
   y1[20] = NAN; /* a gap */
   y2[N - 1] = 0; /* skipped on a log axis */
   e2[5] = 2 * y2[5]; /* a bar reaching below 0 */
-  bm_series s[2] = {{"impact", N, x, y1, NULL}, {"stress", N, x, y2, e2}};
+  bm_series s[2] = {{"impact", N, x, y1, NULL, BM_PLOT_LINE, 0}, {"stress", N, x, y2, e2, BM_PLOT_LINE, 0}};
   bm_plot_def def = {"collision energy spectra", "energy, J", "collisions per bin", 1, 1, 0, 0, 0};
   bm_error err = {0};
   const char *path = in_dir("spectra.png");
@@ -185,7 +185,7 @@ static void test_lines(void) {
     count[k] = k < B ? floor(500 * exp(-(mid - 0.8) * (mid - 0.8) / 0.18)) : 0;
     cerr[k] = sqrt(count[k]);
   }
-  bm_series h = {"", B + 1, edge, count, cerr};
+  bm_series h = {"", B + 1, edge, count, cerr, BM_PLOT_LINE, 0};
   bm_plot_def hd = {"bead speeds", "speed, m/s", "beads", 0, 0, 1, 640, 480};
   path = in_dir("hist.png");
   rc = bm_plot_lines(path, &hd, &h, 1, &err);
@@ -201,7 +201,7 @@ static void test_lines(void) {
 
   /* Nothing to draw. */
   double nan_y[3] = {NAN, INFINITY, NAN}, neg_y[3] = {-1, 0, -2};
-  bm_series bad = {"nothing", 3, x, nan_y, NULL};
+  bm_series bad = {"nothing", 3, x, nan_y, NULL, BM_PLOT_LINE, 0};
   path = in_dir("nothing.png");
   rc = bm_plot_lines(path, &hd, &bad, 1, &err);
   printf("  no finite point: rc %d, want %d: %s\n", rc, BM_ERR_ARGUMENT, err.message);
@@ -333,7 +333,7 @@ static void test_beads(void) {
   CHECK(!exists(missing) && !exists(missing_tmp));
   bm_plot_def ld = {"t", "x", "y", 0, 0, 0, 0, 0};
   double lx[2] = {0, 1}, ly[2] = {1, 2};
-  bm_series ls = {"a", 2, lx, ly, NULL};
+  bm_series ls = {"a", 2, lx, ly, NULL, BM_PLOT_LINE, 0};
   rc = bm_plot_lines(missing, &ld, &ls, 1, &err);
   printf("  missing directory, line plot: rc %d, want %d: %s\n", rc, BM_ERR_IO, err.message);
   CHECK(rc == BM_ERR_IO);

@@ -26,7 +26,8 @@ typedef enum bm_error_code {
   BM_ERR_MEMORY,      /* allocation failed */
   BM_ERR_TIMESTEP,    /* the time step would make the run unstable */
   BM_ERR_SETUP,       /* impossible set-up: beads overlapping, fill does not fit */
-  BM_ERR_ARGUMENT     /* bad command-line argument or API argument */
+  BM_ERR_ARGUMENT,    /* bad command-line argument or API argument */
+  BM_ERR_DATA         /* bad data file: size data, fits, model, a run folder's files */
 } bm_error_code;
 
 #define BM_MESSAGE_MAX 1024

@@ -21,12 +21,22 @@ extern "C" {
 #define BM_PLOT_MIN_PX 64
 #define BM_PLOT_MAX_PX 16384
 
+/* How a series is drawn. */
+typedef enum bm_plot_style {
+  BM_PLOT_LINE = 0,    /* a solid line */
+  BM_PLOT_MARKERS = 1, /* an open circle at each point, no line (measured data) */
+  BM_PLOT_DASHED = 2   /* a dashed line (bands, references) */
+} bm_plot_style;
+
 /* One curve of an XY plot. */
 typedef struct bm_series {
   const char *name;      /* legend text; NULL or "" = no legend entry */
   int n;                 /* points */
   const double *x, *y;   /* n each; non-finite points are skipped (gaps) */
   const double *y_err;   /* optional: error bars (NULL = none) */
+  bm_plot_style style;   /* default: line */
+  int color;             /* 0: the series' place in the list picks the colour; k >= 1:
+                            colour k of the 8 (so data, fit and band can share one) */
 } bm_series;
 
 typedef struct bm_plot_def {

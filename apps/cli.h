@@ -1,0 +1,23 @@
+/* The command-line tool's shared pieces and its commands beyond run. */
+#ifndef BM_CLI_H
+#define BM_CLI_H
+
+#include "beadmill/beadmill.h"
+
+/* mkdir -p; 0 or -1 with errno. */
+int bm_cli_make_dirs(const char *path);
+/* 1 when the folder exists and holds anything. */
+int bm_cli_dir_has_files(const char *path);
+/* Print "beadmill: error: MESSAGE" and return 2 (the bad-input exit status). */
+int bm_cli_fail(const bm_error *err);
+/* An output folder for a command: refused (message, 0) when it holds files
+ * and force is 0; else created. 1 when it is ready. */
+int bm_cli_out_dir(const char *dir, int force);
+
+/* beadmill fit / correlate / predict (apps/kinetics.c); argv after the command. */
+int bm_cmd_fit(int argc, char **argv);
+int bm_cmd_correlate(int argc, char **argv);
+int bm_cmd_predict(int argc, char **argv);
+extern const char bm_kinetics_usage[];
+
+#endif

@@ -1,0 +1,248 @@
+/* beadmill grinding kinetics: the rate constant K_p of the seed's Eq. 8 fitted
+ * to measured particle sizes, its correlation with the simulated specific
+ * impact energy E_w (Fig. 9), and the size a new condition will reach (Fig. 10).
+ * MODEL.md section 6; docs/model.md "Grinding kinetics".
+ *
+ *   (D_t - D_l) / (D_0 - D_l) = exp(-K_p t^0.25)
+ *
+ * D_t the size (one quantile, e.g. D50) after grinding time t, D_0 at t = 0,
+ * D_l the finest size among all experiments (or given). Times are seconds
+ * inside the library, so K_p is in s^-0.25; sizes are micrometres.
+ *
+ * Size data (bm_size_data_read) are a CSV file:
+ *
+ *   # comments and blank lines anywhere
+ *   condition,speed_rpm,bead_diameter_mm,time_min,D10_um,D50_um,D90_um
+ *   2mm-1200,1200,2.0,0,39.55,56.8,83.79
+ *   2mm-1200,1200,2.0,5,30.1,41.2,60.3
+ *
+ * The header names the columns with their units, in any order:
+ * - condition: a free name (no commas); rows of one name are one condition;
+ * - speed_rpm: agitator speed, rpm;
+ * - bead_diameter_mm | _um | _m: bead diameter;
+ * - time_s | time_min | time_h: grinding time;
+ * - Dxx_um | _nm | _mm (xx = 1..99): size quantiles, at least one; D10, D50
+ *   and D90 are the seed's. Extra columns are an error (a typo must not pass
+ *   silently). Every condition needs a t = 0 row (its D_0) and at least two
+ *   later times. */
+#ifndef BEADMILL_KINETICS_H
+#define BEADMILL_KINETICS_H
+
+#include "beadmill/beadmill.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define BM_KIN_MAX_QUANTILES 9
+#define BM_KIN_NAME_MAX 64
+
+/* One measured row: grinding time and the sizes of every quantile. */
+typedef struct bm_size_point {
+  double t_s;                             /* grinding time, s */
+  double d_um[BM_KIN_MAX_QUANTILES];      /* size of quantile q, um */
+  int line;                               /* line in the file (1-based) */
+} bm_size_point;
+
+/* The rows of one condition, in file order. */
+typedef struct bm_size_condition {
+  char name[BM_KIN_NAME_MAX];
+  double speed_rpm;
+  double bead_diameter_m;
+  int n;                                  /* rows */
+  bm_size_point *points;
+  int i0;                                 /* index of the t = 0 row */
+} bm_size_condition;
+
+typedef struct bm_size_data {
+  char path[4096];                        /* as given, for messages */
+  int n_quantiles;
+  int quantile_pct[BM_KIN_MAX_QUANTILES]; /* 10, 50, 90, ... */
+  char quantile_name[BM_KIN_MAX_QUANTILES][8]; /* "D10", ... */
+  int quantile_column[BM_KIN_MAX_QUANTILES];   /* 1-based column, for messages */
+  char quantile_header[BM_KIN_MAX_QUANTILES][24]; /* the column's header, "D50_um" */
+  int condition_column;                   /* 1-based */
+  char time_unit[4];                      /* "s", "min" or "h", as in the file */
+  double time_scale_s;                    /* seconds per unit of the file */
+  int n_conditions;
+  bm_size_condition *conditions;
+} bm_size_data;
+
+/* Read size data from path (format above). BM_OK, or BM_ERR_IO / BM_ERR_DATA
+ * with err "PATH:LINE: column C (NAME): what is wrong" for a missing or
+ * unknown column or unit, a field that is not a number, a negative time or
+ * size, a condition whose speed or bead diameter changes between rows, a
+ * condition without a t = 0 row or with two, or with fewer than two times
+ * after 0. On failure d holds nothing to free. */
+int bm_size_data_read(const char *path, bm_size_data *d, bm_error *err);
+void bm_size_data_free(bm_size_data *d);
+
+/* The fit of Eq. 8 to one condition and quantile. */
+typedef struct bm_kp_fit {
+  double k;          /* K_p, s^-0.25 */
+  double k_stderr;   /* its standard error, s^-0.25 */
+  double r2;         /* 1 - RSS/SST of the normalised size over the points after t = 0 */
+  double rss;        /* sum of squared residuals of the normalised size */
+  int n;             /* points after t = 0 */
+} bm_kp_fit;
+
+/* Least squares of y_k = exp(-K t_k^0.25) over the n points (t_s >= 0, y the
+ * normalised size): the K that minimises sum (y_k - exp(-K t_k^0.25))^2,
+ * found by Gauss-Newton from the log-linear estimate. Points at t = 0 carry
+ * no information (the curve is 1 there) and are skipped. The standard error
+ * is sqrt(s^2 / sum J_k^2), s^2 = RSS / (n - 1), J_k = dy_k/dK: exact for
+ * independent normal errors of y in the linearised model, and assuming
+ * D_0 and D_l themselves are exact. BM_OK, or BM_ERR_ARGUMENT with fewer
+ * than two points after t = 0, a negative or non-finite t, or non-finite y. */
+int bm_kp_fit_normalised(int n, const double *t_s, const double *y, bm_kp_fit *fit,
+                         bm_error *err);
+
+/* The normalised size of Eq. 8, exp(-k t^0.25), and the size itself,
+ * D_l + (D_0 - D_l) exp(-k t^0.25), um. */
+double bm_kp_normalised(double k, double t_s);
+double bm_kp_size(double d0_um, double dl_um, double k, double t_s);
+
+/* The fits of one condition. */
+typedef struct bm_kp_condition {
+  char name[BM_KIN_NAME_MAX];
+  double speed_rpm;
+  double bead_diameter_m;
+  double d0_um[BM_KIN_MAX_QUANTILES];     /* D_0 per quantile (its t = 0 row) */
+  bm_kp_fit fit[BM_KIN_MAX_QUANTILES];
+} bm_kp_condition;
+
+/* K_p for every condition and quantile of a data set: what fits.json holds. */
+typedef struct bm_kp_table {
+  char data_path[4096];                   /* the size data it came from */
+  int n_quantiles;
+  int quantile_pct[BM_KIN_MAX_QUANTILES];
+  char quantile_name[BM_KIN_MAX_QUANTILES][8];
+  char time_unit[4];                      /* the data's time unit, for plots and tables */
+  double time_scale_s;
+  double dl_um[BM_KIN_MAX_QUANTILES];     /* D_l used per quantile */
+  int dl_given[BM_KIN_MAX_QUANTILES];     /* 1: given; 0: the finest in the data */
+  int n_conditions;
+  bm_kp_condition *conditions;
+} bm_kp_table;
+
+/* Fit every condition and quantile of d. dl_um (n_quantiles values, or NULL)
+ * gives D_l per quantile; a NaN takes the finest size of that quantile among
+ * all rows (the rows at it have normalised size 0, which the least squares
+ * takes as it is). BM_OK, or BM_ERR_DATA naming the file, line and column of
+ * a size at or below a given D_l, or of a D_0 not above D_l; BM_ERR_MEMORY. */
+int bm_kp_fit_data(const bm_size_data *d, const double *dl_um, bm_kp_table *t, bm_error *err);
+void bm_kp_table_free(bm_kp_table *t);
+
+/* A relation y(x) between K_p and E_w across conditions (Fig. 9). */
+typedef enum bm_relation_kind {
+  BM_RELATION_LINEAR = 0, /* y = a + b x */
+  BM_RELATION_POWER = 1   /* y = a x^b, fitted as ln y = ln a + b ln x */
+} bm_relation_kind;
+
+typedef struct bm_relation {
+  bm_relation_kind kind;
+  double a, b;
+  /* Covariance of the fitted parameters, (p0, p1) = (a, b) for linear and
+   * (ln a, b) for power: var p0, cov, var p1; s^2 (X^T X)^-1, s^2 = RSS/(n-2). */
+  double cov[3];
+  double r2;     /* 1 - RSS/SST in y itself, for either kind (so they compare) */
+  double r2_fit; /* R^2 of the fitted regression (log-log for power; = r2 for linear) */
+  int n;
+} bm_relation;
+
+/* Ordinary least squares of the relation through n points (n >= 3; for power
+ * all x, y > 0). BM_OK, or BM_ERR_ARGUMENT with err saying why (too few
+ * points, all x equal, a non-positive value for power, non-finite values). */
+int bm_relation_fit(bm_relation_kind kind, int n, const double *x, const double *y,
+                    bm_relation *rel, bm_error *err);
+
+/* y at x; and its standard error from the parameters' covariance and, when
+ * x_stderr > 0, from x's own error (first order). */
+double bm_relation_eval(const bm_relation *rel, double x);
+double bm_relation_stderr(const bm_relation *rel, double x, double x_stderr);
+
+/* The interval [lo, hi] of y at x that one standard error gives: y -+ se for
+ * linear, y exp(-+ se_ln) for power (a band that stays positive). */
+void bm_relation_band(const bm_relation *rel, double x, double x_stderr, double *lo,
+                      double *hi);
+
+const char *bm_relation_name(bm_relation_kind kind); /* "linear", "power" */
+
+/* ------------------------------------------------------------ files */
+
+/* fits.csv (one row per condition and quantile) and fits.json (the whole
+ * table; bm_kp_table_read gives it back). Each file appears whole or not at
+ * all. BM_OK, or BM_ERR_IO naming the path. */
+int bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err);
+int bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_error *err);
+/* BM_OK, or BM_ERR_IO / BM_ERR_DATA "PATH:LINE: KEY: what is wrong". */
+int bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err);
+
+/* What kinetics needs from a simulation's folder: its config.yaml (agitator
+ * speed, bead diameter) and summary.json (E_w and its error). */
+typedef struct bm_run_info {
+  char dir[4096];
+  double speed_rpm;
+  double bead_diameter_m;
+  double e_w, e_w_stderr;                 /* J/(kg s), of the chosen energy */
+  double e_w_first_half, e_w_second_half; /* the steadiness check */
+  char status[32];                        /* summary.json "status" */
+} bm_run_info;
+
+/* Which E_w of summary.json: every impact's (E_w_J_per_kg_s), or the normal
+ * part only (E_w_normal_J_per_kg_s). */
+typedef enum bm_energy_kind { BM_ENERGY_TOTAL = 0, BM_ENERGY_NORMAL = 1 } bm_energy_kind;
+
+/* Read DIR/config.yaml and DIR/summary.json. BM_OK, or BM_ERR_IO (a file
+ * missing) / BM_ERR_DATA (a key missing or not a number, a run with a size
+ * mixture, which has no one bead diameter) naming the file. */
+int bm_run_info_read(const char *dir, bm_energy_kind energy, bm_run_info *r, bm_error *err);
+
+/* One condition paired with its simulation. */
+typedef struct bm_kp_point {
+  char condition[BM_KIN_NAME_MAX];
+  char run[4096];
+  double speed_rpm, bead_diameter_m;
+  double e_w, e_w_stderr;
+  double k[BM_KIN_MAX_QUANTILES], k_stderr[BM_KIN_MAX_QUANTILES];
+} bm_kp_point;
+
+/* K_p(E_w) per quantile, with the sample's D_0 and D_l: what model.json holds. */
+typedef struct bm_kp_model {
+  char fits_path[4096];
+  bm_energy_kind energy;
+  int n_quantiles;
+  int quantile_pct[BM_KIN_MAX_QUANTILES];
+  char quantile_name[BM_KIN_MAX_QUANTILES][8];
+  char time_unit[4];
+  double time_scale_s;
+  double d0_um[BM_KIN_MAX_QUANTILES];     /* mean of the conditions' D_0 */
+  double dl_um[BM_KIN_MAX_QUANTILES];
+  bm_relation linear[BM_KIN_MAX_QUANTILES], power[BM_KIN_MAX_QUANTILES];
+  bm_relation_kind chosen[BM_KIN_MAX_QUANTILES]; /* the higher R^2 in K_p, or as asked */
+  int n_points;
+  bm_kp_point *points;
+} bm_kp_model;
+
+/* Does a run belong to a condition? Same speed within 0.5 rpm and bead
+ * diameter within 1 %. */
+int bm_kp_matches(const bm_kp_condition *c, const bm_run_info *r);
+
+/* Pair each condition of t with the one run that matches it (conditions
+ * without a run are left out; unmatched[c] = 1 for them when unmatched is
+ * not NULL) and fit both relations per quantile. choose: -1 = per quantile
+ * the higher R^2, else that bm_relation_kind. BM_OK, or BM_ERR_DATA when two
+ * runs match one condition, or fewer than 3 conditions have a run (err
+ * lists what was found); BM_ERR_MEMORY. */
+int bm_kp_model_fit(const bm_kp_table *t, int n_runs, const bm_run_info *runs, int choose,
+                    bm_kp_model *m, int *unmatched, bm_error *err);
+void bm_kp_model_free(bm_kp_model *m);
+
+int bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err);
+int bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
