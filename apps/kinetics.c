@@ -9,6 +9,7 @@
 #include "beadmill/kinetics.h"
 #include "beadmill/plot.h"
 #include "cli.h"
+#include "csv.h"
 #include "wholefile.h"
 
 const char bm_kinetics_usage[] =
@@ -363,8 +364,11 @@ static int write_correlation_csv(const char *path, const bm_kp_model *m, bm_erro
   fputc('\n', f);
   for (int i = 0; i < m->n_points; ++i) {
     const bm_kp_point *p = &m->points[i];
-    fprintf(f, "%s,%s,%.10g,%.10g,%.10g,%.10g", p->condition, p->run, p->speed_rpm,
-            p->bead_diameter_m * 1e3, p->e_w, p->e_w_stderr);
+    bm_csv_text(f, p->condition);
+    fputc(',', f);
+    bm_csv_text(f, p->run);
+    fprintf(f, ",%.10g,%.10g,%.10g,%.10g", p->speed_rpm, p->bead_diameter_m * 1e3, p->e_w,
+            p->e_w_stderr);
     for (int q = 0; q < m->n_quantiles; ++q)
       fprintf(f, ",%.10g,%.10g,%.10g,%.10g", p->k[q], p->k_stderr[q],
               bm_relation_eval(&m->linear[q], p->e_w), bm_relation_eval(&m->power[q], p->e_w));

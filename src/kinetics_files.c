@@ -6,6 +6,7 @@
 
 #include "beadmill/case.h"
 #include "beadmill/kinetics.h"
+#include "csv.h"
 #include "error.h"
 #include "json.h"
 #include "wholefile.h"
@@ -41,7 +42,8 @@ int bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err)
     const bm_kp_condition *kc = &t->conditions[c];
     for (int q = 0; q < t->n_quantiles; ++q) {
       const bm_kp_fit *k = &kc->fit[q];
-      fprintf(f, "%s,%.10g,%.10g,%s,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%d\n", kc->name,
+      bm_csv_text(f, kc->name);
+      fprintf(f, ",%.10g,%.10g,%s,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%d\n",
               kc->speed_rpm, kc->bead_diameter_m * 1e3, t->quantile_name[q], kc->d0_um[q],
               t->dl_um[q], t->dl_given[q], k->k, k->k_stderr, k->k * per_unit, k->r2, k->n);
     }

@@ -119,6 +119,8 @@ static int parse_header(reader *R, char **f, int nf, column *cols, bm_size_data 
       long pct = strtol(s + 1, &end, 10);
       if (pct < 1 || pct > 99 || end - (s + 1) > 2)
         return header_error(R, i + 1, s, "a size quantile is D1 .. D99 (percent passing)");
+      if (*end != '_' && *end != '\0')
+        return header_error(R, i + 1, s, "not a size quantile: write D1_um .. D99_um (or _nm, _mm)");
       char stem[8];
       snprintf(stem, sizeof stem, "D%ld", pct);
       sc = unit_of(s, stem, d_units, d_scales, 3);

@@ -17,7 +17,8 @@
  *   2mm-1200,1200,2.0,5,30.1,41.2,60.3
  *
  * The header names the columns with their units, in any order:
- * - condition: a free name (no commas); rows of one name are one condition;
+ * - condition: a free name (in double quotes when it holds a comma); rows of
+ *   one name are one condition;
  * - speed_rpm: agitator speed, rpm;
  * - bead_diameter_mm | _um | _m: bead diameter;
  * - time_s | time_min | time_h: grinding time;
