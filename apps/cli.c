@@ -8,6 +8,10 @@
 #include <sys/stat.h>
 
 int bm_cli_make_dirs(const char *path) {
+  if (!path[0]) {
+    errno = ENOENT;
+    return -1;
+  }
   char buf[4096];
   snprintf(buf, sizeof buf, "%s", path);
   for (char *p = buf + 1; *p; ++p)

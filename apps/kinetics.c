@@ -91,7 +91,7 @@ static void path_in(char *buf, size_t n, const char *dir, const char *name) {
   snprintf(buf, n, "%s/%s", dir, name);
 }
 
-static int plot_or_warn(const char *path, const bm_plot_def *d, const bm_series *s, int n) {
+static int plot_or_fail(const char *path, const bm_plot_def *d, const bm_series *s, int n) {
   bm_error err;
   if (bm_plot_lines(path, d, s, n, &err)) {
     fprintf(stderr, "beadmill: error: %s\n", err.message);
@@ -157,7 +157,7 @@ static int plot_group(const char *path, const bm_size_data *d, const bm_kp_table
   snprintf(yl, sizeof yl, "(%s_t - %s_l) / (%s_0 - %s_l)", d->quantile_name[q],
            d->quantile_name[q], d->quantile_name[q], d->quantile_name[q]);
   bm_plot_def def = {.title = title, .x_label = xl, .y_label = yl};
-  int rc = plot_or_warn(path, &def, s, 2 * n);
+  int rc = plot_or_fail(path, &def, s, 2 * n);
   free(s);
   free(buf);
   free(names);
@@ -205,7 +205,7 @@ static int plot_kp_speed(const char *path, const bm_kp_table *t, int q) {
            t->quantile_name[q]);
   snprintf(yl, sizeof yl, "K_p (%s), s^-0.25", t->quantile_name[q]);
   bm_plot_def def = {.title = title, .x_label = "agitator speed N, rpm", .y_label = yl};
-  rc = plot_or_warn(path, &def, s, nd);
+  rc = plot_or_fail(path, &def, s, nd);
 done:
   if (rc && !(diam && buf && s && names)) fprintf(stderr, "beadmill: error: %s: out of memory\n", path);
   free(diam);
@@ -221,7 +221,7 @@ static int parse_dl(const kopts *o, const bm_size_data *d, double *dl) {
     const char *eq = strchr(o->dl[i], '=');
     char *end;
     double v = eq ? strtod(eq + 1, &end) : NAN;
-    if (!eq || !*(eq + 1) || *end || !(v > 0)) {
+    if (!eq || !*(eq + 1) || *end || !(v > 0) || !isfinite(v)) {
       fprintf(stderr, "beadmill: error: fit: --dl %s: expected QUANTILE=MICROMETRES, e.g. D50=12.5\n",
               o->dl[i]);
       return -1;
@@ -234,6 +234,11 @@ static int parse_dl(const kopts *o, const bm_size_data *d, double *dl) {
     if (q == d->n_quantiles) {
       fprintf(stderr, "beadmill: error: fit: --dl %s: %s has no such quantile column\n", o->dl[i],
               d->path);
+      return -1;
+    }
+    if (!isnan(dl[q])) {
+      fprintf(stderr, "beadmill: error: fit: --dl %s: %s is given twice\n", o->dl[i],
+              d->quantile_name[q]);
       return -1;
     }
     dl[q] = v;
@@ -416,7 +421,7 @@ static int plot_correlation(const char *path, const bm_kp_model *m, int q) {
                      .x_label = m->energy == BM_ENERGY_NORMAL ? "E_w (normal), J/(kg s)"
                                                               : "E_w, J/(kg s)",
                      .y_label = yl};
-  int rc = plot_or_warn(path, &def, s, 3);
+  int rc = plot_or_fail(path, &def, s, 3);
   free(buf);
   return rc;
 }
@@ -553,7 +558,7 @@ static int parse_times(const char *s, double **out) {
     b = strtod(end + 1, &end);
     if (*end != ':') goto bad;
     k = strtol(end + 1, &end, 10);
-    if (*end || k < 2 || k > 100000 || !(a >= 0) || !(b > a)) goto bad;
+    if (*end || k < 2 || k > 100000 || !(a >= 0) || !(b > a) || !isfinite(b)) goto bad;
     n = (int)k;
     t = malloc(sizeof(double) * (size_t)n);
     if (!t) goto bad;
@@ -566,7 +571,8 @@ static int parse_times(const char *s, double **out) {
     const char *p = s;
     for (int i = 0; i < n; ++i) {
       t[i] = strtod(p, &end);
-      if (end == p || (*end && *end != ',') || !(t[i] >= 0)) goto bad;
+      if (end == p || (*end && *end != ',') || !(t[i] >= 0) || !isfinite(t[i])) goto bad;
+      if (i > 0 && !(t[i] > t[i - 1])) goto bad;
       p = end + (*end == ',');
     }
   }
@@ -574,17 +580,9 @@ static int parse_times(const char *s, double **out) {
   return n;
 bad:
   free(t);
-  fprintf(stderr, "beadmill: error: predict: --times %s: expected times >= 0 as 0,5,10,30 or "
-          "FROM:TO:N (N >= 2 points)\n", s);
+  fprintf(stderr, "beadmill: error: predict: --times %s: expected rising finite times >= 0 as "
+          "0,5,10,30 or FROM:TO:N (N >= 2 points)\n", s);
   return -1;
-}
-
-static int unit_scale(const char *u, double *scale) {
-  if (!strcmp(u, "s")) *scale = 1;
-  else if (!strcmp(u, "min")) *scale = 60;
-  else if (!strcmp(u, "h")) *scale = 3600;
-  else return -1;
-  return 0;
 }
 
 int bm_cmd_predict(int argc, char **argv) {
@@ -601,15 +599,16 @@ int bm_cmd_predict(int argc, char **argv) {
   bm_kp_model m;
   if (bm_kp_model_read(o.positional[0], &m, &err)) return bm_cli_fail(&err);
   char unit[8];
-  double scale = 0;
   snprintf(unit, sizeof unit, "%s", o.time_unit ? o.time_unit : m.time_unit);
-  if (unit_scale(unit, &scale)) {
+  double scale = bm_time_unit_s(unit);
+  if (scale == 0) {
     bm_kp_model_free(&m);
     return usage_error("predict", "--time-unit: s, min or h");
   }
   double *times = NULL;
   int nt = parse_times(o.times, &times);
   bm_run_info r;
+  memset(&r, 0, sizeof r);
   bm_size_data d;
   memset(&d, 0, sizeof d);
   int have_data = 0, dc = -1;
@@ -639,12 +638,18 @@ int bm_cmd_predict(int argc, char **argv) {
   int Q = m.n_quantiles;
   double k[BM_KIN_MAX_QUANTILES], k_lo[BM_KIN_MAX_QUANTILES], k_hi[BM_KIN_MAX_QUANTILES];
   bm_relation_kind kind[BM_KIN_MAX_QUANTILES];
-  for (int q = 0; q < Q; ++q) {
+  for (int q = 0; q < Q && !rc; ++q) {
     kind[q] = force_rel >= 0 ? (bm_relation_kind)force_rel : m.chosen[q];
     const bm_relation *rel = kind[q] == BM_RELATION_POWER ? &m.power[q] : &m.linear[q];
     k[q] = bm_relation_eval(rel, r.e_w);
     bm_relation_band(rel, r.e_w, r.e_w_stderr, &k_lo[q], &k_hi[q]);
-    if (k_lo[q] < 0) k_lo[q] = 0; /* a grinding rate is not negative */
+    if (!(k[q] > 0 && isfinite(k[q]) && isfinite(k_lo[q]) && isfinite(k_hi[q]))) {
+      fprintf(stderr, "beadmill: error: %s: %s, %s relation: K_p = %g at E_w %g; Eq. 8 needs a "
+              "finite K_p > 0 (try the other relation with --relation)\n", o.positional[0],
+              m.quantile_name[q], bm_relation_name(kind[q]), k[q], r.e_w);
+      rc = 2;
+    }
+    if (k_lo[q] < 0) k_lo[q] = 0; /* the band's end: a grinding rate is not negative */
   }
   double *buf = NULL;
   if (!rc && !(buf = malloc(sizeof(double) * (size_t)nt * (size_t)(3 * Q + 1)))) {
@@ -743,7 +748,7 @@ int bm_cmd_predict(int argc, char **argv) {
     snprintf(xl, sizeof xl, "grinding time t, %s", unit);
     bm_plot_def def = {.title = title, .x_label = xl, .y_label = "particle size, um"};
     path_in(path, sizeof path, out, "prediction.png");
-    if (plot_or_warn(path, &def, s, ns)) rc = 2;
+    if (plot_or_fail(path, &def, s, ns)) rc = 2;
     free(mx);
   }
   fflush(stdout);

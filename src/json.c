@@ -37,8 +37,12 @@ int bm_json_load(bm_json *j, const char *path, bm_error *err) {
   int ok = yaml_parser_load(&p, &j->doc);
   int rc = BM_OK;
   if (!ok) {
-    rc = bm_error_set(err, BM_ERR_DATA, "%s:%lu: not valid JSON: %s", path,
-                      (unsigned long)p.problem_mark.line + 1, p.problem ? p.problem : "syntax error");
+    if (p.error == YAML_READER_ERROR) /* bad bytes: the reader knows the offset, not the line */
+      rc = bm_error_set(err, BM_ERR_DATA, "%s: byte %lu: not valid JSON: %s", path,
+                        (unsigned long)p.problem_offset, p.problem ? p.problem : "bad text");
+    else
+      rc = bm_error_set(err, BM_ERR_DATA, "%s:%lu: not valid JSON: %s", path,
+                        (unsigned long)p.problem_mark.line + 1, p.problem ? p.problem : "syntax error");
   } else if (!yaml_document_get_root_node(&j->doc)) {
     yaml_document_delete(&j->doc);
     rc = bm_error_set(err, BM_ERR_DATA, "%s:1: empty file", path);
@@ -96,6 +100,13 @@ static yaml_node_t *need(bm_json *j, yaml_node_t *map, const char *key, bm_error
 int bm_json_num(bm_json *j, yaml_node_t *map, const char *key, double *x, bm_error *err) {
   yaml_node_t *v = need(j, map, key, err);
   if (!v) return BM_ERR_DATA;
+  return bm_json_node_num(j, v, key, x, err);
+}
+
+int bm_json_node_num(bm_json *j, yaml_node_t *v, const char *what, double *x, bm_error *err) {
+  if (!v || v->type != YAML_SCALAR_NODE)
+    return bm_error_set(err, BM_ERR_DATA, "%s:%d: %s: not a number", j->path, bm_json_line(v), what);
+  const char *key = what;
   const char *s = (const char *)v->data.scalar.value;
   if (!strcmp(s, "null") && v->data.scalar.style == YAML_PLAIN_SCALAR_STYLE) {
     *x = NAN;

@@ -39,6 +39,8 @@ int bm_json_line(const yaml_node_t *n);
  * BM_ERR_DATA "PATH:LINE: KEY: missing" / "...: not a number"; null reads as
  * NaN. */
 int bm_json_num(bm_json *j, yaml_node_t *map, const char *key, double *x, bm_error *err);
+/* The number a scalar node holds (what names it in the message). */
+int bm_json_node_num(bm_json *j, yaml_node_t *node, const char *what, double *x, bm_error *err);
 int bm_json_int(bm_json *j, yaml_node_t *map, const char *key, int *x, bm_error *err);
 int bm_json_str(bm_json *j, yaml_node_t *map, const char *key, char *out, size_t size,
                 bm_error *err);

@@ -58,7 +58,13 @@ int bm_kp_fit_normalised(int n, const double *t_s, const double *y, bm_kp_fit *f
       sxl += x[i] * log(yy[i]);
       sxx += x[i] * x[i];
     }
-  double k = sxx > 0 ? -sxl / sxx : 1.0;
+  if (!(sxx > 0)) {
+    free(x);
+    return bm_error_set(err, BM_ERR_ARGUMENT,
+                        "K_p fit: every normalised size after t = 0 is 0 or below (every size at "
+                        "D_l), so K_p has no finite value");
+  }
+  double k = -sxl / sxx;
   double rss = rss_at(m, x, yy, k);
   /* Gauss-Newton with step halving: one parameter, so each step is exact
    * arithmetic on sums. */
@@ -293,8 +299,15 @@ int bm_kp_fit_data(const bm_size_data *d, const double *dl_um, bm_kp_table *t, b
       if (rc) break;
       bm_error e;
       if (bm_kp_fit_normalised(sc->n, ts, ys, &kc->fit[q], &e))
-        rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: condition '%s', %s: %s", d->path,
-                          sc->points[0].line, sc->name, d->quantile_name[q], e.message);
+        rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: column %d (%s): condition '%s': %s", d->path,
+                          sc->points[0].line, d->quantile_column[q], d->quantile_header[q],
+                          sc->name, e.message);
+      else if (!(kc->fit[q].k > 0))
+        rc = bm_error_set(err, BM_ERR_DATA,
+                          "%s:%d: column %d (%s): condition '%s': K_p = %g; its sizes do not fall "
+                          "with grinding time, which Eq. 8 needs",
+                          d->path, sc->points[0].line, d->quantile_column[q],
+                          d->quantile_header[q], sc->name, kc->fit[q].k);
     }
   }
   free(ts);
@@ -318,8 +331,7 @@ void bm_kp_model_free(bm_kp_model *m) {
 
 int bm_kp_model_fit(const bm_kp_table *t, int n_runs, const bm_run_info *runs, int choose,
                     bm_kp_model *m, int *unmatched, bm_error *err) {
-  memset(m, 0, sizeof *m);
-  snprintf(m->fits_path, sizeof m->fits_path, "%s", t->data_path);
+  memset(m, 0, sizeof *m); /* fits_path: the caller's to set */
   m->n_quantiles = t->n_quantiles;
   memcpy(m->quantile_pct, t->quantile_pct, sizeof m->quantile_pct);
   memcpy(m->quantile_name, t->quantile_name, sizeof m->quantile_name);

@@ -136,9 +136,10 @@ static int read_time_unit(bm_json *j, char *unit, double *scale, bm_error *err) 
   if (bm_json_str(j, root, "time_unit", unit, 4, err) ||
       bm_json_num(j, root, "time_unit_s", scale, err))
     return BM_ERR_DATA;
-  if (!(*scale > 0))
-    return bm_error_set(err, BM_ERR_DATA, "%s:%d: time_unit_s: must be > 0", j->path,
-                        bm_json_line(bm_json_get(j, root, "time_unit_s")));
+  if (bm_time_unit_s(unit) == 0 || bm_time_unit_s(unit) != *scale)
+    return bm_error_set(err, BM_ERR_DATA, "%s:%d: time_unit: '%s' with time_unit_s %g; expected "
+                        "s (1), min (60) or h (3600)", j->path,
+                        bm_json_line(bm_json_get(j, root, "time_unit")), unit, *scale);
   return BM_OK;
 }
 
@@ -200,6 +201,12 @@ int bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err) {
       if (!rc) rc = bm_json_num(&j, fq, "R2", &k->r2, err);
       if (!rc) rc = bm_json_num(&j, fq, "rss", &k->rss, err);
       if (!rc) rc = bm_json_int(&j, fq, "points", &k->n, err);
+      if (!rc && !(k->k > 0 && isfinite(k->k) && kc->d0_um[q] > t->dl_um[q] && t->dl_um[q] > 0 &&
+                   isfinite(kc->d0_um[q])))
+        rc = bm_error_set(err, BM_ERR_DATA,
+                          "%s:%d: fits.%s: K_p %g, D0_um %g with D_l %g um: expected K_p > 0 and "
+                          "D_0 > D_l > 0", path, bm_json_line(fq), t->quantile_name[q], k->k,
+                          kc->d0_um[q], t->dl_um[q]);
     }
   }
   bm_json_free(&j);
@@ -348,15 +355,9 @@ static int read_relation(bm_json *j, yaml_node_t *map, const char *key, bm_relat
   if (!rc && bm_json_count(cov) != 3)
     rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: %s.cov: expected 3 numbers", j->path,
                       bm_json_line(cov ? cov : n), key);
-  for (int i = 0; !rc && i < 3; ++i) {
-    yaml_node_t *v = bm_json_item(j, cov, i);
-    const char *s = v->type == YAML_SCALAR_NODE ? (const char *)v->data.scalar.value : "";
-    char *end;
-    r->cov[i] = !strcmp(s, "null") ? NAN : strtod(s, &end);
-    if (strcmp(s, "null") && (!*s || *end))
-      rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: %s.cov: not a number", j->path,
-                        bm_json_line(v), key);
-  }
+  char what[64];
+  snprintf(what, sizeof what, "%s.cov", key);
+  for (int i = 0; !rc && i < 3; ++i) rc = bm_json_node_num(j, bm_json_item(j, cov, i), what, &r->cov[i], err);
   return rc;
 }
 
@@ -392,18 +393,29 @@ int bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err) {
     if (!rc) rc = bm_json_str(&j, n, "chosen", chosen, sizeof chosen, err);
     if (!rc) rc = read_relation(&j, n, "linear", BM_RELATION_LINEAR, &m->linear[q], err);
     if (!rc) rc = read_relation(&j, n, "power", BM_RELATION_POWER, &m->power[q], err);
+    if (!rc && !(m->d0_um[q] > m->dl_um[q] && m->dl_um[q] > 0 && isfinite(m->d0_um[q])))
+      rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: by_quantile.%s: D0_um %g, Dl_um %g: expected "
+                        "D_0 > D_l > 0", path, bm_json_line(n), m->quantile_name[q], m->d0_um[q],
+                        m->dl_um[q]);
     if (!rc) {
       if (!strcmp(chosen, "linear")) m->chosen[q] = BM_RELATION_LINEAR;
       else if (!strcmp(chosen, "power")) m->chosen[q] = BM_RELATION_POWER;
       else rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: chosen: '%s', expected linear or power",
                              path, bm_json_line(bm_json_get(&j, n, "chosen")), chosen);
     }
+    const bm_relation *c = m->chosen[q] == BM_RELATION_POWER ? &m->power[q] : &m->linear[q];
+    if (!rc && !(isfinite(c->a) && isfinite(c->b)))
+      rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: by_quantile.%s.%s: the chosen relation has no "
+                        "finite parameters", path, bm_json_line(n), m->quantile_name[q], chosen);
   }
   yaml_node_t *ps = rc ? NULL : bm_json_get(&j, root, "points");
   int n = bm_json_count(ps);
   if (!rc && !(m->points = calloc((size_t)(n > 0 ? n : 1), sizeof *m->points)))
     rc = bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
   if (!rc) m->n_points = n;
+  if (!rc && n < 3)
+    rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: points: %d; a model rests on at least 3", path,
+                      bm_json_line(ps ? ps : root), n);
   for (int i = 0; !rc && i < n; ++i) {
     bm_kp_point *p = &m->points[i];
     yaml_node_t *it = bm_json_item(&j, ps, i);

@@ -77,9 +77,28 @@ static double unit_of(const char *field, const char *stem, const char *const *un
   return 0;
 }
 
+static const char *const t_units[] = {"s", "min", "h"};
+static const double t_scales[] = {1.0, 60.0, 3600.0};
+
+double bm_time_unit_s(const char *unit) {
+  for (int k = 0; k < 3; ++k)
+    if (!strcmp(unit, t_units[k])) return t_scales[k];
+  return 0;
+}
+
+/* Names go into JSON files, which must be UTF-8. */
+static int valid_utf8(const unsigned char *s) {
+  while (*s) {
+    int n = *s < 0x80 ? 0 : (*s & 0xE0) == 0xC0 ? 1 : (*s & 0xF0) == 0xE0 ? 2 : (*s & 0xF8) == 0xF0 ? 3 : -1;
+    if (n < 0 || (n == 1 && *s < 0xC2)) return 0;
+    ++s;
+    for (int k = 0; k < n; ++k, ++s)
+      if ((*s & 0xC0) != 0x80) return 0;
+  }
+  return 1;
+}
+
 static int parse_header(reader *R, char **f, int nf, column *cols, bm_size_data *d) {
-  static const char *const t_units[] = {"s", "min", "h"};
-  static const double t_scales[] = {1.0, 60.0, 3600.0};
   static const char *const l_units[] = {"mm", "um", "m"};
   static const double l_scales[] = {1e-3, 1e-6, 1.0};
   static const char *const d_units[] = {"um", "nm", "mm"};
@@ -171,6 +190,9 @@ static int number(reader *R, int col, const column *c, const char *s, double *x)
   if (!*s || *end || errno == ERANGE || !isfinite(v))
     return bm_error_set(R->err, BM_ERR_DATA, "%s:%d: column %d (%s): '%s' is not a number",
                         R->path, R->line, col, c->name, s);
+  if (!isfinite(v * c->scale))
+    return bm_error_set(R->err, BM_ERR_DATA, "%s:%d: column %d (%s): '%s' is out of range",
+                        R->path, R->line, col, c->name, s);
   *x = v * c->scale;
   return BM_OK;
 }
@@ -233,6 +255,10 @@ static int parse_row(reader *R, char **f, int nf, const column *cols, int ncols,
         return bm_error_set(R->err, BM_ERR_DATA,
                             "%s:%d: column %d (condition): name longer than %d characters",
                             R->path, R->line, i + 1, BM_KIN_NAME_MAX - 1);
+      if (!valid_utf8((const unsigned char *)f[i]))
+        return bm_error_set(R->err, BM_ERR_DATA,
+                            "%s:%d: column %d (condition): the name is not UTF-8 text (save the "
+                            "file as UTF-8)", R->path, R->line, i + 1);
       name = f[i];
       name_col = i + 1;
       continue;
@@ -330,7 +356,7 @@ int bm_size_data_read(const char *path, bm_size_data *d, bm_error *err) {
   fclose(f);
   if (rc == BM_OK && !ncols)
     rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: no header line (condition,speed_rpm,...)", path,
-                      R.line);
+                      R.line > 0 ? R.line : 1);
   if (rc == BM_OK && d->n_conditions == 0)
     rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: no data rows after the header", path, header_line);
   for (int i = 0; rc == BM_OK && i < d->n_conditions; ++i) {

@@ -97,7 +97,7 @@ check "[ $rc -eq 2 ] && [ \"\$(cat '$W/full/fits.csv')\" = keep ]" "fit refuses 
 set +e; "$BM" correlate "$W/fit/fits.json" "$W/runs/n1200" "$W/runs/n1800" --out "$W/two" > /dev/null 2> "$W/two.err"; rc=$?; set -e
 check "[ $rc -eq 2 ] && grep -q '2 conditions of 3 matched a run' '$W/two.err' && [ ! -e '$W/two' ]" "correlate with two matched conditions is refused"
 set +e; "$BM" predict "$W/model/model.json" "$W/runs/n1800" --times 0,-5 --out "$W/p2" > /dev/null 2> "$W/p2.err"; rc=$?; set -e
-check "[ $rc -eq 2 ] && grep -q 'expected times >= 0' '$W/p2.err' && [ ! -e '$W/p2' ]" "predict refuses negative times"
+check "[ $rc -eq 2 ] && grep -q 'expected rising finite times >= 0' '$W/p2.err' && [ ! -e '$W/p2' ]" "predict refuses negative times"
 
 echo "$((checks - fails)) of $checks checks passed"
 [ "$fails" -eq 0 ]

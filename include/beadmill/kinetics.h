@@ -78,6 +78,9 @@ typedef struct bm_size_data {
 int bm_size_data_read(const char *path, bm_size_data *d, bm_error *err);
 void bm_size_data_free(bm_size_data *d);
 
+/* Seconds in a time unit of the size data ("s", "min", "h"); 0 for another. */
+double bm_time_unit_s(const char *unit);
+
 /* The fit of Eq. 8 to one condition and quantile. */
 typedef struct bm_kp_fit {
   double k;          /* K_p, s^-0.25 */
@@ -210,7 +213,7 @@ typedef struct bm_kp_point {
 
 /* K_p(E_w) per quantile, with the sample's D_0 and D_l: what model.json holds. */
 typedef struct bm_kp_model {
-  char fits_path[4096];
+  char fits_path[4096];                   /* the fits file it came from (set by the caller) */
   bm_energy_kind energy;
   int n_quantiles;
   int quantile_pct[BM_KIN_MAX_QUANTILES];
