@@ -88,6 +88,8 @@ bad "an unknown unit" "bad.csv:1: column 4 (time_days): unknown unit" 'condition
 bad "a negative time" "bad.csv:4: column 4 (time_min): negative grinding time" "${H}a,1200,2,0,50\na,1200,2,5,40\na,1200,2,-1,30\n"
 bad "one point only" "bad.csv:2: column 1 (condition): condition 'a' has one point only" "${H}a,1200,2,0,50\n"
 bad "a text in a number column" "bad.csv:3: column 5 (D50_um): 'n/a' is not a number" "${H}a,1200,2,0,50\na,1200,2,5,n/a\n"
+bad "sizes that grow" "bad.csv:2: column 5 (D50_um): condition 'a': K_p = -" "${H}a,1200,2,0,50\na,1200,2,5,60\na,1200,2,10,70\nb,1200,2,0,50\nb,1200,2,5,40\nb,1200,2,10,30\n"
+bad "a time out of range in its unit" "bad.csv:4: column 4 (time_h): '1e306' is out of range" 'condition,speed_rpm,bead_diameter_mm,time_h,D50_um\na,1200,2,0,50\na,1200,2,1,40\na,1200,2,1e306,30\n'
 printf '%b' "${H}a,1200,2,0,50\na,1200,2,5,40\na,1200,2,10,30\n" > "$W/dl.csv"
 set +e; "$BM" fit "$W/dl.csv" --out "$W/badout" --dl D50=35 > /dev/null 2> "$W/bad.err"; rc=$?; set -e
 check "[ $rc -eq 2 ] && grep -q 'dl.csv:4: column 5 (D50_um): 30 um is at or below the given D_l' '$W/bad.err' && [ ! -e '$W/badout' ]" "a size at or below a given D_l is refused with its line"
