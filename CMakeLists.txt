@@ -52,7 +52,8 @@ target_include_directories(beadmill
 target_compile_options(beadmill PRIVATE ${BM_WARN} ${BM_OPT})
 target_link_libraries(beadmill PUBLIC OpenMP::OpenMP_C PkgConfig::YAML PkgConfig::CAIRO m)
 
-add_executable(beadmill_cli apps/beadmill.c apps/cli.c apps/kinetics.c)
+file(GLOB BM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.c)
+add_executable(beadmill_cli ${BM_APP_SOURCES})
 set_target_properties(beadmill_cli PROPERTIES OUTPUT_NAME beadmill
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(beadmill_cli PRIVATE ${BM_WARN} ${BM_OPT})

@@ -245,99 +245,6 @@ static void progress(const bm_sim *sim, double t_end, progress_state *p, int fin
   p->last_step = step;
 }
 
-/* A settled bed is kept for every run of the same mill, fill, materials,
- * contact law, gravity, step and seed: the 64-bit FNV-1a hash of those parts
- * of the definition names its file. The agitator's speed is not part of it. */
-static uint64_t bed_key(const bm_sim_def *d) {
-  bm_sim_def k = bm_sim_def_default();
-  k.dt_s = d->dt_s;
-  k.seed = d->seed;
-  k.contact_model = d->contact_model;
-  k.linear_stiffness_n_m = d->linear_stiffness_n_m;
-  k.linear_tangential_ratio = d->linear_tangential_ratio;
-  k.skin_m = d->skin_m;
-  k.max_overlap_fraction = d->max_overlap_fraction;
-  memcpy(k.gravity_m_s2, d->gravity_m_s2, sizeof k.gravity_m_s2);
-  k.n_materials = d->n_materials;
-  memcpy(k.materials, d->materials, sizeof k.materials);
-  k.default_interaction = d->default_interaction;
-  k.n_interactions = d->n_interactions;
-  memcpy(k.interactions, d->interactions, sizeof k.interactions);
-  k.n_planes = d->n_planes;
-  memcpy(k.planes, d->planes, sizeof k.planes);
-  k.fill = d->fill;
-  k.mill = d->mill;
-  k.mill.speed_rpm = 0.0;
-  k.mill.ramp_s = 0.0;
-  const unsigned char *p = (const unsigned char *)&k;
-  uint64_t h = 1469598103934665603ULL;
-  /* the settling procedure's version: a changed procedure makes new beds */
-  for (const char *v = "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
-  for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
-  return h;
-}
-
-typedef struct bed_info {
-  int used, reused;
-  double settle_s, settle_wall_s;
-} bed_info;
-
-/* The simulation to run: with a filled mill, from the settled bed of this
- * set-up, reused when one was saved before, else settled now and saved. */
-static bm_sim *create_settled(const options *o, const bm_sim_def *def, char *bed_path, size_t size,
-                              bed_info *bed, bm_error *err) {
-  if (!def->mill.enabled || def->n_beads > 0 || (def->fill.count <= 0 && def->fill.bulk_volume_m3 <= 0))
-    return bm_sim_create(def, err);
-  char dir[4000];
-  if (o->beds_dir) snprintf(dir, sizeof dir, "%s", o->beds_dir);
-  else {
-    const char *slash = strrchr(o->out_dir, '/');
-    if (slash) snprintf(dir, sizeof dir, "%.*s/beds", (int)(slash - o->out_dir), o->out_dir);
-    else snprintf(dir, sizeof dir, "beds");
-  }
-  snprintf(bed_path, size, "%s/bed-%016llx.bin", dir, (unsigned long long)bed_key(def));
-  bed->used = 1;
-  struct stat st;
-  if (!stat(bed_path, &st)) {
-    bm_sim *sim = bm_sim_create_from_checkpoint(def, bed_path, err);
-    if (sim) {
-      bed->reused = 1;
-      if (!o->quiet) fprintf(stderr, "beadmill: starting from the settled bed %s\n", bed_path);
-      return sim;
-    }
-    fprintf(stderr, "beadmill: warning: %s; settling anew\n", err->message);
-  }
-  bm_sim *sim = bm_sim_create(def, err);
-  if (!sim) return NULL;
-  if (!o->quiet)
-    fprintf(stderr, "beadmill: settling %d beads with the agitator at rest...\n", bm_sim_bead_count(sim));
-  const double t0 = now_s();
-  bm_settle_report rep;
-  if (bm_sim_settle(sim, 0.5, 0.005, &rep, err)) {
-    bm_sim_free(sim);
-    return NULL;
-  }
-  bed->settle_s = rep.settle_time_s;
-  bed->settle_wall_s = now_s() - t0;
-  if (!o->quiet)
-    fprintf(stderr, "beadmill: settled in %.4g s simulated (%lld steps of %.3g s; mean speed %.2g m/s, "
-            "fastest %.2g m/s), %.0f s wall\n", rep.settle_time_s, (long long)rep.steps, rep.dt_s,
-            rep.mean_speed_m_s, rep.max_speed_m_s, bed->settle_wall_s);
-  bm_error werr;
-  if (bm_cli_make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr)) {
-    fprintf(stderr, "beadmill: warning: could not save the settled bed in %s\n", dir);
-    return sim;
-  }
-  if (!o->quiet)
-    fprintf(stderr, "beadmill: saved the settled bed as %s (reused by runs of the same set-up)\n", bed_path);
-  /* go on from the saved bed, as every later run will: the first run is then
-   * the same, bit for bit, as a rerun (the bed's lists are rebuilt on reading) */
-  bm_sim *again = bm_sim_create_from_checkpoint(def, bed_path, &werr);
-  if (!again) return sim;
-  bm_sim_free(sim);
-  return again;
-}
-
 /* The first multiple of every after s, or limit if that comes first. */
 static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
   int64_t n = (s / every + 1) * every;
@@ -446,7 +353,7 @@ static int cmd_run(int argc, char **argv) {
     return 2;
   }
   char restart_path[4200], bed_path[4200];
-  bed_info bed = {0};
+  bm_cli_bed bed = {0};
   bm_sim *sim;
   if (o.restart) {
     struct stat st;
@@ -456,7 +363,9 @@ static int cmd_run(int argc, char **argv) {
       snprintf(restart_path, sizeof restart_path, "%s", o.restart);
     sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), restart_path, &err);
   } else {
-    sim = create_settled(&o, bm_case_sim_def(c), bed_path, sizeof bed_path, &bed, &err);
+    char beds[4000];
+    bm_cli_beds_dir(o.beds_dir, o.out_dir, beds, sizeof beds);
+    sim = bm_cli_create_settled(beds, o.quiet, bm_case_sim_def(c), bed_path, sizeof bed_path, &bed, &err);
   }
   if (!sim) {
     bm_case_free(c);
@@ -820,6 +729,7 @@ int main(int argc, char **argv) {
     }
     printf(usage, bm_version());
     fputs(bm_kinetics_usage, stdout);
+    fputs(bm_bench_usage, stdout);
     fputs(usage_end, stdout);
     return argc < 2 ? 2 : 0;
   }
@@ -832,6 +742,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "geometry")) return cmd_geometry(argc - 2, argv + 2);
   if (!strcmp(argv[1], "flow")) return cmd_flow(argc - 2, argv + 2);
   if (!strcmp(argv[1], "plot")) return cmd_plot(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "bench")) return bm_cmd_bench(argc - 2, argv + 2);
   if (!strcmp(argv[1], "fit")) return bm_cmd_fit(argc - 2, argv + 2);
   if (!strcmp(argv[1], "correlate")) return bm_cmd_correlate(argc - 2, argv + 2);
   if (!strcmp(argv[1], "predict")) return bm_cmd_predict(argc - 2, argv + 2);

@@ -155,6 +155,7 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   key_num(f, "bead_steps_per_s",
           info->wall_time_s > 0 ? (double)n * (double)info->steps_run / info->wall_time_s : 0.0);
   fprintf(f, ",\n  \"profile_s\": {\n");
+  fprintf(f, "    \"body\": %.6g,\n", pr.body_s);
   fprintf(f, "    \"neighbor\": %.6g,\n    \"contact\": %.6g,\n    \"wall\": %.6g,\n",
           pr.neighbor_s, pr.contact_s, pr.wall_s);
   fprintf(f, "    \"integrate\": %.6g,\n    \"statistics\": %.6g\n  }\n}\n", pr.integrate_s,

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "beadmill/geometry.h"
+#include "bodyforce.h"
 #include "error.h"
 #include "fill.h"
 #include "integrate.h"
@@ -282,7 +283,10 @@ int bm_sim_rebuild(bm_sim *s) {
 }
 
 void bm_sim_compute_forces(bm_sim *s) {
+  double tb = omp_get_wtime();
+  bm_body_forces(s);
   double t0 = omp_get_wtime();
+  s->profile.body_s += t0 - tb;
   bm_contact_beads(s);
   double t1 = omp_get_wtime();
   bm_walls_forces(s);
@@ -614,6 +618,11 @@ void bm_sim_contact_counts(const bm_sim *s, int64_t *bead_bead, int64_t *bead_wa
   for (int32_t p = 0; p < wl->n; ++p) bw += wl->touching[p];
   if (bead_bead) *bead_bead = bb;
   if (bead_wall) *bead_wall = bw;
+}
+
+void bm_sim_pair_counts(const bm_sim *s, int64_t *bead_pairs, int64_t *wall_pairs) {
+  if (bead_pairs) *bead_pairs = s->pairs[s->cur].n;
+  if (wall_pairs) *wall_pairs = s->wpairs[s->cur].n;
 }
 
 const bm_contact_record *bm_sim_take_contact_records(bm_sim *s, size_t *count) {

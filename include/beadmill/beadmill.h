@@ -358,6 +358,9 @@ int bm_sim_lost_beads(const bm_sim *sim);
 
 /* Number of contacts touching now: bead-bead and bead-wall. */
 void bm_sim_contact_counts(const bm_sim *sim, int64_t *bead_bead, int64_t *bead_wall);
+/* Pairs in the neighbour lists now (touching or within the skin): bead-bead
+ * pairs and bead-wall candidates. */
+void bm_sim_pair_counts(const bm_sim *sim, int64_t *bead_pairs, int64_t *wall_pairs);
 
 /* Let the beads settle with the agitator held at rest, under gravity and a
  * viscous drag of rate 100/s (settling only), with the moduli divided by 100
@@ -540,6 +543,7 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
 
 /* Wall-clock seconds spent in each phase of the step since creation. */
 typedef struct bm_profile {
+  double body_s;       /* gravity, slurry (drag, buoyancy, pressure gradient), settling damping */
   double neighbor_s;
   double contact_s;
   double wall_s;

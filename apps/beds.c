@@ -1,0 +1,105 @@
+/* Settled beds: a filled mill settles once per set-up, and every later run
+ * of that set-up, at any agitator speed, starts from the saved bed. */
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "cli.h"
+
+static double wall_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void bm_cli_beds_dir(const char *beds_dir, const char *out_dir, char *dir, size_t size) {
+  if (beds_dir) {
+    snprintf(dir, size, "%s", beds_dir);
+    return;
+  }
+  const char *slash = strrchr(out_dir, '/');
+  if (slash) snprintf(dir, size, "%.*s/beds", (int)(slash - out_dir), out_dir);
+  else snprintf(dir, size, "beds");
+}
+
+/* A settled bed is kept for every run of the same mill, fill, materials,
+ * contact law, gravity, step and seed: the 64-bit FNV-1a hash of those parts
+ * of the definition names its file. The agitator's speed is not part of it. */
+static uint64_t bed_key(const bm_sim_def *d) {
+  bm_sim_def k = bm_sim_def_default();
+  k.dt_s = d->dt_s;
+  k.seed = d->seed;
+  k.contact_model = d->contact_model;
+  k.linear_stiffness_n_m = d->linear_stiffness_n_m;
+  k.linear_tangential_ratio = d->linear_tangential_ratio;
+  k.skin_m = d->skin_m;
+  k.max_overlap_fraction = d->max_overlap_fraction;
+  memcpy(k.gravity_m_s2, d->gravity_m_s2, sizeof k.gravity_m_s2);
+  k.n_materials = d->n_materials;
+  memcpy(k.materials, d->materials, sizeof k.materials);
+  k.default_interaction = d->default_interaction;
+  k.n_interactions = d->n_interactions;
+  memcpy(k.interactions, d->interactions, sizeof k.interactions);
+  k.n_planes = d->n_planes;
+  memcpy(k.planes, d->planes, sizeof k.planes);
+  k.fill = d->fill;
+  k.mill = d->mill;
+  k.mill.speed_rpm = 0.0;
+  k.mill.ramp_s = 0.0;
+  const unsigned char *p = (const unsigned char *)&k;
+  uint64_t h = 1469598103934665603ULL;
+  /* the settling procedure's version: a changed procedure makes new beds */
+  for (const char *v = "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
+  for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  return h;
+}
+
+bm_sim *bm_cli_create_settled(const char *dir, int quiet, const bm_sim_def *def, char *bed_path,
+                              size_t size, bm_cli_bed *bed, bm_error *err) {
+  if (!def->mill.enabled || def->n_beads > 0 || (def->fill.count <= 0 && def->fill.bulk_volume_m3 <= 0))
+    return bm_sim_create(def, err);
+  snprintf(bed_path, size, "%s/bed-%016llx.bin", dir, (unsigned long long)bed_key(def));
+  bed->used = 1;
+  struct stat st;
+  if (!stat(bed_path, &st)) {
+    bm_sim *sim = bm_sim_create_from_checkpoint(def, bed_path, err);
+    if (sim) {
+      bed->reused = 1;
+      if (!quiet) fprintf(stderr, "beadmill: starting from the settled bed %s\n", bed_path);
+      return sim;
+    }
+    fprintf(stderr, "beadmill: warning: %s; settling anew\n", err->message);
+  }
+  bm_sim *sim = bm_sim_create(def, err);
+  if (!sim) return NULL;
+  if (!quiet)
+    fprintf(stderr, "beadmill: settling %d beads with the agitator at rest...\n", bm_sim_bead_count(sim));
+  const double t0 = wall_s();
+  bm_settle_report rep;
+  if (bm_sim_settle(sim, 0.5, 0.005, &rep, err)) {
+    bm_sim_free(sim);
+    return NULL;
+  }
+  bed->settle_s = rep.settle_time_s;
+  bed->settle_wall_s = wall_s() - t0;
+  if (!quiet)
+    fprintf(stderr, "beadmill: settled in %.4g s simulated (%lld steps of %.3g s; mean speed %.2g m/s, "
+            "fastest %.2g m/s), %.0f s wall\n", rep.settle_time_s, (long long)rep.steps, rep.dt_s,
+            rep.mean_speed_m_s, rep.max_speed_m_s, bed->settle_wall_s);
+  bm_error werr;
+  if (bm_cli_make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr)) {
+    fprintf(stderr, "beadmill: warning: could not save the settled bed in %s\n", dir);
+    return sim;
+  }
+  if (!quiet)
+    fprintf(stderr, "beadmill: saved the settled bed as %s (reused by runs of the same set-up)\n", bed_path);
+  /* go on from the saved bed, as every later run will: the first run is then
+   * the same, bit for bit, as a rerun (the bed's lists are rebuilt on reading) */
+  bm_sim *again = bm_sim_create_from_checkpoint(def, bed_path, &werr);
+  if (!again) return sim;
+  bm_sim_free(sim);
+  return again;
+}
+
