@@ -71,11 +71,20 @@ int bm_cmd_bench(int argc, char **argv) {
   if (wet_set) overrides[n_over++] = wet_set;
   if (bead_set[0]) overrides[n_over++] = bead_set;
   if (thread_set[0]) overrides[n_over++] = thread_set;
-  /* long enough never to end the run; no ramp, as in the LIGGGHTS deck */
-  overrides[n_over++] = "run.duration_s=1e9";
+  /* No ramp, as in the LIGGGHTS deck; the run lasts the steps asked for, and
+   * its statistics window is the timed part. */
   overrides[n_over++] = "agitator.ramp_s=0";
   bm_error err;
   bm_case *c = bm_case_load(case_path, overrides, n_over, &err);
+  if (!c) return bm_cli_fail(&err);
+  const double dt = bm_case_sim_def(c)->dt_s;
+  bm_case_free(c);
+  char dur[64], warm[64];
+  snprintf(dur, sizeof dur, "run.duration_s=%.17g", dt * (double)(warmup + steps + 1));
+  snprintf(warm, sizeof warm, "statistics.warmup_s=%.17g", dt * (double)warmup);
+  overrides[n_over++] = dur;
+  overrides[n_over++] = warm;
+  c = bm_case_load(case_path, overrides, n_over, &err);
   if (!c) return bm_cli_fail(&err);
   const bm_sim_def *def = bm_case_sim_def(c);
   char bed_path[4200];

@@ -146,6 +146,24 @@ static int32_t scan_bead(const bm_beads *b, const bm_cells *c, double skin, int 
   return found;
 }
 
+/* The beads in the 27 cells around bead i: a bound on its partners. */
+static int32_t cell_bound(const bm_cells *c, int i) {
+  int32_t cell = c->bead_cell[i];
+  int ix = (int)(cell % c->dim[0]), iy = (int)((cell / c->dim[0]) % c->dim[1]),
+      iz = (int)(cell / ((int64_t)c->dim[0] * c->dim[1]));
+  int32_t total = 0;
+  for (int z = iz - 1; z <= iz + 1; ++z) {
+    if (z < 0 || z >= c->dim[2]) continue;
+    for (int y = iy - 1; y <= iy + 1; ++y) {
+      if (y < 0 || y >= c->dim[1]) continue;
+      int64_t row = ((int64_t)z * c->dim[1] + y) * c->dim[0];
+      int x0 = ix > 0 ? ix - 1 : 0, x1 = ix + 1 < c->dim[0] ? ix + 1 : c->dim[0] - 1;
+      total += c->cell_start[row + x1 + 1] - c->cell_start[row + x0];
+    }
+  }
+  return total;
+}
+
 static void sort_segment(int32_t *a, int32_t n) {
   for (int32_t k = 1; k < n; ++k) {
     int32_t v = a[k], m = k - 1;
@@ -192,17 +210,49 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   if (bm_pairlist_reserve(out, n, 0, 1, track)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-  for (int i = 0; i < n; ++i) start[i + 1] = scan_bead(b, cells, skin, i, NULL);
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (bm_pairlist_reserve(out, n, start[n], 1, track)) return -1;
-  out->n = start[n];
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    int32_t *seg = out->other + start[i];
-    scan_bead(b, cells, skin, i, seg);
-    sort_segment(seg, start[i + 1] - start[i]);
+  /* One scan: each chunk of beads collects its partners in a buffer of its
+   * own, then the chunks are copied into place in bead order, so the list is
+   * the same for any number of threads. */
+  const int chunk = 1024, n_chunks = (n + chunk - 1) / chunk;
+  int32_t **buf = calloc((size_t)(n_chunks > 0 ? n_chunks : 1), sizeof *buf);
+  if (!buf) return -1;
+  int failed = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(| : failed)
+  for (int c = 0; c < n_chunks; ++c) {
+    const int i0 = c * chunk, i1 = i0 + chunk < n ? i0 + chunk : n;
+    int32_t cap = 16 * (i1 - i0), used = 0;
+    int32_t *mine = malloc(sizeof(int32_t) * (size_t)cap);
+    for (int i = i0; i < i1 && mine; ++i) {
+      /* a bead's partners are among the beads of the 27 cells around it */
+      const int32_t most = cell_bound(cells, i);
+      if (most > cap - used) {
+        cap = 2 * cap + most;
+        int32_t *g = realloc(mine, sizeof(int32_t) * (size_t)cap);
+        if (!g) { free(mine); mine = NULL; break; }
+        mine = g;
+      }
+      int32_t got = scan_bead(b, cells, skin, i, mine + used);
+      sort_segment(mine + used, got);
+      start[i + 1] = got;
+      used += got;
+    }
+    buf[c] = mine;
+    if (!mine) failed = 1;
   }
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  if (failed || bm_pairlist_reserve(out, n, start[n], 1, track)) {
+    for (int c = 0; c < n_chunks; ++c) free(buf[c]);
+    free(buf);
+    return -1;
+  }
+  out->n = start[n];
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int c = 0; c < n_chunks; ++c) {
+    const int i0 = c * chunk, i1 = i0 + chunk < n ? i0 + chunk : n;
+    memcpy(out->other + start[i0], buf[c], sizeof(int32_t) * (size_t)(start[i1] - start[i0]));
+    free(buf[c]);
+  }
+  free(buf);
   /* partner index, ascending pair order per partner */
   int32_t *rs = out->rstart;
   memset(rs, 0, sizeof(int32_t) * ((size_t)n + 1));
