@@ -7,6 +7,7 @@
 
 #include <limits.h>
 #include <omp.h>
+#include <string.h>
 
 #include "sim.h"
 
@@ -134,23 +135,29 @@ void bm_contact_beads(bm_sim *s) {
         b->t[3 * i + k] = ti[k];
       }
     }
-    /* the partners' shares, in ascending pair order */
-#pragma omp for schedule(static)
-    for (int j = 0; j < n; ++j) {
-      double fj[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
-      for (int32_t q = l->rstart[j]; q < l->rstart[j + 1]; ++q) {
-        const int32_t p = l->rpair[q];
-        if (!l->touching[p]) continue;
-        for (int k = 0; k < 3; ++k) {
-          fj[k] += l->fj[3 * p + k];
-          tj[k] += l->tj[3 * p + k];
-        }
-      }
+    /* The partners' shares, each bead's in ascending pair order: each thread
+     * takes a range of partners and streams the pairs of the owners below its
+     * range's end (the pair arrays are read in order, not gathered). */
+#pragma omp barrier
+    const int nt = omp_get_num_threads();
+    const int j0 = (int)((int64_t)n * thread / nt), j1 = (int)((int64_t)n * (thread + 1) / nt);
+    double *pf = s->partner_sum + 6 * (size_t)j0;
+    memset(pf, 0, sizeof(double) * 6 * (size_t)(j1 - j0));
+    const int32_t p_end = l->start[j1];
+    for (int32_t p = 0; p < p_end; ++p) {
+      const int j = l->other[p];
+      if (j < j0 || j >= j1 || !l->touching[p]) continue;
+      double *sj = &s->partner_sum[6 * (size_t)j];
       for (int k = 0; k < 3; ++k) {
-        b->f[3 * j + k] += fj[k];
-        b->t[3 * j + k] += tj[k];
+        sj[k] += l->fj[3 * p + k];
+        sj[3 + k] += l->tj[3 * p + k];
       }
     }
+    for (int j = j0; j < j1; ++j)
+      for (int k = 0; k < 3; ++k) {
+        b->f[3 * j + k] += s->partner_sum[6 * (size_t)j + k];
+        b->t[3 * j + k] += s->partner_sum[6 * (size_t)j + 3 + k];
+      }
   }
   if (worst != INT_MAX && s->overlap_bead < 0) {
     /* the largest overlap of that bead, for the message */

@@ -12,17 +12,15 @@ static int grow_array(void **p, size_t elem, size_t n) {
   return 0;
 }
 
-int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int track) {
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int bead_partners, int track) {
   /* start must not move between the count and the fill pass of a build */
-  if (n_owner > l->owner_cap || !l->start || (reverse && !l->rstart)) {
+  if (n_owner > l->owner_cap || !l->start) {
     int cap = n_owner > l->owner_cap ? n_owner : l->owner_cap;
     if (grow_array((void **)&l->start, sizeof(int32_t), (size_t)cap + 1)) return -1;
-    if ((reverse || l->rstart) && grow_array((void **)&l->rstart, sizeof(int32_t), (size_t)cap + 1))
-      return -1;
     l->owner_cap = cap;
   }
   l->n_owner = n_owner;
-  if (n > l->cap || (track && !l->track) || !l->fj || (reverse && !l->tj) || (!reverse && !l->pw)) {
+  if (n > l->cap || (track && !l->track) || !l->fj || (bead_partners && !l->tj) || (!bead_partners && !l->pw)) {
     int32_t cap = n > l->cap ? n + n / 4 + 64 : l->cap;
     if (grow_array((void **)&l->other, sizeof(int32_t), (size_t)cap) ||
         grow_array((void **)&l->shear, 3 * sizeof(double), (size_t)cap) ||
@@ -33,10 +31,8 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int
         grow_array((void **)&l->ti, 3 * sizeof(double), (size_t)cap) ||
         grow_array((void **)&l->work, sizeof(double), (size_t)cap))
       return -1;
-    if (reverse && (grow_array((void **)&l->tj, 3 * sizeof(double), (size_t)cap) ||
-                    grow_array((void **)&l->rpair, sizeof(int32_t), (size_t)cap)))
-      return -1;
-    if (!reverse && grow_array((void **)&l->pw, sizeof(double), (size_t)cap)) return -1;
+    if (bead_partners && grow_array((void **)&l->tj, 3 * sizeof(double), (size_t)cap)) return -1;
+    if (!bead_partners && grow_array((void **)&l->pw, sizeof(double), (size_t)cap)) return -1;
     l->cap = cap;
   }
   return 0;
@@ -44,7 +40,7 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int
 
 void bm_pairlist_free(bm_pairlist *l) {
   free(l->start); free(l->other); free(l->shear); free(l->touching); free(l->track);
-  free(l->fj); free(l->ti); free(l->tj); free(l->pw); free(l->work); free(l->rstart); free(l->rpair);
+  free(l->fj); free(l->ti); free(l->tj); free(l->pw); free(l->work);
   memset(l, 0, sizeof *l);
 }
 
@@ -253,15 +249,6 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     free(buf[c]);
   }
   free(buf);
-  /* partner index, ascending pair order per partner */
-  int32_t *rs = out->rstart;
-  memset(rs, 0, sizeof(int32_t) * ((size_t)n + 1));
-  for (int32_t p = 0; p < out->n; ++p) rs[out->other[p] + 1]++;
-  for (int i = 0; i < n; ++i) rs[i + 1] += rs[i];
-  for (int i = 0; i < n; ++i)
-    for (int32_t p = start[i]; p < start[i + 1]; ++p) out->rpair[rs[out->other[p]]++] = p;
-  for (int i = n; i > 0; --i) rs[i] = rs[i - 1];
-  rs[0] = 0;
   bm_pairlist_carry(old, out, threads);
   return 0;
 }

@@ -37,8 +37,6 @@ typedef struct bm_pairlist {
   double *pw;             /* bead-wall: power of the wall's motion into the contact, W */
   double *work;           /* work of the contact forces on the relative motion since onset, J */
   bm_contact_track *track;/* per pair when tracking, else NULL */
-  /* bead-bead: the reverse index (pairs whose partner is b: rpair[rstart[b]..]) */
-  int32_t *rstart, *rpair;
 } bm_pairlist;
 
 typedef struct bm_cells {
@@ -53,9 +51,8 @@ typedef struct bm_cells {
 } bm_cells;
 
 /* Build a new bead-bead list into out for cutoff r_i + r_j + skin, keeping
- * contact state from old (may be empty). Uses cells as scratch. reverse: build
- * the partner index and force buffers. track: keep bm_contact_track. Returns
- * 0, or -1 when out of memory. */
+ * contact state from old (may be empty). Uses cells as scratch. track: keep
+ * bm_contact_track. Returns 0, or -1 when out of memory. */
 int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
                             const bm_pairlist *old, bm_pairlist *out, int track, int threads);
 
@@ -73,8 +70,9 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c);
 int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead_partners,
                       bm_pairlist *out);
 
-/* Reserve room for n pairs and n_owner owners. 0 or -1. */
-int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int reverse, int track);
+/* Reserve room for n pairs and n_owner owners; bead_partners: the partner's
+ * torque (tj) too, else the wall's power (pw). 0 or -1. */
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int bead_partners, int track);
 void bm_pairlist_free(bm_pairlist *l);
 void bm_cells_free(bm_cells *c);
 

@@ -368,7 +368,8 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   s->inverse = malloc(sizeof(int32_t) * n);
   s->index_of_id = malloc(sizeof(int32_t) * n);
   s->wall_blocks = malloc(sizeof(bm_wall_sums) * (n / BM_WALL_BLOCK + 1));
-  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks))
+  s->partner_sum = malloc(sizeof(double) * 6 * n);
+  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks || !s->partner_sum))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   if (!rc && bm_events_alloc_beads(&s->events, s->beads.n))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
@@ -414,6 +415,7 @@ void bm_sim_free(bm_sim *s) {
   bm_events_free(&s->events);
   free(s->order);
   free(s->drag_work);
+  free(s->partner_sum);
   free(s->wall_blocks);
   free(s->inverse);
   free(s->index_of_id);
