@@ -37,6 +37,9 @@ bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame
   const double q = d->flow_rate_m3_s;
   s->u_gap = q / (BM_PI * s->r_o * s->r_o);
   s->u_annulus = q / (BM_PI * (s->r_o * s->r_o - s->r_i * s->r_i));
+  s->couette_k = s->r_i * s->r_i / (s->r_o * s->r_o - s->r_i * s->r_i);
+  s->inv_t_s = s->t_s > 0.0 ? 1.0 / s->t_s : 0.0;
+  s->inv_lid = s->lid_layer > 0.0 ? 1.0 / s->lid_layer : 0.0;
   return BM_OK;
 }
 

@@ -18,6 +18,9 @@ typedef struct bm_slurry {
   double t_s, length;      /* front gap (shaft start) and chamber length, m */
   double lid_layer;        /* m */
   double u_gap, u_annulus; /* axial through-flow speed in the gap and beside the shaft, m/s */
+  /* reciprocals and products, so the per-bead work has few divisions */
+  double couette_k;        /* r_i^2 / (r_o^2 - r_i^2) */
+  double inv_t_s, inv_lid; /* 1/t_s, 1/lid_layer (0 when those are 0) */
 } bm_slurry;
 
 /* From the definition; field couette or solid-body need the mill. */
@@ -31,20 +34,26 @@ bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame
  * - in the front gap (t < t_s): rotor-stator, omega r (r <= r_i) or the Couette
  *   profile (r > r_i), times t / t_s, from 0 at the lid to 1 at the agitator face;
  * - still: 0; solid-body: omega r. */
-static inline double bm_slurry_vtheta(const bm_slurry *s, double r, double t, double omega) {
+static inline double bm_slurry_vtheta_inv(const bm_slurry *s, double r, double inv_r, double t,
+                                          double omega) {
   if (s->field == BM_FLOW_STILL || omega == 0.0) return 0.0;
   if (s->field == BM_FLOW_SOLID_BODY) return omega * r;
-  const double ri2 = s->r_i * s->r_i, ro2 = s->r_o * s->r_o;
-  double v = r <= s->r_i ? omega * r : (r > 0.0 ? omega * ri2 * (ro2 / r - r) / (ro2 - ri2) : 0.0);
+  double v = r <= s->r_i ? omega * r
+                         : (r > 0.0 ? omega * s->couette_k * (s->r_o * s->r_o * inv_r - r) : 0.0);
   if (r > s->r_o) v = 0.0;
   double f;
-  if (t < s->t_s) f = t / s->t_s;
+  if (t < s->t_s) f = t * s->inv_t_s;
   else if (s->lid_layer > 0.0) {
-    f = (s->length - t) / s->lid_layer;
-    if (s->t_s <= 0.0 && t / s->lid_layer < f) f = t / s->lid_layer; /* no gap: the front lid too */
+    f = (s->length - t) * s->inv_lid;
+    if (s->t_s <= 0.0 && t * s->inv_lid < f) f = t * s->inv_lid; /* no gap: the front lid too */
     if (f > 1.0) f = 1.0;
   } else f = 1.0;
   return f > 0.0 ? v * f : 0.0;
+}
+
+/* The same with r alone. */
+static inline double bm_slurry_vtheta(const bm_slurry *s, double r, double t, double omega) {
+  return bm_slurry_vtheta_inv(s, r, r > 0.0 ? 1.0 / r : 0.0, t, omega);
 }
 
 /* Slurry velocity at x, m/s, and (for the pressure-gradient force) the
@@ -55,15 +64,15 @@ static inline void bm_slurry_velocity(const bm_slurry *s, const double x[3], dou
   const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
   const double t = bm_dot(d, f->axis);
   double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
-  const double r = bm_norm(rv);
-  const double vt = r > 0.0 ? bm_slurry_vtheta(s, r, t, omega) : 0.0;
+  const double r = bm_norm(rv), inv_r = r > 0.0 ? 1.0 / r : 0.0;
+  const double vt = r > 0.0 ? bm_slurry_vtheta_inv(s, r, inv_r, t, omega) : 0.0;
   double th[3] = {0.0, 0.0, 0.0};
   if (r > 0.0) {
-    for (int k = 0; k < 3; ++k) rv[k] /= r;
+    for (int k = 0; k < 3; ++k) rv[k] *= inv_r;
     bm_cross(f->axis, rv, th);
   }
   const double ua = t < s->t_s ? s->u_gap : s->u_annulus;
-  const double ca = r > 0.0 ? -vt * vt / r : 0.0;
+  const double ca = -vt * vt * inv_r;
   for (int k = 0; k < 3; ++k) {
     u[k] = vt * th[k] + ua * f->axis[k];
     accel[k] = ca * rv[k];
@@ -78,8 +87,9 @@ static inline void bm_slurry_drag(const bm_slurry *s, double d, const double ur[
   const double speed = bm_norm(ur);
   double c; /* force per unit relative velocity, N s/m */
   if (s->drag_law == BM_DRAG_SEED) {
+    const double inv_d = 1.0 / d;
     c = 0.125 * BM_PI * d * d *
-        (23.5 * s->mu / d + 4.6 * sqrt(s->mu * s->rho * speed / d) + 0.3 * s->rho * speed);
+        (23.5 * s->mu * inv_d + 4.6 * sqrt(s->mu * s->rho * speed * inv_d) + 0.3 * s->rho * speed);
   } else {
     const double re = d * speed * s->rho / s->mu;
     c = re < 1000.0 ? 3.0 * BM_PI * s->mu * d * (1.0 + 0.15 * pow(re, 0.687))
