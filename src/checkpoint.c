@@ -86,8 +86,8 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   h.dt = s->dt;
   h.time = s->time;
   h.step = s->step;
-  h.n_bead_contacts = count_touching(&s->pairs[s->cur]);
-  h.n_wall_contacts = count_touching(&s->wpairs[s->cur]);
+  h.n_bead_contacts = count_touching(&s->pairs);
+  h.n_wall_contacts = count_touching(&s->wpairs);
   h.rebuilds = s->profile.rebuilds;
   h.agitator_angle = s->agitator_angle;
   int bad = fwrite(&h, sizeof h, 1, f) != 1;
@@ -98,7 +98,7 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   for (int k = 0; k < 3 && !bad; ++k) bad = fwrite(sc[k], sizeof(double), n, f) != n;
   if (!bad) bad = fwrite(b->id, sizeof(int32_t), n, f) != n;
   if (!bad) bad = fwrite(b->material, 1, n, f) != n;
-  if (!bad) bad = write_contacts(f, &s->pairs[s->cur]) || write_contacts(f, &s->wpairs[s->cur]);
+  if (!bad) bad = write_contacts(f, &s->pairs) || write_contacts(f, &s->wpairs);
   if (!bad) bad = fwrite(&s->events.stats, sizeof s->events.stats, 1, f) != 1;
   if (!bad && h.n_rows)
     bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
@@ -213,8 +213,8 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   if (bm_sim_finish_setup(s, err)) goto fail;
   s->no_sort = 0;
   char end[8];
-  if (read_contacts(f, &s->pairs[s->cur], h.n_bead_contacts) ||
-      read_contacts(f, &s->wpairs[s->cur], h.n_wall_contacts)) {
+  if (read_contacts(f, &s->pairs, h.n_bead_contacts) ||
+      read_contacts(f, &s->wpairs, h.n_wall_contacts)) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
     goto fail;
   }

@@ -40,7 +40,7 @@ static inline void relative_velocity(const bm_beads *b, int i, int j, const doub
 
 void bm_contact_beads(bm_sim *s) {
   bm_beads *b = &s->beads;
-  bm_pairlist *l = &s->pairs[s->cur];
+  bm_pairlist *l = &s->pairs;
   const int n = b->n, records = s->records, stats = s->stats_on;
   const double h = s->dt;
   const double frac = s->def.max_overlap_fraction;

@@ -263,17 +263,25 @@ static int sort_beads(bm_sim *s, const bm_pairlist **old_b, const bm_pairlist **
 
 int bm_sim_rebuild(bm_sim *s) {
   const double t0 = omp_get_wtime();
-  const int next = 1 - s->cur;
-  const bm_pairlist *old_b = &s->pairs[s->cur], *old_w = &s->wpairs[s->cur];
-  if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0 &&
-      sort_beads(s, &old_b, &old_w))
-    return -1;
-  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs[next], s->records,
+  const bm_pairlist *old_b = &s->pairs, *old_w = &s->wpairs;
+  /* The contacts to carry go to the small remap lists first (touching pairs
+   * only, renumbered when the beads are sorted), so the new lists can be
+   * built in place of the old: one full list in memory, not two. */
+  if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0) {
+    if (sort_beads(s, &old_b, &old_w)) return -1;
+  } else {
+    for (int k = 0; k < s->beads.n; ++k) s->order[k] = k; /* the identity */
+    if (bm_pairlist_remap(old_b, s->order, 1, &s->remap[0]) ||
+        bm_pairlist_remap(old_w, s->order, 0, &s->remap[1]))
+      return -1;
+    old_b = &s->remap[0];
+    old_w = &s->remap[1];
+  }
+  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs, s->records,
                               s->threads) ||
-      bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w, &s->wpairs[next],
-                                s->records, s->threads))
+      bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w,
+                                &s->wpairs, s->records, s->threads))
     return -1;
-  s->cur = next;
   if (!s->no_sort) {
     if (s->beads.n > 0) memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
     s->profile.rebuilds++;
@@ -405,10 +413,8 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
 void bm_sim_free(bm_sim *s) {
   if (!s) return;
   bm_beads_free(&s->beads);
-  for (int k = 0; k < 2; ++k) {
-    bm_pairlist_free(&s->pairs[k]);
-    bm_pairlist_free(&s->wpairs[k]);
-  }
+  bm_pairlist_free(&s->pairs);
+  bm_pairlist_free(&s->wpairs);
   bm_pairlist_free(&s->remap[0]);
   bm_pairlist_free(&s->remap[1]);
   bm_cells_free(&s->cells);
@@ -460,7 +466,7 @@ void bm_sim_start_stats(bm_sim *s) {
   for (int k = 0; k < 3; ++k) s->events.stats.last_force[k] = s->chamber_force[k];
   /* contacts under way count their work from now */
   for (int k = 0; k < 2; ++k) {
-    bm_pairlist *l = k ? &s->wpairs[s->cur] : &s->pairs[s->cur];
+    bm_pairlist *l = k ? &s->wpairs : &s->pairs;
     if (l->work)
       for (int32_t p = 0; p < l->n; ++p) l->work[p] = 0.0;
   }
@@ -572,7 +578,7 @@ bm_energy bm_sim_energy(const bm_sim *s) {
     e.kinetic_rotational += 0.5 * inertia * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
     e.gravitational -= m * (s->gravity[0] * x[0] + s->gravity[1] * x[1] + s->gravity[2] * x[2]);
   }
-  const bm_pairlist *l = &s->pairs[s->cur];
+  const bm_pairlist *l = &s->pairs;
   for (int i = 0; i < b->n; ++i)
     for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
       int j = l->other[p];
@@ -587,7 +593,7 @@ bm_energy bm_sim_energy(const bm_sim *s) {
                                              b->radius[i] * b->radius[j] / rsum,
                                              1.0 / (b->inv_mass[i] + b->inv_mass[j]), delta);
     }
-  const bm_pairlist *wl = &s->wpairs[s->cur];
+  const bm_pairlist *wl = &s->wpairs;
   for (int i = 0; i < b->n; ++i)
     for (int32_t p = wl->start[i]; p < wl->start[i + 1]; ++p) {
       double nrm[3];
@@ -615,7 +621,7 @@ int bm_sim_lost_beads(const bm_sim *s) {
 
 void bm_sim_contact_counts(const bm_sim *s, int64_t *bead_bead, int64_t *bead_wall) {
   int64_t bb = 0, bw = 0;
-  const bm_pairlist *l = &s->pairs[s->cur], *wl = &s->wpairs[s->cur];
+  const bm_pairlist *l = &s->pairs, *wl = &s->wpairs;
   for (int32_t p = 0; p < l->n; ++p) bb += l->touching[p];
   for (int32_t p = 0; p < wl->n; ++p) bw += wl->touching[p];
   if (bead_bead) *bead_bead = bb;
@@ -623,8 +629,8 @@ void bm_sim_contact_counts(const bm_sim *s, int64_t *bead_bead, int64_t *bead_wa
 }
 
 void bm_sim_pair_counts(const bm_sim *s, int64_t *bead_pairs, int64_t *wall_pairs) {
-  if (bead_pairs) *bead_pairs = s->pairs[s->cur].n;
-  if (wall_pairs) *wall_pairs = s->wpairs[s->cur].n;
+  if (bead_pairs) *bead_pairs = s->pairs.n;
+  if (wall_pairs) *wall_pairs = s->wpairs.n;
 }
 
 const bm_contact_record *bm_sim_take_contact_records(bm_sim *s, size_t *count) {

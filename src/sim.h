@@ -32,10 +32,10 @@ struct bm_sim {
   double *drag_work;           /* per bead: work the slurry's drag did on it, J (wet runs) */
 
   bm_cells cells;
-  bm_pairlist pairs[2];  /* bead-bead, double-buffered across rebuilds */
-  bm_pairlist wpairs[2]; /* bead-wall candidates */
-  int cur;               /* index of the current lists */
-  bm_pairlist remap[2];  /* scratch: contact state renumbered by a bead sort */
+  bm_pairlist pairs;     /* bead-bead */
+  bm_pairlist wpairs;    /* bead-wall candidates */
+  bm_pairlist remap[2];  /* scratch: the touching pairs (bead-bead, bead-wall) carried
+                            across a rebuild, renumbered when the beads are sorted */
   int32_t *order, *inverse, *index_of_id; /* bead sort scratch; id -> index */
   int sort_every;        /* sort beads by cell every this many rebuilds (0 = never) */
   int no_sort;           /* set while a checkpoint is read: keep its order */

@@ -120,7 +120,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
 
 void bm_walls_forces(bm_sim *s) {
   bm_beads *b = &s->beads;
-  bm_pairlist *l = &s->wpairs[s->cur];
+  bm_pairlist *l = &s->wpairs;
   const int n = b->n, records = s->records, stats = s->stats_on;
   const double frac = s->def.max_overlap_fraction, h = s->dt;
   int escaped = INT_MAX, worst = INT_MAX;

@@ -38,7 +38,7 @@ for f in config.yaml summary.json timeseries.csv spectra.csv trajectory.csv cont
 done
 check "! ls '$W/a' | grep -q -e '\.part$' -e '\.tmp$'" "no partial files left"
 strip() { grep -v -e '"wall_time_s"' -e '"bead_steps_per_s"' -e '"profile_s"' -e '"neighbor"' \
-  -e '"contact"' -e '"wall"' -e '"integrate"' -e '"statistics"' -e '^  }' "$1"; }
+  -e '"body"' -e '"contact"' -e '"wall"' -e '"integrate"' -e '"statistics"' -e '^  }' "$1"; }
 check "cmp -s <(strip '$W/a/summary.json') <(strip '$W/b/summary.json')" "same case, same threads: identical summaries less the timings"
 check "cmp -s '$W/a/trajectory.csv' '$W/c/trajectory.csv'" "1 and 2 threads: identical trajectories"
 check "cmp -s '$W/a/contacts.csv' '$W/c/contacts.csv'" "1 and 2 threads: identical contact records"

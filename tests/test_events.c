@@ -217,7 +217,7 @@ static void torque_and_wall_force(void) {
 static double open_contact_work(const bm_sim *s) {
   double w = 0.0;
   for (int k = 0; k < 2; ++k) {
-    const bm_pairlist *l = k ? &s->wpairs[s->cur] : &s->pairs[s->cur];
+    const bm_pairlist *l = k ? &s->wpairs : &s->pairs;
     for (int32_t p = 0; p < l->n; ++p)
       if (l->touching[p]) w += l->work[p];
   }
