@@ -45,7 +45,8 @@ static int64_t count_touching(const bm_pairlist *l) {
   return c;
 }
 
-static int write_contacts(FILE *f, const bm_pairlist *l) {
+/* bead_partners: a bead-bead list (the partner's torque), else bead-wall (the wall's power). */
+static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
   for (int i = 0; i < l->n_owner; ++i)
     for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
       if (!l->touching[p]) continue;
@@ -53,12 +54,13 @@ static int write_contacts(FILE *f, const bm_pairlist *l) {
       memset(&c, 0, sizeof c);
       c.owner = i;
       c.other = l->other[p];
-      memcpy(c.shear, &l->shear[3 * p], sizeof c.shear);
-      memcpy(c.fj, &l->fj[3 * p], sizeof c.fj);
-      memcpy(c.ti, &l->ti[3 * p], sizeof c.ti);
-      if (l->tj) memcpy(c.tj, &l->tj[3 * p], sizeof c.tj);
-      if (l->pw) c.pw = l->pw[p];
-      c.work = l->work[p];
+      const bm_contact_state *cs = &l->cs[p];
+      memcpy(c.shear, cs->shear, sizeof c.shear);
+      memcpy(c.fj, cs->fj, sizeof c.fj);
+      memcpy(c.ti, cs->ti, sizeof c.ti);
+      if (bead_partners) memcpy(c.tj, cs->tj, sizeof c.tj);
+      else c.pw = cs->pw;
+      c.work = cs->work;
       if (l->track) c.track = l->track[p];
       if (fwrite(&c, sizeof c, 1, f) != 1) return -1;
     }
@@ -98,7 +100,7 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   for (int k = 0; k < 3 && !bad; ++k) bad = fwrite(sc[k], sizeof(double), n, f) != n;
   if (!bad) bad = fwrite(b->id, sizeof(int32_t), n, f) != n;
   if (!bad) bad = fwrite(b->material, 1, n, f) != n;
-  if (!bad) bad = write_contacts(f, &s->pairs) || write_contacts(f, &s->wpairs);
+  if (!bad) bad = write_contacts(f, &s->pairs, 1) || write_contacts(f, &s->wpairs, 0);
   if (!bad) bad = fwrite(&s->events.stats, sizeof s->events.stats, 1, f) != 1;
   if (!bad && h.n_rows)
     bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
@@ -117,19 +119,20 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
 }
 
 /* Put a saved contact back on its list entry (found by binary search). */
-static int restore_contact(bm_pairlist *l, const ckpt_contact *c) {
+static int restore_contact(bm_pairlist *l, const ckpt_contact *c, int bead_partners) {
   if (c->owner < 0 || c->owner >= l->n_owner) return -1;
   int32_t lo = l->start[c->owner], hi = l->start[c->owner + 1] - 1;
   while (lo <= hi) {
     int32_t mid = lo + (hi - lo) / 2;
     if (l->other[mid] == c->other) {
       l->touching[mid] = 1;
-      memcpy(&l->shear[3 * mid], c->shear, sizeof c->shear);
-      memcpy(&l->fj[3 * mid], c->fj, sizeof c->fj);
-      memcpy(&l->ti[3 * mid], c->ti, sizeof c->ti);
-      if (l->tj) memcpy(&l->tj[3 * mid], c->tj, sizeof c->tj);
-      if (l->pw) l->pw[mid] = c->pw;
-      l->work[mid] = c->work;
+      bm_contact_state *cs = &l->cs[mid];
+      memcpy(cs->shear, c->shear, sizeof c->shear);
+      memcpy(cs->fj, c->fj, sizeof c->fj);
+      memcpy(cs->ti, c->ti, sizeof c->ti);
+      if (bead_partners) memcpy(cs->tj, c->tj, sizeof c->tj);
+      else cs->pw = c->pw;
+      cs->work = c->work;
       if (l->track) l->track[mid] = c->track;
       return 0;
     }
@@ -138,10 +141,10 @@ static int restore_contact(bm_pairlist *l, const ckpt_contact *c) {
   return -1;
 }
 
-static int read_contacts(FILE *f, bm_pairlist *l, int64_t n) {
+static int read_contacts(FILE *f, bm_pairlist *l, int64_t n, int bead_partners) {
   for (int64_t k = 0; k < n; ++k) {
     ckpt_contact c;
-    if (fread(&c, sizeof c, 1, f) != 1 || restore_contact(l, &c)) return -1;
+    if (fread(&c, sizeof c, 1, f) != 1 || restore_contact(l, &c, bead_partners)) return -1;
   }
   return 0;
 }
@@ -213,8 +216,8 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   if (bm_sim_finish_setup(s, err)) goto fail;
   s->no_sort = 0;
   char end[8];
-  if (read_contacts(f, &s->pairs, h.n_bead_contacts) ||
-      read_contacts(f, &s->wpairs, h.n_wall_contacts)) {
+  if (read_contacts(f, &s->pairs, h.n_bead_contacts, 1) ||
+      read_contacts(f, &s->wpairs, h.n_wall_contacts, 0)) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
     goto fail;
   }

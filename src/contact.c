@@ -64,9 +64,10 @@ void bm_contact_beads(bm_sim *s) {
         if (dist2 >= rsum * rsum) {
           if (l->touching[p]) { /* the contact ends: the last half of its last step's work */
             l->touching[p] = 0;
-            l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
-            const double work = l->work[p] + 0.5 * h * bm_contact_power(&l->fj[3 * p], &l->ti[3 * p],
-                                                                        &l->tj[3 * p], 0.0, &b->v[3 * i],
+            bm_contact_state *c = &l->cs[p];
+            c->shear[0] = c->shear[1] = c->shear[2] = 0.0;
+            const double work = c->work + 0.5 * h * bm_contact_power(c->fj, c->ti,
+                                                                        c->tj, 0.0, &b->v[3 * i],
                                                                         &b->v[3 * j], &b->w[3 * i],
                                                                         &b->w[3 * j]);
             if (stats) {
@@ -95,8 +96,9 @@ void bm_contact_beads(bm_sim *s) {
         const double m_star = 1.0 / (b->inv_mass[i] + b->inv_mass[j]);
         const bm_pair_props *pp = &s->mat.pair[b->material[i]][b->material[j]];
         bm_contact_out out;
-        bm_contact_eval(&s->law, pp, r_star, m_star, delta, nn, vrel, wrel, &l->shear[3 * p], &out);
-        double *fj = &l->fj[3 * p], *tij = &l->ti[3 * p], *tj = &l->tj[3 * p];
+        bm_contact_state *c = &l->cs[p];
+        bm_contact_eval(&s->law, pp, r_star, m_star, delta, nn, vrel, wrel, c->shear, &out);
+        double *fj = c->fj, *tij = c->ti, *tj = c->tj;
         const double *vj = &b->v[3 * j], *wj = &b->w[3 * j];
         const int was = l->touching[p];
         const double p_old = was ? bm_contact_power(fj, tij, tj, 0.0, &b->v[3 * i], vj, &b->w[3 * i], wj) : 0.0;
@@ -110,7 +112,7 @@ void bm_contact_beads(bm_sim *s) {
           tj[k] = lb * nxft[k] - out.mr[k];
         }
         const double p_new = bm_contact_power(fj, tij, tj, 0.0, &b->v[3 * i], vj, &b->w[3 * i], wj);
-        l->work[p] = (was ? l->work[p] : 0.0) + 0.5 * h * (p_old + p_new);
+        c->work = (was ? c->work : 0.0) + 0.5 * h * (p_old + p_new);
         if (!was) { /* onset: a collision event */
           const double dv[3] = {b->v[3 * i] - vj[0], b->v[3 * i + 1] - vj[1], b->v[3 * i + 2] - vj[2]};
           const double v = bm_norm(dv);
@@ -149,8 +151,8 @@ void bm_contact_beads(bm_sim *s) {
       if (j < j0 || j >= j1 || !l->touching[p]) continue;
       double *sj = &s->partner_sum[6 * (size_t)j];
       for (int k = 0; k < 3; ++k) {
-        sj[k] += l->fj[3 * p + k];
-        sj[3 + k] += l->tj[3 * p + k];
+        sj[k] += l->cs[p].fj[k];
+        sj[3 + k] += l->cs[p].tj[k];
       }
     }
     for (int j = j0; j < j1; ++j)

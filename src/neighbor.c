@@ -20,27 +20,21 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int bead_partner
     l->owner_cap = cap;
   }
   l->n_owner = n_owner;
-  if (n > l->cap || (track && !l->track) || !l->fj || (bead_partners && !l->tj) || (!bead_partners && !l->pw)) {
-    int32_t cap = n > l->cap ? n + n / 4 + 64 : l->cap;
+  (void)bead_partners; /* the state block holds either partner's data */
+  if (n > l->cap || (track && !l->track) || !l->cs) {
+    int32_t cap = n > l->cap ? n + n / 8 + 64 : l->cap;
     if (grow_array((void **)&l->other, sizeof(int32_t), (size_t)cap) ||
-        grow_array((void **)&l->shear, 3 * sizeof(double), (size_t)cap) ||
-        grow_array((void **)&l->touching, 1, (size_t)cap))
+        grow_array((void **)&l->touching, 1, (size_t)cap) ||
+        grow_array((void **)&l->cs, sizeof(bm_contact_state), (size_t)cap))
       return -1;
     if (track && grow_array((void **)&l->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
-    if (grow_array((void **)&l->fj, 3 * sizeof(double), (size_t)cap) ||
-        grow_array((void **)&l->ti, 3 * sizeof(double), (size_t)cap) ||
-        grow_array((void **)&l->work, sizeof(double), (size_t)cap))
-      return -1;
-    if (bead_partners && grow_array((void **)&l->tj, 3 * sizeof(double), (size_t)cap)) return -1;
-    if (!bead_partners && grow_array((void **)&l->pw, sizeof(double), (size_t)cap)) return -1;
     l->cap = cap;
   }
   return 0;
 }
 
 void bm_pairlist_free(bm_pairlist *l) {
-  free(l->start); free(l->other); free(l->shear); free(l->touching); free(l->track);
-  free(l->fj); free(l->ti); free(l->tj); free(l->pw); free(l->work);
+  free(l->start); free(l->other); free(l->touching); free(l->cs); free(l->track);
   memset(l, 0, sizeof *l);
 }
 
@@ -172,7 +166,8 @@ void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads) {
   int n = out->n_owner;
   if (out->n == 0) return;
   memset(out->touching, 0, (size_t)out->n);
-  memset(out->shear, 0, sizeof(double) * 3 * (size_t)out->n);
+  for (int32_t q = 0; q < out->n; ++q)
+    out->cs[q].shear[0] = out->cs[q].shear[1] = out->cs[q].shear[2] = 0.0;
   if (!old || old->n_owner != n || old->n == 0) return;
   const int track = out->track && old->track;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -182,14 +177,7 @@ void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads) {
       while (p < pe && old->other[p] < out->other[q]) ++p;
       if (p < pe && old->other[p] == out->other[q] && old->touching[p]) {
         out->touching[q] = 1;
-        for (int k = 0; k < 3; ++k) {
-          out->shear[3 * q + k] = old->shear[3 * p + k];
-          out->fj[3 * q + k] = old->fj[3 * p + k];
-          out->ti[3 * q + k] = old->ti[3 * p + k];
-          if (out->tj && old->tj) out->tj[3 * q + k] = old->tj[3 * p + k];
-        }
-        if (out->pw && old->pw) out->pw[q] = old->pw[p];
-        out->work[q] = old->work[p];
+        out->cs[q] = old->cs[p];
         if (track) out->track[q] = old->track[p];
       }
     }
@@ -290,15 +278,16 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
       out->other[q] = b;
       out->touching[q] = 1;
       /* swapped: the partner's force is the old owner's, and the torques trade places */
-      const double *ti = sign > 0 ? old->ti : old->tj, *tj = sign > 0 ? old->tj : old->ti;
-      for (int k = 0; k < 3; ++k) {
-        out->shear[3 * q + k] = sign * old->shear[3 * p + k];
-        out->fj[3 * q + k] = sign * old->fj[3 * p + k];
-        out->ti[3 * q + k] = ti[3 * p + k];
-        if (bead_partners) out->tj[3 * q + k] = tj[3 * p + k];
-      }
-      if (!bead_partners) out->pw[q] = old->pw[p];
-      out->work[q] = old->work[p];
+      const bm_contact_state *c = &old->cs[p];
+      bm_contact_state *d = &out->cs[q];
+      *d = *c;
+      if (sign < 0)
+        for (int k = 0; k < 3; ++k) {
+          d->shear[k] = -c->shear[k];
+          d->fj[k] = -c->fj[k];
+          d->ti[k] = c->tj[k];
+          d->tj[k] = c->ti[k];
+        }
       if (track) out->track[q] = old->track[p];
     }
   free(fill);
@@ -307,16 +296,7 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
     for (int32_t q = start[i] + 1; q < start[i + 1]; ++q)
       for (int32_t m = q; m > start[i] && out->other[m - 1] > out->other[m]; --m) {
         int32_t to = out->other[m]; out->other[m] = out->other[m - 1]; out->other[m - 1] = to;
-        double *vec[4] = {out->shear, out->fj, out->ti, bead_partners ? out->tj : NULL};
-        for (int v = 0; v < 4; ++v)
-          if (vec[v])
-            for (int k = 0; k < 3; ++k) {
-              double ts = vec[v][3 * m + k];
-              vec[v][3 * m + k] = vec[v][3 * (m - 1) + k];
-              vec[v][3 * (m - 1) + k] = ts;
-            }
-        double tw = out->work[m]; out->work[m] = out->work[m - 1]; out->work[m - 1] = tw;
-        if (!bead_partners) { double tp = out->pw[m]; out->pw[m] = out->pw[m - 1]; out->pw[m - 1] = tp; }
+        bm_contact_state tc = out->cs[m]; out->cs[m] = out->cs[m - 1]; out->cs[m - 1] = tc;
         if (track) { bm_contact_track tt = out->track[m]; out->track[m] = out->track[m - 1]; out->track[m - 1] = tt; }
       }
   return 0;

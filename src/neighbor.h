@@ -21,21 +21,29 @@ typedef struct bm_contact_track {
   float max_fn;       /* N */
 } bm_contact_track;
 
+/* The state a listed pair carries: its spring, and the forces of the last
+ * step it touched (the partner's share, and the contact's work by the
+ * trapezoid rule, src/contact.h). One block per pair, 104 bytes, so a
+ * contact's evaluation reads two cache lines, not five arrays. */
+typedef struct bm_contact_state {
+  double shear[3];   /* tangential spring, m (0 while not touching) */
+  double fj[3];      /* force on the partner (bead or wall), N: minus the owner's */
+  double ti[3];      /* torque on the owner, N m */
+  union {
+    double tj[3];    /* bead-bead: torque on the partner, N m */
+    double pw;       /* bead-wall: power of the wall's motion into the contact, W */
+  };
+  double work;       /* work of the contact forces on the relative motion since onset, J */
+} bm_contact_state;
+
 typedef struct bm_pairlist {
   int n_owner;            /* beads */
   int owner_cap;          /* room in start (and rstart) */
   int32_t n, cap;         /* pairs */
   int32_t *start;         /* n_owner + 1 offsets: pairs of owner i are start[i]..start[i+1] */
   int32_t *other;         /* partner bead (> owner) or wall index, ascending per owner */
-  double *shear;          /* 3 per pair: tangential spring, m */
   uint8_t *touching;      /* 1 while in contact (overlap > 0) */
-  /* The forces of the last step a pair touched (the partner's share, and the
-   * contact's work by the trapezoid rule, src/contact.h). */
-  double *fj;             /* 3 per pair: force on the partner (bead or wall), N: minus the owner's */
-  double *ti;             /* 3 per pair: torque on the owner, N m */
-  double *tj;             /* bead-bead: 3 per pair: torque on the partner, N m */
-  double *pw;             /* bead-wall: power of the wall's motion into the contact, W */
-  double *work;           /* work of the contact forces on the relative motion since onset, J */
+  bm_contact_state *cs;   /* per pair: its contact state (one block, read together) */
   bm_contact_track *track;/* per pair when tracking, else NULL */
 } bm_pairlist;
 

@@ -467,8 +467,8 @@ void bm_sim_start_stats(bm_sim *s) {
   /* contacts under way count their work from now */
   for (int k = 0; k < 2; ++k) {
     bm_pairlist *l = k ? &s->wpairs : &s->pairs;
-    if (l->work)
-      for (int32_t p = 0; p < l->n; ++p) l->work[p] = 0.0;
+    if (l->cs)
+      for (int32_t p = 0; p < l->n; ++p) l->cs[p].work = 0.0;
   }
 }
 

@@ -174,9 +174,10 @@ void bm_walls_forces(bm_sim *s) {
           const int kind = wall->event_kind;
           if (delta <= 0.0) { /* the contact ends: the last half of its last step's work */
             l->touching[p] = 0;
-            l->shear[3 * p] = l->shear[3 * p + 1] = l->shear[3 * p + 2] = 0.0;
-            const double work = l->work[p] + 0.5 * h * bm_contact_power(&l->fj[3 * p], &l->ti[3 * p], NULL,
-                                                                        l->pw[p], vi, NULL, wi, NULL);
+            bm_contact_state *c = &l->cs[p];
+            c->shear[0] = c->shear[1] = c->shear[2] = 0.0;
+            const double work = c->work + 0.5 * h * bm_contact_power(c->fj, c->ti, NULL,
+                                                                        c->pw, vi, NULL, wi, NULL);
             if (stats) {
               const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
                                         .dissipated = -work};
@@ -192,11 +193,12 @@ void bm_walls_forces(bm_sim *s) {
           const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
           bm_contact_out out;
           bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel,
-                          &l->shear[3 * p], &out);
+                          l->cs[p].shear, &out);
           double nxft[3];
-          double *fj = &l->fj[3 * p], *tq = &l->ti[3 * p];
+          bm_contact_state *c = &l->cs[p];
+          double *fj = c->fj, *tq = c->ti;
           const int was = l->touching[p];
-          const double p_old = was ? bm_contact_power(fj, tq, NULL, l->pw[p], vi, NULL, wi, NULL) : 0.0;
+          const double p_old = was ? bm_contact_power(fj, tq, NULL, c->pw, vi, NULL, wi, NULL) : 0.0;
           bm_cross(nn, out.ft, nxft);
           for (int k = 0; k < 3; ++k) {
             tq[k] = lever * nxft[k] + out.mr[k];
@@ -216,9 +218,9 @@ void bm_walls_forces(bm_sim *s) {
           } else if (kind == BM_EVENT_CHAMBER || kind == BM_EVENT_LID) {
             for (int k = 0; k < 3; ++k) force[k] -= out.f[k];
           }
-          l->pw[p] = pw;
+          c->pw = pw;
           const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
-          l->work[p] = (was ? l->work[p] : 0.0) + 0.5 * h * (p_old + p_new);
+          c->work = (was ? c->work : 0.0) + 0.5 * h * (p_old + p_new);
           if (!was) { /* onset: a collision event */
             const double v = bm_norm(vc);
             if (stats) {

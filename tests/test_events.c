@@ -219,7 +219,7 @@ static double open_contact_work(const bm_sim *s) {
   for (int k = 0; k < 2; ++k) {
     const bm_pairlist *l = k ? &s->wpairs : &s->pairs;
     for (int32_t p = 0; p < l->n; ++p)
-      if (l->touching[p]) w += l->work[p];
+      if (l->touching[p]) w += l->cs[p].work;
   }
   return w;
 }
