@@ -204,7 +204,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(| : failed)
   for (int c = 0; c < n_chunks; ++c) {
     const int i0 = c * chunk, i1 = i0 + chunk < n ? i0 + chunk : n;
-    int32_t cap = 16 * (i1 - i0), used = 0;
+    int32_t cap = 8 * (i1 - i0), used = 0; /* grown on demand */
     int32_t *mine = malloc(sizeof(int32_t) * (size_t)cap);
     for (int i = i0; i < i1 && mine; ++i) {
       /* a bead's partners are among the beads of the 27 cells around it */
