@@ -302,6 +302,37 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
   return 0;
 }
 
+int bm_pairlist_compact(const bm_pairlist *old, int bead_partners, bm_pairlist *out, int threads) {
+  const int n = old->n_owner;
+  const int track = old->track != NULL;
+  if (bm_pairlist_reserve(out, n, 0, bead_partners, track)) return -1;
+  if (!track && out->track) { free(out->track); out->track = NULL; }
+  int32_t *start = out->start;
+  start[0] = 0;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    int32_t c = 0;
+    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) c += old->touching[p];
+    start[i + 1] = c;
+  }
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  if (bm_pairlist_reserve(out, n, start[n], bead_partners, track)) return -1;
+  out->n = start[n];
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    int32_t q = start[i];
+    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
+      if (!old->touching[p]) continue;
+      out->other[q] = old->other[p];
+      out->touching[q] = 1;
+      out->cs[q] = old->cs[p];
+      if (track) out->track[q] = old->track[p];
+      ++q;
+    }
+  }
+  return 0;
+}
+
 int64_t bm_neighbor_brute_force(const bm_beads *b, double extra, int32_t **pairs) {
   int64_t count = 0, cap = 1024;
   int32_t *p = malloc(sizeof(int32_t) * 2 * (size_t)cap);

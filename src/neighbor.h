@@ -78,6 +78,10 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c);
 int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead_partners,
                       bm_pairlist *out);
 
+/* The touching pairs of old, in the same order (what a rebuild carries), in
+ * parallel; the same as bm_pairlist_remap with the identity. 0 or -1. */
+int bm_pairlist_compact(const bm_pairlist *old, int bead_partners, bm_pairlist *out, int threads);
+
 /* Reserve room for n pairs and n_owner owners; bead_partners: the partner's
  * torque (tj) too, else the wall's power (pw). 0 or -1. */
 int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int bead_partners, int track);
