@@ -223,7 +223,8 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     buf[c] = mine;
     if (!mine) failed = 1;
   }
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  if (!failed)
+    for (int i = 0; i < n; ++i) start[i + 1] += start[i];
   if (failed || bm_pairlist_reserve(out, n, start[n], 1, track)) {
     for (int c = 0; c < n_chunks; ++c) free(buf[c]);
     free(buf);
