@@ -68,6 +68,9 @@ static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
 }
 
 int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
+  if (s->lists_lost) /* an older checkpoint at path stays as it was */
+    return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
+                        "memory ran out rebuilding the neighbour list", path), -1;
   char tmp[4200];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "wb");

@@ -513,6 +513,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
       s->status = BM_STATUS_NON_FINITE; /* cannot go on without lists */
       snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the neighbour list");
+      s->lists_lost = 1; /* the list was being rebuilt in place: no checkpoint from it */
       break;
     }
     /* the agitator turns with the speed of mid-step, then stands at the new

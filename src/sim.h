@@ -28,6 +28,7 @@ struct bm_sim {
   int agitator_hold;           /* 1: held at rest (settling) */
   double settle_damping;       /* 1/s: a drag -m v rate on every bead while settling, else 0 */
   bm_slurry slurry;            /* off while settling */
+  int lists_lost;              /* a rebuild failed half-way: the contact state is gone */
   double *partner_sum;         /* scratch, 6 per bead: the partners' force and torque shares */
   double *drag_work;           /* per bead: work the slurry's drag did on it, J (wet runs) */
 
