@@ -1,8 +1,8 @@
 /* The bead-bead pair loop. Each pair is evaluated once, by the thread that owns
  * its lower-index bead; that bead's sum is made in list order, the partner's
- * share is stored with the pair and gathered in a second pass in ascending
- * pair order. So every bead's force is summed in the same order whatever the
- * number of threads, and results repeat bit for bit. */
+ * share is stored with the pair and summed per partner in a second pass in
+ * ascending pair order. So every bead's force is summed in the same order
+ * whatever the number of threads, and results repeat bit for bit. */
 #include "contact.h"
 
 #include <limits.h>

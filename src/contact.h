@@ -188,7 +188,7 @@ double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
                            double r_star, double m_star, double v);
 
 /* Bead-bead forces of one step: every listed pair, own sums into f and t
- * (which the caller has preset), the partner's share gathered afterwards. */
+ * (which the body forces have preset), the partners' shares summed afterwards. */
 void bm_contact_beads(struct bm_sim *s);
 
 #endif
