@@ -41,7 +41,7 @@ static int parse_count(const char *s, long long *out) {
 
 int bm_cmd_bench(int argc, char **argv) {
   const char *case_path = "examples/minizeta.yaml", *beds = "runs/beds";
-  const char *overrides[260];
+  const char *overrides[256 + 8]; /* --set, plus the bench's own */
   int n_over = 0, quiet = 0;
   long long warmup = 2000, steps = 10000;
   char bead_set[64] = "", thread_set[64] = "";
