@@ -19,14 +19,31 @@ static void key_num(FILE *f, const char *key, double x) {
   bm_json_number(f, x, 17);
 }
 
-static void quantiles_json(FILE *f, int Q, const int *pct, char names[][8]) {
-  fputs("  \"quantiles\": [", f);
+/* "time_unit", "time_unit_s" and the "quantiles" list: the part fits.json and
+ * model.json share (the caller has written ",\n  " before it). */
+static void units_and_quantiles_json(FILE *f, const char *time_unit, double scale, int Q,
+                                     const int *pct, char names[][8]) {
+  fputs("\"time_unit\": ", f);
+  bm_json_string(f, time_unit);
+  fputs(",\n  ", f);
+  key_num(f, "time_unit_s", scale);
+  fputs(",\n  \"quantiles\": [", f);
   for (int q = 0; q < Q; ++q) {
     fprintf(f, "%s{\"name\": ", q ? ", " : "");
     bm_json_string(f, names[q]);
     fprintf(f, ", \"percent\": %d}", pct[q]);
   }
   fputs("],\n", f);
+}
+
+/* {"D10": x, "D50": y, ...} */
+static void per_quantile_json(FILE *f, int Q, char names[][8], const double *values) {
+  fputc('{', f);
+  for (int q = 0; q < Q; ++q) {
+    fprintf(f, "%s", q ? ", " : "");
+    key_num(f, names[q], values[q]);
+  }
+  fputc('}', f);
 }
 
 int bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err) {
@@ -60,18 +77,12 @@ int bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_error *err
   fputs(",\n  \"model\": \"(D_t - D_l)/(D_0 - D_l) = exp(-K_p t^0.25), t in s, K_p in s^-0.25\",\n"
         "  \"data\": ", f);
   bm_json_string(f, t->data_path);
-  fputs(",\n  \"time_unit\": ", f);
-  bm_json_string(f, t->time_unit);
   fputs(",\n  ", f);
-  key_num(f, "time_unit_s", t->time_scale_s);
-  fputs(",\n", f);
-  quantiles_json(f, t->n_quantiles, t->quantile_pct, (char(*)[8])t->quantile_name);
-  fputs("  \"Dl_um\": {", f);
-  for (int q = 0; q < t->n_quantiles; ++q) {
-    fprintf(f, "%s", q ? ", " : "");
-    key_num(f, t->quantile_name[q], t->dl_um[q]);
-  }
-  fputs("},\n  \"Dl_given\": {", f);
+  units_and_quantiles_json(f, t->time_unit, t->time_scale_s, t->n_quantiles, t->quantile_pct,
+                           (char(*)[8])t->quantile_name);
+  fputs("  \"Dl_um\": ", f);
+  per_quantile_json(f, t->n_quantiles, (char(*)[8])t->quantile_name, t->dl_um);
+  fputs(",\n  \"Dl_given\": {", f);
   for (int q = 0; q < t->n_quantiles; ++q)
     fprintf(f, "%s\"%s\": %d", q ? ", " : "", t->quantile_name[q], t->dl_given[q]);
   fputs("},\n  \"conditions\": [", f);
@@ -289,13 +300,10 @@ int bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err
   fputs(",\n  \"relations\": \"linear: K_p = a + b E_w; power: K_p = a E_w^b; cov of (a, b) "
         "or (ln a, b); K_p in s^-0.25, E_w in J/(kg s)\",\n  \"fits\": ", f);
   bm_json_string(f, m->fits_path);
-  fprintf(f, ",\n  \"energy\": \"%s\",\n  \"time_unit\": ",
+  fprintf(f, ",\n  \"energy\": \"%s\",\n  ",
           m->energy == BM_ENERGY_NORMAL ? "E_w_normal_J_per_kg_s" : "E_w_J_per_kg_s");
-  bm_json_string(f, m->time_unit);
-  fputs(",\n  ", f);
-  key_num(f, "time_unit_s", m->time_scale_s);
-  fputs(",\n", f);
-  quantiles_json(f, m->n_quantiles, m->quantile_pct, (char(*)[8])m->quantile_name);
+  units_and_quantiles_json(f, m->time_unit, m->time_scale_s, m->n_quantiles, m->quantile_pct,
+                           (char(*)[8])m->quantile_name);
   fputs("  \"by_quantile\": {", f);
   for (int q = 0; q < m->n_quantiles; ++q) {
     fprintf(f, "%s\n    \"%s\": {", q ? "," : "", m->quantile_name[q]);
@@ -323,17 +331,11 @@ int bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err
     key_num(f, "E_w", p->e_w);
     fputs(", ", f);
     key_num(f, "E_w_stderr", p->e_w_stderr);
-    fputs(",\n     \"K_p\": {", f);
-    for (int q = 0; q < m->n_quantiles; ++q) {
-      fprintf(f, "%s", q ? ", " : "");
-      key_num(f, m->quantile_name[q], p->k[q]);
-    }
-    fputs("}, \"K_p_stderr\": {", f);
-    for (int q = 0; q < m->n_quantiles; ++q) {
-      fprintf(f, "%s", q ? ", " : "");
-      key_num(f, m->quantile_name[q], p->k_stderr[q]);
-    }
-    fputs("}}", f);
+    fputs(",\n     \"K_p\": ", f);
+    per_quantile_json(f, m->n_quantiles, (char(*)[8])m->quantile_name, p->k);
+    fputs(", \"K_p_stderr\": ", f);
+    per_quantile_json(f, m->n_quantiles, (char(*)[8])m->quantile_name, p->k_stderr);
+    fputs("}", f);
   }
   fputs("\n  ]\n}\n", f);
   return bm_whole_close(&w, ferror(f), err) ? BM_ERR_IO : BM_OK;
