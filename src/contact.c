@@ -139,8 +139,8 @@ void bm_contact_beads(bm_sim *s) {
     }
     /* The partners' shares, each bead's in ascending pair order: each thread
      * takes a range of partners and streams the pairs of the owners below its
-     * range's end (the pair arrays are read in order, not gathered). */
-#pragma omp barrier
+     * range's end (the pair arrays are read in order, not gathered); the
+     * owner loop's implicit barrier has passed. */
     const int nt = omp_get_num_threads();
     const int j0 = (int)((int64_t)n * thread / nt), j1 = (int)((int64_t)n * (thread + 1) / nt);
     double *pf = s->partner_sum + 6 * (size_t)j0;

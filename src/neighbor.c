@@ -12,7 +12,7 @@ static int grow_array(void **p, size_t elem, size_t n) {
   return 0;
 }
 
-int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int bead_partners, int track) {
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int track) {
   /* start must not move between the count and the fill pass of a build */
   if (n_owner > l->owner_cap || !l->start) {
     int cap = n_owner > l->owner_cap ? n_owner : l->owner_cap;
@@ -20,7 +20,6 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int bead_partner
     l->owner_cap = cap;
   }
   l->n_owner = n_owner;
-  (void)bead_partners; /* the state block holds either partner's data */
   if (n > l->cap || (track && !l->track) || !l->cs) {
     int32_t cap = n > l->cap ? n + n / 8 + 64 : l->cap;
     if (grow_array((void **)&l->other, sizeof(int32_t), (size_t)cap) ||
@@ -191,7 +190,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   for (int i = 0; i < n; ++i)
     if (b->radius[i] > rmax) rmax = b->radius[i];
   if (bm_cells_build(b, 2.0 * rmax + skin, cells)) return -1;
-  if (bm_pairlist_reserve(out, n, 0, 1, track)) return -1;
+  if (bm_pairlist_reserve(out, n, 0, track)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
   /* One scan: each chunk of beads collects its partners in a buffer of its
@@ -225,7 +224,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   }
   if (!failed)
     for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (failed || bm_pairlist_reserve(out, n, start[n], 1, track)) {
+  if (failed || bm_pairlist_reserve(out, n, start[n], track)) {
     for (int c = 0; c < n_chunks; ++c) free(buf[c]);
     free(buf);
     return -1;
@@ -248,7 +247,7 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
   const int track = old->track != NULL;
   int32_t touching = 0;
   for (int32_t p = 0; p < old->n; ++p) touching += old->touching[p];
-  if (bm_pairlist_reserve(out, n, touching, bead_partners, track)) return -1;
+  if (bm_pairlist_reserve(out, n, touching, track)) return -1;
   if (!track && out->track) { free(out->track); out->track = NULL; }
   int32_t *start = out->start;
   memset(start, 0, sizeof(int32_t) * ((size_t)n + 1));
@@ -303,10 +302,10 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
   return 0;
 }
 
-int bm_pairlist_compact(const bm_pairlist *old, int bead_partners, bm_pairlist *out, int threads) {
+int bm_pairlist_compact(const bm_pairlist *old, bm_pairlist *out, int threads) {
   const int n = old->n_owner;
   const int track = old->track != NULL;
-  if (bm_pairlist_reserve(out, n, 0, bead_partners, track)) return -1;
+  if (bm_pairlist_reserve(out, n, 0, track)) return -1;
   if (!track && out->track) { free(out->track); out->track = NULL; }
   int32_t *start = out->start;
   start[0] = 0;
@@ -317,7 +316,7 @@ int bm_pairlist_compact(const bm_pairlist *old, int bead_partners, bm_pairlist *
     start[i + 1] = c;
   }
   for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (bm_pairlist_reserve(out, n, start[n], bead_partners, track)) return -1;
+  if (bm_pairlist_reserve(out, n, start[n], track)) return -1;
   out->n = start[n];
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i) {

@@ -80,11 +80,11 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
 
 /* The touching pairs of old, in the same order (what a rebuild carries), in
  * parallel; the same as bm_pairlist_remap with the identity. 0 or -1. */
-int bm_pairlist_compact(const bm_pairlist *old, int bead_partners, bm_pairlist *out, int threads);
+int bm_pairlist_compact(const bm_pairlist *old, bm_pairlist *out, int threads);
 
-/* Reserve room for n pairs and n_owner owners; bead_partners: the partner's
- * torque (tj) too, else the wall's power (pw). 0 or -1. */
-int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int bead_partners, int track);
+/* Reserve room for n pairs and n_owner owners (and their tracking when
+ * track). 0 or -1. */
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int track);
 void bm_pairlist_free(bm_pairlist *l);
 void bm_cells_free(bm_cells *c);
 

@@ -270,8 +270,8 @@ int bm_sim_rebuild(bm_sim *s) {
   if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0) {
     if (sort_beads(s, &old_b, &old_w)) return -1;
   } else {
-    if (bm_pairlist_compact(old_b, 1, &s->remap[0], s->threads) ||
-        bm_pairlist_compact(old_w, 0, &s->remap[1], s->threads))
+    if (bm_pairlist_compact(old_b, &s->remap[0], s->threads) ||
+        bm_pairlist_compact(old_w, &s->remap[1], s->threads))
       return -1;
     old_b = &s->remap[0];
     old_w = &s->remap[1];

@@ -94,7 +94,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
                               const bm_beads *b, double skin, const bm_pairlist *old,
                               bm_pairlist *out, int track, int threads) {
   const int n = b->n;
-  if (bm_pairlist_reserve(out, n, 0, 0, track)) return -1;
+  if (bm_pairlist_reserve(out, n, 0, track)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -105,7 +105,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
     start[i + 1] = c;
   }
   for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (bm_pairlist_reserve(out, n, start[n], 0, track)) return -1;
+  if (bm_pairlist_reserve(out, n, start[n], track)) return -1;
   start = out->start;
   out->n = start[n];
 #pragma omp parallel for schedule(static) num_threads(threads)
