@@ -1,5 +1,13 @@
 # Unit and physics tests: one executable per tests/test_*.c, linked to the static
 # library (they may reach internals through src/). Script tests drive the CLI.
+#
+# ctest -j runs tests side by side on a machine that may be busy. Spinning
+# OpenMP threads then starve each other (a CI run took 10x its usual time), so
+# the tests sleep at barriers and run one thread unless they ask for more; the
+# ones that ask for two threads claim two processors.
+set(BM_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+                "OMP_WAIT_POLICY=PASSIVE" "OMP_NUM_THREADS=1")
+set(BM_TESTS_TWO_THREADS test_checkpoint test_events test_threads cli_bench cli_run)
 file(GLOB BM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${BM_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -8,14 +16,15 @@ foreach(src ${BM_TESTS})
   target_compile_options(${name} PRIVATE ${BM_WARN} ${BM_OPT})
   target_link_libraries(${name} PRIVATE beadmill)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 300
-                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 600 ENVIRONMENT "${BM_TEST_ENV}")
 endforeach()
 
 file(GLOB BM_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
 foreach(script ${BM_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:beadmill_cli> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 300
-                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 600 ENVIRONMENT "${BM_TEST_ENV}")
+endforeach()
+foreach(name ${BM_TESTS_TWO_THREADS})
+  set_tests_properties(${name} PROPERTIES PROCESSORS 2)
 endforeach()
