@@ -45,32 +45,39 @@ static int64_t count_touching(const bm_pairlist *l) {
   return c;
 }
 
-/* bead_partners: a bead-bead list (the partner's torque), else bead-wall (the wall's power). */
+/* bead_partners: a bead-bead list (the partner's torque), else bead-wall (the
+ * wall's power). The contacts in pair order, from the parts' streams. */
 static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
-  for (int i = 0; i < l->n_owner; ++i)
-    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
-      if (!l->touching[p]) continue;
-      ckpt_contact c;
-      memset(&c, 0, sizeof c);
-      c.owner = i;
-      c.other = l->other[p];
-      const bm_contact_state *cs = &l->cs[p];
-      memcpy(c.shear, cs->shear, sizeof c.shear);
-      memcpy(c.fj, cs->fj, sizeof c.fj);
-      memcpy(c.ti, cs->ti, sizeof c.ti);
-      if (bead_partners) memcpy(c.tj, cs->tj, sizeof c.tj);
-      else c.pw = cs->pw;
-      c.work = cs->work;
-      if (l->track) c.track = l->track[p];
-      if (fwrite(&c, sizeof c, 1, f) != 1) return -1;
-    }
+  for (int part = 0; part < l->n_parts; ++part) {
+    const bm_state_stream *st = &l->cur[part];
+    int32_t r = 0;
+    for (int i = l->part[part]; i < l->part[part + 1]; ++i)
+      for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+        if (!l->touching[p]) continue;
+        if (r >= st->n) return -1;
+        ckpt_contact c;
+        memset(&c, 0, sizeof c);
+        c.owner = i;
+        c.other = l->other[p];
+        const bm_contact_state *cs = &st->cs[r];
+        memcpy(c.shear, cs->shear, sizeof c.shear);
+        memcpy(c.fj, cs->fj, sizeof c.fj);
+        memcpy(c.ti, cs->ti, sizeof c.ti);
+        if (bead_partners) memcpy(c.tj, cs->tj, sizeof c.tj);
+        else c.pw = cs->pw;
+        c.work = cs->work;
+        if (l->track) c.track = st->track[r];
+        ++r;
+        if (fwrite(&c, sizeof c, 1, f) != 1) return -1;
+      }
+  }
   return 0;
 }
 
 int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   if (s->lists_lost) /* an older checkpoint at path stays as it was */
     return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
-                        "memory ran out rebuilding the neighbour list", path), -1;
+                        "memory ran out", path), -1;
   char tmp[4200];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "wb");
@@ -121,35 +128,35 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   return 0;
 }
 
-/* Put a saved contact back on its list entry (found by binary search). */
-static int restore_contact(bm_pairlist *l, const ckpt_contact *c, int bead_partners) {
-  if (c->owner < 0 || c->owner >= l->n_owner) return -1;
-  int32_t lo = l->start[c->owner], hi = l->start[c->owner + 1] - 1;
-  while (lo <= hi) {
-    int32_t mid = lo + (hi - lo) / 2;
-    if (l->other[mid] == c->other) {
-      l->touching[mid] = 1;
-      bm_contact_state *cs = &l->cs[mid];
-      memcpy(cs->shear, c->shear, sizeof c->shear);
-      memcpy(cs->fj, c->fj, sizeof c->fj);
-      memcpy(cs->ti, c->ti, sizeof c->ti);
-      if (bead_partners) memcpy(cs->tj, c->tj, sizeof c->tj);
-      else cs->pw = c->pw;
-      cs->work = c->work;
-      if (l->track) l->track[mid] = c->track;
-      return 0;
-    }
-    if (l->other[mid] < c->other) lo = mid + 1; else hi = mid - 1;
-  }
-  return -1;
-}
-
-static int read_contacts(FILE *f, bm_pairlist *l, int64_t n, int bead_partners) {
+/* The saved contacts (in pair order) into set, then onto the list's pairs:
+ * every one must find its pair. */
+static int read_contacts(FILE *f, bm_pairlist *l, bm_contact_set *set, int64_t n, int bead_partners,
+                         int threads) {
+  if (n < 0 || n > l->n || bm_contact_set_reserve(set, l->n_owner, (int32_t)n, l->track)) return -1;
+  memset(set->start, 0, sizeof(int32_t) * ((size_t)l->n_owner + 1));
+  int32_t last_owner = -1, last_other = -1;
   for (int64_t k = 0; k < n; ++k) {
     ckpt_contact c;
-    if (fread(&c, sizeof c, 1, f) != 1 || restore_contact(l, &c, bead_partners)) return -1;
+    if (fread(&c, sizeof c, 1, f) != 1 || c.owner < 0 || c.owner >= l->n_owner ||
+        c.owner < last_owner || (c.owner == last_owner && c.other <= last_other))
+      return -1;
+    last_owner = c.owner;
+    last_other = c.other;
+    set->start[c.owner + 1]++;
+    bm_contact_state *cs = &set->cs[k];
+    memset(cs, 0, sizeof *cs);
+    set->other[k] = c.other;
+    memcpy(cs->shear, c.shear, sizeof c.shear);
+    memcpy(cs->fj, c.fj, sizeof c.fj);
+    memcpy(cs->ti, c.ti, sizeof c.ti);
+    if (bead_partners) memcpy(cs->tj, c.tj, sizeof c.tj);
+    else cs->pw = c.pw;
+    cs->work = c.work;
+    if (set->track) set->track[k] = c.track;
   }
-  return 0;
+  for (int i = 0; i < l->n_owner; ++i) set->start[i + 1] += set->start[i];
+  set->n = (int32_t)n;
+  return bm_pairlist_carry(set, l, threads) == n ? 0 : -1;
 }
 
 bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err) {
@@ -219,8 +226,8 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   if (bm_sim_finish_setup(s, err)) goto fail;
   s->no_sort = 0;
   char end[8];
-  if (read_contacts(f, &s->pairs, h.n_bead_contacts, 1) ||
-      read_contacts(f, &s->wpairs, h.n_wall_contacts, 0)) {
+  if (read_contacts(f, &s->pairs, &s->carry[0], h.n_bead_contacts, 1, s->threads) ||
+      read_contacts(f, &s->wpairs, &s->carry[1], h.n_wall_contacts, 0, s->threads)) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
     goto fail;
   }

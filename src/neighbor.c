@@ -12,7 +12,7 @@ static int grow_array(void **p, size_t elem, size_t n) {
   return 0;
 }
 
-int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int track) {
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n) {
   /* start must not move between the count and the fill pass of a build */
   if (n_owner > l->owner_cap || !l->start) {
     int cap = n_owner > l->owner_cap ? n_owner : l->owner_cap;
@@ -20,21 +20,123 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int track) {
     l->owner_cap = cap;
   }
   l->n_owner = n_owner;
-  if (n > l->cap || (track && !l->track) || !l->cs) {
+  if (n > l->cap || !l->other) {
     int32_t cap = n > l->cap ? n + n / 8 + 64 : l->cap;
     if (grow_array((void **)&l->other, sizeof(int32_t), (size_t)cap) ||
-        grow_array((void **)&l->touching, 1, (size_t)cap) ||
-        grow_array((void **)&l->cs, sizeof(bm_contact_state), (size_t)cap))
+        grow_array((void **)&l->touching, 1, (size_t)cap))
       return -1;
-    if (track && grow_array((void **)&l->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
     l->cap = cap;
   }
   return 0;
 }
 
+int bm_stream_reserve(bm_state_stream *st, int32_t n, int track) {
+  if (n > st->cap || !st->cs || (track && !st->track)) {
+    int32_t cap = n > st->cap ? n + n / 8 + 64 : st->cap;
+    if (grow_array((void **)&st->cs, sizeof(bm_contact_state), (size_t)cap) ||
+        grow_array((void **)&st->other, sizeof(int32_t), (size_t)cap))
+      return -1;
+    if (track && grow_array((void **)&st->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
+    st->cap = cap;
+  }
+  return 0;
+}
+
+static void free_streams(bm_pairlist *l) {
+  for (int p = 0; p < l->n_parts; ++p) {
+    free(l->cur[p].cs); free(l->cur[p].other); free(l->cur[p].track);
+    free(l->next[p].cs); free(l->next[p].other); free(l->next[p].track);
+  }
+  free(l->cur); free(l->next); free(l->part);
+  l->cur = l->next = NULL;
+  l->part = NULL;
+  l->n_parts = 0;
+}
+
+int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
+                          const bm_contact_set *old) {
+  if (n_parts < 1) n_parts = 1;
+  if (block < 1) block = 1;
+  if (n_parts != l->n_parts || !l->part) {
+    free_streams(l);
+    l->part = malloc(sizeof(int32_t) * ((size_t)n_parts + 1));
+    l->cur = calloc((size_t)n_parts, sizeof *l->cur);
+    l->next = calloc((size_t)n_parts, sizeof *l->next);
+    if (!l->part || !l->cur || !l->next) {
+      free(l->part); free(l->cur); free(l->next);
+      l->part = NULL;
+      l->cur = l->next = NULL;
+      return -1;
+    }
+    l->n_parts = n_parts;
+  }
+  if (!track && l->track)
+    for (int p = 0; p < n_parts; ++p) {
+      free(l->cur[p].track); free(l->next[p].track);
+      l->cur[p].track = l->next[p].track = NULL;
+    }
+  l->track = track;
+  for (int p = 0; p < n_parts; ++p) l->cur[p].n = l->next[p].n = 0;
+  /* Equal work, not equal owners: a bead in the dense bed bottom has more
+   * contacts than one in the spray above. The estimate: a pair costs a
+   * distance test, a contact (one still in old) a force evaluation. */
+  const int n = l->n_owner;
+  const int uses_old = old && old->n_owner == n && old->start;
+  double total = 0.0;
+  for (int i = 0; i < n; ++i)
+    total += (double)BM_PART_COST_BEAD + (double)(l->start[i + 1] - l->start[i]) +
+             (uses_old ? (double)BM_PART_COST_CONTACT * (old->start[i + 1] - old->start[i]) : 0.0);
+  l->part[0] = 0;
+  double sum = 0.0;
+  int p = 1;
+  for (int i0 = 0; i0 < n && p < n_parts; i0 += block) {
+    const int i1 = i0 + block < n ? i0 + block : n;
+    for (int i = i0; i < i1; ++i)
+      sum += (double)BM_PART_COST_BEAD + (double)(l->start[i + 1] - l->start[i]) +
+             (uses_old ? (double)BM_PART_COST_CONTACT * (old->start[i + 1] - old->start[i]) : 0.0);
+    while (p < n_parts && sum >= total * p / n_parts) l->part[p++] = i1;
+  }
+  while (p < n_parts) l->part[p++] = n;
+  l->part[n_parts] = n;
+  return 0;
+}
+
+void bm_pairlist_swap_streams(bm_pairlist *l) {
+  for (int p = 0; p < l->n_parts; ++p) {
+    bm_state_stream t = l->cur[p];
+    l->cur[p] = l->next[p];
+    l->next[p] = t;
+  }
+}
+
 void bm_pairlist_free(bm_pairlist *l) {
-  free(l->start); free(l->other); free(l->touching); free(l->cs); free(l->track);
+  free_streams(l);
+  free(l->start); free(l->other); free(l->touching);
   memset(l, 0, sizeof *l);
+}
+
+int bm_contact_set_reserve(bm_contact_set *c, int n_owner, int32_t n, int track) {
+  if (n_owner > c->owner_cap || !c->start) {
+    int cap = n_owner > c->owner_cap ? n_owner : c->owner_cap;
+    if (grow_array((void **)&c->start, sizeof(int32_t), (size_t)cap + 1)) return -1;
+    c->owner_cap = cap;
+  }
+  c->n_owner = n_owner;
+  if (n > c->cap || !c->cs || (track && !c->track)) {
+    int32_t cap = n > c->cap ? n + n / 8 + 64 : c->cap;
+    if (grow_array((void **)&c->cs, sizeof(bm_contact_state), (size_t)cap) ||
+        grow_array((void **)&c->other, sizeof(int32_t), (size_t)cap))
+      return -1;
+    if (track && grow_array((void **)&c->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
+    c->cap = cap;
+  }
+  if (!track && c->track) { free(c->track); c->track = NULL; }
+  return 0;
+}
+
+void bm_contact_set_free(bm_contact_set *c) {
+  free(c->start); free(c->other); free(c->cs); free(c->track);
+  memset(c, 0, sizeof *c);
 }
 
 void bm_cells_free(bm_cells *c) {
@@ -161,36 +263,53 @@ static void sort_segment(int32_t *a, int32_t n) {
   }
 }
 
-void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads) {
-  int n = out->n_owner;
-  if (out->n == 0) return;
-  memset(out->touching, 0, (size_t)out->n);
-  for (int32_t q = 0; q < out->n; ++q)
-    out->cs[q].shear[0] = out->cs[q].shear[1] = out->cs[q].shear[2] = 0.0;
-  if (!old || old->n_owner != n || old->n == 0) return;
-  const int track = out->track && old->track;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    int32_t p = old->start[i], pe = old->start[i + 1];
-    for (int32_t q = out->start[i]; q < out->start[i + 1] && p < pe; ++q) {
-      while (p < pe && old->other[p] < out->other[q]) ++p;
-      if (p < pe && old->other[p] == out->other[q] && old->touching[p]) {
-        out->touching[q] = 1;
-        out->cs[q] = old->cs[p];
-        if (track) out->track[q] = old->track[p];
+int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threads) {
+  if (out->n) memset(out->touching, 0, (size_t)out->n);
+  for (int part = 0; part < out->n_parts; ++part) out->cur[part].n = out->next[part].n = 0;
+  if (!old || old->n_owner != out->n_owner || old->n == 0) return 0;
+  const int track = out->track, old_track = old->track != NULL;
+  int64_t carried = 0;
+  int failed = 0;
+  /* each part fills its own stream, in pair order */
+#pragma omp parallel for schedule(static, 1) num_threads(threads) reduction(+ : carried) reduction(| : failed)
+  for (int part = 0; part < out->n_parts; ++part) {
+    const int i0 = out->part[part], i1 = out->part[part + 1];
+    bm_state_stream *st = &out->cur[part];
+    if (bm_stream_reserve(st, old->start[i1] - old->start[i0], track)) {
+      failed = 1;
+      continue;
+    }
+    int32_t w = 0;
+    for (int i = i0; i < i1; ++i) {
+      int32_t p = old->start[i], pe = old->start[i + 1];
+      for (int32_t q = out->start[i]; q < out->start[i + 1] && p < pe; ++q) {
+        while (p < pe && old->other[p] < out->other[q]) ++p;
+        if (p < pe && old->other[p] == out->other[q]) {
+          out->touching[q] = 1;
+          st->other[w] = old->other[p];
+          st->cs[w] = old->cs[p];
+          if (track) {
+            if (old_track) st->track[w] = old->track[p];
+            else memset(&st->track[w], 0, sizeof st->track[w]);
+          }
+          ++w;
+        }
       }
     }
+    st->n = w;
+    carried += w;
   }
+  return failed ? -1 : carried;
 }
 
 int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
-                            const bm_pairlist *old, bm_pairlist *out, int track, int threads) {
+                            const bm_contact_set *old, bm_pairlist *out, int track, int threads) {
   int n = b->n;
   double rmax = 0.0;
   for (int i = 0; i < n; ++i)
     if (b->radius[i] > rmax) rmax = b->radius[i];
   if (bm_cells_build(b, 2.0 * rmax + skin, cells)) return -1;
-  if (bm_pairlist_reserve(out, n, 0, track)) return -1;
+  if (bm_pairlist_reserve(out, n, 0)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
   /* One scan: each chunk of beads collects its partners in a buffer of its
@@ -224,7 +343,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   }
   if (!failed)
     for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (failed || bm_pairlist_reserve(out, n, start[n], track)) {
+  if (failed || bm_pairlist_reserve(out, n, start[n])) {
     for (int c = 0; c < n_chunks; ++c) free(buf[c]);
     free(buf);
     return -1;
@@ -237,36 +356,32 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     free(buf[c]);
   }
   free(buf);
-  bm_pairlist_carry(old, out, threads);
-  return 0;
+  if (bm_pairlist_set_parts(out, threads, 1, track, old)) return -1;
+  return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }
 
-int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead_partners,
-                      bm_pairlist *out) {
+int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, int bead_partners,
+                         bm_contact_set *out) {
   const int n = old->n_owner;
   const int track = old->track != NULL;
-  int32_t touching = 0;
-  for (int32_t p = 0; p < old->n; ++p) touching += old->touching[p];
-  if (bm_pairlist_reserve(out, n, touching, track)) return -1;
-  if (!track && out->track) { free(out->track); out->track = NULL; }
+  if (bm_contact_set_reserve(out, n, old->n, track)) return -1;
   int32_t *start = out->start;
   memset(start, 0, sizeof(int32_t) * ((size_t)n + 1));
-  /* new owner of each touching pair: the lower of the two new indices */
+  /* new owner of each contact: the lower of the two new indices */
   for (int i = 0; i < n; ++i)
     for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
-      if (!old->touching[p]) continue;
       int32_t a = new_index[i];
       if (bead_partners && new_index[old->other[p]] < a) a = new_index[old->other[p]];
       start[a + 1]++;
     }
   for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  out->n = touching;
+  out->n = old->n;
   int32_t *fill = malloc(sizeof(int32_t) * ((size_t)n + 1));
   if (!fill) return -1;
   memcpy(fill, start, sizeof(int32_t) * ((size_t)n + 1));
   for (int i = 0; i < n; ++i)
     for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
-      if (!old->touching[p]) continue;
+      const bm_contact_state *c = &old->cs[p];
       int32_t a = new_index[i], b = bead_partners ? new_index[old->other[p]] : old->other[p];
       double sign = 1.0;
       if (bead_partners && b < a) {
@@ -275,12 +390,10 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
         sign = -1.0;
       }
       int32_t q = fill[a]++;
-      out->other[q] = b;
-      out->touching[q] = 1;
       /* swapped: the partner's force is the old owner's, and the torques trade places */
-      const bm_contact_state *c = &old->cs[p];
       bm_contact_state *d = &out->cs[q];
       *d = *c;
+      out->other[q] = b;
       if (sign < 0)
         for (int k = 0; k < 3; ++k) {
           d->shear[k] = -c->shear[k];
@@ -302,33 +415,31 @@ int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead
   return 0;
 }
 
-int bm_pairlist_compact(const bm_pairlist *old, bm_pairlist *out, int threads) {
-  const int n = old->n_owner;
-  const int track = old->track != NULL;
-  if (bm_pairlist_reserve(out, n, 0, track)) return -1;
-  if (!track && out->track) { free(out->track); out->track = NULL; }
+int bm_pairlist_compact(const bm_pairlist *l, bm_contact_set *out, int threads) {
+  const int n = l->n_owner;
+  const int track = l->track;
+  int32_t total = 0;
+  for (int part = 0; part < l->n_parts; ++part) total += l->cur[part].n;
+  if (bm_contact_set_reserve(out, n, total, track)) return -1;
+  out->n = total;
   int32_t *start = out->start;
   start[0] = 0;
+  if (n == 0) return 0;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i) {
     int32_t c = 0;
-    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) c += old->touching[p];
+    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) c += l->touching[p];
     start[i + 1] = c;
   }
   for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (bm_pairlist_reserve(out, n, start[n], track)) return -1;
-  out->n = start[n];
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    int32_t q = start[i];
-    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
-      if (!old->touching[p]) continue;
-      out->other[q] = old->other[p];
-      out->touching[q] = 1;
-      out->cs[q] = old->cs[p];
-      if (track) out->track[q] = old->track[p];
-      ++q;
-    }
+  /* the streams are in pair order: their concatenation is the set */
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  for (int part = 0; part < l->n_parts; ++part) {
+    const bm_state_stream *st = &l->cur[part];
+    const int32_t at = start[l->part[part]];
+    if (st->n) memcpy(out->cs + at, st->cs, sizeof *st->cs * (size_t)st->n);
+    if (st->n) memcpy(out->other + at, st->other, sizeof *st->other * (size_t)st->n);
+    if (track && st->n) memcpy(out->track + at, st->track, sizeof *st->track * (size_t)st->n);
   }
   return 0;
 }

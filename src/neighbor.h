@@ -1,8 +1,8 @@
 /* Internal: neighbour search. Linked cells give a half Verlet list (each pair
  * once, owner = the lower index) with a skin; it is rebuilt when a bead has
- * moved more than half the skin. Each listed pair carries its contact state
- * (tangential spring, touching flag, event tracking), carried over from the
- * previous list at every rebuild. The same list type holds bead-wall
+ * moved more than half the skin. The touching pairs carry their contact
+ * state (tangential spring, last forces, event tracking), carried over to
+ * the new list at every rebuild. The same list type holds bead-wall
  * candidates (other = wall index). */
 #ifndef BM_NEIGHBOR_H
 #define BM_NEIGHBOR_H
@@ -21,31 +21,62 @@ typedef struct bm_contact_track {
   float max_fn;       /* N */
 } bm_contact_track;
 
-/* The state a listed pair carries: its spring, and the forces of the last
- * step it touched (the partner's share, and the contact's work by the
- * trapezoid rule, src/contact.h). One block per pair, 104 bytes, so a
- * contact's evaluation reads two cache lines, not five arrays. */
+/* The state a touching contact carries from step to step: its spring, and
+ * the forces of the last step (the partner's share, and the contact's work
+ * by the trapezoid rule, src/contact.h). 104 bytes; the partner's share
+ * comes first, for the pass that sums the shares. */
 typedef struct bm_contact_state {
-  double shear[3];   /* tangential spring, m (0 while not touching) */
   double fj[3];      /* force on the partner (bead or wall), N: minus the owner's */
-  double ti[3];      /* torque on the owner, N m */
   union {
     double tj[3];    /* bead-bead: torque on the partner, N m */
     double pw;       /* bead-wall: power of the wall's motion into the contact, W */
   };
+  double ti[3];      /* torque on the owner, N m */
+  double shear[3];   /* tangential spring, m */
   double work;       /* work of the contact forces on the relative motion since onset, J */
 } bm_contact_state;
 
+/* The states of the touching contacts of one part of the owners, in pair
+ * order, so a step reads them and writes the next step's in one sweep. The
+ * partners are apart from the states: the pass that sums the partners'
+ * shares scans them, and reads only the states it needs (a state read by
+ * another thread's core costs its writer a cache miss). */
+typedef struct bm_state_stream {
+  int32_t *other;          /* the partner: bead index (> owner) or wall index */
+  bm_contact_state *cs;
+  bm_contact_track *track; /* when tracking */
+  int32_t n, cap;
+} bm_state_stream;
+
+/* A half list with a skin. Only the touching pairs (about one in eight)
+ * have a state; it lives in per-part streams, not per pair, which keeps it
+ * small and read in order. A part is a fixed range of owners, one thread's
+ * share of the force loop: a thread only writes its own part's stream. */
 typedef struct bm_pairlist {
   int n_owner;            /* beads */
-  int owner_cap;          /* room in start (and rstart) */
+  int owner_cap;          /* room in start */
   int32_t n, cap;         /* pairs */
   int32_t *start;         /* n_owner + 1 offsets: pairs of owner i are start[i]..start[i+1] */
   int32_t *other;         /* partner bead (> owner) or wall index, ascending per owner */
-  uint8_t *touching;      /* 1 while in contact (overlap > 0) */
-  bm_contact_state *cs;   /* per pair: its contact state (one block, read together) */
-  bm_contact_track *track;/* per pair when tracking, else NULL */
+  uint8_t *touching;      /* 1 while in contact (overlap > 0): the pair has a state */
+  int track;              /* the streams keep a bm_contact_track per contact */
+  int n_parts;
+  int32_t *part;          /* n_parts + 1 owner boundaries */
+  bm_state_stream *cur;   /* per part: the state after the last force pass */
+  bm_state_stream *next;  /* per part: written by the force pass, then swapped with cur */
+  int state_lost;         /* a stream could not grow (no memory): the physics is broken */
 } bm_pairlist;
+
+/* Touching contacts with their state, by owner and then partner: what a
+ * rebuild carries over, and what a checkpoint holds. */
+typedef struct bm_contact_set {
+  int n_owner, owner_cap;
+  int32_t n, cap;
+  int32_t *start;         /* n_owner + 1 offsets */
+  int32_t *other;         /* the partner, ascending per owner */
+  bm_contact_state *cs;
+  bm_contact_track *track;/* when tracking, else NULL */
+} bm_contact_set;
 
 typedef struct bm_cells {
   double lo[3];       /* grid origin, m */
@@ -58,33 +89,55 @@ typedef struct bm_cells {
   int n_beads_cap;
 } bm_cells;
 
-/* Build a new bead-bead list into out for cutoff r_i + r_j + skin, keeping
- * contact state from old (may be empty). Uses cells as scratch. track: keep
- * bm_contact_track. Returns 0, or -1 when out of memory. */
+/* Build a new bead-bead list into out for cutoff r_i + r_j + skin, with
+ * threads parts, carrying the state of the contacts in old (may be NULL).
+ * Uses cells as scratch. track: keep bm_contact_track. 0, or -1 when out of
+ * memory. */
 int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
-                            const bm_pairlist *old, bm_pairlist *out, int track, int threads);
+                            const bm_contact_set *old, bm_pairlist *out, int track, int threads);
 
-/* Carry the contact state of matching (owner, other) pairs from old to out. */
-void bm_pairlist_carry(const bm_pairlist *old, bm_pairlist *out, int threads);
+/* Split the owners of l (built: start is set) into n_parts ranges of about
+ * equal work, in multiples of block owners (the last takes the rest), and
+ * empty every stream. The work of an owner is estimated as
+ * BM_PART_COST_BEAD + its pairs + BM_PART_COST_CONTACT x its contacts in
+ * old (may be NULL). The results do not depend on the split. 0 or -1. */
+int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
+                          const bm_contact_set *old);
+#define BM_PART_COST_BEAD 4     /* in units of a pair's distance test */
+#define BM_PART_COST_CONTACT 16 /* a contact's force evaluation */
+
+/* Room for n states in a stream, tracks too when track. 0 or -1. */
+int bm_stream_reserve(bm_state_stream *st, int32_t n, int track);
+
+/* A force pass is done: the streams it wrote become the current ones. */
+void bm_pairlist_swap_streams(bm_pairlist *l);
+
+/* Give the pairs of out (just built, touching none) the state of the
+ * matching (owner, other) contacts of old. Returns how many matched, or -1
+ * when out of memory. */
+int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threads);
 
 /* Linked cells over the beads with cells no smaller than cutoff (also the
  * bead order by cell: cell_beads). 0 or -1 (no memory). */
 int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c);
 
-/* The touching contacts of old, renumbered for beads moved from index i to
+/* The touching contacts of l, in pair order (what a rebuild carries), in
+ * parallel. 0 or -1. */
+int bm_pairlist_compact(const bm_pairlist *l, bm_contact_set *out, int threads);
+
+/* The contacts of old, renumbered for beads moved from index i to
  * new_index[i]: owners and (bead_partners) partners renumbered, owner the
  * lower index again (the spring turned when the two swap), partners
- * ascending. out serves as `old` for the next build. 0 or -1. */
-int bm_pairlist_remap(const bm_pairlist *old, const int32_t *new_index, int bead_partners,
-                      bm_pairlist *out);
+ * ascending. 0 or -1. */
+int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, int bead_partners,
+                         bm_contact_set *out);
 
-/* The touching pairs of old, in the same order (what a rebuild carries), in
- * parallel; the same as bm_pairlist_remap with the identity. 0 or -1. */
-int bm_pairlist_compact(const bm_pairlist *old, bm_pairlist *out, int threads);
+/* Room for n contacts of n_owner owners (and their tracking when track). 0 or -1. */
+int bm_contact_set_reserve(bm_contact_set *c, int n_owner, int32_t n, int track);
+void bm_contact_set_free(bm_contact_set *c);
 
-/* Reserve room for n pairs and n_owner owners (and their tracking when
- * track). 0 or -1. */
-int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n, int track);
+/* Room for n pairs and n_owner owners. 0 or -1. */
+int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n);
 void bm_pairlist_free(bm_pairlist *l);
 void bm_cells_free(bm_cells *c);
 

@@ -242,7 +242,7 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
  * memory (cache) and the two halves of the bead range, one per thread, share
  * few pairs. The contact state moves with the beads. Deterministic: the order
  * depends on positions only. */
-static int sort_beads(bm_sim *s, const bm_pairlist **old_b, const bm_pairlist **old_w) {
+static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_set **old_w) {
   bm_beads *b = &s->beads;
   const int n = b->n;
   if (n <= 0) return 0;
@@ -252,8 +252,8 @@ static int sort_beads(bm_sim *s, const bm_pairlist **old_b, const bm_pairlist **
   if (bm_cells_build(b, 2.0 * rmax + s->skin, &s->cells)) return -1;
   memcpy(s->order, s->cells.cell_beads, sizeof(int32_t) * (size_t)n);
   for (int k = 0; k < n; ++k) s->inverse[s->order[k]] = k;
-  if (bm_pairlist_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
-      bm_pairlist_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order))
+  if (bm_contact_set_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
+      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order))
     return -1;
   *old_b = &s->remap[0];
   *old_w = &s->remap[1];
@@ -263,19 +263,16 @@ static int sort_beads(bm_sim *s, const bm_pairlist **old_b, const bm_pairlist **
 
 int bm_sim_rebuild(bm_sim *s) {
   const double t0 = omp_get_wtime();
-  const bm_pairlist *old_b = &s->pairs, *old_w = &s->wpairs;
-  /* The contacts to carry go to the small remap lists first (touching pairs
-   * only, renumbered when the beads are sorted), so the new lists can be
-   * built in place of the old: one full list in memory, not two. */
-  if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0) {
-    if (sort_beads(s, &old_b, &old_w)) return -1;
-  } else {
-    if (bm_pairlist_compact(old_b, &s->remap[0], s->threads) ||
-        bm_pairlist_compact(old_w, &s->remap[1], s->threads))
-      return -1;
-    old_b = &s->remap[0];
-    old_w = &s->remap[1];
-  }
+  /* The contacts to carry go to small sets first (touching pairs only,
+   * renumbered when the beads are sorted), so the new lists can be built in
+   * place of the old: one full list in memory, not two. */
+  if (bm_pairlist_compact(&s->pairs, &s->carry[0], s->threads) ||
+      bm_pairlist_compact(&s->wpairs, &s->carry[1], s->threads))
+    return -1;
+  const bm_contact_set *old_b = &s->carry[0], *old_w = &s->carry[1];
+  if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0 &&
+      sort_beads(s, &old_b, &old_w))
+    return -1;
   if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs, s->records,
                               s->threads) ||
       bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w,
@@ -414,8 +411,10 @@ void bm_sim_free(bm_sim *s) {
   bm_beads_free(&s->beads);
   bm_pairlist_free(&s->pairs);
   bm_pairlist_free(&s->wpairs);
-  bm_pairlist_free(&s->remap[0]);
-  bm_pairlist_free(&s->remap[1]);
+  for (int k = 0; k < 2; ++k) {
+    bm_contact_set_free(&s->carry[k]);
+    bm_contact_set_free(&s->remap[k]);
+  }
   bm_cells_free(&s->cells);
   bm_events_free(&s->events);
   free(s->order);
@@ -466,8 +465,8 @@ void bm_sim_start_stats(bm_sim *s) {
   /* contacts under way count their work from now */
   for (int k = 0; k < 2; ++k) {
     bm_pairlist *l = k ? &s->wpairs : &s->pairs;
-    if (l->cs)
-      for (int32_t p = 0; p < l->n; ++p) l->cs[p].work = 0.0;
+    for (int part = 0; part < l->n_parts; ++part)
+      for (int32_t q = 0; q < l->cur[part].n; ++q) l->cur[part].cs[q].work = 0.0;
   }
 }
 
@@ -527,6 +526,12 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       bm_sim_update_walls(s);
     }
     bm_sim_compute_forces(s);
+    if (s->pairs.state_lost || s->wpairs.state_lost) {
+      s->status = BM_STATUS_NON_FINITE; /* a contact could not keep its state */
+      snprintf(s->detail, sizeof s->detail, "out of memory for the contact state at t = %.9g s", s->time);
+      s->lists_lost = 1;
+      break;
+    }
     t0 = omp_get_wtime();
     int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads);
     double t1 = omp_get_wtime();

@@ -28,15 +28,17 @@ struct bm_sim {
   int agitator_hold;           /* 1: held at rest (settling) */
   double settle_damping;       /* 1/s: a drag -m v rate on every bead while settling, else 0 */
   bm_slurry slurry;            /* off while settling */
-  int lists_lost;              /* a rebuild failed half-way: the contact state is gone */
+  int lists_lost;              /* a rebuild failed half-way, or a contact found no room for
+                                  its state: the contact state is gone */
   double *partner_sum;         /* scratch, 6 per bead: the partners' force and torque shares */
   double *drag_work;           /* per bead: work the slurry's drag did on it, J (wet runs) */
 
   bm_cells cells;
   bm_pairlist pairs;     /* bead-bead */
   bm_pairlist wpairs;    /* bead-wall candidates */
-  bm_pairlist remap[2];  /* scratch: the touching pairs (bead-bead, bead-wall) carried
-                            across a rebuild, renumbered when the beads are sorted */
+  bm_contact_set carry[2]; /* scratch: the touching contacts (bead-bead, bead-wall)
+                              carried across a rebuild */
+  bm_contact_set remap[2]; /* scratch: the same, renumbered when the beads are sorted */
   int32_t *order, *inverse, *index_of_id; /* bead sort scratch; id -> index */
   int sort_every;        /* sort beads by cell every this many rebuilds (0 = never) */
   int no_sort;           /* set while a checkpoint is read: keep its order */

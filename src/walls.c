@@ -91,10 +91,10 @@ bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int 
 }
 
 int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame *frame,
-                              const bm_beads *b, double skin, const bm_pairlist *old,
+                              const bm_beads *b, double skin, const bm_contact_set *old,
                               bm_pairlist *out, int track, int threads) {
   const int n = b->n;
-  if (bm_pairlist_reserve(out, n, 0, track)) return -1;
+  if (bm_pairlist_reserve(out, n, 0)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -105,7 +105,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
     start[i + 1] = c;
   }
   for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (bm_pairlist_reserve(out, n, start[n], track)) return -1;
+  if (bm_pairlist_reserve(out, n, start[n])) return -1;
   start = out->start;
   out->n = start[n];
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -114,8 +114,9 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
     for (int w = 0; w < n_walls; ++w)
       if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) out->other[q++] = w;
   }
-  bm_pairlist_carry(old, out, threads);
-  return 0;
+  /* parts of whole blocks: the force loop's sums are per block */
+  if (bm_pairlist_set_parts(out, threads, BM_WALL_BLOCK, track, old)) return -1;
+  return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }
 
 void bm_walls_forces(bm_sim *s) {
@@ -129,12 +130,18 @@ void bm_walls_forces(bm_sim *s) {
   /* The agitator's torque and the chamber's force are summed per fixed block
    * of beads, then over the blocks in order: the same sums for any number of
    * threads. */
-  const int n_blocks = (n + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK;
-#pragma omp parallel num_threads(s->threads)
+  const int n_blocks = (n + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK, track = l->track;
+  int lost = 0;
+#pragma omp parallel num_threads(s->threads) reduction(min : escaped, worst) reduction(| : lost)
   {
-    const int thread = omp_get_thread_num();
-#pragma omp for schedule(static) reduction(min : escaped, worst)
-    for (int blk = 0; blk < n_blocks; ++blk) {
+    const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
+    for (int part = thread; part < l->n_parts; part += nt) {
+    const bm_state_stream *rd = &l->cur[part];
+    bm_state_stream *wr = &l->next[part];
+    int32_t rk = 0, w = 0;
+    if (bm_stream_reserve(wr, rd->n + rd->n / 4 + 16, track)) lost = 1;
+    const int blk_end = (l->part[part + 1] + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK;
+    for (int blk = l->part[part] / BM_WALL_BLOCK; blk < blk_end; ++blk) {
       double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
       const int i_end = (blk + 1) * BM_WALL_BLOCK < n ? (blk + 1) * BM_WALL_BLOCK : n;
       for (int i = blk * BM_WALL_BLOCK; i < i_end; ++i) {
@@ -149,7 +156,11 @@ void bm_walls_forces(bm_sim *s) {
           /* contact normal from the bead to the wall */
           const double nn[3] = {-nw[0], -nw[1], -nw[2]};
           const double delta = ri - dist;
-          if (delta <= 0.0 && !l->touching[p]) continue; /* the common case: near, not touching */
+          const int was = l->touching[p];
+          if (delta <= 0.0 && !was) continue; /* the common case: near, not touching */
+          const bm_contact_state *old = was ? &rd->cs[rk] : NULL;
+          const bm_contact_track *old_track = was && track ? &rd->track[rk] : NULL;
+          rk += was;
           const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
           /* velocity of the bead's contact point relative to the wall's, whose own
            * velocity is omega axis x (c - origin) at the surface point c */
@@ -174,31 +185,34 @@ void bm_walls_forces(bm_sim *s) {
           const int kind = wall->event_kind;
           if (delta <= 0.0) { /* the contact ends: the last half of its last step's work */
             l->touching[p] = 0;
-            bm_contact_state *c = &l->cs[p];
-            c->shear[0] = c->shear[1] = c->shear[2] = 0.0;
-            const double work = c->work + 0.5 * h * bm_contact_power(c->fj, c->ti, NULL,
-                                                                        c->pw, vi, NULL, wi, NULL);
+            const double work = old->work + 0.5 * h * bm_contact_power(old->fj, old->ti, NULL,
+                                                                        old->pw, vi, NULL, wi, NULL);
             if (stats) {
               const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
                                         .dissipated = -work};
               bm_events_push(&s->events, thread, &it);
             }
             if (records) {
-              bm_contact_record r = bm_track_record(&l->track[p], b->id[i], -1 - l->other[p], kind,
-                                                    1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn, work);
-              bm_events_push_record(&s->events, thread, &r);
+              bm_contact_record rec = bm_track_record(old_track, b->id[i], -1 - l->other[p], kind,
+                                                      1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn, work);
+              bm_events_push_record(&s->events, thread, &rec);
             }
+            continue;
+          }
+          if (w == wr->cap && bm_stream_reserve(wr, w + 1, track)) { /* no memory: broken physics */
+            lost = 1;
+            l->touching[p] = 0;
             continue;
           }
           const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
           bm_contact_out out;
-          bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel,
-                          l->cs[p].shear, &out);
+          bm_contact_state *c = &wr->cs[w];
+          wr->other[w] = l->other[p];
+          for (int k = 0; k < 3; ++k) c->shear[k] = was ? old->shear[k] : 0.0;
+          bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel, c->shear, &out);
           double nxft[3];
-          bm_contact_state *c = &l->cs[p];
           double *fj = c->fj, *tq = c->ti;
-          const int was = l->touching[p];
-          const double p_old = was ? bm_contact_power(fj, tq, NULL, c->pw, vi, NULL, wi, NULL) : 0.0;
+          const double p_old = was ? bm_contact_power(old->fj, old->ti, NULL, old->pw, vi, NULL, wi, NULL) : 0.0;
           bm_cross(nn, out.ft, nxft);
           for (int k = 0; k < 3; ++k) {
             tq[k] = lever * nxft[k] + out.mr[k];
@@ -220,7 +234,8 @@ void bm_walls_forces(bm_sim *s) {
           }
           c->pw = pw;
           const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
-          c->work = (was ? c->work : 0.0) + 0.5 * h * (p_old + p_new);
+          c->work = (was ? old->work : 0.0) + 0.5 * h * (p_old + p_new);
+          bm_contact_track *tr = track ? &wr->track[w] : NULL;
           if (!was) { /* onset: a collision event */
             const double v = bm_norm(vc);
             if (stats) {
@@ -228,20 +243,26 @@ void bm_walls_forces(bm_sim *s) {
                                         .mass = 1.0 / b->inv_mass[i], .v = v, .vn = out.vn};
               bm_events_push(&s->events, thread, &it);
             }
-            if (records) {
+            if (tr) {
               const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
-              bm_track_begin(&l->track[p], s->time, xc, v, delta, &out);
+              bm_track_begin(tr, s->time, xc, v, delta, &out);
             }
-          } else if (records) {
-            bm_track_continue(&l->track[p], delta, &out);
+          } else if (tr) {
+            *tr = *old_track;
+            bm_track_continue(tr, delta, &out);
           }
+          ++w;
           l->touching[p] = 1;
           if (delta > frac * ri && i < worst) worst = i;
         }
       }
       s->wall_blocks[blk] = (bm_wall_sums){torque, {force[0], force[1], force[2]}};
     }
+    wr->n = w;
+    }
   }
+  bm_pairlist_swap_streams(l);
+  if (lost) l->state_lost = 1;
   s->agitator_torque = 0.0;
   for (int k = 0; k < 3; ++k) s->chamber_force[k] = 0.0;
   for (int blk = 0; blk < n_blocks; ++blk) {

@@ -152,7 +152,7 @@ bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int 
 /* Candidate walls of each bead (bm_wall_candidate with reach r + skin).
  * Contact state carried from old. 0 or -1 (no memory). */
 int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame *frame,
-                              const bm_beads *b, double skin, const bm_pairlist *old,
+                              const bm_beads *b, double skin, const bm_contact_set *old,
                               bm_pairlist *out, int track, int threads);
 
 /* Beads per block of the wall loop's fixed-order sums. */

@@ -218,8 +218,8 @@ static double open_contact_work(const bm_sim *s) {
   double w = 0.0;
   for (int k = 0; k < 2; ++k) {
     const bm_pairlist *l = k ? &s->wpairs : &s->pairs;
-    for (int32_t p = 0; p < l->n; ++p)
-      if (l->touching[p]) w += l->cs[p].work;
+    for (int part = 0; part < l->n_parts; ++part)
+      for (int32_t q = 0; q < l->cur[part].n; ++q) w += l->cur[part].cs[q].work;
   }
   return w;
 }
