@@ -128,11 +128,10 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   return 0;
 }
 
-/* The saved contacts (in pair order) into set, then onto the list's pairs:
- * every one must find its pair. */
-static int read_contacts(FILE *f, bm_pairlist *l, bm_contact_set *set, int64_t n, int bead_partners,
-                         int threads) {
-  if (n < 0 || n > l->n || bm_contact_set_reserve(set, l->n_owner, (int32_t)n, l->track)) return -1;
+/* The saved contacts (in pair order) into set. */
+static int read_contact_set(FILE *f, const bm_pairlist *l, bm_contact_set *set, int64_t n,
+                            int bead_partners) {
+  if (n < 0 || n > l->n || bm_contact_set_reserve(set, l->n_owner, (int32_t)n, 1, l->track)) return -1;
   memset(set->start, 0, sizeof(int32_t) * ((size_t)l->n_owner + 1));
   int32_t last_owner = -1, last_other = -1;
   for (int64_t k = 0; k < n; ++k) {
@@ -156,7 +155,15 @@ static int read_contacts(FILE *f, bm_pairlist *l, bm_contact_set *set, int64_t n
   }
   for (int i = 0; i < l->n_owner; ++i) set->start[i + 1] += set->start[i];
   set->n = (int32_t)n;
-  return bm_pairlist_carry(set, l, threads) == n ? 0 : -1;
+  return 0;
+}
+
+static int read_contacts(FILE *f, bm_pairlist *l, int64_t n, int bead_partners, int threads) {
+  bm_contact_set got = {0}, *set = &got;
+  int rc = read_contact_set(f, l, set, n, bead_partners) ||
+           bm_pairlist_carry(set, l, threads) != n ? -1 : 0;
+  bm_contact_set_free(set);
+  return rc;
 }
 
 bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err) {
@@ -226,8 +233,8 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   if (bm_sim_finish_setup(s, err)) goto fail;
   s->no_sort = 0;
   char end[8];
-  if (read_contacts(f, &s->pairs, &s->carry[0], h.n_bead_contacts, 1, s->threads) ||
-      read_contacts(f, &s->wpairs, &s->carry[1], h.n_wall_contacts, 0, s->threads)) {
+  if (read_contacts(f, &s->pairs, h.n_bead_contacts, 1, s->threads) ||
+      read_contacts(f, &s->wpairs, h.n_wall_contacts, 0, s->threads)) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
     goto fail;
   }

@@ -54,7 +54,7 @@ void bm_contact_beads(bm_sim *s) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
       int32_t r = 0, w = 0;
-      if (bm_stream_reserve(wr, rd->n + rd->n / 4 + 16, track)) lost = 1;
+      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
       for (int i = l->part[part]; i < l->part[part + 1]; ++i) {
         const double *xi = &b->x[3 * i];
         const double ri = b->radius[i], mi = 1.0 / b->inv_mass[i];

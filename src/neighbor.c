@@ -32,7 +32,7 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n) {
 
 int bm_stream_reserve(bm_state_stream *st, int32_t n, int track) {
   if (n > st->cap || !st->cs || (track && !st->track)) {
-    int32_t cap = n > st->cap ? n + n / 8 + 64 : st->cap;
+    int32_t cap = n > st->cap ? n + n / 16 + 64 : st->cap;
     if (grow_array((void **)&st->cs, sizeof(bm_contact_state), (size_t)cap) ||
         grow_array((void **)&st->other, sizeof(int32_t), (size_t)cap))
       return -1;
@@ -58,6 +58,8 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
   if (n_parts < 1) n_parts = 1;
   if (block < 1) block = 1;
   if (n_parts != l->n_parts || !l->part) {
+    for (int p = 0; p < l->n_parts; ++p)
+      if (l->cur[p].n) return -1; /* states would be lost */
     free_streams(l);
     l->part = malloc(sizeof(int32_t) * ((size_t)n_parts + 1));
     l->cur = calloc((size_t)n_parts, sizeof *l->cur);
@@ -71,12 +73,11 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
     l->n_parts = n_parts;
   }
   if (!track && l->track)
-    for (int p = 0; p < n_parts; ++p) {
-      free(l->cur[p].track); free(l->next[p].track);
-      l->cur[p].track = l->next[p].track = NULL;
+    for (int p = 0; p < n_parts; ++p) { /* the current tracks may still be carried */
+      free(l->next[p].track);
+      l->next[p].track = NULL;
     }
   l->track = track;
-  for (int p = 0; p < n_parts; ++p) l->cur[p].n = l->next[p].n = 0;
   /* Equal work, not equal owners: a bead in the dense bed bottom has more
    * contacts than one in the spray above. The estimate: a pair costs a
    * distance test, a contact (one still in old) a force evaluation. */
@@ -115,27 +116,40 @@ void bm_pairlist_free(bm_pairlist *l) {
   memset(l, 0, sizeof *l);
 }
 
-int bm_contact_set_reserve(bm_contact_set *c, int n_owner, int32_t n, int track) {
+int bm_contact_set_reserve(bm_contact_set *c, int n_owner, int32_t n, int states, int track) {
   if (n_owner > c->owner_cap || !c->start) {
     int cap = n_owner > c->owner_cap ? n_owner : c->owner_cap;
     if (grow_array((void **)&c->start, sizeof(int32_t), (size_t)cap + 1)) return -1;
     c->owner_cap = cap;
   }
   c->n_owner = n_owner;
-  if (n > c->cap || !c->cs || (track && !c->track)) {
+  const int need_states = states && !c->cs, need_track = states && track && !c->track,
+            need_src = !states && !c->src;
+  if (n > c->cap || !c->other || need_states || need_track || need_src) {
     int32_t cap = n > c->cap ? n + n / 8 + 64 : c->cap;
-    if (grow_array((void **)&c->cs, sizeof(bm_contact_state), (size_t)cap) ||
-        grow_array((void **)&c->other, sizeof(int32_t), (size_t)cap))
+    if (grow_array((void **)&c->other, sizeof(int32_t), (size_t)cap)) return -1;
+    if (states) {
+      if (grow_array((void **)&c->cs, sizeof(bm_contact_state), (size_t)cap)) return -1;
+      if (track && grow_array((void **)&c->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
+    } else if (grow_array((void **)&c->src, sizeof(int32_t), (size_t)cap)) {
       return -1;
-    if (track && grow_array((void **)&c->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
+    }
     c->cap = cap;
   }
-  if (!track && c->track) { free(c->track); c->track = NULL; }
+  if (!states) {
+    free(c->cs); free(c->track);
+    c->cs = NULL;
+    c->track = NULL;
+  } else {
+    free(c->src);
+    c->src = NULL;
+    if (!track) { free(c->track); c->track = NULL; }
+  }
   return 0;
 }
 
 void bm_contact_set_free(bm_contact_set *c) {
-  free(c->start); free(c->other); free(c->cs); free(c->track);
+  free(c->start); free(c->other); free(c->src); free(c->cs); free(c->track);
   memset(c, 0, sizeof *c);
 }
 
@@ -263,18 +277,61 @@ static void sort_segment(int32_t *a, int32_t n) {
   }
 }
 
+/* The state of contact k of set (turned when its owner and partner were
+ * swapped), and its track when track. base: where each of from's current
+ * streams starts in their concatenation. */
+static void set_state(const bm_contact_set *set, const int32_t *base, int32_t k, int track,
+                      bm_contact_state *dst, bm_contact_track *dtr) {
+  if (set->cs) {
+    *dst = set->cs[k];
+    if (track) {
+      if (set->track) *dtr = set->track[k];
+      else memset(dtr, 0, sizeof *dtr);
+    }
+    return;
+  }
+  int32_t g = set->src[k];
+  const int turned = g < 0;
+  if (turned) g = ~g;
+  int p = 0;
+  while (g >= base[p + 1]) ++p;
+  const bm_state_stream *st = &set->from->cur[p];
+  const bm_contact_state *c = &st->cs[g - base[p]];
+  *dst = *c;
+  if (turned)
+    for (int m = 0; m < 3; ++m) {
+      dst->shear[m] = -c->shear[m];
+      dst->fj[m] = -c->fj[m];
+      dst->ti[m] = c->tj[m];
+      dst->tj[m] = c->ti[m];
+    }
+  if (track) {
+    if (st->track) *dtr = st->track[g - base[p]];
+    else memset(dtr, 0, sizeof *dtr);
+  }
+}
+
 int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threads) {
+  const int use = old && old->n_owner == out->n_owner && old->n > 0;
+  const bm_pairlist *from = use && !old->cs ? old->from : NULL;
+  int32_t *base = NULL;
+  if (from) { /* where each of the source streams starts */
+    base = malloc(sizeof(int32_t) * ((size_t)from->n_parts + 1));
+    if (!base) return -1;
+    base[0] = 0;
+    for (int p = 0; p < from->n_parts; ++p) base[p + 1] = base[p] + from->cur[p].n;
+  }
   if (out->n) memset(out->touching, 0, (size_t)out->n);
-  for (int part = 0; part < out->n_parts; ++part) out->cur[part].n = out->next[part].n = 0;
-  if (!old || old->n_owner != out->n_owner || old->n == 0) return 0;
-  const int track = out->track, old_track = old->track != NULL;
+  const int track = out->track;
   int64_t carried = 0;
   int failed = 0;
-  /* each part fills its own stream, in pair order */
+  /* each part fills its own next stream, in pair order; then they become current */
 #pragma omp parallel for schedule(static, 1) num_threads(threads) reduction(+ : carried) reduction(| : failed)
   for (int part = 0; part < out->n_parts; ++part) {
+    bm_state_stream *st = &out->next[part];
+    st->n = 0;
+    if (!use) continue;
     const int i0 = out->part[part], i1 = out->part[part + 1];
-    bm_state_stream *st = &out->cur[part];
     if (bm_stream_reserve(st, old->start[i1] - old->start[i0], track)) {
       failed = 1;
       continue;
@@ -287,11 +344,7 @@ int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threa
         if (p < pe && old->other[p] == out->other[q]) {
           out->touching[q] = 1;
           st->other[w] = old->other[p];
-          st->cs[w] = old->cs[p];
-          if (track) {
-            if (old_track) st->track[w] = old->track[p];
-            else memset(&st->track[w], 0, sizeof st->track[w]);
-          }
+          set_state(old, base, p, track, &st->cs[w], track ? &st->track[w] : NULL);
           ++w;
         }
       }
@@ -299,6 +352,10 @@ int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threa
     st->n = w;
     carried += w;
   }
+  free(base);
+  bm_pairlist_swap_streams(out);
+  if (!track)
+    for (int p = 0; p < out->n_parts; ++p) { free(out->cur[p].track); out->cur[p].track = NULL; }
   return failed ? -1 : carried;
 }
 
@@ -363,8 +420,8 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
 int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, int bead_partners,
                          bm_contact_set *out) {
   const int n = old->n_owner;
-  const int track = old->track != NULL;
-  if (bm_contact_set_reserve(out, n, old->n, track)) return -1;
+  if (old->cs || bm_contact_set_reserve(out, n, old->n, 0, 0)) return -1;
+  out->from = old->from;
   int32_t *start = out->start;
   memset(start, 0, sizeof(int32_t) * ((size_t)n + 1));
   /* new owner of each contact: the lower of the two new indices */
@@ -381,27 +438,16 @@ int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, in
   memcpy(fill, start, sizeof(int32_t) * ((size_t)n + 1));
   for (int i = 0; i < n; ++i)
     for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
-      const bm_contact_state *c = &old->cs[p];
       int32_t a = new_index[i], b = bead_partners ? new_index[old->other[p]] : old->other[p];
-      double sign = 1.0;
+      int32_t src = old->src[p];
       if (bead_partners && b < a) {
-        /* the spring is of the owner relative to its partner: swapping them turns it */
+        /* the state is the owner's relative to its partner: swapping them turns it */
         int32_t t = a; a = b; b = t;
-        sign = -1.0;
+        src = ~src;
       }
       int32_t q = fill[a]++;
-      /* swapped: the partner's force is the old owner's, and the torques trade places */
-      bm_contact_state *d = &out->cs[q];
-      *d = *c;
       out->other[q] = b;
-      if (sign < 0)
-        for (int k = 0; k < 3; ++k) {
-          d->shear[k] = -c->shear[k];
-          d->fj[k] = -c->fj[k];
-          d->ti[k] = c->tj[k];
-          d->tj[k] = c->ti[k];
-        }
-      if (track) out->track[q] = old->track[p];
+      out->src[q] = src;
     }
   free(fill);
   /* partners ascending within each owner, as bm_pairlist_carry needs */
@@ -409,19 +455,18 @@ int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, in
     for (int32_t q = start[i] + 1; q < start[i + 1]; ++q)
       for (int32_t m = q; m > start[i] && out->other[m - 1] > out->other[m]; --m) {
         int32_t to = out->other[m]; out->other[m] = out->other[m - 1]; out->other[m - 1] = to;
-        bm_contact_state tc = out->cs[m]; out->cs[m] = out->cs[m - 1]; out->cs[m - 1] = tc;
-        if (track) { bm_contact_track tt = out->track[m]; out->track[m] = out->track[m - 1]; out->track[m - 1] = tt; }
+        int32_t ts = out->src[m]; out->src[m] = out->src[m - 1]; out->src[m - 1] = ts;
       }
   return 0;
 }
 
 int bm_pairlist_compact(const bm_pairlist *l, bm_contact_set *out, int threads) {
   const int n = l->n_owner;
-  const int track = l->track;
   int32_t total = 0;
   for (int part = 0; part < l->n_parts; ++part) total += l->cur[part].n;
-  if (bm_contact_set_reserve(out, n, total, track)) return -1;
+  if (bm_contact_set_reserve(out, n, total, 0, 0)) return -1;
   out->n = total;
+  out->from = l;
   int32_t *start = out->start;
   start[0] = 0;
   if (n == 0) return 0;
@@ -437,9 +482,10 @@ int bm_pairlist_compact(const bm_pairlist *l, bm_contact_set *out, int threads) 
   for (int part = 0; part < l->n_parts; ++part) {
     const bm_state_stream *st = &l->cur[part];
     const int32_t at = start[l->part[part]];
-    if (st->n) memcpy(out->cs + at, st->cs, sizeof *st->cs * (size_t)st->n);
-    if (st->n) memcpy(out->other + at, st->other, sizeof *st->other * (size_t)st->n);
-    if (track && st->n) memcpy(out->track + at, st->track, sizeof *st->track * (size_t)st->n);
+    for (int32_t k = 0; k < st->n; ++k) {
+      out->other[at + k] = st->other[k];
+      out->src[at + k] = at + k;
+    }
   }
   return 0;
 }

@@ -67,15 +67,21 @@ typedef struct bm_pairlist {
   int state_lost;         /* a stream could not grow (no memory): the physics is broken */
 } bm_pairlist;
 
-/* Touching contacts with their state, by owner and then partner: what a
- * rebuild carries over, and what a checkpoint holds. */
+/* Touching contacts by owner and then partner: what a rebuild carries over,
+ * and what a checkpoint holds. Their states are either kept here (cs; a
+ * checkpoint being read) or left where they lie, in the current streams of
+ * the list they came from (src; a rebuild: no copy, and 8 bytes a contact). */
 typedef struct bm_contact_set {
   int n_owner, owner_cap;
   int32_t n, cap;
   int32_t *start;         /* n_owner + 1 offsets */
   int32_t *other;         /* the partner, ascending per owner */
-  bm_contact_state *cs;
-  bm_contact_track *track;/* when tracking, else NULL */
+  int32_t *src;           /* without cs: the state's index in the concatenation of
+                             from's current streams; ~index when the owner and the
+                             partner were swapped (the state then turns) */
+  const bm_pairlist *from;
+  bm_contact_state *cs;   /* the states, when kept here, else NULL */
+  bm_contact_track *track;/* with cs, when tracking */
 } bm_contact_set;
 
 typedef struct bm_cells {
@@ -97,14 +103,14 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
                             const bm_contact_set *old, bm_pairlist *out, int track, int threads);
 
 /* Split the owners of l (built: start is set) into n_parts ranges of about
- * equal work, in multiples of block owners (the last takes the rest), and
- * empty every stream. The work of an owner is estimated as
+ * equal work, in multiples of block owners (the last takes the rest); the
+ * streams are kept (n_parts cannot change while they hold states). The work of an owner is estimated as
  * BM_PART_COST_BEAD + its pairs + BM_PART_COST_CONTACT x its contacts in
  * old (may be NULL). The results do not depend on the split. 0 or -1. */
 int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
                           const bm_contact_set *old);
-#define BM_PART_COST_BEAD 4     /* in units of a pair's distance test */
-#define BM_PART_COST_CONTACT 16 /* a contact's force evaluation */
+#define BM_PART_COST_BEAD 2     /* in units of a pair's distance test */
+#define BM_PART_COST_CONTACT 60 /* a contact's force evaluation */
 
 /* Room for n states in a stream, tracks too when track. 0 or -1. */
 int bm_stream_reserve(bm_state_stream *st, int32_t n, int track);
@@ -112,28 +118,30 @@ int bm_stream_reserve(bm_state_stream *st, int32_t n, int track);
 /* A force pass is done: the streams it wrote become the current ones. */
 void bm_pairlist_swap_streams(bm_pairlist *l);
 
-/* Give the pairs of out (just built, touching none) the state of the
- * matching (owner, other) contacts of old. Returns how many matched, or -1
- * when out of memory. */
+/* Give the pairs of out (just built) the state of the matching (owner,
+ * other) contacts of old, and only those: they become the current streams.
+ * old's states may lie in out's own current streams (old->from == out).
+ * Returns how many matched, or -1 when out of memory. */
 int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threads);
 
 /* Linked cells over the beads with cells no smaller than cutoff (also the
  * bead order by cell: cell_beads). 0 or -1 (no memory). */
 int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c);
 
-/* The touching contacts of l, in pair order (what a rebuild carries), in
- * parallel. 0 or -1. */
+/* The touching contacts of l, in pair order (what a rebuild carries), their
+ * states left in l's streams (src), in parallel. 0 or -1. */
 int bm_pairlist_compact(const bm_pairlist *l, bm_contact_set *out, int threads);
 
-/* The contacts of old, renumbered for beads moved from index i to
- * new_index[i]: owners and (bead_partners) partners renumbered, owner the
- * lower index again (the spring turned when the two swap), partners
- * ascending. 0 or -1. */
+/* The contacts of old (states by src), renumbered for beads moved from
+ * index i to new_index[i]: owners and (bead_partners) partners renumbered,
+ * owner the lower index again (the state turned when the two swap),
+ * partners ascending. 0 or -1. */
 int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, int bead_partners,
                          bm_contact_set *out);
 
-/* Room for n contacts of n_owner owners (and their tracking when track). 0 or -1. */
-int bm_contact_set_reserve(bm_contact_set *c, int n_owner, int32_t n, int track);
+/* Room for n contacts of n_owner owners: with their states when states
+ * (and tracking when track), else with src. 0 or -1. */
+int bm_contact_set_reserve(bm_contact_set *c, int n_owner, int32_t n, int states, int track);
 void bm_contact_set_free(bm_contact_set *c);
 
 /* Room for n pairs and n_owner owners. 0 or -1. */

@@ -139,7 +139,7 @@ void bm_walls_forces(bm_sim *s) {
     const bm_state_stream *rd = &l->cur[part];
     bm_state_stream *wr = &l->next[part];
     int32_t rk = 0, w = 0;
-    if (bm_stream_reserve(wr, rd->n + rd->n / 4 + 16, track)) lost = 1;
+    if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
     const int blk_end = (l->part[part + 1] + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK;
     for (int blk = l->part[part] / BM_WALL_BLOCK; blk < blk_end; ++blk) {
       double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
