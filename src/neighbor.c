@@ -154,7 +154,7 @@ void bm_contact_set_free(bm_contact_set *c) {
 }
 
 void bm_cells_free(bm_cells *c) {
-  free(c->cell_start); free(c->cell_beads); free(c->bead_cell);
+  free(c->cell_start); free(c->cell_beads); free(c->cell_pos); free(c->bead_cell);
   memset(c, 0, sizeof *c);
 }
 
@@ -190,6 +190,7 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
   }
   if (n > c->n_beads_cap) {
     if (grow_array((void **)&c->cell_beads, sizeof(int32_t), (size_t)n) ||
+        grow_array((void **)&c->cell_pos, 4 * sizeof(double), (size_t)n) ||
         grow_array((void **)&c->bead_cell, sizeof(int32_t), (size_t)n))
       return -1;
     c->n_beads_cap = n;
@@ -211,40 +212,42 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
   for (int i = 0; i < n; ++i) c->cell_beads[c->cell_start[c->bead_cell[i]]++] = i;
   for (int64_t k = total; k > 0; --k) c->cell_start[k] = c->cell_start[k - 1];
   c->cell_start[0] = 0;
+  for (int q = 0; q < n; ++q) {
+    const int i = c->cell_beads[q];
+    double *pos = &c->cell_pos[4 * (size_t)q];
+    pos[0] = b->x[3 * i];
+    pos[1] = b->x[3 * i + 1];
+    pos[2] = b->x[3 * i + 2];
+    pos[3] = b->radius[i];
+  }
   return 0;
 }
 
-/* Visit the partners j > i of bead i within cutoff r_i + r_j + skin. With
- * out == NULL only counts. Returns the number found. */
+/* The partners j > i of bead i within cutoff r_i + r_j + skin, into out
+ * (room for cell_bound's count), unsorted. The 3 cells along x of each of
+ * the 9 rows around i are one run of cell_beads; the test is branch-free. */
 static int32_t scan_bead(const bm_beads *b, const bm_cells *c, double skin, int i,
                          int32_t *out) {
-  const double *xi = &b->x[3 * i];
+  const double xi0 = b->x[3 * i], xi1 = b->x[3 * i + 1], xi2 = b->x[3 * i + 2];
   const double ri = b->radius[i];
   int32_t cell = c->bead_cell[i];
   int ix = (int)(cell % c->dim[0]), iy = (int)((cell / c->dim[0]) % c->dim[1]),
       iz = (int)(cell / ((int64_t)c->dim[0] * c->dim[1]));
+  const int x0 = ix > 0 ? ix - 1 : 0, x1 = ix + 1 < c->dim[0] ? ix + 1 : c->dim[0] - 1;
   int32_t found = 0;
-  for (int dz = -1; dz <= 1; ++dz) {
-    int z = iz + dz;
+  for (int z = iz - 1; z <= iz + 1; ++z) {
     if (z < 0 || z >= c->dim[2]) continue;
-    for (int dy = -1; dy <= 1; ++dy) {
-      int y = iy + dy;
+    for (int y = iy - 1; y <= iy + 1; ++y) {
       if (y < 0 || y >= c->dim[1]) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        int x = ix + dx;
-        if (x < 0 || x >= c->dim[0]) continue;
-        int64_t cc = ((int64_t)z * c->dim[1] + y) * c->dim[0] + x;
-        for (int32_t q = c->cell_start[cc]; q < c->cell_start[cc + 1]; ++q) {
-          int j = c->cell_beads[q];
-          if (j <= i) continue;
-          const double *xj = &b->x[3 * j];
-          double d0 = xj[0] - xi[0], d1 = xj[1] - xi[1], d2 = xj[2] - xi[2];
-          double cut = ri + b->radius[j] + skin;
-          if (d0 * d0 + d1 * d1 + d2 * d2 < cut * cut) {
-            if (out) out[found] = j;
-            ++found;
-          }
-        }
+      const int64_t row = ((int64_t)z * c->dim[1] + y) * c->dim[0];
+      const int32_t q1 = c->cell_start[row + x1 + 1];
+      for (int32_t q = c->cell_start[row + x0]; q < q1; ++q) {
+        const int32_t j = c->cell_beads[q];
+        const double *pj = &c->cell_pos[4 * (size_t)q];
+        const double d0 = pj[0] - xi0, d1 = pj[1] - xi1, d2 = pj[2] - xi2;
+        const double cut = ri + pj[3] + skin;
+        out[found] = j;
+        found += (j > i) & (d0 * d0 + d1 * d1 + d2 * d2 < cut * cut);
       }
     }
   }

@@ -91,6 +91,8 @@ typedef struct bm_cells {
   int64_t n_cells, cap_cells;
   int32_t *cell_start; /* n_cells + 1 */
   int32_t *cell_beads; /* bead indices sorted by cell, ascending within a cell */
+  double *cell_pos;    /* 4 per entry of cell_beads: that bead's x, y, z and radius, m
+                          (the scan then reads memory in order) */
   int32_t *bead_cell;
   int n_beads_cap;
 } bm_cells;
