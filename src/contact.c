@@ -9,8 +9,10 @@
 
 #include <limits.h>
 #include <omp.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "contact_batch.h"
 #include "sim.h"
 
 double bm_contact_elastic_energy(const bm_contact_law *law, const bm_pair_props *pp,
@@ -33,13 +35,26 @@ double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
 /* Relative velocity of i's contact point to j's, lever arms la and lb. */
 static inline void relative_velocity(const bm_beads *b, int i, int j, const double n[3],
                                      double la, double lb, double vrel[3]) {
-  double wn_i[3], wn_j[3];
-  bm_cross(&b->w[3 * i], n, wn_i);
-  bm_cross(&b->w[3 * j], n, wn_j);
-  for (int k = 0; k < 3; ++k)
-    vrel[k] = b->v[3 * i + k] - b->v[3 * j + k] + la * wn_i[k] + lb * wn_j[k];
+  bm_relative_velocity(&b->v[3 * i], &b->v[3 * j], &b->w[3 * i], &b->w[3 * j], n, la, lb, vrel);
 }
 
+/* Room for n jobs in a thread's batch. 0 or -1. */
+static int batch_reserve(bm_contact_batch *bt, int32_t n) {
+  if (n <= bt->cap) return 0;
+  int32_t cap = n + n / 2 + 64;
+  bm_contact_job *j = realloc(bt->job, sizeof *j * (size_t)cap);
+  if (!j) return -1;
+  bt->job = j;
+  double *c = realloc(bt->col, sizeof *c * (size_t)cap * BM_BC_COLUMNS);
+  if (!c) return -1;
+  bt->col = c;
+  bt->cap = cap;
+  return 0;
+}
+
+/* Each part runs in chunks of owners: a scan finds the touching pairs and
+ * ends the contacts that came apart, a batch computes the touching ones, and
+ * a sequential pass sums them per owner in pair order and records onsets. */
 void bm_contact_beads(bm_sim *s) {
   bm_beads *b = &s->beads;
   bm_pairlist *l = &s->pairs;
@@ -50,108 +65,161 @@ void bm_contact_beads(bm_sim *s) {
 #pragma omp parallel num_threads(s->threads) reduction(min : worst) reduction(| : lost)
   {
     const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
+    bm_contact_batch *bt = &s->batch[thread];
     for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
       int32_t r = 0, w = 0;
       if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
-      for (int i = l->part[part]; i < l->part[part + 1]; ++i) {
-        const double *xi = &b->x[3 * i];
-        const double ri = b->radius[i], mi = 1.0 / b->inv_mass[i];
-        /* on top of the body forces (bodyforce.c), in list order */
-        double fi[3] = {b->f[3 * i], b->f[3 * i + 1], b->f[3 * i + 2]};
-        double ti[3] = {b->t[3 * i], b->t[3 * i + 1], b->t[3 * i + 2]};
-        for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
-          const int j = l->other[p];
-          const double *xj = &b->x[3 * j];
-          double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-          const double rsum = ri + b->radius[j];
-          const double dist2 = bm_dot(d, d);
-          const int was = l->touching[p];
-          const bm_contact_state *old = was ? &rd->cs[r] : NULL;
-          const bm_contact_track *old_track = was && track ? &rd->track[r] : NULL;
-          r += was;
-          if (dist2 >= rsum * rsum) {
-            if (was) { /* the contact ends: the last half of its last step's work */
-              l->touching[p] = 0;
-              const double work = old->work + 0.5 * h * bm_contact_power(old->fj, old->ti, old->tj, 0.0,
-                                                                          &b->v[3 * i], &b->v[3 * j],
-                                                                          &b->w[3 * i], &b->w[3 * j]);
-              if (stats) {
-                const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
-                                          .dissipated = -work};
-                bm_events_push(&s->events, thread, &it);
+      for (int ia = l->part[part]; ia < l->part[part + 1] && !lost; ia += BM_CONTACT_CHUNK) {
+        const int ib = ia + BM_CONTACT_CHUNK < l->part[part + 1] ? ia + BM_CONTACT_CHUNK : l->part[part + 1];
+        if (batch_reserve(bt, l->start[ib] - l->start[ia]) ||
+            bm_stream_reserve(wr, w + l->start[ib] - l->start[ia], track)) {
+          lost = 1; /* no memory: broken physics */
+          break;
+        }
+        int n_jobs = 0;
+        for (int i = ia; i < ib; ++i) {
+          const double *xi = &b->x[3 * i];
+          const double ri = b->radius[i];
+          for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+            const int j = l->other[p];
+            const double *xj = &b->x[3 * j];
+            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+            const double rsum = ri + b->radius[j];
+            const double dist2 = bm_dot(d, d);
+            const int was = l->touching[p];
+            const int32_t old = was ? r : -1;
+            r += was;
+            if (dist2 < rsum * rsum) {
+              const int k = n_jobs++;
+              bm_contact_job *jb = &bt->job[k];
+              jb->i = i;
+              jb->j = j;
+              jb->p = p;
+              jb->old = old;
+              double *col = bt->col;
+              const size_t cap = (size_t)bt->cap;
+              for (int m = 0; m < 3; ++m) {
+                col[(BM_BC_D0 + m) * cap + k] = d[m];
+                col[(BM_BC_VI0 + m) * cap + k] = b->v[3 * i + m];
+                col[(BM_BC_VJ0 + m) * cap + k] = b->v[3 * j + m];
+                col[(BM_BC_WI0 + m) * cap + k] = b->w[3 * i + m];
+                col[(BM_BC_WJ0 + m) * cap + k] = b->w[3 * j + m];
               }
-              if (records) {
-                double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
-                relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
-                bm_contact_record rec = bm_track_record(old_track, b->id[i], b->id[j], BM_EVENT_BEAD,
-                                                        mi, 1.0 / b->inv_mass[j], s->time, vr, nn, work);
-                bm_events_push_record(&s->events, thread, &rec);
+              col[BM_BC_RI * cap + k] = ri;
+              col[BM_BC_RJ * cap + k] = b->radius[j];
+              col[BM_BC_IMI * cap + k] = b->inv_mass[i];
+              col[BM_BC_IMJ * cap + k] = b->inv_mass[j];
+              col[BM_BC_WAS * cap + k] = was;
+              const bm_contact_state *c = was ? &rd->cs[old] : NULL;
+              for (int m = 0; m < 3; ++m) {
+                col[(BM_BC_S0 + m) * cap + k] = c ? c->shear[m] : 0.0;
+                col[(BM_BC_FJ0 + m) * cap + k] = c ? c->fj[m] : 0.0;
+                col[(BM_BC_TI0 + m) * cap + k] = c ? c->ti[m] : 0.0;
+                col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
               }
+              col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
+              const bm_pair_props *pp = &s->mat.pair[b->material[i]][b->material[j]];
+              col[BM_BC_YSTAR * cap + k] = pp->y_star;
+              col[BM_BC_GSTAR * cap + k] = pp->g_star;
+              col[BM_BC_GN * cap + k] = pp->gn_scale;
+              col[BM_BC_GT * cap + k] = pp->gt_scale;
+              col[BM_BC_DAMP * cap + k] = pp->damping;
+              col[BM_BC_MU * cap + k] = pp->friction;
+              col[BM_BC_MUR * cap + k] = pp->rolling_friction;
+              continue;
             }
-            continue;
-          }
-          if (w == wr->cap && bm_stream_reserve(wr, w + 1, track)) { /* no memory: broken physics */
-            lost = 1;
+            if (!was) continue;
+            /* the contact ends: the last half of its last step's work */
             l->touching[p] = 0;
-            continue;
+            const bm_contact_state *c = &rd->cs[old];
+            const double work = c->work + 0.5 * h * bm_contact_power(c->fj, c->ti, c->tj, 0.0,
+                                                                      &b->v[3 * i], &b->v[3 * j],
+                                                                      &b->w[3 * i], &b->w[3 * j]);
+            if (stats) {
+              const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
+                                        .dissipated = -work};
+              bm_events_push(&s->events, thread, &it);
+            }
+            if (records) {
+              double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
+              relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
+              bm_contact_record rec = bm_track_record(&rd->track[old], b->id[i], b->id[j], BM_EVENT_BEAD,
+                                                      1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], s->time,
+                                                      vr, nn, work);
+              bm_events_push_record(&s->events, thread, &rec);
+            }
           }
-          const double dist = sqrt(dist2), inv = 1.0 / dist;
-          const double nn[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-          const double delta = rsum - dist;
-          const double la = ri - 0.5 * delta, lb = b->radius[j] - 0.5 * delta;
-          double vrel[3], wrel[3];
-          relative_velocity(b, i, j, nn, la, lb, vrel);
-          for (int k = 0; k < 3; ++k) wrel[k] = b->w[3 * i + k] - b->w[3 * j + k];
-          const double r_star = ri * b->radius[j] / rsum;
-          const double m_star = 1.0 / (b->inv_mass[i] + b->inv_mass[j]);
-          const bm_pair_props *pp = &s->mat.pair[b->material[i]][b->material[j]];
-          bm_contact_out out;
+        }
+        bm_contact_batch_eval(&s->law, n_jobs, bt->cap, bt->col);
+        /* in pair order: the states, the owners' sums (on top of the body
+         * forces), onsets */
+        const double *col = bt->col;
+        const size_t cap = (size_t)bt->cap;
+        int cur = -1;
+        double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < n_jobs; ++k) {
+          const bm_contact_job *jb = &bt->job[k];
           bm_contact_state *c = &wr->cs[w];
-          wr->other[w] = j;
-          for (int k = 0; k < 3; ++k) c->shear[k] = was ? old->shear[k] : 0.0;
-          bm_contact_eval(&s->law, pp, r_star, m_star, delta, nn, vrel, wrel, c->shear, &out);
-          const double *vj = &b->v[3 * j], *wj = &b->w[3 * j];
-          const double p_old = was ? bm_contact_power(old->fj, old->ti, old->tj, 0.0, &b->v[3 * i], vj,
-                                                      &b->w[3 * i], wj) : 0.0;
-          double nxft[3];
-          bm_cross(nn, out.ft, nxft);
-          for (int k = 0; k < 3; ++k) {
-            fi[k] += out.f[k];
-            c->ti[k] = la * nxft[k] + out.mr[k];
-            ti[k] += c->ti[k];
-            c->fj[k] = -out.f[k];
-            c->tj[k] = lb * nxft[k] - out.mr[k];
+          for (int m = 0; m < 3; ++m) {
+            c->shear[m] = col[(BM_BC_S0 + m) * cap + k];
+            c->fj[m] = col[(BM_BC_FJ0 + m) * cap + k];
+            c->ti[m] = col[(BM_BC_TI0 + m) * cap + k];
+            c->tj[m] = col[(BM_BC_TJ0 + m) * cap + k];
           }
-          const double p_new = bm_contact_power(c->fj, c->ti, c->tj, 0.0, &b->v[3 * i], vj, &b->w[3 * i], wj);
-          c->work = (was ? old->work : 0.0) + 0.5 * h * (p_old + p_new);
+          c->work = col[BM_BC_WORK * cap + k];
+          const double delta = col[BM_BC_DELTA * cap + k];
+          const bm_contact_out out = {.fn = col[BM_BC_FN * cap + k], .vn = col[BM_BC_VN * cap + k],
+                                      .vt2 = col[BM_BC_VT2 * cap + k]};
+          const int i = jb->i, j = jb->j;
+          wr->other[w] = j;
+          if (i != cur) {
+            if (cur >= 0)
+              for (int m = 0; m < 3; ++m) {
+                b->f[3 * cur + m] = fi[m];
+                b->t[3 * cur + m] = ti[m];
+              }
+            cur = i;
+            for (int m = 0; m < 3; ++m) {
+              fi[m] = b->f[3 * i + m];
+              ti[m] = b->t[3 * i + m];
+            }
+          }
+          for (int m = 0; m < 3; ++m) {
+            fi[m] += -c->fj[m];
+            ti[m] += c->ti[m];
+          }
           bm_contact_track *tr = track ? &wr->track[w] : NULL;
-          if (!was) { /* onset: a collision event */
-            const double dv[3] = {b->v[3 * i] - vj[0], b->v[3 * i + 1] - vj[1], b->v[3 * i + 2] - vj[2]};
+          if (jb->old < 0) { /* onset: a collision event */
+            const double *vi = &b->v[3 * i], *vj = &b->v[3 * j];
+            const double dv[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
             const double v = bm_norm(dv);
             if (stats) {
               const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 0,
-                                        .mass = 2.0 * m_star, .v = v, .vn = out.vn};
+                                        .mass = 2.0 * col[BM_BC_MSTAR * cap + k], .v = v, .vn = out.vn};
               bm_events_push(&s->events, thread, &it);
             }
             if (tr) {
-              const double xc[3] = {xi[0] + la * nn[0], xi[1] + la * nn[1], xi[2] + la * nn[2]};
+              const double *xi = &b->x[3 * i], la = col[BM_BC_LA * cap + k];
+              const double xc[3] = {xi[0] + la * col[BM_BC_NN0 * cap + k], xi[1] + la * col[BM_BC_NN1 * cap + k],
+                                    xi[2] + la * col[BM_BC_NN2 * cap + k]};
               bm_track_begin(tr, s->time, xc, v, delta, &out);
             }
           } else if (tr) {
-            *tr = *old_track;
+            *tr = rd->track[jb->old];
             bm_track_continue(tr, delta, &out);
           }
           ++w;
-          l->touching[p] = 1;
-          const double rmin = ri < b->radius[j] ? ri : b->radius[j];
+          l->touching[jb->p] = 1;
+          const double rmin = b->radius[i] < b->radius[j] ? b->radius[i] : b->radius[j];
           if (delta > frac * rmin && i < worst) worst = i;
         }
-        for (int k = 0; k < 3; ++k) {
-          b->f[3 * i + k] = fi[k];
-          b->t[3 * i + k] = ti[k];
-        }
+        if (cur >= 0)
+          for (int m = 0; m < 3; ++m) {
+            b->f[3 * cur + m] = fi[m];
+            b->t[3 * cur + m] = ti[m];
+          }
       }
       wr->n = w;
     }

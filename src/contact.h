@@ -41,17 +41,30 @@ typedef struct bm_contact_out {
   double vt2;     /* squared tangential slip speed at the contact point, m^2/s^2 */
 } bm_contact_out;
 
+/* Velocity of a's contact point relative to b's: centres' velocities va, vb,
+ * spins wa, wb, unit normal n from a to b, lever arms la, lb. */
+static inline void bm_relative_velocity(const double va[3], const double vb[3], const double wa[3],
+                                        const double wb[3], const double n[3], double la,
+                                        double lb, double vrel[3]) {
+  double wn_a[3], wn_b[3];
+  bm_cross(wa, n, wn_a);
+  bm_cross(wb, n, wn_b);
+  for (int k = 0; k < 3; ++k) vrel[k] = va[k] - vb[k] + la * wn_a[k] + lb * wn_b[k];
+}
+
 /* Spring-dashpot-slider contact. n: unit normal from a to b; delta: overlap
  * (> 0); vrel: velocity of a's contact point relative to b's; wrel: angular
  * velocity of a minus b's; shear: the contact's tangential spring, m,
- * updated in place. */
-static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_props *pp,
-                                   double r_star, double m_star, double delta,
-                                   const double n[3], const double vrel[3],
-                                   const double wrel[3], double shear[3],
-                                   bm_contact_out *out) {
+ * updated in place. The model is an argument of its own, so that a loop
+ * over many contacts of one model compiles without the other's branch
+ * (and vectorises: bm_contact_beads). */
+static inline __attribute__((always_inline)) void
+bm_contact_eval_as(bm_contact_model model, const bm_contact_law *law, const bm_pair_props *pp,
+                   double r_star, double m_star, double delta, const double n[3],
+                   const double vrel[3], const double wrel[3], double shear[3],
+                   bm_contact_out *out) {
   double kn, gn, kt, gt;
-  if (law->model == BM_CONTACT_HERTZ_MINDLIN) {
+  if (model == BM_CONTACT_HERTZ_MINDLIN) {
     const double sq = sqrt(r_star * delta), q4 = sqrt(sq), sm = sqrt(m_star);
     kn = (4.0 / 3.0) * pp->y_star * sq;
     kt = 8.0 * pp->g_star * sq;
@@ -111,6 +124,14 @@ static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_prop
   out->fn = fn;
   out->vn = vn;
   out->vt2 = bm_dot(vt, vt);
+}
+
+static inline void bm_contact_eval(const bm_contact_law *law, const bm_pair_props *pp,
+                                   double r_star, double m_star, double delta,
+                                   const double n[3], const double vrel[3],
+                                   const double wrel[3], double shear[3],
+                                   bm_contact_out *out) {
+  bm_contact_eval_as(law->model, law, pp, r_star, m_star, delta, n, vrel, wrel, shear, out);
 }
 
 /* Onset data of a contact touching for the first time: time, contact point
@@ -186,6 +207,22 @@ double bm_contact_elastic_energy(const bm_contact_law *law, const bm_pair_props 
 /* Elastic (undamped) head-on contact duration at approach speed v, s. */
 double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
                            double r_star, double m_star, double v);
+
+/* A touching bead-bead pair of the batch being computed: owner, partner,
+ * pair index, and its state's index in the part's current stream (-1: new). */
+typedef struct bm_contact_job {
+  int32_t i, j, p, old;
+} bm_contact_job;
+
+/* A thread's batch scratch (grown by that thread only): the jobs, and the
+ * kernel's columns (src/contact_batch.h), cap values each. */
+typedef struct bm_contact_batch {
+  bm_contact_job *job;
+  double *col;
+  int32_t cap;
+} bm_contact_batch;
+
+#define BM_CONTACT_CHUNK 128 /* owners per batch */
 
 /* Bead-bead forces of one step: every listed pair, own sums into f and t
  * (which the body forces have preset), the partners' shares summed afterwards. */

@@ -373,7 +373,9 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   s->index_of_id = malloc(sizeof(int32_t) * n);
   s->wall_blocks = malloc(sizeof(bm_wall_sums) * (n / BM_WALL_BLOCK + 1));
   s->partner_sum = malloc(sizeof(double) * 6 * n);
-  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks || !s->partner_sum))
+  if (!s->batch) s->batch = calloc((size_t)s->threads, sizeof *s->batch);
+  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks || !s->partner_sum ||
+              !s->batch))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   if (!rc && bm_events_alloc_beads(&s->events, s->beads.n))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
@@ -420,6 +422,12 @@ void bm_sim_free(bm_sim *s) {
   free(s->order);
   free(s->drag_work);
   free(s->partner_sum);
+  if (s->batch)
+    for (int t = 0; t < s->threads; ++t) {
+      free(s->batch[t].job);
+      free(s->batch[t].col);
+    }
+  free(s->batch);
   free(s->wall_blocks);
   free(s->inverse);
   free(s->index_of_id);
