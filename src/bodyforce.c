@@ -3,38 +3,62 @@
 
 #include "sim.h"
 
-void bm_body_forces(bm_sim *s) {
-  bm_beads *b = &s->beads;
-  const int n = b->n;
+/* The beads i0..i1-1. Specialised by the constant flags, so that each
+ * variant's loop is straight-line code and vectorises (this file is built
+ * with -O3 and, on x86-64, with an AVX-512 clone; CMakeLists.txt). */
+static inline __attribute__((always_inline)) void
+body_range(const bm_sim *s, bm_beads *b, int i0, int i1, int wet, bm_drag_law law, int settle) {
   const double gx = s->gravity[0], gy = s->gravity[1], gz = s->gravity[2];
-  const double damp = s->settle_damping;
-  const bm_slurry *sl = &s->slurry;
-  const int wet = sl->enabled && !s->agitator_hold; /* settling is dry */
-  const double omega = s->agitator_omega;
-#pragma omp parallel for schedule(static) num_threads(s->threads)
-  for (int i = 0; i < n; ++i) {
-    const double *xi = &b->x[3 * i];
-    const double ri = b->radius[i], mi = 1.0 / b->inv_mass[i];
+  const double damp = s->settle_damping, dt = s->dt, omega = s->agitator_omega;
+  bm_slurry sl = s->slurry;
+  sl.drag_law = law;
+  const double g[3] = {gx, gy, gz};
+  const int buoyancy = sl.buoyancy, pressure_gradient = sl.pressure_gradient;
+  const double *restrict x = b->x, *restrict v = b->v, *restrict w = b->w;
+  const double *restrict radius = b->radius, *restrict inv_mass = b->inv_mass,
+                         *restrict inv_inertia = b->inv_inertia;
+  double *restrict f = b->f, *restrict t = b->t, *restrict drag_work = s->drag_work;
+#pragma GCC ivdep
+  for (int i = i0; i < i1; ++i) {
+    const double *xi = &x[3 * i];
+    const double ri = radius[i], mi = 1.0 / inv_mass[i];
     double fi[3] = {mi * gx, mi * gy, mi * gz}, ti[3] = {0.0, 0.0, 0.0};
     if (wet) { /* the slurry: drag, buoyancy, pressure gradient */
       double u[3], acc[3], ur[3], fd[3];
-      bm_slurry_velocity(sl, xi, omega, u, acc);
-      for (int k = 0; k < 3; ++k) ur[k] = u[k] - b->v[3 * i + k];
-      bm_slurry_drag(sl, 2.0 * ri, ur, fd);
-      const double vb = 4.0 / 3.0 * BM_PI * ri * ri * ri * sl->rho;
+      bm_slurry_velocity(&sl, xi, omega, u, acc);
+      for (int k = 0; k < 3; ++k) ur[k] = u[k] - v[3 * i + k];
+      bm_slurry_drag(&sl, 2.0 * ri, ur, fd);
+      const double vb = 4.0 / 3.0 * BM_PI * ri * ri * ri * sl.rho;
       for (int k = 0; k < 3; ++k)
-        fi[k] += fd[k] - (sl->buoyancy ? vb * s->gravity[k] : 0.0) +
-                 (sl->pressure_gradient ? vb * acc[k] : 0.0);
-      s->drag_work[i] += bm_dot(fd, &b->v[3 * i]) * s->dt;
+        fi[k] += fd[k] - (buoyancy ? vb * g[k] : 0.0) + (pressure_gradient ? vb * acc[k] : 0.0);
+      drag_work[i] += bm_dot(fd, &v[3 * i]) * dt;
     }
-    if (damp > 0.0) /* settling only: a viscous drag that takes the energy out quickly */
+    if (settle) /* settling only: a viscous drag that takes the energy out quickly */
       for (int k = 0; k < 3; ++k) {
-        fi[k] -= damp * mi * b->v[3 * i + k];
-        ti[k] -= damp * b->w[3 * i + k] / b->inv_inertia[i];
+        fi[k] -= damp * mi * v[3 * i + k];
+        ti[k] -= damp * w[3 * i + k] / inv_inertia[i];
       }
     for (int k = 0; k < 3; ++k) {
-      b->f[3 * i + k] = fi[k];
-      b->t[3 * i + k] = ti[k];
+      f[3 * i + k] = fi[k];
+      t[3 * i + k] = ti[k];
     }
   }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("avx512f", "default")))
+#endif
+static void body_forces_range(const bm_sim *s, bm_beads *b, int i0, int i1) {
+  const int wet = s->slurry.enabled && !s->agitator_hold; /* settling is dry */
+  const int settle = s->settle_damping > 0.0;
+  if (wet && !settle && s->slurry.drag_law == BM_DRAG_SEED) body_range(s, b, i0, i1, 1, BM_DRAG_SEED, 0);
+  else if (!wet && !settle) body_range(s, b, i0, i1, 0, s->slurry.drag_law, 0);
+  else body_range(s, b, i0, i1, wet, s->slurry.drag_law, settle);
+}
+
+void bm_body_forces(bm_sim *s) {
+  bm_beads *b = &s->beads;
+  const int n = b->n, chunk = 2048, n_chunks = (n + chunk - 1) / chunk;
+#pragma omp parallel for schedule(static) num_threads(s->threads)
+  for (int c = 0; c < n_chunks; ++c) body_forces_range(s, b, c * chunk, c + 1 < n_chunks ? (c + 1) * chunk : n);
 }
