@@ -50,10 +50,10 @@ target_include_directories(beadmill
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_options(beadmill PRIVATE ${BM_WARN} ${BM_OPT})
-# The contact kernel's batch loop and the body forces' loop vectorise only with
-# -O3's loop passes.
+# The contact kernel's batch loop, the body forces' and the integrator's loops
+# vectorise only with -O3's loop passes.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/contact_batch.c ${CMAKE_SOURCE_DIR}/src/bodyforce.c
-                            PROPERTIES COMPILE_OPTIONS -O3)
+                            ${CMAKE_SOURCE_DIR}/src/integrate.c PROPERTIES COMPILE_OPTIONS -O3)
 target_link_libraries(beadmill PUBLIC OpenMP::OpenMP_C PkgConfig::YAML PkgConfig::CAIRO m)
 
 file(GLOB BM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.c)
