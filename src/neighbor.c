@@ -158,6 +158,14 @@ void bm_cells_free(bm_cells *c) {
   memset(c, 0, sizeof *c);
 }
 
+/* The cell along one axis of coordinate x: clamped to the grid, and 0 for
+ * a coordinate that is not finite. */
+static inline int cell_coord(double x, double lo, double inv, int dim) {
+  const double q = (x - lo) * inv;
+  if (!(q >= 0.0)) return 0;
+  return q >= (double)(dim - 1) ? dim - 1 : (int)q;
+}
+
 /* Grid over the beads' bounding box with cells no smaller than the cutoff;
  * cells grow when beads spread far, so memory stays O(N). */
 int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
@@ -167,9 +175,12 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
       double x = b->x[3 * i + k];
+      if (!isfinite(x)) continue; /* a broken bead: the step that follows stops the run */
       if (x < lo[k]) lo[k] = x;
       if (x > hi[k]) hi[k] = x;
     }
+  for (int k = 0; k < 3; ++k)
+    if (lo[k] > hi[k]) lo[k] = hi[k] = 0.0; /* no finite coordinate */
   double size = cutoff;
   int64_t limit = 4 * (int64_t)n + 1024, total;
   for (;;) {
@@ -198,11 +209,9 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
   memset(c->cell_start, 0, sizeof(int32_t) * ((size_t)total + 1));
   const double inv = 1.0 / size;
   for (int i = 0; i < n; ++i) {
-    int ix = (int)((b->x[3 * i] - lo[0]) * inv), iy = (int)((b->x[3 * i + 1] - lo[1]) * inv),
-        iz = (int)((b->x[3 * i + 2] - lo[2]) * inv);
-    if (ix >= c->dim[0]) ix = c->dim[0] - 1;
-    if (iy >= c->dim[1]) iy = c->dim[1] - 1;
-    if (iz >= c->dim[2]) iz = c->dim[2] - 1;
+    const int ix = cell_coord(b->x[3 * i], lo[0], inv, c->dim[0]),
+              iy = cell_coord(b->x[3 * i + 1], lo[1], inv, c->dim[1]),
+              iz = cell_coord(b->x[3 * i + 2], lo[2], inv, c->dim[2]);
     int32_t cell = (int32_t)((iz * (int64_t)c->dim[1] + iy) * c->dim[0] + ix);
     c->bead_cell[i] = cell;
     c->cell_start[cell + 1]++;
