@@ -3,6 +3,7 @@
 #include "events.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,13 +34,26 @@ double bm_spectrum_edge(int k) {
   return BM_SPECTRUM_MIN_J * pow(10.0, (double)k / BM_SPECTRUM_PER_DECADE);
 }
 
+/* The bins' lower edges, bm_spectrum_edge(k), made once: a bin is then found
+ * by bisection, not by log10 and pow per event. */
+static double spectrum_edges[BM_SPECTRUM_BINS];
+static pthread_once_t spectrum_edges_once = PTHREAD_ONCE_INIT;
+
+static void make_spectrum_edges(void) {
+  for (int k = 0; k < BM_SPECTRUM_BINS; ++k) spectrum_edges[k] = bm_spectrum_edge(k);
+}
+
 int bm_spectrum_bin(double e) {
+  pthread_once(&spectrum_edges_once, make_spectrum_edges);
   if (!(e > BM_SPECTRUM_MIN_J)) return 0;
-  int k = (int)floor(BM_SPECTRUM_PER_DECADE * log10(e / BM_SPECTRUM_MIN_J));
-  /* log10 may land a hair off at an exact edge: settle it against the edges */
-  if (k > 0 && e < bm_spectrum_edge(k)) --k;
-  else if (k + 1 < BM_SPECTRUM_BINS && e >= bm_spectrum_edge(k + 1)) ++k;
-  return k < 0 ? 0 : (k >= BM_SPECTRUM_BINS ? BM_SPECTRUM_BINS - 1 : k);
+  /* the largest k with edge(k) <= e (the first bin also takes what is below) */
+  int lo = 0, hi = BM_SPECTRUM_BINS - 1;
+  while (lo < hi) {
+    const int mid = (lo + hi + 1) / 2;
+    if (e >= spectrum_edges[mid]) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
 }
 
 int bm_events_init(bm_events *e, int n_threads) {
