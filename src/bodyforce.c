@@ -3,9 +3,10 @@
 
 #include "sim.h"
 
-/* The beads i0..i1-1. Specialised by the constant flags, so that each
- * variant's loop is straight-line code and vectorises (this file is built
- * with -O3 and, on x86-64, with an AVX-512 clone; CMakeLists.txt). */
+/* The beads i0..i1-1. Specialised by the constant flags, with the arrays'
+ * pointers held in registers (this file is built with -O3 and, on x86-64,
+ * with an AVX-512 clone; CMakeLists.txt): the dry loop vectorises; the wet
+ * one, with the slurry's branches, does not, but runs faster so. */
 static inline __attribute__((always_inline)) void
 body_range(const bm_sim *s, bm_beads *b, int i0, int i1, int wet, bm_drag_law law, int settle) {
   const double gx = s->gravity[0], gy = s->gravity[1], gz = s->gravity[2];

@@ -64,8 +64,7 @@ static inline void bm_slurry_velocity(const bm_slurry *s, const double x[3], dou
   const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
   const double t = bm_dot(d, f->axis);
   double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
-  /* 1/r, or 0 at r = 0; the division is not under a condition, so that the
-   * loop over the beads vectorises */
+  /* 1/r, or 0 at r = 0, with the division out of the branch */
   const double r = bm_norm(rv), r_safe = r > 0.0 ? r : 1.0;
   const double inv_r = (1.0 / r_safe) * (double)(r > 0.0);
   const double vt = r > 0.0 ? bm_slurry_vtheta_inv(s, r, inv_r, t, omega) : 0.0;
