@@ -3,6 +3,9 @@
 #ifndef BM_SLURRY_H
 #define BM_SLURRY_H
 
+#include <float.h>
+#include <math.h>
+
 #include "beadmill/beadmill.h"
 #include "vec.h"
 #include "walls.h"
@@ -34,21 +37,33 @@ bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame
  * - in the front gap (t < t_s): rotor-stator, omega r (r <= r_i) or the Couette
  *   profile (r > r_i), times t / t_s, from 0 at the lid to 1 at the agitator face;
  * - still: 0; solid-body: omega r. */
+static inline __attribute__((always_inline)) double
+bm_slurry_vtheta_as(bm_flow_field field, int turning, const bm_slurry *s, double r, double inv_r,
+                    double t, double omega) {
+  /* field and turning (omega != 0 known) are constants in the loop over the
+   * beads (src/bodyforce.c): the case's branches then fold away, and the
+   * flow itself is written with selects, not branches, so that the loop
+   * vectorises */
+  if (field == BM_FLOW_STILL || (!turning && omega == 0.0)) return 0.0;
+  const double v_rotor = omega * r;
+  if (field == BM_FLOW_SOLID_BODY) return v_rotor;
+  const double v_couette = r > 0.0 ? omega * s->couette_k * (s->r_o * s->r_o * inv_r - r) : 0.0;
+  double v = r <= s->r_i ? v_rotor : v_couette;
+  v = r > s->r_o ? 0.0 : v;
+  double f_lid = (s->length - t) * s->inv_lid;
+  /* no gap (t_s <= 0): the front lid slows the flow too */
+  const double front = t * s->inv_lid + (s->t_s <= 0.0 ? 0.0 : INFINITY);
+  f_lid = front < f_lid ? front : f_lid;
+  f_lid = f_lid > 1.0 ? 1.0 : f_lid;
+  const double lid_floor = s->lid_layer > 0.0 ? -INFINITY : 1.0; /* no layer: 1 */
+  f_lid = f_lid > lid_floor ? f_lid : lid_floor;
+  const double f = t < s->t_s ? t * s->inv_t_s : f_lid;
+  return f > 0.0 ? v * f : 0.0;
+}
+
 static inline double bm_slurry_vtheta_inv(const bm_slurry *s, double r, double inv_r, double t,
                                           double omega) {
-  if (s->field == BM_FLOW_STILL || omega == 0.0) return 0.0;
-  if (s->field == BM_FLOW_SOLID_BODY) return omega * r;
-  double v = r <= s->r_i ? omega * r
-                         : (r > 0.0 ? omega * s->couette_k * (s->r_o * s->r_o * inv_r - r) : 0.0);
-  if (r > s->r_o) v = 0.0;
-  double f;
-  if (t < s->t_s) f = t * s->inv_t_s;
-  else if (s->lid_layer > 0.0) {
-    f = (s->length - t) * s->inv_lid;
-    if (s->t_s <= 0.0 && t * s->inv_lid < f) f = t * s->inv_lid; /* no gap: the front lid too */
-    if (f > 1.0) f = 1.0;
-  } else f = 1.0;
-  return f > 0.0 ? v * f : 0.0;
+  return bm_slurry_vtheta_as(s->field, 0, s, r, inv_r, t, omega);
 }
 
 /* The same with r alone. */
@@ -58,27 +73,36 @@ static inline double bm_slurry_vtheta(const bm_slurry *s, double r, double t, do
 
 /* Slurry velocity at x, m/s, and (for the pressure-gradient force) the
  * centripetal acceleration (u.grad)u = -v_theta^2/r r_hat, m/s2. */
-static inline void bm_slurry_velocity(const bm_slurry *s, const double x[3], double omega,
-                                      double u[3], double accel[3]) {
+static inline __attribute__((always_inline)) void
+bm_slurry_velocity_as(bm_flow_field field, int turning, const bm_slurry *s, const double x[3],
+                      double omega, double u[3], double accel[3]) {
   const bm_frame *f = &s->frame;
   const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
   const double t = bm_dot(d, f->axis);
   double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
-  /* 1/r, or 0 at r = 0, with the division out of the branch */
-  const double r = bm_norm(rv), r_safe = r > 0.0 ? r : 1.0;
-  const double inv_r = (1.0 / r_safe) * (double)(r > 0.0);
-  const double vt = r > 0.0 ? bm_slurry_vtheta_inv(s, r, inv_r, t, omega) : 0.0;
-  double th[3] = {0.0, 0.0, 0.0};
-  if (r > 0.0) {
-    for (int k = 0; k < 3; ++k) rv[k] *= inv_r;
-    bm_cross(f->axis, rv, th);
-  }
+  /* 1/r: r + DBL_MIN is r for any r above 1e-291 m, and keeps 1/r finite on
+   * the axis, where rv is 0 and the other uses are guarded by r > 0. No
+   * branch and no conditional division, so the loop over the beads
+   * vectorises. */
+  const double r = bm_norm(rv), inv_r = 1.0 / (r + DBL_MIN);
+  const double vt_any = bm_slurry_vtheta_as(field, turning, s, r, inv_r, t, omega);
+  const double vt = r > 0.0 ? vt_any : 0.0;
+  /* the unit radial and tangential directions; zero on the axis, where
+   * inv_r is 0 (no branch) */
+  double th[3];
+  for (int k = 0; k < 3; ++k) rv[k] *= inv_r;
+  bm_cross(f->axis, rv, th);
   const double ua = t < s->t_s ? s->u_gap : s->u_annulus;
   const double ca = -vt * vt * inv_r;
   for (int k = 0; k < 3; ++k) {
     u[k] = vt * th[k] + ua * f->axis[k];
     accel[k] = ca * rv[k];
   }
+}
+
+static inline void bm_slurry_velocity(const bm_slurry *s, const double x[3], double omega,
+                                      double u[3], double accel[3]) {
+  bm_slurry_velocity_as(s->field, 0, s, x, omega, u, accel);
 }
 
 /* Drag on a sphere of diameter d, relative velocity ur = slurry - bead:
