@@ -8,13 +8,16 @@
 #include "check.h"
 #include "scene.h"
 
-static bm_sim *run(int threads, size_t *collisions) {
+static bm_sim *run_n(int threads, int count, size_t *collisions);
+static bm_sim *run(int threads, size_t *collisions) { return run_n(threads, 2000, collisions); }
+
+static bm_sim *run_n(int threads, int count, size_t *collisions) {
   bm_sim_def def = bm_sim_def_default();
   def.threads = threads;
   def.default_interaction.rolling_friction = 0.01;
   def.dt_s = 1e-6;
   const double L = 0.03;
-  def.fill = (bm_fill_def){.count = 2000, .diameter_m = 2e-3, .box_min_m = {0, 0, 0},
+  def.fill = (bm_fill_def){.count = count, .diameter_m = 2e-3, .box_min_m = {0, 0, 0},
                            .box_max_m = {L, L, L}, .speed_m_s = 1.0};
   def.record_contacts = 1;
   def.stats.warmup_s = 0.0;
@@ -61,6 +64,16 @@ int main(void) {
   bm_collision_summary sd;
   bm_sim_collision_summary(d, &sd);
   CHECK(memcmp(&sa, &sd, sizeof sa) == 0);
+  /* fewer beads than a wall block (256): parts that are empty at the end */
+  size_t c1 = 0, c2 = 0;
+  bm_sim *e = run_n(1, 100, &c1), *g = run_n(2, 100, &c2);
+  const size_t bytes_small = sizeof(double) * 3 * (size_t)bm_sim_bead_count(e);
+  printf("  100 beads: %zu collisions\n", c1);
+  CHECK(c1 > 10 && c1 == c2);
+  CHECK(memcmp(bm_sim_positions(e), bm_sim_positions(g), bytes_small) == 0);
+  CHECK(memcmp(bm_sim_velocities(e), bm_sim_velocities(g), bytes_small) == 0);
+  bm_sim_free(e);
+  bm_sim_free(g);
   bm_sim_free(a);
   bm_sim_free(b);
   bm_sim_free(c);
