@@ -64,11 +64,9 @@ void bm_contact_beads(bm_sim *s) {
   int worst = INT_MAX, lost = 0;
 #pragma omp parallel num_threads(s->threads) reduction(min : worst) reduction(| : lost)
   {
-    const int thread = omp_get_thread_num();
+    const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
     bm_contact_batch *bt = &s->batch[thread];
-    /* parts to threads as they come free: the machine's cores are not equally fast */
-#pragma omp for schedule(dynamic, 1)
-    for (int part = 0; part < l->n_parts; ++part) {
+    for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
       int32_t r = 0, w = 0;
@@ -224,20 +222,16 @@ void bm_contact_beads(bm_sim *s) {
           }
       }
       wr->n = w;
-      int32_t max_other = -1;
-      for (int32_t k = 0; k < w; ++k) max_other = wr->other[k] > max_other ? wr->other[k] : max_other;
-      wr->max_other = max_other;
     }
+#pragma omp barrier
     /* The partners' shares, each bead's in ascending pair order: the thread
      * of a part sums its beads' shares from its own stream and the streams
      * before it, in part order (which is pair order). */
-#pragma omp for schedule(dynamic, 1)
-    for (int part = 0; part < l->n_parts; ++part) {
+    for (int part = thread; part < l->n_parts; part += nt) {
       const int j0 = l->part[part], j1 = l->part[part + 1];
       memset(s->partner_sum + 6 * (size_t)j0, 0, sizeof(double) * 6 * (size_t)(j1 - j0));
       for (int q = 0; q <= part; ++q) {
         const bm_state_stream *st = &l->next[q];
-        if (st->max_other < j0) continue; /* none of this part's beads */
         for (int32_t k = 0; k < st->n; ++k) {
           const int j = st->other[k];
           if (j < j0 || j >= j1) continue;

@@ -425,7 +425,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     free(buf[c]);
   }
   free(buf);
-  if (bm_pairlist_set_parts(out, BM_PARTS_PER_THREAD * threads, 1, track, old)) return -1;
+  if (bm_pairlist_set_parts(out, threads, 1, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }
 

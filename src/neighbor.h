@@ -46,8 +46,6 @@ typedef struct bm_state_stream {
   bm_contact_state *cs;
   bm_contact_track *track; /* when tracking */
   int32_t n, cap;
-  int32_t max_other;       /* the largest partner in it (-1: none), so the pass that
-                              sums the shares skips streams with none of its beads */
 } bm_state_stream;
 
 /* A half list with a skin. Only the touching pairs (about one in eight)
@@ -113,7 +111,6 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
  * old (may be NULL). The results do not depend on the split. 0 or -1. */
 int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
                           const bm_contact_set *old);
-#define BM_PARTS_PER_THREAD 4   /* parts are dealt to the threads as they come free */
 #define BM_PART_COST_BEAD 2     /* in units of a pair's distance test */
 #define BM_PART_COST_CONTACT 60 /* a contact's force evaluation */
 

@@ -115,7 +115,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
       if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) out->other[q++] = w;
   }
   /* parts of whole blocks: the force loop's sums are per block */
-  if (bm_pairlist_set_parts(out, BM_PARTS_PER_THREAD * threads, BM_WALL_BLOCK, track, old)) return -1;
+  if (bm_pairlist_set_parts(out, threads, BM_WALL_BLOCK, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }
 
@@ -134,9 +134,8 @@ void bm_walls_forces(bm_sim *s) {
   int lost = 0;
 #pragma omp parallel num_threads(s->threads) reduction(min : escaped, worst) reduction(| : lost)
   {
-    const int thread = omp_get_thread_num();
-#pragma omp for schedule(dynamic, 1)
-    for (int part = 0; part < l->n_parts; ++part) {
+    const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
+    for (int part = thread; part < l->n_parts; part += nt) {
     const bm_state_stream *rd = &l->cur[part];
     bm_state_stream *wr = &l->next[part];
     int32_t rk = 0, w = 0;
