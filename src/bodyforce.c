@@ -47,10 +47,7 @@ body_range(const bm_sim *s, bm_beads *b, int i0, int i1, int wet, bm_drag_law la
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx512f", "default")))
-#endif
-static void body_forces_range(const bm_sim *s, bm_beads *b, int i0, int i1) {
+BM_VECTOR_CLONES static void body_forces_range(const bm_sim *s, bm_beads *b, int i0, int i1) {
   const int wet = s->slurry.enabled && !s->agitator_hold; /* settling is dry */
   const int settle = s->settle_damping > 0.0;
   const bm_slurry *sl = &s->slurry;

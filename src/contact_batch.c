@@ -69,10 +69,7 @@ batch_loop(bm_contact_model model, const bm_contact_law *law_in, int n, int32_t 
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx512f", "default")))
-#endif
-void bm_contact_batch_eval(const bm_contact_law *law, int n, int32_t cap, double *col) {
+BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, int n, int32_t cap, double *col) {
   if (law->model == BM_CONTACT_HERTZ_MINDLIN) batch_loop(BM_CONTACT_HERTZ_MINDLIN, law, n, cap, col);
   else batch_loop(law->model, law, n, cap, col);
 }

@@ -7,13 +7,9 @@
 #include <limits.h>
 #include <math.h>
 
-#define CHUNK 2048 /* beads per range */
+#include "vec.h"
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define BM_VECTOR_CLONES __attribute__((target_clones("avx512f", "default")))
-#else
-#define BM_VECTOR_CLONES
-#endif
+#define CHUNK 2048 /* beads per range */
 
 /* Kick and drift of beads i0..i1-1; the largest squared displacement since
  * the list was built. */

@@ -53,6 +53,12 @@ static void free_streams(bm_pairlist *l) {
   l->n_parts = 0;
 }
 
+/* The estimated work of owner i (bm_pairlist_set_parts); old may be NULL. */
+static inline double owner_work(const bm_pairlist *l, const bm_contact_set *old, int i) {
+  return (double)BM_PART_COST_BEAD + (double)(l->start[i + 1] - l->start[i]) +
+         (old ? (double)BM_PART_COST_CONTACT * (old->start[i + 1] - old->start[i]) : 0.0);
+}
+
 int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
                           const bm_contact_set *old) {
   if (n_parts < 1) n_parts = 1;
@@ -82,19 +88,15 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
    * contacts than one in the spray above. The estimate: a pair costs a
    * distance test, a contact (one still in old) a force evaluation. */
   const int n = l->n_owner;
-  const int uses_old = old && old->n_owner == n && old->start;
+  if (!(old && old->n_owner == n && old->start)) old = NULL;
   double total = 0.0;
-  for (int i = 0; i < n; ++i)
-    total += (double)BM_PART_COST_BEAD + (double)(l->start[i + 1] - l->start[i]) +
-             (uses_old ? (double)BM_PART_COST_CONTACT * (old->start[i + 1] - old->start[i]) : 0.0);
+  for (int i = 0; i < n; ++i) total += owner_work(l, old, i);
   l->part[0] = 0;
   double sum = 0.0;
   int p = 1;
   for (int i0 = 0; i0 < n && p < n_parts; i0 += block) {
     const int i1 = i0 + block < n ? i0 + block : n;
-    for (int i = i0; i < i1; ++i)
-      sum += (double)BM_PART_COST_BEAD + (double)(l->start[i + 1] - l->start[i]) +
-             (uses_old ? (double)BM_PART_COST_CONTACT * (old->start[i + 1] - old->start[i]) : 0.0);
+    for (int i = i0; i < i1; ++i) sum += owner_work(l, old, i);
     while (p < n_parts && sum >= total * p / n_parts) l->part[p++] = i1;
   }
   while (p < n_parts) l->part[p++] = n;

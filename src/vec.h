@@ -6,6 +6,15 @@
 
 #define BM_PI 3.14159265358979323846
 
+/* A loop function built also in an AVX-512 clone, picked at run time (GCC on
+ * x86-64; not under the sanitizers). Its file is built with -O3
+ * (CMakeLists.txt), the loop passes that vectorise. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define BM_VECTOR_CLONES __attribute__((target_clones("avx512f", "default")))
+#else
+#define BM_VECTOR_CLONES
+#endif
+
 static inline double bm_dot(const double a[3], const double b[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
