@@ -69,7 +69,9 @@ void bm_contact_beads(bm_sim *s) {
     for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
-      int32_t r = 0, w = 0;
+      const double t_part = omp_get_wtime();
+      int32_t r = 0, w = 0, beyond = -1;
+      const int part_end = l->part[part + 1];
       if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
       for (int ia = l->part[part]; ia < l->part[part + 1] && !lost; ia += BM_CONTACT_CHUNK) {
         const int ib = ia + BM_CONTACT_CHUNK < l->part[part + 1] ? ia + BM_CONTACT_CHUNK : l->part[part + 1];
@@ -174,6 +176,7 @@ void bm_contact_beads(bm_sim *s) {
                                       .vt2 = col[BM_BC_VT2 * cap + k]};
           const int i = jb->i, j = jb->j;
           wr->other[w] = j;
+          if (j >= part_end && beyond < 0) beyond = w;
           if (i != cur) {
             if (cur >= 0)
               for (int m = 0; m < 3; ++m) {
@@ -222,17 +225,20 @@ void bm_contact_beads(bm_sim *s) {
           }
       }
       wr->n = w;
+      wr->beyond = beyond < 0 ? w : beyond;
+      l->part_time[part] += omp_get_wtime() - t_part;
     }
 #pragma omp barrier
     /* The partners' shares, each bead's in ascending pair order: the thread
      * of a part sums its beads' shares from its own stream and the streams
-     * before it, in part order (which is pair order). */
+     * before it, in part order (which is pair order); of those, only the
+     * states past 'beyond' can have a partner in this part. */
     for (int part = thread; part < l->n_parts; part += nt) {
       const int j0 = l->part[part], j1 = l->part[part + 1];
       memset(s->partner_sum + 6 * (size_t)j0, 0, sizeof(double) * 6 * (size_t)(j1 - j0));
       for (int q = 0; q <= part; ++q) {
         const bm_state_stream *st = &l->next[q];
-        for (int32_t k = 0; k < st->n; ++k) {
+        for (int32_t k = q < part ? st->beyond : 0; k < st->n; ++k) {
           const int j = st->other[k];
           if (j < j0 || j >= j1) continue;
           const bm_contact_state *c = &st->cs[k];

@@ -47,9 +47,10 @@ static void free_streams(bm_pairlist *l) {
     free(l->cur[p].cs); free(l->cur[p].other); free(l->cur[p].track);
     free(l->next[p].cs); free(l->next[p].other); free(l->next[p].track);
   }
-  free(l->cur); free(l->next); free(l->part);
+  free(l->cur); free(l->next); free(l->part); free(l->part_share); free(l->part_time);
   l->cur = l->next = NULL;
   l->part = NULL;
+  l->part_share = l->part_time = NULL;
   l->n_parts = 0;
 }
 
@@ -57,6 +58,30 @@ static void free_streams(bm_pairlist *l) {
 static inline double owner_work(const bm_pairlist *l, const bm_contact_set *old, int i) {
   return (double)BM_PART_COST_BEAD + (double)(l->start[i + 1] - l->start[i]) +
          (old ? (double)BM_PART_COST_CONTACT * (old->start[i + 1] - old->start[i]) : 0.0);
+}
+
+/* The shares after the measured times: a part's share is scaled by
+ * sqrt(mean time / its time) (half the step to equal times, so that noise
+ * and an estimate that is off near the boundary do not make it swing),
+ * within BM_PART_SHARE_STEP, then all are scaled to sum to 1. */
+static void update_shares(bm_pairlist *l) {
+  const int np = l->n_parts;
+  double mean = 0.0;
+  for (int p = 0; p < np; ++p) mean += l->part_time[p] / np;
+  int timed = mean > 0.0;
+  for (int p = 0; p < np; ++p) timed = timed && l->part_time[p] > 0.0;
+  if (timed) {
+    double sum = 0.0;
+    for (int p = 0; p < np; ++p) {
+      double g = sqrt(mean / l->part_time[p]);
+      if (g > BM_PART_SHARE_STEP) g = BM_PART_SHARE_STEP;
+      if (g < 1.0 / BM_PART_SHARE_STEP) g = 1.0 / BM_PART_SHARE_STEP;
+      l->part_share[p] *= g;
+      sum += l->part_share[p];
+    }
+    for (int p = 0; p < np; ++p) l->part_share[p] /= sum;
+  }
+  for (int p = 0; p < np; ++p) l->part_time[p] = 0.0;
 }
 
 int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
@@ -70,14 +95,19 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
     l->part = malloc(sizeof(int32_t) * ((size_t)n_parts + 1));
     l->cur = calloc((size_t)n_parts, sizeof *l->cur);
     l->next = calloc((size_t)n_parts, sizeof *l->next);
-    if (!l->part || !l->cur || !l->next) {
-      free(l->part); free(l->cur); free(l->next);
+    l->part_share = malloc(sizeof(double) * (size_t)n_parts);
+    l->part_time = calloc((size_t)n_parts, sizeof(double));
+    if (!l->part || !l->cur || !l->next || !l->part_share || !l->part_time) {
+      free(l->part); free(l->cur); free(l->next); free(l->part_share); free(l->part_time);
       l->part = NULL;
       l->cur = l->next = NULL;
+      l->part_share = l->part_time = NULL;
       return -1;
     }
     l->n_parts = n_parts;
+    for (int p = 0; p < n_parts; ++p) l->part_share[p] = 1.0 / n_parts;
   }
+  update_shares(l);
   if (!track && l->track)
     for (int p = 0; p < n_parts; ++p) { /* the current tracks may still be carried */
       free(l->next[p].track);
@@ -92,12 +122,15 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
   double total = 0.0;
   for (int i = 0; i < n; ++i) total += owner_work(l, old, i);
   l->part[0] = 0;
-  double sum = 0.0;
+  double sum = 0.0, below = l->part_share[0]; /* the shares of the parts before p */
   int p = 1;
   for (int i0 = 0; i0 < n && p < n_parts; i0 += block) {
     const int i1 = i0 + block < n ? i0 + block : n;
     for (int i = i0; i < i1; ++i) sum += owner_work(l, old, i);
-    while (p < n_parts && sum >= total * p / n_parts) l->part[p++] = i1;
+    while (p < n_parts && sum >= total * below) {
+      l->part[p++] = i1;
+      if (p < n_parts) below += l->part_share[p - 1];
+    }
   }
   while (p < n_parts) l->part[p++] = n;
   l->part[n_parts] = n;

@@ -46,6 +46,9 @@ typedef struct bm_state_stream {
   bm_contact_state *cs;
   bm_contact_track *track; /* when tracking */
   int32_t n, cap;
+  int32_t beyond;          /* written by a force pass: the first state whose partner
+                              lies past the part's owners (where the later parts'
+                              sums start reading), n if none */
 } bm_state_stream;
 
 /* A half list with a skin. Only the touching pairs (about one in eight)
@@ -64,6 +67,9 @@ typedef struct bm_pairlist {
   int32_t *part;          /* n_parts + 1 owner boundaries */
   bm_state_stream *cur;   /* per part: the state after the last force pass */
   bm_state_stream *next;  /* per part: written by the force pass, then swapped with cur */
+  double *part_share;     /* per part: its share of the estimated work (the split's target) */
+  double *part_time;      /* per part: seconds its force passes took since the split; the
+                             next split moves work from the slower parts (bm_pairlist_set_parts) */
   int state_lost;         /* a stream could not grow (no memory): the physics is broken */
 } bm_pairlist;
 
@@ -106,13 +112,18 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
 
 /* Split the owners of l (built: start is set) into n_parts ranges of about
  * equal work, in multiples of block owners (the last takes the rest); the
- * streams are kept (n_parts cannot change while they hold states). The work of an owner is estimated as
- * BM_PART_COST_BEAD + its pairs + BM_PART_COST_CONTACT x its contacts in
- * old (may be NULL). The results do not depend on the split. 0 or -1. */
+ * streams are kept (n_parts cannot change while they hold states). The work
+ * of an owner is estimated as BM_PART_COST_BEAD + its pairs +
+ * BM_PART_COST_CONTACT x its contacts in old (may be NULL). The estimate is
+ * not exact, and cores differ in speed, so the parts' shares of it follow
+ * the measured times (part_time): a part that took longer than the mean
+ * gets less, by at most BM_PART_SHARE_STEP a split. The results do not depend
+ * on the split. 0 or -1. */
 int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
                           const bm_contact_set *old);
 #define BM_PART_COST_BEAD 2     /* in units of a pair's distance test */
 #define BM_PART_COST_CONTACT 60 /* a contact's force evaluation */
+#define BM_PART_SHARE_STEP 1.25 /* the most a share grows or shrinks a split */
 
 /* Room for n states in a stream, tracks too when track. 0 or -1. */
 int bm_stream_reserve(bm_state_stream *st, int32_t n, int track);

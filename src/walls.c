@@ -136,131 +136,133 @@ void bm_walls_forces(bm_sim *s) {
   {
     const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
     for (int part = thread; part < l->n_parts; part += nt) {
-    const bm_state_stream *rd = &l->cur[part];
-    bm_state_stream *wr = &l->next[part];
-    int32_t rk = 0, w = 0;
-    if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
-    /* a part is whole blocks, the last one short at the end; an empty part
-     * (it may sit at the end, past the last block's start) has none */
-    const int blk_end = l->part[part] < l->part[part + 1] ? (l->part[part + 1] + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK : 0;
-    for (int blk = l->part[part] / BM_WALL_BLOCK; blk < blk_end; ++blk) {
-      double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
-      const int i_end = (blk + 1) * BM_WALL_BLOCK < n ? (blk + 1) * BM_WALL_BLOCK : n;
-      for (int i = blk * BM_WALL_BLOCK; i < i_end; ++i) {
-        const double ri = b->radius[i];
-        double *fi = &b->f[3 * i], *ti = &b->t[3 * i];
-        const double *vi = &b->v[3 * i], *wi = &b->w[3 * i], *xi = &b->x[3 * i];
-        for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
-          const bm_wall *wall = &s->walls[l->other[p]];
-          double nw[3];
-          const double dist = bm_wall_distance_at(wall, s->wall_axis[l->other[p]], xi, nw);
-          if (dist < 0.0 && i < escaped) escaped = i;
-          /* contact normal from the bead to the wall */
-          const double nn[3] = {-nw[0], -nw[1], -nw[2]};
-          const double delta = ri - dist;
-          const int was = l->touching[p];
-          if (delta <= 0.0 && !was) continue; /* the common case: near, not touching */
-          const bm_contact_state *old = was ? &rd->cs[rk] : NULL;
-          const bm_contact_track *old_track = was && track ? &rd->track[rk] : NULL;
-          rk += was;
-          const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
-          /* velocity of the bead's contact point relative to the wall's, whose own
-           * velocity is omega axis x (c - origin) at the surface point c */
-          double wxn[3], vrel[3], wrel[3], vc[3], vc_wall[3] = {0.0, 0.0, 0.0};
-          bm_cross(wi, nn, wxn);
-          const double arm = delta > 0.0 ? lever : ri;
-          for (int k = 0; k < 3; ++k) {
-            vrel[k] = vi[k] + arm * wxn[k];
-            wrel[k] = wi[k];
-            vc[k] = vi[k];
-          }
-          if (wall->rotating && omega != 0.0) {
-            const double c[3] = {xi[0] - dist * nw[0] - o[0], xi[1] - dist * nw[1] - o[1],
-                                 xi[2] - dist * nw[2] - o[2]};
-            bm_cross(ax, c, vc_wall);
+      const bm_state_stream *rd = &l->cur[part];
+      bm_state_stream *wr = &l->next[part];
+      const double t_part = omp_get_wtime();
+      int32_t rk = 0, w = 0;
+      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
+      /* a part is whole blocks, the last one short at the end; an empty part
+       * (it may sit at the end, past the last block's start) has none */
+      const int blk_end = l->part[part] < l->part[part + 1] ? (l->part[part + 1] + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK : 0;
+      for (int blk = l->part[part] / BM_WALL_BLOCK; blk < blk_end; ++blk) {
+        double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
+        const int i_end = (blk + 1) * BM_WALL_BLOCK < n ? (blk + 1) * BM_WALL_BLOCK : n;
+        for (int i = blk * BM_WALL_BLOCK; i < i_end; ++i) {
+          const double ri = b->radius[i];
+          double *fi = &b->f[3 * i], *ti = &b->t[3 * i];
+          const double *vi = &b->v[3 * i], *wi = &b->w[3 * i], *xi = &b->x[3 * i];
+          for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+            const bm_wall *wall = &s->walls[l->other[p]];
+            double nw[3];
+            const double dist = bm_wall_distance_at(wall, s->wall_axis[l->other[p]], xi, nw);
+            if (dist < 0.0 && i < escaped) escaped = i;
+            /* contact normal from the bead to the wall */
+            const double nn[3] = {-nw[0], -nw[1], -nw[2]};
+            const double delta = ri - dist;
+            const int was = l->touching[p];
+            if (delta <= 0.0 && !was) continue; /* the common case: near, not touching */
+            const bm_contact_state *old = was ? &rd->cs[rk] : NULL;
+            const bm_contact_track *old_track = was && track ? &rd->track[rk] : NULL;
+            rk += was;
+            const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
+            /* velocity of the bead's contact point relative to the wall's, whose own
+             * velocity is omega axis x (c - origin) at the surface point c */
+            double wxn[3], vrel[3], wrel[3], vc[3], vc_wall[3] = {0.0, 0.0, 0.0};
+            bm_cross(wi, nn, wxn);
+            const double arm = delta > 0.0 ? lever : ri;
             for (int k = 0; k < 3; ++k) {
-              vrel[k] -= omega * vc_wall[k];
-              vc[k] -= omega * vc_wall[k];
-              wrel[k] -= omega * ax[k];
+              vrel[k] = vi[k] + arm * wxn[k];
+              wrel[k] = wi[k];
+              vc[k] = vi[k];
             }
-          }
-          const int kind = wall->event_kind;
-          if (delta <= 0.0) { /* the contact ends: the last half of its last step's work */
-            l->touching[p] = 0;
-            const double work = old->work + 0.5 * h * bm_contact_power(old->fj, old->ti, NULL,
-                                                                        old->pw, vi, NULL, wi, NULL);
-            if (stats) {
-              const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
-                                        .dissipated = -work};
-              bm_events_push(&s->events, thread, &it);
+            if (wall->rotating && omega != 0.0) {
+              const double c[3] = {xi[0] - dist * nw[0] - o[0], xi[1] - dist * nw[1] - o[1],
+                                   xi[2] - dist * nw[2] - o[2]};
+              bm_cross(ax, c, vc_wall);
+              for (int k = 0; k < 3; ++k) {
+                vrel[k] -= omega * vc_wall[k];
+                vc[k] -= omega * vc_wall[k];
+                wrel[k] -= omega * ax[k];
+              }
             }
-            if (records) {
-              bm_contact_record rec = bm_track_record(old_track, b->id[i], -1 - l->other[p], kind,
-                                                      1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn, work);
-              bm_events_push_record(&s->events, thread, &rec);
+            const int kind = wall->event_kind;
+            if (delta <= 0.0) { /* the contact ends: the last half of its last step's work */
+              l->touching[p] = 0;
+              const double work = old->work + 0.5 * h * bm_contact_power(old->fj, old->ti, NULL,
+                                                                          old->pw, vi, NULL, wi, NULL);
+              if (stats) {
+                const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
+                                          .dissipated = -work};
+                bm_events_push(&s->events, thread, &it);
+              }
+              if (records) {
+                bm_contact_record rec = bm_track_record(old_track, b->id[i], -1 - l->other[p], kind,
+                                                        1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn, work);
+                bm_events_push_record(&s->events, thread, &rec);
+              }
+              continue;
             }
-            continue;
-          }
-          if (w == wr->cap && bm_stream_reserve(wr, w + 1, track)) { /* no memory: broken physics */
-            lost = 1;
-            l->touching[p] = 0;
-            continue;
-          }
-          const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
-          bm_contact_out out;
-          bm_contact_state *c = &wr->cs[w];
-          wr->other[w] = l->other[p];
-          for (int k = 0; k < 3; ++k) c->shear[k] = was ? old->shear[k] : 0.0;
-          bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel, c->shear, &out);
-          double nxft[3];
-          double *fj = c->fj, *tq = c->ti;
-          const double p_old = was ? bm_contact_power(old->fj, old->ti, NULL, old->pw, vi, NULL, wi, NULL) : 0.0;
-          bm_cross(nn, out.ft, nxft);
-          for (int k = 0; k < 3; ++k) {
-            tq[k] = lever * nxft[k] + out.mr[k];
-            fi[k] += out.f[k];
-            ti[k] += tq[k];
-            fj[k] = -out.f[k];
-          }
-          double pw = 0.0;
-          if (wall->rotating) {
-            /* the agitator gives the bead this angular momentum about its axis */
-            const double r[3] = {xi[0] - o[0], xi[1] - o[1], xi[2] - o[2]};
-            double rxf[3];
-            bm_cross(r, out.f, rxf);
-            torque += bm_dot(rxf, ax) + bm_dot(tq, ax);
-            /* and this power, F.v_wall(c) + M_roll.omega (= torque x omega) */
-            pw = omega * (bm_dot(out.f, vc_wall) + bm_dot(out.mr, ax));
-          } else if (kind == BM_EVENT_CHAMBER || kind == BM_EVENT_LID) {
-            for (int k = 0; k < 3; ++k) force[k] -= out.f[k];
-          }
-          c->pw = pw;
-          const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
-          c->work = (was ? old->work : 0.0) + 0.5 * h * (p_old + p_new);
-          bm_contact_track *tr = track ? &wr->track[w] : NULL;
-          if (!was) { /* onset: a collision event */
-            const double v = bm_norm(vc);
-            if (stats) {
-              const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 0,
-                                        .mass = 1.0 / b->inv_mass[i], .v = v, .vn = out.vn};
-              bm_events_push(&s->events, thread, &it);
+            if (w == wr->cap && bm_stream_reserve(wr, w + 1, track)) { /* no memory: broken physics */
+              lost = 1;
+              l->touching[p] = 0;
+              continue;
             }
-            if (tr) {
-              const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
-              bm_track_begin(tr, s->time, xc, v, delta, &out);
+            const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
+            bm_contact_out out;
+            bm_contact_state *c = &wr->cs[w];
+            wr->other[w] = l->other[p];
+            for (int k = 0; k < 3; ++k) c->shear[k] = was ? old->shear[k] : 0.0;
+            bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel, c->shear, &out);
+            double nxft[3];
+            double *fj = c->fj, *tq = c->ti;
+            const double p_old = was ? bm_contact_power(old->fj, old->ti, NULL, old->pw, vi, NULL, wi, NULL) : 0.0;
+            bm_cross(nn, out.ft, nxft);
+            for (int k = 0; k < 3; ++k) {
+              tq[k] = lever * nxft[k] + out.mr[k];
+              fi[k] += out.f[k];
+              ti[k] += tq[k];
+              fj[k] = -out.f[k];
             }
-          } else if (tr) {
-            *tr = *old_track;
-            bm_track_continue(tr, delta, &out);
+            double pw = 0.0;
+            if (wall->rotating) {
+              /* the agitator gives the bead this angular momentum about its axis */
+              const double r[3] = {xi[0] - o[0], xi[1] - o[1], xi[2] - o[2]};
+              double rxf[3];
+              bm_cross(r, out.f, rxf);
+              torque += bm_dot(rxf, ax) + bm_dot(tq, ax);
+              /* and this power, F.v_wall(c) + M_roll.omega (= torque x omega) */
+              pw = omega * (bm_dot(out.f, vc_wall) + bm_dot(out.mr, ax));
+            } else if (kind == BM_EVENT_CHAMBER || kind == BM_EVENT_LID) {
+              for (int k = 0; k < 3; ++k) force[k] -= out.f[k];
+            }
+            c->pw = pw;
+            const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
+            c->work = (was ? old->work : 0.0) + 0.5 * h * (p_old + p_new);
+            bm_contact_track *tr = track ? &wr->track[w] : NULL;
+            if (!was) { /* onset: a collision event */
+              const double v = bm_norm(vc);
+              if (stats) {
+                const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 0,
+                                          .mass = 1.0 / b->inv_mass[i], .v = v, .vn = out.vn};
+                bm_events_push(&s->events, thread, &it);
+              }
+              if (tr) {
+                const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
+                bm_track_begin(tr, s->time, xc, v, delta, &out);
+              }
+            } else if (tr) {
+              *tr = *old_track;
+              bm_track_continue(tr, delta, &out);
+            }
+            ++w;
+            l->touching[p] = 1;
+            if (delta > frac * ri && i < worst) worst = i;
           }
-          ++w;
-          l->touching[p] = 1;
-          if (delta > frac * ri && i < worst) worst = i;
         }
+        s->wall_blocks[blk] = (bm_wall_sums){torque, {force[0], force[1], force[2]}};
       }
-      s->wall_blocks[blk] = (bm_wall_sums){torque, {force[0], force[1], force[2]}};
-    }
-    wr->n = w;
+      wr->n = w;
+      l->part_time[part] += omp_get_wtime() - t_part;
     }
   }
   bm_pairlist_swap_streams(l);

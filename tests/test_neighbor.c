@@ -14,6 +14,62 @@ static int pair_in_list(const bm_pairlist *l, int i, int j) {
   return 0;
 }
 
+/* The estimated work of owners i0..i1-1 without contacts (bm_pairlist_set_parts). */
+static double work_of(const bm_pairlist *l, int i0, int i1) {
+  return (double)BM_PART_COST_BEAD * (i1 - i0) + (double)(l->start[i1] - l->start[i0]);
+}
+
+/* The split into parts: equal estimated work at first; then the shares
+ * follow measured times (the slower part gets less, by sqrt(mean / time),
+ * at most BM_PART_SHARE_STEP); and times that grow with the work, at
+ * another cost per unit in each half of the owners, end equal. */
+static void check_split(bm_pairlist *l) {
+  const int n = l->n_owner;
+  const double total = work_of(l, 0, n);
+  CHECK(bm_pairlist_set_parts(l, 2, 1, 0, NULL) == 0);
+  int m = l->part[1];
+  const int m_equal = m;
+  double w0 = work_of(l, 0, m), w_last = work_of(l, m - 1, m);
+  printf("  split in 2: owners 0..%d of %d, %.4f of the estimated work\n", m, n, w0 / total);
+  CHECK(w0 >= 0.5 * total && w0 - w_last < 0.5 * total); /* the first owner that reaches half */
+  /* part 0 took 3 s, part 1 1 s: shares 0.5 sqrt(2 / 3) and 0.5 x 1.25 (clamped), normalised */
+  l->part_time[0] = 3.0;
+  l->part_time[1] = 1.0;
+  CHECK(bm_pairlist_set_parts(l, 2, 1, 0, NULL) == 0);
+  const double g0 = 0.5 * sqrt(2.0 / 3.0), g1 = 0.5 * BM_PART_SHARE_STEP;
+  CHECK_REL(l->part_share[0], g0 / (g0 + g1), 1e-12);
+  CHECK(l->part_time[0] == 0.0 && l->part_time[1] == 0.0);
+  m = l->part[1];
+  w0 = work_of(l, 0, m);
+  w_last = work_of(l, m - 1, m);
+  printf("  part 0 three times slower: share %.4f, owners 0..%d, %.4f of the work\n",
+         l->part_share[0], m, w0 / total);
+  CHECK(w0 >= l->part_share[0] * total && w0 - w_last < l->part_share[0] * total);
+  /* untimed: the shares stay */
+  const double kept = l->part_share[0];
+  CHECK(bm_pairlist_set_parts(l, 2, 1, 0, NULL) == 0);
+  CHECK(l->part_share[0] == kept);
+  /* times = work x 1 in the lower half of the owners, x 2.5 in the upper:
+   * the split moves until both parts take the same time */
+  double t0 = 0.0, t1 = 0.0;
+  for (int it = 0; it < 40; ++it) {
+    t0 = t1 = 0.0;
+    for (int p = 0; p < 2; ++p) {
+      const int a = l->part[p], b = l->part[p + 1], h = n / 2;
+      double t = 0.0;
+      if (a < h) t += work_of(l, a, b < h ? b : h);
+      if (b > h) t += 2.5 * work_of(l, a > h ? a : h, b);
+      l->part_time[p] = t;
+      if (p == 0) t0 = t; else t1 = t;
+    }
+    CHECK(bm_pairlist_set_parts(l, 2, 1, 0, NULL) == 0);
+  }
+  printf("  costs 1 and 2.5 per unit in the two halves: after 40 splits, times %.4g and %.4g, "
+         "part 0 = owners 0..%d\n", t0, t1, l->part[1]);
+  CHECK_REL(t0, t1, 0.01);
+  CHECK(l->part[1] > m_equal); /* the upper part, dearer, got fewer owners */
+}
+
 int main(void) {
   bm_beads b;
   memset(&b, 0, sizeof b);
@@ -49,6 +105,7 @@ int main(void) {
     }
   CHECK(bad_order == 0);
   free(ref);
+  check_split(&list);
 
   /* move every bead by just under half the skin: the old list still holds
    * every overlapping pair */
