@@ -1,7 +1,7 @@
 /* The bead-bead pair loop. Each pair is evaluated once, by the thread of the
  * part that owns its lower-index bead; that bead's sum is made in list order,
- * the partner's share is stored in the contact's state and summed per partner
- * in a second pass in ascending pair order. So every bead's force is summed
+ * the partner's share is stored in the contact's state and added to the
+ * partner's sum in a second pass, in ascending pair order. So every bead's force is summed
  * in the same order whatever the number of threads, and results repeat bit
  * for bit. A touching contact's state is read from its part's current stream
  * and written to the next, both in pair order (src/neighbor.h). */
@@ -235,25 +235,18 @@ void bm_contact_beads(bm_sim *s) {
      * states past 'beyond' can have a partner in this part. */
     for (int part = thread; part < l->n_parts; part += nt) {
       const int j0 = l->part[part], j1 = l->part[part + 1];
-      memset(s->partner_sum + 6 * (size_t)j0, 0, sizeof(double) * 6 * (size_t)(j1 - j0));
       for (int q = 0; q <= part; ++q) {
         const bm_state_stream *st = &l->next[q];
         for (int32_t k = q < part ? st->beyond : 0; k < st->n; ++k) {
           const int j = st->other[k];
           if (j < j0 || j >= j1) continue;
           const bm_contact_state *c = &st->cs[k];
-          double *sj = &s->partner_sum[6 * (size_t)j];
           for (int m = 0; m < 3; ++m) {
-            sj[m] += c->fj[m];
-            sj[3 + m] += c->tj[m];
+            b->f[3 * j + m] += c->fj[m];
+            b->t[3 * j + m] += c->tj[m];
           }
         }
       }
-      for (int j = j0; j < j1; ++j)
-        for (int k = 0; k < 3; ++k) {
-          b->f[3 * j + k] += s->partner_sum[6 * (size_t)j + k];
-          b->t[3 * j + k] += s->partner_sum[6 * (size_t)j + 3 + k];
-        }
     }
   }
   bm_pairlist_swap_streams(l);

@@ -372,10 +372,8 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   s->inverse = malloc(sizeof(int32_t) * n);
   s->index_of_id = malloc(sizeof(int32_t) * n);
   s->wall_blocks = malloc(sizeof(bm_wall_sums) * (n / BM_WALL_BLOCK + 1));
-  s->partner_sum = malloc(sizeof(double) * 6 * n);
   if (!s->batch) s->batch = calloc((size_t)s->threads, sizeof *s->batch);
-  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks || !s->partner_sum ||
-              !s->batch))
+  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks || !s->batch))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   if (!rc && bm_events_alloc_beads(&s->events, s->beads.n))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
@@ -421,7 +419,6 @@ void bm_sim_free(bm_sim *s) {
   bm_events_free(&s->events);
   free(s->order);
   free(s->drag_work);
-  free(s->partner_sum);
   if (s->batch)
     for (int t = 0; t < s->threads; ++t) {
       free(s->batch[t].job);

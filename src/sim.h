@@ -30,7 +30,6 @@ struct bm_sim {
   bm_slurry slurry;            /* off while settling */
   int lists_lost;              /* a rebuild failed half-way, or a contact found no room for
                                   its state: the contact state is gone */
-  double *partner_sum;         /* scratch, 6 per bead: the partners' force and torque shares */
   bm_contact_batch *batch;     /* per thread: the contact loop's scratch */
   double *drag_work;           /* per bead: work the slurry's drag did on it, J (wet runs) */
 
