@@ -292,7 +292,7 @@ static int vtk_frame(const bm_sim *sim, const char *out_dir, vtk_frames *v, bm_e
     return -1;
   }
   const int32_t *id = bm_sim_ids(sim);
-  for (int i = 0; i < n; ++i) energy[i] = en ? en[id[i]] : 0.0;
+  for (int i = 0; i < n; ++i) energy[i] = en ? en[i] : 0.0;
   bm_vtk_beads b = {.n = n, .x = bm_sim_positions(sim), .v = bm_sim_velocities(sim),
                     .w = bm_sim_angular_velocities(sim), .radius = bm_sim_radii(sim), .id = id,
                     .impact_energy = energy};

@@ -74,6 +74,17 @@ static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
   return 0;
 }
 
+/* Per-bead values, kept in bead order, written by bead id (what the format
+ * holds). 0 or -1. */
+static int write_by_id(FILE *f, const double *v, const int32_t *id, size_t n) {
+  double *by_id = malloc(sizeof(double) * (n ? n : 1));
+  if (!by_id) return -1;
+  for (size_t k = 0; k < n; ++k) by_id[id[k]] = v[k];
+  const int bad = fwrite(by_id, sizeof(double), n, f) != n;
+  free(by_id);
+  return bad ? -1 : 0;
+}
+
 int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   if (s->lists_lost) /* an older checkpoint at path stays as it was */
     return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
@@ -115,8 +126,8 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   if (!bad && h.n_rows)
     bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
   if (!bad && h.has_drag) bad = fwrite(s->drag_work, sizeof(double), n, f) != n;
-  if (!bad) bad = fwrite(s->events.bead_events, sizeof(double), n, f) != n ||
-                  fwrite(s->events.bead_energy, sizeof(double), n, f) != n;
+  if (!bad) bad = write_by_id(f, s->events.bead_events, b->id, n) ||
+                  write_by_id(f, s->events.bead_energy, b->id, n);
   if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
   bad |= fclose(f);
   if (bad) {
@@ -255,10 +266,11 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   if (!bad && h.has_drag) bad = !drag || fread(drag, sizeof(double), n, f) != n;
   double *be = malloc(sizeof(double) * (n ? n : 1)), *bi = malloc(sizeof(double) * (n ? n : 1));
   if (!bad) bad = !be || !bi || fread(be, sizeof(double), n, f) != n || fread(bi, sizeof(double), n, f) != n;
-  if (!bad && h.step > 0 && s->events.bead_events) {
-    memcpy(s->events.bead_events, be, sizeof(double) * n);
-    memcpy(s->events.bead_energy, bi, sizeof(double) * n);
-  }
+  if (!bad && h.step > 0 && s->events.bead_events) /* by id in the file */
+    for (size_t k = 0; k < n; ++k) {
+      s->events.bead_events[k] = be[s->beads.id[k]];
+      s->events.bead_energy[k] = bi[s->beads.id[k]];
+    }
   free(be);
   free(bi);
   if (bad || fread(end, sizeof end, 1, f) != 1 || memcmp(end, trailer, sizeof end)) {

@@ -34,26 +34,26 @@ double bm_spectrum_edge(int k) {
   return BM_SPECTRUM_MIN_J * pow(10.0, (double)k / BM_SPECTRUM_PER_DECADE);
 }
 
-/* The bins' lower edges, bm_spectrum_edge(k), made once: a bin is then found
- * by bisection, not by log10 and pow per event. */
-static double spectrum_edges[BM_SPECTRUM_BINS];
+/* The bins' lower edges, bm_spectrum_edge(k), made once, then NaN (never <= an
+ * energy, +inf included) up to a power of two: a bin is found by a bisection of fixed length, which the
+ * compiler makes without branches (an energy's bin is not predictable, and a
+ * mispredicted branch per halving cost more than the rest of an event's
+ * bookkeeping), and not by log10 and pow per event. */
+#define EDGES 128 /* a power of two >= BM_SPECTRUM_BINS */
+static double spectrum_edges[EDGES];
 static pthread_once_t spectrum_edges_once = PTHREAD_ONCE_INIT;
 
 static void make_spectrum_edges(void) {
-  for (int k = 0; k < BM_SPECTRUM_BINS; ++k) spectrum_edges[k] = bm_spectrum_edge(k);
+  for (int k = 0; k < EDGES; ++k) spectrum_edges[k] = k < BM_SPECTRUM_BINS ? bm_spectrum_edge(k) : NAN;
 }
 
 int bm_spectrum_bin(double e) {
   pthread_once(&spectrum_edges_once, make_spectrum_edges);
   if (!(e > BM_SPECTRUM_MIN_J)) return 0;
   /* the largest k with edge(k) <= e (the first bin also takes what is below) */
-  int lo = 0, hi = BM_SPECTRUM_BINS - 1;
-  while (lo < hi) {
-    const int mid = (lo + hi + 1) / 2;
-    if (e >= spectrum_edges[mid]) lo = mid;
-    else hi = mid - 1;
-  }
-  return lo;
+  int k = 0;
+  for (int half = EDGES / 2; half > 0; half /= 2) k += (e >= spectrum_edges[k + half]) ? half : 0;
+  return k;
 }
 
 int bm_events_init(bm_events *e, int n_threads) {
@@ -88,6 +88,20 @@ int bm_events_alloc_beads(bm_events *e, int n) {
   e->bead_events = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
   e->bead_energy = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
   return e->bead_events && e->bead_energy ? 0 : -1;
+}
+
+int bm_events_permute_beads(bm_events *e, const int32_t *order) {
+  const size_t n = (size_t)e->n_beads;
+  if (!e->bead_events || n == 0) return 0;
+  double *tmp = malloc(sizeof(double) * n);
+  if (!tmp) return -1;
+  double *arr[2] = {e->bead_events, e->bead_energy};
+  for (int a = 0; a < 2; ++a) {
+    for (size_t k = 0; k < n; ++k) tmp[k] = arr[a][order[k]];
+    memcpy(arr[a], tmp, sizeof(double) * n);
+  }
+  free(tmp);
+  return 0;
 }
 
 static int grow(void **p, size_t *cap, size_t need, size_t size) {
@@ -149,7 +163,7 @@ static int record_order(const void *pa, const void *pb) {
   return 0;
 }
 
-static void count_item(bm_events *ev, const bm_event_item *it, int in_window, const int32_t *ids) {
+static void count_item(bm_events *ev, const bm_event_item *it, int in_window) {
   bm_stats *st = &ev->stats;
   const int k = it->kind;
   if (it->end) {
@@ -161,13 +175,13 @@ static void count_item(bm_events *ev, const bm_event_item *it, int in_window, co
   st->row.events[k]++;
   st->row.impact_j[k] += e;
   st->row.impact_normal_j[k] += en;
-  if (in_window && ids && ev->bead_events) {
+  if (in_window && ev->bead_events) {
     const double share = it->b >= 0 ? 0.5 : 1.0;
-    ev->bead_events[ids[it->a]] += share;
-    ev->bead_energy[ids[it->a]] += share * e;
+    ev->bead_events[it->a] += share;
+    ev->bead_energy[it->a] += share * e;
     if (it->b >= 0) {
-      ev->bead_events[ids[it->b]] += share;
-      ev->bead_energy[ids[it->b]] += share * e;
+      ev->bead_events[it->b] += share;
+      ev->bead_energy[it->b] += share * e;
     }
   }
   if (in_window) {
@@ -178,7 +192,7 @@ static void count_item(bm_events *ev, const bm_event_item *it, int in_window, co
 }
 
 int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
-                   const double chamber_force[3], const int32_t *ids) {
+                   const double chamber_force[3]) {
   bm_stats *st = &e->stats;
   int rc = 0;
   size_t n = 0;
@@ -195,7 +209,7 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
       }
       if (n > 1) qsort(e->merged.e, n, sizeof *e->merged.e, item_order);
       const int in_window = step > st->window_step;
-      for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[k], in_window, ids);
+      for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[k], in_window);
     }
     for (int t = 0; t < e->n_threads; ++t) e->items[t].n = 0;
   }

@@ -59,8 +59,10 @@ typedef struct bm_events {
   bm_stats stats;
   bm_stats_row *rows;           /* finished intervals */
   int n_rows, cap_rows;
-  /* per bead id, over the window: events (a bead-bead event counts half to
-   * each bead) and impact energy (shared the same way), J */
+  /* per bead, in the beads' order (bm_events_permute_beads when they are
+   * sorted; the events, counted in bead order, then add up in order in
+   * memory), over the window: events (a bead-bead event counts half to each
+   * bead) and impact energy (shared the same way), J */
   int n_beads;
   double *bead_events, *bead_energy;
 } bm_events;
@@ -82,10 +84,14 @@ void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, d
  * just taken), and add the step's integrals of torque (N m), power (W) and
  * chamber force (N) by the trapezoid rule with the last step's values. */
 int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
-                   const double chamber_force[3], const int32_t *ids);
+                   const double chamber_force[3]);
 
 /* Room for the per-bead sums of n beads (zeroed). 0 or -1. */
 int bm_events_alloc_beads(bm_events *e, int n);
+
+/* The beads were reordered (bead k is the old bead order[k]): the per-bead
+ * sums follow. 0 or -1 (no memory). */
+int bm_events_permute_beads(bm_events *e, const int32_t *order);
 
 /* Whether the interval ends with this step; then close it with the state at
  * its end. */

@@ -126,8 +126,11 @@ bm_probes *bm_probes_create(const bm_probes_def *def, const bm_sim *sim, bm_erro
   const double *ev, *en;
   bm_sim_bead_impacts(sim, &ev, &en);
   if (ev) {
-    memcpy(p->last_events, ev, sizeof(double) * (size_t)n);
-    memcpy(p->last_energy, en, sizeof(double) * (size_t)n);
+    const int32_t *id = bm_sim_ids(sim);
+    for (int i = 0; i < n; ++i) {
+      p->last_events[id[i]] = ev[i];
+      p->last_energy[id[i]] = en[i];
+    }
   }
   return p;
 }
@@ -211,14 +214,15 @@ void bm_probes_sample(bm_probes *p, const bm_sim *sim, double dt_s) {
     p->f_volume[b] += 4.0 / 3.0 * BM_PI * r * r * r;
     add(&p->f_v[b], speed, speed, cyl);
     if (ev) {
-      p->f_events[b] += ev[id[i]] - p->last_events[id[i]];
-      p->f_energy[b] += en[id[i]] - p->last_energy[id[i]];
+      p->f_events[b] += ev[i] - p->last_events[id[i]];
+      p->f_energy[b] += en[i] - p->last_energy[id[i]];
     }
   }
-  if (ev) {
-    memcpy(p->last_events, ev, sizeof(double) * (size_t)n);
-    memcpy(p->last_energy, en, sizeof(double) * (size_t)n);
-  }
+  if (ev)
+    for (int i = 0; i < n; ++i) {
+      p->last_events[id[i]] = ev[i];
+      p->last_energy[id[i]] = en[i];
+    }
   p->samples++;
   p->time += dt_s;
 }

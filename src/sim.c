@@ -253,7 +253,8 @@ static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_
   memcpy(s->order, s->cells.cell_beads, sizeof(int32_t) * (size_t)n);
   for (int k = 0; k < n; ++k) s->inverse[s->order[k]] = k;
   if (bm_contact_set_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
-      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order))
+      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order) ||
+      bm_events_permute_beads(&s->events, s->order))
     return -1;
   *old_b = &s->remap[0];
   *old_w = &s->remap[1];
@@ -543,7 +544,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     s->profile.integrate_s += t1 - t0;
     if (s->stats_on) {
       bm_events_step(&s->events, s->step, s->dt, s->agitator_torque,
-                     s->agitator_torque * s->agitator_omega, s->chamber_force, s->beads.id);
+                     s->agitator_torque * s->agitator_omega, s->chamber_force);
       if (bm_events_row_due(&s->events, s->step))
         bm_events_close_row(&s->events, s->time, kinetic_energy(s), bm_sim_drag_work(s));
     }

@@ -327,7 +327,8 @@ static void spectrum_bins(void) {
   }
   CHECK(ok);
   CHECK(bm_spectrum_bin(0.0) == 0 && bm_spectrum_bin(1e-30) == 0);
-  CHECK(bm_spectrum_bin(1e9) == BM_SPECTRUM_BINS - 1);
+  CHECK(bm_spectrum_bin(1e9) == BM_SPECTRUM_BINS - 1 && bm_spectrum_bin(INFINITY) == BM_SPECTRUM_BINS - 1);
+  CHECK(bm_spectrum_bin(NAN) == 0 && bm_spectrum_bin(-1.0) == 0);
   CHECK_REL(bm_spectrum_edge(BM_SPECTRUM_BINS), 1.0, 1e-12);
 }
 

@@ -505,9 +505,10 @@ void bm_sim_collision_summary(const bm_sim *sim, bm_collision_summary *out);
 const bm_stats_row *bm_sim_stats_rows(const bm_sim *sim, int *count);
 /* The interval under way (means so far, t_end_s = now): 1, or 0 when none. */
 int bm_sim_stats_partial_row(const bm_sim *sim, bm_stats_row *row);
-/* Per bead id (bm_sim_ids), over the window so far: collision events (a
- * bead-bead event counts half to each of its beads) and impact energy (J,
- * shared the same way). Arrays of bm_sim_bead_count() entries. */
+/* Per bead, in the order of bm_sim_positions (entry i is bead
+ * bm_sim_ids()[i]), over the window so far: collision events (a bead-bead
+ * event counts half to each of its beads) and impact energy (J, shared the
+ * same way). Arrays of bm_sim_bead_count() entries. */
 void bm_sim_bead_impacts(const bm_sim *sim, const double **events, const double **energy);
 /* Histogram counts of the window: [kind][quantity][bin]. */
 const int64_t *bm_sim_spectra(const bm_sim *sim);
