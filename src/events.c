@@ -74,6 +74,7 @@ void bm_events_free(bm_events *e) {
   free(e->items);
   free(e->records);
   free(e->merged.e);
+  free(e->keys);
   free(e->done.r);
   free(e->rows);
   free(e->bead_events);
@@ -149,11 +150,38 @@ void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, d
   for (int t = 0; t < e->n_threads; ++t) e->items[t].n = e->records[t].n = 0;
 }
 
-static int item_order(const void *pa, const void *pb) {
-  const bm_event_item *a = pa, *b = pb;
-  if (a->a != b->a) return a->a < b->a ? -1 : 1;
-  if (a->b != b->b) return a->b < b->b ? -1 : 1;
-  return a->end - b->end;
+/* The items are counted in the order of (a, b, end), whatever thread found
+ * them: one 64-bit key (a in the top 31 bits, b with its sign bit flipped,
+ * so that unsigned order is signed order, then end), sorted by radix, 8 bits
+ * a pass, skipping the passes in which every key has the same byte. With
+ * some hundred items a step this is several times faster than qsort. */
+typedef struct bm_item_key {
+  uint64_t key;
+  uint32_t at; /* the item's index in merged */
+} bm_item_key;
+
+static uint64_t item_key(const bm_event_item *it) {
+  return ((uint64_t)(uint32_t)it->a << 33) | ((uint64_t)((uint32_t)it->b ^ 0x80000000u) << 1) |
+         (uint64_t)(it->end != 0);
+}
+
+static void sort_keys(bm_item_key *k, bm_item_key *tmp, size_t n) {
+  uint32_t count[8][256];
+  memset(count, 0, sizeof count);
+  for (size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 8; ++d) count[d][(k[i].key >> (8 * d)) & 255u]++;
+  bm_item_key *src = k, *dst = tmp;
+  for (int d = 0; d < 8; ++d) {
+    if (count[d][(src[0].key >> (8 * d)) & 255u] == n) continue; /* one byte for all */
+    uint32_t at[256], sum = 0;
+    for (int c = 0; c < 256; ++c) {
+      at[c] = sum;
+      sum += count[d][c];
+    }
+    for (size_t i = 0; i < n; ++i) dst[at[(src[i].key >> (8 * d)) & 255u]++] = src[i];
+    bm_item_key *t = src; src = dst; dst = t;
+  }
+  if (src != k) memcpy(k, src, n * sizeof *k);
 }
 
 static int record_order(const void *pa, const void *pb) {
@@ -207,9 +235,15 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
         if (e->items[t].n) memcpy(e->merged.e + m, e->items[t].e, e->items[t].n * sizeof *e->merged.e);
         m += e->items[t].n;
       }
-      if (n > 1) qsort(e->merged.e, n, sizeof *e->merged.e, item_order);
       const int in_window = step > st->window_step;
-      for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[k], in_window);
+      if (grow((void **)&e->keys, &e->keys_cap, 2 * n, sizeof *e->keys)) {
+        st->lost_items += (int64_t)n;
+        rc = -1;
+      } else {
+        for (size_t k = 0; k < n; ++k) e->keys[k] = (bm_item_key){item_key(&e->merged.e[k]), (uint32_t)k};
+        sort_keys(e->keys, e->keys + n, n);
+        for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[e->keys[k].at], in_window);
+      }
     }
     for (int t = 0; t < e->n_threads; ++t) e->items[t].n = 0;
   }

@@ -55,6 +55,8 @@ typedef struct bm_events {
   bm_item_buffer *items;        /* per thread, filled during a step */
   bm_record_buffer *records;    /* per thread, when records are kept */
   bm_item_buffer merged;        /* scratch */
+  struct bm_item_key *keys;     /* scratch: 2 per merged item, for sorting them */
+  size_t keys_cap;
   bm_record_buffer done;        /* merged records, waiting to be taken */
   bm_stats stats;
   bm_stats_row *rows;           /* finished intervals */

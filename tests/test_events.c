@@ -12,7 +12,10 @@
  * - W from the solids fraction is the powder in the slurry volume;
  * - the batch-means error of a steady correlated series is the true standard
  *   error, and shrinks like 1/sqrt(time);
- * - spectrum bins hold their edges. */
+ * - spectrum bins hold their edges;
+ * - a step's events are counted in (bead, partner, end) order, whichever
+ *   thread found them in whatever order (the sums are made so that another
+ *   order gives other bits). */
 #include "check.h"
 #include "rng.h"
 #include "scene.h"
@@ -332,6 +335,74 @@ static void spectrum_bins(void) {
   CHECK_REL(bm_spectrum_edge(BM_SPECTRUM_BINS), 1.0, 1e-12);
 }
 
+static int key_order(const void *pa, const void *pb) {
+  const bm_event_item *a = pa, *b = pb;
+  if (a->a != b->a) return a->a < b->a ? -1 : 1;
+  if (a->b != b->b) return a->b < b->b ? -1 : 1;
+  return a->end - b->end;
+}
+
+static void count_order(void) {
+  printf("count order\n");
+  /* ends (dissipated, any sign) and onsets of bead-bead and bead-wall
+   * contacts, some of one bead; big and small values, so that a sum in
+   * another order rounds otherwise */
+  enum { N = 40 };
+  bm_event_item it[N];
+  bm_rng rng;
+  bm_rng_seed(&rng, 7);
+  for (int k = 0; k < N; ++k) {
+    const int wall = k % 3 == 0;
+    it[k] = (bm_event_item){.a = (int32_t)(bm_rng_uniform(&rng) * 6), .kind = wall ? BM_EVENT_PIN : BM_EVENT_BEAD,
+                            .end = k % 2};
+    it[k].b = wall ? -1 - k : 6 + k; /* keys are unique */
+    const double big = (k % 4 < 2 ? 1.0 : -1.0) * 9007199254740992.0; /* 2^53 */
+    it[k].dissipated = k % 5 == 0 ? big : 1.0 + bm_rng_uniform(&rng);
+    it[k].mass = 2.0;
+    it[k].v = k % 5 == 0 ? 1e8 : 1.0 + bm_rng_uniform(&rng);
+    it[k].vn = 0.5 * it[k].v;
+  }
+  /* the sums in key order, as the test makes them */
+  bm_event_item sorted[N];
+  memcpy(sorted, it, sizeof it);
+  qsort(sorted, N, sizeof *sorted, key_order);
+  double want_diss[BM_N_EVENT_KINDS] = {0}, want_imp[BM_N_EVENT_KINDS] = {0}, back_diss = 0.0;
+  double want_bead[6 + 2 * N] = {0}; /* impact energy per bead: both kinds in one sum */
+  for (int k = 0; k < N; ++k) {
+    const bm_event_item *s = &sorted[k];
+    if (s->end) {
+      want_diss[s->kind] += s->dissipated;
+      continue;
+    }
+    const double e = 0.5 * s->mass * s->v * s->v, share = s->b >= 0 ? 0.5 : 1.0;
+    want_imp[s->kind] += e;
+    want_bead[s->a] += share * e;
+    if (s->b >= 0) want_bead[s->b] += share * e;
+  }
+  for (int k = N - 1; k >= 0; --k)
+    if (sorted[k].end && sorted[k].kind == BM_EVENT_BEAD) back_diss += sorted[k].dissipated;
+  CHECK(back_diss != want_diss[BM_EVENT_BEAD]); /* the order shows in the bits */
+  /* pushed in three orders, by one thread and by two */
+  for (int trial = 0; trial < 3; ++trial) {
+    bm_events ev;
+    CHECK(bm_events_init(&ev, 2) == 0);
+    CHECK(bm_events_alloc_beads(&ev, 6 + 2 * N) == 0);
+    bm_events_reset(&ev, 100, 0, 1e-6, 1e-3);
+    for (int k = 0; k < N; ++k) {
+      const int q = trial == 0 ? k : trial == 1 ? N - 1 - k : (7 * k) % N; /* 7 is prime to N */
+      bm_events_push(&ev, trial == 0 ? 0 : q % 2, &it[q]);
+    }
+    CHECK(bm_events_step(&ev, 1, 1e-6, 0.0, 0.0, (double[3]){0, 0, 0}) == 0);
+    int same = 1;
+    for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
+      same &= ev.stats.row.dissipated_j[k] == want_diss[k] && ev.stats.row.impact_j[k] == want_imp[k];
+    for (int k = 0; k < 6 + 2 * N; ++k) same &= ev.bead_energy[k] == want_bead[k];
+    printf("  pushed in order %d: sums %s those in key order\n", trial, same ? "equal" : "DIFFER FROM");
+    CHECK(same);
+    bm_events_free(&ev);
+  }
+}
+
 int main(void) {
   head_on();
   prescribed_set();
@@ -342,5 +413,6 @@ int main(void) {
   sample_mass_from_fraction();
   batch_means();
   spectrum_bins();
+  count_order();
   return check_summary("test_events");
 }
