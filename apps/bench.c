@@ -12,13 +12,17 @@
 #include "cli.h"
 
 const char bm_bench_usage[] =
-    "  beadmill bench [CASE.yaml] [--dry|--wet] [--bead-mm D] [--threads N] [--warmup N]\n"
-    "                 [--steps N] [--set KEY=VALUE]... [--beds DIR]\n"
+    "  beadmill bench [CASE.yaml] [--dry|--wet] [--bead-mm D] [--threads N|N,M,...]\n"
+    "                 [--block N] [--warmup N] [--steps N] [--set KEY=VALUE]... [--beds DIR]\n"
     "      Speed of a case (default examples/minizeta.yaml): from its settled bed (made\n"
     "      once, kept in DIR, default runs/beds), the agitator started from rest, N warm-up\n"
     "      steps (default 2000), then N timed steps (default 10000). Prints bead-steps/s,\n"
     "      the time per phase, contacts and pairs per bead, and the peak memory per bead,\n"
-    "      and a last line 'bench: key=value ...' for scripts (bench/run.sh).\n";
+    "      and a last line 'bench: key=value ...' for scripts (bench/run.sh).\n"
+    "      --threads 1,2: thread scaling, measured in one run: the timed steps are run\n"
+    "      for each count, in turns of --block steps (default 250), so that a machine\n"
+    "      whose speed drifts slows every count alike; prints each count's speed and\n"
+    "      its ratio to the first's ('bench: ... scaling=...').\n";
 
 static double wall_s(void) {
   struct timespec ts;
@@ -29,6 +33,71 @@ static double wall_s(void) {
 static int bench_error(const char *what) {
   fprintf(stderr, "beadmill: error: bench: %s (see beadmill --help)\n", what);
   return 2;
+}
+
+/* "1,2" into counts[]: how many, or -1. */
+static int parse_thread_list(const char *s, int counts[8]) {
+  int n = 0;
+  while (*s) {
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (end == s || v < 1 || v > 4096 || n == 8) return -1;
+    counts[n++] = (int)v;
+    if (*end == ',') ++end;
+    else if (*end) return -1;
+    s = end;
+  }
+  return n;
+}
+
+/* Scaling: the timed steps of each count in turns of block steps. Prints a
+ * line per count and the 'bench:' line. 0, or 1 when the run stopped. */
+static int bench_scaling(bm_sim *sim, const char *case_path, const bm_sim_def *def, const int *counts,
+                         int n_counts, long long steps, long long block) {
+  double wall[8] = {0}, ph[8][6] = {{0}};
+  const int n = bm_sim_bead_count(sim);
+  long long done = 0;
+  bm_status st = BM_STATUS_RUNNING;
+  for (; done < steps && st == BM_STATUS_RUNNING; done += block) {
+    const long long m = steps - done < block ? steps - done : block;
+    for (int c = 0; c < n_counts && st == BM_STATUS_RUNNING; ++c) {
+      bm_error err;
+      if (bm_sim_set_threads(sim, counts[c], &err)) {
+        fprintf(stderr, "beadmill: error: bench: %s\n", err.message);
+        return 1;
+      }
+      bm_profile p0 = bm_sim_profile(sim);
+      double t0 = wall_s();
+      st = bm_sim_step(sim, m);
+      wall[c] += wall_s() - t0;
+      bm_profile p1 = bm_sim_profile(sim);
+      const double d[6] = {p1.body_s - p0.body_s, p1.neighbor_s - p0.neighbor_s, p1.contact_s - p0.contact_s,
+                           p1.wall_s - p0.wall_s, p1.integrate_s - p0.integrate_s,
+                           p1.statistics_s - p0.statistics_s};
+      for (int k = 0; k < 6; ++k) ph[c][k] += d[k];
+    }
+  }
+  if (st != BM_STATUS_RUNNING) {
+    fprintf(stderr, "beadmill: error: bench: the run stopped: %s\n", bm_status_name(st));
+    return 1;
+  }
+  static const char *const names[6] = {"body+slurry", "neighbour", "contact", "walls", "integrate",
+                                       "statistics"};
+  const double rate0 = (double)n * (double)steps / wall[0];
+  for (int c = 0; c < n_counts; ++c) {
+    const double rate = (double)n * (double)steps / wall[c];
+    printf("%d thread%s: %.4g bead-steps/s, %.3f times %d thread%s; phases (s):", counts[c],
+           counts[c] == 1 ? " " : "s", rate, rate / rate0, counts[0], counts[0] == 1 ? "" : "s");
+    for (int k = 0; k < 6; ++k) printf(" %s %.3f", names[k], ph[c][k]);
+    printf("\n");
+  }
+  printf("bench: case=%s beads=%d diameter_mm=%g wet=%d steps=%lld block=%lld", case_path, n,
+         def->fill.diameter_m * 1e3, def->slurry.enabled, steps, block);
+  for (int c = 0; c < n_counts; ++c)
+    printf(" threads=%d wall_s=%.4f bead_steps_per_s=%.6g scaling=%.4f", counts[c], wall[c],
+           (double)n * (double)steps / wall[c], (double)n * (double)steps / wall[c] / rate0);
+  printf("\n");
+  return 0;
 }
 
 static int parse_count(const char *s, long long *out) {
@@ -43,8 +112,10 @@ int bm_cmd_bench(int argc, char **argv) {
   const char *case_path = "examples/minizeta.yaml", *beds = "runs/beds";
   const char *overrides[256 + 8]; /* --set, plus the bench's own */
   int n_over = 0, quiet = 0;
-  long long warmup = 2000, steps = 10000;
+  long long warmup = 2000, steps = 10000, block = 250;
   char bead_set[64] = "", thread_set[64] = "";
+  int counts[8], n_counts = 0;
+  const char *thread_list = "";
   const char *wet_set = NULL;
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
@@ -53,7 +124,16 @@ int bm_cmd_bench(int argc, char **argv) {
     else if (!strcmp(a, "--wet")) wet_set = "slurry.enabled=true";
     else if (!strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--bead-mm") && has) snprintf(bead_set, sizeof bead_set, "beads.diameter_mm=%s", argv[++i]);
-    else if (!strcmp(a, "--threads") && has) snprintf(thread_set, sizeof thread_set, "run.threads=%s", argv[++i]);
+    else if (!strcmp(a, "--threads") && has) {
+      thread_list = argv[++i];
+      n_counts = parse_thread_list(thread_list, counts);
+      if (n_counts < 1) return bench_error("--threads: a count, or counts separated by commas (1,2)");
+      int most = 0;
+      for (int c = 0; c < n_counts; ++c) most = counts[c] > most ? counts[c] : most;
+      snprintf(thread_set, sizeof thread_set, "run.threads=%d", most); /* made for the most */
+    } else if (!strcmp(a, "--block") && has) {
+      if (parse_count(argv[++i], &block) || block < 1) return bench_error("--block: a count of steps >= 1");
+    }
     else if (!strcmp(a, "--warmup") && has) {
       if (parse_count(argv[++i], &warmup)) return bench_error("--warmup: a count of steps >= 0");
     } else if (!strcmp(a, "--steps") && has) {
@@ -80,7 +160,8 @@ int bm_cmd_bench(int argc, char **argv) {
   const double dt = bm_case_sim_def(c)->dt_s;
   bm_case_free(c);
   char dur[64], warm[64];
-  snprintf(dur, sizeof dur, "run.duration_s=%.17g", dt * (double)(warmup + steps + 1));
+  const long long timed = steps * (n_counts > 1 ? n_counts : 1);
+  snprintf(dur, sizeof dur, "run.duration_s=%.17g", dt * (double)(warmup + timed + 1));
   snprintf(warm, sizeof warm, "statistics.warmup_s=%.17g", dt * (double)warmup);
   overrides[n_over++] = dur;
   overrides[n_over++] = warm;
@@ -95,13 +176,29 @@ int bm_cmd_bench(int argc, char **argv) {
     return bm_cli_fail(&err);
   }
   const int n = bm_sim_bead_count(sim);
-  if (!quiet)
+  if (!quiet && n_counts > 1)
+    fprintf(stderr, "beadmill: bench: %s, %d beads of %g mm, %s: %lld warm-up steps on %d threads, "
+            "then %lld timed steps on each of %s threads, in turns of %lld\n", case_path, n,
+            def->fill.diameter_m * 1e3, def->slurry.enabled ? "wet" : "dry", warmup, bm_sim_threads(sim),
+            steps, thread_list, block);
+  else if (!quiet)
     fprintf(stderr, "beadmill: bench: %s, %d beads of %g mm, %s, %d thread%s: %lld warm-up and "
             "%lld timed steps\n", case_path, n, def->fill.diameter_m * 1e3,
             def->slurry.enabled ? "wet" : "dry", bm_sim_threads(sim),
             bm_sim_threads(sim) == 1 ? "" : "s", warmup, steps);
   int rc = 0;
   bm_status st = warmup > 0 ? bm_sim_step(sim, warmup) : BM_STATUS_RUNNING;
+  if (n_counts > 1) {
+    if (st != BM_STATUS_RUNNING) {
+      fprintf(stderr, "beadmill: error: bench: the run stopped: %s\n", bm_status_name(st));
+      rc = 1;
+    } else {
+      rc = bench_scaling(sim, case_path, def, counts, n_counts, steps, block);
+    }
+    bm_sim_free(sim);
+    bm_case_free(c);
+    return rc;
+  }
   bm_profile p0 = bm_sim_profile(sim);
   double t0 = wall_s();
   if (st == BM_STATUS_RUNNING) st = bm_sim_step(sim, steps);

@@ -137,6 +137,51 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
   return 0;
 }
 
+int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block) {
+  if (n_parts < 1) n_parts = 1;
+  if (n_parts == l->n_parts || !l->part) return 0;
+  const int n = l->n_owner, track = l->track;
+  /* the contacts of each owner (the streams' concatenation is in pair order) */
+  bm_contact_set counts = {.n_owner = n, .start = malloc(sizeof(int32_t) * ((size_t)n + 1))};
+  int32_t total = 0;
+  for (int p = 0; p < l->n_parts; ++p) total += l->cur[p].n;
+  bm_state_stream all = {0};
+  if (!counts.start || bm_stream_reserve(&all, total, track)) goto lost;
+  counts.start[0] = 0;
+  for (int i = 0; i < n; ++i) {
+    int32_t c = 0;
+    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) c += l->touching[p];
+    counts.start[i + 1] = counts.start[i] + c;
+  }
+  if (counts.start[n] != total) goto lost; /* cannot be: the streams hold the touching pairs */
+  for (int p = 0, at = 0; p < l->n_parts; ++p) {
+    const bm_state_stream *st = &l->cur[p];
+    memcpy(all.other + at, st->other, sizeof(int32_t) * (size_t)st->n);
+    memcpy(all.cs + at, st->cs, sizeof(bm_contact_state) * (size_t)st->n);
+    if (track) memcpy(all.track + at, st->track, sizeof(bm_contact_track) * (size_t)st->n);
+    at += st->n;
+    l->cur[p].n = 0;
+  }
+  if (bm_pairlist_set_parts(l, n_parts, block, track, &counts)) goto lost;
+  for (int p = 0; p < n_parts; ++p) {
+    bm_state_stream *st = &l->cur[p];
+    const int32_t a = counts.start[l->part[p]], m = counts.start[l->part[p + 1]] - a;
+    if (bm_stream_reserve(st, m, track)) goto lost;
+    memcpy(st->other, all.other + a, sizeof(int32_t) * (size_t)m);
+    memcpy(st->cs, all.cs + a, sizeof(bm_contact_state) * (size_t)m);
+    if (track) memcpy(st->track, all.track + a, sizeof(bm_contact_track) * (size_t)m);
+    st->n = m;
+  }
+  free(counts.start);
+  free(all.other); free(all.cs); free(all.track);
+  return 0;
+lost:
+  free(counts.start);
+  free(all.other); free(all.cs); free(all.track);
+  l->state_lost = 1;
+  return -1;
+}
+
 void bm_pairlist_swap_streams(bm_pairlist *l) {
   for (int p = 0; p < l->n_parts; ++p) {
     bm_state_stream t = l->cur[p];

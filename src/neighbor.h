@@ -125,6 +125,12 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
 #define BM_PART_COST_CONTACT 60 /* a contact's force evaluation */
 #define BM_PART_SHARE_STEP 1.25 /* the most a share grows or shrinks a split */
 
+/* Split l's owners into n_parts parts, its states moved into their streams
+ * (as set_parts would split them, the touching pairs counted as contacts),
+ * for another thread count. 0, or -1 when out of memory (the states are
+ * then lost: state_lost is set). */
+int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block);
+
 /* Room for n states in a stream, tracks too when track. 0 or -1. */
 int bm_stream_reserve(bm_state_stream *st, int32_t n, int track);
 

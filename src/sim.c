@@ -338,6 +338,7 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   s->def.beads = NULL;
   s->dt = def->dt_s;
   s->threads = def->threads > 0 ? def->threads : omp_get_max_threads();
+  s->threads_made = s->threads;
   s->records = def->record_contacts ? 1 : 0;
   s->stats_on = 1;
   s->escaped_bead = s->overlap_bead = -1;
@@ -562,6 +563,22 @@ double bm_sim_time(const bm_sim *s) { return s->time; }
 int64_t bm_sim_steps(const bm_sim *s) { return s->step; }
 double bm_sim_dt(const bm_sim *s) { return s->dt; }
 int bm_sim_threads(const bm_sim *s) { return s->threads; }
+
+bm_error_code bm_sim_set_threads(bm_sim *s, int threads, bm_error *err) {
+  if (err) { err->code = BM_OK; err->message[0] = '\0'; }
+  if (threads < 1 || threads > s->threads_made)
+    return bm_error_set(err, BM_ERR_CASE, "threads: %d is not from 1 to %d (the count the run was made with)",
+                        threads, s->threads_made);
+  s->threads = threads;
+  /* one part per thread, as a rebuild makes them */
+  if (bm_pairlist_resplit(&s->pairs, threads, 1) || bm_pairlist_resplit(&s->wpairs, threads, BM_WALL_BLOCK)) {
+    s->status = BM_STATUS_NON_FINITE;
+    snprintf(s->detail, sizeof s->detail, "out of memory moving the contact states to %d threads", threads);
+    s->lists_lost = 1;
+    return bm_error_set(err, BM_ERR_MEMORY, "%s", s->detail);
+  }
+  return BM_OK;
+}
 bm_timestep_report bm_sim_timestep(const bm_sim *s) { return s->timestep; }
 int bm_sim_bead_count(const bm_sim *s) { return s->beads.n; }
 const double *bm_sim_positions(const bm_sim *s) { return s->beads.x; }

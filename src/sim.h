@@ -50,6 +50,7 @@ struct bm_sim {
   double time_base;      /* time = time_base + (step - step_base) dt; a restart sets them */
   int64_t step_base;
   int threads;
+  int threads_made;      /* what the per-thread buffers were made for: the most threads */
   int records;           /* keep a bm_contact_record per finished contact */
   int stats_on;          /* count collision events (off while settling) */
   bm_wall_sums *wall_blocks; /* per block of beads, this step */

@@ -17,6 +17,11 @@ check "python3 -c 'import sys; v = [float(x) for x in sys.argv[1:]]; sys.exit(no
 check "grep -q 'phases: body+slurry' '$W/a.out' && grep -q 'per bead:' '$W/a.out'" "the human-readable lines"
 "$BM" bench "$SRC/examples/minizeta.yaml" "${small[@]}" --wet --threads 1 > "$W/b.out" 2> "$W/b.err"
 check "grep -q 'wet=1 threads=1' '$W/b.out' && grep -q 'starting from the settled bed' '$W/b.err'" "a wet run at 1 thread reuses the bed"
+"$BM" bench "$SRC/examples/minizeta.yaml" "${small[@]}" --dry --threads 1,2 --block 10 > "$W/d.out" 2> "$W/d.err"
+line=$(grep '^bench: ' "$W/d.out")
+check "[ \"\$(grep -o 'threads=[0-9]*' <<< \"\$line\" | tr '\n' ' ')\" = 'threads=1 threads=2 ' ] && grep -q 'scaling=1.0000 ' <<< \"\$line\" && grep -q '^2 threads: .* times 1 thread' '$W/d.out'" "--threads 1,2: both counts in one run, the second's ratio to the first"
+set +e; "$BM" bench --threads 1,x > /dev/null 2> "$W/e.err"; rc=$?; set -e
+check "[ $rc -eq 2 ] && grep -q -- '--threads' '$W/e.err'" "a bad --threads list exits 2 with the option named"
 set +e; "$BM" bench --steps 0 > /dev/null 2> "$W/c.err"; rc=$?; set -e
 check "[ $rc -eq 2 ] && grep -q -- '--steps' '$W/c.err'" "a bad --steps exits 2 with the option named"
 echo "$((checks - fails)) of $checks checks passed"

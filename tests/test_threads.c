@@ -2,16 +2,19 @@
  * box with friction and rolling resistance, run with 1, 2 and 3 threads,
  * ends in bit-identical positions, velocities and spins; and two runs with
  * the same thread count are identical too, and so are the collision
- * statistics (event counts, impact energies, spectra). */
+ * statistics (event counts, impact energies, spectra). A run that changes
+ * its thread count between blocks of steps (bm_sim_set_threads, as the
+ * scaling benchmark does) gives the same bits too. */
 #include <omp.h>
 
 #include "check.h"
 #include "scene.h"
 
-static bm_sim *run_n(int threads, int count, size_t *collisions);
-static bm_sim *run(int threads, size_t *collisions) { return run_n(threads, 2000, collisions); }
+static bm_sim *run_n(int threads, int count, int switching, size_t *collisions);
+static bm_sim *run(int threads, size_t *collisions) { return run_n(threads, 2000, 0, collisions); }
 
-static bm_sim *run_n(int threads, int count, size_t *collisions) {
+/* switching: the blocks of steps run on 3, 1, 2, 2, 1, 3, ... threads of the threads made */
+static bm_sim *run_n(int threads, int count, int switching, size_t *collisions) {
   bm_sim_def def = bm_sim_def_default();
   def.threads = threads;
   def.default_interaction.rolling_friction = 0.01;
@@ -24,6 +27,12 @@ static bm_sim *run_n(int threads, int count, size_t *collisions) {
   scene_box(&def, L, 0);
   bm_sim *s = scene_create(&def);
   for (int k = 0; k < 10; ++k) {
+    if (switching) {
+      static const int order[6] = {3, 1, 2, 2, 1, 3};
+      bm_error err;
+      CHECK(bm_sim_set_threads(s, order[k % 6], &err) == BM_OK);
+      CHECK(bm_sim_threads(s) == order[k % 6]);
+    }
     bm_sim_step(s, 300);
     size_t got;
     bm_sim_take_contact_records(s, &got);
@@ -64,9 +73,25 @@ int main(void) {
   bm_collision_summary sd;
   bm_sim_collision_summary(d, &sd);
   CHECK(memcmp(&sa, &sd, sizeof sa) == 0);
+  /* made for 3 threads, run on 3, 1 and 2 in turn */
+  size_t cs = 0;
+  bm_sim *sw = run_n(3, 2000, 1, &cs);
+  printf("  thread count changed every 300 steps: %zu collisions\n", cs);
+  CHECK(cs == ca);
+  CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(sw), bytes) == 0);
+  CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(sw), bytes) == 0);
+  CHECK(memcmp(bm_sim_angular_velocities(a), bm_sim_angular_velocities(sw), bytes) == 0);
+  bm_collision_summary ss;
+  bm_sim_collision_summary(sw, &ss);
+  CHECK(memcmp(&sa, &ss, sizeof sa) == 0);
+  bm_error err;
+  CHECK(bm_sim_set_threads(sw, 4, &err) == BM_ERR_CASE && bm_sim_threads(sw) == 2);
+  CHECK(bm_sim_set_threads(sw, 0, &err) == BM_ERR_CASE);
+  printf("  0 threads: %s\n", err.message);
+  bm_sim_free(sw);
   /* fewer beads than a wall block (256): parts that are empty at the end */
   size_t c1 = 0, c2 = 0;
-  bm_sim *e = run_n(1, 100, &c1), *g = run_n(2, 100, &c2);
+  bm_sim *e = run_n(1, 100, 0, &c1), *g = run_n(2, 100, 0, &c2);
   const size_t bytes_small = sizeof(double) * 3 * (size_t)bm_sim_bead_count(e);
   printf("  100 beads: %zu collisions\n", c1);
   CHECK(c1 > 10 && c1 == c2);

@@ -327,6 +327,12 @@ double bm_sim_time(const bm_sim *sim);      /* simulated time, s */
 int64_t bm_sim_steps(const bm_sim *sim);    /* steps taken */
 double bm_sim_dt(const bm_sim *sim);
 int bm_sim_threads(const bm_sim *sim);      /* threads actually used */
+/* Run on another number of threads, from 1 to the number it was made with
+ * (the results do not change; `beadmill bench --threads 1,2` measures the
+ * scaling this way). BM_OK; BM_ERR_CASE for a count out of range;
+ * BM_ERR_MEMORY, and the run stops, when the contact states could not be
+ * moved. */
+bm_error_code bm_sim_set_threads(bm_sim *sim, int threads, bm_error *err);
 bm_timestep_report bm_sim_timestep(const bm_sim *sim);
 
 /* Bead state: arrays of bm_sim_bead_count() entries, xyz interleaved for the
