@@ -351,7 +351,7 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   bm_error_code rc = bm_materials_init(&s->mat, def, err);
   if (!rc) rc = setup_walls(s, err);
   if (!rc) rc = bm_slurry_init(&s->slurry, def, &s->frame, err);
-  if (!rc && bm_events_init(&s->events, s->threads))
+  if (!rc && bm_events_init(&s->events, s->threads_made))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   if (rc) {
     bm_sim_free(s);
@@ -374,7 +374,7 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   s->inverse = malloc(sizeof(int32_t) * n);
   s->index_of_id = malloc(sizeof(int32_t) * n);
   s->wall_blocks = malloc(sizeof(bm_wall_sums) * (n / BM_WALL_BLOCK + 1));
-  if (!s->batch) s->batch = calloc((size_t)s->threads, sizeof *s->batch);
+  if (!s->batch) s->batch = calloc((size_t)s->threads_made, sizeof *s->batch);
   if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks || !s->batch))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   if (!rc && bm_events_alloc_beads(&s->events, s->beads.n))
@@ -422,7 +422,7 @@ void bm_sim_free(bm_sim *s) {
   free(s->order);
   free(s->drag_work);
   if (s->batch)
-    for (int t = 0; t < s->threads; ++t) {
+    for (int t = 0; t < s->threads_made; ++t) {
       free(s->batch[t].job);
       free(s->batch[t].col);
     }
