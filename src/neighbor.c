@@ -156,6 +156,7 @@ int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block) {
   if (counts.start[n] != total) goto lost; /* cannot be: the streams hold the touching pairs */
   for (int p = 0, at = 0; p < l->n_parts; ++p) {
     const bm_state_stream *st = &l->cur[p];
+    if (st->n == 0) continue; /* a stream never filled has no arrays */
     memcpy(all.other + at, st->other, sizeof(int32_t) * (size_t)st->n);
     memcpy(all.cs + at, st->cs, sizeof(bm_contact_state) * (size_t)st->n);
     if (track) memcpy(all.track + at, st->track, sizeof(bm_contact_track) * (size_t)st->n);
