@@ -35,6 +35,21 @@ static int bench_error(const char *what) {
   return 2;
 }
 
+/* The profile's phases, in the order they are printed. */
+enum { N_PHASES = 6 };
+static const char *const phase_names[N_PHASES] = {"body+slurry", "neighbour", "contact", "walls",
+                                                  "integrate", "statistics"};
+
+/* Seconds of each phase from p0 to p1. */
+static void phase_seconds(const bm_profile *p0, const bm_profile *p1, double out[N_PHASES]) {
+  out[0] = p1->body_s - p0->body_s;
+  out[1] = p1->neighbor_s - p0->neighbor_s;
+  out[2] = p1->contact_s - p0->contact_s;
+  out[3] = p1->wall_s - p0->wall_s;
+  out[4] = p1->integrate_s - p0->integrate_s;
+  out[5] = p1->statistics_s - p0->statistics_s;
+}
+
 /* "1,2" into counts[]: how many, or -1. */
 static int parse_thread_list(const char *s, int counts[8]) {
   int n = 0;
@@ -54,7 +69,7 @@ static int parse_thread_list(const char *s, int counts[8]) {
  * line per count and the 'bench:' line. 0, or 1 when the run stopped. */
 static int bench_scaling(bm_sim *sim, const char *case_path, const bm_sim_def *def, const int *counts,
                          int n_counts, long long steps, long long block) {
-  double wall[8] = {0}, ph[8][6] = {{0}};
+  double wall[8] = {0}, ph[8][N_PHASES] = {{0}};
   const int n = bm_sim_bead_count(sim);
   long long done = 0;
   bm_status st = BM_STATUS_RUNNING;
@@ -71,24 +86,21 @@ static int bench_scaling(bm_sim *sim, const char *case_path, const bm_sim_def *d
       st = bm_sim_step(sim, m);
       wall[c] += wall_s() - t0;
       bm_profile p1 = bm_sim_profile(sim);
-      const double d[6] = {p1.body_s - p0.body_s, p1.neighbor_s - p0.neighbor_s, p1.contact_s - p0.contact_s,
-                           p1.wall_s - p0.wall_s, p1.integrate_s - p0.integrate_s,
-                           p1.statistics_s - p0.statistics_s};
-      for (int k = 0; k < 6; ++k) ph[c][k] += d[k];
+      double d[N_PHASES];
+      phase_seconds(&p0, &p1, d);
+      for (int k = 0; k < N_PHASES; ++k) ph[c][k] += d[k];
     }
   }
   if (st != BM_STATUS_RUNNING) {
     fprintf(stderr, "beadmill: error: bench: the run stopped: %s\n", bm_status_name(st));
     return 1;
   }
-  static const char *const names[6] = {"body+slurry", "neighbour", "contact", "walls", "integrate",
-                                       "statistics"};
   const double rate0 = (double)n * (double)steps / wall[0];
   for (int c = 0; c < n_counts; ++c) {
     const double rate = (double)n * (double)steps / wall[c];
     printf("%d thread%s: %.4g bead-steps/s, %.3f times %d thread%s; phases (s):", counts[c],
            counts[c] == 1 ? " " : "s", rate, rate / rate0, counts[0], counts[0] == 1 ? "" : "s");
-    for (int k = 0; k < 6; ++k) printf(" %s %.3f", names[k], ph[c][k]);
+    for (int k = 0; k < N_PHASES; ++k) printf(" %s %.3f", phase_names[k], ph[c][k]);
     printf("\n");
   }
   printf("bench: case=%s beads=%d diameter_mm=%g wet=%d steps=%lld block=%lld", case_path, n,
@@ -215,19 +227,16 @@ int bm_cmd_bench(int argc, char **argv) {
   getrusage(RUSAGE_SELF, &ru);
   const double peak = (double)ru.ru_maxrss * 1024.0; /* Linux: KiB */
   const double rate = (double)n * (double)steps / wall;
-  const double ph[6] = {p1.body_s - p0.body_s, p1.neighbor_s - p0.neighbor_s, p1.contact_s - p0.contact_s,
-                        p1.wall_s - p0.wall_s, p1.integrate_s - p0.integrate_s,
-                        p1.statistics_s - p0.statistics_s};
-  static const char *const names[6] = {"body+slurry", "neighbour", "contact", "walls", "integrate",
-                                       "statistics"};
+  double ph[N_PHASES];
+  phase_seconds(&p0, &p1, ph);
   double other = wall;
-  for (int k = 0; k < 6; ++k) other -= ph[k];
+  for (int k = 0; k < N_PHASES; ++k) other -= ph[k];
   const long long rebuilds = (long long)(p1.rebuilds - p0.rebuilds);
   if (rc == 0) {
     printf("%.4g bead-steps/s: %d beads x %lld steps in %.2f s (%.1f ns per bead-step per thread)\n",
            rate, n, steps, wall, 1e9 * wall * bm_sim_threads(sim) / ((double)n * (double)steps));
     printf("phases:");
-    for (int k = 0; k < 6; ++k) printf(" %s %.1f%%", names[k], 100.0 * ph[k] / wall);
+    for (int k = 0; k < N_PHASES; ++k) printf(" %s %.1f%%", phase_names[k], 100.0 * ph[k] / wall);
     printf(" other %.1f%%; %lld rebuilds (every %.1f steps)\n", 100.0 * other / wall, rebuilds,
            rebuilds ? (double)steps / (double)rebuilds : INFINITY);
     printf("per bead: %.3g bead-bead and %.3g bead-wall contacts, %.3g bead-bead pairs and %.3g "

@@ -30,6 +30,35 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n) {
   return 0;
 }
 
+int32_t *bm_chunk_room(int32_t *mine, int32_t *cap, int32_t used, int32_t need) {
+  if (!mine || need <= *cap - used) return mine;
+  *cap = 2 * *cap + need;
+  int32_t *g = realloc(mine, sizeof(int32_t) * (size_t)*cap);
+  if (!g) free(mine);
+  return g;
+}
+
+int bm_pairlist_gather(bm_pairlist *l, int n, int32_t **buf, int failed, int threads) {
+  const int n_chunks = (n + BM_BUILD_CHUNK - 1) / BM_BUILD_CHUNK;
+  int32_t *start = l->start; /* does not move: the owners are reserved */
+  if (!failed)
+    for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  if (failed || bm_pairlist_reserve(l, n, start[n])) {
+    for (int c = 0; c < n_chunks; ++c) free(buf[c]);
+    free(buf);
+    return -1;
+  }
+  l->n = start[n];
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int c = 0; c < n_chunks; ++c) {
+    const int i0 = c * BM_BUILD_CHUNK, i1 = i0 + BM_BUILD_CHUNK < n ? i0 + BM_BUILD_CHUNK : n;
+    memcpy(l->other + start[i0], buf[c], sizeof(int32_t) * (size_t)(start[i1] - start[i0]));
+    free(buf[c]);
+  }
+  free(buf);
+  return 0;
+}
+
 int bm_stream_reserve(bm_state_stream *st, int32_t n, int track) {
   if (n > st->cap || !st->cs || (track && !st->track)) {
     int32_t cap = n > st->cap ? n + n / 16 + 64 : st->cap;
@@ -462,27 +491,20 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   if (bm_pairlist_reserve(out, n, 0)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
-  /* One scan: each chunk of beads collects its partners in a buffer of its
-   * own, then the chunks are copied into place in bead order, so the list is
-   * the same for any number of threads. */
-  const int chunk = 1024, n_chunks = (n + chunk - 1) / chunk;
+  /* one scan, in chunks (bm_pairlist_gather) */
+  const int n_chunks = (n + BM_BUILD_CHUNK - 1) / BM_BUILD_CHUNK;
   int32_t **buf = calloc((size_t)(n_chunks > 0 ? n_chunks : 1), sizeof *buf);
   if (!buf) return -1;
   int failed = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(| : failed)
   for (int c = 0; c < n_chunks; ++c) {
-    const int i0 = c * chunk, i1 = i0 + chunk < n ? i0 + chunk : n;
+    const int i0 = c * BM_BUILD_CHUNK, i1 = i0 + BM_BUILD_CHUNK < n ? i0 + BM_BUILD_CHUNK : n;
     int32_t cap = 8 * (i1 - i0), used = 0; /* grown on demand */
     int32_t *mine = malloc(sizeof(int32_t) * (size_t)cap);
     for (int i = i0; i < i1 && mine; ++i) {
       /* a bead's partners are among the beads of the 27 cells around it */
-      const int32_t most = cell_bound(cells, i);
-      if (most > cap - used) {
-        cap = 2 * cap + most;
-        int32_t *g = realloc(mine, sizeof(int32_t) * (size_t)cap);
-        if (!g) { free(mine); mine = NULL; break; }
-        mine = g;
-      }
+      mine = bm_chunk_room(mine, &cap, used, cell_bound(cells, i));
+      if (!mine) break;
       int32_t got = scan_bead(b, cells, skin, i, mine + used);
       sort_segment(mine + used, got);
       start[i + 1] = got;
@@ -491,21 +513,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     buf[c] = mine;
     if (!mine) failed = 1;
   }
-  if (!failed)
-    for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (failed || bm_pairlist_reserve(out, n, start[n])) {
-    for (int c = 0; c < n_chunks; ++c) free(buf[c]);
-    free(buf);
-    return -1;
-  }
-  out->n = start[n];
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int c = 0; c < n_chunks; ++c) {
-    const int i0 = c * chunk, i1 = i0 + chunk < n ? i0 + chunk : n;
-    memcpy(out->other + start[i0], buf[c], sizeof(int32_t) * (size_t)(start[i1] - start[i0]));
-    free(buf[c]);
-  }
-  free(buf);
+  if (bm_pairlist_gather(out, n, buf, failed, threads)) return -1;
   if (bm_pairlist_set_parts(out, threads, 1, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }

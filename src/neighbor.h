@@ -165,6 +165,18 @@ void bm_contact_set_free(bm_contact_set *c);
 
 /* Room for n pairs and n_owner owners. 0 or -1. */
 int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n);
+
+/* A list built in chunks of BM_BUILD_CHUNK owners, in parallel: each chunk
+ * collects its owners' entries in a buffer of its own (bm_chunk_room grows
+ * it) and their counts in l->start[i + 1]; bm_pairlist_gather then sums the
+ * counts and copies the chunks into place in owner order, so the list is the
+ * same for any number of threads, and frees the buffers (buf too). failed: a
+ * chunk ran out of memory. 0 or -1. */
+#define BM_BUILD_CHUNK 1024
+int bm_pairlist_gather(bm_pairlist *l, int n_owner, int32_t **buf, int failed, int threads);
+/* Room for need more entries after used in *mine (capacity *cap); frees it
+ * and returns NULL when out of memory. */
+int32_t *bm_chunk_room(int32_t *mine, int32_t *cap, int32_t used, int32_t need);
 void bm_pairlist_free(bm_pairlist *l);
 void bm_cells_free(bm_cells *c);
 

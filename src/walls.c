@@ -99,24 +99,19 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
   if (bm_pairlist_reserve(out, n, 0)) return -1;
   int32_t *start = out->start;
   start[0] = 0;
-  /* One test per bead and wall: each chunk of beads keeps its candidates in
-   * a buffer of its own, then the chunks are copied into place in order. */
-  const int chunk = 1024, n_chunks = (n + chunk - 1) / chunk;
+  /* one test per bead and wall, in chunks (bm_pairlist_gather) */
+  const int n_chunks = (n + BM_BUILD_CHUNK - 1) / BM_BUILD_CHUNK;
   int32_t **buf = calloc((size_t)(n_chunks > 0 ? n_chunks : 1), sizeof *buf);
   if (!buf) return -1;
   int failed = 0;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(| : failed)
   for (int c = 0; c < n_chunks; ++c) {
-    const int i0 = c * chunk, i1 = i0 + chunk < n ? i0 + chunk : n;
+    const int i0 = c * BM_BUILD_CHUNK, i1 = i0 + BM_BUILD_CHUNK < n ? i0 + BM_BUILD_CHUNK : n;
     int32_t cap = 2 * (i1 - i0) + n_walls, used = 0; /* grown on demand */
     int32_t *mine = malloc(sizeof(int32_t) * (size_t)cap);
     for (int i = i0; i < i1 && mine; ++i) {
-      if (cap - used < n_walls) {
-        cap = 2 * cap + n_walls;
-        int32_t *g = realloc(mine, sizeof(int32_t) * (size_t)cap);
-        if (!g) { free(mine); mine = NULL; break; }
-        mine = g;
-      }
+      mine = bm_chunk_room(mine, &cap, used, n_walls);
+      if (!mine) break;
       int32_t got = 0;
       for (int w = 0; w < n_walls; ++w)
         if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) mine[used + got++] = w;
@@ -126,21 +121,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
     buf[c] = mine;
     if (!mine) failed = 1;
   }
-  if (!failed)
-    for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  if (failed || bm_pairlist_reserve(out, n, start[n])) {
-    for (int c = 0; c < n_chunks; ++c) free(buf[c]);
-    free(buf);
-    return -1;
-  }
-  start = out->start;
-  out->n = start[n];
-  for (int c = 0; c < n_chunks; ++c) {
-    const int i0 = c * chunk, i1 = i0 + chunk < n ? i0 + chunk : n;
-    memcpy(out->other + start[i0], buf[c], sizeof(int32_t) * (size_t)(start[i1] - start[i0]));
-    free(buf[c]);
-  }
-  free(buf);
+  if (bm_pairlist_gather(out, n, buf, failed, threads)) return -1;
   /* parts of whole blocks: the force loop's sums are per block */
   if (bm_pairlist_set_parts(out, threads, BM_WALL_BLOCK, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
