@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Whether two builds give the same results, bit for bit: a dry and a wet small
-# mill and the box example, run by each, and every result file compared with
-# cmp (trajectories, time series, spectra, contact records, probes, checkpoint).
-# A speed change that should not change the physics must pass this.
+# mill, the box and the two-bead examples, and the kinetics walk-through (fit
+# the example sizes, correlate with three short mill runs, predict), run by
+# each, and every result file compared with cmp (trajectories, time series,
+# spectra, contact records, probes, checkpoints, fits, models, predictions,
+# pictures). A change that should not change the physics must pass this.
 #   bash bench/same_results.sh OLD_BEADMILL NEW_BEADMILL [WORK_DIR]
 #   (an old build: git worktree add /tmp/old COMMIT && cmake -S /tmp/old -B /tmp/old/build && cmake --build /tmp/old/build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 2 ] || { sed -n 2,7p "$0" >&2; exit 2; }
+[ $# -ge 2 ] || { sed -n 2,9p "$0" >&2; exit 2; }
 OLD=$1; NEW=$2; W=${3:-runs/same_results}
 mkdir -p "$W"
 common=(--set output.pictures=false --set output.vtk=false --set output.trajectory=true --quiet)
 mill=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set statistics.warmup_s=0.001)
+cases=(dry wet box two_beads n1200 n1800 n2400 fit model pred)
 for v in old new; do
   B=$OLD; [ $v = new ] && B=$NEW
   rm -rf "$W/$v"
@@ -20,17 +23,32 @@ for v in old new; do
   "$B" run examples/minizeta.yaml --out "$W/$v/wet" --beds "$W/beds" "${common[@]}" "${mill[@]}" \
     --set run.duration_s=0.003 --set output.contacts=true --threads 1
   "$B" run examples/box.yaml --out "$W/$v/box" "${common[@]}" --set output.contacts=true --threads 2
+  "$B" run examples/two_beads.yaml --out "$W/$v/two_beads" --quiet --threads 1
+  # the kinetics walk-through: real runs (3 mm beads, as in the example data), pictures on
+  for n in 1200 1800 2400; do
+    "$B" run examples/minizeta.yaml --out "$W/$v/n$n" --beds "$W/beds" --quiet --set output.vtk=false \
+      "${mill[@]}" --set run.duration_s=0.003 --set agitator.speed_rpm=$n --threads 2
+  done
+  "$B" fit examples/kinetics/sizes_synthetic.csv --out "$W/$v/fit" > "$W/$v/fit.out"
+  "$B" correlate "$W/$v/fit/fits.json" "$W/$v/n1200" "$W/$v/n1800" "$W/$v/n2400" --out "$W/$v/model" > "$W/$v/model.out" 2>&1
+  "$B" predict "$W/$v/model/model.json" "$W/$v/n1200" --times 0:60:61 --data examples/kinetics/sizes_synthetic.csv \
+    --out "$W/$v/pred" > "$W/$v/pred.out" 2>&1
 done
-diffs=0
-for c in dry wet box; do
-  for f in "$W/old/$c"/*; do
-    n=$(basename "$f")
-    case $n in summary.json|config.yaml) continue ;; esac  # they hold timings and versions
-    # the VTK files name the version in a comment line: compare the rest
-    if ! cmp -s <(grep -av '^<!-- beadmill' "$f") <(grep -av '^<!-- beadmill' "$W/new/$c/$n"); then
-      echo "differs: $c/$n"; diffs=$((diffs + 1))
+diffs=0 files=0
+for c in "${cases[@]}"; do
+  for f in "$W/old/$c"/* "$W/old/$c.out"; do
+    [ -f "$f" ] || continue
+    n=${f#"$W/old/"}
+    case $(basename "$n") in summary.json|config.yaml) continue ;; esac  # they hold timings and versions
+    files=$((files + 1))
+    [ -f "$W/new/$n" ] || { echo "missing: $n"; diffs=$((diffs + 1)); continue; }
+    # the VTK files name the version in a comment line, the model and the
+    # prediction their inputs' paths (old/ or new/): compare the rest
+    if ! cmp -s <(grep -av '^<!-- beadmill' "$f" | sed "s#$W/old/#DIR/#g") \
+                <(grep -av '^<!-- beadmill' "$W/new/$n" | sed "s#$W/new/#DIR/#g"); then
+      echo "differs: $n"; diffs=$((diffs + 1))
     fi
   done
 done
-[ $diffs -eq 0 ] && echo "same results: every file of the dry mill, the wet mill and the box is identical"
+[ $diffs -eq 0 ] && echo "same results: all $files files of ${cases[*]} are identical"
 [ $diffs -eq 0 ]
