@@ -42,9 +42,9 @@ execute_process(COMMAND git status --porcelain --untracked-files=no
 if(NOT BM_GIT_DIRTY STREQUAL "")
   set(BM_GIT_HASH "${BM_GIT_HASH}-dirty")
 endif()
-configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
 
-file(GLOB BM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+file(GLOB_RECURSE BM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(beadmill STATIC ${BM_LIB_SOURCES})
 target_include_directories(beadmill
   PUBLIC ${CMAKE_SOURCE_DIR}/include
@@ -52,8 +52,8 @@ target_include_directories(beadmill
 target_compile_options(beadmill PRIVATE ${BM_WARN} ${BM_OPT})
 # The contact kernel's batch loop, the body forces' and the integrator's loops
 # vectorise only with -O3's loop passes.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/contact_batch.c ${CMAKE_SOURCE_DIR}/src/bodyforce.c
-                            ${CMAKE_SOURCE_DIR}/src/integrate.c PROPERTIES COMPILE_OPTIONS -O3)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/contact_batch.c ${CMAKE_SOURCE_DIR}/src/mill/bodyforce.c
+                            ${CMAKE_SOURCE_DIR}/src/engine/integrate.c PROPERTIES COMPILE_OPTIONS -O3)
 target_link_libraries(beadmill PUBLIC OpenMP::OpenMP_C PkgConfig::YAML PkgConfig::CAIRO m)
 
 file(GLOB BM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.c)

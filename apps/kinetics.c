@@ -9,8 +9,8 @@
 #include "beadmill/kinetics.h"
 #include "beadmill/plot.h"
 #include "cli.h"
-#include "csv.h"
-#include "wholefile.h"
+#include "core/csv.h"
+#include "core/wholefile.h"
 
 const char bm_kinetics_usage[] =
     "  beadmill fit DATA.csv [--out DIR] [--dl Q=UM]... [--force]\n"

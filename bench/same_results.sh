@@ -7,16 +7,20 @@
 # pictures). A change that should not change the physics must pass this.
 #   bash bench/same_results.sh OLD_BEADMILL NEW_BEADMILL [WORK_DIR]
 #   (an old build: git worktree add /tmp/old COMMIT && cmake -S /tmp/old -B /tmp/old/build && cmake --build /tmp/old/build)
+#   env: REUSE_OLD=1 keeps WORK_DIR/old when it is there (the old build's
+#   results, made once); NEW_NAME (default new) names the new build's folder,
+#   so that several new builds can be checked against one old.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 2 ] || { sed -n 2,9p "$0" >&2; exit 2; }
-OLD=$1; NEW=$2; W=${3:-runs/same_results}
+[ $# -ge 2 ] || { sed -n 2,12p "$0" >&2; exit 2; }
+OLD=$1; NEW=$2; W=${3:-runs/same_results}; NN=${NEW_NAME:-new}
 mkdir -p "$W"
 common=(--set output.pictures=false --set output.vtk=false --set output.trajectory=true --quiet)
 mill=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set statistics.warmup_s=0.001)
 cases=(dry wet box two_beads n1200 n1800 n2400 fit model pred)
-for v in old new; do
-  B=$OLD; [ $v = new ] && B=$NEW
+for v in old "$NN"; do
+  B=$OLD; [ "$v" = old ] || B=$NEW
+  [ "$v" = old ] && [ -n "${REUSE_OLD:-}" ] && [ -d "$W/old" ] && continue
   rm -rf "$W/$v"
   "$B" run examples/minizeta.yaml --out "$W/$v/dry" --beds "$W/beds" "${common[@]}" "${mill[@]}" \
     --set run.duration_s=0.004 --set slurry.enabled=false --threads 2
@@ -41,11 +45,11 @@ for c in "${cases[@]}"; do
     n=${f#"$W/old/"}
     case $(basename "$n") in summary.json|config.yaml) continue ;; esac  # they hold timings and versions
     files=$((files + 1))
-    [ -f "$W/new/$n" ] || { echo "missing: $n"; diffs=$((diffs + 1)); continue; }
+    [ -f "$W/$NN/$n" ] || { echo "missing: $n"; diffs=$((diffs + 1)); continue; }
     # the VTK files name the version in a comment line, the model and the
     # prediction their inputs' paths (old/ or new/): compare the rest
     if ! cmp -s <(grep -av '^<!-- beadmill' "$f" | sed "s#$W/old/#DIR/#g") \
-                <(grep -av '^<!-- beadmill' "$W/new/$n" | sed "s#$W/new/#DIR/#g"); then
+                <(grep -av '^<!-- beadmill' "$W/$NN/$n" | sed "s#$W/$NN/#DIR/#g"); then
       echo "differs: $n"; diffs=$((diffs + 1))
     fi
   done

@@ -17,10 +17,10 @@
  *   thread found them in whatever order (the sums are made so that another
  *   order gives other bits). */
 #include "check.h"
-#include "rng.h"
+#include "core/rng.h"
 #include "scene.h"
-#include "sim.h"
-#include "vec.h"
+#include "sim/sim.h"
+#include "core/vec.h"
 
 #include "beadmill/geometry.h"
 

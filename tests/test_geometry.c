@@ -13,7 +13,7 @@
 #include "beadmill/beadmill.h"
 #include "beadmill/geometry.h"
 #include "check.h"
-#include "geometry.h"
+#include "mill/geometry.h"
 
 #define PI 3.14159265358979323846
 

@@ -7,7 +7,7 @@
 
 #include "check.h"
 #include "scene.h"
-#include "sim.h"
+#include "sim/sim.h"
 
 static void parabola(void) {
   printf("parabola: one bead under gravity, no walls\n");

@@ -5,9 +5,9 @@
  * places the requested beads clear of every wall; a bead inside a pin stops
  * the run at once with bead_escaped. */
 #include "check.h"
-#include "rng.h"
+#include "core/rng.h"
 #include "scene.h"
-#include "sim.h"
+#include "sim/sim.h"
 
 /* A point of a wall's surface by two parameters in [0, 1). */
 static void surface_point(const bm_wall *w, const double u_pin[3], const bm_frame *f, int patch,

@@ -3,10 +3,10 @@
  * beads move less than half the skin, and the bead-bead contacts the step
  * computes are exactly the reference's overlapping pairs. */
 #include "check.h"
-#include "neighbor.h"
-#include "rng.h"
+#include "engine/neighbor.h"
+#include "core/rng.h"
 #include "scene.h"
-#include "sim.h"
+#include "sim/sim.h"
 
 static int pair_in_list(const bm_pairlist *l, int i, int j) {
   for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p)

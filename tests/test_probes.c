@@ -8,7 +8,7 @@
 
 #include "check.h"
 #include "scene.h"
-#include "vec.h"
+#include "core/vec.h"
 
 #include "beadmill/probes.h"
 

@@ -2,7 +2,7 @@
  * bead-bead and bead-wall, for both contact models, at two impact speeds
  * (the damping must make e independent of speed). */
 #include "check.h"
-#include "material.h"
+#include "engine/material.h"
 #include "scene.h"
 
 /* Rebound speed over approach speed of a head-on impact at v: two equal beads

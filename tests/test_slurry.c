@@ -5,7 +5,7 @@
  * a heavy bead at rest is driven as the drag law says. */
 #include "check.h"
 #include "scene.h"
-#include "sim.h"
+#include "sim/sim.h"
 
 static const double rho_s = 1029.0, mu = 1.1e-3, rho_b = 6000.0, g = 9.81;
 

@@ -39,6 +39,11 @@ extern "C" {
  * 1e-9 of its length. */
 void bm_mill_frame(const bm_mill_def *m, double axis[3], double e1[3], double e2[3]);
 
+/* The agitator's angular speed at time t, rad/s (right-handed about the
+ * axis): agitator.speed_rpm, reached linearly over agitator.ramp_s from rest
+ * at t = 0; 0 without a mill. The one place rpm becomes rad/s. */
+double bm_mill_agitator_speed(const bm_mill_def *m, double t);
+
 /* Whether the mill is geometrically consistent: positive finite sizes, shaft
  * inside the chamber (0 <= shaft_start < shaft_end <= length, shaft diameter
  * below the chamber's), pins thinner than the shaft, reaching beyond it, tip

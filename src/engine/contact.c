@@ -1,0 +1,272 @@
+/* The bead-bead pair loop. Each pair is evaluated once, by the thread of the
+ * part that owns its lower-index bead; that bead's sum is made in list order,
+ * the partner's share is stored in the contact's state and added to the
+ * partner's sum in a second pass, in ascending pair order. So every bead's force is summed
+ * in the same order whatever the number of threads, and results repeat bit
+ * for bit. A touching contact's state is read from its part's current stream
+ * and written to the next, both in pair order (src/neighbor.h). */
+#include "engine/contact.h"
+
+#include <limits.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/contact_batch.h"
+#include "sim/sim.h"
+
+double bm_contact_elastic_energy(const bm_contact_law *law, const bm_pair_props *pp,
+                                 double r_star, double m_star, double delta) {
+  if (delta <= 0.0) return 0.0;
+  if (law->model == BM_CONTACT_HERTZ_MINDLIN)
+    return (8.0 / 15.0) * pp->y_star * sqrt(r_star) * pow(delta, 2.5);
+  return 0.5 * bm_linear_kn(law, pp, r_star, m_star) * delta * delta;
+}
+
+double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
+                           double r_star, double m_star, double v) {
+  if (law->model == BM_CONTACT_HERTZ_MINDLIN) {
+    /* Hertz: t_c = 2.8683 (m*^2 / (R* E*^2 v))^(1/5) */
+    return 2.86824 * pow(m_star * m_star / (r_star * pp->y_star * pp->y_star * v), 0.2);
+  }
+  return BM_PI * sqrt(m_star / bm_linear_kn(law, pp, r_star, m_star));
+}
+
+/* Relative velocity of i's contact point to j's, lever arms la and lb. */
+static inline void relative_velocity(const bm_beads *b, int i, int j, const double n[3],
+                                     double la, double lb, double vrel[3]) {
+  bm_relative_velocity(&b->v[3 * i], &b->v[3 * j], &b->w[3 * i], &b->w[3 * j], n, la, lb, vrel);
+}
+
+/* Room for n jobs in a thread's batch. 0 or -1. */
+static int batch_reserve(bm_contact_batch *bt, int32_t n) {
+  if (n <= bt->cap) return 0;
+  int32_t cap = n + n / 2 + 64;
+  bm_contact_job *j = realloc(bt->job, sizeof *j * (size_t)cap);
+  if (!j) return -1;
+  bt->job = j;
+  double *c = realloc(bt->col, sizeof *c * (size_t)cap * BM_BC_COLUMNS);
+  if (!c) return -1;
+  bt->col = c;
+  bt->cap = cap;
+  return 0;
+}
+
+/* Each part runs in chunks of owners: a scan finds the touching pairs and
+ * ends the contacts that came apart, a batch computes the touching ones, and
+ * a sequential pass sums them per owner in pair order and records onsets. */
+void bm_contact_beads(bm_sim *s) {
+  bm_beads *b = &s->beads;
+  bm_pairlist *l = &s->pairs;
+  const int records = s->records, stats = s->stats_on, track = l->track;
+  const double h = s->dt;
+  const double frac = s->def.max_overlap_fraction;
+  int worst = INT_MAX, lost = 0;
+#pragma omp parallel num_threads(s->threads) reduction(min : worst) reduction(| : lost)
+  {
+    const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
+    bm_contact_batch *bt = &s->batch[thread];
+    for (int part = thread; part < l->n_parts; part += nt) {
+      const bm_state_stream *rd = &l->cur[part];
+      bm_state_stream *wr = &l->next[part];
+      const double t_part = omp_get_wtime();
+      int32_t r = 0, w = 0, beyond = -1;
+      const int part_end = l->part[part + 1];
+      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
+      for (int ia = l->part[part]; ia < l->part[part + 1] && !lost; ia += BM_CONTACT_CHUNK) {
+        const int ib = ia + BM_CONTACT_CHUNK < l->part[part + 1] ? ia + BM_CONTACT_CHUNK : l->part[part + 1];
+        if (batch_reserve(bt, l->start[ib] - l->start[ia]) ||
+            bm_stream_reserve(wr, w + l->start[ib] - l->start[ia], track)) {
+          lost = 1; /* no memory: broken physics */
+          break;
+        }
+        int n_jobs = 0;
+        for (int i = ia; i < ib; ++i) {
+          const double *xi = &b->x[3 * i];
+          const double ri = b->radius[i];
+          for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+            const int j = l->other[p];
+            const double *xj = &b->x[3 * j];
+            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+            const double rsum = ri + b->radius[j];
+            const double dist2 = bm_dot(d, d);
+            const int was = l->touching[p];
+            const int32_t old = was ? r : -1;
+            r += was;
+            if (dist2 < rsum * rsum) {
+              const int k = n_jobs++;
+              bm_contact_job *jb = &bt->job[k];
+              jb->i = i;
+              jb->j = j;
+              jb->p = p;
+              jb->old = old;
+              double *col = bt->col;
+              const size_t cap = (size_t)bt->cap;
+              for (int m = 0; m < 3; ++m) {
+                col[(BM_BC_D0 + m) * cap + k] = d[m];
+                col[(BM_BC_VI0 + m) * cap + k] = b->v[3 * i + m];
+                col[(BM_BC_VJ0 + m) * cap + k] = b->v[3 * j + m];
+                col[(BM_BC_WI0 + m) * cap + k] = b->w[3 * i + m];
+                col[(BM_BC_WJ0 + m) * cap + k] = b->w[3 * j + m];
+              }
+              col[BM_BC_RI * cap + k] = ri;
+              col[BM_BC_RJ * cap + k] = b->radius[j];
+              col[BM_BC_IMI * cap + k] = b->inv_mass[i];
+              col[BM_BC_IMJ * cap + k] = b->inv_mass[j];
+              col[BM_BC_WAS * cap + k] = was;
+              const bm_contact_state *c = was ? &rd->cs[old] : NULL;
+              for (int m = 0; m < 3; ++m) {
+                col[(BM_BC_S0 + m) * cap + k] = c ? c->shear[m] : 0.0;
+                col[(BM_BC_FJ0 + m) * cap + k] = c ? c->fj[m] : 0.0;
+                col[(BM_BC_TI0 + m) * cap + k] = c ? c->ti[m] : 0.0;
+                col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
+              }
+              col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
+              const bm_pair_props *pp = &s->mat.pair[b->material[i]][b->material[j]];
+              col[BM_BC_YSTAR * cap + k] = pp->y_star;
+              col[BM_BC_GSTAR * cap + k] = pp->g_star;
+              col[BM_BC_GN * cap + k] = pp->gn_scale;
+              col[BM_BC_GT * cap + k] = pp->gt_scale;
+              col[BM_BC_DAMP * cap + k] = pp->damping;
+              col[BM_BC_MU * cap + k] = pp->friction;
+              col[BM_BC_MUR * cap + k] = pp->rolling_friction;
+              continue;
+            }
+            if (!was) continue;
+            /* the contact ends: the last half of its last step's work */
+            l->touching[p] = 0;
+            const bm_contact_state *c = &rd->cs[old];
+            const double work = c->work + 0.5 * h * bm_contact_power(c->fj, c->ti, c->tj, 0.0,
+                                                                      &b->v[3 * i], &b->v[3 * j],
+                                                                      &b->w[3 * i], &b->w[3 * j]);
+            if (stats) {
+              const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
+                                        .dissipated = -work};
+              bm_events_push(&s->events, thread, &it);
+            }
+            if (records) {
+              double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
+              relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
+              bm_contact_record rec = bm_track_record(&rd->track[old], b->id[i], b->id[j], BM_EVENT_BEAD,
+                                                      1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], s->time,
+                                                      vr, nn, work);
+              bm_events_push_record(&s->events, thread, &rec);
+            }
+          }
+        }
+        bm_contact_batch_eval(&s->law, n_jobs, bt->cap, bt->col);
+        /* in pair order: the states, the owners' sums (on top of the body
+         * forces), onsets */
+        const double *col = bt->col;
+        const size_t cap = (size_t)bt->cap;
+        int cur = -1;
+        double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < n_jobs; ++k) {
+          const bm_contact_job *jb = &bt->job[k];
+          bm_contact_state *c = &wr->cs[w];
+          for (int m = 0; m < 3; ++m) {
+            c->shear[m] = col[(BM_BC_S0 + m) * cap + k];
+            c->fj[m] = col[(BM_BC_FJ0 + m) * cap + k];
+            c->ti[m] = col[(BM_BC_TI0 + m) * cap + k];
+            c->tj[m] = col[(BM_BC_TJ0 + m) * cap + k];
+          }
+          c->work = col[BM_BC_WORK * cap + k];
+          const double delta = col[BM_BC_DELTA * cap + k];
+          const bm_contact_out out = {.fn = col[BM_BC_FN * cap + k], .vn = col[BM_BC_VN * cap + k],
+                                      .vt2 = col[BM_BC_VT2 * cap + k]};
+          const int i = jb->i, j = jb->j;
+          wr->other[w] = j;
+          if (j >= part_end && beyond < 0) beyond = w;
+          if (i != cur) {
+            if (cur >= 0)
+              for (int m = 0; m < 3; ++m) {
+                b->f[3 * cur + m] = fi[m];
+                b->t[3 * cur + m] = ti[m];
+              }
+            cur = i;
+            for (int m = 0; m < 3; ++m) {
+              fi[m] = b->f[3 * i + m];
+              ti[m] = b->t[3 * i + m];
+            }
+          }
+          for (int m = 0; m < 3; ++m) {
+            fi[m] += -c->fj[m];
+            ti[m] += c->ti[m];
+          }
+          bm_contact_track *tr = track ? &wr->track[w] : NULL;
+          if (jb->old < 0) { /* onset: a collision event */
+            const double *vi = &b->v[3 * i], *vj = &b->v[3 * j];
+            const double dv[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
+            const double v = bm_norm(dv);
+            if (stats) {
+              const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 0,
+                                        .mass = 2.0 * col[BM_BC_MSTAR * cap + k], .v = v, .vn = out.vn};
+              bm_events_push(&s->events, thread, &it);
+            }
+            if (tr) {
+              const double *xi = &b->x[3 * i], la = col[BM_BC_LA * cap + k];
+              const double xc[3] = {xi[0] + la * col[BM_BC_NN0 * cap + k], xi[1] + la * col[BM_BC_NN1 * cap + k],
+                                    xi[2] + la * col[BM_BC_NN2 * cap + k]};
+              bm_track_begin(tr, s->time, xc, v, delta, &out);
+            }
+          } else if (tr) {
+            *tr = rd->track[jb->old];
+            bm_track_continue(tr, delta, &out);
+          }
+          ++w;
+          l->touching[jb->p] = 1;
+          const double rmin = b->radius[i] < b->radius[j] ? b->radius[i] : b->radius[j];
+          if (delta > frac * rmin && i < worst) worst = i;
+        }
+        if (cur >= 0)
+          for (int m = 0; m < 3; ++m) {
+            b->f[3 * cur + m] = fi[m];
+            b->t[3 * cur + m] = ti[m];
+          }
+      }
+      wr->n = w;
+      wr->beyond = beyond < 0 ? w : beyond;
+      l->part_time[part] += omp_get_wtime() - t_part;
+    }
+#pragma omp barrier
+    /* The partners' shares, each bead's in ascending pair order: the thread
+     * of a part sums its beads' shares from its own stream and the streams
+     * before it, in part order (which is pair order); of those, only the
+     * states past 'beyond' can have a partner in this part. */
+    for (int part = thread; part < l->n_parts; part += nt) {
+      const int j0 = l->part[part], j1 = l->part[part + 1];
+      for (int q = 0; q <= part; ++q) {
+        const bm_state_stream *st = &l->next[q];
+        for (int32_t k = q < part ? st->beyond : 0; k < st->n; ++k) {
+          const int j = st->other[k];
+          if (j < j0 || j >= j1) continue;
+          const bm_contact_state *c = &st->cs[k];
+          for (int m = 0; m < 3; ++m) {
+            b->f[3 * j + m] += c->fj[m];
+            b->t[3 * j + m] += c->tj[m];
+          }
+        }
+      }
+    }
+  }
+  bm_pairlist_swap_streams(l);
+  if (lost) l->state_lost = 1;
+  if (worst != INT_MAX && s->overlap_bead < 0) {
+    /* the largest overlap of that bead, for the message */
+    double dmax = 0.0;
+    int other = -1;
+    for (int32_t p = l->start[worst]; p < l->start[worst + 1]; ++p) {
+      int j = l->other[p];
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        double d = b->x[3 * j + k] - b->x[3 * worst + k];
+        d2 += d * d;
+      }
+      double delta = b->radius[worst] + b->radius[j] - sqrt(d2);
+      if (delta > dmax) { dmax = delta; other = j; }
+    }
+    s->overlap_bead = worst;
+    s->overlap_other = other;
+    s->overlap_value = dmax;
+  }
+}

@@ -1,0 +1,75 @@
+/* The bead-bead contact kernel over a batch, in columns. This file is built
+ * with -O3 (CMakeLists.txt) and, on x86-64, in an AVX-512 clone picked at
+ * run time: the loop is then vectorised (GCC does it with masked lanes for
+ * the kernel's branches; for AVX2 and SSE2 it stays scalar). */
+#include "engine/contact_batch.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define COL(c) (col + (size_t)(c) * (size_t)cap)
+
+static inline __attribute__((always_inline)) void
+batch_loop(bm_contact_model model, const bm_contact_law *law_in, int n, int32_t cap, double *restrict col) {
+  const bm_contact_law law = *law_in;
+  /* columns never overlap: no dependence between contacts */
+#pragma GCC ivdep
+  for (int k = 0; k < n; ++k) {
+    const double d[3] = {COL(BM_BC_D0)[k], COL(BM_BC_D1)[k], COL(BM_BC_D2)[k]};
+    const double ri = COL(BM_BC_RI)[k], rj = COL(BM_BC_RJ)[k], rsum = ri + rj;
+    const double dist2 = bm_dot(d, d);
+    const double dist = sqrt(dist2), inv = 1.0 / dist;
+    const double nn[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
+    const double delta = rsum - dist;
+    const double la = ri - 0.5 * delta, lb = rj - 0.5 * delta;
+    const double vi[3] = {COL(BM_BC_VI0)[k], COL(BM_BC_VI1)[k], COL(BM_BC_VI2)[k]};
+    const double vj[3] = {COL(BM_BC_VJ0)[k], COL(BM_BC_VJ1)[k], COL(BM_BC_VJ2)[k]};
+    const double wi[3] = {COL(BM_BC_WI0)[k], COL(BM_BC_WI1)[k], COL(BM_BC_WI2)[k]};
+    const double wj[3] = {COL(BM_BC_WJ0)[k], COL(BM_BC_WJ1)[k], COL(BM_BC_WJ2)[k]};
+    double vrel[3], wrel[3];
+    bm_relative_velocity(vi, vj, wi, wj, nn, la, lb, vrel);
+    for (int m = 0; m < 3; ++m) wrel[m] = wi[m] - wj[m];
+    const double r_star = ri * rj / rsum;
+    const double m_star = 1.0 / (COL(BM_BC_IMI)[k] + COL(BM_BC_IMJ)[k]);
+    const bm_pair_props pp = {.y_star = COL(BM_BC_YSTAR)[k], .g_star = COL(BM_BC_GSTAR)[k],
+                              .damping = COL(BM_BC_DAMP)[k], .gn_scale = COL(BM_BC_GN)[k],
+                              .gt_scale = COL(BM_BC_GT)[k], .friction = COL(BM_BC_MU)[k],
+                              .rolling_friction = COL(BM_BC_MUR)[k]};
+    const int was = COL(BM_BC_WAS)[k] != 0.0;
+    double shear[3] = {COL(BM_BC_S0)[k], COL(BM_BC_S1)[k], COL(BM_BC_S2)[k]};
+    const double fj_old[3] = {COL(BM_BC_FJ0)[k], COL(BM_BC_FJ1)[k], COL(BM_BC_FJ2)[k]};
+    const double ti_old[3] = {COL(BM_BC_TI0)[k], COL(BM_BC_TI1)[k], COL(BM_BC_TI2)[k]};
+    const double tj_old[3] = {COL(BM_BC_TJ0)[k], COL(BM_BC_TJ1)[k], COL(BM_BC_TJ2)[k]};
+    const double work_old = COL(BM_BC_WORK)[k];
+    bm_contact_out out;
+    bm_contact_eval_as(model, &law, &pp, r_star, m_star, delta, nn, vrel, wrel, shear, &out);
+    const double p_old = bm_contact_power(fj_old, ti_old, tj_old, 0.0, vi, vj, wi, wj);
+    double nxft[3], ti[3], tj[3], fj[3];
+    bm_cross(nn, out.ft, nxft);
+    for (int m = 0; m < 3; ++m) {
+      ti[m] = la * nxft[m] + out.mr[m];
+      fj[m] = -out.f[m];
+      tj[m] = lb * nxft[m] - out.mr[m];
+    }
+    const double p_new = bm_contact_power(fj, ti, tj, 0.0, vi, vj, wi, wj);
+    COL(BM_BC_WORK)[k] = (was ? work_old : 0.0) + 0.5 * law.dt * ((was ? p_old : 0.0) + p_new);
+    for (int m = 0; m < 3; ++m) {
+      COL(BM_BC_S0 + m)[k] = shear[m];
+      COL(BM_BC_FJ0 + m)[k] = fj[m];
+      COL(BM_BC_TI0 + m)[k] = ti[m];
+      COL(BM_BC_TJ0 + m)[k] = tj[m];
+      COL(BM_BC_NN0 + m)[k] = nn[m];
+    }
+    COL(BM_BC_FN)[k] = out.fn;
+    COL(BM_BC_VN)[k] = out.vn;
+    COL(BM_BC_VT2)[k] = out.vt2;
+    COL(BM_BC_DELTA)[k] = delta;
+    COL(BM_BC_LA)[k] = la;
+    COL(BM_BC_MSTAR)[k] = m_star;
+  }
+}
+
+BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, int n, int32_t cap, double *col) {
+  if (law->model == BM_CONTACT_HERTZ_MINDLIN) batch_loop(BM_CONTACT_HERTZ_MINDLIN, law, n, cap, col);
+  else batch_loop(law->model, law, n, cap, col);
+}

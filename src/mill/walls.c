@@ -1,0 +1,305 @@
+/* Bead-wall candidates and forces. */
+#include "mill/walls.h"
+
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <omp.h>
+
+#include "beadmill/geometry.h"
+#include "core/error.h"
+#include "sim/sim.h"
+
+int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double x[3], double reach) {
+  double nrm[3];
+  if (!w->swept) return bm_wall_distance(w, x, nrm) < reach;
+  /* a pin sweeps the ring |axial - a| < pin radius, radius from the axis < tip */
+  const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
+  const double t = bm_dot(d, f->axis);
+  const double a = bm_dot((const double[3]){w->point[0] - f->origin[0], w->point[1] - f->origin[1],
+                                            w->point[2] - f->origin[2]},
+                          f->axis);
+  const double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
+  return fabs(t - a) < w->radius + reach && bm_norm(rv) < w->t1 + reach;
+}
+
+/* The one definition of the mill's frame is bm_mill_frame (geometry), so that
+ * walls, fill and exported surfaces agree. */
+static void frame_init(const bm_mill_def *m, bm_frame *f) {
+  for (int k = 0; k < 3; ++k) f->origin[k] = m->origin_m[k];
+  bm_mill_frame(m, f->axis, f->e1, f->e2);
+}
+
+static bm_wall *new_wall(bm_wall *walls, int *n, bm_wall_kind kind, bm_wall_part part, int index,
+                         const char *name, int material) {
+  bm_wall *w = &walls[(*n)++];
+  *w = (bm_wall){.kind = kind, .part = part, .index = index, .material = material};
+  snprintf(w->name, BM_NAME_MAX, "%s", name);
+  return w;
+}
+
+bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int agitator_material,
+                                bm_wall *walls, int *n, bm_frame *f, bm_error *err) {
+  int pins = 0;
+  for (int r = 0; r < m->n_pin_rows; ++r) pins += m->pin_rows[r].count;
+  if (*n + 4 + pins + m->n_discs > BM_MAX_WALLS)
+    return bm_error_set(err, BM_ERR_CASE, "agitator.pin_rows: more than %d wall parts in all",
+                        BM_MAX_WALLS);
+  if (bm_mill_check(m, err)) return BM_ERR_SETUP;
+  frame_init(m, f);
+  const double rc = 0.5 * m->chamber_diameter_m, rs = 0.5 * m->shaft_diameter_m;
+  bm_wall *w = new_wall(walls, n, BM_WALL_CYLINDER_INSIDE, BM_PART_CHAMBER, 0, "chamber", chamber_material);
+  for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+  w->radius = rc;
+  w = new_wall(walls, n, BM_WALL_PLANE, BM_PART_FRONT_LID, 0, "front_lid", chamber_material);
+  for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+  w = new_wall(walls, n, BM_WALL_PLANE, BM_PART_BACK_LID, 0, "back_lid", chamber_material);
+  for (int k = 0; k < 3; ++k) {
+    w->point[k] = f->origin[k] + m->chamber_length_m * f->axis[k];
+    w->normal[k] = -f->axis[k];
+  }
+  w = new_wall(walls, n, BM_WALL_SOLID_CYLINDER, BM_PART_SHAFT, 0, "shaft", agitator_material);
+  for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+  w->radius = rs;
+  w->t0 = m->shaft_start_m;
+  w->t1 = m->shaft_end_m;
+  w->rotating = 1;
+  int k_pin = 0;
+  for (int r = 0; r < m->n_pin_rows; ++r)
+    for (int j = 0; j < m->pin_rows[r].count; ++j) {
+      char name[BM_NAME_MAX];
+      snprintf(name, sizeof name, "pin%d", k_pin + 1);
+      w = new_wall(walls, n, BM_WALL_SOLID_CYLINDER, BM_PART_PIN, k_pin++, name, agitator_material);
+      for (int k = 0; k < 3; ++k) w->point[k] = f->origin[k] + m->pin_rows[r].axial_m * f->axis[k];
+      w->phi = (m->pin_rows[r].angle_deg + 360.0 * j / m->pin_rows[r].count) * BM_PI / 180.0;
+      bm_wall_pin_axis(w, f, 0.0, w->normal);
+      w->radius = 0.5 * m->pin_diameter_m;
+      w->t0 = 0.0; /* from the axis: the part inside the shaft is never reached */
+      w->t1 = m->pin_reach_m;
+      w->rotating = w->swept = 1;
+    }
+  for (int d = 0; d < m->n_discs; ++d) {
+    char name[BM_NAME_MAX];
+    snprintf(name, sizeof name, "disc%d", d + 1);
+    w = new_wall(walls, n, BM_WALL_SOLID_CYLINDER, BM_PART_DISC, d, name, agitator_material);
+    for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
+    w->radius = 0.5 * m->discs[d].diameter_m;
+    w->t0 = m->discs[d].axial_m - 0.5 * m->discs[d].thickness_m;
+    w->t1 = m->discs[d].axial_m + 0.5 * m->discs[d].thickness_m;
+    w->rotating = 1;
+  }
+  return BM_OK;
+}
+
+int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame *frame,
+                              const bm_beads *b, double skin, const bm_contact_set *old,
+                              bm_pairlist *out, int track, int threads) {
+  const int n = b->n;
+  if (bm_pairlist_reserve(out, n, 0)) return -1;
+  int32_t *start = out->start;
+  start[0] = 0;
+  /* one test per bead and wall, in chunks (bm_pairlist_gather) */
+  const int n_chunks = (n + BM_BUILD_CHUNK - 1) / BM_BUILD_CHUNK;
+  int32_t **buf = calloc((size_t)(n_chunks > 0 ? n_chunks : 1), sizeof *buf);
+  if (!buf) return -1;
+  int failed = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : failed)
+  for (int c = 0; c < n_chunks; ++c) {
+    const int i0 = c * BM_BUILD_CHUNK, i1 = i0 + BM_BUILD_CHUNK < n ? i0 + BM_BUILD_CHUNK : n;
+    int32_t cap = 2 * (i1 - i0) + n_walls, used = 0; /* grown on demand */
+    int32_t *mine = malloc(sizeof(int32_t) * (size_t)cap);
+    for (int i = i0; i < i1 && mine; ++i) {
+      mine = bm_chunk_room(mine, &cap, used, n_walls);
+      if (!mine) break;
+      int32_t got = 0;
+      for (int w = 0; w < n_walls; ++w)
+        if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) mine[used + got++] = w;
+      start[i + 1] = got;
+      used += got;
+    }
+    buf[c] = mine;
+    if (!mine) failed = 1;
+  }
+  if (bm_pairlist_gather(out, n, buf, failed, threads)) return -1;
+  /* parts of whole blocks: the force loop's sums are per block */
+  if (bm_pairlist_set_parts(out, threads, BM_WALL_BLOCK, track, old)) return -1;
+  return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
+}
+
+void bm_walls_forces(bm_sim *s) {
+  bm_beads *b = &s->beads;
+  bm_pairlist *l = &s->wpairs;
+  const int n = b->n, records = s->records, stats = s->stats_on;
+  const double frac = s->def.max_overlap_fraction, h = s->dt;
+  int escaped = INT_MAX, worst = INT_MAX;
+  const double omega = s->agitator_omega;
+  const double *o = s->frame.origin, *ax = s->frame.axis;
+  /* The agitator's torque and the chamber's force are summed per fixed block
+   * of beads, then over the blocks in order: the same sums for any number of
+   * threads. */
+  const int n_blocks = (n + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK, track = l->track;
+  int lost = 0;
+#pragma omp parallel num_threads(s->threads) reduction(min : escaped, worst) reduction(| : lost)
+  {
+    const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
+    for (int part = thread; part < l->n_parts; part += nt) {
+      const bm_state_stream *rd = &l->cur[part];
+      bm_state_stream *wr = &l->next[part];
+      const double t_part = omp_get_wtime();
+      int32_t rk = 0, w = 0;
+      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
+      /* a part is whole blocks, the last one short at the end; an empty part
+       * (it may sit at the end, past the last block's start) has none */
+      const int blk_end = l->part[part] < l->part[part + 1] ? (l->part[part + 1] + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK : 0;
+      for (int blk = l->part[part] / BM_WALL_BLOCK; blk < blk_end; ++blk) {
+        double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
+        const int i_end = (blk + 1) * BM_WALL_BLOCK < n ? (blk + 1) * BM_WALL_BLOCK : n;
+        for (int i = blk * BM_WALL_BLOCK; i < i_end; ++i) {
+          const double ri = b->radius[i];
+          double *fi = &b->f[3 * i], *ti = &b->t[3 * i];
+          const double *vi = &b->v[3 * i], *wi = &b->w[3 * i], *xi = &b->x[3 * i];
+          for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+            const bm_wall *wall = &s->walls[l->other[p]];
+            double nw[3];
+            const double dist = bm_wall_distance_at(wall, s->wall_axis[l->other[p]], xi, nw);
+            if (dist < 0.0 && i < escaped) escaped = i;
+            /* contact normal from the bead to the wall */
+            const double nn[3] = {-nw[0], -nw[1], -nw[2]};
+            const double delta = ri - dist;
+            const int was = l->touching[p];
+            if (delta <= 0.0 && !was) continue; /* the common case: near, not touching */
+            const bm_contact_state *old = was ? &rd->cs[rk] : NULL;
+            const bm_contact_track *old_track = was && track ? &rd->track[rk] : NULL;
+            rk += was;
+            const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
+            /* velocity of the bead's contact point relative to the wall's, whose own
+             * velocity is omega axis x (c - origin) at the surface point c */
+            double wxn[3], vrel[3], wrel[3], vc[3], vc_wall[3] = {0.0, 0.0, 0.0};
+            bm_cross(wi, nn, wxn);
+            const double arm = delta > 0.0 ? lever : ri;
+            for (int k = 0; k < 3; ++k) {
+              vrel[k] = vi[k] + arm * wxn[k];
+              wrel[k] = wi[k];
+              vc[k] = vi[k];
+            }
+            if (wall->rotating && omega != 0.0) {
+              const double c[3] = {xi[0] - dist * nw[0] - o[0], xi[1] - dist * nw[1] - o[1],
+                                   xi[2] - dist * nw[2] - o[2]};
+              bm_cross(ax, c, vc_wall);
+              for (int k = 0; k < 3; ++k) {
+                vrel[k] -= omega * vc_wall[k];
+                vc[k] -= omega * vc_wall[k];
+                wrel[k] -= omega * ax[k];
+              }
+            }
+            const int kind = wall->event_kind;
+            if (delta <= 0.0) { /* the contact ends: the last half of its last step's work */
+              l->touching[p] = 0;
+              const double work = old->work + 0.5 * h * bm_contact_power(old->fj, old->ti, NULL,
+                                                                          old->pw, vi, NULL, wi, NULL);
+              if (stats) {
+                const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
+                                          .dissipated = -work};
+                bm_events_push(&s->events, thread, &it);
+              }
+              if (records) {
+                bm_contact_record rec = bm_track_record(old_track, b->id[i], -1 - l->other[p], kind,
+                                                        1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn, work);
+                bm_events_push_record(&s->events, thread, &rec);
+              }
+              continue;
+            }
+            if (w == wr->cap && bm_stream_reserve(wr, w + 1, track)) { /* no memory: broken physics */
+              lost = 1;
+              l->touching[p] = 0;
+              continue;
+            }
+            const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
+            bm_contact_out out;
+            bm_contact_state *c = &wr->cs[w];
+            wr->other[w] = l->other[p];
+            for (int k = 0; k < 3; ++k) c->shear[k] = was ? old->shear[k] : 0.0;
+            bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel, c->shear, &out);
+            double nxft[3];
+            double *fj = c->fj, *tq = c->ti;
+            const double p_old = was ? bm_contact_power(old->fj, old->ti, NULL, old->pw, vi, NULL, wi, NULL) : 0.0;
+            bm_cross(nn, out.ft, nxft);
+            for (int k = 0; k < 3; ++k) {
+              tq[k] = lever * nxft[k] + out.mr[k];
+              fi[k] += out.f[k];
+              ti[k] += tq[k];
+              fj[k] = -out.f[k];
+            }
+            double pw = 0.0;
+            if (wall->rotating) {
+              /* the agitator gives the bead this angular momentum about its axis */
+              const double r[3] = {xi[0] - o[0], xi[1] - o[1], xi[2] - o[2]};
+              double rxf[3];
+              bm_cross(r, out.f, rxf);
+              torque += bm_dot(rxf, ax) + bm_dot(tq, ax);
+              /* and this power, F.v_wall(c) + M_roll.omega (= torque x omega) */
+              pw = omega * (bm_dot(out.f, vc_wall) + bm_dot(out.mr, ax));
+            } else if (kind == BM_EVENT_CHAMBER || kind == BM_EVENT_LID) {
+              for (int k = 0; k < 3; ++k) force[k] -= out.f[k];
+            }
+            c->pw = pw;
+            const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
+            c->work = (was ? old->work : 0.0) + 0.5 * h * (p_old + p_new);
+            bm_contact_track *tr = track ? &wr->track[w] : NULL;
+            if (!was) { /* onset: a collision event */
+              const double v = bm_norm(vc);
+              if (stats) {
+                const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 0,
+                                          .mass = 1.0 / b->inv_mass[i], .v = v, .vn = out.vn};
+                bm_events_push(&s->events, thread, &it);
+              }
+              if (tr) {
+                const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
+                bm_track_begin(tr, s->time, xc, v, delta, &out);
+              }
+            } else if (tr) {
+              *tr = *old_track;
+              bm_track_continue(tr, delta, &out);
+            }
+            ++w;
+            l->touching[p] = 1;
+            if (delta > frac * ri && i < worst) worst = i;
+          }
+        }
+        s->wall_blocks[blk] = (bm_wall_sums){torque, {force[0], force[1], force[2]}};
+      }
+      wr->n = w;
+      l->part_time[part] += omp_get_wtime() - t_part;
+    }
+  }
+  bm_pairlist_swap_streams(l);
+  if (lost) l->state_lost = 1;
+  s->agitator_torque = 0.0;
+  for (int k = 0; k < 3; ++k) s->chamber_force[k] = 0.0;
+  for (int blk = 0; blk < n_blocks; ++blk) {
+    s->agitator_torque += s->wall_blocks[blk].torque;
+    for (int k = 0; k < 3; ++k) s->chamber_force[k] += s->wall_blocks[blk].force[k];
+  }
+  if (escaped != INT_MAX && s->escaped_bead < 0) {
+    s->escaped_bead = escaped;
+    for (int32_t p = l->start[escaped]; p < l->start[escaped + 1]; ++p) {
+      double nw[3];
+      if (bm_wall_distance_at(&s->walls[l->other[p]], s->wall_axis[l->other[p]], &b->x[3 * escaped], nw) < 0.0) {
+        s->escaped_wall = l->other[p];
+        break;
+      }
+    }
+  }
+  if (worst != INT_MAX && s->overlap_bead < 0) {
+    double nw[3], dmax = 0.0;
+    int other = -1;
+    for (int32_t p = l->start[worst]; p < l->start[worst + 1]; ++p) {
+      double delta = b->radius[worst] - bm_wall_distance_at(&s->walls[l->other[p]], s->wall_axis[l->other[p]], &b->x[3 * worst], nw);
+      if (delta > dmax) { dmax = delta; other = -1 - l->other[p]; }
+    }
+    s->overlap_bead = worst;
+    s->overlap_other = other;
+    s->overlap_value = dmax;
+  }
+}

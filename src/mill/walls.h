@@ -1,0 +1,171 @@
+/* Internal: analytic walls. Each wall part is a primitive with a signed
+ * distance (positive on the beads' side) and an outward normal; contact with a
+ * bead uses the same kernel as bead-bead contact with R* = r, m* = m. */
+#ifndef BM_WALLS_H
+#define BM_WALLS_H
+
+#include "beadmill/beadmill.h"
+#include "engine/neighbor.h"
+#include "core/vec.h"
+
+struct bm_sim;
+
+#define BM_MAX_WALLS 256
+
+typedef enum bm_wall_kind {
+  BM_WALL_PLANE = 0,       /* beads on the side the normal points to */
+  BM_WALL_CYLINDER_INSIDE, /* beads inside radius about the axis (the chamber wall) */
+  BM_WALL_SOLID_CYLINDER   /* beads outside a closed cylinder (shaft, pin, disc) */
+} bm_wall_kind;
+
+/* Which part of the mill a wall is; every contact and event knows it. */
+typedef enum bm_wall_part {
+  BM_PART_PLANE = 0, /* a plane of the scene */
+  BM_PART_CHAMBER,
+  BM_PART_FRONT_LID,
+  BM_PART_BACK_LID,
+  BM_PART_SHAFT,
+  BM_PART_PIN,
+  BM_PART_DISC
+} bm_wall_part;
+
+typedef struct bm_wall {
+  bm_wall_kind kind;
+  bm_wall_part part;
+  int index;        /* pin k or disc k within its part */
+  char name[BM_NAME_MAX];
+  int material;
+  int event_kind;   /* bm_event_kind of its contacts */
+  int rotating;     /* part of the agitator: surface velocity omega x r */
+  int swept;        /* rotating and not axisymmetric (a pin): the surface moves */
+  double point[3];  /* plane: a point on it; cylinders: a point on the axis, m */
+  double normal[3]; /* plane: unit normal towards the beads; cylinders: unit axis */
+  double radius;    /* cylinders, m */
+  double t0, t1;    /* solid cylinder: extent along the axis from point, m */
+  /* pins: the rotating frame; the axis is cos(phi + angle) e1 + sin(phi + angle) e2 */
+  double phi;       /* rad */
+} bm_wall;
+
+/* The mill's frame: the axis origin and unit vectors (axis, e1, e2). */
+typedef struct bm_frame {
+  double origin[3], axis[3], e1[3], e2[3];
+} bm_frame;
+
+/* Signed distance from x to a closed cylinder (axis point c, unit axis u,
+ * radius r, extent t0..t1 along u): positive outside; nrm is the unit normal
+ * from the nearest surface point towards x (edges and faces included). */
+static inline double bm_solid_cylinder_distance(const double c[3], const double u[3], double r,
+                                                double t0, double t1, const double x[3],
+                                                double nrm[3]) {
+  const double d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+  const double t = bm_dot(d, u);
+  double rv[3] = {d[0] - t * u[0], d[1] - t * u[1], d[2] - t * u[2]};
+  const double rho = bm_norm(rv);
+  if (rho > 0.0) {
+    for (int k = 0; k < 3; ++k) rv[k] /= rho;
+  } else { /* on the axis: any perpendicular will do */
+    const double a[3] = {fabs(u[0]) < 0.9 ? 1.0 : 0.0, fabs(u[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+    const double ta = bm_dot(a, u);
+    for (int k = 0; k < 3; ++k) rv[k] = a[k] - ta * u[k];
+    const double l = bm_norm(rv);
+    for (int k = 0; k < 3; ++k) rv[k] /= l;
+  }
+  const double dr = rho - r;
+  double dt, sign;
+  if (t < t0) { dt = t0 - t; sign = -1.0; }
+  else if (t > t1) { dt = t - t1; sign = 1.0; }
+  else { dt = 0.0; sign = 0.0; }
+  if (dt == 0.0) {
+    if (dr >= 0.0) { /* beside the side wall */
+      for (int k = 0; k < 3; ++k) nrm[k] = rv[k];
+      return dr;
+    }
+    /* inside: the nearest of side wall and end faces */
+    const double to0 = t - t0, to1 = t1 - t;
+    if (-dr <= to0 && -dr <= to1) {
+      for (int k = 0; k < 3; ++k) nrm[k] = rv[k];
+      return dr;
+    }
+    const double s = to0 < to1 ? -1.0 : 1.0;
+    for (int k = 0; k < 3; ++k) nrm[k] = s * u[k];
+    return -(to0 < to1 ? to0 : to1);
+  }
+  if (dr <= 0.0) { /* in front of an end face */
+    for (int k = 0; k < 3; ++k) nrm[k] = sign * u[k];
+    return dt;
+  }
+  const double dist = sqrt(dr * dr + dt * dt); /* off the rim */
+  for (int k = 0; k < 3; ++k) nrm[k] = (dr * rv[k] + sign * dt * u[k]) / dist;
+  return dist;
+}
+
+/* The current axis of a swept wall (a pin) at agitator angle. */
+static inline void bm_wall_pin_axis(const bm_wall *w, const bm_frame *f, double angle,
+                                    double u[3]) {
+  const double c = cos(w->phi + angle), s = sin(w->phi + angle);
+  for (int k = 0; k < 3; ++k) u[k] = c * f->e1[k] + s * f->e2[k];
+}
+
+/* Signed distance from x to the wall surface, m, and the unit normal pointing
+ * from the surface towards x (into the bead space). u_pin: the current axis
+ * of a swept wall (ignored otherwise). */
+static inline double bm_wall_distance_at(const bm_wall *w, const double u_pin[3],
+                                         const double x[3], double nrm[3]) {
+  switch (w->kind) {
+    case BM_WALL_PLANE: {
+      const double d[3] = {x[0] - w->point[0], x[1] - w->point[1], x[2] - w->point[2]};
+      for (int k = 0; k < 3; ++k) nrm[k] = w->normal[k];
+      return bm_dot(d, w->normal);
+    }
+    case BM_WALL_CYLINDER_INSIDE: {
+      const double d[3] = {x[0] - w->point[0], x[1] - w->point[1], x[2] - w->point[2]};
+      const double t = bm_dot(d, w->normal);
+      double rv[3] = {d[0] - t * w->normal[0], d[1] - t * w->normal[1], d[2] - t * w->normal[2]};
+      const double rho = bm_norm(rv);
+      if (rho > 0.0)
+        for (int k = 0; k < 3; ++k) nrm[k] = -rv[k] / rho;
+      else
+        nrm[0] = nrm[1] = nrm[2] = 0.0;
+      return w->radius - rho;
+    }
+    case BM_WALL_SOLID_CYLINDER:
+    default:
+      return bm_solid_cylinder_distance(w->point, w->swept ? u_pin : w->normal, w->radius, w->t0,
+                                        w->t1, x, nrm);
+  }
+}
+
+/* The same for static and axisymmetric walls (no angle needed). */
+static inline double bm_wall_distance(const bm_wall *w, const double x[3], double nrm[3]) {
+  return bm_wall_distance_at(w, w->normal, x, nrm);
+}
+
+/* Whether bead centre x (radius r) may touch wall w before the next rebuild:
+ * the distance, or for a swept wall the distance to the ring it sweeps. */
+int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double x[3], double reach);
+
+/* The walls of a mill: chamber wall, front and back lid, shaft, pins, discs,
+ * appended to walls (n in, n out). Returns BM_OK or an error naming the key. */
+bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int agitator_material,
+                                bm_wall *walls, int *n, bm_frame *frame, bm_error *err);
+
+/* Candidate walls of each bead (bm_wall_candidate with reach r + skin).
+ * Contact state carried from old. 0 or -1 (no memory). */
+int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame *frame,
+                              const bm_beads *b, double skin, const bm_contact_set *old,
+                              bm_pairlist *out, int track, int threads);
+
+/* Beads per block of the wall loop's fixed-order sums. */
+#define BM_WALL_BLOCK 256
+
+/* One block's share of the agitator's torque and of the chamber's force. */
+typedef struct bm_wall_sums {
+  double torque;   /* N m about the mill axis, given to the beads */
+  double force[3]; /* N, of the beads on the chamber wall and lids */
+} bm_wall_sums;
+
+/* Bead-wall forces of one step, added to f and t; flags escaped beads; the
+ * agitator's torque and the chamber's force into the simulation. */
+void bm_walls_forces(struct bm_sim *s);
+
+#endif

@@ -1,0 +1,295 @@
+/* Checkpoints: the whole state of a run, so it can stop and go on bit for bit.
+ *
+ * Forces do not depend on when the neighbour list was rebuilt (pairs that do
+ * not touch add nothing, and sums run in ascending partner order), so the
+ * lists are rebuilt on reading; what must be saved is the beads (with the
+ * forces of the last step, used by the next half kick) and the state of every
+ * touching contact, and the collision statistics so far (a run that goes on
+ * reports the same window as one that never stopped). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "sim/sim.h"
+
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '4'};
+static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
+static const uint32_t byte_order = 0x01020304u;
+
+typedef struct ckpt_header {
+  char magic[8];
+  uint32_t byte_order;
+  int32_t n_beads, n_materials, n_walls;
+  int32_t n_rows;   /* collision statistics: time-series rows */
+  int32_t has_drag; /* per-bead drag work follows */
+  int32_t stats_bytes, row_bytes; /* sizes of the statistics' records, checked on reading */
+  double dt, time;
+  int64_t step;
+  int64_t n_bead_contacts, n_wall_contacts;
+  int64_t rebuilds; /* decides when beads are next sorted */
+  double agitator_angle;
+} ckpt_header;
+
+typedef struct ckpt_contact {
+  int32_t owner, other;
+  double shear[3];
+  double fj[3], ti[3], tj[3], pw, work; /* the last step's forces and the work so far */
+  bm_contact_track track;
+} ckpt_contact;
+
+static int64_t count_touching(const bm_pairlist *l) {
+  int64_t c = 0;
+  for (int32_t p = 0; p < l->n; ++p) c += l->touching[p];
+  return c;
+}
+
+/* bead_partners: a bead-bead list (the partner's torque), else bead-wall (the
+ * wall's power). The contacts in pair order, from the parts' streams. */
+static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
+  for (int part = 0; part < l->n_parts; ++part) {
+    const bm_state_stream *st = &l->cur[part];
+    int32_t r = 0;
+    for (int i = l->part[part]; i < l->part[part + 1]; ++i)
+      for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+        if (!l->touching[p]) continue;
+        if (r >= st->n) return -1;
+        ckpt_contact c;
+        memset(&c, 0, sizeof c);
+        c.owner = i;
+        c.other = l->other[p];
+        const bm_contact_state *cs = &st->cs[r];
+        memcpy(c.shear, cs->shear, sizeof c.shear);
+        memcpy(c.fj, cs->fj, sizeof c.fj);
+        memcpy(c.ti, cs->ti, sizeof c.ti);
+        if (bead_partners) memcpy(c.tj, cs->tj, sizeof c.tj);
+        else c.pw = cs->pw;
+        c.work = cs->work;
+        if (l->track) c.track = st->track[r];
+        ++r;
+        if (fwrite(&c, sizeof c, 1, f) != 1) return -1;
+      }
+  }
+  return 0;
+}
+
+/* Per-bead values, kept in bead order, written by bead id (what the format
+ * holds). 0 or -1. */
+static int write_by_id(FILE *f, const double *v, const int32_t *id, size_t n) {
+  double *by_id = malloc(sizeof(double) * (n ? n : 1));
+  if (!by_id) return -1;
+  for (size_t k = 0; k < n; ++k) by_id[id[k]] = v[k];
+  const int bad = fwrite(by_id, sizeof(double), n, f) != n;
+  free(by_id);
+  return bad ? -1 : 0;
+}
+
+int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
+  if (s->lists_lost) /* an older checkpoint at path stays as it was */
+    return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
+                        "memory ran out", path), -1;
+  char tmp[4200];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "wb");
+  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+  const bm_beads *b = &s->beads;
+  const size_t n = (size_t)b->n;
+  ckpt_header h;
+  memset(&h, 0, sizeof h);
+  memcpy(h.magic, magic, sizeof magic);
+  h.byte_order = byte_order;
+  h.n_beads = b->n;
+  h.n_materials = s->mat.n;
+  h.n_walls = s->n_walls;
+  h.n_rows = s->events.n_rows;
+  h.has_drag = s->drag_work != NULL;
+  h.stats_bytes = (int32_t)sizeof(bm_stats);
+  h.row_bytes = (int32_t)sizeof(bm_stats_row);
+  h.dt = s->dt;
+  h.time = s->time;
+  h.step = s->step;
+  h.n_bead_contacts = count_touching(&s->pairs);
+  h.n_wall_contacts = count_touching(&s->wpairs);
+  h.rebuilds = s->profile.rebuilds;
+  h.agitator_angle = s->agitator_angle;
+  int bad = fwrite(&h, sizeof h, 1, f) != 1;
+  /* x_build too: the next rebuilds then come at the same steps */
+  const double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
+  for (int k = 0; k < 6 && !bad; ++k) bad = fwrite(vec[k], sizeof(double) * 3, n, f) != n;
+  const double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
+  for (int k = 0; k < 3 && !bad; ++k) bad = fwrite(sc[k], sizeof(double), n, f) != n;
+  if (!bad) bad = fwrite(b->id, sizeof(int32_t), n, f) != n;
+  if (!bad) bad = fwrite(b->material, 1, n, f) != n;
+  if (!bad) bad = write_contacts(f, &s->pairs, 1) || write_contacts(f, &s->wpairs, 0);
+  if (!bad) bad = fwrite(&s->events.stats, sizeof s->events.stats, 1, f) != 1;
+  if (!bad && h.n_rows)
+    bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
+  if (!bad && h.has_drag) bad = fwrite(s->drag_work, sizeof(double), n, f) != n;
+  if (!bad) bad = write_by_id(f, s->events.bead_events, b->id, n) ||
+                  write_by_id(f, s->events.bead_energy, b->id, n);
+  if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
+  bad |= fclose(f);
+  if (bad) {
+    remove(tmp);
+    return bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
+  }
+  if (rename(tmp, path))
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
+  return 0;
+}
+
+/* The saved contacts (in pair order) into set. */
+static int read_contact_set(FILE *f, const bm_pairlist *l, bm_contact_set *set, int64_t n,
+                            int bead_partners) {
+  if (n < 0 || n > l->n || bm_contact_set_reserve(set, l->n_owner, (int32_t)n, 1, l->track)) return -1;
+  memset(set->start, 0, sizeof(int32_t) * ((size_t)l->n_owner + 1));
+  int32_t last_owner = -1, last_other = -1;
+  for (int64_t k = 0; k < n; ++k) {
+    ckpt_contact c;
+    if (fread(&c, sizeof c, 1, f) != 1 || c.owner < 0 || c.owner >= l->n_owner ||
+        c.owner < last_owner || (c.owner == last_owner && c.other <= last_other))
+      return -1;
+    last_owner = c.owner;
+    last_other = c.other;
+    set->start[c.owner + 1]++;
+    bm_contact_state *cs = &set->cs[k];
+    memset(cs, 0, sizeof *cs);
+    set->other[k] = c.other;
+    memcpy(cs->shear, c.shear, sizeof c.shear);
+    memcpy(cs->fj, c.fj, sizeof c.fj);
+    memcpy(cs->ti, c.ti, sizeof c.ti);
+    if (bead_partners) memcpy(cs->tj, c.tj, sizeof c.tj);
+    else cs->pw = c.pw;
+    cs->work = c.work;
+    if (set->track) set->track[k] = c.track;
+  }
+  for (int i = 0; i < l->n_owner; ++i) set->start[i + 1] += set->start[i];
+  set->n = (int32_t)n;
+  return 0;
+}
+
+static int read_contacts(FILE *f, bm_pairlist *l, int64_t n, int bead_partners, int threads) {
+  bm_contact_set got = {0}, *set = &got;
+  int rc = read_contact_set(f, l, set, n, bead_partners) ||
+           bm_pairlist_carry(set, l, threads) != n ? -1 : 0;
+  bm_contact_set_free(set);
+  return rc;
+}
+
+bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+    return NULL;
+  }
+  bm_sim *s = NULL;
+  ckpt_header h;
+  if (fread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, magic, sizeof magic) ||
+      h.byte_order != byte_order || h.n_beads < 0) {
+    bm_error_set(err, BM_ERR_IO, "%s: not a beadmill checkpoint of this version and byte order", path);
+    goto fail;
+  }
+  if (h.stats_bytes != (int32_t)sizeof(bm_stats) || h.row_bytes != (int32_t)sizeof(bm_stats_row)) {
+    bm_error_set(err, BM_ERR_IO, "%s: written by another build of beadmill (its statistics records "
+                 "differ); rerun from the start", path);
+    goto fail;
+  }
+  s = bm_sim_new_empty(def, err);
+  if (!s) goto fail;
+  if (h.n_walls != s->n_walls || h.n_materials != s->mat.n) {
+    bm_error_set(err, BM_ERR_SETUP,
+                 "%s: written for a case with %d walls and %d materials, this one has %d and %d",
+                 path, h.n_walls, h.n_materials, s->n_walls, s->mat.n);
+    goto fail;
+  }
+  bm_beads *b = &s->beads;
+  const size_t n = (size_t)h.n_beads;
+  if (bm_beads_reserve(b, h.n_beads > 0 ? h.n_beads : 1)) {
+    bm_error_set(err, BM_ERR_MEMORY, "out of memory reading %s", path);
+    goto fail;
+  }
+  b->n = h.n_beads;
+  int bad = 0;
+  double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
+  for (int k = 0; k < 6 && !bad; ++k) bad = fread(vec[k], sizeof(double) * 3, n, f) != n;
+  double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
+  for (int k = 0; k < 3 && !bad; ++k) bad = fread(sc[k], sizeof(double), n, f) != n;
+  if (!bad) bad = fread(b->id, sizeof(int32_t), n, f) != n;
+  if (!bad) bad = fread(b->material, 1, n, f) != n;
+  for (size_t i = 0; i < n && !bad; ++i) bad = b->material[i] >= s->mat.n;
+  if (bad) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead data)", path);
+    goto fail;
+  }
+  for (size_t i = 0; i < n && !bad; ++i) bad = b->id[i] < 0 || (size_t)b->id[i] >= n;
+  if (bad) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead ids)", path);
+    goto fail;
+  }
+  /* the checkpoint's clock; with the same step, the same time = step * dt as
+   * a run that never stopped */
+  s->time = h.time;
+  s->step = h.step;
+  if (h.dt != s->dt) {
+    s->time_base = h.time;
+    s->step_base = h.step;
+  }
+  s->agitator_angle = h.agitator_angle;
+  s->agitator_omega = bm_sim_agitator_speed_at(s, s->time);
+  bm_sim_update_walls(s);
+  /* lists for the saved order and x_build, as they were */
+  s->no_sort = 1;
+  s->profile.rebuilds = h.rebuilds;
+  if (bm_sim_finish_setup(s, err)) goto fail;
+  s->no_sort = 0;
+  char end[8];
+  if (read_contacts(f, &s->pairs, h.n_bead_contacts, 1, s->threads) ||
+      read_contacts(f, &s->wpairs, h.n_wall_contacts, 0, s->threads)) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
+    goto fail;
+  }
+  /* the statistics: a settled bed (step 0) starts them afresh with this
+   * case's intervals; a run that goes on keeps its own */
+  bm_stats st;
+  bad = fread(&st, sizeof st, 1, f) != 1 || h.n_rows < 0;
+  if (!bad && h.n_rows > 0) {
+    bm_stats_row *rows = realloc(s->events.rows, sizeof *rows * (size_t)h.n_rows);
+    bad = !rows;
+    if (rows) {
+      s->events.rows = rows;
+      s->events.cap_rows = h.n_rows;
+      bad = fread(rows, sizeof *rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
+    }
+  }
+  double *drag = h.has_drag ? malloc(sizeof(double) * (n ? n : 1)) : NULL;
+  if (!bad && h.has_drag) bad = !drag || fread(drag, sizeof(double), n, f) != n;
+  double *be = malloc(sizeof(double) * (n ? n : 1)), *bi = malloc(sizeof(double) * (n ? n : 1));
+  if (!bad) bad = !be || !bi || fread(be, sizeof(double), n, f) != n || fread(bi, sizeof(double), n, f) != n;
+  if (!bad && h.step > 0 && s->events.bead_events) /* by id in the file */
+    for (size_t k = 0; k < n; ++k) {
+      s->events.bead_events[k] = be[s->beads.id[k]];
+      s->events.bead_energy[k] = bi[s->beads.id[k]];
+    }
+  free(be);
+  free(bi);
+  if (bad || fread(end, sizeof end, 1, f) != 1 || memcmp(end, trailer, sizeof end)) {
+    free(drag);
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (statistics)", path);
+    goto fail;
+  }
+  if (drag && s->drag_work) memcpy(s->drag_work, drag, sizeof(double) * n);
+  free(drag);
+  if (h.step > 0) {
+    s->events.stats = st;
+    s->events.n_rows = h.n_rows;
+  } else {
+    bm_sim_start_stats(s);
+  }
+  fclose(f);
+  return s;
+fail:
+  fclose(f);
+  bm_sim_free(s);
+  return NULL;
+}

@@ -1,0 +1,808 @@
+/* The simulation object: creation and checks, the step pipeline, accessors. */
+#include "sim/sim.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "beadmill/geometry.h"
+#include "mill/bodyforce.h"
+#include "core/error.h"
+#include "mill/fill.h"
+#include "engine/integrate.h"
+#include "core/rng.h"
+
+bm_sim_def bm_sim_def_default(void) {
+  bm_sim_def d;
+  memset(&d, 0, sizeof d);
+  d.dt_s = 1.1e-6;
+  d.duration_s = 0.01;
+  d.seed = 1;
+  d.contact_model = BM_CONTACT_HERTZ_MINDLIN;
+  d.linear_tangential_ratio = 2.0 / 7.0;
+  d.max_overlap_fraction = 0.2;
+  d.gravity_m_s2[2] = -9.81;
+  d.n_materials = 1;
+  snprintf(d.materials[0].name, BM_NAME_MAX, "zirconia");
+  d.materials[0].density_kg_m3 = 6000.0;
+  d.materials[0].youngs_modulus_pa = 21e9;
+  d.materials[0].poisson_ratio = 0.30;
+  d.default_interaction.restitution = 0.8;
+  d.default_interaction.friction = 0.2;
+  d.fill.diameter_m = 2e-3;
+  d.fill.packing_fraction = 0.6;
+  bm_mill_def *m = &d.mill;
+  m->axis[0] = 1.0;
+  m->chamber_diameter_m = 85e-3;
+  m->chamber_length_m = 80e-3;
+  m->shaft_diameter_m = 50e-3;
+  m->shaft_start_m = 13e-3;
+  m->shaft_end_m = 80e-3;
+  m->pin_diameter_m = 6e-3;
+  m->pin_reach_m = 37e-3;
+  m->n_pin_rows = 3;
+  for (int r = 0; r < 3; ++r)
+    m->pin_rows[r] = (bm_pin_row_def){.axial_m = 30e-3 + 20e-3 * r, .count = 3, .angle_deg = 60.0 * r};
+  m->speed_rpm = 1200.0;
+  d.slurry.density_kg_m3 = 1029.0;
+  d.slurry.viscosity_pa_s = 1.1e-3;
+  d.slurry.lid_layer_m = 5e-3;
+  d.slurry.buoyancy = 1;
+  d.slurry.solids_mass_fraction = 0.05;
+  d.stats.warmup_s = -1.0;
+  d.probes.front_angle_deg = NAN; /* the bottom */
+  return d;
+}
+
+static const char *status_names[] = {"running", "finished", "interrupted", "bead_escaped",
+                                     "overlap_too_large", "non_finite"};
+
+const char *bm_status_name(bm_status status) {
+  if ((int)status < 0 || (size_t)status >= sizeof status_names / sizeof status_names[0])
+    return "unknown";
+  return status_names[status];
+}
+
+/* Material index by name; "" means the first material. */
+static int material_index(const bm_sim *s, const char *name, const char *what, bm_error *err) {
+  if (name[0] == '\0') return 0;
+  int m = bm_materials_find(&s->mat, name);
+  if (m < 0) bm_error_set(err, BM_ERR_CASE, "%s: unknown material '%s'", what, name);
+  return m;
+}
+
+static double bead_speed(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/* Fastest expected impact when the case gives none: twice the fastest initial
+ * bead (head-on), or the speed of a fall across the beads' extent. */
+static double estimate_impact_speed(const bm_sim *s) {
+  const bm_beads *b = &s->beads;
+  double vmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < b->n; ++i) {
+    double v = bead_speed(&b->v[3 * i]) + b->radius[i] * bead_speed(&b->w[3 * i]);
+    if (v > vmax) vmax = v;
+    for (int k = 0; k < 3; ++k) {
+      if (b->x[3 * i + k] < lo[k]) lo[k] = b->x[3 * i + k];
+      if (b->x[3 * i + k] > hi[k]) hi[k] = b->x[3 * i + k];
+    }
+  }
+  double extent = 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (b->n && hi[k] - lo[k] > extent) extent = hi[k] - lo[k];
+  double g = bead_speed(s->gravity);
+  double v = 2.0 * vmax;
+  double fall = sqrt(2.0 * g * extent);
+  if (fall > v) v = fall;
+  return v > 0.1 ? v : 0.1;
+}
+
+static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
+  bm_timestep_report *ts = &s->timestep;
+  const bm_beads *b = &s->beads;
+  ts->impact_speed_m_s = s->def.impact_speed_m_s > 0 ? s->def.impact_speed_m_s : estimate_impact_speed(s);
+  s->law.v_ref = ts->impact_speed_m_s;
+  ts->contact_time_s = INFINITY;
+  ts->rayleigh_time_s = INFINITY;
+  /* the smallest bead of each material, against itself and every wall material */
+  for (int m = 0; m < s->mat.n; ++m) {
+    int imin = -1;
+    for (int i = 0; i < b->n; ++i)
+      if (b->material[i] == m && (imin < 0 || b->radius[i] < b->radius[imin])) imin = i;
+    if (imin < 0) continue;
+    double r = b->radius[imin], mass = 1.0 / b->inv_mass[imin];
+    double tc = bm_contact_duration(&s->law, &s->mat.pair[m][m], 0.5 * r, 0.5 * mass, ts->impact_speed_m_s);
+    if (tc < ts->contact_time_s) ts->contact_time_s = tc;
+    for (int w = 0; w < s->n_walls; ++w) {
+      tc = bm_contact_duration(&s->law, &s->mat.pair[m][s->walls[w].material], r, mass,
+                               ts->impact_speed_m_s);
+      if (tc < ts->contact_time_s) ts->contact_time_s = tc;
+    }
+    const bm_material_def *md = &s->mat.def[m];
+    double shear = md->youngs_modulus_pa / (2.0 * (1.0 + md->poisson_ratio));
+    double tr = BM_PI * r * sqrt(md->density_kg_m3 / shear) / (0.1631 * md->poisson_ratio + 0.8766);
+    if (tr < ts->rayleigh_time_s) ts->rayleigh_time_s = tr;
+  }
+  if (!isfinite(ts->contact_time_s)) return BM_OK; /* no beads */
+  ts->steps_per_contact = ts->contact_time_s / s->dt;
+  ts->warning = ts->steps_per_contact < 10.0;
+  if (ts->steps_per_contact < 5.0)
+    return bm_error_set(err, BM_ERR_TIMESTEP,
+                        "run.dt_s: %g s resolves the shortest contact (%.3g s at the fastest "
+                        "expected impact, %.3g m/s) with only %.2f steps; at least 5 are needed "
+                        "for a stable run and 10 for accuracy: use run.dt_s <= %.2g",
+                        s->dt, ts->contact_time_s, ts->impact_speed_m_s, ts->steps_per_contact,
+                        ts->contact_time_s / 10.0);
+  return BM_OK;
+}
+
+static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
+  s->n_walls = s->def.n_planes;
+  if (s->def.n_planes > BM_MAX_PLANES)
+    return bm_error_set(err, BM_ERR_CASE, "walls.planes: at most %d planes", BM_MAX_PLANES);
+  for (int w = 0; w < s->def.n_planes; ++w) {
+    const bm_plane_def *pd = &s->def.planes[w];
+    bm_wall *wall = &s->walls[w];
+    wall->kind = BM_WALL_PLANE;
+    snprintf(wall->name, BM_NAME_MAX, "%s", pd->name[0] ? pd->name : "plane");
+    double len = bead_speed(pd->normal);
+    if (!(len > 0.0) || !isfinite(len))
+      return bm_error_set(err, BM_ERR_CASE, "walls.planes.%d.normal: must not be zero", w);
+    for (int k = 0; k < 3; ++k) {
+      wall->point[k] = pd->point_m[k];
+      wall->normal[k] = pd->normal[k] / len;
+    }
+    char what[64];
+    snprintf(what, sizeof what, "walls.planes.%d.material", w);
+    wall->material = material_index(s, pd->material, what, err);
+    if (wall->material < 0) return BM_ERR_CASE;
+  }
+  const bm_mill_def *m = &s->def.mill;
+  if (m->enabled) {
+    int cm = material_index(s, m->chamber_material, "chamber.material", err);
+    if (cm < 0) return BM_ERR_CASE;
+    int am = material_index(s, m->agitator_material, "agitator.material", err);
+    if (am < 0) return BM_ERR_CASE;
+    bm_error_code rc = bm_walls_add_mill(m, cm, am, s->walls, &s->n_walls, &s->frame, err);
+    if (rc) return rc;
+  }
+  for (int w = 0; w < s->n_walls; ++w) {
+    for (int k = 0; k < 3; ++k) s->wall_axis[w][k] = s->walls[w].normal[k];
+    s->walls[w].event_kind = bm_event_kind_of_part(s->walls[w].part);
+  }
+  return BM_OK;
+}
+
+double bm_sim_agitator_speed_at(const bm_sim *s, double t) {
+  return s->agitator_hold ? 0.0 : bm_mill_agitator_speed(&s->def.mill, t);
+}
+
+void bm_sim_update_walls(bm_sim *s) {
+  for (int w = 0; w < s->n_walls; ++w)
+    if (s->walls[w].swept) bm_wall_pin_axis(&s->walls[w], &s->frame, s->agitator_angle, s->wall_axis[w]);
+}
+
+static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err) {
+  for (int i = 0; i < def->n_beads; ++i) {
+    const bm_bead_def *bd = &def->beads[i];
+    char what[64];
+    snprintf(what, sizeof what, "beads.list.%d.material", i);
+    int m = material_index(s, bd->material, what, err);
+    if (m < 0) return BM_ERR_CASE;
+    if (!(bd->diameter_m > 0.0))
+      return bm_error_set(err, BM_ERR_CASE, "beads.list.%d.diameter_mm: must be > 0", i);
+    if (bm_beads_add(&s->beads, bd->position_m, bd->velocity_m_s, bd->angular_velocity_rad_s,
+                     0.5 * bd->diameter_m, s->mat.def[m].density_kg_m3, m) < 0)
+      return bm_error_set(err, BM_ERR_MEMORY, "out of memory adding beads");
+  }
+  if (bm_fill_count(&def->fill) > 0) {
+    int m = material_index(s, def->fill.material, "beads.material", err);
+    if (m < 0) return BM_ERR_CASE;
+    double cd[BM_MAX_SIZES];
+    int cc[BM_MAX_SIZES];
+    const int n_classes = bm_fill_classes(&def->fill, cd, cc);
+    for (int k = 0; k < n_classes; ++k)
+      if (!(cd[k] > 0.0))
+        return bm_error_set(err, BM_ERR_CASE, "%s: must be > 0",
+                            def->fill.n_sizes ? "beads.sizes.diameter_mm" : "beads.diameter_mm");
+    bm_rng rng;
+    bm_rng_seed(&rng, def->seed);
+    bm_error_code rc;
+    if (def->fill.region == BM_FILL_MILL) {
+      if (!def->mill.enabled)
+        return bm_error_set(err, BM_ERR_CASE, "beads.region: 'mill' needs a mill (chamber section)");
+      rc = bm_fill_mill(&s->beads, &def->fill, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls,
+                        &s->frame, &def->mill, s->gravity, &rng, err);
+    } else {
+      /* random sequential addition, largest beads first */
+      int order[BM_MAX_SIZES];
+      for (int k = 0; k < n_classes; ++k) order[k] = k;
+      for (int k = 1; k < n_classes; ++k)
+        for (int j = k; j > 0 && cd[order[j]] > cd[order[j - 1]]; --j) {
+          int t = order[j]; order[j] = order[j - 1]; order[j - 1] = t;
+        }
+      rc = BM_OK;
+      for (int k = 0; k < n_classes && !rc; ++k) {
+        bm_fill_def box = def->fill;
+        box.diameter_m = cd[order[k]];
+        box.count = cc[order[k]];
+        rc = bm_fill_box(&s->beads, &box, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls, &rng, err);
+      }
+    }
+    if (rc) return rc;
+  }
+  return BM_OK;
+}
+
+/* Sort beads into cell order, so that neighbours in space are neighbours in
+ * memory (cache) and the two halves of the bead range, one per thread, share
+ * few pairs. The contact state moves with the beads. Deterministic: the order
+ * depends on positions only. */
+static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_set **old_w) {
+  bm_beads *b = &s->beads;
+  const int n = b->n;
+  if (n <= 0) return 0;
+  double rmax = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (b->radius[i] > rmax) rmax = b->radius[i];
+  if (bm_cells_build(b, 2.0 * rmax + s->skin, &s->cells)) return -1;
+  memcpy(s->order, s->cells.cell_beads, sizeof(int32_t) * (size_t)n);
+  for (int k = 0; k < n; ++k) s->inverse[s->order[k]] = k;
+  if (bm_contact_set_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
+      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order) ||
+      bm_events_permute_beads(&s->events, s->order))
+    return -1;
+  *old_b = &s->remap[0];
+  *old_w = &s->remap[1];
+  for (int k = 0; k < n; ++k) s->index_of_id[b->id[k]] = k;
+  return 0;
+}
+
+int bm_sim_rebuild(bm_sim *s) {
+  const double t0 = omp_get_wtime();
+  /* The contacts to carry go to small sets first (touching pairs only,
+   * renumbered when the beads are sorted), so the new lists can be built in
+   * place of the old: one full list in memory, not two. */
+  if (bm_pairlist_compact(&s->pairs, &s->carry[0], s->threads) ||
+      bm_pairlist_compact(&s->wpairs, &s->carry[1], s->threads))
+    return -1;
+  const bm_contact_set *old_b = &s->carry[0], *old_w = &s->carry[1];
+  if (s->sort_every > 0 && !s->no_sort && s->profile.rebuilds % s->sort_every == 0 &&
+      sort_beads(s, &old_b, &old_w))
+    return -1;
+  if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs, s->records,
+                              s->threads) ||
+      bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w,
+                                &s->wpairs, s->records, s->threads))
+    return -1;
+  if (!s->no_sort) {
+    if (s->beads.n > 0) memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
+    s->profile.rebuilds++;
+  }
+  s->profile.neighbor_s += omp_get_wtime() - t0;
+  return 0;
+}
+
+void bm_sim_compute_forces(bm_sim *s) {
+  double tb = omp_get_wtime();
+  bm_body_forces(s);
+  double t0 = omp_get_wtime();
+  s->profile.body_s += t0 - tb;
+  bm_contact_beads(s);
+  double t1 = omp_get_wtime();
+  bm_walls_forces(s);
+  double t2 = omp_get_wtime();
+  s->profile.contact_s += t1 - t0;
+  s->profile.wall_s += t2 - t1;
+}
+
+/* Initial overlaps beyond the limit mean a broken set-up, not a run to start. */
+static bm_error_code check_initial_overlaps(bm_sim *s, bm_error *err) {
+  if (s->overlap_bead < 0) return BM_OK;
+  const bm_beads *b = &s->beads;
+  if (s->overlap_other >= 0)
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "beads: beads %d and %d overlap by %.3g m at the start (limit %g of the "
+                        "radius, contact.max_overlap_fraction)",
+                        b->id[s->overlap_bead], b->id[s->overlap_other], s->overlap_value,
+                        s->def.max_overlap_fraction);
+  return bm_error_set(err, BM_ERR_SETUP,
+                      "beads: bead %d overlaps wall %s by %.3g m at the start (limit %g of the "
+                      "radius, contact.max_overlap_fraction)",
+                      b->id[s->overlap_bead], s->walls[-1 - s->overlap_other].name,
+                      s->overlap_value, s->def.max_overlap_fraction);
+}
+
+/* The parts of a simulation that come from the definition alone: materials,
+ * walls, law; no beads yet. */
+bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
+  if (err) { err->code = BM_OK; err->message[0] = '\0'; }
+  if (!(def->dt_s > 0.0) || !isfinite(def->dt_s)) {
+    bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 (got %g)", def->dt_s);
+    return NULL;
+  }
+  if (!(def->max_overlap_fraction > 0.0)) {
+    bm_error_set(err, BM_ERR_CASE, "contact.max_overlap_fraction: must be > 0");
+    return NULL;
+  }
+  bm_sim *s = calloc(1, sizeof *s);
+  if (!s) {
+    bm_error_set(err, BM_ERR_MEMORY, "out of memory creating the simulation");
+    return NULL;
+  }
+  s->def = *def;
+  s->def.beads = NULL;
+  s->dt = def->dt_s;
+  s->threads = def->threads > 0 ? def->threads : omp_get_max_threads();
+  s->threads_made = s->threads;
+  s->records = def->record_contacts ? 1 : 0;
+  s->stats_on = 1;
+  s->escaped_bead = s->overlap_bead = -1;
+  s->sort_every = 16;
+  for (int k = 0; k < 3; ++k) s->gravity[k] = def->gravity_m_s2[k];
+  s->law.model = def->contact_model;
+  s->law.linear_kn = def->linear_stiffness_n_m;
+  s->law.linear_kt_ratio = def->linear_tangential_ratio;
+  s->law.dt = def->dt_s;
+  bm_error_code rc = bm_materials_init(&s->mat, def, err);
+  if (!rc) rc = setup_walls(s, err);
+  if (!rc) rc = bm_slurry_init(&s->slurry, def, &s->frame, err);
+  if (!rc && bm_events_init(&s->events, s->threads_made))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (rc) {
+    bm_sim_free(s);
+    return NULL;
+  }
+  return s;
+}
+
+/* With the beads in place: skin, time-step check, first lists. */
+bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
+  double dmin = INFINITY;
+  for (int i = 0; i < s->beads.n; ++i)
+    if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
+  s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
+  bm_error_code rc = check_timestep(s, err);
+  const size_t n = (size_t)(s->beads.n > 0 ? s->beads.n : 1);
+  if (s->slurry.enabled && !(s->drag_work = calloc(n, sizeof(double))))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  s->order = malloc(sizeof(int32_t) * n);
+  s->inverse = malloc(sizeof(int32_t) * n);
+  s->index_of_id = malloc(sizeof(int32_t) * n);
+  s->wall_blocks = malloc(sizeof(bm_wall_sums) * (n / BM_WALL_BLOCK + 1));
+  if (!s->batch) s->batch = calloc((size_t)s->threads_made, sizeof *s->batch);
+  if (!rc && (!s->order || !s->inverse || !s->index_of_id || !s->wall_blocks || !s->batch))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (!rc && bm_events_alloc_beads(&s->events, s->beads.n))
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  if (!rc) bm_sim_start_stats(s);
+  if (!rc)
+    for (int i = 0; i < s->beads.n; ++i) s->index_of_id[s->beads.id[i]] = i;
+  if (!rc && bm_sim_rebuild(s)) rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  return rc;
+}
+
+bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
+  bm_sim *s = bm_sim_new_empty(def, err);
+  if (!s) return NULL;
+  bm_error_code rc = setup_beads(s, def, err);
+  s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
+  if (!rc) rc = bm_sim_finish_setup(s, err);
+  if (!rc) {
+    s->stats_on = 0; /* contacts present at the start are not collisions */
+    bm_sim_compute_forces(s);
+    s->stats_on = 1;
+    rc = check_initial_overlaps(s, err);
+    if (!rc && s->escaped_bead >= 0)
+      rc = bm_error_set(err, BM_ERR_SETUP, "beads: bead %d starts behind wall %s",
+                        s->beads.id[s->escaped_bead], s->walls[s->escaped_wall].name);
+  }
+  if (rc) {
+    bm_sim_free(s);
+    return NULL;
+  }
+  return s;
+}
+
+void bm_sim_free(bm_sim *s) {
+  if (!s) return;
+  bm_beads_free(&s->beads);
+  bm_pairlist_free(&s->pairs);
+  bm_pairlist_free(&s->wpairs);
+  for (int k = 0; k < 2; ++k) {
+    bm_contact_set_free(&s->carry[k]);
+    bm_contact_set_free(&s->remap[k]);
+  }
+  bm_cells_free(&s->cells);
+  bm_events_free(&s->events);
+  free(s->order);
+  free(s->drag_work);
+  if (s->batch)
+    for (int t = 0; t < s->threads_made; ++t) {
+      free(s->batch[t].job);
+      free(s->batch[t].col);
+    }
+  free(s->batch);
+  free(s->wall_blocks);
+  free(s->inverse);
+  free(s->index_of_id);
+  free(s);
+}
+
+/* Translational and rotational kinetic energy of the beads, J. */
+static double kinetic_energy(const bm_sim *s) {
+  const bm_beads *b = &s->beads;
+  double e = 0.0;
+  for (int i = 0; i < b->n; ++i) {
+    const double *v = &b->v[3 * i], *w = &b->w[3 * i];
+    e += 0.5 * (bm_dot(v, v) / b->inv_mass[i] + bm_dot(w, w) / b->inv_inertia[i]);
+  }
+  return e;
+}
+
+/* W: given, or the powder in the slurry that fills the free volume. */
+static double sample_mass(const bm_sim *s) {
+  const bm_slurry_def *sd = &s->def.slurry;
+  if (sd->sample_mass_kg > 0.0) return sd->sample_mass_kg;
+  if (!s->def.mill.enabled || !(sd->solids_mass_fraction > 0.0)) return 0.0;
+  double beads = 0.0;
+  for (int i = 0; i < s->beads.n; ++i) beads += 4.0 / 3.0 * BM_PI * pow(s->beads.radius[i], 3.0);
+  const double v = bm_mill_free_volume(&s->def.mill) - beads;
+  return v > 0.0 ? sd->solids_mass_fraction * sd->density_kg_m3 * v : 0.0;
+}
+
+void bm_sim_start_stats(bm_sim *s) {
+  const bm_stats_def *sd = &s->def.stats;
+  const double interval = sd->sample_interval_s > 0.0 ? sd->sample_interval_s : s->def.duration_s / 100.0;
+  int64_t per_row = (int64_t)llround(interval / s->dt);
+  if (per_row < 1) per_row = 1;
+  const double warmup = sd->warmup_s >= 0.0 ? sd->warmup_s : 0.25 * s->def.duration_s;
+  int64_t rows = (int64_t)ceil(warmup / s->dt / (double)per_row - 1e-9);
+  if (rows < 0) rows = 0;
+  bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s));
+  s->events.stats.window_time = s->time + (double)(rows * per_row) * s->dt;
+  s->events.stats.drag_work_start = bm_sim_drag_work(s);
+  s->events.stats.last_torque = s->agitator_torque;
+  s->events.stats.last_power = s->agitator_torque * s->agitator_omega;
+  for (int k = 0; k < 3; ++k) s->events.stats.last_force[k] = s->chamber_force[k];
+  /* contacts under way count their work from now */
+  for (int k = 0; k < 2; ++k) {
+    bm_pairlist *l = k ? &s->wpairs : &s->pairs;
+    for (int part = 0; part < l->n_parts; ++part)
+      for (int32_t q = 0; q < l->cur[part].n; ++q) l->cur[part].cs[q].work = 0.0;
+  }
+}
+
+static void check_stops(bm_sim *s, int bad) {
+  const bm_beads *b = &s->beads;
+  if (bad >= 0) {
+    s->status = BM_STATUS_NON_FINITE;
+    snprintf(s->detail, sizeof s->detail, "bead %d has a non-finite position or velocity at t = %.9g s",
+             b->id[bad], s->time);
+  } else if (s->escaped_bead >= 0) {
+    int i = s->escaped_bead;
+    s->status = BM_STATUS_BEAD_ESCAPED;
+    snprintf(s->detail, sizeof s->detail, "bead %d at (%.6g, %.6g, %.6g) m crossed wall %s at t = %.9g s",
+             b->id[i], b->x[3 * i], b->x[3 * i + 1], b->x[3 * i + 2], s->walls[s->escaped_wall].name,
+             s->time);
+  } else if (s->overlap_bead >= 0) {
+    int i = s->overlap_bead;
+    s->status = BM_STATUS_OVERLAP_TOO_LARGE;
+    if (s->overlap_other >= 0)
+      snprintf(s->detail, sizeof s->detail,
+               "beads %d and %d overlap by %.3g m at t = %.9g s (limit %g of the radius): "
+               "lower run.dt_s or check the set-up", b->id[i], b->id[s->overlap_other],
+               s->overlap_value, s->time, s->def.max_overlap_fraction);
+    else
+      snprintf(s->detail, sizeof s->detail,
+               "bead %d overlaps wall %s by %.3g m at t = %.9g s (limit %g of the radius): "
+               "lower run.dt_s or check the set-up", b->id[i], s->walls[-1 - s->overlap_other].name,
+               s->overlap_value, s->time, s->def.max_overlap_fraction);
+  }
+}
+
+bm_status bm_sim_step(bm_sim *s, int64_t n) {
+  const double half_skin2 = 0.25 * s->skin * s->skin;
+  for (int64_t k = 0; k < n && s->status == BM_STATUS_RUNNING; ++k) {
+    if (s->interrupt) {
+      s->status = BM_STATUS_INTERRUPTED;
+      snprintf(s->detail, sizeof s->detail, "interrupted at t = %.9g s", s->time);
+      break;
+    }
+    double t0 = omp_get_wtime();
+    double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads);
+    s->profile.integrate_s += omp_get_wtime() - t0;
+    if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
+      s->status = BM_STATUS_NON_FINITE; /* cannot go on without lists */
+      snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the neighbour list");
+      s->lists_lost = 1; /* the list was being rebuilt in place: no checkpoint from it */
+      break;
+    }
+    /* the agitator turns with the speed of mid-step, then stands at the new
+     * time's speed for the forces */
+    const double t_old = s->time;
+    s->step++;
+    s->time = s->time_base + (double)(s->step - s->step_base) * s->dt;
+    if (s->def.mill.enabled) {
+      s->agitator_angle += s->dt * bm_sim_agitator_speed_at(s, 0.5 * (t_old + s->time));
+      s->agitator_omega = bm_sim_agitator_speed_at(s, s->time);
+      bm_sim_update_walls(s);
+    }
+    bm_sim_compute_forces(s);
+    if (s->pairs.state_lost || s->wpairs.state_lost) {
+      s->status = BM_STATUS_NON_FINITE; /* a contact could not keep its state */
+      snprintf(s->detail, sizeof s->detail, "out of memory for the contact state at t = %.9g s", s->time);
+      s->lists_lost = 1;
+      break;
+    }
+    t0 = omp_get_wtime();
+    int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads);
+    double t1 = omp_get_wtime();
+    s->profile.integrate_s += t1 - t0;
+    if (s->stats_on) {
+      bm_events_step(&s->events, s->step, s->dt, s->agitator_torque,
+                     s->agitator_torque * s->agitator_omega, s->chamber_force);
+      if (bm_events_row_due(&s->events, s->step))
+        bm_events_close_row(&s->events, s->time, kinetic_energy(s), bm_sim_drag_work(s));
+    }
+    s->profile.statistics_s += omp_get_wtime() - t1;
+    check_stops(s, bad);
+  }
+  return s->status;
+}
+
+void bm_sim_interrupt(bm_sim *s) { s->interrupt = 1; }
+bm_status bm_sim_status(const bm_sim *s) { return s->status; }
+const bm_sim_def *bm_sim_definition(const bm_sim *s) { return &s->def; }
+const char *bm_sim_status_detail(const bm_sim *s) { return s->detail; }
+double bm_sim_time(const bm_sim *s) { return s->time; }
+int64_t bm_sim_steps(const bm_sim *s) { return s->step; }
+double bm_sim_dt(const bm_sim *s) { return s->dt; }
+int bm_sim_threads(const bm_sim *s) { return s->threads; }
+
+bm_error_code bm_sim_set_threads(bm_sim *s, int threads, bm_error *err) {
+  if (err) { err->code = BM_OK; err->message[0] = '\0'; }
+  if (threads < 1 || threads > s->threads_made)
+    return bm_error_set(err, BM_ERR_CASE, "threads: %d is not from 1 to %d (the count the run was made with)",
+                        threads, s->threads_made);
+  s->threads = threads;
+  /* one part per thread, as a rebuild makes them */
+  if (bm_pairlist_resplit(&s->pairs, threads, 1) || bm_pairlist_resplit(&s->wpairs, threads, BM_WALL_BLOCK)) {
+    s->status = BM_STATUS_NON_FINITE;
+    snprintf(s->detail, sizeof s->detail, "out of memory moving the contact states to %d threads", threads);
+    s->lists_lost = 1;
+    return bm_error_set(err, BM_ERR_MEMORY, "%s", s->detail);
+  }
+  return BM_OK;
+}
+bm_timestep_report bm_sim_timestep(const bm_sim *s) { return s->timestep; }
+int bm_sim_bead_count(const bm_sim *s) { return s->beads.n; }
+const double *bm_sim_positions(const bm_sim *s) { return s->beads.x; }
+const double *bm_sim_velocities(const bm_sim *s) { return s->beads.v; }
+const double *bm_sim_angular_velocities(const bm_sim *s) { return s->beads.w; }
+const double *bm_sim_radii(const bm_sim *s) { return s->beads.radius; }
+const int32_t *bm_sim_ids(const bm_sim *s) { return s->beads.id; }
+double bm_sim_bead_mass(const bm_sim *s, int i) { return 1.0 / s->beads.inv_mass[i]; }
+int bm_sim_bead_index(const bm_sim *s, int32_t id) {
+  return id >= 0 && id < s->beads.n ? s->index_of_id[id] : -1;
+}
+bm_profile bm_sim_profile(const bm_sim *s) { return s->profile; }
+int bm_sim_wall_count(const bm_sim *s) { return s->n_walls; }
+const char *bm_sim_wall_name(const bm_sim *s, int w) {
+  return w >= 0 && w < s->n_walls ? s->walls[w].name : "?";
+}
+
+bm_energy bm_sim_energy(const bm_sim *s) {
+  bm_energy e = {0, 0, 0, 0};
+  const bm_beads *b = &s->beads;
+  for (int i = 0; i < b->n; ++i) {
+    double m = 1.0 / b->inv_mass[i], inertia = 1.0 / b->inv_inertia[i];
+    const double *v = &b->v[3 * i], *w = &b->w[3 * i], *x = &b->x[3 * i];
+    e.kinetic_translational += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    e.kinetic_rotational += 0.5 * inertia * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    e.gravitational -= m * (s->gravity[0] * x[0] + s->gravity[1] * x[1] + s->gravity[2] * x[2]);
+  }
+  const bm_pairlist *l = &s->pairs;
+  for (int i = 0; i < b->n; ++i)
+    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+      int j = l->other[p];
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        double d = b->x[3 * j + k] - b->x[3 * i + k];
+        d2 += d * d;
+      }
+      double rsum = b->radius[i] + b->radius[j], delta = rsum - sqrt(d2);
+      if (delta <= 0.0) continue;
+      e.elastic += bm_contact_elastic_energy(&s->law, &s->mat.pair[b->material[i]][b->material[j]],
+                                             b->radius[i] * b->radius[j] / rsum,
+                                             1.0 / (b->inv_mass[i] + b->inv_mass[j]), delta);
+    }
+  const bm_pairlist *wl = &s->wpairs;
+  for (int i = 0; i < b->n; ++i)
+    for (int32_t p = wl->start[i]; p < wl->start[i + 1]; ++p) {
+      double nrm[3];
+      const bm_wall *w = &s->walls[wl->other[p]];
+      double delta = b->radius[i] - bm_wall_distance_at(w, s->wall_axis[wl->other[p]], &b->x[3 * i], nrm);
+      if (delta <= 0.0) continue;
+      e.elastic += bm_contact_elastic_energy(&s->law, &s->mat.pair[b->material[i]][w->material],
+                                             b->radius[i], 1.0 / b->inv_mass[i], delta);
+    }
+  return e;
+}
+
+int bm_sim_lost_beads(const bm_sim *s) {
+  int lost = 0;
+  for (int i = 0; i < s->beads.n; ++i)
+    for (int w = 0; w < s->n_walls; ++w) {
+      double nrm[3];
+      if (bm_wall_distance_at(&s->walls[w], s->wall_axis[w], &s->beads.x[3 * i], nrm) < 0.0) {
+        ++lost;
+        break;
+      }
+    }
+  return lost;
+}
+
+void bm_sim_contact_counts(const bm_sim *s, int64_t *bead_bead, int64_t *bead_wall) {
+  int64_t bb = 0, bw = 0;
+  const bm_pairlist *l = &s->pairs, *wl = &s->wpairs;
+  for (int32_t p = 0; p < l->n; ++p) bb += l->touching[p];
+  for (int32_t p = 0; p < wl->n; ++p) bw += wl->touching[p];
+  if (bead_bead) *bead_bead = bb;
+  if (bead_wall) *bead_wall = bw;
+}
+
+void bm_sim_pair_counts(const bm_sim *s, int64_t *bead_pairs, int64_t *wall_pairs) {
+  if (bead_pairs) *bead_pairs = s->pairs.n;
+  if (wall_pairs) *wall_pairs = s->wpairs.n;
+}
+
+const bm_contact_record *bm_sim_take_contact_records(bm_sim *s, size_t *count) {
+  /* The buffer is reused from the next step on: hand it out, then empty it. */
+  *count = s->events.done.n;
+  s->events.done.n = 0;
+  return s->events.done.r;
+}
+
+double bm_sim_agitator_angle(const bm_sim *s) { return s->agitator_angle; }
+
+double bm_sim_drag_work(const bm_sim *s) {
+  double w = 0.0;
+  if (s->drag_work)
+    for (int i = 0; i < s->beads.n; ++i) w += s->drag_work[i];
+  return w;
+}
+double bm_sim_agitator_omega(const bm_sim *s) { return s->agitator_omega; }
+double bm_sim_agitator_torque(const bm_sim *s) { return s->agitator_torque; }
+double bm_sim_sample_mass(const bm_sim *s) { return s->events.stats.sample_mass; }
+void bm_sim_collision_summary(const bm_sim *s, bm_collision_summary *out) {
+  bm_events_summary(&s->events, out);
+}
+const bm_stats_row *bm_sim_stats_rows(const bm_sim *s, int *count) {
+  *count = s->events.n_rows;
+  return s->events.rows;
+}
+int bm_sim_stats_partial_row(const bm_sim *s, bm_stats_row *row) {
+  return bm_events_partial_row(&s->events, s->time, kinetic_energy(s), bm_sim_drag_work(s), row);
+}
+void bm_sim_bead_impacts(const bm_sim *s, const double **events, const double **energy) {
+  *events = s->events.bead_events;
+  *energy = s->events.bead_energy;
+}
+const int64_t *bm_sim_spectra(const bm_sim *s) { return &s->events.stats.spectra[0][0][0]; }
+
+static void bead_speeds(const bm_sim *s, double *vmax, double *vmean) {
+  double mx = 0.0, sum = 0.0;
+  for (int i = 0; i < s->beads.n; ++i) {
+    double v = bead_speed(&s->beads.v[3 * i]);
+    sum += v;
+    if (v > mx) mx = v;
+  }
+  *vmax = mx;
+  *vmean = s->beads.n ? sum / s->beads.n : 0.0;
+}
+
+/* A step change keeps the clock: the time runs on from now. */
+static void set_dt(bm_sim *s, double dt) {
+  s->time_base = s->time;
+  s->step_base = s->step;
+  s->dt = s->law.dt = dt;
+}
+
+/* The stiff pair table with moduli times f, and the longest accurate step
+ * for it: 15 steps per contact at 0.3 m/s (the speeds of settling), between
+ * one and ten run steps. The restitution is kept. */
+static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, double dt_run) {
+  s->mat = *stiff;
+  for (int i = 0; i < s->mat.n; ++i)
+    for (int j = 0; j < s->mat.n; ++j) {
+      bm_pair_props *pp = &s->mat.pair[i][j];
+      pp->y_star *= f;
+      pp->g_star *= f;
+      pp->gn_scale *= sqrt(f);
+      pp->gt_scale *= sqrt(f);
+    }
+  double dt = 10.0 * dt_run;
+  for (int m = 0; m < s->mat.n; ++m) {
+    double rmin = INFINITY, mass = 0.0;
+    for (int i = 0; i < s->beads.n; ++i)
+      if (s->beads.material[i] == m && s->beads.radius[i] < rmin) {
+        rmin = s->beads.radius[i];
+        mass = 1.0 / s->beads.inv_mass[i];
+      }
+    if (!isfinite(rmin)) continue;
+    double tc = bm_contact_duration(&s->law, &s->mat.pair[m][m], 0.5 * rmin, 0.5 * mass, 0.3);
+    for (int w = 0; w < s->n_walls; ++w) {
+      double tw = bm_contact_duration(&s->law, &s->mat.pair[m][s->walls[w].material], rmin, mass, 0.3);
+      if (tw < tc) tc = tw;
+    }
+    if (tc / 15.0 < dt) dt = tc / 15.0;
+  }
+  set_dt(s, dt < dt_run ? dt_run : dt);
+}
+
+bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s,
+                            bm_settle_report *rep, bm_error *err) {
+  const int64_t chunk = 500;
+  const double dt_run = s->dt;
+  /* Settle soft: the moduli divided by 100 make contacts last 100^0.4 = 6.3
+   * times longer, so the step can be that much longer (15 steps per contact
+   * at 0.3 m/s, the speeds of settling, at most 10 run steps); the
+   * restitution is kept. Overlaps are 100^(2/3) = 22 times the stiff ones,
+   * still below 0.1% of a diameter under a bed's weight; the moduli then come
+   * back in steps (below). A viscous drag of rate 100/s takes the energy out. */
+  const bm_materials stiff = s->mat;
+  soften_contacts(s, &stiff, 0.01, dt_run);
+  const double settle_dt = s->dt;
+  s->agitator_hold = 1;
+  s->agitator_omega = 0.0;
+  s->settle_damping = 100.0;
+  s->stats_on = 0;
+  /* Still: the mean bead speed below still_speed at every check of the last
+   * 5 ms, after at least 10 ms (a bed that has to compact is faster than
+   * that within half a millisecond of free fall). */
+  const double t_min = 10e-3, hold_s = 5e-3;
+  double vmax = 0.0, vmean = 0.0, still_since = -1.0;
+  int still = 0;
+  while (!still && s->time < max_time_s && s->status == BM_STATUS_RUNNING) {
+    bm_sim_step(s, chunk);
+    bead_speeds(s, &vmax, &vmean);
+    if (vmean >= still_speed_m_s) still_since = -1.0;
+    else if (still_since < 0.0) still_since = s->time;
+    still = still_since >= 0.0 && s->time - still_since >= hold_s && s->time >= t_min;
+  }
+  /* back to the true moduli by steps of sqrt(10), so the overlaps shrink
+   * gently and the drag takes what they release */
+  const double stages[4] = {0.0316227766, 0.1, 0.316227766, 1.0};
+  for (int k = 0; k < 4 && s->status == BM_STATUS_RUNNING; ++k) {
+    soften_contacts(s, &stiff, stages[k], dt_run);
+    bm_sim_step(s, chunk);
+  }
+  s->mat = stiff;
+  set_dt(s, dt_run);
+  bead_speeds(s, &vmax, &vmean);
+  if (rep) *rep = (bm_settle_report){s->time, s->step, vmax, vmean, settle_dt};
+  s->agitator_hold = 0;
+  s->settle_damping = 0.0;
+  s->stats_on = 1;
+  if (s->status != BM_STATUS_RUNNING)
+    return bm_error_set(err, BM_ERR_SETUP, "settling the beads stopped: %s: %s",
+                        bm_status_name(s->status), s->detail);
+  if (!still)
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "the beads did not settle in %g s: their mean speed is still %.3g m/s "
+                        "(the fastest %.3g m/s; still means a mean below %g m/s)",
+                        max_time_s, vmean, vmax, still_speed_m_s);
+  /* a fresh start from the settled bed */
+  s->time = s->time_base = 0.0;
+  s->step = s->step_base = 0;
+  s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
+  s->stats_on = 1;
+  bm_sim_start_stats(s);
+  /* the profile describes the run; the rebuild count stays (it times the sorts) */
+  const int64_t rebuilds = s->profile.rebuilds;
+  memset(&s->profile, 0, sizeof s->profile);
+  s->profile.rebuilds = rebuilds;
+  return BM_OK;
+}

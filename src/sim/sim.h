@@ -1,0 +1,90 @@
+/* Internal: the simulation object and its step pipeline. Tests may include
+ * this to reach the parts. */
+#ifndef BM_SIM_H
+#define BM_SIM_H
+
+#include <signal.h>
+
+#include "beadmill/beadmill.h"
+#include "engine/beads.h"
+#include "engine/contact.h"
+#include "stats/events.h"
+#include "engine/material.h"
+#include "engine/neighbor.h"
+#include "mill/slurry.h"
+#include "mill/walls.h"
+
+struct bm_sim {
+  bm_sim_def def;        /* copy; def.beads is not kept */
+  bm_beads beads;
+  bm_materials mat;
+  bm_contact_law law;
+  bm_wall walls[BM_MAX_WALLS];
+  int n_walls;
+  bm_frame frame;              /* the mill's axis frame (when there is a mill) */
+  double wall_axis[BM_MAX_WALLS][3]; /* current axis of each wall (pins turn) */
+  double agitator_angle;       /* rad, right-handed about frame.axis */
+  double agitator_omega;       /* rad/s, now */
+  int agitator_hold;           /* 1: held at rest (settling) */
+  double settle_damping;       /* 1/s: a drag -m v rate on every bead while settling, else 0 */
+  bm_slurry slurry;            /* off while settling */
+  int lists_lost;              /* a rebuild failed half-way, or a contact found no room for
+                                  its state: the contact state is gone */
+  bm_contact_batch *batch;     /* per thread: the contact loop's scratch */
+  double *drag_work;           /* per bead: work the slurry's drag did on it, J (wet runs) */
+
+  bm_cells cells;
+  bm_pairlist pairs;     /* bead-bead */
+  bm_pairlist wpairs;    /* bead-wall candidates */
+  bm_contact_set carry[2]; /* scratch: the touching contacts (bead-bead, bead-wall)
+                              carried across a rebuild */
+  bm_contact_set remap[2]; /* scratch: the same, renumbered when the beads are sorted */
+  int32_t *order, *inverse, *index_of_id; /* bead sort scratch; id -> index */
+  int sort_every;        /* sort beads by cell every this many rebuilds (0 = never) */
+  int no_sort;           /* set while a checkpoint is read: keep its order */
+
+  double gravity[3];
+  double skin;
+  double dt, time;
+  int64_t step;
+  double time_base;      /* time = time_base + (step - step_base) dt; a restart sets them */
+  int64_t step_base;
+  int threads;
+  int threads_made;      /* what the per-thread buffers were made for: the most threads */
+  int records;           /* keep a bm_contact_record per finished contact */
+  int stats_on;          /* count collision events (off while settling) */
+  bm_wall_sums *wall_blocks; /* per block of beads, this step */
+  double agitator_torque;    /* N m, given to the beads about the axis, this step */
+  double chamber_force[3];   /* N, of the beads on the chamber and lids, this step */
+
+  bm_status status;
+  char detail[256];
+  volatile sig_atomic_t interrupt;
+  /* set by the force loops (lowest bead index wins, so it is deterministic) */
+  int escaped_bead, escaped_wall;
+  int overlap_bead, overlap_other;
+  double overlap_value;
+
+  bm_events events;
+  bm_timestep_report timestep;
+  bm_profile profile;
+};
+
+/* Set-up in two halves, for bm_sim_create and the checkpoint reader: the
+ * definition's parts (no beads), then skin, time-step check and lists. */
+bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err);
+bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err);
+
+/* Agitator speed at time t (ramp), and the pins' axes at the current angle. */
+double bm_sim_agitator_speed_at(const bm_sim *s, double t);
+void bm_sim_update_walls(bm_sim *s);
+
+/* Start the collision statistics afresh at the current step. */
+void bm_sim_start_stats(bm_sim *s);
+
+/* Compute all forces for the current positions and velocities. */
+void bm_sim_compute_forces(bm_sim *s);
+/* Rebuild neighbour and wall lists now. 0 or -1 (no memory). */
+int bm_sim_rebuild(bm_sim *s);
+
+#endif

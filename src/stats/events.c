@@ -1,0 +1,433 @@
+/* Collision events and statistics: per-thread buffers merged in pair order,
+ * sample intervals, spectra, the window's summary, batch means. */
+#include "stats/events.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/vec.h"
+#include "mill/walls.h"
+
+static const char *kind_names[BM_N_EVENT_KINDS] = {"bead", "chamber", "lid", "shaft",
+                                                   "pin", "disc", "plane"};
+
+const char *bm_event_kind_name(bm_event_kind kind) {
+  return (int)kind >= 0 && kind < BM_N_EVENT_KINDS ? kind_names[kind] : "unknown";
+}
+
+bm_event_kind bm_event_kind_of_part(int part) {
+  switch ((bm_wall_part)part) {
+    case BM_PART_CHAMBER: return BM_EVENT_CHAMBER;
+    case BM_PART_FRONT_LID:
+    case BM_PART_BACK_LID: return BM_EVENT_LID;
+    case BM_PART_SHAFT: return BM_EVENT_SHAFT;
+    case BM_PART_PIN: return BM_EVENT_PIN;
+    case BM_PART_DISC: return BM_EVENT_DISC;
+    case BM_PART_PLANE:
+    default: return BM_EVENT_PLANE;
+  }
+}
+
+double bm_spectrum_edge(int k) {
+  return BM_SPECTRUM_MIN_J * pow(10.0, (double)k / BM_SPECTRUM_PER_DECADE);
+}
+
+/* The bins' lower edges, bm_spectrum_edge(k), made once, then NaN (never <= an
+ * energy, +inf included) up to a power of two: a bin is found by a bisection of fixed length, which the
+ * compiler makes without branches (an energy's bin is not predictable, and a
+ * mispredicted branch per halving cost more than the rest of an event's
+ * bookkeeping), and not by log10 and pow per event. */
+#define EDGES 128 /* a power of two >= BM_SPECTRUM_BINS */
+static double spectrum_edges[EDGES];
+static pthread_once_t spectrum_edges_once = PTHREAD_ONCE_INIT;
+
+static void make_spectrum_edges(void) {
+  for (int k = 0; k < EDGES; ++k) spectrum_edges[k] = k < BM_SPECTRUM_BINS ? bm_spectrum_edge(k) : NAN;
+}
+
+int bm_spectrum_bin(double e) {
+  pthread_once(&spectrum_edges_once, make_spectrum_edges);
+  if (!(e > BM_SPECTRUM_MIN_J)) return 0;
+  /* the largest k with edge(k) <= e (the first bin also takes what is below) */
+  int k = 0;
+  for (int half = EDGES / 2; half > 0; half /= 2) k += (e >= spectrum_edges[k + half]) ? half : 0;
+  return k;
+}
+
+int bm_events_init(bm_events *e, int n_threads) {
+  memset(e, 0, sizeof *e);
+  e->items = calloc((size_t)n_threads, sizeof *e->items);
+  e->records = calloc((size_t)n_threads, sizeof *e->records);
+  if (!e->items || !e->records) return -1;
+  e->n_threads = n_threads;
+  e->stats.steps_per_row = 1;
+  return 0;
+}
+
+void bm_events_free(bm_events *e) {
+  for (int t = 0; t < e->n_threads; ++t) {
+    if (e->items) free(e->items[t].e);
+    if (e->records) free(e->records[t].r);
+  }
+  free(e->items);
+  free(e->records);
+  free(e->merged.e);
+  free(e->keys);
+  free(e->done.r);
+  free(e->rows);
+  free(e->bead_events);
+  free(e->bead_energy);
+  memset(e, 0, sizeof *e);
+}
+
+int bm_events_alloc_beads(bm_events *e, int n) {
+  free(e->bead_events);
+  free(e->bead_energy);
+  e->n_beads = n;
+  e->bead_events = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+  e->bead_energy = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+  return e->bead_events && e->bead_energy ? 0 : -1;
+}
+
+int bm_events_permute_beads(bm_events *e, const int32_t *order) {
+  const size_t n = (size_t)e->n_beads;
+  if (!e->bead_events || n == 0) return 0;
+  double *tmp = malloc(sizeof(double) * n);
+  if (!tmp) return -1;
+  double *arr[2] = {e->bead_events, e->bead_energy};
+  for (int a = 0; a < 2; ++a) {
+    for (size_t k = 0; k < n; ++k) tmp[k] = arr[a][order[k]];
+    memcpy(arr[a], tmp, sizeof(double) * n);
+  }
+  free(tmp);
+  return 0;
+}
+
+static int grow(void **p, size_t *cap, size_t need, size_t size) {
+  if (need <= *cap) return 0;
+  size_t c = *cap ? *cap : 64;
+  while (c < need) c *= 2;
+  void *q = realloc(*p, c * size);
+  if (!q) return -1;
+  *p = q;
+  *cap = c;
+  return 0;
+}
+
+void bm_events_push(bm_events *e, int thread, const bm_event_item *item) {
+  bm_item_buffer *b = &e->items[thread];
+  if (grow((void **)&b->e, &b->cap, b->n + 1, sizeof *b->e)) {
+#pragma omp atomic
+    e->stats.lost_items++;
+    return;
+  }
+  b->e[b->n++] = *item;
+}
+
+void bm_events_push_record(bm_events *e, int thread, const bm_contact_record *r) {
+  bm_record_buffer *b = &e->records[thread];
+  if (grow((void **)&b->r, &b->cap, b->n + 1, sizeof *b->r)) {
+#pragma omp atomic
+    e->stats.lost_items++;
+    return;
+  }
+  b->r[b->n++] = *r;
+}
+
+void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, double dt,
+                     double sample_mass) {
+  memset(&e->stats, 0, sizeof e->stats);
+  e->stats.steps_per_row = steps_per_row > 0 ? steps_per_row : 1;
+  e->stats.window_step = window_step;
+  e->stats.window_time = (double)window_step * dt;
+  e->stats.sample_mass = sample_mass;
+  e->n_rows = 0;
+  e->done.n = 0;
+  if (e->bead_events) memset(e->bead_events, 0, sizeof(double) * (size_t)e->n_beads);
+  if (e->bead_energy) memset(e->bead_energy, 0, sizeof(double) * (size_t)e->n_beads);
+  for (int t = 0; t < e->n_threads; ++t) e->items[t].n = e->records[t].n = 0;
+}
+
+/* The items are counted in the order of (a, b, end), whatever thread found
+ * them: one 64-bit key (a in the top 31 bits, b with its sign bit flipped,
+ * so that unsigned order is signed order, then end), sorted by radix, 8 bits
+ * a pass, skipping the passes in which every key has the same byte. With
+ * some hundred items a step this is several times faster than qsort. */
+typedef struct bm_item_key {
+  uint64_t key;
+  uint32_t at; /* the item's index in merged */
+} bm_item_key;
+
+static uint64_t item_key(const bm_event_item *it) {
+  return ((uint64_t)(uint32_t)it->a << 33) | ((uint64_t)((uint32_t)it->b ^ 0x80000000u) << 1) |
+         (uint64_t)(it->end != 0);
+}
+
+static void sort_keys(bm_item_key *k, bm_item_key *tmp, size_t n) {
+  uint32_t count[8][256];
+  memset(count, 0, sizeof count);
+  for (size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 8; ++d) count[d][(k[i].key >> (8 * d)) & 255u]++;
+  bm_item_key *src = k, *dst = tmp;
+  for (int d = 0; d < 8; ++d) {
+    if (count[d][(src[0].key >> (8 * d)) & 255u] == n) continue; /* one byte for all */
+    uint32_t at[256], sum = 0;
+    for (int c = 0; c < 256; ++c) {
+      at[c] = sum;
+      sum += count[d][c];
+    }
+    for (size_t i = 0; i < n; ++i) dst[at[(src[i].key >> (8 * d)) & 255u]++] = src[i];
+    bm_item_key *t = src; src = dst; dst = t;
+  }
+  if (src != k) memcpy(k, src, n * sizeof *k);
+}
+
+static int record_order(const void *pa, const void *pb) {
+  const bm_contact_record *a = pa, *b = pb;
+  if (a->a != b->a) return a->a < b->a ? -1 : 1;
+  if (a->b != b->b) return a->b < b->b ? -1 : 1;
+  return 0;
+}
+
+static void count_item(bm_events *ev, const bm_event_item *it, int in_window) {
+  bm_stats *st = &ev->stats;
+  const int k = it->kind;
+  if (it->end) {
+    st->row.dissipated_j[k] += it->dissipated;
+    if (in_window) st->spectra[k][BM_SPECTRUM_DISSIPATED][bm_spectrum_bin(it->dissipated)]++;
+    return;
+  }
+  const double e = 0.5 * it->mass * it->v * it->v, en = 0.5 * it->mass * it->vn * it->vn;
+  st->row.events[k]++;
+  st->row.impact_j[k] += e;
+  st->row.impact_normal_j[k] += en;
+  if (in_window && ev->bead_events) {
+    const double share = it->b >= 0 ? 0.5 : 1.0;
+    ev->bead_events[it->a] += share;
+    ev->bead_energy[it->a] += share * e;
+    if (it->b >= 0) {
+      ev->bead_events[it->b] += share;
+      ev->bead_energy[it->b] += share * e;
+    }
+  }
+  if (in_window) {
+    st->spectra[k][BM_SPECTRUM_IMPACT][bm_spectrum_bin(e)]++;
+    st->spectra[k][BM_SPECTRUM_IMPACT_NORMAL][bm_spectrum_bin(en)]++;
+    st->spectra[k][BM_SPECTRUM_STRESS][bm_spectrum_bin(12.0 / BM_PI * e)]++;
+  }
+}
+
+int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
+                   const double chamber_force[3]) {
+  bm_stats *st = &e->stats;
+  int rc = 0;
+  size_t n = 0;
+  for (int t = 0; t < e->n_threads; ++t) n += e->items[t].n;
+  if (n > 0) {
+    if (grow((void **)&e->merged.e, &e->merged.cap, n, sizeof *e->merged.e)) {
+      st->lost_items += (int64_t)n;
+      rc = -1;
+    } else {
+      size_t m = 0;
+      for (int t = 0; t < e->n_threads; ++t) {
+        if (e->items[t].n) memcpy(e->merged.e + m, e->items[t].e, e->items[t].n * sizeof *e->merged.e);
+        m += e->items[t].n;
+      }
+      const int in_window = step > st->window_step;
+      if (grow((void **)&e->keys, &e->keys_cap, 2 * n, sizeof *e->keys)) {
+        st->lost_items += (int64_t)n;
+        rc = -1;
+      } else {
+        for (size_t k = 0; k < n; ++k) e->keys[k] = (bm_item_key){item_key(&e->merged.e[k]), (uint32_t)k};
+        sort_keys(e->keys, e->keys + n, n);
+        for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[e->keys[k].at], in_window);
+      }
+    }
+    for (int t = 0; t < e->n_threads; ++t) e->items[t].n = 0;
+  }
+  /* records, when kept: appended in pair order */
+  const size_t first = e->done.n;
+  for (int t = 0; t < e->n_threads; ++t) {
+    bm_record_buffer *b = &e->records[t];
+    if (b->n && grow((void **)&e->done.r, &e->done.cap, e->done.n + b->n, sizeof *e->done.r)) {
+      st->lost_items += (int64_t)b->n;
+      rc = -1;
+    } else if (b->n) {
+      memcpy(e->done.r + e->done.n, b->r, b->n * sizeof *b->r);
+      e->done.n += b->n;
+    }
+    b->n = 0;
+  }
+  if (e->done.n - first > 1)
+    qsort(e->done.r + first, e->done.n - first, sizeof *e->done.r, record_order);
+  if (dt > 0.0) {
+    st->row.torque_nm += 0.5 * dt * (st->last_torque + torque);
+    st->row.power_w += 0.5 * dt * (st->last_power + power);
+    for (int k = 0; k < 3; ++k) st->row_force[k] += 0.5 * dt * (st->last_force[k] + chamber_force[k]);
+    st->row.duration_s += dt;
+    st->row_steps++;
+  }
+  st->last_torque = torque;
+  st->last_power = power;
+  for (int k = 0; k < 3; ++k) st->last_force[k] = chamber_force[k];
+  return rc;
+}
+
+int bm_events_row_due(const bm_events *e, int64_t step) {
+  return e->stats.row_steps > 0 && step % e->stats.steps_per_row == 0;
+}
+
+/* The interval under way as a finished row (means instead of integrals). */
+static bm_stats_row row_as_finished(const bm_stats *st, double t_end, double kinetic, double drag_work) {
+  bm_stats_row r = st->row;
+  const double d = r.duration_s > 0.0 ? r.duration_s : 1.0;
+  r.t_end_s = t_end;
+  r.kinetic_j = kinetic;
+  r.torque_nm /= d;
+  r.power_w /= d;
+  r.drag_power_w = (drag_work - st->drag_work_start) / d;
+  return r;
+}
+
+int bm_events_partial_row(const bm_events *e, double t_end, double kinetic, double drag_work,
+                          bm_stats_row *row) {
+  if (e->stats.row_steps == 0) return 0;
+  *row = row_as_finished(&e->stats, t_end, kinetic, drag_work);
+  return 1;
+}
+
+int bm_events_close_row(bm_events *e, double t_end, double kinetic, double drag_work) {
+  bm_stats *st = &e->stats;
+  if (e->n_rows == e->cap_rows) {
+    int cap = e->cap_rows ? 2 * e->cap_rows : 128;
+    bm_stats_row *q = realloc(e->rows, (size_t)cap * sizeof *q);
+    if (!q) return -1;
+    e->rows = q;
+    e->cap_rows = cap;
+  }
+  e->rows[e->n_rows] = row_as_finished(st, t_end, kinetic, drag_work);
+  /* the window: every row whose steps all come after window_step */
+  const int64_t first_step = (int64_t)e->n_rows * st->steps_per_row;
+  if (first_step >= st->window_step)
+    for (int k = 0; k < 3; ++k) st->window_force[k] += st->row_force[k];
+  e->n_rows++;
+  memset(&st->row, 0, sizeof st->row);
+  memset(st->row_force, 0, sizeof st->row_force);
+  st->row_steps = 0;
+  st->drag_work_start = drag_work;
+  return 0;
+}
+
+int bm_batch_means(const double *x, int n, int batches, double *mean, double *stderr_out) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += x[i];
+  *mean = n > 0 ? sum / n : NAN;
+  *stderr_out = NAN;
+  if (batches < 2 || n < batches) return 0;
+  const int len = n / batches, skip = n - len * batches;
+  double bm[1024];
+  if (batches > 1024) batches = 1024;
+  double grand = 0.0;
+  for (int b = 0; b < batches; ++b) {
+    double s = 0.0;
+    for (int i = 0; i < len; ++i) s += x[skip + b * len + i];
+    bm[b] = s / len;
+    grand += bm[b];
+  }
+  grand /= batches;
+  double var = 0.0;
+  for (int b = 0; b < batches; ++b) var += (bm[b] - grand) * (bm[b] - grand);
+  var /= batches - 1;
+  *stderr_out = sqrt(var / batches);
+  return batches;
+}
+
+/* Batches for the error estimates: ten, or as many as there are rows. */
+static int batch_count(int rows) { return rows >= 10 ? 10 : rows; }
+
+void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
+  const bm_stats *st = &e->stats;
+  memset(out, 0, sizeof *out);
+  out->sample_mass_kg = st->sample_mass;
+  out->warmup_s = st->window_time;
+  const int first = (int)((st->window_step + st->steps_per_row - 1) / st->steps_per_row);
+  /* the window's rows: the finished ones, and the one under way if it is in it */
+  const int n_full = e->n_rows > first ? e->n_rows - first : 0;
+  const int has_partial = st->row_steps > 0 && e->n_rows >= first;
+  bm_stats_row partial;
+  if (has_partial) partial = row_as_finished(st, 0.0, 0.0, st->drag_work_start);
+  double torque_int = 0.0, power_int = 0.0, drag_int = 0.0;
+  for (int r = 0; r < n_full + has_partial; ++r) {
+    const bm_stats_row *row = r < n_full ? &e->rows[first + r] : &partial;
+    out->measured_s += row->duration_s;
+    for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+      out->events[k] += row->events[k];
+      out->impact_j[k] += row->impact_j[k];
+      out->impact_normal_j[k] += row->impact_normal_j[k];
+      out->dissipated_j[k] += row->dissipated_j[k];
+    }
+    torque_int += row->torque_nm * row->duration_s;
+    power_int += row->power_w * row->duration_s;
+    drag_int += row->drag_power_w * row->duration_s;
+  }
+  out->rows = n_full + has_partial;
+  const double ts = out->measured_s, w = st->sample_mass;
+  double imp = 0.0, imp_n = 0.0;
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
+    imp += out->impact_j[k];
+    imp_n += out->impact_normal_j[k];
+  }
+  const int ok = ts > 0.0;
+  out->impact_power_w = ok ? imp / ts : NAN;
+  out->e_w = ok && w > 0.0 ? imp / (w * ts) : NAN;
+  out->e_w_normal = ok && w > 0.0 ? imp_n / (w * ts) : NAN;
+  for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
+    out->e_w_kind[k] = ok && w > 0.0 ? out->impact_j[k] / (w * ts) : NAN;
+  out->torque_nm = ok ? torque_int / ts : NAN;
+  out->power_w = ok ? power_int / ts : NAN;
+  out->drag_power_w = ok ? drag_int / ts : NAN;
+  for (int k = 0; k < 3; ++k)
+    out->chamber_force_n[k] = ok ? (st->window_force[k] + (has_partial ? st->row_force[k] : 0.0)) / ts : NAN;
+  /* errors from the finished rows (equal lengths) */
+  out->e_w_stderr = out->e_w_normal_stderr = out->torque_stderr_nm = out->power_stderr_w = NAN;
+  out->e_w_first_half = out->e_w_second_half = NAN;
+  if (n_full >= 2 && w > 0.0) {
+    double en[2] = {0.0, 0.0}, t[2] = {0.0, 0.0};
+    for (int r = 0; r < n_full / 2 * 2; ++r) {
+      const bm_stats_row *row = &e->rows[first + r];
+      const int half = r >= n_full / 2;
+      for (int k = 0; k < BM_N_EVENT_KINDS; ++k) en[half] += row->impact_j[k];
+      t[half] += row->duration_s;
+    }
+    out->e_w_first_half = en[0] / (w * t[0]);
+    out->e_w_second_half = en[1] / (w * t[1]);
+  }
+  const int nb = batch_count(n_full);
+  double *x = n_full > 0 ? malloc(sizeof(double) * (size_t)n_full) : NULL;
+  if (x && nb >= 2) {
+    double mean;
+    if (w > 0.0) {
+      for (int r = 0; r < n_full; ++r) {
+        const bm_stats_row *row = &e->rows[first + r];
+        double s = 0.0;
+        for (int k = 0; k < BM_N_EVENT_KINDS; ++k) s += row->impact_j[k];
+        x[r] = s / (w * row->duration_s);
+      }
+      bm_batch_means(x, n_full, nb, &mean, &out->e_w_stderr);
+      for (int r = 0; r < n_full; ++r) {
+        const bm_stats_row *row = &e->rows[first + r];
+        double s = 0.0;
+        for (int k = 0; k < BM_N_EVENT_KINDS; ++k) s += row->impact_normal_j[k];
+        x[r] = s / (w * row->duration_s);
+      }
+      bm_batch_means(x, n_full, nb, &mean, &out->e_w_normal_stderr);
+    }
+    for (int r = 0; r < n_full; ++r) x[r] = e->rows[first + r].torque_nm;
+    bm_batch_means(x, n_full, nb, &mean, &out->torque_stderr_nm);
+    for (int r = 0; r < n_full; ++r) x[r] = e->rows[first + r].power_w;
+    out->batches = bm_batch_means(x, n_full, nb, &mean, &out->power_stderr_w);
+  }
+  free(x);
+}

@@ -1,0 +1,267 @@
+/* The pictures of a run: the seed's two camera views (Fig. 3) from the bead
+ * state, and plots of the probe profiles (Fig. 4), the time series and the
+ * spectra from a run folder's CSV files, so `beadmill plot` can remake them. */
+#include "beadmill/pictures.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "beadmill/geometry.h"
+#include "beadmill/plot.h"
+#include "core/error.h"
+#include "core/vec.h"
+
+int bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
+  const bm_sim_def *sd = bm_sim_definition(sim);
+  const bm_mill_def *m = &sd->mill;
+  if (!m->enabled) return 0;
+  const int n = bm_sim_bead_count(sim);
+  const double *x = bm_sim_positions(sim), *v = bm_sim_velocities(sim), *rad = bm_sim_radii(sim);
+  double axis[3], e1[3], e2[3];
+  bm_mill_frame(m, axis, e1, e2);
+  const double R = 0.5 * m->chamber_diameter_m, L = m->chamber_length_m;
+  const double *g = sd->gravity_m_s2, ga = bm_dot(g, axis);
+  const double gp[3] = {g[0] - ga * axis[0], g[1] - ga * axis[1], g[2] - ga * axis[2]};
+  const double th_b = bm_norm(gp) > 0.0 ? atan2(bm_dot(gp, e2), bm_dot(gp, e1)) : -0.5 * BM_PI;
+  double *u = malloc(sizeof(double) * (n + 1)), *w = malloc(sizeof(double) * (n + 1)),
+         *depth = malloc(sizeof(double) * (n + 1)), *speed = malloc(sizeof(double) * (n + 1)),
+         *rr = malloc(sizeof(double) * (n + 1));
+  int rc = -1;
+  if (!u || !w || !depth || !speed || !rr) {
+    bm_error_set(err, BM_ERR_MEMORY, "out of memory (pictures)");
+    goto done;
+  }
+  /* one colour scale for every speed: 0 to the pins' tip speed */
+  const double tip = fabs(bm_mill_agitator_speed(m, INFINITY)) * m->pin_reach_m;
+  char title[256], path[4200];
+  /* front view: through the front lid, looking along the axis; e1 to the
+   * right, e2 up; the nearest beads last */
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    const double q[3] = {x[3 * i] - m->origin_m[0], x[3 * i + 1] - m->origin_m[1], x[3 * i + 2] - m->origin_m[2]};
+    const double t = bm_dot(q, axis);
+    if (t > 6.0 * rad[i]) continue; /* only the layers a camera sees */
+    u[k] = -bm_dot(q, e1); /* seen from the front, e1 points left */
+    w[k] = bm_dot(q, e2);
+    depth[k] = t;
+    rr[k] = rad[i];
+    speed[k] = bm_norm(&v[3 * i]);
+    ++k;
+  }
+  const double circles[6] = {0.0, 0.0, R, 0.0, 0.0, 0.5 * m->shaft_diameter_m};
+  snprintf(title, sizeof title, "front view through the lid, %g rpm, t = %.4f s", m->speed_rpm,
+           bm_sim_time(sim));
+  bm_view_def fv = {.title = title, .value_label = "speed, m/s", .u_min = -1.05 * R, .u_max = 1.05 * R,
+                    .v_min = -1.05 * R, .v_max = 1.05 * R, .value_min = 0.0, .value_max = tip > 0 ? tip : 1.0,
+                    .n_circles = 2, .circles = circles};
+  snprintf(path, sizeof path, "%s/front_view.png", dir);
+  if (bm_plot_beads(path, &fv, k, u, w, depth, rr, speed, err)) goto done;
+  /* bottom view: through the chamber wall from below, the wall unrolled:
+   * axial position to the right, arc length from the bottom line up */
+  k = 0;
+  for (int i = 0; i < n; ++i) {
+    const double q[3] = {x[3 * i] - m->origin_m[0], x[3 * i + 1] - m->origin_m[1], x[3 * i + 2] - m->origin_m[2]};
+    const double t = bm_dot(q, axis), a = bm_dot(q, e1), b = bm_dot(q, e2);
+    const double rho = sqrt(a * a + b * b);
+    double dth = atan2(b, a) - th_b;
+    while (dth > BM_PI) dth -= 2.0 * BM_PI;
+    while (dth <= -BM_PI) dth += 2.0 * BM_PI;
+    if (fabs(dth) > 0.5 * BM_PI || R - rho > 6.0 * rad[i]) continue;
+    u[k] = t;
+    w[k] = R * dth;
+    depth[k] = R - rho;
+    rr[k] = rad[i];
+    speed[k] = bm_norm(&v[3 * i]);
+    ++k;
+  }
+  const double rects[4] = {0.0, -0.5 * BM_PI * R, L, 0.5 * BM_PI * R};
+  snprintf(title, sizeof title, "bottom view through the wall (unrolled), %g rpm, t = %.4f s",
+           m->speed_rpm, bm_sim_time(sim));
+  bm_view_def bv = {.title = title, .value_label = "speed, m/s", .u_min = -0.02 * L, .u_max = 1.02 * L,
+                    .v_min = -0.52 * BM_PI * R, .v_max = 0.52 * BM_PI * R, .value_min = 0.0,
+                    .value_max = tip > 0 ? tip : 1.0, .n_rects = 1, .rects = rects};
+  snprintf(path, sizeof path, "%s/bottom_view.png", dir);
+  if (bm_plot_beads(path, &bv, k, u, w, depth, rr, speed, err)) goto done;
+  rc = 0;
+done:
+  free(u);
+  free(w);
+  free(depth);
+  free(speed);
+  free(rr);
+  return rc;
+}
+
+/* A CSV file as columns of numbers: the header line (after # comments)
+ * names them. Returns the rows read, or -1 when the file cannot be read. */
+typedef struct table {
+  int cols, rows;
+  char names[64][64];
+  double *v; /* rows x cols */
+} table;
+
+static int table_read(const char *path, table *t) {
+  memset(t, 0, sizeof *t);
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  char line[8192];
+  int cap = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#') continue;
+    line[strcspn(line, "\r\n")] = '\0';
+    if (!t->cols) {
+      for (char *s = strtok(line, ","); s && t->cols < 64; s = strtok(NULL, ","))
+        snprintf(t->names[t->cols++], 64, "%s", s);
+      continue;
+    }
+    if (t->rows == cap) {
+      cap = cap ? 2 * cap : 256;
+      double *q = realloc(t->v, sizeof(double) * (size_t)cap * t->cols);
+      if (!q) break;
+      t->v = q;
+    }
+    char *s = line;
+    for (int c = 0; c < t->cols; ++c) {
+      char *end;
+      double x = strtod(s, &end);
+      t->v[(size_t)t->rows * t->cols + c] = end == s ? NAN : x;
+      s = strchr(end, ',');
+      if (!s) {
+        for (int c2 = c + 1; c2 < t->cols; ++c2) t->v[(size_t)t->rows * t->cols + c2] = NAN;
+        break;
+      }
+      ++s;
+    }
+    t->rows++;
+  }
+  fclose(f);
+  return t->rows;
+}
+
+static int table_col(const table *t, const char *name) {
+  for (int c = 0; c < t->cols; ++c)
+    if (!strcmp(t->names[c], name)) return c;
+  return -1;
+}
+
+/* Column c as a fresh array (NaN where missing). */
+static double *table_column(const table *t, int c) {
+  double *x = malloc(sizeof(double) * (size_t)(t->rows ? t->rows : 1));
+  if (x)
+    for (int r = 0; r < t->rows; ++r) x[r] = c >= 0 ? t->v[(size_t)r * t->cols + c] : NAN;
+  return x;
+}
+
+/* A plot, or none when there is nothing to draw yet (a run that ended in its
+ * warm-up): only real failures (I/O, memory) count. */
+static int plot(const char *path, const bm_plot_def *d, const bm_series *s, int n, bm_error *err) {
+  bm_error e;
+  int rc = bm_plot_lines(path, d, s, n, &e);
+  if (rc == BM_ERR_ARGUMENT) return 0;
+  if (rc && err) *err = e;
+  return rc ? -1 : 0;
+}
+
+/* dir/name as a table: its rows, or 0 (nothing kept) when it is missing or empty. */
+static int table_read_in(const char *dir, const char *name, table *t) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  if (table_read(path, t) > 0) return t->rows;
+  free(t->v);
+  t->v = NULL;
+  return 0;
+}
+
+/* One probe profile: its CSV, picture and labels. */
+typedef struct profile_plot {
+  const char *csv, *png, *series, *title, *x_label, *y_label;
+} profile_plot;
+
+static const profile_plot profile_plots[2] = {
+    {"probe_bottom.csv", "profile_bottom.png", "beads at the wall",
+     "bottom view: bead speed along the chamber bottom (seed Fig. 4)", "distance from the front lid, mm",
+     "mean speed along the wall, m/s"},
+    {"probe_front.csv", "profile_front.png", "beads at the lid",
+     "front view: bead speed along the lid's radius (seed Fig. 4)", "radius, mm",
+     "mean speed in the lid's plane, m/s"}};
+
+static int plot_profiles(const char *dir, bm_error *err) {
+  int rc = 0;
+  for (int k = 0; k < 2 && !rc; ++k) {
+    const profile_plot *pp = &profile_plots[k];
+    table t;
+    if (!table_read_in(dir, pp->csv, &t)) continue;
+    double *x = table_column(&t, table_col(&t, "position_m")), *y = table_column(&t, table_col(&t, "view_speed_m_s"));
+    for (int r = 0; r < t.rows; ++r) x[r] *= 1e3;
+    bm_series s = {.name = pp->series, .n = t.rows, .x = x, .y = y};
+    bm_plot_def d = {.title = pp->title, .x_label = pp->x_label, .y_label = pp->y_label};
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, pp->png);
+    rc = plot(path, &d, &s, 1, err);
+    free(x);
+    free(y);
+    free(t.v);
+  }
+  return rc;
+}
+
+static int plot_timeseries(const char *dir, bm_error *err) {
+  char path[4200];
+  table t;
+  if (!table_read_in(dir, "timeseries.csv", &t)) return 0;
+  double *x = table_column(&t, table_col(&t, "t_end_s")), *ew = table_column(&t, table_col(&t, "E_w_J_per_kg_s")),
+         *pw = table_column(&t, table_col(&t, "power_W"));
+  int rc = 0;
+  bm_series s1 = {.name = "E_w", .n = t.rows, .x = x, .y = ew};
+  bm_plot_def d1 = {.title = "specific impact energy per sample interval (seed Eq. 9)", .x_label = "time, s",
+                    .y_label = "E_w, J/(kg s)"};
+  snprintf(path, sizeof path, "%s/ew.png", dir);
+  if (table_col(&t, "E_w_J_per_kg_s") >= 0) rc = plot(path, &d1, &s1, 1, err);
+  bm_series s2 = {.name = "power", .n = t.rows, .x = x, .y = pw};
+  bm_plot_def d2 = {.title = "agitator power draw per sample interval", .x_label = "time, s", .y_label = "power, W"};
+  snprintf(path, sizeof path, "%s/power.png", dir);
+  if (!rc) rc = plot(path, &d2, &s2, 1, err);
+  free(x);
+  free(ew);
+  free(pw);
+  free(t.v);
+  return rc;
+}
+
+static int plot_spectra(const char *dir, bm_error *err) {
+  char path[4200];
+  table t;
+  if (!table_read_in(dir, "spectra.csv", &t)) return 0;
+  /* impact energy spectra, one curve per kind, against the bin's centre */
+  bm_series s[16];
+  double *col[16], *x = malloc(sizeof(double) * (size_t)t.rows);
+  int ns = 0;
+  const int lo = table_col(&t, "E_low_J"), hi = table_col(&t, "E_high_J");
+  for (int r = 0; r < t.rows; ++r) {
+    const double a = t.v[(size_t)r * t.cols + lo], b = t.v[(size_t)r * t.cols + hi];
+    x[r] = isfinite(a) && isfinite(b) ? sqrt(a * b) : NAN; /* the open end bins are left out */
+  }
+  for (int c = 0; c < t.cols && ns < 16; ++c)
+    if (!strncmp(t.names[c], "impact_", 7) && strncmp(t.names[c], "impact_normal", 13)) {
+      col[ns] = table_column(&t, c);
+      for (int r = 0; r < t.rows; ++r)
+        if (col[ns][r] <= 0.0) col[ns][r] = NAN;
+      s[ns] = (bm_series){.name = t.names[c] + 7, .n = t.rows, .x = x, .y = col[ns]};
+      ++ns;
+    }
+  bm_plot_def d = {.title = "collision energy spectra of the measured window, by what the bead hit",
+                   .x_label = "impact energy 1/2 m v^2, J", .y_label = "events per bin", .log_x = 1, .log_y = 1};
+  snprintf(path, sizeof path, "%s/spectra.png", dir);
+  int rc = ns ? plot(path, &d, s, ns, err) : 0;
+  for (int k = 0; k < ns; ++k) free(col[k]);
+  free(x);
+  free(t.v);
+  return rc;
+}
+
+int bm_pictures_plots(const char *dir, bm_error *err) {
+  if (plot_profiles(dir, err) || plot_timeseries(dir, err) || plot_spectra(dir, err)) return -1;
+  return 0;
+}

@@ -1,0 +1,743 @@
+/* PNG pictures with cairo: XY line plots and coloured bead views. */
+#include "beadmill/plot.h"
+
+#include <cairo.h>
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+
+#define PLOT_PI 3.14159265358979323846
+
+/* ------------------------------------------------------------ colour map */
+
+/* Own control points, blue-violet -> blue -> teal -> green -> yellow, chosen
+ * so that CIE lightness L* rises evenly with t, 15 to 91 at the points (the
+ * map reads in grey too, and equal steps in value look equal). The colour
+ * bar uses the same points as a cairo gradient, which interpolates linearly
+ * in the same (sRGB) space, so bar and beads agree exactly. */
+static const double cmap_pts[][4] = {
+    {0.00, 0.27, 0.01, 0.33}, {0.14, 0.29, 0.17, 0.49}, {0.28, 0.26, 0.32, 0.57},
+    {0.42, 0.20, 0.46, 0.61}, {0.56, 0.15, 0.60, 0.61}, {0.70, 0.18, 0.73, 0.56},
+    {0.84, 0.46, 0.85, 0.38}, {1.00, 0.98, 0.91, 0.14},
+};
+#define CMAP_N ((int)(sizeof cmap_pts / sizeof cmap_pts[0]))
+
+void bm_plot_colormap(double t, double rgb[3]) {
+  if (!(t > 0.0)) t = 0.0; /* also NaN */
+  if (t > 1.0) t = 1.0;
+  int k = 0;
+  while (k < CMAP_N - 2 && t > cmap_pts[k + 1][0]) ++k;
+  const double *a = cmap_pts[k], *b = cmap_pts[k + 1];
+  double f = (t - a[0]) / (b[0] - a[0]);
+  for (int c = 0; c < 3; ++c) rgb[c] = a[c + 1] + f * (b[c + 1] - a[c + 1]);
+}
+
+/* ------------------------------------------------------------ common bits */
+
+static int size_ok(int px) { return px == 0 || (px >= BM_PLOT_MIN_PX && px <= BM_PLOT_MAX_PX); }
+
+/* Numbers for labels: %g, with the exponent tidied ("1e-06" -> "1e-6") and
+ * rounding noise near zero shown as 0. */
+static void fmt_num(double v, double unit, char *buf, size_t size) {
+  if (fabs(v) < 1e-9 * unit) v = 0.0;
+  snprintf(buf, size, "%g", v);
+  char *e = strchr(buf, 'e');
+  if (!e) return;
+  char *d = e + 1; /* drop a '+' and leading zeros of the exponent, in place */
+  if (*d == '+') memmove(d, d + 1, strlen(d));
+  if (*d == '-') ++d;
+  while (d[0] == '0' && d[1] != '\0') memmove(d, d + 1, strlen(d));
+}
+
+/* Text anchored at (x, y): ha 0/0.5/1 = left/centre/right, va 0/0.5/1 = top
+ * of capitals/middle/baseline; vertical runs bottom to top. A fixed cap
+ * height (not each string's ink box) keeps a row of labels on one baseline. */
+static void text_at(cairo_t *cr, const char *s, double x, double y, double ha, double va,
+                    int vertical) {
+  if (!s || !*s) return;
+  cairo_text_extents_t te;
+  cairo_font_extents_t fe;
+  cairo_text_extents(cr, s, &te);
+  cairo_font_extents(cr, &fe);
+  double cap = 0.72 * fe.ascent;
+  cairo_save(cr);
+  cairo_translate(cr, x, y);
+  if (vertical) cairo_rotate(cr, -0.5 * PLOT_PI);
+  cairo_move_to(cr, -ha * te.x_advance, (1.0 - va) * cap);
+  cairo_show_text(cr, s);
+  cairo_restore(cr);
+}
+
+static double text_width(cairo_t *cr, const char *s) {
+  cairo_text_extents_t te;
+  cairo_text_extents(cr, s, &te);
+  return te.x_advance;
+}
+
+static void font(cairo_t *cr, double size_px, int bold) {
+  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size_px);
+}
+
+/* A white ARGB32 canvas with its context; BM_OK or an error naming path. */
+static int canvas_open(const char *path, int w, int h, cairo_surface_t **sf, cairo_t **cr,
+                       bm_error *err) {
+  *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  cairo_status_t st = cairo_surface_status(*sf);
+  if (st == CAIRO_STATUS_SUCCESS) {
+    *cr = cairo_create(*sf);
+    st = cairo_status(*cr);
+    if (st != CAIRO_STATUS_SUCCESS) cairo_destroy(*cr);
+  }
+  if (st != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(*sf);
+    *sf = NULL;
+    *cr = NULL;
+    return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+                        "%s: cannot make a %d x %d picture: %s", path, w, h,
+                        cairo_status_to_string(st));
+  }
+  cairo_set_source_rgb(*cr, 1, 1, 1);
+  cairo_paint(*cr);
+  return BM_OK;
+}
+
+typedef struct png_sink {
+  FILE *f;
+  int errno_seen; /* errno of the first failed write (0 = none known) */
+  int failed;
+} png_sink;
+
+static cairo_status_t sink_write(void *closure, const unsigned char *data, unsigned int len) {
+  png_sink *s = closure;
+  errno = 0;
+  if (fwrite(data, 1, len, s->f) != len) {
+    if (!s->failed) s->errno_seen = errno;
+    s->failed = 1;
+    return CAIRO_STATUS_WRITE_ERROR;
+  }
+  return CAIRO_STATUS_SUCCESS;
+}
+
+/* Finish the drawing, write path.tmp and rename it to path; frees both.
+ * Writing through our own FILE (not cairo_surface_write_to_png) keeps errno,
+ * so the message can say why. */
+static int canvas_close(const char *path, cairo_surface_t *sf, cairo_t *cr, bm_error *err) {
+  cairo_status_t st = cairo_status(cr);
+  cairo_destroy(cr);
+  cairo_surface_flush(sf);
+  if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(sf);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(sf);
+    return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+                        "%s: cannot draw: %s", path, cairo_status_to_string(st));
+  }
+  size_t len = strlen(path);
+  char *tmp = malloc(len + 5);
+  if (!tmp) {
+    cairo_surface_destroy(sf);
+    return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
+  }
+  memcpy(tmp, path, len);
+  memcpy(tmp + len, ".tmp", 5);
+  png_sink sink = {fopen(tmp, "wb"), 0, 0};
+  if (!sink.f) {
+    int e = errno;
+    cairo_surface_destroy(sf);
+    free(tmp);
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", path, strerror(e));
+  }
+  st = cairo_surface_write_to_png_stream(sf, sink_write, &sink);
+  cairo_surface_destroy(sf);
+  errno = 0;
+  int closed = fclose(sink.f);
+  if (closed && !sink.failed) sink.errno_seen = errno;
+  int rc = BM_OK;
+  if (st != CAIRO_STATUS_SUCCESS || sink.failed || closed) {
+    if (sink.failed || closed)
+      rc = bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", path,
+                        sink.errno_seen ? strerror(sink.errno_seen) : "write failed");
+    else
+      rc = bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+                        "%s: cannot write: %s", path, cairo_status_to_string(st));
+    remove(tmp);
+  } else if (rename(tmp, path)) {
+    int e = errno;
+    remove(tmp);
+    rc = bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(e));
+  }
+  free(tmp);
+  return rc;
+}
+
+/* ------------------------------------------------------------ ticks */
+
+#define MAX_TICKS 128
+
+typedef struct tick {
+  double pos;    /* in axis units: the value, or log10 of it on a log axis */
+  int labelled;  /* major tick with a label (and a grid line) */
+  char label[32];
+} tick;
+
+typedef struct ticks {
+  int n;
+  tick t[MAX_TICKS];
+} ticks;
+
+static void tick_add(ticks *tk, double pos, int labelled, double value, double unit) {
+  if (tk->n >= MAX_TICKS) return;
+  tick *t = &tk->t[tk->n++];
+  t->pos = pos;
+  t->labelled = labelled;
+  t->label[0] = '\0';
+  if (labelled) fmt_num(value, unit, t->label, sizeof t->label);
+}
+
+/* 1, 2 or 5 times a power of ten, near raw. */
+static double nice_step(double raw) {
+  double mag = pow(10.0, floor(log10(raw)));
+  double f = raw / mag;
+  return (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * mag;
+}
+
+/* Round-number ticks over [lo, hi] (values), about target of them. */
+static void ticks_linear(ticks *tk, double lo, double hi, int target) {
+  tk->n = 0;
+  if (target < 2) target = 2;
+  double step = nice_step((hi - lo) / target);
+  double k0 = ceil(lo / step - 1e-9), k1 = floor(hi / step + 1e-9);
+  for (double k = k0; k <= k1 && tk->n < MAX_TICKS; k += 1.0)
+    tick_add(tk, k * step, 1, k * step, step);
+}
+
+/* Ticks on a log axis over [lo, hi] (log10 units): labelled decades (every
+ * m-th when there are many), unlabelled 2..9 in between when they fit; over
+ * less than two decades also labelled 2 and 5; over a range too narrow for
+ * that, round-number ticks of the values themselves. */
+static void ticks_log(ticks *tk, double lo, double hi, int target) {
+  tk->n = 0;
+  double d0 = ceil(lo - 1e-9), d1 = floor(hi + 1e-9);
+  int decades = (int)(d1 - d0) + 1;
+  if (decades >= 2) {
+    int every = (decades + target - 1) / (target > 0 ? target : 1);
+    if (every < 1) every = 1;
+    int minor = (hi - lo) <= 6.0;
+    for (double d = floor(lo); d <= d1 && tk->n < MAX_TICKS; d += 1.0) {
+      if (d >= d0) {
+        int lab = (int)fmod(fabs(d - d0), (double)every) == 0;
+        tick_add(tk, d, lab, pow(10.0, d), pow(10.0, d));
+      }
+      for (int m = 2; minor && m <= 9; ++m) {
+        double p = d + log10((double)m);
+        if (p >= lo && p <= hi) tick_add(tk, p, 0, 0, 1);
+      }
+    }
+    return;
+  }
+  int labelled = 0;
+  for (double d = floor(lo); d <= ceil(hi) && tk->n < MAX_TICKS; d += 1.0)
+    for (int m = 1; m <= 9; ++m) {
+      double p = d + log10((double)m);
+      if (p < lo - 1e-12 || p > hi + 1e-12) continue;
+      int lab = m == 1 || m == 2 || m == 5;
+      labelled += lab;
+      tick_add(tk, p, lab, m * pow(10.0, d), pow(10.0, d));
+    }
+  if (labelled >= 2) return;
+  ticks lin;
+  ticks_linear(&lin, pow(10.0, lo), pow(10.0, hi), target);
+  tk->n = 0;
+  for (int i = 0; i < lin.n; ++i)
+    if (lin.t[i].pos > 0) {
+      tk->t[tk->n] = lin.t[i];
+      tk->t[tk->n++].pos = log10(lin.t[i].pos);
+    }
+}
+
+/* ------------------------------------------------------------ line plots */
+
+/* Colours of series 0..7: distinct in hue and readable on white. */
+static const double series_rgb[8][3] = {
+    {0.05, 0.35, 0.70}, {0.88, 0.42, 0.02}, {0.12, 0.58, 0.22}, {0.80, 0.12, 0.16},
+    {0.52, 0.32, 0.72}, {0.50, 0.33, 0.22}, {0.00, 0.62, 0.66}, {0.40, 0.40, 0.40},
+};
+
+typedef struct axis {
+  int log;
+  double lo, hi;     /* axis units (log10 on a log axis) */
+  double p0, p1;     /* pixels of lo and hi */
+} axis;
+
+static double ax_px(const axis *a, double value) {
+  double q = a->log ? log10(value) : value;
+  return a->p0 + (q - a->lo) / (a->hi - a->lo) * (a->p1 - a->p0);
+}
+
+static int point_ok(double x, double y, int log_x, int log_y) {
+  return isfinite(x) && isfinite(y) && !(log_x && x <= 0) && !(log_y && y <= 0);
+}
+
+/* Widen [lo, hi] by 5 % a side; a single value gets a range of its own. */
+static void pad_range(double *lo, double *hi, int is_log) {
+  double span = *hi - *lo;
+  if (!(span > 0)) {
+    double d = is_log ? 0.5 : (*lo != 0 ? 0.1 * fabs(*lo) : 1.0);
+    *lo -= d;
+    *hi += d;
+    return;
+  }
+  *lo -= 0.05 * span;
+  *hi += 0.05 * span;
+}
+
+static void grow(double *lo, double *hi, double q) {
+  if (q < *lo) *lo = q;
+  if (q > *hi) *hi = q;
+}
+
+/* The x where the error bar of point k sits: mid-bin for steps. */
+static double err_x(const bm_series *s, int k, const bm_plot_def *def) {
+  if (!def->steps || k + 1 >= s->n || !point_ok(s->x[k + 1], s->y[k + 1], def->log_x, def->log_y))
+    return s->x[k];
+  return def->log_x ? sqrt(s->x[k] * s->x[k + 1]) : 0.5 * (s->x[k] + s->x[k + 1]);
+}
+
+static const double *series_color(const bm_series *s, int i) {
+  return series_rgb[(s->color >= 1 ? s->color - 1 : i) % 8];
+}
+
+static void draw_markers(cairo_t *cr, const bm_plot_def *def, const bm_series *s, const axis *ax,
+                         const axis *ay, double sc) {
+  for (int k = 0; k < s->n; ++k) {
+    if (!point_ok(s->x[k], s->y[k], def->log_x, def->log_y)) continue;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, ax_px(ax, s->x[k]), ax_px(ay, s->y[k]), 4.0 * sc, 0, 2 * PLOT_PI);
+  }
+  cairo_stroke(cr);
+}
+
+static void draw_series(cairo_t *cr, const bm_plot_def *def, const bm_series *s, const axis *ax,
+                        const axis *ay, double sc) {
+  double dash[2] = {7.0 * sc, 4.0 * sc};
+  cairo_set_dash(cr, dash, s->style == BM_PLOT_DASHED ? 2 : 0, 0);
+  if (s->style == BM_PLOT_MARKERS) draw_markers(cr, def, s, ax, ay, sc);
+  int run = 0; /* points in the current unbroken piece */
+  double last_px = 0, last_py = 0;
+  for (int k = 0; k <= s->n && s->style != BM_PLOT_MARKERS; ++k) {
+    int ok = k < s->n && point_ok(s->x[k], s->y[k], def->log_x, def->log_y);
+    if (!ok) {
+      if (run == 1) { /* a point alone: a dot, or it would not show */
+        cairo_stroke(cr);
+        cairo_arc(cr, last_px, last_py, 2.5 * sc, 0, 2 * PLOT_PI);
+        cairo_fill(cr);
+      }
+      run = 0;
+      continue;
+    }
+    double px = ax_px(ax, s->x[k]), py = ax_px(ay, s->y[k]);
+    if (run == 0) {
+      cairo_move_to(cr, px, py);
+    } else {
+      if (def->steps) cairo_line_to(cr, px, last_py);
+      cairo_line_to(cr, px, py);
+    }
+    ++run;
+    last_px = px;
+    last_py = py;
+  }
+  cairo_stroke(cr);
+  cairo_set_dash(cr, NULL, 0, 0);
+  if (!s->y_err) return;
+  double cap = 3.0 * sc;
+  for (int k = 0; k < s->n; ++k) {
+    double e = s->y_err[k];
+    if (!point_ok(s->x[k], s->y[k], def->log_x, def->log_y) || !isfinite(e) || !(e > 0)) continue;
+    double px = ax_px(ax, err_x(s, k, def));
+    double top = ax_px(ay, s->y[k] + e);
+    double lo = s->y[k] - e;
+    int off = ay->log && !(lo > 0);
+    double bot = off ? ay->p0 + 20.0 * sc : ax_px(ay, lo);
+    cairo_move_to(cr, px, bot);
+    cairo_line_to(cr, px, top);
+    cairo_move_to(cr, px - cap, top);
+    cairo_line_to(cr, px + cap, top);
+    if (!off) {
+      cairo_move_to(cr, px - cap, bot);
+      cairo_line_to(cr, px + cap, bot);
+    }
+  }
+  cairo_stroke(cr);
+}
+
+int bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
+                  int n_series, bm_error *err) {
+  if (!path || !def)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: no path or no definition",
+                        path ? path : "(null)");
+  if (n_series < 0 || (n_series > 0 && !series))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: bad series list (%d)", path, n_series);
+  if (!size_ok(def->width_px) || !size_ok(def->height_px))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: size %d x %d px out of range", path,
+                        def->width_px, def->height_px);
+  for (int i = 0; i < n_series; ++i)
+    if (series[i].n < 0 || (series[i].n > 0 && (!series[i].x || !series[i].y)))
+      return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: series %d: bad points (n = %d)", path,
+                          i, series[i].n);
+
+  /* Ranges in axis units from the points that count (and their bars). */
+  double xlo = DBL_MAX, xhi = -DBL_MAX, ylo = DBL_MAX, yhi = -DBL_MAX;
+  int n_ok = 0;
+  for (int i = 0; i < n_series; ++i) {
+    const bm_series *s = &series[i];
+    for (int k = 0; k < s->n; ++k) {
+      if (!point_ok(s->x[k], s->y[k], def->log_x, def->log_y)) continue;
+      ++n_ok;
+      grow(&xlo, &xhi, def->log_x ? log10(s->x[k]) : s->x[k]);
+      grow(&ylo, &yhi, def->log_y ? log10(s->y[k]) : s->y[k]);
+      double e = s->y_err ? s->y_err[k] : 0;
+      if (!isfinite(e) || !(e > 0)) continue;
+      double a = s->y[k] + e, b = s->y[k] - e;
+      if (isfinite(a)) grow(&ylo, &yhi, def->log_y ? log10(a) : a);
+      if (isfinite(b) && !(def->log_y && b <= 0)) grow(&ylo, &yhi, def->log_y ? log10(b) : b);
+    }
+  }
+  if (!n_ok)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: no finite%s point to draw", path,
+                        def->log_x || def->log_y ? " (positive on log axes)" : "");
+  pad_range(&xlo, &xhi, def->log_x);
+  pad_range(&ylo, &yhi, def->log_y);
+
+  int W = def->width_px ? def->width_px : 960, H = def->height_px ? def->height_px : 640;
+  double sc = fmin(W / 960.0, H / 640.0);
+  if (sc < 0.5) sc = 0.5;
+  double left = 88 * sc, right = W - 28 * sc, top = 48 * sc, bottom = H - 62 * sc;
+  axis ax = {def->log_x, xlo, xhi, left, right};
+  axis ay = {def->log_y, ylo, yhi, bottom, top};
+
+  cairo_surface_t *sf;
+  cairo_t *cr;
+  int rc = canvas_open(path, W, H, &sf, &cr, err);
+  if (rc) return rc;
+
+  ticks tx, ty;
+  int tgt_x = (int)((right - left) / (110 * sc)), tgt_y = (int)((bottom - top) / (70 * sc));
+  if (def->log_x) ticks_log(&tx, xlo, xhi, tgt_x + 2); else ticks_linear(&tx, xlo, xhi, tgt_x);
+  if (def->log_y) ticks_log(&ty, ylo, yhi, tgt_y + 2); else ticks_linear(&ty, ylo, yhi, tgt_y);
+
+  /* Grid first, so data and frame lie on top. */
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_set_source_rgb(cr, 0.90, 0.90, 0.90);
+  for (int i = 0; i < tx.n; ++i)
+    if (tx.t[i].labelled) {
+      double p = ax.p0 + (tx.t[i].pos - xlo) / (xhi - xlo) * (ax.p1 - ax.p0);
+      cairo_move_to(cr, p, top);
+      cairo_line_to(cr, p, bottom);
+    }
+  for (int i = 0; i < ty.n; ++i)
+    if (ty.t[i].labelled) {
+      double p = ay.p0 + (ty.t[i].pos - ylo) / (yhi - ylo) * (ay.p1 - ay.p0);
+      cairo_move_to(cr, left, p);
+      cairo_line_to(cr, right, p);
+    }
+  cairo_stroke(cr);
+
+  cairo_save(cr);
+  cairo_rectangle(cr, left, top, right - left, bottom - top);
+  cairo_clip(cr);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  for (int i = 0; i < n_series; ++i) {
+    const double *c = series_color(&series[i], i);
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    cairo_set_line_width(cr, 1.8 * sc);
+    draw_series(cr, def, &series[i], &ax, &ay, sc);
+  }
+  cairo_restore(cr);
+
+  /* Frame, ticks, labels. */
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_rectangle(cr, left, top, right - left, bottom - top);
+  cairo_stroke(cr);
+  font(cr, 13 * sc, 0);
+  for (int i = 0; i < tx.n; ++i) {
+    double p = ax.p0 + (tx.t[i].pos - xlo) / (xhi - xlo) * (ax.p1 - ax.p0);
+    double len = (tx.t[i].labelled ? 6 : 3.5) * sc;
+    cairo_move_to(cr, p, bottom);
+    cairo_line_to(cr, p, bottom + len);
+    cairo_stroke(cr);
+    text_at(cr, tx.t[i].label, p, bottom + 9 * sc, 0.5, 0, 0);
+  }
+  for (int i = 0; i < ty.n; ++i) {
+    double p = ay.p0 + (ty.t[i].pos - ylo) / (yhi - ylo) * (ay.p1 - ay.p0);
+    double len = (ty.t[i].labelled ? 6 : 3.5) * sc;
+    cairo_move_to(cr, left, p);
+    cairo_line_to(cr, left - len, p);
+    cairo_stroke(cr);
+    text_at(cr, ty.t[i].label, left - 9 * sc, p, 1, 0.5, 0);
+  }
+  font(cr, 15 * sc, 0);
+  text_at(cr, def->x_label, 0.5 * (left + right), H - 12 * sc, 0.5, 1, 0);
+  text_at(cr, def->y_label, 18 * sc, 0.5 * (top + bottom), 0.5, 0.5, 1);
+  font(cr, 17 * sc, 1);
+  text_at(cr, def->title, 0.5 * W, 0.5 * top, 0.5, 0.5, 0);
+
+  /* Legend, top right inside the frame. */
+  int named = 0;
+  double wmax = 0;
+  font(cr, 13 * sc, 0);
+  for (int i = 0; i < n_series; ++i)
+    if (series[i].name && *series[i].name) {
+      ++named;
+      wmax = fmax(wmax, text_width(cr, series[i].name));
+    }
+  if (named > 1) {
+    double row = 19 * sc, pad = 8 * sc, line = 26 * sc;
+    double bw = pad + line + 8 * sc + wmax + pad, bh = 2 * pad + named * row - 4 * sc;
+    double bx = right - 10 * sc - bw, by = top + 10 * sc;
+    cairo_rectangle(cr, bx, by, bw, bh);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+    cairo_set_line_width(cr, 1.0 * sc);
+    cairo_stroke(cr);
+    int r = 0;
+    for (int i = 0; i < n_series; ++i) {
+      if (!series[i].name || !*series[i].name) continue;
+      double y = by + pad + (r++ + 0.5) * row - 2 * sc;
+      const double *c = series_color(&series[i], i);
+      cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+      cairo_set_line_width(cr, 2.2 * sc);
+      if (series[i].style == BM_PLOT_MARKERS) {
+        cairo_arc(cr, bx + pad + 0.5 * line, y, 4.0 * sc, 0, 2 * PLOT_PI);
+      } else {
+        double dash[2] = {7.0 * sc, 4.0 * sc};
+        cairo_set_dash(cr, dash, series[i].style == BM_PLOT_DASHED ? 2 : 0, 0);
+        cairo_move_to(cr, bx + pad, y);
+        cairo_line_to(cr, bx + pad + line, y);
+      }
+      cairo_stroke(cr);
+      cairo_set_dash(cr, NULL, 0, 0);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      text_at(cr, series[i].name, bx + pad + line + 8 * sc, y, 0, 0.5, 0);
+    }
+  }
+  return canvas_close(path, sf, cr, err);
+}
+
+/* ------------------------------------------------------------ bead views */
+
+typedef struct view_layout {
+  double sc;              /* scale of text and lines, 1 at 900 x 900 */
+  int W, H;               /* the whole picture */
+  double top;             /* title band height */
+  double vx0, vy0, vw, vh; /* the view area */
+  double k;               /* px per m */
+  double cx, cy, uc, vc;  /* the window's centre in px and in m */
+} view_layout;
+
+static void view_layout_of(const bm_view_def *def, view_layout *L) {
+  int w = def->width_px > 0 ? def->width_px : 900, h = def->height_px > 0 ? def->height_px : 900;
+  L->sc = fmax(0.5, fmin(w, h) / 900.0);
+  L->top = floor(40 * L->sc);
+  L->W = w + (int)floor(170 * L->sc);
+  L->H = h + (int)L->top;
+  L->vx0 = 0;
+  L->vy0 = L->top;
+  L->vw = w;
+  L->vh = h;
+  double m = 12 * L->sc;
+  double du = def->u_max - def->u_min, dv = def->v_max - def->v_min;
+  double ku = du > 0 ? (w - 2 * m) / du : 0, kv = dv > 0 ? (h - 2 * m) / dv : 0;
+  L->k = fmin(ku, kv);
+  L->cx = L->vx0 + 0.5 * w;
+  L->cy = L->vy0 + 0.5 * h;
+  L->uc = 0.5 * (def->u_min + def->u_max);
+  L->vc = 0.5 * (def->v_min + def->v_max);
+}
+
+void bm_plot_view_size(const bm_view_def *def, int *width_px, int *height_px) {
+  view_layout L;
+  view_layout_of(def, &L);
+  if (width_px) *width_px = L.W;
+  if (height_px) *height_px = L.H;
+}
+
+void bm_plot_view_pixel(const bm_view_def *def, double u, double v, double *x_px, double *y_px) {
+  view_layout L;
+  view_layout_of(def, &L);
+  if (x_px) *x_px = L.cx + (u - L.uc) * L.k;
+  if (y_px) *y_px = L.cy - (v - L.vc) * L.k;
+}
+
+typedef struct draw_order {
+  double depth;
+  int index;
+} draw_order;
+
+/* Farthest first; equal depths in index order, so the picture never depends
+ * on how qsort breaks ties. */
+static int order_cmp(const void *pa, const void *pb) {
+  const draw_order *a = pa, *b = pb;
+  if (a->depth > b->depth) return -1;
+  if (a->depth < b->depth) return 1;
+  return (a->index > b->index) - (a->index < b->index);
+}
+
+static void color_bar(cairo_t *cr, const view_layout *L, double lo, double hi, const char *label) {
+  double sc = L->sc;
+  double x = L->vx0 + L->vw + 22 * sc, w = 22 * sc;
+  double y0 = L->vy0 + 30 * sc, y1 = L->vy0 + L->vh - 30 * sc; /* y1 = lo at the bottom */
+  cairo_pattern_t *g = cairo_pattern_create_linear(0, y1, 0, y0);
+  for (int i = 0; i < CMAP_N; ++i)
+    cairo_pattern_add_color_stop_rgb(g, cmap_pts[i][0], cmap_pts[i][1], cmap_pts[i][2],
+                                     cmap_pts[i][3]);
+  cairo_rectangle(cr, x, y0, w, y1 - y0);
+  cairo_set_source(cr, g);
+  cairo_fill(cr);
+  cairo_pattern_destroy(g);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_rectangle(cr, x, y0, w, y1 - y0);
+  cairo_stroke(cr);
+  ticks tk;
+  ticks_linear(&tk, lo, hi, (int)((y1 - y0) / (80 * sc)));
+  font(cr, 13 * sc, 0);
+  double wmax = 0;
+  for (int i = 0; i < tk.n; ++i) {
+    double p = y1 + (tk.t[i].pos - lo) / (hi - lo) * (y0 - y1);
+    cairo_move_to(cr, x + w, p);
+    cairo_line_to(cr, x + w + 5 * sc, p);
+    cairo_stroke(cr);
+    text_at(cr, tk.t[i].label, x + w + 8 * sc, p, 0, 0.5, 0);
+    wmax = fmax(wmax, text_width(cr, tk.t[i].label));
+  }
+  font(cr, 15 * sc, 0);
+  double lx = fmin(x + w + 8 * sc + wmax + 20 * sc, L->W - 8 * sc);
+  text_at(cr, label, lx, 0.5 * (y0 + y1), 0.5, 0.5, 1);
+}
+
+int bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
+                  const double *v, const double *depth, const double *radius,
+                  const double *value, bm_error *err) {
+  if (!path || !def)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: no path or no definition",
+                        path ? path : "(null)");
+  if (!(isfinite(def->u_min) && isfinite(def->u_max) && isfinite(def->v_min) &&
+        isfinite(def->v_max) && def->u_max > def->u_min && def->v_max > def->v_min))
+    return bm_error_set(err, BM_ERR_ARGUMENT,
+                        "%s: bead view: bad window u %g .. %g, v %g .. %g m", path, def->u_min,
+                        def->u_max, def->v_min, def->v_max);
+  if (n < 0 || (n > 0 && (!u || !v || !radius || !value)))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: bad beads (n = %d)", path, n);
+  if (def->n_circles < 0 || (def->n_circles > 0 && !def->circles) || def->n_rects < 0 ||
+      (def->n_rects > 0 && !def->rects))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: bad outlines", path);
+  if (!size_ok(def->width_px) || !size_ok(def->height_px))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: size %d x %d px out of range",
+                        path, def->width_px, def->height_px);
+
+  double lo = def->value_min, hi = def->value_max;
+  if (!(isfinite(lo) && isfinite(hi) && lo < hi)) {
+    lo = DBL_MAX;
+    hi = -DBL_MAX;
+    for (int i = 0; i < n; ++i)
+      if (isfinite(value[i])) grow(&lo, &hi, value[i]);
+    if (lo > hi) {
+      lo = 0;
+      hi = 1;
+    } else if (lo == hi) {
+      double d = lo != 0 ? 0.05 * fabs(lo) : 1.0;
+      lo -= d;
+      hi += d;
+    }
+  }
+
+  draw_order *order = NULL;
+  if (n > 0) {
+    order = malloc((size_t)n * sizeof *order);
+    if (!order) return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory for %d beads", path, n);
+    for (int i = 0; i < n; ++i) {
+      order[i].index = i;
+      order[i].depth = !depth ? 0.0 : isfinite(depth[i]) ? depth[i] : HUGE_VAL;
+    }
+    if (depth) qsort(order, (size_t)n, sizeof *order, order_cmp);
+  }
+
+  view_layout L;
+  view_layout_of(def, &L);
+  cairo_surface_t *sf;
+  cairo_t *cr;
+  int rc = canvas_open(path, L.W, L.H, &sf, &cr, err);
+  if (rc) {
+    free(order);
+    return rc;
+  }
+  const double sc = L.sc;
+
+  cairo_save(cr);
+  cairo_rectangle(cr, L.vx0, L.vy0, L.vw, L.vh);
+  cairo_clip(cr);
+  for (int j = 0; j < n; ++j) {
+    int i = order[j].index;
+    if (!isfinite(u[i]) || !isfinite(v[i]) || !isfinite(radius[i]) || !(radius[i] > 0)) continue;
+    double px = L.cx + (u[i] - L.uc) * L.k, py = L.cy - (v[i] - L.vc) * L.k;
+    double pr = fmax(radius[i] * L.k, 0.5);
+    if (px + pr < L.vx0 || px - pr > L.vx0 + L.vw || py + pr < L.vy0 || py - pr > L.vy0 + L.vh)
+      continue; /* outside: spare cairo the work */
+    double c[3] = {0.6, 0.6, 0.6};
+    if (isfinite(value[i])) bm_plot_colormap((value[i] - lo) / (hi - lo), c);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, px, py, pr, 0, 2 * PLOT_PI);
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    if (pr > 2.5) {
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, 0.55 * c[0], 0.55 * c[1], 0.55 * c[2]);
+      cairo_set_line_width(cr, fmin(0.8 * sc, 0.15 * pr));
+      cairo_stroke(cr);
+    } else {
+      cairo_fill(cr);
+    }
+  }
+  free(order);
+
+  cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+  cairo_set_line_width(cr, 1.0 * sc);
+  for (int i = 0; i < def->n_circles; ++i) {
+    const double *c = def->circles + 3 * i;
+    if (!isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2]) || !(c[2] > 0)) continue;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, L.cx + (c[0] - L.uc) * L.k, L.cy - (c[1] - L.vc) * L.k, c[2] * L.k, 0,
+              2 * PLOT_PI);
+  }
+  for (int i = 0; i < def->n_rects; ++i) {
+    const double *r = def->rects + 4 * i;
+    if (!isfinite(r[0]) || !isfinite(r[1]) || !isfinite(r[2]) || !isfinite(r[3])) continue;
+    double x0 = L.cx + (r[0] - L.uc) * L.k, y0 = L.cy - (r[1] - L.vc) * L.k;
+    double x1 = L.cx + (r[2] - L.uc) * L.k, y1 = L.cy - (r[3] - L.vc) * L.k;
+    cairo_rectangle(cr, fmin(x0, x1), fmin(y0, y1), fabs(x1 - x0), fabs(y1 - y0));
+  }
+  cairo_stroke(cr);
+  cairo_restore(cr);
+
+  /* A light frame shows where the window ends. */
+  double fx0 = L.cx - 0.5 * (def->u_max - def->u_min) * L.k;
+  double fy0 = L.cy - 0.5 * (def->v_max - def->v_min) * L.k;
+  cairo_set_source_rgb(cr, 0.7, 0.7, 0.7);
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_rectangle(cr, fx0, fy0, (def->u_max - def->u_min) * L.k, (def->v_max - def->v_min) * L.k);
+  cairo_stroke(cr);
+
+  color_bar(cr, &L, lo, hi, def->value_label);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  font(cr, 17 * sc, 1);
+  text_at(cr, def->title, 0.5 * L.W, 0.55 * L.top, 0.5, 0.5, 0);
+  return canvas_close(path, sf, cr, err);
+}
