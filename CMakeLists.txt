@@ -64,5 +64,11 @@ target_compile_options(beadmill_cli PRIVATE ${BM_WARN} ${BM_OPT})
 target_include_directories(beadmill_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(beadmill_cli PRIVATE beadmill)
 
+# The C example of the README: a case run through the library alone.
+add_executable(example_run_case ${CMAKE_SOURCE_DIR}/examples/run_case.c)
+set_target_properties(example_run_case PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_options(example_run_case PRIVATE ${BM_WARN} ${BM_OPT})
+target_link_libraries(example_run_case PRIVATE beadmill)
+
 enable_testing()
 add_subdirectory(tests)

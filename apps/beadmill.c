@@ -11,14 +11,11 @@
 #include <unistd.h>
 #include <dirent.h>
 
-#include "beadmill/pictures.h"
-#include "beadmill/probes.h"
-#include "beadmill/vtk.h"
 #include "beadmill/beadmill.h"
 #include "beadmill/case.h"
 #include "beadmill/geometry.h"
+#include "beadmill/run.h"
 #include "cli.h"
-#include "beadmill/output.h"
 
 static const char usage[] =
     "beadmill %s: Discrete Element simulation of the grinding beads in a wet bead mill\n"
@@ -203,6 +200,7 @@ static int cmd_check(int argc, char **argv) {
  * log file). The rate over the last interval gives the ETA (a settling bed
  * gets slower as contacts form); the final line gives the mean. */
 typedef struct progress_state {
+  int quiet;
   double t_wall0, last_wall;
   int64_t step0, last_step;
 } progress_state;
@@ -245,99 +243,44 @@ static void progress(const bm_sim *sim, double t_end, progress_state *p, int fin
   p->last_step = step;
 }
 
-/* The first multiple of every after s, or limit if that comes first. */
-static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
-  int64_t n = (s / every + 1) * every;
-  return n < limit ? n : limit;
-}
-
-/* ParaView frames: vtk/beads_NNNN.vtp and vtk/agitator_NNNN.vtp, listed in
- * beads.pvd (rewritten whole at every frame, so it is always complete). */
-typedef struct vtk_frames {
-  int n, cap;
-  double *times;
-  int *parts;
-  char (*files)[64];
-} vtk_frames;
-
-static int vtk_add(vtk_frames *v, double t, int part, const char *file) {
-  if (v->n == v->cap) {
-    int cap = v->cap ? 2 * v->cap : 32;
-    double *tt = realloc(v->times, sizeof(double) * cap);
-    if (tt) v->times = tt;
-    int *pp = realloc(v->parts, sizeof(int) * cap);
-    if (pp) v->parts = pp;
-    char(*ff)[64] = realloc(v->files, sizeof *ff * cap);
-    if (ff) v->files = ff;
-    if (!tt || !pp || !ff) return -1;
-    v->cap = cap;
+/* What the run tells, as the user reads it. */
+static void on_run_event(const bm_run_event *e, void *user) {
+  progress_state *p = user;
+  switch (e->stage) {
+    case BM_RUN_SETTLING:
+    case BM_RUN_SETTLED:
+      bm_cli_print_bed_event(e, p->quiet);
+      break;
+    case BM_RUN_STARTED:
+      if (!p->quiet) print_setup(e->sim);
+      if (e->restarted && !p->quiet)
+        fprintf(stderr, "beadmill: restarting from %s at t = %.9g s (step %lld)\n", e->restart_path,
+                bm_sim_time(e->sim), (long long)bm_sim_steps(e->sim));
+      p->t_wall0 = p->last_wall = now_s();
+      p->step0 = p->last_step = bm_sim_steps(e->sim);
+      g_sim = e->sim;
+      signal(SIGINT, on_sigint);
+      signal(SIGTERM, on_sigint);
+      break;
+    case BM_RUN_PROGRESS:
+      if (!p->quiet) progress(e->sim, e->t_end_s, p, 0);
+      break;
+    case BM_RUN_WARNING:
+      fprintf(stderr, "beadmill: warning: %s\n", e->message);
+      break;
+    case BM_RUN_ENDED:
+      signal(SIGINT, SIG_DFL);
+      signal(SIGTERM, SIG_DFL);
+      g_sim = NULL;
+      if (!p->quiet) progress(e->sim, e->t_end_s, p, 1);
+      break;
   }
-  v->times[v->n] = t;
-  v->parts[v->n] = part;
-  snprintf(v->files[v->n], 64, "%s", file);
-  v->n++;
-  return 0;
-}
-
-static int vtk_frame(const bm_sim *sim, const char *out_dir, vtk_frames *v, bm_error *err) {
-  char path[4200], file[64];
-  const int k = v->n / 2;
-  const double *ev, *en;
-  bm_sim_bead_impacts(sim, &ev, &en);
-  const int n = bm_sim_bead_count(sim);
-  double *energy = malloc(sizeof(double) * (n ? n : 1));
-  if (!energy) {
-    err->code = BM_ERR_MEMORY;
-    snprintf(err->message, sizeof err->message, "out of memory writing a ParaView frame");
-    return -1;
-  }
-  const int32_t *id = bm_sim_ids(sim);
-  for (int i = 0; i < n; ++i) energy[i] = en ? en[i] : 0.0;
-  bm_vtk_beads b = {.n = n, .x = bm_sim_positions(sim), .v = bm_sim_velocities(sim),
-                    .w = bm_sim_angular_velocities(sim), .radius = bm_sim_radii(sim), .id = id,
-                    .impact_energy = energy};
-  snprintf(file, sizeof file, "vtk/beads_%04d.vtp", k);
-  snprintf(path, sizeof path, "%s/%s", out_dir, file);
-  int rc = bm_vtk_write_beads(path, &b, err);
-  free(energy);
-  if (rc || vtk_add(v, bm_sim_time(sim), 0, file)) return -1;
-  const bm_mill_def *m = &bm_sim_definition(sim)->mill;
-  if (m->enabled) {
-    bm_surface surf = {0};
-    snprintf(file, sizeof file, "vtk/agitator_%04d.vtp", k);
-    snprintf(path, sizeof path, "%s/%s", out_dir, file);
-    if (bm_mill_surface(m, bm_sim_agitator_angle(sim), 48, BM_SURFACE_AGITATOR, &surf, err) ||
-        bm_vtk_write_surface(path, &surf, err)) {
-      bm_surface_free(&surf);
-      return -1;
-    }
-    bm_surface_free(&surf);
-    if (vtk_add(v, bm_sim_time(sim), 1, file)) return -1;
-  }
-  const char *files[4096];
-  const int nf = v->n < 4096 ? v->n : 4096;
-  for (int i = 0; i < nf; ++i) files[i] = v->files[i];
-  snprintf(path, sizeof path, "%s/beads.pvd", out_dir);
-  return bm_vtk_write_pvd(path, nf, v->times, v->parts, files, err) ? -1 : 0;
-}
-
-/* The chamber as one surface (it does not move). */
-static int vtk_chamber(const bm_sim *sim, const char *out_dir, bm_error *err) {
-  const bm_mill_def *m = &bm_sim_definition(sim)->mill;
-  if (!m->enabled) return 0;
-  char path[4200];
-  snprintf(path, sizeof path, "%s/vtk/chamber.vtp", out_dir);
-  bm_surface surf = {0};
-  int rc = bm_mill_surface(m, 0.0, 48, BM_SURFACE_CHAMBER, &surf, err) || bm_vtk_write_surface(path, &surf, err);
-  bm_surface_free(&surf);
-  return rc ? -1 : 0;
 }
 
 static int cmd_run(int argc, char **argv) {
   options o;
   bm_case *c = load_case(argc, argv, &o);
   if (!c) return 2;
-  bm_error err;
   char out_default[4096];
   if (!o.out_dir) {
     const char *base = strrchr(o.case_path, '/');
@@ -345,193 +288,45 @@ static int cmd_run(int argc, char **argv) {
     snprintf(out_default, sizeof out_default, "runs/%.*s", (int)strcspn(base, "."), base);
     o.out_dir = out_default;
   }
-  /* everything that can fail on input fails before anything is written */
-  if (bm_cli_dir_has_files(o.out_dir) && !o.force) {
-    fprintf(stderr, "beadmill: error: %s already holds files; use --force to reuse it or --out "
-            "to choose another folder (nothing was written)\n", o.out_dir);
+  progress_state ps = {.quiet = o.quiet};
+  bm_run_def rd = bm_run_def_default();
+  rd.out_dir = o.out_dir;
+  rd.restart = o.restart;
+  rd.beds_dir = o.beds_dir;
+  rd.force = o.force;
+  rd.callback = on_run_event;
+  rd.user = &ps;
+  bm_run_result res;
+  bm_error err;
+  const bm_output_def *out = bm_case_output(c);
+  if (bm_run_case(c, &rd, &res, &err)) {
     bm_case_free(c);
-    return 2;
-  }
-  char restart_path[4200], bed_path[4200];
-  bm_cli_bed bed = {0};
-  bm_sim *sim;
-  if (o.restart) {
-    struct stat st;
-    if (!stat(o.restart, &st) && S_ISDIR(st.st_mode))
-      snprintf(restart_path, sizeof restart_path, "%s/checkpoint.bin", o.restart);
-    else
-      snprintf(restart_path, sizeof restart_path, "%s", o.restart);
-    sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), restart_path, &err);
-  } else {
-    char beds[4000];
-    bm_cli_beds_dir(o.beds_dir, o.out_dir, beds, sizeof beds);
-    sim = bm_cli_create_settled(beds, o.quiet, bm_case_sim_def(c), bed_path, sizeof bed_path, &bed, &err);
-  }
-  if (!sim) {
-    bm_case_free(c);
-    return fail_setup(o.case_path, &err);
-  }
-  if (bm_sim_time(sim) >= bm_case_sim_def(c)->duration_s - 0.5 * bm_sim_dt(sim)) {
-    fprintf(stderr, "beadmill: error: the checkpoint is at t = %.9g s, at or past run.duration_s = "
-            "%g s: raise it to go on, e.g. --set run.duration_s=%g (nothing was written)\n",
-            bm_sim_time(sim), bm_case_sim_def(c)->duration_s, 2.0 * bm_sim_time(sim));
-    bm_sim_free(sim);
-    bm_case_free(c);
-    return 2;
+    return bm_cli_fail(&err);
   }
   int rc = 0;
-  char path[4200];
-  bm_stream traj = {0}, cont = {0};
-  bm_probes *probes = NULL;
-  vtk_frames frames = {0};
-  const bm_output_def *out = bm_case_output(c);
-  const bm_sim_def *def = bm_case_sim_def(c);
-  if (bm_cli_make_dirs(o.out_dir)) {
-    fprintf(stderr, "beadmill: error: cannot create %s: %s\n", o.out_dir, strerror(errno));
-    rc = 2;
-    goto done;
-  }
-  snprintf(path, sizeof path, "%s/config.yaml", o.out_dir);
-  if (bm_case_write_effective(c, path, &err)) { rc = bm_cli_fail(&err); goto done; }
-  if (out->trajectory) {
-    snprintf(path, sizeof path, "%s/trajectory.csv", o.out_dir);
-    if (bm_stream_open(&traj, path, &err)) { rc = bm_cli_fail(&err); goto done; }
-    bm_output_trajectory_header(traj.f);
-  }
-  if (out->contacts) {
-    snprintf(path, sizeof path, "%s/contacts.csv", o.out_dir);
-    if (bm_stream_open(&cont, path, &err)) { rc = bm_cli_fail(&err); goto done; }
-    bm_output_contacts_header(cont.f);
-  }
-  if (!o.quiet) print_setup(sim);
-  if (out->probes) {
-    probes = bm_probes_create(&bm_case_sim_def(c)->probes, sim, &err);
-    if (!probes) fprintf(stderr, "beadmill: warning: no probes: %s\n", err.message);
-    if (probes && o.restart) { /* go on with the probes of the run restarted from */
-      char pp[4300];
-      const char *slash = strrchr(restart_path, '/');
-      snprintf(pp, sizeof pp, "%.*s%sprobes.bin", slash ? (int)(slash - restart_path) : 0, restart_path,
-               slash ? "/" : "");
-      struct stat pst;
-      if (!stat(pp, &pst) && bm_probes_load(probes, pp, &err))
-        fprintf(stderr, "beadmill: warning: %s; the probes start afresh\n", err.message);
-    }
-  }
-  if (out->vtk) {
-    snprintf(path, sizeof path, "%s/vtk", o.out_dir);
-    if (bm_cli_make_dirs(path) || vtk_chamber(sim, o.out_dir, &err)) { rc = bm_cli_fail(&err); goto done; }
-  }
-
-  const double dt = bm_sim_dt(sim);
-  const int64_t step0 = bm_sim_steps(sim);
-  const int64_t total = step0 + (int64_t)ceil((def->duration_s - bm_sim_time(sim)) / dt - 1e-9);
-  const int64_t every_progress = out->interval_s > 0 ? (int64_t)fmax(1.0, round(out->interval_s / dt)) : total;
-  const int64_t every_frame = (int64_t)fmax(1.0, round(out->trajectory_interval_s / dt));
-  const int64_t every_ckpt = out->checkpoint_interval_s > 0
-                                 ? (int64_t)fmax(1.0, round(out->checkpoint_interval_s / dt)) : 0;
-  const int64_t every_probe = (int64_t)fmax(1.0, round(out->interval_s / 10.0 / dt));
-  const int64_t every_vtk = (int64_t)fmax(1.0, round(out->vtk_interval_s / dt));
-  bm_collision_summary cs0;
-  bm_sim_collision_summary(sim, &cs0);
-  const double warmup = cs0.warmup_s;
-  char ckpt_path[4200], probes_path[4200];
-  snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint.bin", o.out_dir);
-  snprintf(probes_path, sizeof probes_path, "%s/probes.bin", o.out_dir);
-  if (o.restart && !o.quiet)
-    fprintf(stderr, "beadmill: restarting from %s at t = %.9g s (step %lld)\n", restart_path,
-            bm_sim_time(sim), (long long)step0);
-  g_sim = sim;
-  signal(SIGINT, on_sigint);
-  signal(SIGTERM, on_sigint);
-  const double t0 = now_s();
-  progress_state ps = {t0, t0, step0, step0};
-  if (traj.f) bm_output_trajectory_frame(traj.f, sim);
-  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = bm_cli_fail(&err); goto done; }
-  while (bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
-    int64_t s = bm_sim_steps(sim);
-    int64_t next = total;
-    if (traj.f) next = next_multiple(s, every_frame, next);
-    if (probes && bm_sim_time(sim) + every_probe * dt > warmup) next = next_multiple(s, every_probe, next);
-    if (out->vtk) next = next_multiple(s, every_vtk, next);
-    next = next_multiple(s, every_progress, next);
-    if (every_ckpt) next = next_multiple(s, every_ckpt, next);
-    bm_sim_step(sim, next - s);
-    s = bm_sim_steps(sim);
-    if (cont.f) {
-      size_t n;
-      const bm_contact_record *r = bm_sim_take_contact_records(sim, &n);
-      bm_output_contacts(cont.f, sim, r, n);
-    }
-    if (traj.f && s % every_frame == 0) bm_output_trajectory_frame(traj.f, sim);
-    if (probes && s % every_probe == 0 && bm_sim_time(sim) > warmup + 0.5 * dt)
-      bm_probes_sample(probes, sim, every_probe * dt);
-    if (out->vtk && s % every_vtk == 0 && s < total && vtk_frame(sim, o.out_dir, &frames, &err))
-      fprintf(stderr, "beadmill: warning: %s\n", err.message);
-    if (every_ckpt && s % every_ckpt == 0 && s < total &&
-        (bm_sim_write_checkpoint(sim, ckpt_path, &err) || (probes && bm_probes_save(probes, probes_path, &err))))
-      fprintf(stderr, "beadmill: warning: %s\n", err.message);
-    if (!o.quiet && s % every_progress == 0 && s < total && now_s() - ps.last_wall > 1.0)
-      progress(sim, def->duration_s, &ps, 0);
-  }
-  const double wall = now_s() - t0;
-  signal(SIGINT, SIG_DFL);
-  signal(SIGTERM, SIG_DFL);
-  g_sim = NULL;
-  if (!o.quiet) progress(sim, def->duration_s, &ps, 1);
-  if (bm_stream_close(&traj, &err) || bm_stream_close(&cont, &err)) { rc = bm_cli_fail(&err); goto done; }
-  if (bm_sim_write_checkpoint(sim, ckpt_path, &err) || (probes && bm_probes_save(probes, probes_path, &err))) {
-    rc = bm_cli_fail(&err);
-    goto done;
-  }
-  bm_run_info info = {.case_path = o.case_path, .wall_time_s = wall,
-                      .steps_run = bm_sim_steps(sim) - step0, .requested_s = def->duration_s,
-                      .bed_path = bed.used ? bed_path : NULL, .bed_reused = bed.reused,
-                      .settle_s = bed.settle_s, .settle_wall_s = bed.settle_wall_s};
-  snprintf(path, sizeof path, "%s/timeseries.csv", o.out_dir);
-  if (bm_output_write_timeseries(sim, path, &err)) { rc = bm_cli_fail(&err); goto done; }
-  snprintf(path, sizeof path, "%s/spectra.csv", o.out_dir);
-  if (bm_output_write_spectra(sim, path, &err)) { rc = bm_cli_fail(&err); goto done; }
-  snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
-  if (bm_output_write_summary(sim, &info, path, &err)) { rc = bm_cli_fail(&err); goto done; }
-  if (out->vtk && vtk_frame(sim, o.out_dir, &frames, &err)) { rc = bm_cli_fail(&err); goto done; }
-  if (probes && bm_probes_write(probes, o.out_dir, &err)) { rc = bm_cli_fail(&err); goto done; }
-  if (out->pictures && (bm_pictures_views(sim, o.out_dir, &err) || bm_pictures_plots(o.out_dir, &err))) {
-    rc = bm_cli_fail(&err);
-    goto done;
-  }
-  bm_status st = bm_sim_status(sim);
-  bm_collision_summary cs;
-  bm_sim_collision_summary(sim, &cs);
-  if (!o.quiet && isfinite(cs.e_w)) {
+  const bm_collision_summary *cs = &res.summary;
+  if (!o.quiet && isfinite(cs->e_w)) {
     fprintf(stderr, "beadmill: E_w = %.4g +- %.2g J/(kg s) over %.4g s after a warm-up of %.4g s; "
-            "power %.4g +- %.2g W\n", cs.e_w, cs.e_w_stderr, cs.measured_s, cs.warmup_s, cs.power_w,
-            cs.power_stderr_w);
+            "power %.4g +- %.2g W\n", cs->e_w, cs->e_w_stderr, cs->measured_s, cs->warmup_s, cs->power_w,
+            cs->power_stderr_w);
     /* each half has sqrt(2) times the error, their difference 2 times: a
      * steady run keeps it within twice that */
-    const double change = cs.e_w_second_half - cs.e_w_first_half;
-    if (isfinite(change) && isfinite(cs.e_w_stderr) && fabs(change) > 4.0 * cs.e_w_stderr)
+    const double change = cs->e_w_second_half - cs->e_w_first_half;
+    if (isfinite(change) && isfinite(cs->e_w_stderr) && fabs(change) > 4.0 * cs->e_w_stderr)
       fprintf(stderr, "beadmill: note: E_w changed by %+.0f%% from the first to the second half of the "
               "window, more than its error allows: the mill is not steady yet; a longer warm-up "
-              "(statistics.warmup_s) or run would tell\n", 100.0 * change / cs.e_w);
+              "(statistics.warmup_s) or run would tell\n", 100.0 * change / cs->e_w);
   }
-  if (st == BM_STATUS_RUNNING || st == BM_STATUS_FINISHED) {
+  if (res.status == BM_STATUS_FINISHED) {
     fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, timeseries.csv, spectra.csv, "
-            "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, probes ? ", probe_*.csv, field.*" : "",
+            "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, res.probes ? ", probe_*.csv, field.*" : "",
             out->pictures ? ", *.png" : "", out->vtk ? ", beads.pvd + vtk/" : "",
             out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
   } else {
     fprintf(stderr, "beadmill: stopped: %s: %s\nbeadmill: results so far in %s/\n",
-            bm_status_name(st), bm_sim_status_detail(sim), o.out_dir);
-    rc = st == BM_STATUS_INTERRUPTED ? 130 : 1;
+            bm_status_name(res.status), res.detail, o.out_dir);
+    rc = res.status == BM_STATUS_INTERRUPTED ? 130 : 1;
   }
-done:
-  if (traj.f) bm_stream_close(&traj, NULL);
-  if (cont.f) bm_stream_close(&cont, NULL);
-  bm_probes_free(probes);
-  free(frames.times);
-  free(frames.parts);
-  free(frames.files);
-  bm_sim_free(sim);
   bm_case_free(c);
   return rc;
 }
@@ -568,7 +363,6 @@ static int cmd_flow(int argc, char **argv) {
   char *args[256];
   int k;
   if (take_number_options(argc, argv, names, 4, val, args, &k)) return 2;
-  const double axial_mm = val[0], radius_mm = val[1], time_s = val[2];
   const long points = (long)val[3];
   if (points < 2 || points > 1000000) {
     fprintf(stderr, "beadmill: error: --points: 2 to 1000000\n");
@@ -578,64 +372,15 @@ static int cmd_flow(int argc, char **argv) {
   bm_case *c = load_case(k, args, &o);
   if (!c) return 2;
   bm_error err;
-  const bm_sim_def *def = bm_case_sim_def(c);
-  const bm_mill_def *m = &def->mill;
-  if (!m->enabled || !def->slurry.enabled) {
-    fprintf(stderr, "beadmill: error: %s: the flow needs a mill and a slurry (chamber and slurry "
-            "sections)\n", o.case_path);
-    bm_case_free(c);
-    return 2;
-  }
-  const double ro = 0.5 * m->chamber_diameter_m, ri = 0.5 * m->shaft_diameter_m;
-  const double t_ax = isnan(axial_mm) ? 0.5 * (m->shaft_start_m + m->chamber_length_m) : 1e-3 * axial_mm;
-  const double r_ax = isnan(radius_mm) ? 0.5 * (ri + ro) : 1e-3 * radius_mm;
-  double ax[3], e1[3], e2[3];
-  bm_mill_frame(m, ax, e1, e2);
-  const int n = (int)points;
-  double *x = malloc(sizeof(double) * 6 * (size_t)n), *u = malloc(sizeof(double) * 6 * (size_t)n);
-  if (!x || !u) { free(x); free(u); bm_case_free(c); return 2; }
-  for (int i = 0; i < n; ++i) {
-    const double f = (double)i / (n - 1);
-    for (int j = 0; j < 3; ++j) {
-      /* the radial line along e1 at axial t_ax; the axial line at radius r_ax along e1 */
-      x[3 * i + j] = m->origin_m[j] + t_ax * ax[j] + f * ro * e1[j];
-      x[3 * (n + i) + j] = m->origin_m[j] + f * m->chamber_length_m * ax[j] + r_ax * e1[j];
-    }
-  }
-  int rc = 0;
-  if (bm_slurry_field(def, time_s, 2 * n, x, u, &err)) rc = fail_setup(o.case_path, &err);
   const char *path = o.out_dir ? o.out_dir : "flow.csv";
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = rc ? NULL : fopen(tmp, "w");
-  if (!rc && !f) {
-    fprintf(stderr, "beadmill: error: %s: cannot write: %s\n", tmp, strerror(errno));
-    rc = 2;
-  }
-  if (f) {
-    fprintf(f, "line,r_m,axial_m,v_theta_m_s,u_axial_m_s\n");
-    for (int i = 0; i < 2 * n; ++i) {
-      const double *ui = &u[3 * i];
-      double d[3], th[3], rv[3];
-      for (int j = 0; j < 3; ++j) d[j] = x[3 * i + j] - m->origin_m[j];
-      const double t = d[0] * ax[0] + d[1] * ax[1] + d[2] * ax[2];
-      for (int j = 0; j < 3; ++j) rv[j] = d[j] - t * ax[j];
-      const double r = sqrt(rv[0] * rv[0] + rv[1] * rv[1] + rv[2] * rv[2]);
-      /* theta direction = axis x e1 = e2 on these lines */
-      for (int j = 0; j < 3; ++j) th[j] = e2[j];
-      fprintf(f, "%s,%.9g,%.9g,%.9g,%.9g\n", i < n ? "radial" : "axial", r, t,
-              ui[0] * th[0] + ui[1] * th[1] + ui[2] * th[2], ui[0] * ax[0] + ui[1] * ax[1] + ui[2] * ax[2]);
-    }
-    if (ferror(f) | fclose(f) || rename(tmp, path)) {
-      fprintf(stderr, "beadmill: error: %s: write failed\n", path);
-      rc = 2;
-    } else {
-      fprintf(stderr, "beadmill: wrote %s: %d points along a radius at %.4g mm from the front lid "
-              "and %d along the axis at radius %.4g mm\n", path, n, 1e3 * t_ax, n, 1e3 * r_ax);
-    }
-  }
-  free(x);
-  free(u);
+  double t_ax, r_ax;
+  int rc = 0;
+  if (bm_flow_write_csv(bm_case_sim_def(c), 1e-3 * val[0], 1e-3 * val[1], val[2], (int)points, path, &t_ax,
+                        &r_ax, &err))
+    rc = err.code == BM_ERR_IO ? bm_cli_fail(&err) : fail_setup(o.case_path, &err);
+  else
+    fprintf(stderr, "beadmill: wrote %s: %ld points along a radius at %.4g mm from the front lid "
+            "and %ld along the axis at radius %.4g mm\n", path, points, 1e3 * t_ax, points, 1e3 * r_ax);
   bm_case_free(c);
   return rc;
 }
@@ -648,20 +393,10 @@ static int cmd_plot(int argc, char **argv) {
     fprintf(stderr, "beadmill: error: usage: beadmill plot DIR (a folder written by beadmill run)\n");
     return 2;
   }
-  const char *dir = argv[0];
-  char cfg[4200], ckpt[4200];
-  snprintf(cfg, sizeof cfg, "%s/config.yaml", dir);
-  snprintf(ckpt, sizeof ckpt, "%s/checkpoint.bin", dir);
   bm_error err;
-  bm_case *c = bm_case_load(cfg, NULL, 0, &err);
-  if (!c) return bm_cli_fail(&err);
-  int rc = 0;
-  bm_sim *sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), ckpt, &err);
-  if (!sim || bm_pictures_views(sim, dir, &err) || bm_pictures_plots(dir, &err)) rc = bm_cli_fail(&err);
-  else fprintf(stderr, "beadmill: pictures remade in %s/\n", dir);
-  bm_sim_free(sim);
-  bm_case_free(c);
-  return rc;
+  if (bm_run_remake_pictures(argv[0], &err)) return bm_cli_fail(&err);
+  fprintf(stderr, "beadmill: pictures remade in %s/\n", argv[0]);
+  return 0;
 }
 
 static int cmd_geometry(int argc, char **argv) {
@@ -681,42 +416,16 @@ static int cmd_geometry(int argc, char **argv) {
   if (!c) return 2;
   bm_error err;
   const bm_mill_def *m = &bm_case_sim_def(c)->mill;
-  if (!m->enabled) {
-    fprintf(stderr, "beadmill: error: %s has no mill (no chamber section)\n", o.case_path);
-    bm_case_free(c);
-    return 2;
-  }
-  if (bm_mill_check(m, &err)) {
-    bm_case_free(c);
-    return fail_setup(o.case_path, &err);
-  }
   const char *dir = o.out_dir ? o.out_dir : "geometry";
-  if (bm_cli_make_dirs(dir)) {
-    fprintf(stderr, "beadmill: error: cannot create %s: %s\n", dir, strerror(errno));
-    bm_case_free(c);
-    return 2;
-  }
-  const double angle = angle_deg * 3.14159265358979323846 / 180.0;
-  const struct { int which; const char *name; } parts[3] = {
-      {BM_SURFACE_CHAMBER, "chamber"}, {BM_SURFACE_AGITATOR, "agitator"},
-      {BM_SURFACE_CHAMBER | BM_SURFACE_AGITATOR, "mill"}};
-  int rc = 0;
-  for (int p = 0; p < 3 && !rc; ++p) {
-    bm_surface surf;
-    char path[4200];
-    if (bm_mill_surface(m, angle, (int)segments, parts[p].which, &surf, &err)) { rc = bm_cli_fail(&err); break; }
-    snprintf(path, sizeof path, "%s/%s.stl", dir, parts[p].name);
-    if (p < 2 && bm_surface_write_stl(&surf, path, parts[p].name, &err)) rc = bm_cli_fail(&err);
-    snprintf(path, sizeof path, "%s/%s.vtp", dir, parts[p].name);
-    if (!rc && bm_surface_write_vtp(&surf, path, &err)) rc = bm_cli_fail(&err);
-    if (!rc)
-      fprintf(stderr, "beadmill: %s: %d triangles\n", parts[p].name, surf.n_triangles);
-    bm_surface_free(&surf);
-  }
-  if (!rc)
+  int tri[3], rc = 0;
+  if (bm_geometry_write(m, angle_deg * 3.14159265358979323846 / 180.0, (int)segments, dir, tri, &err)) {
+    rc = err.code == BM_ERR_IO ? bm_cli_fail(&err) : fail_setup(o.case_path, &err);
+  } else {
+    static const char *const part[3] = {"chamber", "agitator", "mill"};
+    for (int p = 0; p < 3; ++p) fprintf(stderr, "beadmill: %s: %d triangles\n", part[p], tri[p]);
     fprintf(stderr, "beadmill: wrote %s/chamber.stl, agitator.stl and chamber/agitator/mill.vtp at "
-            "agitator angle %g deg; free volume %.2f cm3\n", dir, angle_deg,
-            1e6 * bm_mill_free_volume(m));
+            "agitator angle %g deg; free volume %.2f cm3\n", dir, angle_deg, 1e6 * bm_mill_free_volume(m));
+  }
   bm_case_free(c);
   return rc;
 }

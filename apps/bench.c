@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "beadmill/case.h"
+#include "beadmill/run.h"
 #include "cli.h"
 
 const char bm_bench_usage[] =
@@ -28,6 +29,10 @@ static double wall_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void on_bed_event(const bm_run_event *e, void *quiet) {
+  bm_cli_print_bed_event(e, *(const int *)quiet);
 }
 
 static int bench_error(const char *what) {
@@ -180,9 +185,8 @@ int bm_cmd_bench(int argc, char **argv) {
   c = bm_case_load(case_path, overrides, n_over, &err);
   if (!c) return bm_cli_fail(&err);
   const bm_sim_def *def = bm_case_sim_def(c);
-  char bed_path[4200];
-  bm_cli_bed bed = {0};
-  bm_sim *sim = bm_cli_create_settled(beds, quiet, def, bed_path, sizeof bed_path, &bed, &err);
+  bm_bed_report bed;
+  bm_sim *sim = bm_bed_create_settled(def, beds, on_bed_event, &quiet, &bed, &err);
   if (!sim) {
     bm_case_free(c);
     return bm_cli_fail(&err);

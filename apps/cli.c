@@ -52,3 +52,28 @@ int bm_cli_out_dir(const char *dir, int force) {
   }
   return 1;
 }
+
+void bm_cli_print_bed_event(const bm_run_event *e, int quiet) {
+  const bm_bed_report *bed = e->bed;
+  if (e->stage == BM_RUN_SETTLING) {
+    if (bed->warning[0]) fprintf(stderr, "beadmill: warning: %s; settling anew\n", bed->warning);
+    if (!quiet) fprintf(stderr, "beadmill: settling %d beads with the agitator at rest...\n", bed->beads);
+    return;
+  }
+  if (bed->reused) {
+    if (!quiet) fprintf(stderr, "beadmill: starting from the settled bed %s\n", bed->path);
+    return;
+  }
+  const bm_settle_report *rep = &bed->settle;
+  if (!quiet)
+    fprintf(stderr, "beadmill: settled in %.4g s simulated (%lld steps of %.3g s; mean speed %.2g m/s, "
+            "fastest %.2g m/s), %.0f s wall\n", rep->settle_time_s, (long long)rep->steps, rep->dt_s,
+            rep->mean_speed_m_s, rep->max_speed_m_s, bed->settle_wall_s);
+  if (!bed->saved) {
+    const char *slash = strrchr(bed->path, '/');
+    fprintf(stderr, "beadmill: warning: could not save the settled bed in %.*s\n",
+            slash ? (int)(slash - bed->path) : 1, slash ? bed->path : ".");
+  } else if (!quiet) {
+    fprintf(stderr, "beadmill: saved the settled bed as %s (reused by runs of the same set-up)\n", bed->path);
+  }
+}

@@ -3,6 +3,7 @@
 #define BM_CLI_H
 
 #include "beadmill/beadmill.h"
+#include "beadmill/run.h"
 
 /* mkdir -p; 0 or -1 with errno. */
 int bm_cli_make_dirs(const char *path);
@@ -14,20 +15,9 @@ int bm_cli_fail(const bm_error *err);
  * and force is 0; else created. 1 when it is ready. */
 int bm_cli_out_dir(const char *dir, int force);
 
-/* What became of the settled bed of a run. */
-typedef struct bm_cli_bed {
-  int used, reused;             /* a bed was used; it was read from a file */
-  double settle_s, settle_wall_s; /* simulated and wall time of the settling */
-} bm_cli_bed;
-
-/* The folder for settled beds: beds_dir, or "beds" beside out_dir. */
-void bm_cli_beds_dir(const char *beds_dir, const char *out_dir, char *dir, size_t size);
-
-/* The simulation to run: with a filled mill, from the settled bed of this
- * set-up in dir (bed_path receives its name), reused when one was saved
- * before, else settled now and saved; otherwise simply created. NULL with err. */
-bm_sim *bm_cli_create_settled(const char *dir, int quiet, const bm_sim_def *def, char *bed_path,
-                              size_t size, bm_cli_bed *bed, bm_error *err);
+/* Print what a run says of its settled bed (BM_RUN_SETTLING, BM_RUN_SETTLED);
+ * warnings even when quiet. */
+void bm_cli_print_bed_event(const bm_run_event *e, int quiet);
 
 /* beadmill bench (apps/bench.c). */
 int bm_cmd_bench(int argc, char **argv);

@@ -14,6 +14,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 2 ] || { sed -n 2,12p "$0" >&2; exit 2; }
 OLD=$1; NEW=$2; W=${3:-runs/same_results}; NN=${NEW_NAME:-new}
+# threads sleep at barriers: on a busy machine spinning threads starve each
+# other (results do not depend on it)
+export OMP_WAIT_POLICY=PASSIVE
 mkdir -p "$W"
 common=(--set output.pictures=false --set output.vtk=false --set output.trajectory=true --quiet)
 mill=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set statistics.warmup_s=0.001)

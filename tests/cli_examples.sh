@@ -29,5 +29,16 @@ assert abs(e - 0.9) < 0.009, e
 print("  ok: two_beads restitution %.4f" % e)
 PY
 n=$((n+1))
+# the C example of the README (examples/run_case.c): the same run through the
+# library alone writes the same files as the CLI's
+EX="$(dirname "$BM")/example_run_case"
+n=$((n+1))
+if "$EX" "$SRC/examples/two_beads.yaml" "$W/lib" > "$W/lib.out" 2>&1 && grep -q '^finished after 10000 steps' "$W/lib.out" &&
+   cmp -s "$W/lib/contacts.csv" "$W/full/contacts.csv" && cmp -s "$W/lib/trajectory.csv" "$W/full/trajectory.csv" &&
+   cmp -s "$W/lib/checkpoint.bin" "$W/full/checkpoint.bin"; then
+  echo "  ok: examples/run_case.c runs two_beads through bm_run_case: contacts, trajectory, checkpoint as the CLI's"
+else
+  echo "  FAILED: examples/run_case.c: $(cat "$W/lib.out")"; fails=$((fails+1))
+fi
 echo "cli_examples: $((n-fails)) passed, $fails failed"
 [ $fails -eq 0 ]

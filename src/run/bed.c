@@ -6,7 +6,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "cli.h"
+#include "beadmill/run.h"
+#include "core/dirs.h"
 
 static double wall_s(void) {
   struct timespec ts;
@@ -14,7 +15,7 @@ static double wall_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-void bm_cli_beds_dir(const char *beds_dir, const char *out_dir, char *dir, size_t size) {
+void bm_bed_dir(const char *beds_dir, const char *out_dir, char *dir, size_t size) {
   if (beds_dir) {
     snprintf(dir, size, "%s", beds_dir);
     return;
@@ -56,50 +57,48 @@ static uint64_t bed_key(const bm_sim_def *d) {
   return h;
 }
 
-bm_sim *bm_cli_create_settled(const char *dir, int quiet, const bm_sim_def *def, char *bed_path,
-                              size_t size, bm_cli_bed *bed, bm_error *err) {
+static void tell(bm_run_callback cb, void *user, bm_run_stage stage, const bm_bed_report *bed) {
+  if (!cb) return;
+  const bm_run_event e = {.stage = stage, .bed = bed};
+  cb(&e, user);
+}
+
+bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_callback cb, void *user,
+                              bm_bed_report *bed, bm_error *err) {
+  memset(bed, 0, sizeof *bed);
   if (!def->mill.enabled || def->n_beads > 0 || (def->fill.count <= 0 && def->fill.bulk_volume_m3 <= 0))
     return bm_sim_create(def, err);
-  snprintf(bed_path, size, "%s/bed-%016llx.bin", dir, (unsigned long long)bed_key(def));
+  snprintf(bed->path, sizeof bed->path, "%s/bed-%016llx.bin", dir, (unsigned long long)bed_key(def));
   bed->used = 1;
   struct stat st;
-  if (!stat(bed_path, &st)) {
-    bm_sim *sim = bm_sim_create_from_checkpoint(def, bed_path, err);
+  if (!stat(bed->path, &st)) {
+    bm_sim *sim = bm_sim_create_from_checkpoint(def, bed->path, err);
     if (sim) {
       bed->reused = 1;
-      if (!quiet) fprintf(stderr, "beadmill: starting from the settled bed %s\n", bed_path);
+      bed->beads = bm_sim_bead_count(sim);
+      tell(cb, user, BM_RUN_SETTLED, bed);
       return sim;
     }
-    fprintf(stderr, "beadmill: warning: %s; settling anew\n", err->message);
+    snprintf(bed->warning, sizeof bed->warning, "%s", err->message);
   }
   bm_sim *sim = bm_sim_create(def, err);
   if (!sim) return NULL;
-  if (!quiet)
-    fprintf(stderr, "beadmill: settling %d beads with the agitator at rest...\n", bm_sim_bead_count(sim));
+  bed->beads = bm_sim_bead_count(sim);
+  tell(cb, user, BM_RUN_SETTLING, bed);
   const double t0 = wall_s();
-  bm_settle_report rep;
-  if (bm_sim_settle(sim, 0.5, 0.005, &rep, err)) {
+  if (bm_sim_settle(sim, 0.5, 0.005, &bed->settle, err)) {
     bm_sim_free(sim);
     return NULL;
   }
-  bed->settle_s = rep.settle_time_s;
   bed->settle_wall_s = wall_s() - t0;
-  if (!quiet)
-    fprintf(stderr, "beadmill: settled in %.4g s simulated (%lld steps of %.3g s; mean speed %.2g m/s, "
-            "fastest %.2g m/s), %.0f s wall\n", rep.settle_time_s, (long long)rep.steps, rep.dt_s,
-            rep.mean_speed_m_s, rep.max_speed_m_s, bed->settle_wall_s);
   bm_error werr;
-  if (bm_cli_make_dirs(dir) || bm_sim_write_checkpoint(sim, bed_path, &werr)) {
-    fprintf(stderr, "beadmill: warning: could not save the settled bed in %s\n", dir);
-    return sim;
-  }
-  if (!quiet)
-    fprintf(stderr, "beadmill: saved the settled bed as %s (reused by runs of the same set-up)\n", bed_path);
+  bed->saved = !bm_dir_make(dir) && !bm_sim_write_checkpoint(sim, bed->path, &werr);
+  tell(cb, user, BM_RUN_SETTLED, bed);
+  if (!bed->saved) return sim;
   /* go on from the saved bed, as every later run will: the first run is then
    * the same, bit for bit, as a rerun (the bed's lists are rebuilt on reading) */
-  bm_sim *again = bm_sim_create_from_checkpoint(def, bed_path, &werr);
+  bm_sim *again = bm_sim_create_from_checkpoint(def, bed->path, &werr);
   if (!again) return sim;
   bm_sim_free(sim);
   return again;
 }
-
