@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "beadmill/checkpoint.h"
 #include "cli.h"
 
 static double wall_s(void) {

@@ -2,7 +2,9 @@
 #ifndef BM_CLI_H
 #define BM_CLI_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
+#include "beadmill/sim.h"
 
 /* mkdir -p; 0 or -1 with errno. */
 int bm_cli_make_dirs(const char *path);

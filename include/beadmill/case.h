@@ -12,7 +12,8 @@
 
 #include <stdio.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
 
 #ifdef __cplusplus
 extern "C" {

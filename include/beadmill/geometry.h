@@ -28,7 +28,8 @@
 
 #include <stdint.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
 
 #ifdef __cplusplus
 extern "C" {

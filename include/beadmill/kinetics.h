@@ -29,7 +29,7 @@
 #ifndef BEADMILL_KINETICS_H
 #define BEADMILL_KINETICS_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
 
 #ifdef __cplusplus
 extern "C" {

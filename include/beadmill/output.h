@@ -10,7 +10,9 @@
 
 #include <stdio.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
+#include "beadmill/sim.h"
+#include "beadmill/statistics.h"
 
 #ifdef __cplusplus
 extern "C" {

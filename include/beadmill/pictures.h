@@ -15,7 +15,8 @@
 #ifndef BEADMILL_PICTURES_H
 #define BEADMILL_PICTURES_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
+#include "beadmill/sim.h"
 
 #ifdef __cplusplus
 extern "C" {

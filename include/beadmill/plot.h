@@ -11,7 +11,7 @@
 #ifndef BEADMILL_PLOT_H
 #define BEADMILL_PLOT_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -9,13 +9,15 @@
 #ifndef BEADMILL_PROBES_H
 #define BEADMILL_PROBES_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
+#include "beadmill/sim.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/* The probe definitions (bm_probes_def, lines, boxes) are in beadmill.h,
+/* The probe definitions (bm_probes_def, lines, boxes) are in definition.h,
  * part of bm_sim_def. */
 
 /* bm_probes_def with every default. */

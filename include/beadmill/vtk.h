@@ -30,7 +30,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
 #include "beadmill/geometry.h"
 
 #ifdef __cplusplus

@@ -2,7 +2,7 @@
 #ifndef BM_ERROR_H
 #define BM_ERROR_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
 
 /* Set err (if not NULL) to code with a printf-style message; returns code. */
 bm_error_code bm_error_set(bm_error *err, bm_error_code code, const char *fmt, ...)

@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <yaml.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
 
 /* A JSON string with the escapes a path, name or message can need. */
 void bm_json_string(FILE *f, const char *s);

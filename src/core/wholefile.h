@@ -6,7 +6,7 @@
 
 #include <stdio.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/errors.h"
 
 typedef struct bm_whole_file {
   FILE *f;

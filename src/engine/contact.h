@@ -5,6 +5,7 @@
 
 #include <string.h>
 
+#include "beadmill/statistics.h"
 #include "engine/material.h"
 #include "engine/neighbor.h"
 #include "core/vec.h"

@@ -2,7 +2,8 @@
 #ifndef BM_MATERIAL_H
 #define BM_MATERIAL_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
 
 /* Constants of a contact between materials a and b, ready for the force kernel. */
 typedef struct bm_pair_props {

@@ -3,7 +3,8 @@
 #ifndef BM_FILL_H
 #define BM_FILL_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
 #include "engine/beads.h"
 #include "core/rng.h"
 #include "mill/walls.h"

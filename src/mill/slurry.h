@@ -6,7 +6,8 @@
 #include <float.h>
 #include <math.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
 #include "core/vec.h"
 #include "mill/walls.h"
 

@@ -4,7 +4,9 @@
 #ifndef BM_WALLS_H
 #define BM_WALLS_H
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
+#include "beadmill/statistics.h"
 #include "engine/neighbor.h"
 #include "core/vec.h"
 

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "beadmill/checkpoint.h"
 #include "core/error.h"
 #include "sim/sim.h"
 

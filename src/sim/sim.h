@@ -5,7 +5,10 @@
 
 #include <signal.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
+#include "beadmill/sim.h"
+#include "beadmill/statistics.h"
 #include "engine/beads.h"
 #include "engine/contact.h"
 #include "stats/events.h"

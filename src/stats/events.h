@@ -10,7 +10,7 @@
 
 #include <stddef.h>
 
-#include "beadmill/beadmill.h"
+#include "beadmill/statistics.h"
 
 /* An onset or an end, as the force loop sees it. */
 typedef struct bm_event_item {

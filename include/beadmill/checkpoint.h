@@ -1,0 +1,27 @@
+/* beadmill checkpoints: the complete state of a run in one file, so that it
+ * can stop and go on bit for bit (same definition, same thread count). */
+#ifndef BEADMILL_CHECKPOINT_H
+#define BEADMILL_CHECKPOINT_H
+
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
+#include "beadmill/sim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Write the complete state (beads, forces, contact springs and onset data,
+ * time) to path, through path.tmp renamed into place. Native byte order. */
+int bm_sim_write_checkpoint(const bm_sim *sim, const char *path, bm_error *err);
+
+/* A simulation from a definition (materials, walls, law, dt) and the beads
+ * and contact state of a checkpoint; the definition's own beads and fill are
+ * ignored. With the same definition the run continues bit for bit as if it
+ * had never stopped. */
+bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

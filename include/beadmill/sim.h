@@ -1,0 +1,178 @@
+/* beadmill simulation: the opaque handle built from a definition
+ * (definition.h), stepped, and read through const accessors: bead state,
+ * energies, contact counts, the collision statistics of the run (their types
+ * in statistics.h), the agitator, the walls, and the profile of the step's
+ * phases. Units are SI (m, s, kg, N, J, rad). */
+#ifndef BEADMILL_SIM_H
+#define BEADMILL_SIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
+#include "beadmill/statistics.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct bm_sim bm_sim;
+
+typedef enum bm_status {
+  BM_STATUS_RUNNING = 0,
+  BM_STATUS_FINISHED,
+  BM_STATUS_INTERRUPTED,      /* bm_sim_interrupt() was called */
+  BM_STATUS_BEAD_ESCAPED,     /* a bead crossed a wall */
+  BM_STATUS_OVERLAP_TOO_LARGE,
+  BM_STATUS_NON_FINITE        /* a position or velocity is NaN or infinite */
+} bm_status;
+
+const char *bm_status_name(bm_status status); /* "finished", "bead_escaped", ... */
+
+/* Time-step check made at creation. */
+typedef struct bm_timestep_report {
+  double impact_speed_m_s;     /* speed used for the check */
+  double contact_time_s;       /* shortest contact duration at that speed */
+  double steps_per_contact;    /* contact_time_s / dt_s */
+  double rayleigh_time_s;      /* Rayleigh wave time of the smallest bead */
+  int warning;                 /* 1 when steps_per_contact < 10 */
+} bm_timestep_report;
+
+/* Build a simulation. On failure returns NULL and fills err. Refuses a time
+ * step with fewer than 5 steps per contact (BM_ERR_TIMESTEP). */
+bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err);
+void bm_sim_free(bm_sim *sim);
+
+/* Advance by n steps, or fewer if the run stops; returns the status. */
+bm_status bm_sim_step(bm_sim *sim, int64_t n);
+/* Ask a running bm_sim_step to stop after the current step (signal-safe). */
+void bm_sim_interrupt(bm_sim *sim);
+
+bm_status bm_sim_status(const bm_sim *sim);
+/* The definition the simulation was made from (its beads pointer is NULL). */
+const bm_sim_def *bm_sim_definition(const bm_sim *sim);
+/* Human-readable detail of a stop ("bead 12 at (0.1, 0, 0) behind wall floor"). */
+const char *bm_sim_status_detail(const bm_sim *sim);
+
+double bm_sim_time(const bm_sim *sim);      /* simulated time, s */
+int64_t bm_sim_steps(const bm_sim *sim);    /* steps taken */
+double bm_sim_dt(const bm_sim *sim);
+int bm_sim_threads(const bm_sim *sim);      /* threads actually used */
+/* Run on another number of threads, from 1 to the number it was made with
+ * (the results do not change; `beadmill bench --threads 1,2` measures the
+ * scaling this way). BM_OK; BM_ERR_CASE for a count out of range;
+ * BM_ERR_MEMORY, and the run stops, when the contact states could not be
+ * moved. */
+bm_error_code bm_sim_set_threads(bm_sim *sim, int threads, bm_error *err);
+bm_timestep_report bm_sim_timestep(const bm_sim *sim);
+
+/* Bead state: arrays of bm_sim_bead_count() entries, xyz interleaved for the
+ * vectors (3 per bead). Valid until the next step. The order is the engine's
+ * (beads are sorted by space now and then, the same way for any thread
+ * count); bm_sim_ids gives each entry's stable id, bm_sim_bead_index the
+ * entry of an id. */
+int bm_sim_bead_count(const bm_sim *sim);
+const double *bm_sim_positions(const bm_sim *sim);         /* m */
+const double *bm_sim_velocities(const bm_sim *sim);        /* m/s */
+const double *bm_sim_angular_velocities(const bm_sim *sim);/* rad/s */
+const double *bm_sim_radii(const bm_sim *sim);             /* m */
+const int32_t *bm_sim_ids(const bm_sim *sim);              /* stable bead ids */
+double bm_sim_bead_mass(const bm_sim *sim, int index);     /* kg */
+int bm_sim_bead_index(const bm_sim *sim, int32_t id);      /* -1 if no such id */
+
+/* Energies, J. The elastic term is the normal spring energy stored in the
+ * contacts that are active now. */
+typedef struct bm_energy {
+  double kinetic_translational;
+  double kinetic_rotational;
+  double elastic;
+  double gravitational; /* -m g.x summed, relative to the origin */
+} bm_energy;
+bm_energy bm_sim_energy(const bm_sim *sim);
+
+/* Beads whose centre is behind a wall plane (lost from the domain). */
+int bm_sim_lost_beads(const bm_sim *sim);
+
+/* Number of contacts touching now: bead-bead and bead-wall. */
+void bm_sim_contact_counts(const bm_sim *sim, int64_t *bead_bead, int64_t *bead_wall);
+/* Pairs in the neighbour lists now (touching or within the skin): bead-bead
+ * pairs and bead-wall candidates. */
+void bm_sim_pair_counts(const bm_sim *sim, int64_t *bead_pairs, int64_t *wall_pairs);
+
+/* Let the beads settle with the agitator held at rest, under gravity and a
+ * viscous drag of rate 100/s (settling only), with the moduli divided by 100
+ * and a step up to 10 times the run's (15 steps per contact at 0.3 m/s),
+ * until they are still: the mean bead speed below still_speed_m_s at every
+ * check (each 500 steps) over the last 5 ms, after at least 10 ms; or until
+ * max_time_s has passed. Then the moduli come back in four steps of sqrt(10),
+ * 500 steps each, so the overlaps shrink gently, and the clock starts again at
+ * t = 0 with the agitator at its speed at t = 0; records made while settling
+ * are dropped. Returns BM_OK, or BM_ERR_SETUP when a bead escapes or the
+ * beads are not still by max_time_s (the message says how fast they were). */
+typedef struct bm_settle_report {
+  double settle_time_s;    /* simulated */
+  int64_t steps;
+  double max_speed_m_s;    /* at the end */
+  double mean_speed_m_s;
+  double dt_s;             /* the step used */
+} bm_settle_report;
+bm_error_code bm_sim_settle(bm_sim *sim, double max_time_s, double still_speed_m_s,
+                            bm_settle_report *report, bm_error *err);
+
+/* Work the slurry's drag has done on the beads since the start (or the
+ * restart), J: positive when the slurry drives them, negative when it brakes. */
+double bm_sim_drag_work(const bm_sim *sim);
+
+/* Agitator state: angle (rad, right-handed about the axis) and speed (rad/s). */
+double bm_sim_agitator_angle(const bm_sim *sim);
+double bm_sim_agitator_omega(const bm_sim *sim);
+
+/* ------------------------------------------------ the run's statistics */
+
+/* Records finished since the last call, in a deterministic order; the pointer
+ * is valid until the next step or call. */
+const bm_contact_record *bm_sim_take_contact_records(bm_sim *sim, size_t *count);
+
+/* The window's statistics so far. */
+void bm_sim_collision_summary(const bm_sim *sim, bm_collision_summary *out);
+/* Time-series rows so far (every finished interval, warm-up included). */
+const bm_stats_row *bm_sim_stats_rows(const bm_sim *sim, int *count);
+/* The interval under way (means so far, t_end_s = now): 1, or 0 when none. */
+int bm_sim_stats_partial_row(const bm_sim *sim, bm_stats_row *row);
+/* Per bead, in the order of bm_sim_positions (entry i is bead
+ * bm_sim_ids()[i]), over the window so far: collision events (a bead-bead
+ * event counts half to each of its beads) and impact energy (J, shared the
+ * same way). Arrays of bm_sim_bead_count() entries. */
+void bm_sim_bead_impacts(const bm_sim *sim, const double **events, const double **energy);
+/* Histogram counts of the window: [kind][quantity][bin]. */
+const int64_t *bm_sim_spectra(const bm_sim *sim);
+/* Torque the agitator needs now (N m, positive against the beads' drag on it
+ * when it turns forward) and the sample mass W. */
+double bm_sim_agitator_torque(const bm_sim *sim);
+double bm_sim_sample_mass(const bm_sim *sim);
+
+/* ----------------------------------------------------------------- walls */
+
+/* Name of wall index w ("floor"). */
+const char *bm_sim_wall_name(const bm_sim *sim, int w);
+int bm_sim_wall_count(const bm_sim *sim);
+
+/* -------------------------------------------------------------- profile */
+
+/* Wall-clock seconds spent in each phase of the step since creation. */
+typedef struct bm_profile {
+  double body_s;       /* gravity, slurry (drag, buoyancy, pressure gradient), settling damping */
+  double neighbor_s;
+  double contact_s;
+  double wall_s;
+  double integrate_s;
+  double statistics_s;
+  int64_t rebuilds;
+} bm_profile;
+bm_profile bm_sim_profile(const bm_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
