@@ -635,7 +635,7 @@ static void test_rotation(void) {
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
     bm_surface s = {0};
     bm_error err = {0};
-    CHECK(bm_mill_surface(&m, cases[i].angle, 72, BM_SURFACE_AGITATOR, &s, &err) == 0);
+    CHECK(bm_mill_surface(&m, cases[i].angle, 72, BM_SURFACE_AGITATOR, &s, &err) == BM_OK);
     double c[3], base[3], dir[3];
     pin_tip_centroid(&m, &s, cases[i].pin, c);
     bm_mill_pin_axis(&m, cases[i].angle, cases[i].pin, base, dir);
@@ -707,12 +707,12 @@ static void test_surface(void) {
   bm_surface_free(&b); /* twice is fine */
   /* bad arguments */
   bm_error err = {0};
-  CHECK(bm_mill_surface(&m, 0.0, 7, BM_SURFACE_CHAMBER, &a, &err) == -1 &&
+  CHECK(bm_mill_surface(&m, 0.0, 7, BM_SURFACE_CHAMBER, &a, &err) == BM_ERR_ARGUMENT &&
         err.code == BM_ERR_ARGUMENT);
-  CHECK(bm_mill_surface(&m, 0.0, 72, 0, &a, &err) == -1 && err.code == BM_ERR_ARGUMENT);
-  CHECK(bm_mill_surface(&m, 0.0, 72, 4, &a, &err) == -1 && err.code == BM_ERR_ARGUMENT);
+  CHECK(bm_mill_surface(&m, 0.0, 72, 0, &a, &err) == BM_ERR_ARGUMENT && err.code == BM_ERR_ARGUMENT);
+  CHECK(bm_mill_surface(&m, 0.0, 72, 4, &a, &err) == BM_ERR_ARGUMENT && err.code == BM_ERR_ARGUMENT);
   m.pin_reach_m = 50e-3;
-  CHECK(bm_mill_surface(&m, 0.0, 72, BM_SURFACE_CHAMBER, &a, &err) == -1 &&
+  CHECK(bm_mill_surface(&m, 0.0, 72, BM_SURFACE_CHAMBER, &a, &err) == BM_ERR_SETUP &&
         err.code == BM_ERR_SETUP);
   m = default_mill();
   /* base rim at sqrt(0.64 (R^2 - a^2) + a^2) = 23.3 mm, beyond the 8-gon's
@@ -722,7 +722,7 @@ static void test_surface(void) {
   m.pin_rows[1] = (bm_pin_row_def){.axial_m = 58e-3, .count = 1, .angle_deg = 180.0};
   m.n_pin_rows = 2;
   CHECK(bm_mill_check(&m, NULL) == 0);
-  CHECK(bm_mill_surface(&m, 0.0, 8, BM_SURFACE_AGITATOR, &a, &err) == -1 &&
+  CHECK(bm_mill_surface(&m, 0.0, 8, BM_SURFACE_AGITATOR, &a, &err) == BM_ERR_SETUP &&
         err.code == BM_ERR_SETUP);
   printf("  thick pins, 8 segments: %s\n", err.message);
   CHECK(bm_mill_surface(&m, 0.0, 72, BM_SURFACE_AGITATOR, &a, &err) == 0);
@@ -786,7 +786,7 @@ static void test_files(void) {
   bm_mill_def m = default_mill();
   bm_surface s = {0};
   bm_error err = {0};
-  CHECK(bm_mill_surface(&m, 0.25, 72, BM_SURFACE_CHAMBER | BM_SURFACE_AGITATOR, &s, &err) == 0);
+  CHECK(bm_mill_surface(&m, 0.25, 72, BM_SURFACE_CHAMBER | BM_SURFACE_AGITATOR, &s, &err) == BM_OK);
   const char *stl = "test_geometry_mill.stl", *vtp = "test_geometry_mill.vtp";
   remove(stl);
   remove(vtp);
@@ -866,10 +866,10 @@ static void test_files(void) {
 
   /* a place that cannot be written: an I/O error, nothing left behind */
   err.code = BM_OK;
-  CHECK(bm_surface_write_stl(&s, "no_such_dir/x.stl", NULL, &err) == -1 && err.code == BM_ERR_IO);
+  CHECK(bm_surface_write_stl(&s, "no_such_dir/x.stl", NULL, &err) == BM_ERR_IO && err.code == BM_ERR_IO);
   printf("  unwritable: %s\n", err.message);
   err.code = BM_OK;
-  CHECK(bm_surface_write_vtp(&s, "no_such_dir/x.vtp", &err) == -1 && err.code == BM_ERR_IO);
+  CHECK(bm_surface_write_vtp(&s, "no_such_dir/x.vtp", &err) == BM_ERR_IO && err.code == BM_ERR_IO);
   CHECK(!file_exists("no_such_dir/x.stl.tmp"));
   bm_surface_free(&s);
 }

@@ -12,8 +12,10 @@ extern "C" {
 #endif
 
 /* Write the complete state (beads, forces, contact springs and onset data,
- * time) to path, through path.tmp renamed into place. Native byte order. */
-int bm_sim_write_checkpoint(const bm_sim *sim, const char *path, bm_error *err);
+ * time) to path, through path.tmp renamed into place. Native byte order.
+ * BM_OK; BM_ERR_IO (path.tmp removed, an older file at path kept);
+ * BM_ERR_MEMORY when the contact state was lost (nothing written). */
+bm_error_code bm_sim_write_checkpoint(const bm_sim *sim, const char *path, bm_error *err);
 
 /* A simulation from a definition (materials, walls, law, dt) and the beads
  * and contact state of a checkpoint; the definition's own beads and fill are

@@ -146,11 +146,11 @@ typedef struct bm_surface {
  * deck's chamber and shaft; it used 16 around a pin);
  * which: BM_SURFACE_CHAMBER, BM_SURFACE_AGITATOR or both OR-ed. Part ids do
  * not depend on which. out is overwritten (free an older surface first).
- * Returns 0, or -1 with err: BM_ERR_ARGUMENT for segments or which,
+ * BM_OK, or an error code with err: BM_ERR_ARGUMENT for segments or which,
  * BM_ERR_SETUP for a mill that fails bm_mill_check or a pin too thick for
  * the faceted shaft, BM_ERR_MEMORY. */
-int bm_mill_surface(const bm_mill_def *m, double angle_rad, int segments, int which,
-                    bm_surface *out, bm_error *err);
+bm_error_code bm_mill_surface(const bm_mill_def *m, double angle_rad, int segments, int which,
+                              bm_surface *out, bm_error *err);
 
 /* Release the arrays and zero the struct; safe on a zeroed or freed one. */
 void bm_surface_free(bm_surface *s);
@@ -158,15 +158,15 @@ void bm_surface_free(bm_surface *s);
 /* ASCII STL ("solid NAME" ... "endsolid NAME"), one facet per triangle with
  * its unit normal, coordinates in m with 17 significant digits. solid_name:
  * NULL gives "beadmill"; blanks become '_' so the header stays one token.
- * Written to path.tmp and renamed into place. Returns 0, or -1 with
- * BM_ERR_IO / BM_ERR_MEMORY in err (path.tmp removed). */
-int bm_surface_write_stl(const bm_surface *s, const char *path, const char *solid_name,
-                         bm_error *err);
+ * Written to path.tmp and renamed into place. BM_OK, or BM_ERR_IO with err
+ * naming the file (path.tmp removed). */
+bm_error_code bm_surface_write_stl(const bm_surface *s, const char *path, const char *solid_name,
+                                   bm_error *err);
 
 /* VTK XML PolyData (.vtp), ASCII inline data: points (Float64, m), polys
  * (connectivity and offsets, Int32) and the cell-data array "part" (Int32),
  * the active scalars, so ParaView colours by part. Written like the STL. */
-int bm_surface_write_vtp(const bm_surface *s, const char *path, bm_error *err);
+bm_error_code bm_surface_write_vtp(const bm_surface *s, const char *path, bm_error *err);
 
 #ifdef __cplusplus
 }

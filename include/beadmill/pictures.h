@@ -22,11 +22,14 @@
 extern "C" {
 #endif
 
-/* The two views of sim's beads now, into dir (a mill only; else nothing). */
-int bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err);
+/* The two views of sim's beads now, into dir (a mill only; else nothing).
+ * BM_OK, or the error of the picture that failed (BM_ERR_IO, BM_ERR_MEMORY). */
+bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err);
 
-/* The plots from the CSV files in dir (those that are there). */
-int bm_pictures_plots(const char *dir, bm_error *err);
+/* The plots from the CSV files in dir (those that are there; a plot with
+ * nothing to draw yet is left out). BM_OK, or the error of the plot that
+ * failed. */
+bm_error_code bm_pictures_plots(const char *dir, bm_error *err);
 
 #ifdef __cplusplus
 }

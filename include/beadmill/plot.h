@@ -4,7 +4,7 @@
  * Every picture is written to PATH.tmp and renamed to PATH, so a reader never
  * sees half a file and an old picture is replaced only by a whole new one.
  * A failure leaves no file behind and its message names PATH, e.g.
- * "runs/x/speed.png: cannot write: Permission denied".
+ * "runs/x/speed.png.tmp: cannot write: Permission denied".
  *
  * Sizes are in pixels; text, margins and line widths scale with the picture
  * (the defaults are the 1x size). Coordinates in a bead view are metres. */
@@ -66,8 +66,8 @@ typedef struct bm_plot_def {
  * - Also BM_ERR_ARGUMENT for a NULL path or def, n_series < 0, a series with
  *   n < 0 or n > 0 and x or y NULL, a bad size; BM_ERR_MEMORY when cairo runs
  *   out of memory. */
-int bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
-                  int n_series, bm_error *err);
+bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
+                            int n_series, bm_error *err);
 
 /* A view of beads as filled circles, coloured by value. */
 typedef struct bm_view_def {
@@ -105,9 +105,9 @@ typedef struct bm_view_def {
  * - BM_OK; BM_ERR_ARGUMENT for a NULL path or def, an empty or non-finite
  *   window, n < 0, missing arrays, a bad size; BM_ERR_IO when the file cannot
  *   be written (err names the path); BM_ERR_MEMORY. */
-int bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
-                  const double *v, const double *depth, const double *radius,
-                  const double *value, bm_error *err);
+bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
+                            const double *v, const double *depth, const double *radius,
+                            const double *value, bm_error *err);
 
 /* The colour of t in [0, 1] on that map (r, g, b in [0, 1]); t is clamped
  * (NaN counts as 0). Dark blue-violet at 0 through blue, teal and green to

@@ -52,9 +52,11 @@ int bm_probes_samples(const bm_probes *p);
 
 /* The sums so far to path (through path.tmp), and back into probes made from
  * the same definition and beads (a restarted run goes on with them). Load
- * refuses a file of other sizes (BM_ERR_SETUP) and leaves p as it was. */
-int bm_probes_save(const bm_probes *p, const char *path, bm_error *err);
-int bm_probes_load(bm_probes *p, const char *path, bm_error *err);
+ * refuses a file of other sizes (BM_ERR_SETUP) and leaves p as it was.
+ * BM_OK; BM_ERR_IO for a file that cannot be written or read, or is
+ * truncated; the message names the file. */
+bm_error_code bm_probes_save(const bm_probes *p, const char *path, bm_error *err);
+bm_error_code bm_probes_load(bm_probes *p, const char *path, bm_error *err);
 
 /* The means of a profile into out (room for max bins): which = 0 the bottom
  * line along the chamber wall (axial), 1 the radial line on the front lid,
@@ -66,8 +68,9 @@ bm_probe_bin bm_probes_box(const bm_probes *p, int k);
 /* CSV files in dir: probe_bottom.csv, probe_front.csv, probe_lines.csv,
  * probe_boxes.csv, field.csv (cylindrical bins: centres, solid fraction, mean
  * velocity, collisions and impact energy per second and per m3), and
- * field.vts for ParaView. Whole files (tmp + rename). */
-int bm_probes_write(const bm_probes *p, const char *dir, bm_error *err);
+ * field.vts for ParaView. Whole files (tmp + rename). BM_OK, or BM_ERR_IO /
+ * BM_ERR_MEMORY naming the file. */
+bm_error_code bm_probes_write(const bm_probes *p, const char *dir, bm_error *err);
 
 #ifdef __cplusplus
 }

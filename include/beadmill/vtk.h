@@ -51,12 +51,12 @@ typedef struct bm_vtk_beads {
   const int32_t *id;
   const double *impact_energy; /* J per bead, or NULL */
 } bm_vtk_beads;
-int bm_vtk_write_beads(const char *path, const bm_vtk_beads *beads, bm_error *err);
+bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *beads, bm_error *err);
 
 /* A triangle surface (.vtp): points (m), Polys (3 vertices each) and cell
  * data "part" (Int32, the active scalars, so ParaView colours by part).
  * Vertex indices outside 0 .. n_vertices-1 are refused (BM_ERR_ARGUMENT). */
-int bm_vtk_write_surface(const char *path, const bm_surface *s, bm_error *err);
+bm_error_code bm_vtk_write_surface(const char *path, const bm_surface *s, bm_error *err);
 
 /* Binned fields on a structured grid (.vts) of dims[0] x dims[1] x dims[2]
  * cells (each >= 1); points: (dims[0]+1)(dims[1]+1)(dims[2]+1) Cartesian
@@ -65,17 +65,17 @@ int bm_vtk_write_surface(const char *path, const bm_surface *s, bm_error *err);
  * names[f] (non-empty; XML special characters are escaped) with
  * components[f] (1 .. 9) values per cell, data[f] in the same cell order
  * (i fastest), written as Float32. */
-int bm_vtk_write_grid(const char *path, const int dims[3], const double *points, int n_fields,
-                      const char *const *names, const int *components,
-                      const double *const *data, bm_error *err);
+bm_error_code bm_vtk_write_grid(const char *path, const int dims[3], const double *points,
+                                int n_fields, const char *const *names, const int *components,
+                                const double *const *data, bm_error *err);
 
 /* A ParaView collection (.pvd): dataset k (0 .. n-1) at time times[k] (s,
  * finite; written with 17 significant digits) with part parts[k] (several
  * parts per time, e.g. 0 beads, 1 agitator surface) and file files[k]
  * (relative to the .pvd; XML special characters are escaped). n >= 0.
  * Rewritten whole each time (call it again after every new frame). */
-int bm_vtk_write_pvd(const char *path, int n, const double *times, const int *parts,
-                     const char *const *files, bm_error *err);
+bm_error_code bm_vtk_write_pvd(const char *path, int n, const double *times, const int *parts,
+                               const char *const *files, bm_error *err);
 
 /* Base64 (RFC 4648, standard alphabet, '=' padding) of n bytes into out,
  * which must hold bm_vtk_base64_length(n) characters; no terminating NUL is

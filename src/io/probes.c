@@ -274,58 +274,60 @@ static void bin_row(FILE *f, const char *name, const bm_probe_bin *b) {
 static const char *bin_header = "position_m,bead_samples,speed_m_s,view_speed_m_s,v_axial_m_s,"
                                 "v_radial_m_s,v_theta_m_s\n";
 
-static int write_profiles(const bm_probes *p, const char *dir, bm_probe_bin *b, int mb, bm_error *err);
-static int write_field(const bm_probes *p, const char *dir, bm_error *err);
+static bm_error_code write_profiles(const bm_probes *p, const char *dir, bm_probe_bin *b, int mb,
+                                    bm_error *err);
+static bm_error_code write_field(const bm_probes *p, const char *dir, bm_error *err);
 
-int bm_probes_write(const bm_probes *p, const char *dir, bm_error *err) {
+bm_error_code bm_probes_write(const bm_probes *p, const char *dir, bm_error *err) {
   const int mb = max_bins(p);
   bm_probe_bin *b = malloc(sizeof *b * (size_t)mb);
-  if (!b) return bm_error_set(err, BM_ERR_MEMORY, "out of memory (probes)"), -1;
-  int rc = write_profiles(p, dir, b, mb, err);
+  if (!b) return bm_error_set(err, BM_ERR_MEMORY, "out of memory (probes)");
+  bm_error_code rc = write_profiles(p, dir, b, mb, err);
   free(b);
   if (rc || !p->mill) return rc;
   return write_field(p, dir, err);
 }
 
-static int write_profiles(const bm_probes *p, const char *dir, bm_probe_bin *b, int mb, bm_error *err) {
+static bm_error_code write_profiles(const bm_probes *p, const char *dir, bm_probe_bin *b, int mb,
+                                    bm_error *err) {
   bm_whole_file wf;
   FILE *f;
   if (p->mill) {
     const char *names[2] = {"probe_bottom.csv", "probe_front.csv"};
     for (int w = 0; w < 2; ++w) {
-      if (!(f = open_in(dir, names[w], &wf, err))) return -1;
+      if (!(f = open_in(dir, names[w], &wf, err))) return BM_ERR_IO;
       fprintf(f, "# %s: beads adjacent to the %s, %d samples; position: %s\n", names[w],
               w ? "front lid along its radial line" : "chamber wall along its bottom line", p->samples,
               w ? "radius from the axis" : "axial distance from the front lid");
       fputs(bin_header, f);
       const int nb = bm_probes_profile(p, w, b, mb);
       for (int k = 0; k < nb; ++k) bin_row(f, "", &b[k]);
-      if (bm_whole_close(&wf, 0, err)) return -1;
+      if (bm_whole_close(&wf, 0, err)) return BM_ERR_IO;
     }
   }
   if (p->def.n_lines) {
-    if (!(f = open_in(dir, "probe_lines.csv", &wf, err))) return -1;
+    if (!(f = open_in(dir, "probe_lines.csv", &wf, err))) return BM_ERR_IO;
     fprintf(f, "line,%s", bin_header);
     for (int l = 0; l < p->def.n_lines; ++l) {
       const int nb = bm_probes_profile(p, 2 + l, b, mb);
       for (int k = 0; k < nb; ++k) bin_row(f, p->def.lines[l].name, &b[k]);
     }
-    if (bm_whole_close(&wf, 0, err)) return -1;
+    if (bm_whole_close(&wf, 0, err)) return BM_ERR_IO;
   }
   if (p->def.n_boxes) {
-    if (!(f = open_in(dir, "probe_boxes.csv", &wf, err))) return -1;
+    if (!(f = open_in(dir, "probe_boxes.csv", &wf, err))) return BM_ERR_IO;
     fprintf(f, "box,%s", bin_header);
     for (int k = 0; k < p->def.n_boxes; ++k) {
       bm_probe_bin m = mean_of(&p->box[k], 0.0);
       bin_row(f, p->def.boxes[k].name, &m);
     }
-    if (bm_whole_close(&wf, 0, err)) return -1;
+    if (bm_whole_close(&wf, 0, err)) return BM_ERR_IO;
   }
-  return 0;
+  return BM_OK;
 }
 
 /* The field: CSV and a structured grid for ParaView. */
-static int write_field(const bm_probes *p, const char *dir, bm_error *err) {
+static bm_error_code write_field(const bm_probes *p, const char *dir, bm_error *err) {
   char path[4200];
   bm_whole_file wf;
   FILE *f;
@@ -334,9 +336,9 @@ static int write_field(const bm_probes *p, const char *dir, bm_error *err) {
   double *frac = malloc(sizeof(double) * nb), *vel = malloc(sizeof(double) * 3 * nb),
          *rate = malloc(sizeof(double) * nb), *power = malloc(sizeof(double) * nb),
          *pts = malloc(sizeof(double) * 3 * (size_t)(nr + 1) * (nt + 1) * (nz + 1));
-  int rc = -1;
+  bm_error_code rc = BM_ERR_IO;
   if (!frac || !vel || !rate || !power || !pts) {
-    bm_error_set(err, BM_ERR_MEMORY, "out of memory (probes)");
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory (probes)");
     goto done;
   }
   if (!(f = open_in(dir, "field.csv", &wf, err))) goto done;
@@ -376,7 +378,7 @@ static int write_field(const bm_probes *p, const char *dir, bm_error *err) {
   const int comps[4] = {1, 3, 1, 1};
   const double *data[4] = {frac, vel, rate, power};
   snprintf(path, sizeof path, "%s/field.vts", dir);
-  rc = bm_vtk_write_grid(path, dims, pts, 4, names, comps, data, err) ? -1 : 0;
+  rc = bm_vtk_write_grid(path, dims, pts, 4, names, comps, data, err);
 done:
   free(frac);
   free(vel);
@@ -409,28 +411,28 @@ static int sums_layout(const bm_probes *p, void **ptr, size_t *bytes) {
 
 static const char probes_magic[8] = {'B', 'M', 'P', 'R', 'O', 'B', '0', '1'};
 
-int bm_probes_save(const bm_probes *p, const char *path, bm_error *err) {
+bm_error_code bm_probes_save(const bm_probes *p, const char *path, bm_error *err) {
   void *ptr[2 + BM_MAX_PROBE_LINES + 8];
   size_t bytes[2 + BM_MAX_PROBE_LINES + 8], total = 0;
   const int n = sums_layout(p, ptr, bytes);
   for (int k = 0; k < n; ++k) total += bytes[k];
   bm_whole_file wf;
   FILE *f = bm_whole_open(&wf, path, "wb", err);
-  if (!f) return -1;
+  if (!f) return BM_ERR_IO;
   const uint64_t head[2] = {(uint64_t)total, (uint64_t)p->samples};
   int bad = fwrite(probes_magic, sizeof probes_magic, 1, f) != 1 || fwrite(head, sizeof head, 1, f) != 1 ||
             fwrite(&p->time, sizeof p->time, 1, f) != 1;
   for (int k = 0; k < n && !bad; ++k) bad = bytes[k] && fwrite(ptr[k], bytes[k], 1, f) != 1;
-  return bm_whole_close(&wf, bad, err);
+  return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;
 }
 
-int bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
+bm_error_code bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
   void *ptr[2 + BM_MAX_PROBE_LINES + 8];
   size_t bytes[2 + BM_MAX_PROBE_LINES + 8], total = 0;
   const int n = sums_layout(p, ptr, bytes);
   for (int k = 0; k < n; ++k) total += bytes[k];
   FILE *f = fopen(path, "rb");
-  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno)), -1;
+  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
   char magic[8];
   uint64_t head[2];
   double time;
@@ -440,13 +442,13 @@ int bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
   if (!bad && head[0] != total) {
     fclose(f);
     free(buf);
-    return bm_error_set(err, BM_ERR_SETUP, "%s: written for other probes or beads", path), -1;
+    return bm_error_set(err, BM_ERR_SETUP, "%s: written for other probes or beads", path);
   }
   if (!bad && total) bad = fread(buf, total, 1, f) != 1;
   fclose(f);
   if (bad) {
     free(buf);
-    return bm_error_set(err, BM_ERR_IO, "%s: truncated or not a probes file", path), -1;
+    return bm_error_set(err, BM_ERR_IO, "%s: truncated or not a probes file", path);
   }
   size_t off = 0;
   for (int k = 0; k < n; ++k) {
@@ -456,5 +458,5 @@ int bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
   free(buf);
   p->samples = (int)head[1];
   p->time = time;
-  return 0;
+  return BM_OK;
 }

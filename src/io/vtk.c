@@ -4,7 +4,6 @@
  * so no frame is ever held in memory whole. */
 #include "beadmill/vtk.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -12,6 +11,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "core/wholefile.h"
 #include "version.h"
 
 /* ------------------------------------------------------------- base64 */
@@ -152,8 +152,8 @@ static void vt_encode(const vt_array *arr, b64_stream *s) {
  * declared with doc_array (printing their element) and encoded by doc_close. */
 typedef struct vt_doc {
   const char *path;
-  char *tmp;
-  FILE *fp;
+  bm_whole_file wf; /* PATH.tmp, renamed into place by doc_close */
+  FILE *fp;         /* wf.f */
   int bad;
   bm_error_code code; /* first failure other than a write error */
   vt_array *arrays;
@@ -164,21 +164,8 @@ typedef struct vt_doc {
 static bm_error_code doc_open(vt_doc *doc, const char *path, bm_error *err) {
   memset(doc, 0, sizeof *doc);
   doc->path = path;
-  size_t len = strlen(path);
-  doc->tmp = malloc(len + 5);
-  if (!doc->tmp) return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
-  memcpy(doc->tmp, path, len);
-  memcpy(doc->tmp + len, ".tmp", 5);
-  doc->fp = fopen(doc->tmp, "wb");
-  if (!doc->fp) {
-    bm_error_code rc = bm_error_set(err, BM_ERR_IO, "%s: cannot create %s: %s", path, doc->tmp,
-                                    strerror(errno));
-    free(doc->tmp);
-    doc->tmp = NULL;
-    return rc;
-  }
-  errno = 0; /* so doc_close reports the cause of a failed write, not an old one */
-  return BM_OK;
+  doc->fp = bm_whole_open(&doc->wf, path, "wb", err);
+  return doc->fp ? BM_OK : BM_ERR_IO;
 }
 
 static void doc_printf(vt_doc *doc, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -234,7 +221,7 @@ static void doc_head(vt_doc *doc, const char *type) {
 }
 
 /* Finish: appended data (when any array was declared), close, rename into
- * place; on any failure remove the temporary file. */
+ * place (core/wholefile.h); on any failure the temporary file is removed. */
 static bm_error_code doc_close(vt_doc *doc, const char *tail, bm_error *err) {
   doc_printf(doc, "%s", tail);
   if (doc->n_arrays && !doc->code) {
@@ -245,23 +232,13 @@ static bm_error_code doc_close(vt_doc *doc, const char *tail, bm_error *err) {
     doc_printf(doc, "\n  </AppendedData>\n");
   }
   doc_printf(doc, "</VTKFile>\n");
-  doc->bad |= ferror(doc->fp) != 0;
-  doc->bad |= fclose(doc->fp) != 0;
-  int saved = errno;
   bm_error_code rc = BM_OK;
-  if (doc->code) {
-    remove(doc->tmp);
+  if (doc->code) { /* the file is incomplete: removed, and the message says why */
+    bm_whole_close(&doc->wf, 1, NULL);
     rc = bm_error_set(err, doc->code, "%s: out of memory", doc->path);
-  } else if (doc->bad) {
-    remove(doc->tmp);
-    rc = bm_error_set(err, BM_ERR_IO, "%s: writing %s failed: %s", doc->path, doc->tmp,
-                      saved ? strerror(saved) : "error");
-  } else if (rename(doc->tmp, doc->path)) {
-    rc = bm_error_set(err, BM_ERR_IO, "%s: cannot rename %s into place: %s", doc->path, doc->tmp,
-                      strerror(errno));
-    remove(doc->tmp);
+  } else if (bm_whole_close(&doc->wf, doc->bad, err)) {
+    rc = BM_ERR_IO;
   }
-  free(doc->tmp);
   free(doc->arrays);
   return rc;
 }
@@ -281,7 +258,7 @@ static vt_array ramp_array(const char *name, size_t n_values, double a, double s
 
 #define EMPTY_POLY_CELLS "NumberOfLines=\"0\" NumberOfStrips=\"0\""
 
-int bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_error *err) {
+bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_error *err) {
   if (!path) return bm_error_set(err, BM_ERR_ARGUMENT, "bm_vtk_write_beads: no path");
   if (!b || b->n < 0)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: %s", path, b ? "negative bead count" : "no beads");
@@ -326,7 +303,7 @@ int bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_error *err) {
   return doc_close(&doc, "      </PointData>\n    </Piece>\n  </PolyData>\n", err);
 }
 
-int bm_vtk_write_surface(const char *path, const bm_surface *s, bm_error *err) {
+bm_error_code bm_vtk_write_surface(const char *path, const bm_surface *s, bm_error *err) {
   if (!path) return bm_error_set(err, BM_ERR_ARGUMENT, "bm_vtk_write_surface: no path");
   if (!s || s->n_vertices < 0 || s->n_triangles < 0)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: %s", path, s ? "negative count" : "no surface");
@@ -366,9 +343,9 @@ int bm_vtk_write_surface(const char *path, const bm_surface *s, bm_error *err) {
 /* Keeps every count (and 9 components of it) far inside size_t and int64. */
 #define MAX_GRID_CELLS 1000000000LL
 
-int bm_vtk_write_grid(const char *path, const int dims[3], const double *points, int n_fields,
-                      const char *const *names, const int *components,
-                      const double *const *data, bm_error *err) {
+bm_error_code bm_vtk_write_grid(const char *path, const int dims[3], const double *points,
+                                int n_fields, const char *const *names, const int *components,
+                                const double *const *data, bm_error *err) {
   if (!path) return bm_error_set(err, BM_ERR_ARGUMENT, "bm_vtk_write_grid: no path");
   if (!dims || !points)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: no %s", path, dims ? "points" : "dims");
@@ -411,8 +388,8 @@ int bm_vtk_write_grid(const char *path, const int dims[3], const double *points,
   return doc_close(&doc, "      </CellData>\n    </Piece>\n  </StructuredGrid>\n", err);
 }
 
-int bm_vtk_write_pvd(const char *path, int n, const double *times, const int *parts,
-                     const char *const *files, bm_error *err) {
+bm_error_code bm_vtk_write_pvd(const char *path, int n, const double *times, const int *parts,
+                               const char *const *files, bm_error *err) {
   if (!path) return bm_error_set(err, BM_ERR_ARGUMENT, "bm_vtk_write_pvd: no path");
   if (n < 0 || (n > 0 && (!times || !parts || !files)))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bad dataset list (n %d)", path, n);

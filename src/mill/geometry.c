@@ -4,7 +4,6 @@
  * disagree about where a pin is. */
 #include "mill/geometry.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/vec.h"
+#include "core/wholefile.h"
 
 /* Most pins in one row: far beyond any real agitator, and it keeps the
  * pairwise pin check and the int32 vertex indices far from overflow. */
@@ -407,21 +407,21 @@ void bm_surface_free(bm_surface *s) {
   memset(s, 0, sizeof *s);
 }
 
-int bm_mill_surface(const bm_mill_def *m, double angle_rad, int segments, int which,
-                    bm_surface *out, bm_error *err) {
+bm_error_code bm_mill_surface(const bm_mill_def *m, double angle_rad, int segments, int which,
+                              bm_surface *out, bm_error *err) {
   if (!m || !out)
-    return bm_error_set(err, BM_ERR_ARGUMENT, "bm_mill_surface: NULL mill or surface"), -1;
+    return bm_error_set(err, BM_ERR_ARGUMENT, "bm_mill_surface: NULL mill or surface");
   memset(out, 0, sizeof *out);
   if (segments < MIN_SEGMENTS || segments > MAX_SEGMENTS)
     return bm_error_set(err, BM_ERR_ARGUMENT, "bm_mill_surface: segments = %d: must be %d .. %d",
-                        segments, MIN_SEGMENTS, MAX_SEGMENTS), -1;
+                        segments, MIN_SEGMENTS, MAX_SEGMENTS);
   if (which <= 0 || (which & ~(BM_SURFACE_CHAMBER | BM_SURFACE_AGITATOR)))
     return bm_error_set(err, BM_ERR_ARGUMENT,
                         "bm_mill_surface: which = %d: must be BM_SURFACE_CHAMBER and/or "
-                        "BM_SURFACE_AGITATOR", which), -1;
+                        "BM_SURFACE_AGITATOR", which);
   if (!isfinite(angle_rad))
-    return bm_error_set(err, BM_ERR_ARGUMENT, "bm_mill_surface: the angle is not finite"), -1;
-  if (bm_mill_check(m, err)) return -1;
+    return bm_error_set(err, BM_ERR_ARGUMENT, "bm_mill_surface: the angle is not finite");
+  if (bm_mill_check(m, err)) return err ? err->code : BM_ERR_SETUP; /* its code (BM_ERR_SETUP) */
   const double Rc = 0.5 * m->chamber_diameter_m, L = m->chamber_length_m;
   const double R = 0.5 * m->shaft_diameter_m, a = 0.5 * m->pin_diameter_m;
   const int n = segments, n_pins = bm_mill_pin_count(m);
@@ -435,7 +435,7 @@ int bm_mill_surface(const bm_mill_def *m, double angle_rad, int segments, int wh
     if (!(t_base * t_base + a * a < inner * inner))
       return bm_error_set(err, BM_ERR_SETUP,
                           "mill.pin_diameter_m = %g mm: too thick for a %g mm shaft drawn with "
-                          "%d segments (use more segments)", 2e3 * a, 2e3 * R, n), -1;
+                          "%d segments (use more segments)", 2e3 * a, 2e3 * R, n);
   }
 
   /* exact counts first: one allocation, no growth */
@@ -453,14 +453,14 @@ int bm_mill_surface(const bm_mill_def *m, double angle_rad, int segments, int wh
   if (nv > INT32_MAX / 3 || nt > INT32_MAX / 3)
     return bm_error_set(err, BM_ERR_ARGUMENT,
                         "bm_mill_surface: %lld triangles with %d segments are too many",
-                        (long long)nt, n), -1;
+                        (long long)nt, n);
   out->vertices = malloc(sizeof(double) * 3 * (size_t)nv);
   out->triangles = malloc(sizeof(int32_t) * 3 * (size_t)nt);
   out->part = malloc(sizeof(int32_t) * (size_t)nt);
   if (!out->vertices || !out->triangles || !out->part) {
     bm_surface_free(out);
     return bm_error_set(err, BM_ERR_MEMORY, "out of memory for a mill surface of %lld triangles",
-                        (long long)nt), -1;
+                        (long long)nt);
   }
   builder b = {out, n};
   frame f;
@@ -505,54 +505,20 @@ int bm_mill_surface(const bm_mill_def *m, double angle_rad, int segments, int wh
                           BM_SURFACE_PART_PIN0 + n_pins + k);
     }
   }
-  return 0;
+  return BM_OK;
 }
 
 /* ---------------------------------------------------------------- writers */
 
-/* Open path.tmp for writing; *tmp is malloc'ed (the caller frees it). */
-static FILE *open_tmp(const char *path, char **tmp, bm_error *err) {
-  size_t len = strlen(path);
-  *tmp = malloc(len + 5);
-  if (!*tmp) return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path), NULL;
-  memcpy(*tmp, path, len);
-  memcpy(*tmp + len, ".tmp", 5);
-  FILE *fp = fopen(*tmp, "w");
-  if (!fp) {
-    bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", *tmp, strerror(errno));
-    free(*tmp);
-    *tmp = NULL;
-  }
-  return fp;
-}
-
-/* Close, and rename into place unless anything failed (then remove tmp). */
-static int close_tmp(FILE *fp, char *tmp, const char *path, int bad, bm_error *err) {
-  bad |= ferror(fp);
-  bad |= fclose(fp) != 0;
-  int rc = 0;
-  if (bad) {
-    remove(tmp);
-    bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp);
-    rc = -1;
-  } else if (rename(tmp, path)) {
-    bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno));
-    remove(tmp);
-    rc = -1;
-  }
-  free(tmp);
-  return rc;
-}
-
-int bm_surface_write_stl(const bm_surface *s, const char *path, const char *solid_name,
-                         bm_error *err) {
+bm_error_code bm_surface_write_stl(const bm_surface *s, const char *path, const char *solid_name,
+                                   bm_error *err) {
   char name[256];
   snprintf(name, sizeof name, "%s", solid_name && solid_name[0] ? solid_name : "beadmill");
   for (char *c = name; *c; ++c)
     if ((unsigned char)*c <= ' ' || (unsigned char)*c >= 127) *c = '_';
-  char *tmp;
-  FILE *fp = open_tmp(path, &tmp, err);
-  if (!fp) return -1;
+  bm_whole_file wf;
+  FILE *fp = bm_whole_open(&wf, path, "w", err);
+  if (!fp) return BM_ERR_IO;
   int bad = fprintf(fp, "solid %s\n", name) < 0;
   for (int t = 0; t < s->n_triangles && !bad; ++t) {
     const double *v[3];
@@ -573,7 +539,7 @@ int bm_surface_write_stl(const bm_surface *s, const char *path, const char *soli
     bad |= fprintf(fp, "  endloop\nendfacet\n") < 0;
   }
   bad |= fprintf(fp, "endsolid %s\n", name) < 0;
-  return close_tmp(fp, tmp, path, bad, err);
+  return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;
 }
 
 /* Int32 values, ten to a line. */
@@ -584,10 +550,10 @@ static int write_ints(FILE *fp, const int32_t *v, int n) {
   return bad | (fprintf(fp, "\n        ") < 0);
 }
 
-int bm_surface_write_vtp(const bm_surface *s, const char *path, bm_error *err) {
-  char *tmp;
-  FILE *fp = open_tmp(path, &tmp, err);
-  if (!fp) return -1;
+bm_error_code bm_surface_write_vtp(const bm_surface *s, const char *path, bm_error *err) {
+  bm_whole_file wf;
+  FILE *fp = bm_whole_open(&wf, path, "w", err);
+  if (!fp) return BM_ERR_IO;
   int bad = fprintf(fp,
                     "<?xml version=\"1.0\"?>\n"
                     "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -614,5 +580,5 @@ int bm_surface_write_vtp(const bm_surface *s, const char *path, bm_error *err) {
   if (!bad) bad = write_ints(fp, s->part, s->n_triangles);
   bad |= fprintf(fp, "</DataArray>\n      </CellData>\n    </Piece>\n  </PolyData>\n"
                      "</VTKFile>\n") < 0;
-  return close_tmp(fp, tmp, path, bad, err);
+  return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;
 }

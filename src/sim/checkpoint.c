@@ -13,6 +13,7 @@
 
 #include "beadmill/checkpoint.h"
 #include "core/error.h"
+#include "core/wholefile.h"
 #include "sim/sim.h"
 
 static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '4'};
@@ -86,14 +87,13 @@ static int write_by_id(FILE *f, const double *v, const int32_t *id, size_t n) {
   return bad ? -1 : 0;
 }
 
-int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
+bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   if (s->lists_lost) /* an older checkpoint at path stays as it was */
     return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
-                        "memory ran out", path), -1;
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "wb");
-  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+                        "memory ran out", path);
+  bm_whole_file wf;
+  FILE *f = bm_whole_open(&wf, path, "wb", err);
+  if (!f) return BM_ERR_IO;
   const bm_beads *b = &s->beads;
   const size_t n = (size_t)b->n;
   ckpt_header h;
@@ -130,14 +130,7 @@ int bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
   if (!bad) bad = write_by_id(f, s->events.bead_events, b->id, n) ||
                   write_by_id(f, s->events.bead_energy, b->id, n);
   if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
-  bad |= fclose(f);
-  if (bad) {
-    remove(tmp);
-    return bm_error_set(err, BM_ERR_IO, "%s: write failed", tmp), -1;
-  }
-  if (rename(tmp, path))
-    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno)), -1;
-  return 0;
+  return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;
 }
 
 /* The saved contacts (in pair order) into set. */

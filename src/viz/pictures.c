@@ -13,10 +13,10 @@
 #include "core/error.h"
 #include "core/vec.h"
 
-int bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
+bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
   const bm_sim_def *sd = bm_sim_definition(sim);
   const bm_mill_def *m = &sd->mill;
-  if (!m->enabled) return 0;
+  if (!m->enabled) return BM_OK;
   const int n = bm_sim_bead_count(sim);
   const double *x = bm_sim_positions(sim), *v = bm_sim_velocities(sim), *rad = bm_sim_radii(sim);
   double axis[3], e1[3], e2[3];
@@ -28,9 +28,9 @@ int bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
   double *u = malloc(sizeof(double) * (n + 1)), *w = malloc(sizeof(double) * (n + 1)),
          *depth = malloc(sizeof(double) * (n + 1)), *speed = malloc(sizeof(double) * (n + 1)),
          *rr = malloc(sizeof(double) * (n + 1));
-  int rc = -1;
+  bm_error_code rc;
   if (!u || !w || !depth || !speed || !rr) {
-    bm_error_set(err, BM_ERR_MEMORY, "out of memory (pictures)");
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory (pictures)");
     goto done;
   }
   /* one colour scale for every speed: 0 to the pins' tip speed */
@@ -57,7 +57,7 @@ int bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
                     .v_min = -1.05 * R, .v_max = 1.05 * R, .value_min = 0.0, .value_max = tip > 0 ? tip : 1.0,
                     .n_circles = 2, .circles = circles};
   snprintf(path, sizeof path, "%s/front_view.png", dir);
-  if (bm_plot_beads(path, &fv, k, u, w, depth, rr, speed, err)) goto done;
+  if ((rc = bm_plot_beads(path, &fv, k, u, w, depth, rr, speed, err))) goto done;
   /* bottom view: through the chamber wall from below, the wall unrolled:
    * axial position to the right, arc length from the bottom line up */
   k = 0;
@@ -83,8 +83,7 @@ int bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
                     .v_min = -0.52 * BM_PI * R, .v_max = 0.52 * BM_PI * R, .value_min = 0.0,
                     .value_max = tip > 0 ? tip : 1.0, .n_rects = 1, .rects = rects};
   snprintf(path, sizeof path, "%s/bottom_view.png", dir);
-  if (bm_plot_beads(path, &bv, k, u, w, depth, rr, speed, err)) goto done;
-  rc = 0;
+  rc = bm_plot_beads(path, &bv, k, u, w, depth, rr, speed, err);
 done:
   free(u);
   free(w);
@@ -156,12 +155,13 @@ static double *table_column(const table *t, int c) {
 
 /* A plot, or none when there is nothing to draw yet (a run that ended in its
  * warm-up): only real failures (I/O, memory) count. */
-static int plot(const char *path, const bm_plot_def *d, const bm_series *s, int n, bm_error *err) {
+static bm_error_code plot(const char *path, const bm_plot_def *d, const bm_series *s, int n,
+                          bm_error *err) {
   bm_error e;
-  int rc = bm_plot_lines(path, d, s, n, &e);
-  if (rc == BM_ERR_ARGUMENT) return 0;
+  bm_error_code rc = bm_plot_lines(path, d, s, n, &e);
+  if (rc == BM_ERR_ARGUMENT) return BM_OK;
   if (rc && err) *err = e;
-  return rc ? -1 : 0;
+  return rc;
 }
 
 /* dir/name as a table: its rows, or 0 (nothing kept) when it is missing or empty. */
@@ -187,8 +187,8 @@ static const profile_plot profile_plots[2] = {
      "front view: bead speed along the lid's radius (seed Fig. 4)", "radius, mm",
      "mean speed in the lid's plane, m/s"}};
 
-static int plot_profiles(const char *dir, bm_error *err) {
-  int rc = 0;
+static bm_error_code plot_profiles(const char *dir, bm_error *err) {
+  bm_error_code rc = BM_OK;
   for (int k = 0; k < 2 && !rc; ++k) {
     const profile_plot *pp = &profile_plots[k];
     table t;
@@ -207,13 +207,13 @@ static int plot_profiles(const char *dir, bm_error *err) {
   return rc;
 }
 
-static int plot_timeseries(const char *dir, bm_error *err) {
+static bm_error_code plot_timeseries(const char *dir, bm_error *err) {
   char path[4200];
   table t;
-  if (!table_read_in(dir, "timeseries.csv", &t)) return 0;
+  if (!table_read_in(dir, "timeseries.csv", &t)) return BM_OK;
   double *x = table_column(&t, table_col(&t, "t_end_s")), *ew = table_column(&t, table_col(&t, "E_w_J_per_kg_s")),
          *pw = table_column(&t, table_col(&t, "power_W"));
-  int rc = 0;
+  bm_error_code rc = BM_OK;
   bm_series s1 = {.name = "E_w", .n = t.rows, .x = x, .y = ew};
   bm_plot_def d1 = {.title = "specific impact energy per sample interval (seed Eq. 9)", .x_label = "time, s",
                     .y_label = "E_w, J/(kg s)"};
@@ -230,10 +230,10 @@ static int plot_timeseries(const char *dir, bm_error *err) {
   return rc;
 }
 
-static int plot_spectra(const char *dir, bm_error *err) {
+static bm_error_code plot_spectra(const char *dir, bm_error *err) {
   char path[4200];
   table t;
-  if (!table_read_in(dir, "spectra.csv", &t)) return 0;
+  if (!table_read_in(dir, "spectra.csv", &t)) return BM_OK;
   /* impact energy spectra, one curve per kind, against the bin's centre */
   bm_series s[16];
   double *col[16], *x = malloc(sizeof(double) * (size_t)t.rows);
@@ -254,14 +254,16 @@ static int plot_spectra(const char *dir, bm_error *err) {
   bm_plot_def d = {.title = "collision energy spectra of the measured window, by what the bead hit",
                    .x_label = "impact energy 1/2 m v^2, J", .y_label = "events per bin", .log_x = 1, .log_y = 1};
   snprintf(path, sizeof path, "%s/spectra.png", dir);
-  int rc = ns ? plot(path, &d, s, ns, err) : 0;
+  bm_error_code rc = ns ? plot(path, &d, s, ns, err) : BM_OK;
   for (int k = 0; k < ns; ++k) free(col[k]);
   free(x);
   free(t.v);
   return rc;
 }
 
-int bm_pictures_plots(const char *dir, bm_error *err) {
-  if (plot_profiles(dir, err) || plot_timeseries(dir, err) || plot_spectra(dir, err)) return -1;
-  return 0;
+bm_error_code bm_pictures_plots(const char *dir, bm_error *err) {
+  bm_error_code rc = plot_profiles(dir, err);
+  if (!rc) rc = plot_timeseries(dir, err);
+  if (!rc) rc = plot_spectra(dir, err);
+  return rc;
 }

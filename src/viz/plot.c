@@ -2,7 +2,6 @@
 #include "beadmill/plot.h"
 
 #include <cairo.h>
-#include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -10,6 +9,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "core/wholefile.h"
 
 #define PLOT_PI 3.14159265358979323846
 
@@ -86,8 +86,8 @@ static void font(cairo_t *cr, double size_px, int bold) {
 }
 
 /* A white ARGB32 canvas with its context; BM_OK or an error naming path. */
-static int canvas_open(const char *path, int w, int h, cairo_surface_t **sf, cairo_t **cr,
-                       bm_error *err) {
+static bm_error_code canvas_open(const char *path, int w, int h, cairo_surface_t **sf,
+                                 cairo_t **cr, bm_error *err) {
   *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
   cairo_status_t st = cairo_surface_status(*sf);
   if (st == CAIRO_STATUS_SUCCESS) {
@@ -108,27 +108,25 @@ static int canvas_open(const char *path, int w, int h, cairo_surface_t **sf, cai
   return BM_OK;
 }
 
+/* cairo's PNG stream into the whole file being written. */
 typedef struct png_sink {
   FILE *f;
-  int errno_seen; /* errno of the first failed write (0 = none known) */
   int failed;
 } png_sink;
 
 static cairo_status_t sink_write(void *closure, const unsigned char *data, unsigned int len) {
   png_sink *s = closure;
-  errno = 0;
   if (fwrite(data, 1, len, s->f) != len) {
-    if (!s->failed) s->errno_seen = errno;
     s->failed = 1;
     return CAIRO_STATUS_WRITE_ERROR;
   }
   return CAIRO_STATUS_SUCCESS;
 }
 
-/* Finish the drawing, write path.tmp and rename it to path; frees both.
- * Writing through our own FILE (not cairo_surface_write_to_png) keeps errno,
- * so the message can say why. */
-static int canvas_close(const char *path, cairo_surface_t *sf, cairo_t *cr, bm_error *err) {
+/* Finish the drawing and write it as a whole file (path.tmp renamed to path,
+ * core/wholefile.h); frees both. */
+static bm_error_code canvas_close(const char *path, cairo_surface_t *sf, cairo_t *cr,
+                                  bm_error *err) {
   cairo_status_t st = cairo_status(cr);
   cairo_destroy(cr);
   cairo_surface_flush(sf);
@@ -138,42 +136,20 @@ static int canvas_close(const char *path, cairo_surface_t *sf, cairo_t *cr, bm_e
     return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
                         "%s: cannot draw: %s", path, cairo_status_to_string(st));
   }
-  size_t len = strlen(path);
-  char *tmp = malloc(len + 5);
-  if (!tmp) {
-    cairo_surface_destroy(sf);
-    return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
-  }
-  memcpy(tmp, path, len);
-  memcpy(tmp + len, ".tmp", 5);
-  png_sink sink = {fopen(tmp, "wb"), 0, 0};
+  bm_whole_file wf;
+  png_sink sink = {bm_whole_open(&wf, path, "wb", err), 0};
   if (!sink.f) {
-    int e = errno;
     cairo_surface_destroy(sf);
-    free(tmp);
-    return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", path, strerror(e));
+    return BM_ERR_IO;
   }
   st = cairo_surface_write_to_png_stream(sf, sink_write, &sink);
   cairo_surface_destroy(sf);
-  errno = 0;
-  int closed = fclose(sink.f);
-  if (closed && !sink.failed) sink.errno_seen = errno;
-  int rc = BM_OK;
-  if (st != CAIRO_STATUS_SUCCESS || sink.failed || closed) {
-    if (sink.failed || closed)
-      rc = bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", path,
-                        sink.errno_seen ? strerror(sink.errno_seen) : "write failed");
-    else
-      rc = bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+  if (st != CAIRO_STATUS_SUCCESS && !sink.failed) { /* cairo's own failure, not a write */
+    bm_whole_close(&wf, 1, NULL);
+    return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
                         "%s: cannot write: %s", path, cairo_status_to_string(st));
-    remove(tmp);
-  } else if (rename(tmp, path)) {
-    int e = errno;
-    remove(tmp);
-    rc = bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", path, strerror(e));
   }
-  free(tmp);
-  return rc;
+  return bm_whole_close(&wf, sink.failed, err) ? BM_ERR_IO : BM_OK;
 }
 
 /* ------------------------------------------------------------ ticks */
@@ -376,8 +352,8 @@ static void draw_series(cairo_t *cr, const bm_plot_def *def, const bm_series *s,
   cairo_stroke(cr);
 }
 
-int bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
-                  int n_series, bm_error *err) {
+bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
+                            int n_series, bm_error *err) {
   if (!path || !def)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: no path or no definition",
                         path ? path : "(null)");
@@ -423,7 +399,7 @@ int bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *ser
 
   cairo_surface_t *sf;
   cairo_t *cr;
-  int rc = canvas_open(path, W, H, &sf, &cr, err);
+  bm_error_code rc = canvas_open(path, W, H, &sf, &cr, err);
   if (rc) return rc;
 
   ticks tx, ty;
@@ -624,9 +600,9 @@ static void color_bar(cairo_t *cr, const view_layout *L, double lo, double hi, c
   text_at(cr, label, lx, 0.5 * (y0 + y1), 0.5, 0.5, 1);
 }
 
-int bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
-                  const double *v, const double *depth, const double *radius,
-                  const double *value, bm_error *err) {
+bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
+                            const double *v, const double *depth, const double *radius,
+                            const double *value, bm_error *err) {
   if (!path || !def)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: no path or no definition",
                         path ? path : "(null)");
@@ -675,7 +651,7 @@ int bm_plot_beads(const char *path, const bm_view_def *def, int n, const double 
   view_layout_of(def, &L);
   cairo_surface_t *sf;
   cairo_t *cr;
-  int rc = canvas_open(path, L.W, L.H, &sf, &cr, err);
+  bm_error_code rc = canvas_open(path, L.W, L.H, &sf, &cr, err);
   if (rc) {
     free(order);
     return rc;
