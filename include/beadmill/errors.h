@@ -23,11 +23,12 @@ typedef enum bm_error_code {
   BM_ERR_DATA         /* bad data file: size data, fits, model, a run folder's files */
 } bm_error_code;
 
-#define BM_MESSAGE_MAX 1024
+#define BM_MESSAGE_MAX 1024 /* bytes of a message, its NUL included */
 
+/* What went wrong: the code, and a message naming the file, line and key. */
 typedef struct bm_error {
   bm_error_code code;
-  char message[BM_MESSAGE_MAX];
+  char message[BM_MESSAGE_MAX]; /* truncated to fit */
 } bm_error;
 
 /* Short stable name of a code, e.g. "case" for BM_ERR_CASE. */

@@ -42,14 +42,14 @@ typedef struct bm_timestep_report {
 /* Build a simulation. On failure returns NULL and fills err. Refuses a time
  * step with fewer than 5 steps per contact (BM_ERR_TIMESTEP). */
 bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err);
-void bm_sim_free(bm_sim *sim);
+void bm_sim_free(bm_sim *sim); /* releases everything; NULL is fine */
 
 /* Advance by n steps, or fewer if the run stops; returns the status. */
 bm_status bm_sim_step(bm_sim *sim, int64_t n);
 /* Ask a running bm_sim_step to stop after the current step (signal-safe). */
 void bm_sim_interrupt(bm_sim *sim);
 
-bm_status bm_sim_status(const bm_sim *sim);
+bm_status bm_sim_status(const bm_sim *sim); /* RUNNING until the run stops */
 /* The definition the simulation was made from (its beads pointer is NULL). */
 const bm_sim_def *bm_sim_definition(const bm_sim *sim);
 /* Human-readable detail of a stop ("bead 12 at (0.1, 0, 0) behind wall floor"). */
@@ -57,7 +57,7 @@ const char *bm_sim_status_detail(const bm_sim *sim);
 
 double bm_sim_time(const bm_sim *sim);      /* simulated time, s */
 int64_t bm_sim_steps(const bm_sim *sim);    /* steps taken */
-double bm_sim_dt(const bm_sim *sim);
+double bm_sim_dt(const bm_sim *sim);        /* the time step, s */
 int bm_sim_threads(const bm_sim *sim);      /* threads actually used */
 /* Run on another number of threads, from 1 to the number it was made with
  * (the results do not change; `beadmill bench --threads 1,2` measures the

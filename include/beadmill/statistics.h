@@ -83,7 +83,7 @@ int bm_spectrum_bin(double e);
 /* One sample interval of the run. Sums are over the events of the interval;
  * means are over its steps. */
 typedef struct bm_stats_row {
-  double t_end_s, duration_s;
+  double t_end_s, duration_s;                /* the interval's end and length, s */
   double kinetic_j;                          /* translational + rotational, at t_end */
   int64_t events[BM_N_EVENT_KINDS];          /* onsets */
   double impact_j[BM_N_EVENT_KINDS];         /* sum of 1/2 m v^2 */
