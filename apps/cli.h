@@ -2,7 +2,6 @@
 #ifndef BM_CLI_H
 #define BM_CLI_H
 
-#include "beadmill/beadmill.h"
 #include "beadmill/run.h"
 
 /* mkdir -p; 0 or -1 with errno. */

@@ -9,8 +9,12 @@
 
 #include <stdint.h>
 
-#include "beadmill/beadmill.h"
 #include "beadmill/case.h"
+#include "beadmill/definition.h"
+#include "beadmill/errors.h"
+#include "beadmill/geometry.h"
+#include "beadmill/sim.h"
+#include "beadmill/statistics.h"
 
 #ifdef __cplusplus
 extern "C" {

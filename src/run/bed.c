@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "beadmill/checkpoint.h"
 #include "beadmill/run.h"
 #include "core/dirs.h"
 

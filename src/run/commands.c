@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "beadmill/checkpoint.h"
 #include "beadmill/geometry.h"
 #include "beadmill/pictures.h"
 #include "beadmill/run.h"

@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "beadmill/checkpoint.h"
 #include "beadmill/geometry.h"
 #include "beadmill/output.h"
 #include "beadmill/pictures.h"
