@@ -1,6 +1,7 @@
-/* Internal: files that appear whole or not at all. Written to PATH.tmp and
- * renamed to PATH when complete, so a reader never sees half a file and an
- * old result is replaced only by a whole new one. */
+/* Internal: files that appear whole or not at all, and the folders they go
+ * into. A file is written to PATH.tmp and renamed to PATH when complete, so a
+ * reader never sees half a file and an old result is replaced only by a
+ * whole new one. */
 #ifndef BM_WHOLEFILE_H
 #define BM_WHOLEFILE_H
 
@@ -15,11 +16,17 @@ typedef struct bm_whole_file {
 } bm_whole_file;
 
 /* Open PATH.tmp with fopen mode ("w", "wb"); the stream, or NULL with err
- * naming the file. */
+ * (BM_ERR_IO) naming the file. */
 FILE *bm_whole_open(bm_whole_file *w, const char *path, const char *mode, bm_error *err);
 
 /* Close and rename into place; on any failure (failed: the caller's own
- * write failed) the temporary file is removed. 0 or -1 with err. */
-int bm_whole_close(bm_whole_file *w, int failed, bm_error *err);
+ * write failed) the temporary file is removed. BM_OK, or BM_ERR_IO with err
+ * naming the file. */
+bm_error_code bm_whole_close(bm_whole_file *w, int failed, bm_error *err);
+
+/* An output folder made ready for whole files: refused (BM_ERR_ARGUMENT,
+ * nothing created) when it already holds files and force is 0; else created
+ * with its parents (BM_ERR_IO when that fails). */
+bm_error_code bm_whole_dir_prepare(const char *dir, int force, bm_error *err);
 
 #endif
