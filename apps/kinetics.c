@@ -443,7 +443,7 @@ static int parse_energy(const char *cmd, const char *s, bm_energy_kind *e) {
 }
 
 /* Warnings a user must see about a run's E_w. */
-static void check_run(const bm_run_info *r) {
+static void check_run(const bm_kp_run *r) {
   if (strcmp(r->status, "finished"))
     fprintf(stderr, "beadmill: warning: %s: status '%s': E_w over a run that did not finish\n",
             r->dir, r->status);
@@ -469,7 +469,7 @@ int bm_cmd_correlate(int argc, char **argv) {
   bm_kp_table t;
   if (bm_kp_table_read(o.positional[0], &t, &err)) return bm_cli_fail(&err);
   int nr = o.n_positional - 1;
-  bm_run_info *runs = calloc((size_t)nr, sizeof *runs);
+  bm_kp_run *runs = calloc((size_t)nr, sizeof *runs);
   int *unmatched = calloc((size_t)t.n_conditions, sizeof(int));
   if (!runs || !unmatched) {
     free(runs);
@@ -479,7 +479,7 @@ int bm_cmd_correlate(int argc, char **argv) {
     return 2;
   }
   for (int r = 0; r < nr && !rc; ++r) {
-    if (bm_run_info_read(o.positional[r + 1], energy, &runs[r], &err)) rc = bm_cli_fail(&err);
+    if (bm_kp_run_read(o.positional[r + 1], energy, &runs[r], &err)) rc = bm_cli_fail(&err);
     else check_run(&runs[r]);
   }
   bm_kp_model m;
@@ -607,13 +607,13 @@ int bm_cmd_predict(int argc, char **argv) {
   }
   double *times = NULL;
   int nt = parse_times(o.times, &times);
-  bm_run_info r;
+  bm_kp_run r;
   memset(&r, 0, sizeof r);
   bm_size_data d;
   memset(&d, 0, sizeof d);
   int have_data = 0, dc = -1;
   if (nt < 0) rc = 2;
-  if (!rc && bm_run_info_read(o.positional[1], m.energy, &r, &err)) rc = bm_cli_fail(&err);
+  if (!rc && bm_kp_run_read(o.positional[1], m.energy, &r, &err)) rc = bm_cli_fail(&err);
   if (!rc) check_run(&r);
   if (!rc && o.data) {
     if (bm_size_data_read(o.data, &d, &err)) rc = bm_cli_fail(&err);

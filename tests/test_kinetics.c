@@ -526,7 +526,7 @@ static void model_round_trip(void) {
     bm_size_data_free(&d);
     return;
   }
-  bm_run_info runs[5];
+  bm_kp_run runs[5];
   memset(runs, 0, sizeof runs);
   for (int c = 0; c < n; ++c) {
     snprintf(runs[c].dir, sizeof runs[c].dir, "runs/%s", cs[c].name);
@@ -536,7 +536,7 @@ static void model_round_trip(void) {
     runs[c].e_w_stderr = 0;
   }
   /* listed in another order than the conditions: pairing is by speed and diameter */
-  bm_run_info shuffled[4] = {runs[2], runs[0], runs[3], runs[1]};
+  bm_kp_run shuffled[4] = {runs[2], runs[0], runs[3], runs[1]};
   bm_kp_model m;
   int unmatched[4] = {-1, -1, -1, -1};
   int rc = bm_kp_model_fit(&t, 4, shuffled, BM_RELATION_LINEAR, &m, unmatched, &err);
@@ -658,12 +658,12 @@ static void model_round_trip(void) {
 
   printf("  model errors\n");
   int um[4] = {-1, -1, -1, -1};
-  bm_run_info two[2] = {runs[0], runs[3]};
+  bm_kp_run two[2] = {runs[0], runs[3]};
   rc = bm_kp_model_fit(&t, 2, two, BM_RELATION_LINEAR, &m, um, &err);
   CHECK(rc == BM_ERR_DATA);
   printf("    2 matched: %s\n", err.message);
   CHECK(strstr(err.message, "2 conditions of 4") != NULL);
-  bm_run_info dup[5] = {runs[0], runs[1], runs[2], runs[3], runs[2]};
+  bm_kp_run dup[5] = {runs[0], runs[1], runs[2], runs[3], runs[2]};
   snprintf(dup[4].dir, sizeof dup[4].dir, "runs/again");
   dup[4].speed_rpm += 0.3; /* still matches within 0.5 rpm */
   rc = bm_kp_model_fit(&t, 5, dup, BM_RELATION_LINEAR, &m, NULL, &err);
@@ -671,7 +671,7 @@ static void model_round_trip(void) {
   printf("    two runs: %s\n", err.message);
   CHECK(strstr(err.message, "3mm-1800") && strstr(err.message, "runs/again"));
   /* 3 of 4 matched, and a run that matches no condition */
-  bm_run_info three[4] = {runs[0], runs[1], runs[3], runs[3]};
+  bm_kp_run three[4] = {runs[0], runs[1], runs[3], runs[3]};
   three[3].speed_rpm = 900;
   snprintf(three[3].dir, sizeof three[3].dir, "runs/stray");
   for (int c = 0; c < 4; ++c) um[c] = -1;
@@ -704,7 +704,7 @@ static void model_round_trip(void) {
   }
 
   printf("  bm_kp_matches: 0.5 rpm and 1 %% of the diameter\n");
-  bm_run_info r = runs[1];
+  bm_kp_run r = runs[1];
   const bm_kp_condition *c2 = &t.conditions[1]; /* 1200 rpm, 2.0 mm */
   CHECK(bm_kp_matches(c2, &r));
   r.speed_rpm = 1200.4;
@@ -1021,7 +1021,7 @@ static void comma_name(void) {
 /* ------------------------------------------------------------ 6. run folders */
 
 static void run_folder(void) {
-  printf("bm_run_info_read\n");
+  printf("bm_kp_run_read\n");
   char dir[512], path[700];
   path_in(dir, sizeof dir, "run1");
   CHECK(mkdir(dir, 0700) == 0);
@@ -1042,9 +1042,9 @@ static void run_folder(void) {
              "  \"E_w_first_half_J_per_kg_s\": 120000,\n"
              "  \"E_w_second_half_J_per_kg_s\": 126913\n"
              "}\n");
-  bm_run_info r;
+  bm_kp_run r;
   bm_error err;
-  int rc = bm_run_info_read(dir, BM_ENERGY_TOTAL, &r, &err);
+  int rc = bm_kp_run_read(dir, BM_ENERGY_TOTAL, &r, &err);
   CHECK(rc == BM_OK);
   if (rc) {
     fprintf(stderr, "  %s\n", err.message);
@@ -1059,7 +1059,7 @@ static void run_folder(void) {
     CHECK(!strcmp(r.status, "completed"));
     CHECK(!strcmp(r.dir, dir));
   }
-  rc = bm_run_info_read(dir, BM_ENERGY_NORMAL, &r, &err);
+  rc = bm_kp_run_read(dir, BM_ENERGY_NORMAL, &r, &err);
   CHECK(rc == BM_OK);
   if (rc) {
     fprintf(stderr, "  %s\n", err.message);
@@ -1078,7 +1078,7 @@ static void run_folder(void) {
              "  \"E_w_normal_stderr\": 1500.5\n"
              "}\n");
   memset(&err, 0, sizeof err);
-  rc = bm_run_info_read(dir, BM_ENERGY_TOTAL, &r, &err);
+  rc = bm_kp_run_read(dir, BM_ENERGY_TOTAL, &r, &err);
   printf("    missing E_w: %s\n", err.message);
   CHECK(rc == BM_ERR_DATA);
   CHECK(strstr(err.message, "E_w_J_per_kg_s") != NULL);
@@ -1086,7 +1086,7 @@ static void run_folder(void) {
 
   /* no summary.json */
   remove(path);
-  rc = bm_run_info_read(dir, BM_ENERGY_TOTAL, &r, &err);
+  rc = bm_kp_run_read(dir, BM_ENERGY_TOTAL, &r, &err);
   printf("    no summary.json: %s\n", err.message);
   CHECK(rc == BM_ERR_IO);
   CHECK(strstr(err.message, "summary.json") != NULL);
@@ -1095,7 +1095,7 @@ static void run_folder(void) {
   char dir2[512];
   path_in(dir2, sizeof dir2, "run_empty");
   CHECK(mkdir(dir2, 0700) == 0);
-  rc = bm_run_info_read(dir2, BM_ENERGY_TOTAL, &r, &err);
+  rc = bm_kp_run_read(dir2, BM_ENERGY_TOTAL, &r, &err);
   printf("    no config.yaml: %s\n", err.message);
   CHECK(rc == BM_ERR_IO);
   CHECK(strstr(err.message, "config.yaml") != NULL);
@@ -1106,7 +1106,7 @@ static void run_folder(void) {
              "chamber: {enabled: true}\n"
              "agitator: {speed_rpm: 900}\n"
              "beads: {count: 0, bulk_volume_cm3: 0, sizes: [{diameter_mm: 1.5}, {diameter_mm: 2}]}\n");
-  rc = bm_run_info_read(dir2, BM_ENERGY_TOTAL, &r, &err);
+  rc = bm_kp_run_read(dir2, BM_ENERGY_TOTAL, &r, &err);
   printf("    size mixture: %s\n", err.message);
   CHECK(rc == BM_ERR_DATA);
   CHECK(strstr(err.message, "config.yaml") != NULL);
@@ -1114,7 +1114,7 @@ static void run_folder(void) {
   /* not a mill */
   snprintf(path, sizeof path, "%s/config.yaml", dir2);
   write_text(path, "beads: {diameter_mm: 1.5, count: 0}\n");
-  rc = bm_run_info_read(dir2, BM_ENERGY_TOTAL, &r, &err);
+  rc = bm_kp_run_read(dir2, BM_ENERGY_TOTAL, &r, &err);
   printf("    not a mill: %s\n", err.message);
   CHECK(rc == BM_ERR_DATA);
 }

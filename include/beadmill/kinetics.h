@@ -75,7 +75,7 @@ typedef struct bm_size_data {
  * size, a condition whose speed or bead diameter changes between rows, a
  * condition without a t = 0 row or with two, or with fewer than two times
  * after 0. On failure d holds nothing to free. */
-int bm_size_data_read(const char *path, bm_size_data *d, bm_error *err);
+bm_error_code bm_size_data_read(const char *path, bm_size_data *d, bm_error *err);
 void bm_size_data_free(bm_size_data *d);
 
 /* Seconds in a time unit of the size data ("s", "min", "h"); 0 for another. */
@@ -98,7 +98,7 @@ typedef struct bm_kp_fit {
  * independent normal errors of y in the linearised model, and assuming
  * D_0 and D_l themselves are exact. BM_OK, or BM_ERR_ARGUMENT with fewer
  * than two points after t = 0, a negative or non-finite t, or non-finite y. */
-int bm_kp_fit_normalised(int n, const double *t_s, const double *y, bm_kp_fit *fit,
+bm_error_code bm_kp_fit_normalised(int n, const double *t_s, const double *y, bm_kp_fit *fit,
                          bm_error *err);
 
 /* The normalised size of Eq. 8, exp(-k t^0.25), and the size itself,
@@ -134,7 +134,8 @@ typedef struct bm_kp_table {
  * all rows (the rows at it have normalised size 0, which the least squares
  * takes as it is). BM_OK, or BM_ERR_DATA naming the file, line and column of
  * a size at or below a given D_l, or of a D_0 not above D_l; BM_ERR_MEMORY. */
-int bm_kp_fit_data(const bm_size_data *d, const double *dl_um, bm_kp_table *t, bm_error *err);
+bm_error_code bm_kp_fit_data(const bm_size_data *d, const double *dl_um, bm_kp_table *t,
+                             bm_error *err);
 void bm_kp_table_free(bm_kp_table *t);
 
 /* A relation y(x) between K_p and E_w across conditions (Fig. 9). */
@@ -157,7 +158,7 @@ typedef struct bm_relation {
 /* Ordinary least squares of the relation through n points (n >= 3; for power
  * all x, y > 0). BM_OK, or BM_ERR_ARGUMENT with err saying why (too few
  * points, all x equal, a non-positive value for power, non-finite values). */
-int bm_relation_fit(bm_relation_kind kind, int n, const double *x, const double *y,
+bm_error_code bm_relation_fit(bm_relation_kind kind, int n, const double *x, const double *y,
                     bm_relation *rel, bm_error *err);
 
 /* y at x; and its standard error from the parameters' covariance and, when
@@ -177,21 +178,21 @@ const char *bm_relation_name(bm_relation_kind kind); /* "linear", "power" */
 /* fits.csv (one row per condition and quantile) and fits.json (the whole
  * table; bm_kp_table_read gives it back). Each file appears whole or not at
  * all. BM_OK, or BM_ERR_IO naming the path. */
-int bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err);
-int bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_error *err);
+bm_error_code bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err);
+bm_error_code bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_error *err);
 /* BM_OK, or BM_ERR_IO / BM_ERR_DATA "PATH:LINE: KEY: what is wrong". */
-int bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err);
+bm_error_code bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err);
 
 /* What kinetics needs from a simulation's folder: its config.yaml (agitator
  * speed, bead diameter) and summary.json (E_w and its error). */
-typedef struct bm_run_info {
+typedef struct bm_kp_run {
   char dir[4096];
   double speed_rpm;
   double bead_diameter_m;
   double e_w, e_w_stderr;                 /* J/(kg s), of the chosen energy */
   double e_w_first_half, e_w_second_half; /* the steadiness check */
   char status[32];                        /* summary.json "status" */
-} bm_run_info;
+} bm_kp_run;
 
 /* Which E_w of summary.json: every impact's (E_w_J_per_kg_s), or the normal
  * part only (E_w_normal_J_per_kg_s). */
@@ -200,7 +201,7 @@ typedef enum bm_energy_kind { BM_ENERGY_TOTAL = 0, BM_ENERGY_NORMAL = 1 } bm_ene
 /* Read DIR/config.yaml and DIR/summary.json. BM_OK, or BM_ERR_IO (a file
  * missing) / BM_ERR_DATA (a key missing or not a number, a run with a size
  * mixture, which has no one bead diameter) naming the file. */
-int bm_run_info_read(const char *dir, bm_energy_kind energy, bm_run_info *r, bm_error *err);
+bm_error_code bm_kp_run_read(const char *dir, bm_energy_kind energy, bm_kp_run *r, bm_error *err);
 
 /* One condition paired with its simulation. */
 typedef struct bm_kp_point {
@@ -230,7 +231,7 @@ typedef struct bm_kp_model {
 
 /* Does a run belong to a condition? Same speed within 0.5 rpm and bead
  * diameter within 1 %. */
-int bm_kp_matches(const bm_kp_condition *c, const bm_run_info *r);
+int bm_kp_matches(const bm_kp_condition *c, const bm_kp_run *r);
 
 /* Pair each condition of t with the one run that matches it (conditions
  * without a run are left out; unmatched[c] = 1 for them when unmatched is
@@ -238,12 +239,13 @@ int bm_kp_matches(const bm_kp_condition *c, const bm_run_info *r);
  * the higher R^2, else that bm_relation_kind. BM_OK, or BM_ERR_DATA when two
  * runs match one condition, or fewer than 3 conditions have a run (err
  * lists what was found); BM_ERR_MEMORY. */
-int bm_kp_model_fit(const bm_kp_table *t, int n_runs, const bm_run_info *runs, int choose,
+bm_error_code bm_kp_model_fit(const bm_kp_table *t, int n_runs, const bm_kp_run *runs, int choose,
                     bm_kp_model *m, int *unmatched, bm_error *err);
 void bm_kp_model_free(bm_kp_model *m);
 
-int bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err);
-int bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err);
+bm_error_code bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err);
+bm_error_code bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err);
+
 
 #ifdef __cplusplus
 }

@@ -23,8 +23,8 @@ static double rss_at(int n, const double *x, const double *y, double k) {
   return s;
 }
 
-int bm_kp_fit_normalised(int n, const double *t_s, const double *y, bm_kp_fit *fit,
-                         bm_error *err) {
+bm_error_code bm_kp_fit_normalised(int n, const double *t_s, const double *y, bm_kp_fit *fit,
+                                   bm_error *err) {
   memset(fit, 0, sizeof *fit);
   fit->k = fit->k_stderr = fit->r2 = NAN;
   if (n < 0 || (n > 0 && (!t_s || !y)))
@@ -114,8 +114,8 @@ const char *bm_relation_name(bm_relation_kind kind) {
   return kind == BM_RELATION_POWER ? "power" : "linear";
 }
 
-int bm_relation_fit(bm_relation_kind kind, int n, const double *x, const double *y,
-                    bm_relation *rel, bm_error *err) {
+bm_error_code bm_relation_fit(bm_relation_kind kind, int n, const double *x, const double *y,
+                              bm_relation *rel, bm_error *err) {
   memset(rel, 0, sizeof *rel);
   rel->kind = kind;
   rel->a = rel->b = rel->r2 = rel->r2_fit = NAN;
@@ -230,7 +230,8 @@ void bm_kp_table_free(bm_kp_table *t) {
   t->n_conditions = 0;
 }
 
-int bm_kp_fit_data(const bm_size_data *d, const double *dl_um, bm_kp_table *t, bm_error *err) {
+bm_error_code bm_kp_fit_data(const bm_size_data *d, const double *dl_um, bm_kp_table *t,
+                             bm_error *err) {
   memset(t, 0, sizeof *t);
   snprintf(t->data_path, sizeof t->data_path, "%s", d->path);
   t->n_quantiles = d->n_quantiles;
@@ -317,7 +318,7 @@ int bm_kp_fit_data(const bm_size_data *d, const double *dl_um, bm_kp_table *t, b
 
 /* ------------------------------------------------------------ the model */
 
-int bm_kp_matches(const bm_kp_condition *c, const bm_run_info *r) {
+int bm_kp_matches(const bm_kp_condition *c, const bm_kp_run *r) {
   return fabs(c->speed_rpm - r->speed_rpm) <= 0.5 &&
          fabs(c->bead_diameter_m - r->bead_diameter_m) <= 0.01 * c->bead_diameter_m;
 }
@@ -329,8 +330,8 @@ void bm_kp_model_free(bm_kp_model *m) {
   m->n_points = 0;
 }
 
-int bm_kp_model_fit(const bm_kp_table *t, int n_runs, const bm_run_info *runs, int choose,
-                    bm_kp_model *m, int *unmatched, bm_error *err) {
+bm_error_code bm_kp_model_fit(const bm_kp_table *t, int n_runs, const bm_kp_run *runs, int choose,
+                              bm_kp_model *m, int *unmatched, bm_error *err) {
   memset(m, 0, sizeof *m); /* fits_path: the caller's to set */
   m->n_quantiles = t->n_quantiles;
   memcpy(m->quantile_pct, t->quantile_pct, sizeof m->quantile_pct);

@@ -46,7 +46,7 @@ static void per_quantile_json(FILE *f, int Q, char names[][8], const double *val
   fputc('}', f);
 }
 
-int bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err) {
+bm_error_code bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err) {
   bm_whole_file w;
   FILE *f = bm_whole_open(&w, path, "w", err);
   if (!f) return BM_ERR_IO;
@@ -65,10 +65,10 @@ int bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_error *err)
               t->dl_um[q], t->dl_given[q], k->k, k->k_stderr, k->k * per_unit, k->r2, k->n);
     }
   }
-  return bm_whole_close(&w, ferror(f), err) ? BM_ERR_IO : BM_OK;
+  return bm_whole_close(&w, ferror(f), err);
 }
 
-int bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_error *err) {
+bm_error_code bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_error *err) {
   bm_whole_file w;
   FILE *f = bm_whole_open(&w, path, "w", err);
   if (!f) return BM_ERR_IO;
@@ -112,10 +112,10 @@ int bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_error *err
     fputs("}}", f);
   }
   fputs("\n  ]\n}\n", f);
-  return bm_whole_close(&w, ferror(f), err) ? BM_ERR_IO : BM_OK;
+  return bm_whole_close(&w, ferror(f), err);
 }
 
-static int check_format(bm_json *j, const char *want, bm_error *err) {
+static bm_error_code check_format(bm_json *j, const char *want, bm_error *err) {
   char fmt[64];
   yaml_node_t *root = bm_json_root(j);
   if (!root || root->type != YAML_MAPPING_NODE)
@@ -127,7 +127,7 @@ static int check_format(bm_json *j, const char *want, bm_error *err) {
   return BM_OK;
 }
 
-static int read_quantiles(bm_json *j, int *Q, int *pct, char names[][8], bm_error *err) {
+static bm_error_code read_quantiles(bm_json *j, int *Q, int *pct, char names[][8], bm_error *err) {
   yaml_node_t *root = bm_json_root(j), *qs = bm_json_get(j, root, "quantiles");
   int n = bm_json_count(qs);
   if (n < 1 || n > BM_KIN_MAX_QUANTILES)
@@ -142,7 +142,7 @@ static int read_quantiles(bm_json *j, int *Q, int *pct, char names[][8], bm_erro
   return BM_OK;
 }
 
-static int read_time_unit(bm_json *j, char *unit, double *scale, bm_error *err) {
+static bm_error_code read_time_unit(bm_json *j, char *unit, double *scale, bm_error *err) {
   yaml_node_t *root = bm_json_root(j);
   if (bm_json_str(j, root, "time_unit", unit, 4, err) ||
       bm_json_num(j, root, "time_unit_s", scale, err))
@@ -155,8 +155,8 @@ static int read_time_unit(bm_json *j, char *unit, double *scale, bm_error *err) 
 }
 
 /* A mapping of quantile name -> number. */
-static int per_quantile(bm_json *j, yaml_node_t *map, const char *key, int Q, char names[][8],
-                        double *out, bm_error *err) {
+static bm_error_code per_quantile(bm_json *j, yaml_node_t *map, const char *key, int Q,
+                                  char names[][8], double *out, bm_error *err) {
   yaml_node_t *m = bm_json_get(j, map, key);
   if (!m || m->type != YAML_MAPPING_NODE)
     return bm_error_set(err, BM_ERR_DATA, "%s:%d: %s: missing (a mapping by quantile)", j->path,
@@ -166,7 +166,7 @@ static int per_quantile(bm_json *j, yaml_node_t *map, const char *key, int Q, ch
   return BM_OK;
 }
 
-int bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err) {
+bm_error_code bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err) {
   memset(t, 0, sizeof *t);
   bm_json j;
   int rc = bm_json_load(&j, path, err);
@@ -227,7 +227,7 @@ int bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err) {
 
 /* ------------------------------------------------------------ run folders */
 
-int bm_run_info_read(const char *dir, bm_energy_kind energy, bm_run_info *r, bm_error *err) {
+bm_error_code bm_kp_run_read(const char *dir, bm_energy_kind energy, bm_kp_run *r, bm_error *err) {
   memset(r, 0, sizeof *r);
   snprintf(r->dir, sizeof r->dir, "%s", dir);
   char path[4200];
@@ -291,7 +291,7 @@ static void relation_json(FILE *f, const char *name, const bm_relation *r) {
   fprintf(f, ", \"points\": %d}", r->n);
 }
 
-int bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err) {
+bm_error_code bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err) {
   bm_whole_file w;
   FILE *f = bm_whole_open(&w, path, "w", err);
   if (!f) return BM_ERR_IO;
@@ -338,11 +338,11 @@ int bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err
     fputs("}", f);
   }
   fputs("\n  ]\n}\n", f);
-  return bm_whole_close(&w, ferror(f), err) ? BM_ERR_IO : BM_OK;
+  return bm_whole_close(&w, ferror(f), err);
 }
 
-static int read_relation(bm_json *j, yaml_node_t *map, const char *key, bm_relation_kind kind,
-                         bm_relation *r, bm_error *err) {
+static bm_error_code read_relation(bm_json *j, yaml_node_t *map, const char *key,
+                                   bm_relation_kind kind, bm_relation *r, bm_error *err) {
   memset(r, 0, sizeof *r);
   r->kind = kind;
   yaml_node_t *n = bm_json_get(j, map, key);
@@ -363,7 +363,7 @@ static int read_relation(bm_json *j, yaml_node_t *map, const char *key, bm_relat
   return rc;
 }
 
-int bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err) {
+bm_error_code bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err) {
   memset(m, 0, sizeof *m);
   bm_json j;
   int rc = bm_json_load(&j, path, err);

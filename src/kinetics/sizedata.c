@@ -315,7 +315,7 @@ static int parse_row(reader *R, char **f, int nf, const column *cols, int ncols,
   return BM_OK;
 }
 
-int bm_size_data_read(const char *path, bm_size_data *d, bm_error *err) {
+bm_error_code bm_size_data_read(const char *path, bm_size_data *d, bm_error *err) {
   memset(d, 0, sizeof *d);
   snprintf(d->path, sizeof d->path, "%s", path);
   FILE *f = fopen(path, "r");
