@@ -1119,6 +1119,379 @@ static void run_folder(void) {
   CHECK(rc == BM_ERR_DATA);
 }
 
+/* ------------------------------------------------------------ whole jobs */
+
+/* examples/kinetics/sizes_synthetic.csv beside this file's folder. */
+static void example_path(char *out, size_t size) {
+  const char *me = __FILE__, *slash = strrchr(me, '/');
+  int dir = slash ? (int)(slash - me) : 0;
+  snprintf(out, size, "%.*s%s../examples/kinetics/sizes_synthetic.csv", dir, me, slash ? "/" : "");
+}
+
+/* The whole file, NUL-terminated (NULL when it cannot be read); *n its length. */
+static char *read_whole(const char *path, size_t *n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 1 << 16, len = 0;
+  char *buf = malloc(cap + 1);
+  size_t got;
+  while (buf && (got = fread(buf + len, 1, cap - len, f)) > 0) {
+    len += got;
+    if (len == cap) {
+      char *more = realloc(buf, 2 * cap + 1);
+      if (!more) {
+        free(buf);
+        buf = NULL;
+        break;
+      }
+      buf = more;
+      cap *= 2;
+    }
+  }
+  fclose(f);
+  if (buf) buf[len] = '\0';
+  if (n) *n = len;
+  return buf;
+}
+
+static int file_nonempty(const char *dir, const char *name) {
+  char path[1024];
+  struct stat st;
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  return !stat(path, &st) && S_ISREG(st.st_mode) && st.st_size > 0;
+}
+
+static int exists(const char *path) {
+  struct stat st;
+  return !stat(path, &st);
+}
+
+/* Files in a folder, "*.tmp" counted apart (a whole-file writer leaves none). */
+static int count_files(const char *dir, const char *suffix, int *tmp) {
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  struct dirent *e;
+  int n = 0;
+  size_t ls = strlen(suffix);
+  *tmp = 0;
+  while ((e = readdir(d))) {
+    size_t l = strlen(e->d_name);
+    if (l > 4 && !strcmp(e->d_name + l - 4, ".tmp")) ++*tmp;
+    if (l > ls && !strcmp(e->d_name + l - ls, suffix)) ++n;
+  }
+  closedir(d);
+  return n;
+}
+
+static int has_note(const bm_kin_notes *n, bm_kin_note_kind kind, const char *part) {
+  for (int i = 0; i < n->n; ++i)
+    if (n->list[i].kind == kind && strstr(n->list[i].text, part)) return 1;
+  return 0;
+}
+
+/* bm_kinetics_fit on the example: the same table, bit for bit, as
+ * bm_size_data_read + bm_kp_fit_data, the same fits.csv bytes as
+ * bm_kp_table_write_csv, every picture; a full folder refused, --force taken;
+ * D_l specs; bad data refused with file and line and no folder made. */
+static void fit_job(void) {
+  printf("bm_kinetics_fit\n");
+  char data[1024], out[512], path[1100], ref[600];
+  example_path(data, sizeof data);
+  path_in(out, sizeof out, "job/fit");
+  bm_fit_options o = bm_fit_options_default();
+  o.data_path = data;
+  bm_fit_result res;
+  bm_error err;
+  bm_error_code rc = bm_kinetics_fit(&o, out, &res, &err);
+  if (rc) fprintf(stderr, "  %s\n", err.message);
+  CHECK(rc == BM_OK && res.tables_written == 1 && res.notes.n == 0);
+
+  bm_size_data d;
+  bm_kp_table t;
+  memset(&t, 0, sizeof t);
+  CHECK(bm_size_data_read(data, &d, &err) == BM_OK);
+  CHECK(bm_kp_fit_data(&d, NULL, &t, &err) == BM_OK);
+  bm_size_data_free(&d);
+  int same = res.table.n_conditions == t.n_conditions && res.table.n_quantiles == t.n_quantiles &&
+             t.n_conditions == 14 && t.n_quantiles == 3;
+  for (int c = 0; same && c < t.n_conditions; ++c)
+    for (int q = 0; q < t.n_quantiles; ++q) {
+      const bm_kp_fit *a = &res.table.conditions[c].fit[q], *b = &t.conditions[c].fit[q];
+      same &= a->k == b->k && a->k_stderr == b->k_stderr && a->r2 == b->r2 && a->n == b->n &&
+              !strcmp(res.table.conditions[c].name, t.conditions[c].name);
+    }
+  for (int q = 0; same && q < t.n_quantiles; ++q) same &= res.table.dl_um[q] == t.dl_um[q];
+  printf("    %d conditions x %d quantiles, K_p the same bit for bit: %s\n", t.n_conditions,
+         t.n_quantiles, same ? "yes" : "no");
+  CHECK(same);
+
+  path_in(ref, sizeof ref, "job_ref_fits.csv");
+  CHECK(bm_kp_table_write_csv(ref, &t, &err) == BM_OK);
+  snprintf(path, sizeof path, "%s/fits.csv", out);
+  size_t n1 = 0, n2 = 0;
+  char *a = read_whole(path, &n1), *b = read_whole(ref, &n2);
+  CHECK(a && b && n1 == n2 && n1 > 0 && !memcmp(a, b, n1));
+  free(a);
+  free(b);
+  bm_kp_table back;
+  snprintf(path, sizeof path, "%s/fits.json", out);
+  CHECK(bm_kp_table_read(path, &back, &err) == BM_OK);
+  CHECK(back.n_conditions == t.n_conditions &&
+        back.conditions[3].fit[1].k == t.conditions[3].fit[1].k);
+  bm_kp_table_free(&back);
+
+  /* Figs. 5 (4 diameters... 3: 1.5, 2, 3 mm), 6 (speeds with two or more
+   * diameters: 800, 1200, 1800, 2400 rpm) and 7, for 3 quantiles. */
+  int tmp = 0, pngs = count_files(out, ".png", &tmp);
+  printf("    %d pictures reported, %d .png in the folder, %d .tmp left\n", res.n_pictures, pngs,
+         tmp);
+  CHECK(res.n_pictures == 3 * (3 + 4 + 1) && pngs == res.n_pictures && tmp == 0);
+  CHECK(file_nonempty(out, "fit_D50_d2mm.png") && file_nonempty(out, "fit_D90_n1200rpm.png") &&
+        file_nonempty(out, "kp_vs_speed_D10.png"));
+  bm_fit_result_free(&res);
+
+  /* the folder now holds files */
+  rc = bm_kinetics_fit(&o, out, &res, &err);
+  printf("    again without force: %s\n", err.message);
+  CHECK(rc == BM_ERR_ARGUMENT && strstr(err.message, "already holds files") && !res.tables_written);
+  bm_fit_result_free(&res);
+  const char *dl[] = {"D50=2.5", "D10=1.5"};
+  o.dl = dl;
+  o.n_dl = 2;
+  o.force = 1;
+  rc = bm_kinetics_fit(&o, out, &res, &err);
+  CHECK(rc == BM_OK && res.table.dl_um[1] == 2.5 && res.table.dl_given[1] &&
+        res.table.dl_um[0] == 1.5 && !res.table.dl_given[2] && res.table.dl_um[2] == t.dl_um[2]);
+  bm_fit_result_free(&res);
+  bm_kp_table_free(&t);
+
+  /* D_l given wrongly */
+  const char *bad_dl[][2] = {{"D50", "expected QUANTILE=MICROMETRES"},
+                             {"D50=-1", "expected QUANTILE=MICROMETRES"},
+                             {"D42=3", "has no such quantile column"},
+                             {"D5=3", "has no such quantile column"}};
+  path_in(out, sizeof out, "job/fit_bad");
+  for (int i = 0; i < 4; ++i) {
+    o.dl = bad_dl[i];
+    o.n_dl = 1;
+    rc = bm_kinetics_fit(&o, out, &res, &err);
+    printf("    --dl %s: %s\n", bad_dl[i][0], err.message);
+    CHECK(rc == BM_ERR_ARGUMENT && strstr(err.message, bad_dl[i][1]) && !exists(out));
+    bm_fit_result_free(&res);
+  }
+  const char *twice[] = {"D50=2", "D50=3"};
+  o.dl = twice;
+  o.n_dl = 2;
+  rc = bm_kinetics_fit(&o, out, &res, &err);
+  CHECK(rc == BM_ERR_ARGUMENT && strstr(err.message, "D50 is given twice") && !exists(out));
+  bm_fit_result_free(&res);
+
+  /* bad data: the file, line and column, no folder */
+  path_in(path, sizeof path, "job_bad.csv");
+  write_text(path, "condition,speed_rpm,bead_diameter_mm,time_min,D50_um\n"
+                   "a,1200,2,0,50\n"
+                   "a,1200,2,5,4O\n"
+                   "a,1200,2,10,30\n");
+  o = bm_fit_options_default();
+  o.data_path = path;
+  rc = bm_kinetics_fit(&o, out, &res, &err);
+  char want[1200];
+  snprintf(want, sizeof want, "%s:3: column 5 (D50_um): '4O' is not a number", path);
+  printf("    bad data: %s\n", err.message);
+  CHECK(rc == BM_ERR_DATA && !strncmp(err.message, want, strlen(want)) && !exists(out) &&
+        !res.tables_written);
+  bm_fit_result_free(&res);
+  path_in(path, sizeof path, "job_missing.csv");
+  rc = bm_kinetics_fit(&o, out, &res, &err);
+  CHECK(rc == BM_ERR_IO && strstr(err.message, "job_missing.csv") && !exists(out));
+  bm_fit_result_free(&res);
+}
+
+/* A run folder as the simulation writes it (the keys bm_kp_run_read reads). */
+static void fake_run(const char *dir, double rpm, double mm, const char *status, double e_w,
+                     double se, double half1, double half2) {
+  char path[700], text[1024];
+  CHECK(mkdir(dir, 0700) == 0);
+  snprintf(path, sizeof path, "%s/config.yaml", dir);
+  snprintf(text, sizeof text,
+           "chamber: {enabled: true}\nagitator: {speed_rpm: %g}\n"
+           "beads: {diameter_mm: %g, count: 0, bulk_volume_cm3: 0}\n", rpm, mm);
+  write_text(path, text);
+  snprintf(path, sizeof path, "%s/summary.json", dir);
+  snprintf(text, sizeof text,
+           "{\"status\": \"%s\", \"E_w_J_per_kg_s\": %.17g, \"E_w_stderr\": %.17g,\n"
+           " \"E_w_normal_J_per_kg_s\": %.17g, \"E_w_normal_stderr\": %.17g,\n"
+           " \"E_w_first_half_J_per_kg_s\": %.17g, \"E_w_second_half_J_per_kg_s\": %.17g}\n",
+           status, e_w, se, 0.8 * e_w, 0.8 * se, half1, half2);
+  write_text(path, text);
+}
+
+/* bm_kinetics_correlate and bm_kinetics_predict on the example's fit and
+ * made-up runs: their files, the model bm_kp_model_fit gives, the notes
+ * (unfinished, unsteady, unmatched, extrapolated), refusals. */
+static void correlate_predict_jobs(void) {
+  printf("bm_kinetics_correlate, bm_kinetics_predict\n");
+  char data[1024], fits[600], r1[512], r2[512], r3[512], r4[512], out[512], path[1100];
+  example_path(data, sizeof data);
+  path_in(fits, sizeof fits, "job/fit/fits.json");
+  path_in(r1, sizeof r1, "job_run1200");
+  path_in(r2, sizeof r2, "job_run1800");
+  path_in(r3, sizeof r3, "job_run2400");
+  path_in(r4, sizeof r4, "job_run5000");
+  fake_run(r1, 1200, 2, "finished", 2.0e5, 3e3, 1.99e5, 2.01e5);
+  fake_run(r2, 1800, 2, "interrupted", 4.5e5, 5e3, 4.0e5, 5.0e5); /* halves 20 s.e. apart */
+  fake_run(r3, 2400, 2, "finished", 8.0e5, 9e3, 7.98e5, 8.02e5);
+  fake_run(r4, 5000, 2, "finished", 3.0e6, 2e4, 3.0e6, 3.0e6);
+  const char *runs[] = {r1, r2, r3, r4};
+  bm_correlate_options co = bm_correlate_options_default();
+  co.fits_path = fits;
+  co.run_dirs = runs;
+  co.n_runs = 4;
+  path_in(out, sizeof out, "job/model");
+  bm_correlate_result cr;
+  bm_error err;
+  bm_error_code rc = bm_kinetics_correlate(&co, out, &cr, &err);
+  if (rc) fprintf(stderr, "  %s\n", err.message);
+  CHECK(rc == BM_OK && cr.files_written && cr.model.n_points == 3 && cr.n_pictures == 3);
+  for (int i = 0; i < cr.notes.n; ++i)
+    printf("    %s: %s\n", cr.notes.list[i].kind == BM_KIN_NOTE ? "note" : "warning",
+           cr.notes.list[i].text);
+  CHECK(cr.notes.n == 4);
+  CHECK(has_note(&cr.notes, BM_KIN_WARNING, "status 'interrupted': E_w over a run that did not"));
+  CHECK(has_note(&cr.notes, BM_KIN_WARNING, "E_w is not steady (halves 4e+05 and 5e+05"));
+  CHECK(has_note(&cr.notes, BM_KIN_WARNING, "job_run5000 (5000 rpm, 2 mm) matches no condition"));
+  CHECK(has_note(&cr.notes, BM_KIN_NOTE, "11 conditions without a run, left out: 2mm-600rpm"));
+  CHECK(file_nonempty(out, "model.json") && file_nonempty(out, "correlation.csv") &&
+        file_nonempty(out, "correlation_D10.png") && file_nonempty(out, "correlation_D90.png"));
+  /* the same model as the pieces give */
+  bm_kp_table t;
+  bm_kp_run rr[4];
+  bm_kp_model m;
+  CHECK(bm_kp_table_read(fits, &t, &err) == BM_OK);
+  for (int i = 0; i < 4; ++i) CHECK(bm_kp_run_read(runs[i], BM_ENERGY_TOTAL, &rr[i], &err) == BM_OK);
+  CHECK(bm_kp_model_fit(&t, 4, rr, -1, &m, NULL, &err) == BM_OK);
+  int same = m.n_points == cr.model.n_points;
+  for (int q = 0; same && q < m.n_quantiles; ++q)
+    same &= m.linear[q].a == cr.model.linear[q].a && m.linear[q].b == cr.model.linear[q].b &&
+            m.power[q].b == cr.model.power[q].b && m.chosen[q] == cr.model.chosen[q];
+  CHECK(same && !strcmp(cr.model.fits_path, fits));
+  bm_kp_model back;
+  snprintf(path, sizeof path, "%s/model.json", out);
+  CHECK(bm_kp_model_read(path, &back, &err) == BM_OK);
+  CHECK(back.n_points == 3 && back.linear[1].a == m.linear[1].a && back.power[2].b == m.power[2].b);
+  bm_kp_model_free(&back);
+  size_t n = 0;
+  snprintf(path, sizeof path, "%s/correlation.csv", out);
+  char *csv = read_whole(path, &n);
+  int lines = 0;
+  for (size_t i = 0; csv && i < n; ++i) lines += csv[i] == '\n';
+  CHECK(csv && lines == 2 + 3 && strstr(csv, "\n2mm-1800rpm,"));
+  free(csv);
+  bm_correlate_result_free(&cr);
+
+  /* refusals: a full folder, too few matched runs (no folder made) */
+  rc = bm_kinetics_correlate(&co, out, &cr, &err);
+  CHECK(rc == BM_ERR_ARGUMENT && strstr(err.message, "already holds files") && !cr.files_written);
+  bm_correlate_result_free(&cr);
+  co.n_runs = 2;
+  path_in(out, sizeof out, "job/model2");
+  rc = bm_kinetics_correlate(&co, out, &cr, &err);
+  printf("    two runs: %s\n", err.message);
+  CHECK(rc == BM_ERR_DATA && strstr(err.message, "2 conditions of 14 matched a run") &&
+        !exists(out) && has_note(&cr.notes, BM_KIN_WARNING, "did not finish"));
+  bm_correlate_result_free(&cr);
+
+  /* predict the 1200 rpm run, compared with the data's 2mm-1200rpm */
+  double times[61];
+  for (int i = 0; i < 61; ++i) times[i] = i;
+  bm_predict_options po = bm_predict_options_default();
+  char model[600];
+  path_in(model, sizeof model, "job/model/model.json");
+  po.model_path = model;
+  po.run_dir = r1;
+  po.times = times;
+  po.n_times = 61;
+  po.data_path = data;
+  path_in(out, sizeof out, "job/pred");
+  bm_predict_result pr;
+  rc = bm_kinetics_predict(&po, out, &pr, &err);
+  if (rc) fprintf(stderr, "  %s\n", err.message);
+  CHECK(rc == BM_OK && pr.csv_written && pr.n_times == 61 && pr.n_quantiles == 3);
+  CHECK(file_nonempty(out, "prediction.csv") && file_nonempty(out, "prediction.png"));
+  CHECK(pr.notes.n == 0 && !strcmp(pr.time_unit, "min"));
+  CHECK(pr.measured_points == 8 && !strcmp(pr.measured_condition, "2mm-1200rpm"));
+  int ok = 1;
+  for (int q = 0; q < 3; ++q) {
+    const bm_relation *rel = m.chosen[q] == BM_RELATION_POWER ? &m.power[q] : &m.linear[q];
+    ok &= pr.k[q] == bm_relation_eval(rel, 2.0e5) && pr.relation[q] == m.chosen[q];
+    ok &= pr.k_lo[q] <= pr.k[q] && pr.k[q] <= pr.k_hi[q] && pr.has_rms[q];
+    ok &= pr.d_um[q * 61] == m.d0_um[q]; /* t = 0: D_0 */
+    for (int i = 0; i < 61; ++i) {
+      double D = pr.d_um[q * 61 + i];
+      ok &= pr.d_lo_um[q * 61 + i] <= D && D <= pr.d_hi_um[q * 61 + i];
+      ok &= D == bm_kp_size(m.d0_um[q], m.dl_um[q], pr.k[q], 60.0 * i);
+      if (i) ok &= D < pr.d_um[q * 61 + i - 1];
+    }
+    printf("    %s: K_p %.4f (%.4f to %.4f), D at 60 min %.4g um, RMS vs measured %.3g um\n",
+           pr.quantile_name[q], pr.k[q], pr.k_lo[q], pr.k_hi[q], pr.d_um[q * 61 + 60],
+           pr.rms_um[q]);
+    ok &= pr.rms_um[q] > 0 && pr.rms_um[q] < 10;
+  }
+  CHECK(ok);
+  snprintf(path, sizeof path, "%s/prediction.csv", out);
+  csv = read_whole(path, &n);
+  lines = 0;
+  for (size_t i = 0; csv && i < n; ++i) lines += csv[i] == '\n';
+  CHECK(csv && lines == 2 + 3 + 1 + 61 && strstr(csv, "\ntime_min,D10_um,D10_lo_um,D10_hi_um,"));
+  free(csv);
+  bm_predict_result_free(&pr);
+
+  /* a run outside the correlated E_w and without a condition in the data,
+   * in seconds and with the power relation */
+  double secs[3] = {0, 60, 3600};
+  po.run_dir = r4;
+  po.times = secs;
+  po.n_times = 3;
+  po.time_unit = "s";
+  po.relation = BM_RELATION_POWER;
+  po.force = 1;
+  rc = bm_kinetics_predict(&po, out, &pr, &err);
+  for (int i = 0; i < pr.notes.n; ++i) printf("    warning: %s\n", pr.notes.list[i].text);
+  if (rc) fprintf(stderr, "  %s\n", err.message);
+  CHECK(rc == BM_OK && pr.notes.n == 2 && pr.measured_points == 0 && !pr.has_rms[0]);
+  CHECK(has_note(&pr.notes, BM_KIN_WARNING, "has no condition at 5000 rpm and 2 mm"));
+  CHECK(has_note(&pr.notes, BM_KIN_WARNING, "is outside the correlated range"));
+  CHECK(pr.relation[0] == BM_RELATION_POWER && !strcmp(pr.time_unit, "s") &&
+        pr.d_um[2] == bm_kp_size(m.d0_um[0], m.dl_um[0], pr.k[0], 3600.0));
+  bm_predict_result_free(&pr);
+
+  /* refusals: times not rising, an unknown unit, a missing model; no folder */
+  path_in(out, sizeof out, "job/pred2");
+  double down[2] = {5, 1};
+  po.times = down;
+  po.n_times = 2;
+  rc = bm_kinetics_predict(&po, out, &pr, &err);
+  printf("    falling times: %s\n", err.message);
+  CHECK(rc == BM_ERR_ARGUMENT && strstr(err.message, "rising") && !exists(out));
+  bm_predict_result_free(&pr);
+  po.times = secs;
+  po.n_times = 3;
+  po.time_unit = "days";
+  rc = bm_kinetics_predict(&po, out, &pr, &err);
+  printf("    unit days: %s\n", err.message);
+  CHECK(rc == BM_ERR_ARGUMENT && strstr(err.message, "'days'") && !exists(out));
+  bm_predict_result_free(&pr);
+  po.time_unit = NULL;
+  po.model_path = fits; /* a fits file is not a model */
+  rc = bm_kinetics_predict(&po, out, &pr, &err);
+  printf("    fits.json as a model: %s\n", err.message);
+  CHECK(rc == BM_ERR_DATA && strstr(err.message, "fits.json:") && strstr(err.message, "format") &&
+        !exists(out));
+  bm_predict_result_free(&pr);
+  bm_kp_model_free(&m);
+  bm_kp_table_free(&t);
+}
+
 int main(void) {
   snprintf(tmpdir, sizeof tmpdir, "/tmp/bm_kin_XXXXXX");
   if (!mkdtemp(tmpdir)) {
@@ -1136,6 +1509,8 @@ int main(void) {
   accepted_data();
   comma_name();
   run_folder();
+  fit_job();
+  correlate_predict_jobs();
   int rc = remove_tree(tmpdir);
   CHECK(rc == 0);
   return check_summary("test_kinetics");

@@ -246,6 +246,168 @@ void bm_kp_model_free(bm_kp_model *m);
 bm_error_code bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_error *err);
 bm_error_code bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err);
 
+/* ------------------------------------------------------------ whole jobs */
+
+/* The three jobs of `beadmill fit`, `correlate` and `predict`, each a
+ * whole job: read the inputs, compute, write every output file into an
+ * output folder and return what a caller shows. The library prints nothing:
+ * what deserves a word (a run that did not finish, an unsteady E_w, an
+ * extrapolation) comes back as notes in the result, in the order found.
+ *
+ * The output folder: refused (BM_ERR_ARGUMENT, nothing written) when it
+ * already holds files and the options' force is 0; else created with its
+ * parents. It is made only after the inputs have been read and the fit has
+ * worked, so a bad input leaves no folder behind. Every CSV and JSON file
+ * appears whole or not at all (written beside and renamed into place).
+ *
+ * Each call fills its result also when it fails, as far as it got (the
+ * notes found until then, and the *_written flags say which files are in
+ * place); free it with its bm_*_result_free either way. */
+
+typedef enum bm_kin_note_kind {
+  BM_KIN_WARNING = 0, /* the result stands but may mislead: read it */
+  BM_KIN_NOTE = 1     /* for information (conditions left out) */
+} bm_kin_note_kind;
+
+typedef struct bm_kin_note {
+  bm_kin_note_kind kind;
+  char *text;         /* one line without "warning:" and without a newline */
+} bm_kin_note;
+
+typedef struct bm_kin_notes {
+  int n;
+  bm_kin_note *list;  /* n notes, in the order found */
+} bm_kin_notes;
+
+/* --- fit: K_p of every condition and quantile of a size-data file. */
+
+typedef struct bm_fit_options {
+  const char *data_path;      /* size data (format at the top); required */
+  /* D_l given per quantile as "NAME=MICROMETRES" (e.g. "D50=12.5", NAME a
+   * quantile of the data, the value > 0, um); a quantile not given takes the
+   * finest size of its column. Default none. */
+  const char *const *dl;
+  int n_dl;
+  int force;                  /* 1: write into a folder that holds files; default 0 */
+} bm_fit_options;
+
+bm_fit_options bm_fit_options_default(void);
+
+typedef struct bm_fit_result {
+  bm_kp_table table;          /* K_p per condition and quantile (what fits.json holds) */
+  int tables_written;         /* fits.csv and fits.json are in the folder */
+  int n_pictures;             /* pictures written */
+  bm_kin_notes notes;         /* none today; for symmetry with the other jobs */
+} bm_fit_result;
+
+/* Read o->data_path, fit Eq. 8 (bm_kp_fit_data) with the D_l given, and
+ * write into out_dir (the CLI's default is kinetics/fit):
+ *   fits.csv, fits.json            the table (bm_kp_table_write_csv/_json);
+ *   fit_Q_dXmm.png                 per quantile Q and bead diameter X mm:
+ *                                  normalised size vs time, one curve per
+ *                                  speed (the seed's Fig. 5);
+ *   fit_Q_nXrpm.png                per quantile and speed with two or more
+ *                                  bead diameters: one curve per diameter
+ *                                  (Fig. 6);
+ *   kp_vs_speed_Q.png              K_p vs speed, one line per diameter (Fig. 7).
+ * BM_OK; BM_ERR_IO / BM_ERR_DATA from the size data or the fit (file, line,
+ * column); BM_ERR_ARGUMENT for a D_l given wrongly ("fit: --dl SPEC: ...") or
+ * a folder that holds files; BM_ERR_IO / BM_ERR_MEMORY writing. */
+bm_error_code bm_kinetics_fit(const bm_fit_options *o, const char *out_dir, bm_fit_result *res,
+                              bm_error *err);
+void bm_fit_result_free(bm_fit_result *res);
+
+/* --- correlate: K_p against the simulated E_w of matching runs. */
+
+typedef struct bm_correlate_options {
+  const char *fits_path;      /* fits.json of bm_kinetics_fit; required */
+  const char *const *run_dirs; /* simulation folders (config.yaml, summary.json) */
+  int n_runs;                 /* at least one; each condition needs at most one match */
+  bm_energy_kind energy;      /* which E_w; default BM_ENERGY_TOTAL */
+  int relation;               /* -1 (default): per quantile the relation of higher R^2;
+                                 else the bm_relation_kind to use for every quantile */
+  int force;                  /* 1: write into a folder that holds files; default 0 */
+} bm_correlate_options;
+
+bm_correlate_options bm_correlate_options_default(void);
+
+typedef struct bm_correlate_result {
+  bm_kp_model model;          /* the relations and the paired points (model.json) */
+  int files_written;          /* model.json and correlation.csv are in the folder */
+  int n_pictures;             /* correlation_Q.png written, in quantile order */
+  bm_kin_notes notes;         /* runs not finished or not steady, runs that match no
+                                 condition, conditions without a run */
+} bm_correlate_result;
+
+/* Read the fits and every run (bm_kp_run_read), pair and fit
+ * (bm_kp_model_fit) and write into out_dir (the CLI's default
+ * kinetics/model):
+ *   model.json                     bm_kp_model_write_json;
+ *   correlation.csv                per condition: its run, E_w (J/(kg s)) and
+ *                                  error, K_p (s^-0.25) and error, and the
+ *                                  K_p of both relations at that E_w;
+ *   correlation_Q.png              K_p vs E_w with both relations (Fig. 9).
+ * BM_OK, or the error of the step that failed (reading a file, the model
+ * fit, the folder, writing). */
+bm_error_code bm_kinetics_correlate(const bm_correlate_options *o, const char *out_dir,
+                                    bm_correlate_result *res, bm_error *err);
+void bm_correlate_result_free(bm_correlate_result *res);
+
+/* --- predict: the sizes a simulated condition reaches. */
+
+typedef struct bm_predict_options {
+  const char *model_path;     /* model.json of bm_kinetics_correlate; required */
+  const char *run_dir;        /* the simulation folder (config.yaml, summary.json) */
+  const double *times;        /* n_times >= 1 grinding times, rising, finite, >= 0, */
+  int n_times;                /*   in time_unit */
+  const char *time_unit;      /* "s", "min" or "h"; NULL (default): the model's, which is
+                                 its size data's */
+  const char *data_path;      /* NULL (default), or size data: the condition of the
+                                 run's speed and bead diameter is drawn and compared */
+  int relation;               /* -1 (default): each quantile's chosen relation; else the
+                                 bm_relation_kind to use */
+  int force;                  /* 1: write into a folder that holds files; default 0 */
+} bm_predict_options;
+
+bm_predict_options bm_predict_options_default(void);
+
+typedef struct bm_predict_result {
+  bm_kp_run run;              /* the run: speed, bead diameter, E_w and its error */
+  char time_unit[4];          /* the unit of the times */
+  int n_quantiles;
+  char quantile_name[BM_KIN_MAX_QUANTILES][8];
+  bm_relation_kind relation[BM_KIN_MAX_QUANTILES]; /* used per quantile */
+  double k[BM_KIN_MAX_QUANTILES];    /* K_p at the run's E_w, s^-0.25 */
+  double k_lo[BM_KIN_MAX_QUANTILES], k_hi[BM_KIN_MAX_QUANTILES]; /* one standard error
+                                        (bm_relation_band; k_lo at least 0) */
+  int n_times;
+  double *times;              /* n_times, in time_unit */
+  /* Sizes, um, per quantile q and time i: d_um[q * n_times + i] with K_p,
+   * d_lo_um with k_hi and d_hi_um with k_lo (the band). */
+  double *d_um, *d_lo_um, *d_hi_um;
+  int csv_written;            /* prediction.csv is in the folder */
+  /* The measured condition of data_path, when one matched the run. */
+  int measured_points;        /* its rows; 0: none matched (or no data_path) */
+  char measured_condition[BM_KIN_NAME_MAX];
+  int has_rms[BM_KIN_MAX_QUANTILES];  /* the data hold that quantile */
+  double rms_um[BM_KIN_MAX_QUANTILES]; /* RMS of predicted - measured at the data's times, um */
+  bm_kin_notes notes;         /* run not finished or not steady, no matching condition in
+                                 the data, E_w outside the correlated range */
+} bm_predict_result;
+
+/* Read the model, the run and the data, evaluate
+ * D(t) = D_l + (D_0 - D_l) exp(-K_p t^0.25) with K_p of the relation at the
+ * run's E_w, and write into out_dir (the CLI's default kinetics/predict):
+ *   prediction.csv                 sizes and band at every time;
+ *   prediction.png                 the sizes, the band dashed, the measured
+ *                                  points of the matching condition (Fig. 10).
+ * BM_OK; BM_ERR_ARGUMENT for bad times or time unit, or a folder that
+ * holds files; BM_ERR_DATA for a relation whose K_p is not finite and > 0
+ * at the run's E_w (the message names the model and quantile); else the
+ * error of the file that failed. */
+bm_error_code bm_kinetics_predict(const bm_predict_options *o, const char *out_dir,
+                                  bm_predict_result *res, bm_error *err);
+void bm_predict_result_free(bm_predict_result *res);
 
 #ifdef __cplusplus
 }
