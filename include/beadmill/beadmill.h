@@ -38,6 +38,7 @@
 #include "beadmill/probes.h"
 #include "beadmill/plot.h"
 #include "beadmill/pictures.h"
+#include "beadmill/kinetics.h"
 #include "beadmill/run.h"
 
 #endif
