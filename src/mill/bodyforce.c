@@ -1,18 +1,16 @@
 /* Body forces: gravity, slurry, settling damping (see bodyforce.h). */
 #include "mill/bodyforce.h"
 
-#include "sim/sim.h"
-
 /* The beads i0..i1-1. Specialised by the constant flags, with the arrays'
  * pointers held in registers (this file is built with -O3 and, on x86-64,
  * with an AVX-512 clone; CMakeLists.txt): the dry loop vectorises; the wet
  * one, with the slurry's branches, does not, but runs faster so. */
 static inline __attribute__((always_inline)) void
-body_range(const bm_sim *s, bm_beads *b, int i0, int i1, int wet, bm_drag_law law, int settle,
-           bm_flow_field field, int turning) {
-  const double gx = s->gravity[0], gy = s->gravity[1], gz = s->gravity[2];
-  const double damp = s->settle_damping, dt = s->dt, omega = s->agitator_omega;
-  bm_slurry sl = s->slurry;
+body_range(const bm_bodyforce_pass *p, bm_beads *b, int i0, int i1, int wet, bm_drag_law law,
+           int settle, bm_flow_field field, int turning) {
+  const double gx = p->gravity[0], gy = p->gravity[1], gz = p->gravity[2];
+  const double damp = p->settle_damping, dt = p->dt, omega = p->agitator_omega;
+  bm_slurry sl = *p->slurry;
   sl.drag_law = law;
   const double g[3] = {gx, gy, gz};
   /* 1 or 0: the forces' switches as factors, not branches (the loop vectorises) */
@@ -20,7 +18,7 @@ body_range(const bm_sim *s, bm_beads *b, int i0, int i1, int wet, bm_drag_law la
   const double *restrict x = b->x, *restrict v = b->v, *restrict w = b->w;
   const double *restrict radius = b->radius, *restrict inv_mass = b->inv_mass,
                          *restrict inv_inertia = b->inv_inertia;
-  double *restrict f = b->f, *restrict t = b->t, *restrict drag_work = s->drag_work;
+  double *restrict f = b->f, *restrict t = b->t, *restrict drag_work = p->drag_work;
 #pragma GCC ivdep
   for (int i = i0; i < i1; ++i) {
     const double *xi = &x[3 * i];
@@ -47,22 +45,21 @@ body_range(const bm_sim *s, bm_beads *b, int i0, int i1, int wet, bm_drag_law la
   }
 }
 
-BM_VECTOR_CLONES static void body_forces_range(const bm_sim *s, bm_beads *b, int i0, int i1) {
-  const int wet = s->slurry.enabled && !s->agitator_hold; /* settling is dry */
-  const int settle = s->settle_damping > 0.0;
-  const bm_slurry *sl = &s->slurry;
+BM_VECTOR_CLONES static void body_forces_range(const bm_bodyforce_pass *p, bm_beads *b, int i0, int i1) {
+  const int wet = p->wet;
+  const int settle = p->settle_damping > 0.0;
+  const bm_slurry *sl = p->slurry;
   if (wet && !settle && sl->drag_law == BM_DRAG_SEED && sl->field == BM_FLOW_COUETTE &&
-      s->agitator_omega != 0.0) /* the seed's mill running */
-    body_range(s, b, i0, i1, 1, BM_DRAG_SEED, 0, BM_FLOW_COUETTE, 1);
+      p->agitator_omega != 0.0) /* the seed's mill running */
+    body_range(p, b, i0, i1, 1, BM_DRAG_SEED, 0, BM_FLOW_COUETTE, 1);
   else if (!wet && !settle)
-    body_range(s, b, i0, i1, 0, sl->drag_law, 0, sl->field, 0);
+    body_range(p, b, i0, i1, 0, sl->drag_law, 0, sl->field, 0);
   else
-    body_range(s, b, i0, i1, wet, sl->drag_law, settle, sl->field, 0);
+    body_range(p, b, i0, i1, wet, sl->drag_law, settle, sl->field, 0);
 }
 
-void bm_body_forces(bm_sim *s) {
-  bm_beads *b = &s->beads;
+void bm_body_forces(bm_beads *b, const bm_bodyforce_pass *p) {
   const int n = b->n, chunk = 2048, n_chunks = (n + chunk - 1) / chunk;
-#pragma omp parallel for schedule(static) num_threads(s->threads)
-  for (int c = 0; c < n_chunks; ++c) body_forces_range(s, b, c * chunk, c + 1 < n_chunks ? (c + 1) * chunk : n);
+#pragma omp parallel for schedule(static) num_threads(p->threads)
+  for (int c = 0; c < n_chunks; ++c) body_forces_range(p, b, c * chunk, c + 1 < n_chunks ? (c + 1) * chunk : n);
 }

@@ -286,7 +286,16 @@ int bm_sim_rebuild(bm_sim *s) {
 
 void bm_sim_compute_forces(bm_sim *s) {
   double tb = omp_get_wtime();
-  bm_body_forces(s);
+  const bm_bodyforce_pass body = {
+      .gravity = {s->gravity[0], s->gravity[1], s->gravity[2]},
+      .settle_damping = s->settle_damping,
+      .dt = s->dt,
+      .agitator_omega = s->agitator_omega,
+      .slurry = &s->slurry,
+      .wet = s->slurry.enabled && !s->agitator_hold, /* settling is dry */
+      .drag_work = s->drag_work,
+      .threads = s->threads};
+  bm_body_forces(&s->beads, &body);
   double t0 = omp_get_wtime();
   s->profile.body_s += t0 - tb;
   bm_contact_beads(s);
