@@ -303,3 +303,16 @@ void bm_walls_forces(bm_sim *s) {
     s->overlap_value = dmax;
   }
 }
+
+bm_event_kind bm_wall_part_event_kind(bm_wall_part part) {
+  switch (part) {
+    case BM_PART_CHAMBER: return BM_EVENT_CHAMBER;
+    case BM_PART_FRONT_LID:
+    case BM_PART_BACK_LID: return BM_EVENT_LID;
+    case BM_PART_SHAFT: return BM_EVENT_SHAFT;
+    case BM_PART_PIN: return BM_EVENT_PIN;
+    case BM_PART_DISC: return BM_EVENT_DISC;
+    case BM_PART_PLANE:
+    default: return BM_EVENT_PLANE;
+  }
+}

@@ -168,4 +168,7 @@ typedef struct bm_wall_sums {
  * agitator's torque and the chamber's force into the simulation. */
 void bm_walls_forces(struct bm_sim *s);
 
+/* The collision-event kind that a wall part's contacts count as. */
+bm_event_kind bm_wall_part_event_kind(bm_wall_part part);
+
 #endif

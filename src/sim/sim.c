@@ -169,7 +169,7 @@ static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
   }
   for (int w = 0; w < s->n_walls; ++w) {
     for (int k = 0; k < 3; ++k) s->wall_axis[w][k] = s->walls[w].normal[k];
-    s->walls[w].event_kind = bm_event_kind_of_part(s->walls[w].part);
+    s->walls[w].event_kind = bm_wall_part_event_kind(s->walls[w].part);
   }
   return BM_OK;
 }

@@ -8,26 +8,12 @@
 #include <string.h>
 
 #include "core/vec.h"
-#include "mill/walls.h"
 
 static const char *kind_names[BM_N_EVENT_KINDS] = {"bead", "chamber", "lid", "shaft",
                                                    "pin", "disc", "plane"};
 
 const char *bm_event_kind_name(bm_event_kind kind) {
   return (int)kind >= 0 && kind < BM_N_EVENT_KINDS ? kind_names[kind] : "unknown";
-}
-
-bm_event_kind bm_event_kind_of_part(int part) {
-  switch ((bm_wall_part)part) {
-    case BM_PART_CHAMBER: return BM_EVENT_CHAMBER;
-    case BM_PART_FRONT_LID:
-    case BM_PART_BACK_LID: return BM_EVENT_LID;
-    case BM_PART_SHAFT: return BM_EVENT_SHAFT;
-    case BM_PART_PIN: return BM_EVENT_PIN;
-    case BM_PART_DISC: return BM_EVENT_DISC;
-    case BM_PART_PLANE:
-    default: return BM_EVENT_PLANE;
-  }
 }
 
 double bm_spectrum_edge(int k) {

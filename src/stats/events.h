@@ -106,7 +106,4 @@ int bm_events_partial_row(const bm_events *e, double t_end, double kinetic, doub
 /* The window's figures, with the interval under way counted in. */
 void bm_events_summary(const bm_events *e, bm_collision_summary *out);
 
-/* The event kind of a mill part (bm_wall_part). */
-bm_event_kind bm_event_kind_of_part(int part);
-
 #endif
