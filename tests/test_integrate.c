@@ -2,7 +2,9 @@
  * thrown under gravity follows the parabola x0 + v0 t + g t^2 / 2 to
  * round-off; and a bead whose position or velocity is not finite stops the
  * run with its id, the lowest index first, wherever it lies in the ranges
- * the loops split the beads into. */
+ * the loops split the beads into. A contact whose state found no room stops
+ * the run as out of memory, not as a non-finite state, and no checkpoint is
+ * written from it. */
 #include <string.h>
 
 #include "check.h"
@@ -59,6 +61,33 @@ static void not_finite(const int *bad, int n_bad, int threads) {
   bm_sim_free(s);
 }
 
+/* A bead-bead (walls = 0) or bead-wall (walls = 1) contact state that could
+ * not grow: the flag its list raises stops the next step, named as memory. */
+static void state_lost(int walls) {
+  printf("out of memory: the %s list loses a contact state\n", walls ? "wall" : "bead");
+  bm_sim_def d = bm_sim_def_default();
+  d.threads = 1;
+  d.dt_s = 1e-6;
+  const double L = 0.01;
+  d.fill = (bm_fill_def){.count = 200, .diameter_m = 1e-3, .box_min_m = {0, 0, 0},
+                         .box_max_m = {L, L, L}};
+  scene_box(&d, L, 1);
+  bm_sim *s = scene_create(&d);
+  bm_sim_step(s, 2);
+  CHECK(bm_sim_status(s) == BM_STATUS_RUNNING);
+  (walls ? &s->wpairs : &s->pairs)->state_lost = 1;
+  const bm_status st = bm_sim_step(s, 3);
+  printf("  %s: %s\n", bm_status_name(st), bm_sim_status_detail(s));
+  CHECK(st == BM_STATUS_NO_MEMORY);
+  CHECK(strcmp(bm_status_name(st), "out_of_memory") == 0);
+  CHECK(strstr(bm_sim_status_detail(s), "out of memory") != NULL);
+  CHECK(bm_sim_steps(s) == 3); /* stopped in the step that found it */
+  bm_error err;
+  CHECK(bm_sim_write_checkpoint(s, "test_integrate_lost.chk", &err) != 0);
+  CHECK(err.code == BM_ERR_MEMORY);
+  bm_sim_free(s);
+}
+
 int main(void) {
   parabola();
   printf("non-finite beads stop the run\n");
@@ -69,5 +98,7 @@ int main(void) {
     not_finite(mid, 3, threads);
     not_finite(edge, 2, threads);
   }
+  state_lost(0);
+  state_lost(1);
   return check_summary("test_integrate");
 }

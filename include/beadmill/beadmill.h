@@ -293,7 +293,8 @@ typedef enum bm_status {
   BM_STATUS_INTERRUPTED,      /* bm_sim_interrupt() was called */
   BM_STATUS_BEAD_ESCAPED,     /* a bead crossed a wall */
   BM_STATUS_OVERLAP_TOO_LARGE,
-  BM_STATUS_NON_FINITE        /* a position or velocity is NaN or infinite */
+  BM_STATUS_NON_FINITE,       /* a position or velocity is NaN or infinite */
+  BM_STATUS_NO_MEMORY         /* "out_of_memory": a neighbour list or a contact's state found no room */
 } bm_status;
 
 const char *bm_status_name(bm_status status); /* "finished", "bead_escaped", ... */

@@ -57,7 +57,7 @@ bm_sim_def bm_sim_def_default(void) {
 }
 
 static const char *status_names[] = {"running", "finished", "interrupted", "bead_escaped",
-                                     "overlap_too_large", "non_finite"};
+                                     "overlap_too_large", "non_finite", "out_of_memory"};
 
 const char *bm_status_name(bm_status status) {
   if ((int)status < 0 || (size_t)status >= sizeof status_names / sizeof status_names[0])
@@ -523,7 +523,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads);
     s->profile.integrate_s += omp_get_wtime() - t0;
     if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
-      s->status = BM_STATUS_NON_FINITE; /* cannot go on without lists */
+      s->status = BM_STATUS_NO_MEMORY; /* cannot go on without lists */
       snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the neighbour list");
       s->lists_lost = 1; /* the list was being rebuilt in place: no checkpoint from it */
       break;
@@ -540,7 +540,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     }
     bm_sim_compute_forces(s);
     if (s->pairs.state_lost || s->wpairs.state_lost) {
-      s->status = BM_STATUS_NON_FINITE; /* a contact could not keep its state */
+      s->status = BM_STATUS_NO_MEMORY; /* a contact could not keep its state */
       snprintf(s->detail, sizeof s->detail, "out of memory for the contact state at t = %.9g s", s->time);
       s->lists_lost = 1;
       break;
@@ -578,7 +578,7 @@ bm_error_code bm_sim_set_threads(bm_sim *s, int threads, bm_error *err) {
   s->threads = threads;
   /* one part per thread, as a rebuild makes them */
   if (bm_pairlist_resplit(&s->pairs, threads, 1) || bm_pairlist_resplit(&s->wpairs, threads, BM_WALL_BLOCK)) {
-    s->status = BM_STATUS_NON_FINITE;
+    s->status = BM_STATUS_NO_MEMORY;
     snprintf(s->detail, sizeof s->detail, "out of memory moving the contact states to %d threads", threads);
     s->lists_lost = 1;
     return bm_error_set(err, BM_ERR_MEMORY, "%s", s->detail);
@@ -796,7 +796,8 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   s->settle_damping = 0.0;
   s->stats_on = 1;
   if (s->status != BM_STATUS_RUNNING)
-    return bm_error_set(err, BM_ERR_SETUP, "settling the beads stopped: %s: %s",
+    return bm_error_set(err, s->status == BM_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_SETUP,
+                        "settling the beads stopped: %s: %s",
                         bm_status_name(s->status), s->detail);
   if (!still)
     return bm_error_set(err, BM_ERR_SETUP,
