@@ -13,24 +13,6 @@
 #include <string.h>
 
 #include "engine/contact_batch.h"
-#include "sim/sim.h"
-
-double bm_contact_elastic_energy(const bm_contact_law *law, const bm_pair_props *pp,
-                                 double r_star, double m_star, double delta) {
-  if (delta <= 0.0) return 0.0;
-  if (law->model == BM_CONTACT_HERTZ_MINDLIN)
-    return (8.0 / 15.0) * pp->y_star * sqrt(r_star) * pow(delta, 2.5);
-  return 0.5 * bm_linear_kn(law, pp, r_star, m_star) * delta * delta;
-}
-
-double bm_contact_duration(const bm_contact_law *law, const bm_pair_props *pp,
-                           double r_star, double m_star, double v) {
-  if (law->model == BM_CONTACT_HERTZ_MINDLIN) {
-    /* Hertz: t_c = 2.8683 (m*^2 / (R* E*^2 v))^(1/5) */
-    return 2.86824 * pow(m_star * m_star / (r_star * pp->y_star * pp->y_star * v), 0.2);
-  }
-  return BM_PI * sqrt(m_star / bm_linear_kn(law, pp, r_star, m_star));
-}
 
 /* Relative velocity of i's contact point to j's, lever arms la and lb. */
 static inline void relative_velocity(const bm_beads *b, int i, int j, const double n[3],
@@ -55,17 +37,17 @@ static int batch_reserve(bm_contact_batch *bt, int32_t n) {
 /* Each part runs in chunks of owners: a scan finds the touching pairs and
  * ends the contacts that came apart, a batch computes the touching ones, and
  * a sequential pass sums them per owner in pair order and records onsets. */
-void bm_contact_beads(bm_sim *s) {
-  bm_beads *b = &s->beads;
-  bm_pairlist *l = &s->pairs;
-  const int records = s->records, stats = s->stats_on, track = l->track;
-  const double h = s->dt;
-  const double frac = s->def.max_overlap_fraction;
+void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
+  bm_beads *b = pass->beads;
+  bm_pairlist *l = pass->pairs;
+  const int track = l->track;
+  const double frac = pass->max_overlap_fraction;
   int worst = INT_MAX, lost = 0;
-#pragma omp parallel num_threads(s->threads) reduction(min : worst) reduction(| : lost)
+#pragma omp parallel num_threads(pass->threads) reduction(min : worst) reduction(| : lost)
   {
     const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
-    bm_contact_batch *bt = &s->batch[thread];
+    const bm_contact_life life = bm_contact_pass_life(pass, thread);
+    bm_contact_batch *bt = &batch[thread];
     for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
@@ -91,8 +73,7 @@ void bm_contact_beads(bm_sim *s) {
             const double rsum = ri + b->radius[j];
             const double dist2 = bm_dot(d, d);
             const int was = l->touching[p];
-            const int32_t old = was ? r : -1;
-            r += was;
+            const int32_t old = bm_contact_life_read(was, &r);
             if (dist2 < rsum * rsum) {
               const int k = n_jobs++;
               bm_contact_job *jb = &bt->job[k];
@@ -122,7 +103,7 @@ void bm_contact_beads(bm_sim *s) {
                 col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
               }
               col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
-              const bm_pair_props *pp = &s->mat.pair[b->material[i]][b->material[j]];
+              const bm_pair_props *pp = &pass->mat->pair[b->material[i]][b->material[j]];
               col[BM_BC_YSTAR * cap + k] = pp->y_star;
               col[BM_BC_GSTAR * cap + k] = pp->g_star;
               col[BM_BC_GN * cap + k] = pp->gn_scale;
@@ -136,25 +117,19 @@ void bm_contact_beads(bm_sim *s) {
             /* the contact ends: the last half of its last step's work */
             l->touching[p] = 0;
             const bm_contact_state *c = &rd->cs[old];
-            const double work = c->work + 0.5 * h * bm_contact_power(c->fj, c->ti, c->tj, 0.0,
-                                                                      &b->v[3 * i], &b->v[3 * j],
-                                                                      &b->w[3 * i], &b->w[3 * j]);
-            if (stats) {
-              const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 1,
-                                        .dissipated = -work};
-              bm_events_push(&s->events, thread, &it);
-            }
-            if (records) {
+            const double work = bm_contact_life_end(&life, i, j, BM_EVENT_BEAD, c,
+                                                    bm_contact_power(c->fj, c->ti, c->tj, 0.0,
+                                                                     &b->v[3 * i], &b->v[3 * j],
+                                                                     &b->w[3 * i], &b->w[3 * j]));
+            if (life.records) {
               double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
               relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
-              bm_contact_record rec = bm_track_record(&rd->track[old], b->id[i], b->id[j], BM_EVENT_BEAD,
-                                                      1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], s->time,
-                                                      vr, nn, work);
-              bm_events_push_record(&s->events, thread, &rec);
+              bm_contact_life_record(&life, &rd->track[old], b->id[i], b->id[j], BM_EVENT_BEAD,
+                                     1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], vr, nn, work);
             }
           }
         }
-        bm_contact_batch_eval(&s->law, n_jobs, bt->cap, bt->col);
+        bm_contact_batch_eval(pass->law, n_jobs, bt->cap, bt->col);
         /* in pair order: the states, the owners' sums (on top of the body
          * forces), onsets */
         const double *col = bt->col;
@@ -198,25 +173,17 @@ void bm_contact_beads(bm_sim *s) {
             const double *vi = &b->v[3 * i], *vj = &b->v[3 * j];
             const double dv[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
             const double v = bm_norm(dv);
-            if (stats) {
-              const bm_event_item it = {.a = i, .b = j, .kind = BM_EVENT_BEAD, .end = 0,
-                                        .mass = 2.0 * col[BM_BC_MSTAR * cap + k], .v = v, .vn = out.vn};
-              bm_events_push(&s->events, thread, &it);
-            }
-            if (tr) {
-              const double *xi = &b->x[3 * i], la = col[BM_BC_LA * cap + k];
-              const double xc[3] = {xi[0] + la * col[BM_BC_NN0 * cap + k], xi[1] + la * col[BM_BC_NN1 * cap + k],
-                                    xi[2] + la * col[BM_BC_NN2 * cap + k]};
-              bm_track_begin(tr, s->time, xc, v, delta, &out);
-            }
-          } else if (tr) {
-            *tr = rd->track[jb->old];
-            bm_track_continue(tr, delta, &out);
+            const double nn[3] = {col[BM_BC_NN0 * cap + k], col[BM_BC_NN1 * cap + k],
+                                  col[BM_BC_NN2 * cap + k]};
+            bm_contact_life_begin(&life, i, j, BM_EVENT_BEAD, 2.0 * col[BM_BC_MSTAR * cap + k], v, &out,
+                                  delta, &b->x[3 * i], col[BM_BC_LA * cap + k], nn, tr);
+          } else {
+            bm_contact_life_continue(tr, tr ? &rd->track[jb->old] : NULL, delta, &out);
           }
           ++w;
           l->touching[jb->p] = 1;
           const double rmin = b->radius[i] < b->radius[j] ? b->radius[i] : b->radius[j];
-          if (delta > frac * rmin && i < worst) worst = i;
+          bm_contact_life_check_overlap(delta, frac, rmin, i, &worst);
         }
         if (cur >= 0)
           for (int m = 0; m < 3; ++m) {
@@ -251,7 +218,7 @@ void bm_contact_beads(bm_sim *s) {
   }
   bm_pairlist_swap_streams(l);
   if (lost) l->state_lost = 1;
-  if (worst != INT_MAX && s->overlap_bead < 0) {
+  if (worst != INT_MAX && *pass->overlap_bead < 0) {
     /* the largest overlap of that bead, for the message */
     double dmax = 0.0;
     int other = -1;
@@ -265,8 +232,8 @@ void bm_contact_beads(bm_sim *s) {
       double delta = b->radius[worst] + b->radius[j] - sqrt(d2);
       if (delta > dmax) { dmax = delta; other = j; }
     }
-    s->overlap_bead = worst;
-    s->overlap_other = other;
-    s->overlap_value = dmax;
+    *pass->overlap_bead = worst;
+    *pass->overlap_other = other;
+    *pass->overlap_value = dmax;
   }
 }

@@ -52,7 +52,7 @@ batch_loop(bm_contact_model model, const bm_contact_law *law_in, int n, int32_t 
       tj[m] = lb * nxft[m] - out.mr[m];
     }
     const double p_new = bm_contact_power(fj, ti, tj, 0.0, vi, vj, wi, wj);
-    COL(BM_BC_WORK)[k] = (was ? work_old : 0.0) + 0.5 * law.dt * ((was ? p_old : 0.0) + p_new);
+    COL(BM_BC_WORK)[k] = bm_contact_life_work(was, work_old, p_old, p_new, law.dt);
     for (int m = 0; m < 3; ++m) {
       COL(BM_BC_S0 + m)[k] = shear[m];
       COL(BM_BC_FJ0 + m)[k] = fj[m];
@@ -70,6 +70,10 @@ batch_loop(bm_contact_model model, const bm_contact_law *law_in, int n, int32_t 
 }
 
 BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, int n, int32_t cap, double *col) {
-  if (law->model == BM_CONTACT_HERTZ_MINDLIN) batch_loop(BM_CONTACT_HERTZ_MINDLIN, law, n, cap, col);
-  else batch_loop(law->model, law, n, cap, col);
+  /* one copy of the loop per model, each with its model a constant */
+  switch (law->model) {
+    case BM_CONTACT_HERTZ_MINDLIN: batch_loop(BM_CONTACT_HERTZ_MINDLIN, law, n, cap, col); break;
+    case BM_CONTACT_LINEAR:
+    default: batch_loop(BM_CONTACT_LINEAR, law, n, cap, col); break;
+  }
 }

@@ -2,13 +2,14 @@
  * columns (one array per quantity), so that the compiler turns it into
  * vector code (AVX-512: 8 contacts at once). Same arithmetic, in the same
  * order, as one contact at a time: results are bit for bit those of the
- * scalar kernel (src/contact.h). */
+ * scalar kernel (src/engine/contact_law.h). */
 #ifndef BM_CONTACT_BATCH_H
 #define BM_CONTACT_BATCH_H
 
 #include <stdint.h>
 
-#include "engine/contact.h"
+#include "engine/contact_law.h"
+#include "engine/contact_life.h"
 
 /* Columns of a batch: what the scan fills in (the pair's geometry, the two
  * beads' motion, the old state, the pair's material), then what the kernel

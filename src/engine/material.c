@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "engine/contact_law.h"
 
 /* x^p and x^q for the two models without pow(). */
 static inline double spring_term(double x, double p) { return p == 1.0 ? x : x * sqrt(x); }
@@ -95,8 +96,11 @@ bm_error_code bm_materials_init(bm_materials *m, const bm_sim_def *def, bm_error
                           "Poisson ratio in (-1, 0.5)", d->name);
     m->def[i] = *d;
   }
-  const double p = def->contact_model == BM_CONTACT_HERTZ_MINDLIN ? 1.5 : 1.0;
-  const double q = def->contact_model == BM_CONTACT_HERTZ_MINDLIN ? 0.25 : 0.0;
+  /* the exponents of the model's contact equation (its row of the table) */
+  const bm_contact_model_info *model = bm_contact_model_get(def->contact_model);
+  if (!model)
+    return bm_error_set(err, BM_ERR_CASE, "contact.model: unknown model %d", (int)def->contact_model);
+  const double p = model->damping_p, q = model->damping_q;
   for (int i = 0; i < m->n; ++i)
     for (int j = i; j < m->n; ++j) {
       const bm_material_def *a = &m->def[i], *b = &m->def[j];

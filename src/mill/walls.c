@@ -9,7 +9,7 @@
 
 #include "beadmill/geometry.h"
 #include "core/error.h"
-#include "sim/sim.h"
+#include "engine/contact_life.h"
 
 int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double x[3], double reach) {
   double nrm[3];
@@ -127,22 +127,25 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }
 
-void bm_walls_forces(bm_sim *s) {
-  bm_beads *b = &s->beads;
-  bm_pairlist *l = &s->wpairs;
-  const int n = b->n, records = s->records, stats = s->stats_on;
-  const double frac = s->def.max_overlap_fraction, h = s->dt;
+void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
+  bm_beads *b = pass->beads;
+  bm_pairlist *l = pass->pairs;
+  const bm_wall *walls = wp->walls;
+  const double *wall_axis = wp->axis;
+  const int n = b->n;
+  const double frac = pass->max_overlap_fraction;
   int escaped = INT_MAX, worst = INT_MAX;
-  const double omega = s->agitator_omega;
-  const double *o = s->frame.origin, *ax = s->frame.axis;
+  const double omega = wp->omega;
+  const double *o = wp->frame->origin, *ax = wp->frame->axis;
   /* The agitator's torque and the chamber's force are summed per fixed block
    * of beads, then over the blocks in order: the same sums for any number of
    * threads. */
   const int n_blocks = (n + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK, track = l->track;
   int lost = 0;
-#pragma omp parallel num_threads(s->threads) reduction(min : escaped, worst) reduction(| : lost)
+#pragma omp parallel num_threads(pass->threads) reduction(min : escaped, worst) reduction(| : lost)
   {
     const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
+    const bm_contact_life life = bm_contact_pass_life(pass, thread);
     for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
@@ -160,18 +163,18 @@ void bm_walls_forces(bm_sim *s) {
           double *fi = &b->f[3 * i], *ti = &b->t[3 * i];
           const double *vi = &b->v[3 * i], *wi = &b->w[3 * i], *xi = &b->x[3 * i];
           for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
-            const bm_wall *wall = &s->walls[l->other[p]];
+            const bm_wall *wall = &walls[l->other[p]];
             double nw[3];
-            const double dist = bm_wall_distance_at(wall, s->wall_axis[l->other[p]], xi, nw);
+            const double dist = bm_wall_distance_at(wall, &wall_axis[3 * l->other[p]], xi, nw);
             if (dist < 0.0 && i < escaped) escaped = i;
             /* contact normal from the bead to the wall */
             const double nn[3] = {-nw[0], -nw[1], -nw[2]};
             const double delta = ri - dist;
             const int was = l->touching[p];
             if (delta <= 0.0 && !was) continue; /* the common case: near, not touching */
-            const bm_contact_state *old = was ? &rd->cs[rk] : NULL;
-            const bm_contact_track *old_track = was && track ? &rd->track[rk] : NULL;
-            rk += was;
+            const int32_t ko = bm_contact_life_read(was, &rk);
+            const bm_contact_state *old = was ? &rd->cs[ko] : NULL;
+            const bm_contact_track *old_track = was && track ? &rd->track[ko] : NULL;
             const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
             /* velocity of the bead's contact point relative to the wall's, whose own
              * velocity is omega axis x (c - origin) at the surface point c */
@@ -196,18 +199,12 @@ void bm_walls_forces(bm_sim *s) {
             const int kind = wall->event_kind;
             if (delta <= 0.0) { /* the contact ends: the last half of its last step's work */
               l->touching[p] = 0;
-              const double work = old->work + 0.5 * h * bm_contact_power(old->fj, old->ti, NULL,
-                                                                          old->pw, vi, NULL, wi, NULL);
-              if (stats) {
-                const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 1,
-                                          .dissipated = -work};
-                bm_events_push(&s->events, thread, &it);
-              }
-              if (records) {
-                bm_contact_record rec = bm_track_record(old_track, b->id[i], -1 - l->other[p], kind,
-                                                        1.0 / b->inv_mass[i], 0.0, s->time, vrel, nn, work);
-                bm_events_push_record(&s->events, thread, &rec);
-              }
+              const double work = bm_contact_life_end(&life, i, -1 - l->other[p], kind, old,
+                                                      bm_contact_power(old->fj, old->ti, NULL, old->pw,
+                                                                       vi, NULL, wi, NULL));
+              if (life.records)
+                bm_contact_life_record(&life, old_track, b->id[i], -1 - l->other[p], kind,
+                                       1.0 / b->inv_mass[i], 0.0, vrel, nn, work);
               continue;
             }
             if (w == wr->cap && bm_stream_reserve(wr, w + 1, track)) { /* no memory: broken physics */
@@ -215,12 +212,12 @@ void bm_walls_forces(bm_sim *s) {
               l->touching[p] = 0;
               continue;
             }
-            const bm_pair_props *pp = &s->mat.pair[b->material[i]][wall->material];
+            const bm_pair_props *pp = &pass->mat->pair[b->material[i]][wall->material];
             bm_contact_out out;
             bm_contact_state *c = &wr->cs[w];
             wr->other[w] = l->other[p];
             for (int k = 0; k < 3; ++k) c->shear[k] = was ? old->shear[k] : 0.0;
-            bm_contact_eval(&s->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel, c->shear, &out);
+            bm_contact_eval(pass->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel, c->shear, &out);
             double nxft[3];
             double *fj = c->fj, *tq = c->ti;
             const double p_old = was ? bm_contact_power(old->fj, old->ti, NULL, old->pw, vi, NULL, wi, NULL) : 0.0;
@@ -245,29 +242,20 @@ void bm_walls_forces(bm_sim *s) {
             }
             c->pw = pw;
             const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
-            c->work = (was ? old->work : 0.0) + 0.5 * h * (p_old + p_new);
+            c->work = bm_contact_life_work(was, was ? old->work : 0.0, p_old, p_new, pass->dt);
             bm_contact_track *tr = track ? &wr->track[w] : NULL;
             if (!was) { /* onset: a collision event */
-              const double v = bm_norm(vc);
-              if (stats) {
-                const bm_event_item it = {.a = i, .b = -1 - l->other[p], .kind = kind, .end = 0,
-                                          .mass = 1.0 / b->inv_mass[i], .v = v, .vn = out.vn};
-                bm_events_push(&s->events, thread, &it);
-              }
-              if (tr) {
-                const double xc[3] = {xi[0] + lever * nn[0], xi[1] + lever * nn[1], xi[2] + lever * nn[2]};
-                bm_track_begin(tr, s->time, xc, v, delta, &out);
-              }
-            } else if (tr) {
-              *tr = *old_track;
-              bm_track_continue(tr, delta, &out);
+              bm_contact_life_begin(&life, i, -1 - l->other[p], kind, 1.0 / b->inv_mass[i], bm_norm(vc),
+                                    &out, delta, xi, lever, nn, tr);
+            } else {
+              bm_contact_life_continue(tr, old_track, delta, &out);
             }
             ++w;
             l->touching[p] = 1;
-            if (delta > frac * ri && i < worst) worst = i;
+            bm_contact_life_check_overlap(delta, frac, ri, i, &worst);
           }
         }
-        s->wall_blocks[blk] = (bm_wall_sums){torque, {force[0], force[1], force[2]}};
+        wp->blocks[blk] = (bm_wall_sums){torque, {force[0], force[1], force[2]}};
       }
       wr->n = w;
       l->part_time[part] += omp_get_wtime() - t_part;
@@ -275,31 +263,32 @@ void bm_walls_forces(bm_sim *s) {
   }
   bm_pairlist_swap_streams(l);
   if (lost) l->state_lost = 1;
-  s->agitator_torque = 0.0;
-  for (int k = 0; k < 3; ++k) s->chamber_force[k] = 0.0;
+  double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
   for (int blk = 0; blk < n_blocks; ++blk) {
-    s->agitator_torque += s->wall_blocks[blk].torque;
-    for (int k = 0; k < 3; ++k) s->chamber_force[k] += s->wall_blocks[blk].force[k];
+    torque += wp->blocks[blk].torque;
+    for (int k = 0; k < 3; ++k) force[k] += wp->blocks[blk].force[k];
   }
-  if (escaped != INT_MAX && s->escaped_bead < 0) {
-    s->escaped_bead = escaped;
+  *wp->agitator_torque = torque;
+  for (int k = 0; k < 3; ++k) wp->chamber_force[k] = force[k];
+  if (escaped != INT_MAX && *wp->escaped_bead < 0) {
+    *wp->escaped_bead = escaped;
     for (int32_t p = l->start[escaped]; p < l->start[escaped + 1]; ++p) {
       double nw[3];
-      if (bm_wall_distance_at(&s->walls[l->other[p]], s->wall_axis[l->other[p]], &b->x[3 * escaped], nw) < 0.0) {
-        s->escaped_wall = l->other[p];
+      if (bm_wall_distance_at(&walls[l->other[p]], &wall_axis[3 * l->other[p]], &b->x[3 * escaped], nw) < 0.0) {
+        *wp->escaped_wall = l->other[p];
         break;
       }
     }
   }
-  if (worst != INT_MAX && s->overlap_bead < 0) {
+  if (worst != INT_MAX && *pass->overlap_bead < 0) {
     double nw[3], dmax = 0.0;
     int other = -1;
     for (int32_t p = l->start[worst]; p < l->start[worst + 1]; ++p) {
-      double delta = b->radius[worst] - bm_wall_distance_at(&s->walls[l->other[p]], s->wall_axis[l->other[p]], &b->x[3 * worst], nw);
+      double delta = b->radius[worst] - bm_wall_distance_at(&walls[l->other[p]], &wall_axis[3 * l->other[p]], &b->x[3 * worst], nw);
       if (delta > dmax) { dmax = delta; other = -1 - l->other[p]; }
     }
-    s->overlap_bead = worst;
-    s->overlap_other = other;
-    s->overlap_value = dmax;
+    *pass->overlap_bead = worst;
+    *pass->overlap_other = other;
+    *pass->overlap_value = dmax;
   }
 }

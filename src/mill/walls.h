@@ -5,10 +5,9 @@
 #define BM_WALLS_H
 
 #include "beadmill/beadmill.h"
-#include "engine/neighbor.h"
 #include "core/vec.h"
-
-struct bm_sim;
+#include "engine/contact.h"
+#include "engine/neighbor.h"
 
 #define BM_MAX_WALLS 256
 
@@ -164,8 +163,24 @@ typedef struct bm_wall_sums {
   double force[3]; /* N, of the beads on the chamber wall and lids */
 } bm_wall_sums;
 
-/* Bead-wall forces of one step, added to f and t; flags escaped beads; the
- * agitator's torque and the chamber's force into the simulation. */
-void bm_walls_forces(struct bm_sim *s);
+/* What the wall pass needs besides a contact pass's inputs: the walls and
+ * their motion, and where its own results go. */
+typedef struct bm_wall_pass {
+  const bm_wall *walls;     /* indexed by the candidates' partner index */
+  const double *axis;       /* 3 per wall: its current axis (a pin's turns) */
+  const bm_frame *frame;    /* the mill's axis frame */
+  double omega;             /* rad/s, the agitator's speed now */
+  bm_wall_sums *blocks;     /* scratch, one per BM_WALL_BLOCK beads */
+  double *agitator_torque;  /* out: N m, given to the beads about the axis */
+  double *chamber_force;    /* out [3]: N, of the beads on the chamber wall and lids */
+  /* The first bead (lowest index) found outside a wall, unless one is set
+   * already (*escaped_bead >= 0), and that wall. */
+  int *escaped_bead, *escaped_wall;
+} bm_wall_pass;
+
+/* Bead-wall forces of one step over pass->pairs (the wall candidates), added
+ * to f and t; every kind of wall goes through the same contact life
+ * (src/engine/contact_life.h). */
+void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *walls);
 
 #endif

@@ -284,14 +284,32 @@ int bm_sim_rebuild(bm_sim *s) {
   return 0;
 }
 
+/* The inputs of a contact pass over list l (the bead pairs or the wall
+ * candidates). */
+static bm_contact_pass contact_pass(bm_sim *s, bm_pairlist *l) {
+  return (bm_contact_pass){.beads = &s->beads, .pairs = l, .mat = &s->mat, .law = &s->law,
+                           .events = &s->events, .time = s->time, .dt = s->dt,
+                           .max_overlap_fraction = s->def.max_overlap_fraction,
+                           .threads = s->threads, .stats = s->stats_on, .records = s->records,
+                           .overlap_bead = &s->overlap_bead, .overlap_other = &s->overlap_other,
+                           .overlap_value = &s->overlap_value};
+}
+
 void bm_sim_compute_forces(bm_sim *s) {
   double tb = omp_get_wtime();
   bm_body_forces(s);
   double t0 = omp_get_wtime();
   s->profile.body_s += t0 - tb;
-  bm_contact_beads(s);
+  const bm_contact_pass beads = contact_pass(s, &s->pairs);
+  bm_contact_beads(&beads, s->batch);
   double t1 = omp_get_wtime();
-  bm_walls_forces(s);
+  const bm_contact_pass walls = contact_pass(s, &s->wpairs);
+  const bm_wall_pass wp = {.walls = s->walls, .axis = &s->wall_axis[0][0], .frame = &s->frame,
+                           .omega = s->agitator_omega, .blocks = s->wall_blocks,
+                           .agitator_torque = &s->agitator_torque,
+                           .chamber_force = s->chamber_force, .escaped_bead = &s->escaped_bead,
+                           .escaped_wall = &s->escaped_wall};
+  bm_walls_forces(&walls, &wp);
   double t2 = omp_get_wtime();
   s->profile.contact_s += t1 - t0;
   s->profile.wall_s += t2 - t1;
