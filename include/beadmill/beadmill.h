@@ -283,6 +283,12 @@ bm_error_code bm_slurry_field(const bm_sim_def *def, double t, int n, const doub
 /* The defaults listed above, with one material "zirconia" and no walls or beads. */
 bm_sim_def bm_sim_def_default(void);
 
+/* The statistics' defaults, resolved in one place: the warm-up (s) is
+ * stats.warmup_s, or a quarter of duration_s when that is < 0; the sample
+ * interval (s) is stats.sample_interval_s, or duration_s / 100 when that is 0. */
+double bm_stats_def_warmup_s(const bm_sim_def *d);
+double bm_stats_def_sample_interval_s(const bm_sim_def *d);
+
 /* ------------------------------------------------------------ simulation */
 
 typedef struct bm_sim bm_sim;

@@ -53,8 +53,17 @@ const char *bm_case_source(const bm_case *c);
 /* Write the effective configuration (every key, defaults filled in, with its
  * unit as a comment, and the beadmill version and git hash) to path, through
  * a temporary file renamed into place. The written file loads back to the same
- * definition. */
-int bm_case_write_effective(const bm_case *c, const char *path, bm_error *err);
+ * definition. BM_OK, or BM_ERR_IO / BM_ERR_ARGUMENT with err. */
+bm_error_code bm_case_write_effective(const bm_case *c, const char *path, bm_error *err);
+
+/* The case file's name of each value of the definition's enums
+ * ("hertz-mindlin", "mill", "couette", "schiller-naumann"), from the one table
+ * the reader, the effective configuration and summary.json use; "?" for a
+ * value out of range. */
+const char *bm_contact_model_name(bm_contact_model m);
+const char *bm_fill_region_name(bm_fill_region r);
+const char *bm_flow_field_name(bm_flow_field f);
+const char *bm_drag_law_name(bm_drag_law l);
 
 /* `beadmill help case`: every key with type, unit, default, range and doc. */
 void bm_case_print_help(FILE *out);

@@ -1,8 +1,8 @@
 /* beadmill output files: summary.json, timeseries.csv, spectra.csv,
  * trajectory.csv, contacts.csv.
  *
- * Files that are complete at once (summary) are written to NAME.tmp and
- * renamed into place, so a reader never sees half a file and an old result is
+ * Files that are complete at once (summary, timeseries, spectra) are written
+ * to NAME.tmp and renamed into place (the one atomic writer, core/wholefile), so a reader never sees half a file and an old result is
  * replaced only by a whole new one. Streams (trajectory, contacts) grow as
  * NAME.part and are renamed when the run stops. */
 #ifndef BEADMILL_OUTPUT_H
@@ -29,8 +29,9 @@ typedef struct bm_run_info {
 } bm_run_info;
 
 /* summary.json, one key per line (timing keys: wall_time_s, bead_steps_per_s
- * and the "profile_s" block). */
-int bm_output_write_summary(const bm_sim *sim, const bm_run_info *info, const char *path,
+ * and the "profile_s" block). Every writer here returns BM_OK or an error code
+ * with err naming the file. */
+bm_error_code bm_output_write_summary(const bm_sim *sim, const bm_run_info *info, const char *path,
                             bm_error *err);
 
 /* A stream file: opened as path.part, renamed to path by bm_stream_close. */
@@ -38,9 +39,10 @@ typedef struct bm_stream {
   FILE *f;
   char path[4096];
 } bm_stream;
-int bm_stream_open(bm_stream *s, const char *path, bm_error *err);
-/* Flush, close and rename into place; 0 or -1 with err. Safe on a closed stream. */
-int bm_stream_close(bm_stream *s, bm_error *err);
+bm_error_code bm_stream_open(bm_stream *s, const char *path, bm_error *err);
+/* Flush, close and rename into place; BM_OK or BM_ERR_IO with err. Safe on a
+ * closed stream. */
+bm_error_code bm_stream_close(bm_stream *s, bm_error *err);
 
 /* trajectory.csv: one row per bead per frame. */
 void bm_output_trajectory_header(FILE *f);
@@ -48,12 +50,12 @@ void bm_output_trajectory_frame(FILE *f, const bm_sim *sim);
 
 /* timeseries.csv: one row per sample interval (the one under way last),
  * in_window 1 for the rows of the measured window. Whole file. */
-int bm_output_write_timeseries(const bm_sim *sim, const char *path, bm_error *err);
+bm_error_code bm_output_write_timeseries(const bm_sim *sim, const char *path, bm_error *err);
 
 /* spectra.csv: counts of the window's events per log energy bin, one column
  * per quantity and kind (kinds without events left out, beads always in).
  * Whole file. */
-int bm_output_write_spectra(const bm_sim *sim, const char *path, bm_error *err);
+bm_error_code bm_output_write_spectra(const bm_sim *sim, const char *path, bm_error *err);
 
 /* contacts.csv: one row per finished contact (a collision event). */
 void bm_output_contacts_header(FILE *f);

@@ -26,6 +26,9 @@
 #include <string.h>
 #include <yaml.h>
 
+#include "core/error.h"
+#include "core/wholefile.h"
+
 /* ================================================================ tree */
 
 /* Where a key or value came from. Overrides point src at SET_SRC and have no
@@ -135,10 +138,28 @@ typedef struct field {
   .count_offset = offsetof(bm_sim_def, count), .item_size = sizeof(type), .max_items = (max)
 #define MM .div = 1000 /* a length given in mm, stored in m */
 
+/* The one table of names of each enum of the definition, by value: the case
+ * file's words, and those of the effective configuration and summary.json. */
 static const char *const model_names[] = {"hertz-mindlin", "linear"}; /* by bm_contact_model */
 static const char *const region_names[] = {"box", "mill"};           /* by bm_fill_region */
 static const char *const flow_field_names[] = {"couette", "still", "solid-body"}; /* bm_flow_field */
 static const char *const drag_law_names[] = {"seed", "schiller-naumann"};          /* bm_drag_law */
+
+static const char *enum_name(const char *const *names, int n, int v) {
+  return v >= 0 && v < n ? names[v] : "?";
+}
+const char *bm_contact_model_name(bm_contact_model m) {
+  return enum_name(model_names, COUNT(model_names), (int)m);
+}
+const char *bm_fill_region_name(bm_fill_region r) {
+  return enum_name(region_names, COUNT(region_names), (int)r);
+}
+const char *bm_flow_field_name(bm_flow_field f) {
+  return enum_name(flow_field_names, COUNT(flow_field_names), (int)f);
+}
+const char *bm_drag_law_name(bm_drag_law l) {
+  return enum_name(drag_law_names, COUNT(drag_law_names), (int)l);
+}
 
 static const field material_items[] = {
     {.key = "density_kg_m3", .type = F_NUMBER, .unit = "kg/m3", .doc = "density",
@@ -1712,12 +1733,13 @@ static int check_across(ctx *x) {
     }
   }
   bm_output_def *out = x->out;
-  if (out->interval_s == 0) out->interval_s = s->duration_s / 100;
+  /* output.interval_s is the statistics' sample interval: one default for both */
+  s->stats.sample_interval_s = out->interval_s;
+  out->interval_s = s->stats.sample_interval_s = bm_stats_def_sample_interval_s(s);
   if (out->trajectory_interval_s == 0) out->trajectory_interval_s = out->interval_s;
   if (out->vtk_interval_s == 0) out->vtk_interval_s = s->duration_s / 10;
   s->record_contacts = out->contacts ? 1 : 0;
-  if (s->stats.warmup_s < 0) s->stats.warmup_s = 0.25 * s->duration_s;
-  s->stats.sample_interval_s = out->interval_s;
+  s->stats.warmup_s = bm_stats_def_warmup_s(s);
   return 0;
 }
 
@@ -1995,50 +2017,19 @@ static void write_config(FILE *fp, const bm_case *c) {
   }
 }
 
-int bm_case_write_effective(const bm_case *c, const char *path, bm_error *err) {
+bm_error_code bm_case_write_effective(const bm_case *c, const char *path, bm_error *err) {
   bm_error scratch;
   if (!err) err = &scratch;
-  if (!c || !path) {
-    err->code = BM_ERR_ARGUMENT;
-    snprintf(err->message, sizeof err->message, "bm_case_write_effective: NULL argument");
-    return -1;
-  }
-  size_t n = strlen(path);
-  char *tmp = malloc(n + 5);
-  if (!tmp) {
-    err->code = BM_ERR_MEMORY;
-    snprintf(err->message, sizeof err->message, "%s: out of memory", path);
-    return -1;
-  }
-  memcpy(tmp, path, n);
-  memcpy(tmp + n, ".tmp", 5);
-  const char *failed = tmp;
-  int saved = 0;
-  FILE *fp = fopen(tmp, "w");
-  if (fp) {
-    write_config(fp, c);
-    int bad = ferror(fp);
-    saved = errno;
-    if (fclose(fp) != 0 && !bad) bad = 1, saved = errno;
-    if (!bad) {
-      if (rename(tmp, path) == 0) {
-        free(tmp);
-        err->code = BM_OK;
-        err->message[0] = '\0';
-        return 0;
-      }
-      saved = errno;
-      failed = path;
-    }
-    remove(tmp);
-  } else {
-    saved = errno;
-  }
-  err->code = BM_ERR_IO;
-  snprintf(err->message, sizeof err->message, "cannot write '%s': %s", failed,
-           strerror(saved ? saved : EIO));
-  free(tmp);
-  return -1;
+  if (!c || !path)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "bm_case_write_effective: NULL argument");
+  bm_whole_file wf;
+  FILE *fp = bm_whole_open(&wf, path, "w", err);
+  if (!fp) return err->code;
+  write_config(fp, c);
+  if (bm_whole_close(&wf, 0, err)) return err->code;
+  err->code = BM_OK;
+  err->message[0] = '\0';
+  return BM_OK;
 }
 
 /* ================================================================ help */

@@ -6,31 +6,40 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "beadmill/case.h"
 #include "beadmill/geometry.h"
 #include "core/error.h"
 #include "core/json.h"
 #include "core/wholefile.h"
 
-int bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
+bm_error_code bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
   snprintf(s->path, sizeof s->path, "%s", path);
   char part[4200];
   snprintf(part, sizeof part, "%s.part", path);
   s->f = fopen(part, "w");
-  if (!s->f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", part, strerror(errno)), -1;
-  return 0;
+  if (!s->f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", part, strerror(errno));
+  return BM_OK;
 }
 
-int bm_stream_close(bm_stream *s, bm_error *err) {
-  if (!s->f) return 0;
+bm_error_code bm_stream_close(bm_stream *s, bm_error *err) {
+  if (!s->f) return BM_OK;
   char part[4200];
   snprintf(part, sizeof part, "%s.part", s->path);
   int bad = ferror(s->f) | fclose(s->f);
   s->f = NULL;
-  if (bad) return bm_error_set(err, BM_ERR_IO, "%s: write failed", part), -1;
+  if (bad) return bm_error_set(err, BM_ERR_IO, "%s: write failed", part);
   if (rename(part, s->path))
     return bm_error_set(err, BM_ERR_IO, "%s: cannot rename to %s: %s", part, s->path,
-                        strerror(errno)), -1;
-  return 0;
+                        strerror(errno));
+  return BM_OK;
+}
+
+/* The whole file closed and renamed into place, as a code (bm_whole_close
+ * fills err, which may be NULL here). */
+static bm_error_code whole_close(bm_whole_file *wf, bm_error *err) {
+  bm_error scratch;
+  bm_error *e = err ? err : &scratch;
+  return bm_whole_close(wf, 0, e) ? e->code : BM_OK;
 }
 
 static void json_number(FILE *f, double x) { bm_json_number(f, x, 10); }
@@ -46,11 +55,11 @@ static void key_num(FILE *f, const char *key, double v) {
 }
 static void key_int(FILE *f, const char *key, long long v) { fprintf(f, ",\n  \"%s\": %lld", key, v); }
 
-int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char *path,
+bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char *path,
                             bm_error *err) {
   bm_whole_file wf;
   FILE *f = bm_whole_open(&wf, path, "w", err);
-  if (!f) return -1;
+  if (!f) return err ? err->code : BM_ERR_IO;
   bm_status st = bm_sim_status(s);
   if (st == BM_STATUS_RUNNING) st = BM_STATUS_FINISHED;
   const int n = bm_sim_bead_count(s);
@@ -91,12 +100,10 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
   const bm_slurry_def *sl = &bm_sim_definition(s)->slurry;
   key_int(f, "slurry_enabled", sl->enabled);
   if (sl->enabled) {
-    static const char *fields[] = {"couette", "still", "solid-body"};
-    static const char *laws[] = {"seed", "schiller-naumann"};
     key_num(f, "slurry_density_kg_m3", sl->density_kg_m3);
     key_num(f, "slurry_viscosity_pa_s", sl->viscosity_pa_s);
-    key_str(f, "slurry_field", fields[sl->field]);
-    key_str(f, "slurry_drag_law", laws[sl->drag_law]);
+    key_str(f, "slurry_field", bm_flow_field_name(sl->field));
+    key_str(f, "slurry_drag_law", bm_drag_law_name(sl->drag_law));
     key_num(f, "drag_work_J", bm_sim_drag_work(s));
     /* the mean rate over the stepped time of this run */
     key_num(f, "drag_power_W", info->steps_run > 0 ? bm_sim_drag_work(s) / ((double)info->steps_run * bm_sim_dt(s)) : 0.0);
@@ -160,7 +167,7 @@ int bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char
           pr.neighbor_s, pr.contact_s, pr.wall_s);
   fprintf(f, "    \"integrate\": %.6g,\n    \"statistics\": %.6g\n  }\n}\n", pr.integrate_s,
           pr.statistics_s);
-  return bm_whole_close(&wf, 0, err);
+  return whole_close(&wf, err);
 }
 
 void bm_output_trajectory_header(FILE *f) {
@@ -217,10 +224,10 @@ static void timeseries_row(FILE *f, const bm_stats_row *r, int in_window, double
   fprintf(f, ",%.6g,%.6g,%.6g\n", r->torque_nm, r->power_w, r->drag_power_w);
 }
 
-int bm_output_write_timeseries(const bm_sim *s, const char *path, bm_error *err) {
+bm_error_code bm_output_write_timeseries(const bm_sim *s, const char *path, bm_error *err) {
   bm_whole_file wf;
   FILE *f = bm_whole_open(&wf, path, "w", err);
-  if (!f) return -1;
+  if (!f) return err ? err->code : BM_ERR_IO;
   fputs("t_end_s,duration_s,in_window,kinetic_J", f);
   for (int k = 0; k < BM_N_EVENT_KINDS; ++k) fprintf(f, ",events_%s", bm_event_kind_name((bm_event_kind)k));
   fputs(",impact_J,dissipated_J,E_w_J_per_kg_s,E_w_normal_J_per_kg_s,torque_Nm,power_W,drag_power_W\n", f);
@@ -234,14 +241,14 @@ int bm_output_write_timeseries(const bm_sim *s, const char *path, bm_error *err)
   bm_stats_row partial;
   if (bm_sim_stats_partial_row(s, &partial))
     timeseries_row(f, &partial, partial.t_end_s - partial.duration_s >= t0 - 1e-3 * partial.duration_s, w);
-  return bm_whole_close(&wf, 0, err);
+  return whole_close(&wf, err);
 }
 
-int bm_output_write_spectra(const bm_sim *s, const char *path, bm_error *err) {
+bm_error_code bm_output_write_spectra(const bm_sim *s, const char *path, bm_error *err) {
   static const char *quantity[BM_N_SPECTRA] = {"impact", "impact_normal", "stress", "dissipated"};
   bm_whole_file wf;
   FILE *f = bm_whole_open(&wf, path, "w", err);
-  if (!f) return -1;
+  if (!f) return err ? err->code : BM_ERR_IO;
   const int64_t *c = bm_sim_spectra(s);
   /* only the kinds that had events, so the columns are the mill's parts */
   int used[BM_N_EVENT_KINDS];
@@ -266,5 +273,5 @@ int bm_output_write_spectra(const bm_sim *s, const char *path, bm_error *err) {
         if (used[k]) fprintf(f, ",%lld", (long long)c[(k * BM_N_SPECTRA + q) * BM_SPECTRUM_BINS + b]);
     fputc('\n', f);
   }
-  return bm_whole_close(&wf, 0, err);
+  return whole_close(&wf, err);
 }

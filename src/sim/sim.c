@@ -56,6 +56,14 @@ bm_sim_def bm_sim_def_default(void) {
   return d;
 }
 
+double bm_stats_def_warmup_s(const bm_sim_def *d) {
+  return d->stats.warmup_s >= 0.0 ? d->stats.warmup_s : 0.25 * d->duration_s;
+}
+
+double bm_stats_def_sample_interval_s(const bm_sim_def *d) {
+  return d->stats.sample_interval_s > 0.0 ? d->stats.sample_interval_s : d->duration_s / 100.0;
+}
+
 static const char *status_names[] = {"running", "finished", "interrupted", "bead_escaped",
                                      "overlap_too_large", "non_finite"};
 
@@ -453,11 +461,10 @@ static double sample_mass(const bm_sim *s) {
 }
 
 void bm_sim_start_stats(bm_sim *s) {
-  const bm_stats_def *sd = &s->def.stats;
-  const double interval = sd->sample_interval_s > 0.0 ? sd->sample_interval_s : s->def.duration_s / 100.0;
+  const double interval = bm_stats_def_sample_interval_s(&s->def);
   int64_t per_row = (int64_t)llround(interval / s->dt);
   if (per_row < 1) per_row = 1;
-  const double warmup = sd->warmup_s >= 0.0 ? sd->warmup_s : 0.25 * s->def.duration_s;
+  const double warmup = bm_stats_def_warmup_s(&s->def);
   int64_t rows = (int64_t)ceil(warmup / s->dt / (double)per_row - 1e-9);
   if (rows < 0) rows = 0;
   bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s));
