@@ -807,9 +807,10 @@ static void test_effective(void) {
                             "    - {position_m: [%.17g, 0, 1e-300], diameter_mm: %.17g}\n",
                             mm / 7, mm);
     }
+    /* the normal's length, not only its components, must be > 0 (bm_sim_def_check) */
     snprintf(big + k, sizeof big - k,
              "walls:\n  planes:\n    - {name: 'a \"quoted\" \\\\ name: #1', point_m: [0, 0, 0],"
-             " normal: [1e-300, 0, 0], material: 'null'}\n");
+             " normal: [1e-150, 0, 0], material: 'null'}\n");
     round_trip(big, NULL, 0, path);
   }
 
@@ -1729,8 +1730,62 @@ static void test_slurry_effective(void) {
   remove(path);
 }
 
+/* One rule, stated once in bm_sim_def_check: a definition built in code
+ * fails it naming the key, and the case reader reports the same rule with
+ * the key's file and line in front. */
+static void test_def_check(void) {
+  printf("bm_sim_def_check: a definition built in code, and the same rule from a case\n");
+  bm_sim_def d = bm_sim_def_default();
+  bm_error err;
+  memset(&err, 0, sizeof err);
+  CHECK(bm_sim_def_check(&d, &err) == BM_OK);
+  d.mill.enabled = 1;
+  CHECK(bm_sim_def_check(&d, &err) == BM_OK);
+  d.mill.n_pin_rows = 1;
+  d.mill.pin_rows[0] = (bm_pin_row_def){.axial_m = 30e-3, .count = 30}; /* 6 mm pins touch */
+  bm_error_code rc = bm_sim_def_check(&d, &err);
+  printf("  in code: [%s] \"%s\"\n", bm_error_name(err.code), err.message);
+  CHECK(rc == BM_ERR_SETUP && err.code == BM_ERR_SETUP);
+  const char *key = "agitator.pin_rows.0.count: ";
+  CHECK(strncmp(err.message, key, strlen(key)) == 0);
+  bm_error made;
+  memset(&made, 0, sizeof made);
+  bm_sim *sim = bm_sim_create(&d, &made);
+  CHECK(sim == NULL);
+  CHECK(made.code == BM_ERR_SETUP && strcmp(made.message, err.message) == 0);
+  bm_sim_free(sim);
+
+  bm_error fromcase;
+  memset(&fromcase, 0, sizeof fromcase);
+  bm_case *c = bm_case_load_string("agitator:\n  pin_rows:\n    - {axial_mm: 30, count: 30}\n",
+                                   "t.yaml", NULL, 0, &fromcase);
+  printf("  from a case: [%s] \"%s\"\n", bm_error_name(fromcase.code), fromcase.message);
+  CHECK(c == NULL);
+  CHECK(fromcase.code == BM_ERR_SETUP);
+  char want[2 * BM_MESSAGE_MAX];
+  snprintf(want, sizeof want, "t.yaml:3: %s", err.message);
+  CHECK(strcmp(fromcase.message, want) == 0);
+  bm_case_free(c);
+
+  /* another of the mill's rules, at the line of its key */
+  c = bm_case_load_string("agitator:\n  pin_diameter_mm: 60\n", "t.yaml", NULL, 0, &fromcase);
+  printf("  from a case: [%s] \"%s\"\n", bm_error_name(fromcase.code), fromcase.message);
+  CHECK(c == NULL);
+  CHECK(strncmp(fromcase.message, "t.yaml:2: agitator.pin_diameter_mm: ", 36) == 0);
+  bm_case_free(c);
+
+  /* the same rule through --set */
+  const char *sets[] = {"agitator.pin_rows=[{axial_mm: 30, count: 30}]"};
+  c = bm_case_load_string("", "t.yaml", sets, 1, &fromcase);
+  printf("  from --set: [%s] \"%s\"\n", bm_error_name(fromcase.code), fromcase.message);
+  CHECK(c == NULL);
+  CHECK(strncmp(fromcase.message, "--set agitator.pin_rows.0.count: ", 33) == 0);
+  bm_case_free(c);
+}
+
 int main(void) {
   test_full_case();
+  test_def_check();
   test_defaults();
   test_errors();
   test_null_material();

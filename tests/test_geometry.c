@@ -125,7 +125,7 @@ static void expect_bad(bm_mill_def m, const char *what) {
   bm_error err = {0};
   int rc = bm_mill_check(&m, &err);
   printf("  %-34s rc %d: %s\n", what, rc, err.message);
-  CHECK(rc == -1 && err.code == BM_ERR_SETUP);
+  CHECK(rc == BM_ERR_SETUP && err.code == BM_ERR_SETUP);
   CHECK(isnan(bm_mill_free_volume(&m)));
 }
 

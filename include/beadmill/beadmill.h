@@ -289,6 +289,13 @@ bm_sim_def bm_sim_def_default(void);
 double bm_stats_def_warmup_s(const bm_sim_def *d);
 double bm_stats_def_sample_interval_s(const bm_sim_def *d);
 
+/* The one consistency check of a definition (bm_sim_create makes it; the case
+ * reader too, putting the key's file and line in front): BM_OK, or an error
+ * whose message starts with the case key it is about
+ * ("agitator.pin_rows.0.count: ..."): time step, overlap limit, plane
+ * normals, the mill's geometry (bm_mill_check), the slurry, bead sizes. */
+bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err);
+
 /* ------------------------------------------------------------ simulation */
 
 typedef struct bm_sim bm_sim;

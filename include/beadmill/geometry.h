@@ -52,8 +52,9 @@ double bm_mill_agitator_speed(const bm_mill_def *m, double t);
  * than the chamber, and no two pins, two discs or a pin and a disc that could
  * touch (pins of rows closer than a pin diameter must be far enough apart in
  * angle that they cannot meet outside the shaft; a conservative test).
- * Returns 0, or -1 with BM_ERR_SETUP and the offending field in err. */
-int bm_mill_check(const bm_mill_def *m, bm_error *err);
+ * Returns BM_OK, or BM_ERR_SETUP with err starting with the offending case
+ * key ("agitator.pin_rows.0.count: ..."). Part of bm_sim_def_check. */
+bm_error_code bm_mill_check(const bm_mill_def *m, bm_error *err);
 
 /* Number of pins: the sum of the rows' counts. Pin k counts through rows in
  * order, then through the pins of a row (j = 0 .. count-1). */

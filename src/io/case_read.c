@@ -677,6 +677,47 @@ static int check_across(ctx *x) {
   return 0;
 }
 
+/* Where the case gives key ("run.dt_s", "agitator.pin_rows.0.count",
+ * "chamber"): the line of the key, else of its list item, list or section;
+ * none when the key keeps its default. */
+static loc key_loc(const ctx *x, const char *key) {
+  loc none = {NULL, 0};
+  int i = bm_case_key_index(key);
+  if (i >= 0) return x->found[i] ? x->found[i]->at : none;
+  for (int li = 0; li < N_TOP; ++li) {
+    const field *lf = &bm_case_keys[li];
+    size_t n = strlen(lf->key);
+    if (!bm_case_is_list(lf) || strncmp(key, lf->key, n) != 0 || key[n] != '.') continue;
+    const node *v = container(x->found[li]);
+    char *end;
+    long item = strtol(key + n + 1, &end, 10);
+    if (!v || v->kind != N_SEQ || end == key + n + 1 || item < 0 || item >= v->n)
+      return x->found[li] ? x->found[li]->at : none;
+    const node *it = v->items[item].val;
+    const entry *ke = *end == '.' && it && it->kind == N_MAP ? bm_case_map_find(it, end + 1) : NULL;
+    return ke ? ke->at : v->items[item].at;
+  }
+  const entry *se = section_entry(x, key);
+  return se ? se->at : none;
+}
+
+/* Pass 4: the library's own check of the definition (bm_sim_def_check, the
+ * rules a definition built in code meets too); its message starts with the
+ * key, which gets the key's file and line in front. */
+static int check_definition(ctx *x) {
+  bm_error e;
+  bm_error_code code = bm_sim_def_check(x->sim, &e);
+  if (code == BM_OK) return 0;
+  char key[PATH_MAX_LEN] = "";
+  const char *msg = e.message, *colon = strstr(e.message, ": ");
+  if (colon && (size_t)(colon - e.message) < sizeof key &&
+      !memchr(e.message, ' ', (size_t)(colon - e.message))) {
+    snprintf(key, sizeof key, "%.*s", (int)(colon - e.message), e.message);
+    msg = colon + 2;
+  }
+  return bm_case_fail_code(x, code, key_loc(x, key), key, "%s", msg);
+}
+
 void bm_case_free(bm_case *c) {
   if (!c) return;
   for (int i = 0; i < c->n_overrides; ++i) free(c->overrides[i]);
@@ -733,6 +774,7 @@ static bm_case *load_text(const char *text, size_t len, const char *name, const 
   int rc = bm_case_parse_yaml(&x, text, len, name, 0, NULL, &root);
   for (int i = 0; rc == 0 && i < n_overrides; ++i) rc = bm_case_apply_override(&x, &root, overrides[i]);
   if (rc == 0) rc = validate(&x, root);
+  if (rc == 0) rc = check_definition(&x);
   bm_case_node_free(root);
   if (rc) {
     bm_case_free(c);

@@ -125,60 +125,60 @@ static double angle_between(double x, double y) {
   return d > BM_PI ? 2.0 * BM_PI - d : d;
 }
 
-int bm_mill_check(const bm_mill_def *m, bm_error *err) {
-#define FAIL(...) return bm_error_set(err, BM_ERR_SETUP, __VA_ARGS__), -1
+bm_error_code bm_mill_check(const bm_mill_def *m, bm_error *err) {
+#define FAIL(...) return bm_error_set(err, BM_ERR_SETUP, __VA_ARGS__)
   const double sizes[] = {m->origin_m[0], m->origin_m[1], m->origin_m[2], m->axis[0],
                           m->axis[1], m->axis[2], m->chamber_diameter_m, m->chamber_length_m,
                           m->shaft_diameter_m, m->shaft_start_m, m->shaft_end_m,
                           m->pin_diameter_m, m->pin_reach_m};
   if (!finite_all(sizes, (int)(sizeof sizes / sizeof sizes[0])))
-    FAIL("mill: a size, the origin or the axis is not a finite number");
-  if (!(bm_norm(m->axis) > 0.0)) FAIL("mill.axis: must not be zero");
+    FAIL("chamber: a size, the origin or the axis is not a finite number");
+  if (!(bm_norm(m->axis) > 0.0)) FAIL("chamber.axis: must not be zero");
   const double Rc = 0.5 * m->chamber_diameter_m, L = m->chamber_length_m;
   const double R = 0.5 * m->shaft_diameter_m, a = 0.5 * m->pin_diameter_m;
   const double s0 = m->shaft_start_m, s1 = m->shaft_end_m;
-  if (!(Rc > 0.0)) FAIL("mill.chamber_diameter_m: must be > 0");
-  if (!(L > 0.0)) FAIL("mill.chamber_length_m: must be > 0");
+  if (!(Rc > 0.0)) FAIL("chamber.diameter_mm: must be > 0");
+  if (!(L > 0.0)) FAIL("chamber.length_mm: must be > 0");
   if (!(R > 0.0 && R < Rc))
-    FAIL("mill.shaft_diameter_m = %g mm: must be > 0 and below the chamber's %g mm", 2e3 * R,
+    FAIL("agitator.shaft_diameter_mm: %g mm: must be > 0 and below the chamber's %g mm", 2e3 * R,
          2e3 * Rc);
   if (!(s0 >= 0.0 && s0 < s1 && s1 <= L))
-    FAIL("mill.shaft_start_m, shaft_end_m = %g, %g mm: need 0 <= start < end <= chamber "
+    FAIL("agitator.shaft_start_mm: shaft_start_mm, shaft_end_mm = %g, %g mm: need 0 <= start < end <= chamber "
          "length %g mm", 1e3 * s0, 1e3 * s1, 1e3 * L);
   if (m->n_pin_rows < 0 || m->n_pin_rows > BM_MAX_PIN_ROWS)
-    FAIL("mill.n_pin_rows = %d: must be 0 .. %d", m->n_pin_rows, BM_MAX_PIN_ROWS);
+    FAIL("agitator.pin_rows: %d rows: must be 0 .. %d", m->n_pin_rows, BM_MAX_PIN_ROWS);
   if (m->n_discs < 0 || m->n_discs > BM_MAX_DISCS)
-    FAIL("mill.n_discs = %d: must be 0 .. %d", m->n_discs, BM_MAX_DISCS);
+    FAIL("agitator.discs: %d discs: must be 0 .. %d", m->n_discs, BM_MAX_DISCS);
 
   for (int i = 0; i < m->n_pin_rows; ++i) {
     const bm_pin_row_def *row = &m->pin_rows[i];
     if (row->count < 0 || row->count > MAX_PINS_PER_ROW)
-      FAIL("mill.pin_rows[%d].count = %d: must be 0 .. %d", i, row->count, MAX_PINS_PER_ROW);
+      FAIL("agitator.pin_rows.%d.count: %d: must be 0 .. %d", i, row->count, MAX_PINS_PER_ROW);
     if (!isfinite(row->axial_m) || !isfinite(row->angle_deg))
-      FAIL("mill.pin_rows[%d]: axial_m and angle_deg must be finite", i);
+      FAIL("agitator.pin_rows.%d: axial_mm and angle_deg must be finite", i);
   }
   if (bm_mill_pin_count(m) > 0) {
     if (!(a > 0.0 && a < R))
-      FAIL("mill.pin_diameter_m = %g mm: must be > 0 and below the shaft diameter %g mm",
+      FAIL("agitator.pin_diameter_mm: %g mm: must be > 0 and below the shaft diameter %g mm",
            2e3 * a, 2e3 * R);
     if (!(m->pin_reach_m > R))
-      FAIL("mill.pin_reach_m = %g mm: the pins must reach beyond the shaft radius %g mm",
+      FAIL("agitator.pin_reach_mm: %g mm: the pins must reach beyond the shaft radius %g mm",
            1e3 * m->pin_reach_m, 1e3 * R);
     double corner = sqrt(m->pin_reach_m * m->pin_reach_m + a * a);
     if (!(corner < Rc))
-      FAIL("mill.pin_reach_m = %g mm: the pin tips' rims (radius %g mm) reach the chamber "
+      FAIL("agitator.pin_reach_mm: %g mm: the pin tips' rims (radius %g mm) reach the chamber "
            "wall (%g mm)", 1e3 * m->pin_reach_m, 1e3 * corner, 1e3 * Rc);
   }
   for (int i = 0; i < m->n_pin_rows; ++i) {
     const bm_pin_row_def *row = &m->pin_rows[i];
     if (row->count == 0) continue;
     if (!(row->axial_m - a >= s0 && row->axial_m + a <= s1))
-      FAIL("mill.pin_rows[%d].axial_m = %g mm: the pins (diameter %g mm) must sit on the "
+      FAIL("agitator.pin_rows.%d.axial_mm: %g mm: the pins (diameter %g mm) must sit on the "
            "shaft (%g .. %g mm)", i, 1e3 * row->axial_m, 2e3 * a, 1e3 * s0, 1e3 * s1);
     /* two radial pins at angle delta meet only within a / sin(delta/2) of the
      * axis: inside the shaft when that is <= R */
     if (row->count >= 2 && !(a <= R * sin(BM_PI / row->count)))
-      FAIL("mill.pin_rows[%d].count = %d: pins of %g mm diameter on a %g mm shaft touch "
+      FAIL("agitator.pin_rows.%d.count: %d: pins of %g mm diameter on a %g mm shaft touch "
            "each other outside the shaft", i, row->count, 2e3 * a, 2e3 * R);
   }
   /* rows closer than a pin diameter: the same test pin by pin (conservative,
@@ -192,35 +192,35 @@ int bm_mill_check(const bm_mill_def *m, bm_error *err) {
         for (int j2 = 0; j2 < r2->count; ++j2) {
           double delta = angle_between(pin_angle(r1, j, 0.0), pin_angle(r2, j2, 0.0));
           if (!(a <= R * sin(0.5 * delta)))
-            FAIL("mill.pin_rows[%d] and [%d]: pin %d of one and pin %d of the other may touch "
-                 "outside the shaft (%g mm apart axially, %g deg in angle)", i, i2, j, j2,
+            FAIL("agitator.pin_rows.%d: pin %d of row %d and pin %d of row %d may touch "
+                 "outside the shaft (%g mm apart axially, %g deg in angle)", i2, j, i, j2, i2,
                  1e3 * fabs(r1->axial_m - r2->axial_m), delta * 180.0 / BM_PI);
         }
     }
   for (int k = 0; k < m->n_discs; ++k) {
     const bm_disc_def *d = &m->discs[k];
     const double v[3] = {d->axial_m, d->diameter_m, d->thickness_m};
-    if (!finite_all(v, 3)) FAIL("mill.discs[%d]: sizes must be finite", k);
+    if (!finite_all(v, 3)) FAIL("agitator.discs.%d: sizes must be finite", k);
     if (!(d->diameter_m > 2.0 * R && d->diameter_m < 2.0 * Rc))
-      FAIL("mill.discs[%d].diameter_m = %g mm: must lie between the shaft's %g mm and the "
+      FAIL("agitator.discs.%d.diameter_mm: %g mm: must lie between the shaft's %g mm and the "
            "chamber's %g mm", k, 1e3 * d->diameter_m, 2e3 * R, 2e3 * Rc);
-    if (!(d->thickness_m > 0.0)) FAIL("mill.discs[%d].thickness_m: must be > 0", k);
+    if (!(d->thickness_m > 0.0)) FAIL("agitator.discs.%d.thickness_mm: must be > 0", k);
     double lo = d->axial_m - 0.5 * d->thickness_m, hi = d->axial_m + 0.5 * d->thickness_m;
     if (!(lo >= s0 && hi <= s1))
-      FAIL("mill.discs[%d]: %g .. %g mm must lie on the shaft (%g .. %g mm)", k, 1e3 * lo,
+      FAIL("agitator.discs.%d.axial_mm: %g .. %g mm must lie on the shaft (%g .. %g mm)", k, 1e3 * lo,
            1e3 * hi, 1e3 * s0, 1e3 * s1);
     for (int k2 = 0; k2 < k; ++k2) {
       const bm_disc_def *e = &m->discs[k2];
       double lo2 = e->axial_m - 0.5 * e->thickness_m, hi2 = e->axial_m + 0.5 * e->thickness_m;
-      if (lo < hi2 && lo2 < hi) FAIL("mill.discs[%d] and [%d] overlap", k2, k);
+      if (lo < hi2 && lo2 < hi) FAIL("agitator.discs.%d: overlaps disc %d", k, k2);
     }
     for (int i = 0; i < m->n_pin_rows; ++i) {
       const bm_pin_row_def *row = &m->pin_rows[i];
       if (row->count > 0 && lo < row->axial_m + a && row->axial_m - a < hi)
-        FAIL("mill.discs[%d] overlaps the pins of mill.pin_rows[%d]", k, i);
+        FAIL("agitator.discs.%d: overlaps the pins of agitator.pin_rows.%d", k, i);
     }
   }
-  return 0;
+  return BM_OK;
 #undef FAIL
 }
 

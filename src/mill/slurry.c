@@ -9,9 +9,8 @@ bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame
                              bm_error *err) {
   memset(s, 0, sizeof *s);
   const bm_slurry_def *d = &def->slurry;
+  (void)err; /* no failure left here: the checks are bm_sim_def_check's */
   if (!d->enabled) return BM_OK;
-  if (!(d->density_kg_m3 > 0.0) || !(d->viscosity_pa_s > 0.0))
-    return bm_error_set(err, BM_ERR_CASE, "slurry: density and viscosity must be > 0");
   s->enabled = 1;
   s->rho = d->density_kg_m3;
   s->mu = d->viscosity_pa_s;
@@ -20,9 +19,6 @@ bm_error_code bm_slurry_init(bm_slurry *s, const bm_sim_def *def, const bm_frame
   s->buoyancy = d->buoyancy;
   s->pressure_gradient = d->pressure_gradient;
   if (!def->mill.enabled) {
-    if (s->field != BM_FLOW_STILL)
-      return bm_error_set(err, BM_ERR_CASE,
-                          "slurry.field: a circular flow needs a mill (chamber section); use field: still");
     s->frame.axis[0] = 1.0; /* any frame: the still slurry has no direction */
     s->frame.e1[1] = 1.0;
     s->frame.e2[2] = 1.0;
@@ -51,7 +47,8 @@ bm_error_code bm_slurry_field(const bm_sim_def *def, double t, int n, const doub
     bm_mill_frame(&def->mill, frame.axis, frame.e1, frame.e2);
   }
   bm_slurry s;
-  bm_error_code rc = bm_slurry_init(&s, def, &frame, err);
+  bm_error_code rc = bm_sim_def_check(def, err);
+  if (!rc) rc = bm_slurry_init(&s, def, &frame, err);
   if (rc) return rc;
   if (!s.enabled) return bm_error_set(err, BM_ERR_CASE, "slurry.enabled: the case is dry");
   const double omega = bm_mill_agitator_speed(&def->mill, t);

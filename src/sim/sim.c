@@ -147,16 +147,12 @@ static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
 
 static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
   s->n_walls = s->def.n_planes;
-  if (s->def.n_planes > BM_MAX_PLANES)
-    return bm_error_set(err, BM_ERR_CASE, "walls.planes: at most %d planes", BM_MAX_PLANES);
   for (int w = 0; w < s->def.n_planes; ++w) {
     const bm_plane_def *pd = &s->def.planes[w];
     bm_wall *wall = &s->walls[w];
     wall->kind = BM_WALL_PLANE;
     snprintf(wall->name, BM_NAME_MAX, "%s", pd->name[0] ? pd->name : "plane");
-    double len = bead_speed(pd->normal);
-    if (!(len > 0.0) || !isfinite(len))
-      return bm_error_set(err, BM_ERR_CASE, "walls.planes.%d.normal: must not be zero", w);
+    double len = bead_speed(pd->normal); /* > 0: bm_sim_def_check */
     for (int k = 0; k < 3; ++k) {
       wall->point[k] = pd->point_m[k];
       wall->normal[k] = pd->normal[k] / len;
@@ -198,8 +194,6 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
     snprintf(what, sizeof what, "beads.list.%d.material", i);
     int m = material_index(s, bd->material, what, err);
     if (m < 0) return BM_ERR_CASE;
-    if (!(bd->diameter_m > 0.0))
-      return bm_error_set(err, BM_ERR_CASE, "beads.list.%d.diameter_mm: must be > 0", i);
     if (bm_beads_add(&s->beads, bd->position_m, bd->velocity_m_s, bd->angular_velocity_rad_s,
                      0.5 * bd->diameter_m, s->mat.def[m].density_kg_m3, m) < 0)
       return bm_error_set(err, BM_ERR_MEMORY, "out of memory adding beads");
@@ -209,17 +203,11 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
     if (m < 0) return BM_ERR_CASE;
     double cd[BM_MAX_SIZES];
     int cc[BM_MAX_SIZES];
-    const int n_classes = bm_fill_classes(&def->fill, cd, cc);
-    for (int k = 0; k < n_classes; ++k)
-      if (!(cd[k] > 0.0))
-        return bm_error_set(err, BM_ERR_CASE, "%s: must be > 0",
-                            def->fill.n_sizes ? "beads.sizes.diameter_mm" : "beads.diameter_mm");
+    const int n_classes = bm_fill_classes(&def->fill, cd, cc); /* sizes > 0: bm_sim_def_check */
     bm_rng rng;
     bm_rng_seed(&rng, def->seed);
     bm_error_code rc;
     if (def->fill.region == BM_FILL_MILL) {
-      if (!def->mill.enabled)
-        return bm_error_set(err, BM_ERR_CASE, "beads.region: 'mill' needs a mill (chamber section)");
       rc = bm_fill_mill(&s->beads, &def->fill, m, s->mat.def[m].density_kg_m3, s->walls, s->n_walls,
                         &s->frame, &def->mill, s->gravity, &rng, err);
     } else {
@@ -326,14 +314,7 @@ static bm_error_code check_initial_overlaps(bm_sim *s, bm_error *err) {
  * walls, law; no beads yet. */
 bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   if (err) { err->code = BM_OK; err->message[0] = '\0'; }
-  if (!(def->dt_s > 0.0) || !isfinite(def->dt_s)) {
-    bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 (got %g)", def->dt_s);
-    return NULL;
-  }
-  if (!(def->max_overlap_fraction > 0.0)) {
-    bm_error_set(err, BM_ERR_CASE, "contact.max_overlap_fraction: must be > 0");
-    return NULL;
-  }
+  if (bm_sim_def_check(def, err)) return NULL;
   bm_sim *s = calloc(1, sizeof *s);
   if (!s) {
     bm_error_set(err, BM_ERR_MEMORY, "out of memory creating the simulation");

@@ -1,0 +1,56 @@
+/* bm_sim_def_check: the one consistency check of a definition, for a
+ * definition read from a case file and one built in code alike. Each message
+ * starts with the case key it is about, so that the case reader can put the
+ * key's file and line in front of it. */
+#include <math.h>
+#include <stdio.h>
+
+#include "beadmill/beadmill.h"
+#include "beadmill/geometry.h"
+#include "core/error.h"
+#include "mill/fill.h"
+
+static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err) {
+  if (!(d->dt_s > 0.0) || !isfinite(d->dt_s))
+    return bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 (got %g)", d->dt_s);
+  if (!(d->max_overlap_fraction > 0.0))
+    return bm_error_set(err, BM_ERR_CASE, "contact.max_overlap_fraction: must be > 0");
+  if (d->n_planes > BM_MAX_PLANES)
+    return bm_error_set(err, BM_ERR_CASE, "walls.planes: at most %d planes", BM_MAX_PLANES);
+  for (int w = 0; w < d->n_planes; ++w) {
+    const double len = norm3(d->planes[w].normal);
+    if (!(len > 0.0) || !isfinite(len))
+      return bm_error_set(err, BM_ERR_CASE, "walls.planes.%d.normal: must not be zero", w);
+  }
+  if (d->mill.enabled) {
+    bm_error_code rc = bm_mill_check(&d->mill, err);
+    if (rc) return rc;
+  }
+  const bm_slurry_def *sl = &d->slurry;
+  if (sl->enabled) {
+    if (!(sl->density_kg_m3 > 0.0))
+      return bm_error_set(err, BM_ERR_CASE, "slurry.density_kg_m3: must be > 0");
+    if (!(sl->viscosity_pa_s > 0.0))
+      return bm_error_set(err, BM_ERR_CASE, "slurry.viscosity_pa_s: must be > 0");
+    if (!d->mill.enabled && sl->field != BM_FLOW_STILL)
+      return bm_error_set(err, BM_ERR_CASE,
+                          "slurry.field: a circular flow needs a mill (chamber section); use field: still");
+  }
+  for (int i = 0; i < d->n_beads; ++i)
+    if (!(d->beads[i].diameter_m > 0.0))
+      return bm_error_set(err, BM_ERR_CASE, "beads.list.%d.diameter_mm: must be > 0", i);
+  if (bm_fill_count(&d->fill) > 0) {
+    double cd[BM_MAX_SIZES];
+    int cc[BM_MAX_SIZES];
+    const int n_classes = bm_fill_classes(&d->fill, cd, cc);
+    for (int k = 0; k < n_classes; ++k)
+      if (!(cd[k] > 0.0))
+        return bm_error_set(err, BM_ERR_CASE, "%s: must be > 0",
+                            d->fill.n_sizes ? "beads.sizes.diameter_mm" : "beads.diameter_mm");
+    if (d->fill.region == BM_FILL_MILL && !d->mill.enabled)
+      return bm_error_set(err, BM_ERR_CASE, "beads.region: 'mill' needs a mill (chamber section)");
+  }
+  return BM_OK;
+}
