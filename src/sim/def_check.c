@@ -5,8 +5,8 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "beadmill/beadmill.h"
 #include "beadmill/geometry.h"
+#include "sim/sim.h"
 #include "core/error.h"
 #include "mill/fill.h"
 
