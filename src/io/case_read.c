@@ -54,18 +54,18 @@ static int check_range(ctx *x, const field *f, double v, const char *text, loc a
   if (bad_lo) {
     bm_case_fmt_double(b, sizeof b, lo);
     return bm_case_fail(x, at, path, "must be %s %s (got %s)%s", f->lo_kind == B_EXCL ? ">" : ">=", b,
-                text, range);
+                        text, range);
   }
   bm_case_fmt_double(b, sizeof b, hi);
   return bm_case_fail(x, at, path, "must be %s %s (got %s)%s", f->hi_kind == B_EXCL ? "<" : "<=", b,
-              text, range);
+                      text, range);
 }
 
 static int read_vec3(ctx *x, const node *v, loc at, const char *path, double out[3]) {
   if (v->kind != N_SEQ || v->n != 3) {
     if (v->kind == N_SEQ)
       return bm_case_fail(x, at, path, "expected a list of 3 numbers (got %d item%s)", v->n,
-                  v->n == 1 ? "" : "s");
+                          v->n == 1 ? "" : "s");
     if (v->kind == N_SCALAR)
       return bm_case_fail(x, at, path, "expected a list of 3 numbers (got '%s')", v->text);
     return bm_case_fail(x, at, path, "expected a list of 3 numbers (got %s)", kind_name(v));
@@ -176,7 +176,7 @@ static int read_field(ctx *x, const field *f, const entry *e, const char *path, 
     char names[160];
     bm_case_join_names(names, sizeof names, f, ", ");
     return bm_case_fail(x, at, path, "expected one of: %s (got %s%s%s)", names, s ? "'" : "",
-                s ? s : kind_name(v), s ? "'" : "");
+                        s ? s : kind_name(v), s ? "'" : "");
   }
   case F_NAME:
   case F_MATERIAL:
@@ -243,7 +243,7 @@ static int read_materials(ctx *x, const field *f, const entry *e) {
     if (n == 0) return bm_case_fail(x, e->at, f->key, "at least one material is required");
     if (n > BM_MAX_MATERIALS)
       return bm_case_fail(x, v->items[BM_MAX_MATERIALS].at, f->key, "too many materials (%d, at most %d)",
-                  n, BM_MAX_MATERIALS);
+                          n, BM_MAX_MATERIALS);
     for (int i = 0; i < n; ++i) {
       const entry *me = &v->items[i];
       char path[PATH_MAX_LEN];
@@ -252,7 +252,7 @@ static int read_materials(ctx *x, const field *f, const entry *e) {
         return bm_case_fail(x, me->at, path, "material names may contain only letters, digits and '_'");
       if (strlen(me->key) >= BM_NAME_MAX)
         return bm_case_fail(x, me->at, path, "material name too long (at most %d characters)",
-                    BM_NAME_MAX - 1);
+                            BM_NAME_MAX - 1);
       bm_material_def m = x->defaults.materials[0];
       snprintf(m.name, sizeof m.name, "%s", me->key);
       if (read_item(x, f->items, f->n_items, me, path, &m)) return -1;
@@ -294,7 +294,7 @@ static int read_interactions(ctx *x, const field *f, const entry *e) {
     const char *dash = strchr(ie->key, '-');
     if (!dash || dash == ie->key || !dash[1] || strchr(dash + 1, '-'))
       return bm_case_fail(x, ie->at, path,
-                  "expected 'default' or two material names joined by '-' (e.g. zirconia-steel)");
+                          "expected 'default' or two material names joined by '-' (e.g. zirconia-steel)");
     char a[PATH_MAX_LEN], b[PATH_MAX_LEN];
     snprintf(a, sizeof a, "%.*s", (int)(dash - ie->key), ie->key);
     snprintf(b, sizeof b, "%s", dash + 1);
@@ -307,7 +307,7 @@ static int read_interactions(ctx *x, const field *f, const entry *e) {
           (strcmp(o->a, b) == 0 && strcmp(o->b, a) == 0)) {
         char w[32];
         return bm_case_fail(x, ie->at, path, "same pair as '%s' (%s)", keys[k],
-                    bm_case_describe_loc(where[k], w, sizeof w));
+                            bm_case_describe_loc(where[k], w, sizeof w));
       }
     }
     if (n == BM_MAX_INTERACTIONS)
@@ -335,7 +335,7 @@ static int read_list(ctx *x, const field *f, const entry *e) {
   int n = v ? v->n : 0;
   if (n > f->max_items)
     return bm_case_fail(x, v->items[f->max_items].at, f->key, "too many %ss (%d, at most %d)", f->noun,
-                n, f->max_items);
+                        n, f->max_items);
   for (int i = 0; i < n; ++i) {
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s.%d", f->key, i);
@@ -361,7 +361,7 @@ int bm_case_check_plane_names(ctx *x, const field *f, const entry *e) {
         char sub[PATH_MAX_LEN], w[32];
         snprintf(sub, sizeof sub, "%s.%d.name", f->key, i);
         return bm_case_fail(x, e->val->items[i].at, sub, "duplicate plane name '%s' (first at %s)",
-                    s->planes[i].name, bm_case_describe_loc(e->val->items[k].at, w, sizeof w));
+                            s->planes[i].name, bm_case_describe_loc(e->val->items[k].at, w, sizeof w));
       }
   return 0;
 }
@@ -576,7 +576,7 @@ static int validate(ctx *x, const node *root) {
       char hint[BM_MESSAGE_MAX / 2];
       bm_case_suggest("", cands, nc, hint, sizeof hint);
       return bm_case_fail(x, se->at, se->key, "expected a mapping of keys%s (got %s)", hint,
-                  kind_name(sec));
+                          kind_name(sec));
     }
     for (int k = 0; k < sec->n; ++k) {
       const entry *ke = &sec->items[k];
@@ -634,10 +634,10 @@ static int check_across(ctx *x) {
     loc at = o[0].given ? o[0].at : o[1].given ? o[1].at : slurry ? slurry->at : o[0].at;
     if (o[2].given)
       return bm_case_fail(x, at, o[0].path,
-                  "%s needs a mill, but chamber.enabled is false (%s); use field: still",
-                  o[0].text, bm_case_describe_loc(o[2].at, w, sizeof w));
+                          "%s needs a mill, but chamber.enabled is false (%s); use field: still",
+                          o[0].text, bm_case_describe_loc(o[2].at, w, sizeof w));
     return bm_case_fail(x, at, o[0].path, "%s needs a mill (chamber section); use field: still",
-                o[0].text);
+                        o[0].text);
   }
   if (s->fill.count > 0 && s->fill.bulk_volume_m3 > 0) {
     operand_get(x, "beads.bulk_volume_cm3", 0, &o[0]);

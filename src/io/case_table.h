@@ -171,12 +171,12 @@ void bm_case_fmt_value(char *buf, size_t size, const field *f, const void *base)
 
 /* "FILE:LINE: PATH: msg", or "--set PATH: msg" for an override. */
 int bm_case_vfail(ctx *x, bm_error_code code, loc at, const char *path, const char *fmt,
-                 va_list ap);
+                  va_list ap);
 
 int bm_case_fail(ctx *x, loc at, const char *path, const char *fmt, ...);
 
 int bm_case_fail_code(ctx *x, bm_error_code code, loc at, const char *path, const char *fmt,
-                     ...);
+                      ...);
 
 int bm_case_fail_memory(ctx *x);
 
@@ -198,7 +198,7 @@ const entry *bm_case_map_find(const node *n, const char *key);
 /* Parse YAML text into *out (NULL for an empty document). Override values
  * (is_set) get --set locations and path as their key path. */
 int bm_case_parse_yaml(ctx *x, const char *text, size_t len, const char *src, int is_set,
-                      const char *path0, node **out);
+                       const char *path0, node **out);
 
 /* Splice "a.b.c=value" into the tree: missing mappings are created, list
  * items are addressed by index and index == length appends. */

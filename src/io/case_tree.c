@@ -13,7 +13,7 @@ const char bm_case_set_src[] = "--set";
 
 /* "FILE:LINE: PATH: msg", or "--set PATH: msg" for an override. */
 int bm_case_vfail(ctx *x, bm_error_code code, loc at, const char *path, const char *fmt,
-                 va_list ap) {
+                  va_list ap) {
   char *m = x->err->message;
   size_t size = sizeof x->err->message;
   int k;
@@ -42,7 +42,7 @@ int bm_case_fail(ctx *x, loc at, const char *path, const char *fmt, ...) {
 }
 
 int bm_case_fail_code(ctx *x, bm_error_code code, loc at, const char *path, const char *fmt,
-                     ...) {
+                      ...) {
   va_list ap;
   va_start(ap, fmt);
   bm_case_vfail(x, code, at, path, fmt, ap);
@@ -279,7 +279,7 @@ static node *convert(loader *L, yaml_node_t *yn, int depth, char *path) {
     if (dup) {
       char where[32];
       bm_case_fail(x, kat, path, "duplicate key '%s' (first at %s)", key,
-           bm_case_describe_loc(dup->at, where, sizeof where));
+                   bm_case_describe_loc(dup->at, where, sizeof where));
       bm_case_node_free(n);
       return NULL;
     }
@@ -314,7 +314,7 @@ static int syntax_error(ctx *x, yaml_parser_t *p, const char *src, int is_set,
 /* Parse YAML text into *out (NULL for an empty document). Override values
  * (is_set) get --set locations and path as their key path. */
 int bm_case_parse_yaml(ctx *x, const char *text, size_t len, const char *src, int is_set,
-                      const char *path0, node **out) {
+                       const char *path0, node **out) {
   yaml_parser_t p;
   yaml_document_t doc;
   int rc = 0;
@@ -374,7 +374,7 @@ int bm_case_apply_override(ctx *x, node **root, const char *arg) {
   const char *eq = strchr(arg, '=');
   if (!eq)
     return bm_case_fail_code(x, BM_ERR_ARGUMENT, set, arg,
-                     "expected KEY=VALUE, e.g. --set run.dt_s=2e-6");
+                             "expected KEY=VALUE, e.g. --set run.dt_s=2e-6");
   char *key = dup_n(arg, (size_t)(eq - arg));
   if (!key) return bm_case_fail_memory(x);
   trim(key);
@@ -452,7 +452,7 @@ int bm_case_apply_override(ctx *x, node **root, const char *arg) {
       }
       if (idx > cur->n) {
         rc = bm_case_fail(x, set, key, "index %ld out of range (%d %s%s)", idx, cur->n, noun,
-                  cur->n == 1 ? "" : "s");
+                          cur->n == 1 ? "" : "s");
         break;
       }
       if (idx == cur->n) {
