@@ -45,6 +45,13 @@ void bm_mill_frame(const bm_mill_def *m, double axis[3], double e1[3], double e2
  * at t = 0; 0 without a mill. The one place rpm becomes rad/s. */
 double bm_mill_agitator_speed(const bm_mill_def *m, double t);
 
+/* The slurry's velocity (m/s, 3 per point) at n points x (m, 3 per point) at
+ * simulated time t (the agitator's speed with its ramp), as the simulation of
+ * def sees it; for `beadmill flow`. def is one that bm_sim_def_check accepts.
+ * BM_OK or an error naming the key (a dry case: slurry.enabled). */
+bm_error_code bm_slurry_field(const bm_sim_def *def, double t, int n, const double *x, double *u,
+                              bm_error *err);
+
 /* Whether the mill is geometrically consistent: positive finite sizes, shaft
  * inside the chamber (0 <= shaft_start < shaft_end <= length, shaft diameter
  * below the chamber's), pins thinner than the shaft, reaching beyond it, tip
@@ -53,8 +60,9 @@ double bm_mill_agitator_speed(const bm_mill_def *m, double t);
  * than the chamber, and no two pins, two discs or a pin and a disc that could
  * touch (pins of rows closer than a pin diameter must be far enough apart in
  * angle that they cannot meet outside the shaft; a conservative test).
- * Returns 0, or -1 with BM_ERR_SETUP and the offending field in err. */
-int bm_mill_check(const bm_mill_def *m, bm_error *err);
+ * Returns BM_OK, or BM_ERR_SETUP with err starting with the offending case
+ * key ("agitator.pin_rows.0.count: ..."). Part of bm_sim_def_check. */
+bm_error_code bm_mill_check(const bm_mill_def *m, bm_error *err);
 
 /* Number of pins: the sum of the rows' counts. Pin k counts through rows in
  * order, then through the pins of a row (j = 0 .. count-1). */

@@ -40,6 +40,19 @@ typedef struct bm_timestep_report {
   int warning;                 /* 1 when steps_per_contact < 10 */
 } bm_timestep_report;
 
+/* The statistics' defaults, resolved in one place: the warm-up (s) is
+ * stats.warmup_s, or a quarter of duration_s when that is < 0; the sample
+ * interval (s) is stats.sample_interval_s, or duration_s / 100 when that is 0. */
+double bm_stats_def_warmup_s(const bm_sim_def *d);
+double bm_stats_def_sample_interval_s(const bm_sim_def *d);
+
+/* The one consistency check of a definition (bm_sim_create makes it; the case
+ * reader too, putting the key's file and line in front): BM_OK, or an error
+ * whose message starts with the case key it is about
+ * ("agitator.pin_rows.0.count: ..."): time step, overlap limit, plane
+ * normals, the mill's geometry (bm_mill_check), the slurry, bead sizes. */
+bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err);
+
 /* Build a simulation. On failure returns NULL and fills err. Refuses a time
  * step with fewer than 5 steps per contact (BM_ERR_TIMESTEP). */
 bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err);

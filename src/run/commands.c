@@ -43,7 +43,8 @@ bm_error_code bm_flow_write_csv(const bm_sim_def *def, double axial_m, double ra
       x[3 * (n + i) + j] = m->origin_m[j] + f * m->chamber_length_m * ax[j] + r_ax * e1[j];
     }
   }
-  bm_error_code rc = bm_slurry_field(def, time_s, 2 * n, x, u, err);
+  bm_error_code rc = bm_sim_def_check(def, err);
+  if (!rc) rc = bm_slurry_field(def, time_s, 2 * n, x, u, err);
   bm_whole_file w;
   FILE *f = rc ? NULL : bm_whole_open(&w, path, "w", err);
   if (!rc && !f) rc = err->code;
