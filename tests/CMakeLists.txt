@@ -29,3 +29,9 @@ endforeach()
 foreach(name ${BM_TESTS_TWO_THREADS})
   set_tests_properties(${name} PROPERTIES PROCESSORS 2)
 endforeach()
+
+# The layering: no module includes a header above its layer (docs/architecture.md);
+# the checker first shows that it finds planted violations (test layers_self_test).
+add_test(NAME layers_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers.py --self-test)
+add_test(NAME layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(layers_self_test layers PROPERTIES LABELS unit TIMEOUT 60)
