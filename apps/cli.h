@@ -4,15 +4,8 @@
 
 #include "beadmill/run.h"
 
-/* mkdir -p; 0 or -1 with errno. */
-int bm_cli_make_dirs(const char *path);
-/* 1 when the folder exists and holds anything. */
-int bm_cli_dir_has_files(const char *path);
 /* Print "beadmill: error: MESSAGE" and return 2 (the bad-input exit status). */
 int bm_cli_fail(const bm_error *err);
-/* An output folder for a command: refused (message, 0) when it holds files
- * and force is 0; else created. 1 when it is ready. */
-int bm_cli_out_dir(const char *dir, int force);
 
 /* Print what a run says of its settled bed (BM_RUN_SETTLING, BM_RUN_SETTLED);
  * warnings even when quiet. */

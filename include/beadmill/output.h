@@ -36,10 +36,13 @@ typedef struct bm_run_info {
 bm_error_code bm_output_write_summary(const bm_sim *sim, const bm_run_info *info, const char *path,
                             bm_error *err);
 
-/* A stream file: opened as path.part, renamed to path by bm_stream_close. */
+/* A stream file, written through a run (trajectory.csv, contacts.csv) by
+ * the library's one atomic writer: open as path.tmp, renamed to path by
+ * bm_stream_close, so that a reader never sees half a file. A zeroed
+ * bm_stream is closed. */
 typedef struct bm_stream {
-  FILE *f;
-  char path[4096];
+  FILE *f;                     /* write here while open; NULL when closed */
+  struct bm_whole_file *file;  /* the writer's own state */
 } bm_stream;
 bm_error_code bm_stream_open(bm_stream *s, const char *path, bm_error *err);
 /* Flush, close and rename into place; BM_OK or BM_ERR_IO with err. Safe on a

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "beadmill/case.h"
@@ -13,25 +14,24 @@
 #include "core/wholefile.h"
 
 bm_error_code bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
-  snprintf(s->path, sizeof s->path, "%s", path);
-  char part[4200];
-  snprintf(part, sizeof part, "%s.part", path);
-  s->f = fopen(part, "w");
-  if (!s->f) return bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", part, strerror(errno));
-  return BM_OK;
+  s->file = malloc(sizeof *s->file);
+  if (!s->file) return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
+  s->f = bm_whole_open(s->file, path, "w", err);
+  if (s->f) return BM_OK;
+  free(s->file);
+  s->file = NULL;
+  return err->code;
 }
 
 bm_error_code bm_stream_close(bm_stream *s, bm_error *err) {
   if (!s->f) return BM_OK;
-  char part[4200];
-  snprintf(part, sizeof part, "%s.part", s->path);
-  int bad = ferror(s->f) | fclose(s->f);
+  bm_error scratch;
+  bm_error *e = err ? err : &scratch;
+  const bm_error_code rc = bm_whole_close(s->file, 0, e);
+  free(s->file);
+  s->file = NULL;
   s->f = NULL;
-  if (bad) return bm_error_set(err, BM_ERR_IO, "%s: write failed", part);
-  if (rename(part, s->path))
-    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename to %s: %s", part, s->path,
-                        strerror(errno));
-  return BM_OK;
+  return rc;
 }
 
 /* The whole file closed and renamed into place, as a code (bm_whole_close
