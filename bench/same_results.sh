@@ -41,6 +41,13 @@ for v in old "$NN"; do
   "$B" predict "$W/$v/model/model.json" "$W/$v/n1200" --times 0:60:61 --data examples/kinetics/sizes_synthetic.csv \
     --out "$W/$v/pred" > "$W/$v/pred.out" 2>&1
 done
+# FILE, the run folder's prefix to drop, the file's name: its comparable text
+comparable() {
+  case $3 in
+    *.out) grep -av '^<!-- beadmill' "$1" | sed "s#$2#DIR/#g" | tr -s ' ' ;;
+    *) grep -av '^<!-- beadmill' "$1" | sed "s#$2#DIR/#g" ;;
+  esac
+}
 diffs=0 files=0
 for c in "${cases[@]}"; do
   for f in "$W/old/$c"/* "$W/old/$c.out"; do
@@ -50,9 +57,9 @@ for c in "${cases[@]}"; do
     files=$((files + 1))
     [ -f "$W/$NN/$n" ] || { echo "missing: $n"; diffs=$((diffs + 1)); continue; }
     # the VTK files name the version in a comment line, the model and the
-    # prediction their inputs' paths (old/ or new/): compare the rest
-    if ! cmp -s <(grep -av '^<!-- beadmill' "$f" | sed "s#$W/old/#DIR/#g") \
-                <(grep -av '^<!-- beadmill' "$W/$NN/$n" | sed "s#$W/$NN/#DIR/#g"); then
+    # prediction their inputs' paths (old/ or new/), whose lengths pad the
+    # printed tables' columns (*.out: runs of spaces count as one): compare the rest
+    if ! cmp -s <(comparable "$f" "$W/old/" "$n") <(comparable "$W/$NN/$n" "$W/$NN/" "$n"); then
       echo "differs: $n"; diffs=$((diffs + 1))
     fi
   done
