@@ -1031,7 +1031,7 @@ static void run_folder(void) {
              "agitator: {speed_rpm: 900}\n"
              "beads: {diameter_mm: 1.5, count: 0, bulk_volume_cm3: 0}\n");
   snprintf(path, sizeof path, "%s/summary.json", dir);
-  /* the keys src/output.c writes into summary.json */
+  /* the keys src/io/output.c writes into summary.json */
   write_text(path,
              "{\n"
              "  \"status\": \"completed\",\n"
