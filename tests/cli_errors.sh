@@ -27,6 +27,10 @@ expect_error unknown_material $'beads:\n  material: steel\n  count: 1\n  box_max
 expect_error plane_without_normal $'walls:\n  planes:\n    - name: floor\n      point_m: [0, 0, 0]' "plane_without_normal.yaml:3: walls.planes"
 expect_error bad_vector $'run:\n  gravity_m_s2: [0, -9.81]' "bad_vector.yaml:2: run.gravity_m_s2"
 expect_error bad_set $'run:\n  dt_s: 1e-6' "--set run.dt_s" --set run.dt_s=-3
+# rules across keys: the library's check of the definition, at the line of a key the case gives
+expect_error shaft_in_chamber $'chamber:\n  diameter_mm: 35\nagitator:\n  shaft_diameter_mm: 40' "shaft_in_chamber.yaml:4: agitator.shaft_diameter_mm: 40 mm must be below chamber.diameter_mm (35 mm)"
+expect_error short_chamber $'chamber:\n  length_mm: 75' "short_chamber.yaml:2: chamber.length_mm: agitator.shaft_end_mm: 80 mm must be at most chamber.length_mm (75 mm)"
+expect_error region_needs_mill $'beads:\n  region: mill' "region_needs_mill.yaml:2: beads.region: mill needs the mill"
 expect_error unstable_dt $'run: {dt_s: 5e-5}\nbeads: {count: 10, box_max_m: [0.02, 0.02, 0.02]}\ncontact: {impact_speed_m_s: 5}' "run.dt_s"
 
 # a finished result is not overwritten without --force, and stays intact

@@ -1231,58 +1231,66 @@ static void test_mill_errors(void) {
   /* across keys: each names the key the case gives, and its line */
   expect_error("chamber:\n  diameter_mm: 85\nagitator:\n  shaft_diameter_mm: 85\n", NULL, 0,
                BM_ERR_CASE, "t.yaml:4: agitator.shaft_diameter_mm: ",
-               "agitator.shaft_diameter_mm must be < chamber.diameter_mm (85 >= 85)");
+               "85 mm must be below chamber.diameter_mm (85 mm) (chamber.diameter_mm at line 2)");
   expect_error("chamber:\n  diameter_mm: 45\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: chamber.diameter_mm: ",
-               "agitator.shaft_diameter_mm must be < chamber.diameter_mm (50 >= 45)");
+               "agitator.shaft_diameter_mm: 50 mm must be below chamber.diameter_mm (45 mm)");
   expect_error("agitator:\n  pin_reach_mm: 25\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: agitator.pin_reach_mm: ",
-               "must be > agitator.shaft_diameter_mm / 2 when there are pins (25 <= 50 / 2)");
+               "25 mm must be above agitator.shaft_diameter_mm / 2 (25 mm) when there are pins");
   expect_error("agitator:\n  pin_reach_mm: 42.5\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: agitator.pin_reach_mm: ",
-               "must be < chamber.diameter_mm / 2 when there are pins (42.5 >= 85 / 2)");
+               "42.5 mm: the rims of the pin tips (42.6058 mm from the axis, with "
+               "agitator.pin_diameter_mm 6 mm) must stay below chamber.diameter_mm / 2 (42.5 mm)");
   expect_error("chamber:\n  diameter_mm: 70\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: chamber.diameter_mm: ",
-               "agitator.pin_reach_mm must be < chamber.diameter_mm / 2");
+               "agitator.pin_reach_mm: 37 mm: the rims of the pin tips");
   expect_error("agitator:\n  shaft_diameter_mm: 80\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: agitator.shaft_diameter_mm: ",
-               "agitator.pin_reach_mm must be > agitator.shaft_diameter_mm / 2");
+               "agitator.pin_reach_mm: 37 mm must be above agitator.shaft_diameter_mm / 2 (40 mm)");
   expect_error("agitator:\n  shaft_start_mm: 80\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: agitator.shaft_start_mm: ",
-               "agitator.shaft_start_mm must be < agitator.shaft_end_mm (80 >= 80)");
+               "80 mm must be below agitator.shaft_end_mm (80 mm)");
   expect_error("agitator:\n  shaft_end_mm: 10\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: agitator.shaft_end_mm: ",
-               "agitator.shaft_start_mm must be < agitator.shaft_end_mm (13 >= 10)");
+               "agitator.shaft_start_mm: 13 mm must be below agitator.shaft_end_mm (10 mm)");
   expect_error("agitator:\n  shaft_end_mm: 81\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: agitator.shaft_end_mm: ",
-               "agitator.shaft_end_mm must be <= chamber.length_mm (81 > 80)");
+               "81 mm must be at most chamber.length_mm (80 mm)");
   expect_error("chamber:\n  length_mm: 75\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: chamber.length_mm: ",
-               "agitator.shaft_end_mm must be <= chamber.length_mm (80 > 75)");
+               "agitator.shaft_end_mm: 80 mm must be at most chamber.length_mm (75 mm)");
   expect_error("agitator:\n  pin_rows:\n    - {axial_mm: 30}\n    - {axial_mm: 12}\n", NULL, 0,
                BM_ERR_CASE, "t.yaml:4: agitator.pin_rows.1.axial_mm: ",
-               "agitator.pin_rows.1.axial_mm must be >= agitator.shaft_start_mm (12 < 13)");
+               "12 mm: the pins must sit on the shaft, from agitator.shaft_start_mm to "
+               "agitator.shaft_end_mm (13 .. 80 mm), with their agitator.pin_diameter_mm (6 mm)");
   expect_error("agitator:\n  pin_rows:\n    - axial_mm: 30\n    - count: 2\n      axial_mm: 81\n",
                NULL, 0, BM_ERR_CASE, "t.yaml:5: agitator.pin_rows.1.axial_mm: ",
-               "must be <= agitator.shaft_end_mm (81 > 80)");
+               "81 mm: the pins must sit on the shaft, from agitator.shaft_start_mm to "
+               "agitator.shaft_end_mm (13 .. 80 mm)");
   expect_error("agitator:\n  shaft_start_mm: 35\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:2: agitator.shaft_start_mm: ", /* the default rows are not the case's */
-               "agitator.pin_rows.0.axial_mm must be >= agitator.shaft_start_mm (30 < 35)");
+               "agitator.pin_rows.0.axial_mm: 30 mm: the pins must sit on the shaft, from "
+               "agitator.shaft_start_mm to agitator.shaft_end_mm (35 .. 80 mm)");
   expect_error("agitator:\n  discs:\n    - {axial_mm: 5, diameter_mm: 60, thickness_mm: 1}\n",
                NULL, 0, BM_ERR_CASE, "t.yaml:3: agitator.discs.0.axial_mm: ",
-               "must be >= agitator.shaft_start_mm (5 < 13)");
+               "the disc, 4.5 .. 5.5 mm, must lie on the shaft, from agitator.shaft_start_mm "
+               "to agitator.shaft_end_mm (13 .. 80 mm)");
   expect_error("agitator:\n  discs:\n    - {axial_mm: 20, diameter_mm: 60, thickness_mm: 1}\n"
                "    - {axial_mm: 90, diameter_mm: 60, thickness_mm: 1}\n",
                NULL, 0, BM_ERR_CASE, "t.yaml:4: agitator.discs.1.axial_mm: ",
-               "must be <= agitator.shaft_end_mm (90 > 80)");
+               "the disc, 89.5 .. 90.5 mm, must lie on the shaft, from agitator.shaft_start_mm "
+               "to agitator.shaft_end_mm (13 .. 80 mm)");
   expect_error("agitator:\n  discs:\n    - axial_mm: 20\n      diameter_mm: 85\n"
                "      thickness_mm: 1\n",
                NULL, 0, BM_ERR_CASE, "t.yaml:4: agitator.discs.0.diameter_mm: ",
-               "agitator.discs.0.diameter_mm must be < chamber.diameter_mm (85 >= 85)");
+               "85 mm must lie between agitator.shaft_diameter_mm (50 mm) and "
+               "chamber.diameter_mm (85 mm)");
   expect_error("beads:\n  region: mill\n", NULL, 0, BM_ERR_CASE, "t.yaml:2: beads.region: ",
-               "mill needs the mill: a chamber or agitator section, or chamber.enabled: true");
+               "mill needs the mill, but chamber.enabled is false; give a chamber section or "
+               "chamber.enabled: true, or use region: box");
   expect_error("chamber:\n  enabled: no\nbeads:\n  region: mill\n", NULL, 0, BM_ERR_CASE,
-               "t.yaml:4: beads.region: ", "chamber.enabled is false (line 2)");
+               "t.yaml:4: beads.region: ", "or use region: box (chamber.enabled at line 2)");
   expect_error("chamber:\nbeads:\n  count: 100\n  bulk_volume_cm3: 200\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:4: beads.bulk_volume_cm3: ",
                "give one of beads.count and beads.bulk_volume_cm3, not both (beads.count: 100 at "
@@ -1294,10 +1302,13 @@ static void test_mill_errors(void) {
   /* the same through --set */
   const char *s1[] = {"agitator.shaft_diameter_mm=90"};
   expect_error(mill_case, s1, 1, BM_ERR_CASE, "--set agitator.shaft_diameter_mm: ",
-               "must be < chamber.diameter_mm (90 >= 90)");
+               "90 mm must be below chamber.diameter_mm (90 mm) (chamber.diameter_mm at line 5)");
   const char *s2[] = {"agitator.pin_rows.1.axial_mm=99"};
   expect_error(mill_case, s2, 1, BM_ERR_CASE, "--set agitator.pin_rows.1.axial_mm: ",
-               "must be <= agitator.shaft_end_mm (99 > 95)");
+               "99 mm: the pins must sit on the shaft, from agitator.shaft_start_mm to "
+               "agitator.shaft_end_mm (10 .. 95 mm), with their agitator.pin_diameter_mm (5 mm) "
+               "(agitator.shaft_start_mm at line 15, agitator.shaft_end_mm at line 16, "
+               "agitator.pin_diameter_mm at line 17)");
   const char *s3[] = {"beads.count=10"};
   expect_error(mill_case, s3, 1, BM_ERR_CASE, "t.yaml:29: beads.bulk_volume_cm3: ",
                "(beads.count: 10 at --set, beads.bulk_volume_cm3: 150 at line 29)");
@@ -1636,25 +1647,28 @@ static void test_slurry_errors(void) {
   expect_error("chamber:\nslurry:\n  flow_rate_l_min: fast\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:3: slurry.flow_rate_l_min: ", "expected a number (got 'fast')");
   /* a circular flow needs the mill */
+#define NEEDS_MILL "a circular flow (any field but still) needs the mill, but chamber.enabled is false; "
   expect_error("run: {dt_s: 1e-6}\nslurry:\n  density_kg_m3: 1000\n  field: couette\n", NULL, 0,
                BM_ERR_CASE, "t.yaml:4: slurry.field: ",
-               "couette needs a mill (chamber section); use field: still");
+               NEEDS_MILL "use field: still (or chamber.enabled: true, or slurry.enabled: false)");
   expect_error("run: {dt_s: 1e-6}\nslurry:\n  field: solid-body\n", NULL, 0, BM_ERR_CASE,
-               "t.yaml:3: slurry.field: ",
-               "solid-body needs a mill (chamber section); use field: still");
+               "t.yaml:3: slurry.field: ", NEEDS_MILL "use field: still");
+  /* the default field, at the section's line */
   expect_error("run: {dt_s: 1e-6}\nslurry:\n  density_kg_m3: 1000\n", NULL, 0, BM_ERR_CASE,
-               "t.yaml:2: slurry.field: ",
-               "couette needs a mill (chamber section); use field: still");
+               "t.yaml:2: slurry.field: ", NEEDS_MILL "use field: still");
+  /* at the line of slurry.enabled, which the message names */
   expect_error("slurry:\n  density_kg_m3: 1000\n  enabled: true\n", NULL, 0, BM_ERR_CASE,
-               "t.yaml:3: slurry.field: ", "couette needs a mill");
+               "t.yaml:3: slurry.enabled: slurry.field: ", NEEDS_MILL);
   expect_error("chamber:\n  enabled: false\nslurry:\n  field: couette\n", NULL, 0, BM_ERR_CASE,
                "t.yaml:4: slurry.field: ",
-               "couette needs a mill, but chamber.enabled is false (line 2); use field: still");
+               NEEDS_MILL "use field: still (or chamber.enabled: true, or slurry.enabled: false) "
+               "(chamber.enabled at line 2)");
   expect_error("", (const char *const[]){"slurry.enabled=true"}, 1, BM_ERR_CASE,
-               "--set slurry.field: ", "couette needs a mill (chamber section)");
+               "--set slurry.enabled: slurry.field: ", NEEDS_MILL);
   expect_error(slurry_case, (const char *const[]){"chamber.enabled=false"}, 1, BM_ERR_CASE,
-               "t.yaml:6: slurry.field: ",
-               "solid-body needs a mill, but chamber.enabled is false (--set)");
+               "t.yaml:6: slurry.field: ", NEEDS_MILL "use field: still (or chamber.enabled: true, "
+               "or slurry.enabled: false) (chamber.enabled at --set)");
+#undef NEEDS_MILL
 }
 
 static void test_slurry_effective(void) {
@@ -1762,7 +1776,7 @@ static void test_def_check(void) {
                                    "t.yaml", NULL, 0, &fromcase);
   printf("  from a case: [%s] \"%s\"\n", bm_error_name(fromcase.code), fromcase.message);
   CHECK(c == NULL);
-  CHECK(fromcase.code == BM_ERR_SETUP);
+  CHECK(fromcase.code == BM_ERR_CASE); /* the setup error of a definition read from a case */
   char want[2 * BM_MESSAGE_MAX];
   snprintf(want, sizeof want, "t.yaml:3: %s", err.message);
   CHECK(strcmp(fromcase.message, want) == 0);

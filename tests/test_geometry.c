@@ -121,13 +121,18 @@ static void test_frame(void) {
 
 /* --------------------------------------------------------------- check */
 
-static void expect_bad(bm_mill_def m, const char *what) {
+/* want: the start of the message, NULL for any (each starts with the case key) */
+static void expect_bad_msg(bm_mill_def m, const char *what, const char *want) {
   bm_error err = {0};
   int rc = bm_mill_check(&m, &err);
   printf("  %-34s rc %d: %s\n", what, rc, err.message);
   CHECK(rc == BM_ERR_SETUP && err.code == BM_ERR_SETUP);
+  CHECK(strncmp(err.message, "agitator.", 9) == 0 || strncmp(err.message, "chamber", 7) == 0);
+  if (want) CHECK(strncmp(err.message, want, strlen(want)) == 0);
   CHECK(isnan(bm_mill_free_volume(&m)));
 }
+
+static void expect_bad(bm_mill_def m, const char *what) { expect_bad_msg(m, what, NULL); }
 
 static void test_check(void) {
   printf("bm_mill_check\n");
@@ -157,7 +162,12 @@ static void test_check(void) {
   expect_bad(m, "pin beyond the shaft's front face");
   m = default_mill();
   m.shaft_end_m = 81e-3;
-  expect_bad(m, "shaft beyond the back lid");
+  expect_bad_msg(m, "shaft beyond the back lid", /* the keys, with their values in mm */
+                 "agitator.shaft_end_mm: 81 mm must be at most chamber.length_mm (80 mm)");
+  m = default_mill();
+  m.shaft_diameter_m = 90e-3;
+  expect_bad_msg(m, "shaft as wide as the chamber",
+                 "agitator.shaft_diameter_mm: 90 mm must be below chamber.diameter_mm (85 mm)");
   m = default_mill();
   m.n_discs = 1;
   m.discs[0] = (bm_disc_def){.axial_m = 32e-3, .diameter_m = 70e-3, .thickness_m = 4e-3};

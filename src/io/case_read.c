@@ -470,62 +470,6 @@ static const entry *section_entry(const ctx *x, const char *name) {
   return NULL;
 }
 
-typedef enum relation { R_LT, R_LE, R_GT, R_GE } relation;
-static const char *const rel_ops[] = {"<", "<=", ">", ">="};
-static const char *const rel_fails[] = {">=", ">", "<=", "<"};
-
-/* a OP b (or OP b / 2), a key or every item's key of a list ("L.N.k"). */
-typedef struct relation_check {
-  const char *a;
-  relation op;
-  const char *b;
-  int halve;   /* compare with b / 2: a radius with a diameter */
-  int if_pins; /* only when there are pins */
-} relation_check;
-
-/* The mill's geometry, checked when the mill is enabled. Physics is left to
- * the set-up. */
-static const relation_check mill_checks[] = {
-    {"agitator.shaft_diameter_mm", R_LT, "chamber.diameter_mm", 0, 0},
-    {"agitator.shaft_start_mm", R_LT, "agitator.shaft_end_mm", 0, 0},
-    {"agitator.shaft_end_mm", R_LE, "chamber.length_mm", 0, 0},
-    {"agitator.pin_reach_mm", R_GT, "agitator.shaft_diameter_mm", 1, 1},
-    {"agitator.pin_reach_mm", R_LT, "chamber.diameter_mm", 1, 1},
-    {"agitator.pin_rows.N.axial_mm", R_GE, "agitator.shaft_start_mm", 0, 0},
-    {"agitator.pin_rows.N.axial_mm", R_LE, "agitator.shaft_end_mm", 0, 0},
-    {"agitator.discs.N.axial_mm", R_GE, "agitator.shaft_start_mm", 0, 0},
-    {"agitator.discs.N.axial_mm", R_LE, "agitator.shaft_end_mm", 0, 0},
-    {"agitator.discs.N.diameter_mm", R_LT, "chamber.diameter_mm", 0, 0},
-};
-
-static int check_mill(ctx *x) {
-  for (int c = 0; c < COUNT(mill_checks); ++c) {
-    const relation_check *r = &mill_checks[c];
-    if (r->if_pins && x->sim->mill.n_pin_rows == 0) continue;
-    int n_items = 1;
-    const char *n = strstr(r->a, ".N.");
-    if (n) {
-      char list[PATH_MAX_LEN];
-      snprintf(list, sizeof list, "%.*s", (int)(n - r->a), r->a);
-      const field *lf = &bm_case_keys[bm_case_key_index(list)];
-      n_items = *(const int *)((const char *)x->sim + lf->count_offset);
-    }
-    for (int i = 0; i < n_items; ++i) {
-      operand o[2];
-      operand_get(x, r->a, i, &o[0]);
-      operand_get(x, r->b, 0, &o[1]);
-      double a = o[0].v, b = r->halve ? o[1].v / 2 : o[1].v;
-      int ok = r->op == R_LT ? a < b : r->op == R_LE ? a <= b : r->op == R_GT ? a > b : a >= b;
-      if (ok) continue;
-      const char *half = r->halve ? " / 2" : "";
-      return blame(x, o, 2, "%s must be %s %s%s%s (%s %s %s%s)", o[0].path, rel_ops[r->op], r->b,
-                   half, r->if_pins ? " when there are pins" : "", o[0].text, rel_fails[r->op],
-                   o[1].text, half);
-    }
-  }
-  return 0;
-}
-
 static int check_across(ctx *x);
 
 static int validate(ctx *x, const node *root) {
@@ -617,30 +561,11 @@ static int check_across(ctx *x) {
   if (!x->found[bm_case_key_index("beads.region")])
     s->fill.region = s->mill.enabled ? BM_FILL_MILL : BM_FILL_BOX;
 
+  /* The rules across keys that a definition built in code meets too (the
+   * mill's geometry, what needs the mill) are bm_sim_def_check's, in pass 4;
+   * here only the reader's own. */
   operand o[4];
   char w[32], w2[32];
-  if (s->fill.region == BM_FILL_MILL && !s->mill.enabled) {
-    operand_get(x, "beads.region", 0, &o[0]);
-    operand_get(x, "chamber.enabled", 0, &o[1]);
-    if (o[1].given)
-      return blame(x, o, 1, "mill needs the mill, but chamber.enabled is false (%s)",
-                   bm_case_describe_loc(o[1].at, w, sizeof w));
-    return blame(x, o, 1,
-                 "mill needs the mill: a chamber or agitator section, or chamber.enabled: true");
-  }
-  if (s->slurry.enabled && s->slurry.field != BM_FLOW_STILL && !s->mill.enabled) {
-    /* Named as slurry.field, at its line, else at slurry.enabled's or the section's. */
-    operand_get(x, "slurry.field", 0, &o[0]);
-    operand_get(x, "slurry.enabled", 0, &o[1]);
-    operand_get(x, "chamber.enabled", 0, &o[2]);
-    loc at = o[0].given ? o[0].at : o[1].given ? o[1].at : slurry ? slurry->at : o[0].at;
-    if (o[2].given)
-      return bm_case_fail(x, at, o[0].path,
-                          "%s needs a mill, but chamber.enabled is false (%s); use field: still",
-                          o[0].text, bm_case_describe_loc(o[2].at, w, sizeof w));
-    return bm_case_fail(x, at, o[0].path, "%s needs a mill (chamber section); use field: still",
-                        o[0].text);
-  }
   if (s->fill.count > 0 && s->fill.bulk_volume_m3 > 0) {
     operand_get(x, "beads.bulk_volume_cm3", 0, &o[0]);
     operand_get(x, "beads.count", 0, &o[1]);
@@ -650,7 +575,6 @@ static int check_across(ctx *x) {
                  o[1].text, bm_case_describe_loc(o[1].at, w, sizeof w), o[0].text,
                  bm_case_describe_loc(o[0].at, w2, sizeof w2));
   }
-  if (s->mill.enabled && check_mill(x)) return -1;
   if ((s->fill.count > 0 || s->fill.bulk_volume_m3 > 0) && s->fill.region == BM_FILL_BOX) {
     static const char axis[] = "xyz";
     for (int k = 0; k < 3; ++k) {
@@ -703,21 +627,88 @@ static loc key_loc(const ctx *x, const char *key) {
   return se ? se->at : none;
 }
 
+static int loc_given(loc at) { return at.src != NULL || at.line > 0; }
+
+/* The next case key named in a message from *p on: a word with a '.' in it
+ * ("chamber.diameter_mm", "agitator.pin_rows.1.axial_mm"); 0 at the end. */
+static int next_key(const char **p, char *key, size_t size) {
+  const char *s = *p;
+  while (*s) {
+    while (*s && !islower((unsigned char)*s)) {
+      /* a number ("37.2") is no key: skip it whole */
+      if (isdigit((unsigned char)*s))
+        while (isalnum((unsigned char)*s) || *s == '.') ++s;
+      else
+        ++s;
+    }
+    const char *b = s;
+    while (isalnum((unsigned char)*s) || *s == '_' || *s == '.') ++s;
+    size_t n = (size_t)(s - b);
+    while (n && b[n - 1] == '.') --n;
+    if (n && n < size && memchr(b, '.', n)) {
+      memcpy(key, b, n);
+      key[n] = '\0';
+      *p = s;
+      return 1;
+    }
+  }
+  *p = s;
+  return 0;
+}
+
 /* Pass 4: the library's own check of the definition (bm_sim_def_check, the
- * rules a definition built in code meets too); its message starts with the
- * key, which gets the key's file and line in front. */
+ * rules a definition built in code meets too, the rules across keys among
+ * them); its message starts with the key, which gets the key's file and line
+ * in front. A rule across keys names its other keys: where the case does not
+ * give the first key, the message goes to the first named key it gives (the
+ * whole message after it), else to the first key's section; the other named
+ * keys the case gives are shown with their lines. */
 static int check_definition(ctx *x) {
   bm_error e;
   bm_error_code code = bm_sim_def_check(x->sim, &e);
   if (code == BM_OK) return 0;
-  char key[PATH_MAX_LEN] = "";
+  char key[PATH_MAX_LEN] = "", named[PATH_MAX_LEN];
   const char *msg = e.message, *colon = strstr(e.message, ": ");
   if (colon && (size_t)(colon - e.message) < sizeof key &&
       !memchr(e.message, ' ', (size_t)(colon - e.message))) {
     snprintf(key, sizeof key, "%.*s", (int)(colon - e.message), e.message);
     msg = colon + 2;
   }
-  return bm_case_fail_code(x, code, key_loc(x, key), key, "%s", msg);
+  const char *path = key;
+  loc at = key_loc(x, key);
+  const char *p = msg;
+  while (key[0] && !loc_given(at) && next_key(&p, named, sizeof named)) {
+    loc l = key_loc(x, named);
+    if (!loc_given(l)) continue;
+    at = l;
+    path = named;
+    msg = e.message;
+  }
+  if (key[0] && !loc_given(at)) {
+    char head[PATH_MAX_LEN];
+    snprintf(head, sizeof head, "%.*s", (int)bm_case_head_len(key), key);
+    const entry *se = section_entry(x, head);
+    if (se) at = se->at;
+  }
+  char lines[BM_MESSAGE_MAX] = "", seen[8][PATH_MAX_LEN];
+  int n_seen = 0;
+  size_t k = 0;
+  for (p = msg; n_seen < 8 && next_key(&p, seen[n_seen], sizeof seen[0]);) {
+    int dup = strcmp(seen[n_seen], path) == 0;
+    for (int i = 0; i < n_seen && !dup; ++i) dup = strcmp(seen[i], seen[n_seen]) == 0;
+    loc l = key_loc(x, seen[n_seen]);
+    if (dup || !loc_given(l)) continue;
+    char w[32];
+    int j = snprintf(lines + k, sizeof lines - k, "%s%s at %s", n_seen ? ", " : " (",
+                     seen[n_seen], bm_case_describe_loc(l, w, sizeof w));
+    if (j < 0 || (size_t)j >= sizeof lines - k) break;
+    k += (size_t)j;
+    ++n_seen;
+  }
+  /* the mill's rules come as BM_ERR_SETUP from a definition built in code:
+   * read from a case, every rule of the definition is one of the case */
+  if (code == BM_ERR_SETUP) code = BM_ERR_CASE;
+  return bm_case_fail_code(x, code, at, path, "%s%s%s", msg, lines, n_seen ? ")" : "");
 }
 
 void bm_case_free(bm_case *c) {

@@ -137,14 +137,22 @@ bm_error_code bm_mill_check(const bm_mill_def *m, bm_error *err) {
   const double Rc = 0.5 * m->chamber_diameter_m, L = m->chamber_length_m;
   const double R = 0.5 * m->shaft_diameter_m, a = 0.5 * m->pin_diameter_m;
   const double s0 = m->shaft_start_m, s1 = m->shaft_end_m;
-  if (!(Rc > 0.0)) FAIL("chamber.diameter_mm: must be > 0");
-  if (!(L > 0.0)) FAIL("chamber.length_mm: must be > 0");
-  if (!(R > 0.0 && R < Rc))
-    FAIL("agitator.shaft_diameter_mm: %g mm: must be > 0 and below the chamber's %g mm", 2e3 * R,
+  /* the case key table declares these ranges too (> 0, >= 0) for file readers */
+  if (!(Rc > 0.0)) FAIL("chamber.diameter_mm: must be > 0 (got %g mm)", 2e3 * Rc);
+  if (!(L > 0.0)) FAIL("chamber.length_mm: must be > 0 (got %g mm)", 1e3 * L);
+  if (!(R > 0.0)) FAIL("agitator.shaft_diameter_mm: must be > 0 (got %g mm)", 2e3 * R);
+  if (!(s0 >= 0.0)) FAIL("agitator.shaft_start_mm: must be >= 0 (got %g mm)", 1e3 * s0);
+  /* Each message names the keys of the rule, with their values in mm, so
+   * that a case reader can point at whichever of them the case gives. */
+  if (!(R < Rc))
+    FAIL("agitator.shaft_diameter_mm: %g mm must be below chamber.diameter_mm (%g mm)", 2e3 * R,
          2e3 * Rc);
-  if (!(s0 >= 0.0 && s0 < s1 && s1 <= L))
-    FAIL("agitator.shaft_start_mm: shaft_start_mm, shaft_end_mm = %g, %g mm: need 0 <= start < end <= chamber "
-         "length %g mm", 1e3 * s0, 1e3 * s1, 1e3 * L);
+  if (!(s0 < s1))
+    FAIL("agitator.shaft_start_mm: %g mm must be below agitator.shaft_end_mm (%g mm)", 1e3 * s0,
+         1e3 * s1);
+  if (!(s1 <= L))
+    FAIL("agitator.shaft_end_mm: %g mm must be at most chamber.length_mm (%g mm)", 1e3 * s1,
+         1e3 * L);
   if (m->n_pin_rows < 0 || m->n_pin_rows > BM_MAX_PIN_ROWS)
     FAIL("agitator.pin_rows: %d rows: must be 0 .. %d", m->n_pin_rows, BM_MAX_PIN_ROWS);
   if (m->n_discs < 0 || m->n_discs > BM_MAX_DISCS)
@@ -159,27 +167,31 @@ bm_error_code bm_mill_check(const bm_mill_def *m, bm_error *err) {
   }
   if (bm_mill_pin_count(m) > 0) {
     if (!(a > 0.0 && a < R))
-      FAIL("agitator.pin_diameter_mm: %g mm: must be > 0 and below the shaft diameter %g mm",
-           2e3 * a, 2e3 * R);
+      FAIL("agitator.pin_diameter_mm: %g mm must be > 0 and below agitator.shaft_diameter_mm "
+           "(%g mm) when there are pins", 2e3 * a, 2e3 * R);
     if (!(m->pin_reach_m > R))
-      FAIL("agitator.pin_reach_mm: %g mm: the pins must reach beyond the shaft radius %g mm",
-           1e3 * m->pin_reach_m, 1e3 * R);
+      FAIL("agitator.pin_reach_mm: %g mm must be above agitator.shaft_diameter_mm / 2 (%g mm) "
+           "when there are pins: the pins must reach beyond the shaft", 1e3 * m->pin_reach_m,
+           1e3 * R);
     double corner = sqrt(m->pin_reach_m * m->pin_reach_m + a * a);
     if (!(corner < Rc))
-      FAIL("agitator.pin_reach_mm: %g mm: the pin tips' rims (radius %g mm) reach the chamber "
-           "wall (%g mm)", 1e3 * m->pin_reach_m, 1e3 * corner, 1e3 * Rc);
+      FAIL("agitator.pin_reach_mm: %g mm: the rims of the pin tips (%g mm from the axis, with "
+           "agitator.pin_diameter_mm %g mm) must stay below chamber.diameter_mm / 2 (%g mm)",
+           1e3 * m->pin_reach_m, 1e3 * corner, 2e3 * a, 1e3 * Rc);
   }
   for (int i = 0; i < m->n_pin_rows; ++i) {
     const bm_pin_row_def *row = &m->pin_rows[i];
     if (row->count == 0) continue;
     if (!(row->axial_m - a >= s0 && row->axial_m + a <= s1))
-      FAIL("agitator.pin_rows.%d.axial_mm: %g mm: the pins (diameter %g mm) must sit on the "
-           "shaft (%g .. %g mm)", i, 1e3 * row->axial_m, 2e3 * a, 1e3 * s0, 1e3 * s1);
+      FAIL("agitator.pin_rows.%d.axial_mm: %g mm: the pins must sit on the shaft, from "
+           "agitator.shaft_start_mm to agitator.shaft_end_mm (%g .. %g mm), with their "
+           "agitator.pin_diameter_mm (%g mm)", i, 1e3 * row->axial_m, 1e3 * s0, 1e3 * s1, 2e3 * a);
     /* two radial pins at angle delta meet only within a / sin(delta/2) of the
      * axis: inside the shaft when that is <= R */
     if (row->count >= 2 && !(a <= R * sin(BM_PI / row->count)))
-      FAIL("agitator.pin_rows.%d.count: %d: pins of %g mm diameter on a %g mm shaft touch "
-           "each other outside the shaft", i, row->count, 2e3 * a, 2e3 * R);
+      FAIL("agitator.pin_rows.%d.count: %d pins of agitator.pin_diameter_mm %g mm on "
+           "agitator.shaft_diameter_mm %g mm touch each other outside the shaft; use fewer or "
+           "thinner pins", i, row->count, 2e3 * a, 2e3 * R);
   }
   /* rows closer than a pin diameter: the same test pin by pin (conservative,
    * as if the pins were in one plane) */
@@ -193,7 +205,8 @@ bm_error_code bm_mill_check(const bm_mill_def *m, bm_error *err) {
           double delta = angle_between(pin_angle(r1, j, 0.0), pin_angle(r2, j2, 0.0));
           if (!(a <= R * sin(0.5 * delta)))
             FAIL("agitator.pin_rows.%d: pin %d of row %d and pin %d of row %d may touch "
-                 "outside the shaft (%g mm apart axially, %g deg in angle)", i2, j, i, j2, i2,
+                 "outside the shaft (%g mm apart axially, %g deg in angle); move the rows "
+                 "apart (axial_mm) or turn one (angle_deg)", i2, j, i, j2, i2,
                  1e3 * fabs(r1->axial_m - r2->axial_m), delta * 180.0 / BM_PI);
         }
     }
@@ -202,13 +215,16 @@ bm_error_code bm_mill_check(const bm_mill_def *m, bm_error *err) {
     const double v[3] = {d->axial_m, d->diameter_m, d->thickness_m};
     if (!finite_all(v, 3)) FAIL("agitator.discs.%d: sizes must be finite", k);
     if (!(d->diameter_m > 2.0 * R && d->diameter_m < 2.0 * Rc))
-      FAIL("agitator.discs.%d.diameter_mm: %g mm: must lie between the shaft's %g mm and the "
-           "chamber's %g mm", k, 1e3 * d->diameter_m, 2e3 * R, 2e3 * Rc);
-    if (!(d->thickness_m > 0.0)) FAIL("agitator.discs.%d.thickness_mm: must be > 0", k);
+      FAIL("agitator.discs.%d.diameter_mm: %g mm must lie between agitator.shaft_diameter_mm "
+           "(%g mm) and chamber.diameter_mm (%g mm)", k, 1e3 * d->diameter_m, 2e3 * R, 2e3 * Rc);
+    /* the case key table declares the same range for file readers */
+    if (!(d->thickness_m > 0.0))
+      FAIL("agitator.discs.%d.thickness_mm: must be > 0 (got %g mm)", k, 1e3 * d->thickness_m);
     double lo = d->axial_m - 0.5 * d->thickness_m, hi = d->axial_m + 0.5 * d->thickness_m;
     if (!(lo >= s0 && hi <= s1))
-      FAIL("agitator.discs.%d.axial_mm: %g .. %g mm must lie on the shaft (%g .. %g mm)", k, 1e3 * lo,
-           1e3 * hi, 1e3 * s0, 1e3 * s1);
+      FAIL("agitator.discs.%d.axial_mm: the disc, %g .. %g mm, must lie on the shaft, from "
+           "agitator.shaft_start_mm to agitator.shaft_end_mm (%g .. %g mm)", k, 1e3 * lo, 1e3 * hi,
+           1e3 * s0, 1e3 * s1);
     for (int k2 = 0; k2 < k; ++k2) {
       const bm_disc_def *e = &m->discs[k2];
       double lo2 = e->axial_m - 0.5 * e->thickness_m, hi2 = e->axial_m + 0.5 * e->thickness_m;

@@ -13,8 +13,10 @@
 static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err) {
+  /* the case key table declares the same range (run.dt_s > 0) for file readers */
   if (!(d->dt_s > 0.0) || !isfinite(d->dt_s))
     return bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 (got %g)", d->dt_s);
+  /* the case key table declares the same range for file readers */
   if (!(d->max_overlap_fraction > 0.0))
     return bm_error_set(err, BM_ERR_CASE, "contact.max_overlap_fraction: must be > 0");
   if (d->n_planes > BM_MAX_PLANES)
@@ -30,14 +32,23 @@ bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err) {
   }
   const bm_slurry_def *sl = &d->slurry;
   if (sl->enabled) {
+    /* the case key table declares these two ranges too, for file readers */
     if (!(sl->density_kg_m3 > 0.0))
       return bm_error_set(err, BM_ERR_CASE, "slurry.density_kg_m3: must be > 0");
     if (!(sl->viscosity_pa_s > 0.0))
       return bm_error_set(err, BM_ERR_CASE, "slurry.viscosity_pa_s: must be > 0");
     if (!d->mill.enabled && sl->field != BM_FLOW_STILL)
       return bm_error_set(err, BM_ERR_CASE,
-                          "slurry.field: a circular flow needs a mill (chamber section); use field: still");
+                          "slurry.field: a circular flow (any field but still) needs the mill, "
+                          "but chamber.enabled is false; use field: still (or chamber.enabled: "
+                          "true, or slurry.enabled: false)");
   }
+  /* whether or not beads fill it: a case that names the mill's region means the mill */
+  if (d->fill.region == BM_FILL_MILL && !d->mill.enabled)
+    return bm_error_set(err, BM_ERR_CASE,
+                        "beads.region: mill needs the mill, but chamber.enabled is false; give "
+                        "a chamber section or chamber.enabled: true, or use region: box");
+  /* the case key table declares the bead diameters' range (> 0) too, for file readers */
   for (int i = 0; i < d->n_beads; ++i)
     if (!(d->beads[i].diameter_m > 0.0))
       return bm_error_set(err, BM_ERR_CASE, "beads.list.%d.diameter_mm: must be > 0", i);
@@ -45,12 +56,10 @@ bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err) {
     double cd[BM_MAX_SIZES];
     int cc[BM_MAX_SIZES];
     const int n_classes = bm_fill_classes(&d->fill, cd, cc);
-    for (int k = 0; k < n_classes; ++k)
+    for (int k = 0; k < n_classes; ++k) /* declared in the case key table too */
       if (!(cd[k] > 0.0))
         return bm_error_set(err, BM_ERR_CASE, "%s: must be > 0",
                             d->fill.n_sizes ? "beads.sizes.diameter_mm" : "beads.diameter_mm");
-    if (d->fill.region == BM_FILL_MILL && !d->mill.enabled)
-      return bm_error_set(err, BM_ERR_CASE, "beads.region: 'mill' needs a mill (chamber section)");
   }
   return BM_OK;
 }
