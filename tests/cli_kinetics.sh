@@ -108,7 +108,7 @@ check "[ $rc -eq 2 ] && grep -qx 'beadmill: error: fit: --dl D42=3: $W/dl.csv ha
 "$BM" predict "$W/model/model.json" "$W/runs/n1800" --times 0:60:7 --data "$W/dl.csv" --out "$W/p3" > "$W/p3.out" 2> "$W/p3.err"
 check "grep -qx 'beadmill: warning: $W/dl.csv has no condition at 1800 rpm and 3 mm; no measured points to compare' '$W/p3.err' && ! grep -q 'RMS' '$W/p3.out' && grep -q '^D50: K_p .* at 60 min: ' '$W/p3.out'" "predict warns when the data hold no condition of the run"
 "$BM" correlate "$W/ex/fits.json" "$W/runs/n1200" "$W/runs/n1800" "$W/runs/n2400" --out "$W/m2" > /dev/null 2> "$W/m2.err"
-check "grep -qx 'beadmill: note: 11 conditions without a run, left out: 2mm-600rpm 2mm-800rpm 2mm-1000rpm 2mm-1200rpm 2mm-1800rpm 2mm-2400rpm 1.5mm-800rpm 1.5mm-1200rpm 1.5mm-1800rpm 1.5mm-2400rpm 3mm-800rpm' '$W/m2.err' && tail -n 1 '$W/m2.err' | grep -qF 'beadmill: wrote $W/m2/model.json, correlation.csv and correlation_*.png'" "correlate notes the conditions left out"
+check "grep -qx 'beadmill: note: 11 conditions without a run, left out: 2mm-600rpm 2mm-800rpm 2mm-1000rpm 2mm-1200rpm 2mm-1800rpm 2mm-2400rpm 1.5mm-800rpm 1.5mm-1200rpm 1.5mm-1800rpm 1.5mm-2400rpm 3mm-800rpm' '$W/m2.err' && [ \$(grep -n '^beadmill: note: 11 conditions' '$W/m2.err' | cut -d: -f1) -lt \$(grep -nF 'beadmill: wrote $W/m2/model.json, correlation.csv and correlation_*.png' '$W/m2.err' | cut -d: -f1) ]" "correlate notes the conditions left out, before it says what it wrote"
 
 echo "$((checks - fails)) of $checks checks passed"
 [ "$fails" -eq 0 ]
