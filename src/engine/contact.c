@@ -48,6 +48,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
     const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
     const bm_contact_life life = bm_contact_pass_life(pass, thread);
     bm_contact_batch *bt = &batch[thread];
+    const bm_pair_props(*const pair)[BM_MAX_MATERIALS] = pass->mat->pair; /* once, not per contact */
     for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
@@ -103,7 +104,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
                 col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
               }
               col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
-              const bm_pair_props *pp = &pass->mat->pair[b->material[i]][b->material[j]];
+              const bm_pair_props *pp = &pair[b->material[i]][b->material[j]];
               col[BM_BC_YSTAR * cap + k] = pp->y_star;
               col[BM_BC_GSTAR * cap + k] = pp->g_star;
               col[BM_BC_GN * cap + k] = pp->gn_scale;
