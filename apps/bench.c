@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include "beadmill/case.h"
 #include "beadmill/run.h"
@@ -25,12 +24,6 @@ const char bm_bench_usage[] =
     "      whose speed drifts slows every count alike; prints each count's speed and\n"
     "      its ratio to the first's ('bench: ... scaling=...').\n";
 
-static double wall_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void on_bed_event(const bm_run_event *e, void *quiet) {
   bm_cli_print_bed_event(e, *(const int *)quiet);
 }
@@ -38,21 +31,6 @@ static void on_bed_event(const bm_run_event *e, void *quiet) {
 static int bench_error(const char *what) {
   fprintf(stderr, "beadmill: error: bench: %s (see beadmill --help)\n", what);
   return 2;
-}
-
-/* The profile's phases, in the order they are printed. */
-enum { N_PHASES = 6 };
-static const char *const phase_names[N_PHASES] = {"body+slurry", "neighbour", "contact", "walls",
-                                                  "integrate", "statistics"};
-
-/* Seconds of each phase from p0 to p1. */
-static void phase_seconds(const bm_profile *p0, const bm_profile *p1, double out[N_PHASES]) {
-  out[0] = p1->body_s - p0->body_s;
-  out[1] = p1->neighbor_s - p0->neighbor_s;
-  out[2] = p1->contact_s - p0->contact_s;
-  out[3] = p1->wall_s - p0->wall_s;
-  out[4] = p1->integrate_s - p0->integrate_s;
-  out[5] = p1->statistics_s - p0->statistics_s;
 }
 
 /* "1,2" into counts[]: how many, or -1. */
@@ -70,51 +48,24 @@ static int parse_thread_list(const char *s, int counts[8]) {
   return n;
 }
 
-/* Scaling: the timed steps of each count in turns of block steps. Prints a
- * line per count and the 'bench:' line. 0, or 1 when the run stopped. */
-static int bench_scaling(bm_sim *sim, const char *case_path, const bm_sim_def *def, const int *counts,
-                         int n_counts, long long steps, long long block) {
-  double wall[8] = {0}, ph[8][N_PHASES] = {{0}};
-  const int n = bm_sim_bead_count(sim);
-  long long done = 0;
-  bm_status st = BM_STATUS_RUNNING;
-  for (; done < steps && st == BM_STATUS_RUNNING; done += block) {
-    const long long m = steps - done < block ? steps - done : block;
-    for (int c = 0; c < n_counts && st == BM_STATUS_RUNNING; ++c) {
-      bm_error err;
-      if (bm_sim_set_threads(sim, counts[c], &err)) {
-        fprintf(stderr, "beadmill: error: bench: %s\n", err.message);
-        return 1;
-      }
-      bm_profile p0 = bm_sim_profile(sim);
-      double t0 = wall_s();
-      st = bm_sim_step(sim, m);
-      wall[c] += wall_s() - t0;
-      bm_profile p1 = bm_sim_profile(sim);
-      double d[N_PHASES];
-      phase_seconds(&p0, &p1, d);
-      for (int k = 0; k < N_PHASES; ++k) ph[c][k] += d[k];
-    }
-  }
-  if (st != BM_STATUS_RUNNING) {
-    fprintf(stderr, "beadmill: error: bench: the run stopped: %s\n", bm_status_name(st));
-    return 1;
-  }
-  const double rate0 = (double)n * (double)steps / wall[0];
+/* Scaling: a line per count and the 'bench:' line. */
+static void print_scaling(const bm_bench_result *r, const char *case_path, const bm_sim_def *def,
+                          const int *counts, int n_counts, long long steps, long long block) {
+  const int n = r->beads;
+  const double rate0 = (double)n * (double)steps / r->wall_s[0];
   for (int c = 0; c < n_counts; ++c) {
-    const double rate = (double)n * (double)steps / wall[c];
+    const double rate = (double)n * (double)steps / r->wall_s[c];
     printf("%d thread%s: %.4g bead-steps/s, %.3f times %d thread%s; phases (s):", counts[c],
            counts[c] == 1 ? " " : "s", rate, rate / rate0, counts[0], counts[0] == 1 ? "" : "s");
-    for (int k = 0; k < N_PHASES; ++k) printf(" %s %.3f", phase_names[k], ph[c][k]);
+    for (int k = 0; k < BM_BENCH_PHASES; ++k) printf(" %s %.3f", bm_bench_phase_names[k], r->phase_s[c][k]);
     printf("\n");
   }
   printf("bench: case=%s beads=%d diameter_mm=%g wet=%d steps=%lld block=%lld", case_path, n,
          def->fill.diameter_m * 1e3, def->slurry.enabled, steps, block);
   for (int c = 0; c < n_counts; ++c)
-    printf(" threads=%d wall_s=%.4f bead_steps_per_s=%.6g scaling=%.4f", counts[c], wall[c],
-           (double)n * (double)steps / wall[c], (double)n * (double)steps / wall[c] / rate0);
+    printf(" threads=%d wall_s=%.4f bead_steps_per_s=%.6g scaling=%.4f", counts[c], r->wall_s[c],
+           (double)n * (double)steps / r->wall_s[c], (double)n * (double)steps / r->wall_s[c] / rate0);
   printf("\n");
-  return 0;
 }
 
 static int parse_count(const char *s, long long *out) {
@@ -202,28 +153,28 @@ int bm_cmd_bench(int argc, char **argv) {
             "%lld timed steps\n", case_path, n, def->fill.diameter_m * 1e3,
             def->slurry.enabled ? "wet" : "dry", bm_sim_threads(sim),
             bm_sim_threads(sim) == 1 ? "" : "s", warmup, steps);
+  bm_bench_def bd = bm_bench_def_default();
+  bd.warmup_steps = warmup;
+  bd.steps = steps;
+  bd.block = block;
+  bd.n_counts = n_counts > 1 ? n_counts : 0;
+  for (int k = 0; k < n_counts && k < BM_BENCH_MAX_COUNTS; ++k) bd.counts[k] = counts[k];
+  bm_bench_result br;
   int rc = 0;
-  bm_status st = warmup > 0 ? bm_sim_step(sim, warmup) : BM_STATUS_RUNNING;
+  if (bm_bench_run(sim, &bd, &br, &err)) {
+    fprintf(stderr, "beadmill: error: bench: %s\n", err.message);
+    rc = 1;
+  } else if (br.status != BM_STATUS_RUNNING) {
+    fprintf(stderr, "beadmill: error: bench: the run stopped: %s\n", bm_status_name(br.status));
+    rc = 1;
+  }
   if (n_counts > 1) {
-    if (st != BM_STATUS_RUNNING) {
-      fprintf(stderr, "beadmill: error: bench: the run stopped: %s\n", bm_status_name(st));
-      rc = 1;
-    } else {
-      rc = bench_scaling(sim, case_path, def, counts, n_counts, steps, block);
-    }
+    if (rc == 0) print_scaling(&br, case_path, def, counts, n_counts, steps, block);
     bm_sim_free(sim);
     bm_case_free(c);
     return rc;
   }
-  bm_profile p0 = bm_sim_profile(sim);
-  double t0 = wall_s();
-  if (st == BM_STATUS_RUNNING) st = bm_sim_step(sim, steps);
-  double wall = wall_s() - t0;
-  bm_profile p1 = bm_sim_profile(sim);
-  if (st != BM_STATUS_RUNNING) {
-    fprintf(stderr, "beadmill: error: bench: the run stopped: %s\n", bm_status_name(st));
-    rc = 1;
-  }
+  const double wall = br.wall_s[0];
   int64_t bb, bw, pb, pw;
   bm_sim_contact_counts(sim, &bb, &bw);
   bm_sim_pair_counts(sim, &pb, &pw);
@@ -231,16 +182,15 @@ int bm_cmd_bench(int argc, char **argv) {
   getrusage(RUSAGE_SELF, &ru);
   const double peak = (double)ru.ru_maxrss * 1024.0; /* Linux: KiB */
   const double rate = (double)n * (double)steps / wall;
-  double ph[N_PHASES];
-  phase_seconds(&p0, &p1, ph);
+  const double *ph = br.phase_s[0];
   double other = wall;
-  for (int k = 0; k < N_PHASES; ++k) other -= ph[k];
-  const long long rebuilds = (long long)(p1.rebuilds - p0.rebuilds);
+  for (int k = 0; k < BM_BENCH_PHASES; ++k) other -= ph[k];
+  const long long rebuilds = (long long)br.rebuilds;
   if (rc == 0) {
     printf("%.4g bead-steps/s: %d beads x %lld steps in %.2f s (%.1f ns per bead-step per thread)\n",
            rate, n, steps, wall, 1e9 * wall * bm_sim_threads(sim) / ((double)n * (double)steps));
     printf("phases:");
-    for (int k = 0; k < N_PHASES; ++k) printf(" %s %.1f%%", phase_names[k], 100.0 * ph[k] / wall);
+    for (int k = 0; k < BM_BENCH_PHASES; ++k) printf(" %s %.1f%%", bm_bench_phase_names[k], 100.0 * ph[k] / wall);
     printf(" other %.1f%%; %lld rebuilds (every %.1f steps)\n", 100.0 * other / wall, rebuilds,
            rebuilds ? (double)steps / (double)rebuilds : INFINITY);
     printf("per bead: %.3g bead-bead and %.3g bead-wall contacts, %.3g bead-bead pairs and %.3g "

@@ -123,6 +123,42 @@ bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result
 bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *beds_dir, bm_run_callback callback,
                               void *user, bm_bed_report *bed, bm_error *err);
 
+/* ------------------------------------------------------------------ bench */
+
+#define BM_BENCH_PHASES 6 /* body+slurry, neighbour, contact, walls, integrate, statistics */
+#define BM_BENCH_MAX_COUNTS 8
+
+/* The profile's phases, in the order of bm_bench_result.phase_s. */
+extern const char *const bm_bench_phase_names[BM_BENCH_PHASES];
+
+/* What `beadmill bench` measures: warmup_steps untimed, then steps timed on
+ * each thread count of counts[0..n_counts) (1 to the count sim was made
+ * with); with more than one count, in turns of block steps, so that a
+ * machine whose speed drifts slows every count alike. */
+typedef struct bm_bench_def {
+  int64_t warmup_steps; /* default 2000 */
+  int64_t steps;        /* default 10000 */
+  int n_counts;         /* default 1: counts[0] = the sim's thread count */
+  int counts[BM_BENCH_MAX_COUNTS];
+  int64_t block;        /* default 250 */
+} bm_bench_def;
+
+/* bm_bench_def with every default (n_counts 0: the sim's own thread count). */
+bm_bench_def bm_bench_def_default(void);
+
+typedef struct bm_bench_result {
+  int beads;
+  double wall_s[BM_BENCH_MAX_COUNTS];                  /* timed wall-clock time per count, s */
+  double phase_s[BM_BENCH_MAX_COUNTS][BM_BENCH_PHASES]; /* the profile's phases per count, s */
+  int64_t rebuilds;                                     /* neighbour-list rebuilds while timed */
+  bm_status status;   /* BM_STATUS_RUNNING when every step ran */
+} bm_bench_result;
+
+/* Run def on sim (from its settled bed, say) and time it. BM_OK (a run that
+ * stopped is res->status, not an error), or an error with err (a thread
+ * count the sim cannot take). */
+bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result *res, bm_error *err);
+
 /* -------------------------------------------------------- the other commands */
 
 /* The slurry's circular and axial velocity along a radius at axial_m from
