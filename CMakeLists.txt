@@ -61,7 +61,7 @@ add_executable(beadmill_cli ${BM_APP_SOURCES})
 set_target_properties(beadmill_cli PROPERTIES OUTPUT_NAME beadmill
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(beadmill_cli PRIVATE ${BM_WARN} ${BM_OPT})
-target_include_directories(beadmill_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
+# the tool sees the public headers only (include/, through the library), not src/
 target_link_libraries(beadmill_cli PRIVATE beadmill)
 
 # The C example of the README: a case run through the library alone.
