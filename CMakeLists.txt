@@ -45,6 +45,7 @@ endif()
 configure_file(src/core/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
 
 file(GLOB_RECURSE BM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+list(REMOVE_ITEM BM_LIB_SOURCES ${CMAKE_SOURCE_DIR}/src/run/study_mpi.c)
 add_library(beadmill STATIC ${BM_LIB_SOURCES})
 target_include_directories(beadmill
   PUBLIC ${CMAKE_SOURCE_DIR}/include
@@ -56,6 +57,23 @@ set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/contact_batch.c ${CMA
                             ${CMAKE_SOURCE_DIR}/src/engine/integrate.c PROPERTIES COMPILE_OPTIONS -O3)
 target_link_libraries(beadmill PUBLIC OpenMP::OpenMP_C PkgConfig::YAML PkgConfig::CAIRO m)
 
+# Studies across ranks (mpirun -n K beadmill study): the MPI part is a
+# library of its own, so that the main library, the tests and every program
+# that does not ask for it build and run without MPI.
+option(BM_MPI "build the MPI study runner when MPI is found" ON)
+if(BM_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(BM_MPI AND MPI_C_FOUND)
+  add_library(beadmill_mpi STATIC ${CMAKE_SOURCE_DIR}/src/run/study_mpi.c)
+  target_include_directories(beadmill_mpi PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(beadmill_mpi PRIVATE ${BM_WARN} ${BM_OPT})
+  target_link_libraries(beadmill_mpi PUBLIC beadmill MPI::MPI_C)
+  message(STATUS "beadmill: MPI studies on (${MPI_C_LIBRARIES})")
+else()
+  message(STATUS "beadmill: MPI not found: studies run their conditions in turn")
+endif()
+
 file(GLOB BM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.c)
 add_executable(beadmill_cli ${BM_APP_SOURCES})
 set_target_properties(beadmill_cli PROPERTIES OUTPUT_NAME beadmill
@@ -63,6 +81,10 @@ set_target_properties(beadmill_cli PROPERTIES OUTPUT_NAME beadmill
 target_compile_options(beadmill_cli PRIVATE ${BM_WARN} ${BM_OPT})
 # the tool sees the public headers only (include/, through the library), not src/
 target_link_libraries(beadmill_cli PRIVATE beadmill)
+if(TARGET beadmill_mpi)
+  target_link_libraries(beadmill_cli PRIVATE beadmill_mpi)
+  target_compile_definitions(beadmill_cli PRIVATE BM_HAVE_MPI=1)
+endif()
 
 # The C example of the README: a case run through the library alone.
 add_executable(example_run_case ${CMAKE_SOURCE_DIR}/examples/run_case.c)

@@ -306,9 +306,10 @@ static int cmd_run(int argc, char **argv) {
   int rc = 0;
   const bm_collision_summary *cs = &res.summary;
   if (!o.quiet && isfinite(cs->e_w)) {
-    fprintf(stderr, "beadmill: E_w = %.4g +- %.2g J/(kg s) over %.4g s after a warm-up of %.4g s; "
-            "power %.4g +- %.2g W\n", cs->e_w, cs->e_w_stderr, cs->measured_s, cs->warmup_s, cs->power_w,
-            cs->power_stderr_w);
+    fprintf(stderr, "beadmill: E_w = %.4g +- %.2g J/(kg s) (%.1f %%) over %.4g s after a warm-up of %.4g s "
+            "(%s); power %.4g +- %.2g W; %s\n", cs->e_w, cs->e_w_stderr, 100.0 * cs->e_w_rel_error,
+            cs->measured_s, cs->warmup_s, cs->warmup_auto ? "found by MSER-5" : "given", cs->power_w,
+            cs->power_stderr_w, cs->steady ? "steady" : "NOT steady");
     /* each half has sqrt(2) times the error, their difference 2 times: a
      * steady run keeps it within twice that */
     const double change = cs->e_w_second_half - cs->e_w_first_half;
@@ -317,7 +318,14 @@ static int cmd_run(int argc, char **argv) {
               "window, more than its error allows: the mill is not steady yet; a longer warm-up "
               "(statistics.warmup_s) or run would tell\n", 100.0 * change / cs->e_w);
   }
-  if (res.status == BM_STATUS_FINISHED) {
+  if (res.status == BM_STATUS_UNSTEADY)
+    fprintf(stderr, "beadmill: note: run.max_duration_s reached before E_w was steady within "
+            "statistics.target_rel_error = %g (status \"unsteady\"); a longer run.max_duration_s "
+            "would tell\n", bm_case_sim_def(c)->stats.target_rel_error);
+  else if (res.stop && strcmp(res.stop, "target_rel_error") == 0)
+    fprintf(stderr, "beadmill: E_w steady within statistics.target_rel_error = %g at t = %.4g s\n",
+            bm_case_sim_def(c)->stats.target_rel_error, res.time_s);
+  if (res.status == BM_STATUS_FINISHED || res.status == BM_STATUS_UNSTEADY) {
     fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, timeseries.csv, spectra.csv, "
             "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, res.probes ? ", probe_*.csv, field.*" : "",
             out->pictures ? ", *.png" : "", out->vtk ? ", beads.pvd + vtk/" : "",
@@ -437,6 +445,7 @@ int main(int argc, char **argv) {
       return 0;
     }
     printf(usage, bm_version());
+    fputs(bm_study_usage, stdout);
     fputs(bm_kinetics_usage, stdout);
     fputs(bm_bench_usage, stdout);
     fputs(usage_end, stdout);
@@ -452,6 +461,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "flow")) return cmd_flow(argc - 2, argv + 2);
   if (!strcmp(argv[1], "plot")) return cmd_plot(argc - 2, argv + 2);
   if (!strcmp(argv[1], "bench")) return bm_cmd_bench(argc - 2, argv + 2);
+  if (!strcmp(argv[1], "study")) return bm_cmd_study(argc - 2, argv + 2);
   if (!strcmp(argv[1], "fit")) return bm_cmd_fit(argc - 2, argv + 2);
   if (!strcmp(argv[1], "correlate")) return bm_cmd_correlate(argc - 2, argv + 2);
   if (!strcmp(argv[1], "predict")) return bm_cmd_predict(argc - 2, argv + 2);

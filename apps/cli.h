@@ -21,4 +21,8 @@ int bm_cmd_correlate(int argc, char **argv);
 int bm_cmd_predict(int argc, char **argv);
 extern const char bm_kinetics_usage[];
 
+/* beadmill study (apps/study.c). */
+int bm_cmd_study(int argc, char **argv);
+extern const char bm_study_usage[];
+
 #endif

@@ -10,6 +10,8 @@ PACKAGES=(
   libyaml-dev      # case files
   libcairo2-dev    # PNG pictures
   python3          # the CLI tests read JSON and CSV with it
+  libopenmpi-dev   # studies across cores and machines (mpirun -n K beadmill study)
+  openmpi-bin      # mpirun
 )
 
 missing=()

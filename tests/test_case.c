@@ -453,7 +453,7 @@ static void test_errors(void) {
   expect_error("run:\n  duration_s: 1\n  dt: 1e-6\n", NULL, 0, BM_ERR_CASE, "t.yaml:3: run.dt: ",
                "unknown key 'dt' (did you mean 'dt_s'?)");
   expect_error("run:\n  duration_s: 1\n  qqqqqqqq: 1e-6\n", NULL, 0, BM_ERR_CASE,
-               "t.yaml:3: run.qqqqqqqq: ", "(known: duration_s, dt_s");
+               "t.yaml:3: run.qqqqqqqq: ", "(known: duration_s, max_duration_s, dt_s");
   expect_error("walls:\n  planes:\n" PLANE_OK
                "    - name: lid\n      point_m: [0, 0, 1]\n      normal: [0, 0, -1]\n"
                "      nromal: [0, 0, 1]\n",
@@ -774,7 +774,7 @@ static void test_effective(void) {
     CHECK(strstr(text, "# source: -\n") != NULL);
     CHECK(strstr(text, "# --set run.seed=7\n") != NULL);
     CHECK(strstr(text, "  dt_s: 2e-06") != NULL);
-    CHECK(strstr(text, "# s; time step (seed Table 1)") != NULL);
+    CHECK(strstr(text, "# s; time step (seed Table 1: 1.1e-6); auto") != NULL);
     CHECK(strstr(text, "  diameter_mm: 1.5") != NULL);
     CHECK(strstr(text, "  steel-zirconia:\n") != NULL);
   }
@@ -893,7 +893,7 @@ static void test_help(void) {
   fclose(fp);
   printf("  help is %ld bytes\n", n);
   static const char *const want[] = {
-      "  run.dt_s  (number, s)  default 1.1e-06  range (0, 0.01]\n      time step (seed Table 1)\n",
+      "  run.dt_s  (number or auto, s)  default 1.1e-06  range (0, 0.01]\n      time step (seed Table 1: 1.1e-6); auto",
       "  run.threads  (integer)  default 0  range 0..1024\n",
       "  contact.model  (hertz-mindlin|linear)  default hertz-mindlin\n",
       "  materials.NAME.density_kg_m3  (number, kg/m3)  default 6000  range > 0\n",

@@ -387,7 +387,7 @@ static void count_order(void) {
     bm_events ev;
     CHECK(bm_events_init(&ev, 2) == 0);
     CHECK(bm_events_alloc_beads(&ev, 6 + 2 * N) == 0);
-    bm_events_reset(&ev, 100, 0, 1e-6, 1e-3);
+    bm_events_reset(&ev, 100, 0, 1e-6, 1e-3, 0, 0.0);
     for (int k = 0; k < N; ++k) {
       const int q = trial == 0 ? k : trial == 1 ? N - 1 - k : (7 * k) % N; /* 7 is prime to N */
       bm_events_push(&ev, trial == 0 ? 0 : q % 2, &it[q]);

@@ -40,5 +40,6 @@
 #include "beadmill/pictures.h"
 #include "beadmill/kinetics.h"
 #include "beadmill/run.h"
+#include "beadmill/study.h"
 
 #endif

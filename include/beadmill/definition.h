@@ -166,9 +166,14 @@ typedef struct bm_slurry_def {
  * intervals (one time-series row each); the measured window is the whole
  * intervals after the warm-up. */
 typedef struct bm_stats_def {
-  double warmup_s;          /* excluded from the window; < 0 (default) = a quarter of
-                               duration_s, rounded up to whole intervals */
+  double warmup_s;          /* excluded from the window, rounded up to whole intervals;
+                               BM_AUTO (default): found from the run's E_w series (MSER-5) */
   double sample_interval_s; /* time-series row length; 0 (default) = duration_s / 100 */
+  double target_rel_error;  /* > 0: a run goes on past duration_s until E_w is steady with
+                               this relative standard error, up to max_duration_s; 0 (default):
+                               it stops at duration_s */
+  double min_impact_energy_j; /* onsets with a smaller 1/2 m v^2 are not counted in E_w, the
+                               event counts and the rates (the spectra keep them); default 0 */
 } bm_stats_def;
 
 /* ---------------------------------------------------------------- probes */
@@ -203,9 +208,16 @@ typedef struct bm_probes_def {
   bm_probe_box_def boxes[BM_MAX_PROBE_BOXES];
 } bm_probes_def;
 
+/* "auto" for the keys that take it (statistics.warmup_s, run.dt_s). */
+#define BM_AUTO (-1.0)
+
 typedef struct bm_sim_def {
-  double dt_s;         /* time step; default 1.1e-6 (seed Table 1) */
-  double duration_s;   /* simulated time of bm_sim_run; default 0.01 */
+  double dt_s;         /* time step; default 1.1e-6 (seed Table 1); the case reader turns
+                          run.dt_s: auto into a number (bm_sim_def_auto_dt) */
+  double duration_s;   /* simulated time of bm_sim_run; default 0.01; with
+                          stats.target_rel_error, the least a run goes */
+  double max_duration_s; /* with stats.target_rel_error: the most a run goes; 0 (default)
+                          = 10 x duration_s */
   uint64_t seed;       /* random seed (fills, random velocities); default 1 */
   int threads;         /* OpenMP threads; 0 = the OpenMP default */
 

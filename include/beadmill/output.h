@@ -28,6 +28,9 @@ typedef struct bm_run_info {
   int bed_reused;          /* 1: read from bed_path; 0: settled now and saved there */
   double settle_s;         /* simulated settling time (when settled now) */
   double settle_wall_s;    /* its wall-clock time */
+  int status_unsteady;     /* 1: the run reached run.max_duration_s unsteady (status "unsteady") */
+  const char *stop;        /* why the stepping ended: "duration", "target_rel_error",
+                              "max_duration", or NULL (a stop of the simulation) */
 } bm_run_info;
 
 /* summary.json, one key per line (timing keys: wall_time_s, bead_steps_per_s

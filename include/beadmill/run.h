@@ -63,7 +63,10 @@ typedef struct bm_run_event {
   bm_run_stage stage;
   bm_sim *sim;               /* the simulation (NULL at BM_RUN_SETTLING/SETTLED of the bed) */
   const bm_bed_report *bed;  /* BM_RUN_SETTLING, BM_RUN_SETTLED */
-  double t_end_s;            /* run.duration_s */
+  double t_end_s;            /* the most the run goes: run.duration_s, or with
+                                statistics.target_rel_error run.max_duration_s */
+  const bm_collision_summary *summary; /* BM_RUN_PROGRESS of a run that checks its E_w
+                                (auto warm-up or a target error): the last check's; else NULL */
   int64_t step0;             /* the step the stepping began at (a restart's checkpoint step) */
   int restarted;             /* 1: the run goes on from a checkpoint (restart_path) */
   const char *restart_path;
@@ -99,6 +102,9 @@ typedef struct bm_run_result {
   int restarted;              /* 1: went on from restart_path */
   char restart_path[BM_PATH_MAX];
   bm_collision_summary summary; /* E_w, power, rates over the measured window */
+  const char *stop;           /* why the stepping ended: "duration", "target_rel_error",
+                                 "max_duration" (status BM_STATUS_UNSTEADY when E_w is not steady
+                                 at the target then), or NULL for a stop of the simulation */
   int probes;                 /* 1: probe_*.csv and field.* written */
 } bm_run_result;
 

@@ -26,7 +26,9 @@ typedef enum bm_status {
   BM_STATUS_BEAD_ESCAPED,     /* a bead crossed a wall */
   BM_STATUS_OVERLAP_TOO_LARGE,
   BM_STATUS_NON_FINITE,       /* a position or velocity is NaN or infinite */
-  BM_STATUS_NO_MEMORY         /* "out_of_memory": a neighbour list or a contact's state found no room */
+  BM_STATUS_NO_MEMORY,        /* "out_of_memory": a neighbour list or a contact's state found no room */
+  BM_STATUS_UNSTEADY          /* a run (bm_run_case) with statistics.target_rel_error reached
+                                 run.max_duration_s without a steady E_w that precise */
 } bm_status;
 
 const char *bm_status_name(bm_status status); /* "finished", "bead_escaped", ... */
@@ -38,13 +40,36 @@ typedef struct bm_timestep_report {
   double steps_per_contact;    /* contact_time_s / dt_s */
   double rayleigh_time_s;      /* Rayleigh wave time of the smallest bead */
   int warning;                 /* 1 when steps_per_contact < 10 */
+  int auto_dt;                 /* 1: run.dt_s was auto, dt chosen by bm_sim_def_auto_dt */
 } bm_timestep_report;
 
+/* The steps per contact that run.dt_s: auto takes for a contact law and
+ * the case's smallest restitution e: the fewest, measured by
+ * tests/test_timestep.c (which fails when they no longer hold), that keep
+ * the rebound's restitution within 0.01 of e at the worst moment of touch
+ * within a step, bead-bead and bead-wall, at 0.5 and 5 m/s. Hertz-Mindlin:
+ * 8 at e >= 0.95, 10 at 0.9, 12 at 0.7, 25 at 0.5, 30 at 0.3, 40 below;
+ * linear: 10, 20 (0.8), 30, 50, 70, 80. */
+int bm_auto_steps_per_contact(bm_contact_model model, double restitution);
+
+/* The step run.dt_s: auto takes: the shortest contact time of the smallest
+ * bead of each material (against itself and every wall material) at the
+ * fastest expected impact, over bm_auto_steps_per_contact (of the case's
+ * model and smallest restitution), rounded down to two significant digits. The fastest expected impact is the faster of
+ * contact.impact_speed_m_s and the agitator's tip speed (without either:
+ * twice the fastest listed bead, or a fall across the chamber, at least
+ * 0.1 m/s); it comes back in impact_speed_m_s (may be NULL). NaN with err
+ * when the definition is refused. */
+double bm_sim_def_auto_dt(const bm_sim_def *d, double *impact_speed_m_s, bm_error *err);
+
 /* The statistics' defaults, resolved in one place: the warm-up (s) is
- * stats.warmup_s, or a quarter of duration_s when that is < 0; the sample
- * interval (s) is stats.sample_interval_s, or duration_s / 100 when that is 0. */
+ * stats.warmup_s, or NaN for BM_AUTO (found from the run); the sample
+ * interval (s) is stats.sample_interval_s, or duration_s / 100 when that is
+ * 0; the longest run (s) is duration_s, or with stats.target_rel_error
+ * max_duration_s (10 x duration_s when 0). */
 double bm_stats_def_warmup_s(const bm_sim_def *d);
 double bm_stats_def_sample_interval_s(const bm_sim_def *d);
+double bm_sim_def_max_duration_s(const bm_sim_def *d);
 
 /* The one consistency check of a definition (bm_sim_create makes it; the case
  * reader too, putting the key's file and line in front): BM_OK, or an error
@@ -159,7 +184,8 @@ int bm_sim_stats_partial_row(const bm_sim *sim, bm_stats_row *row);
  * event counts half to each of its beads) and impact energy (J, shared the
  * same way). Arrays of bm_sim_bead_count() entries. */
 void bm_sim_bead_impacts(const bm_sim *sim, const double **events, const double **energy);
-/* Histogram counts of the window: [kind][quantity][bin]. */
+/* Histogram counts of the window: [kind][quantity][bin] (with an auto
+ * warm-up summed anew at each call: valid until the next step or call). */
 const int64_t *bm_sim_spectra(const bm_sim *sim);
 /* Torque the agitator needs now (N m, positive against the beads' drag on it
  * when it turns forward) and the sample mass W. */

@@ -80,6 +80,12 @@ double bm_spectrum_edge(int k);
 /* The bin of energy e (the end bins for e beyond the range or <= 0). */
 int bm_spectrum_bin(double e);
 
+/* The impact-energy thresholds of the E_w shares: bm_above_edge(k) =
+ * 1e-8 J x 10^k, k < BM_N_ABOVE (1e-8 to 1e-4 J), the range of a
+ * millimetre bead's impacts at 0.01 to 10 m/s. */
+#define BM_N_ABOVE 5
+double bm_above_edge(int k);
+
 /* One sample interval of the run. Sums are over the events of the interval;
  * means are over its steps. */
 typedef struct bm_stats_row {
@@ -92,11 +98,22 @@ typedef struct bm_stats_row {
   double torque_nm;      /* mean torque the agitator needs (against the beads) */
   double power_w;        /* mean of torque x omega */
   double drag_power_w;   /* mean power of the slurry's drag on the beads */
+  double chamber_force_n[3];       /* mean force of the beads on the chamber wall and lids */
+  double impact_above_j[BM_N_ABOVE]; /* sum of 1/2 m v^2 of the events with it >= bm_above_edge(k) */
 } bm_stats_row;
 
-/* The measured window and what was measured in it. */
+/* The measured window and what was measured in it. With a fixed warm-up
+ * the window is the whole intervals after it; with statistics.warmup_s: auto
+ * its start is found from the run's own E_w series by MSER-5
+ * (bm_mser_truncation), and the run is steady when that start lies in the
+ * first half of the series and the window's batch means are uncorrelated. */
 typedef struct bm_collision_summary {
   double warmup_s;        /* the window starts here */
+  int warmup_auto;        /* 1: warmup_s found by MSER-5; 0: given */
+  int steady;             /* 1: warm-up found in the first half and batch means
+                             uncorrelated; 0: not (yet) steady */
+  int steady_seen;        /* auto: a check at a block's end found the run steady; the
+                             per-bead sums (and a run's probes) count from that check on */
   double measured_s;      /* its length t_s (0: the run ended in the warm-up) */
   int rows;               /* sample intervals in it */
   double sample_mass_kg;  /* W */
@@ -117,6 +134,11 @@ typedef struct bm_collision_summary {
   double drag_power_w;
   double chamber_force_n[3]; /* mean force of the beads on the chamber wall and lids */
   int batches;               /* batches of the error estimates */
+  double batch_lag1;         /* lag-1 autocorrelation of the E_w batch means (NaN: < 3 batches) */
+  int batches_uncorrelated;  /* 1: batch_lag1 <= 2 / sqrt(batches) */
+  double e_w_rel_error;      /* e_w_stderr / e_w */
+  double min_impact_energy_j;  /* events below this were not counted (0: all counted) */
+  double e_w_share_above[BM_N_ABOVE]; /* share of E_w from events >= bm_above_edge(k) */
 } bm_collision_summary;
 
 /* Mean of x[0..n) and its standard error by batch means: the series is cut
@@ -125,6 +147,29 @@ typedef struct bm_collision_summary {
  * sqrt(batches). Needs batches >= 2 and n >= batches; else the error is NaN.
  * Returns the batches used. */
 int bm_batch_means(const double *x, int n, int batches, double *mean, double *stderr_out);
+
+/* Batch means with batches long enough to be uncorrelated: of 30, 20, 15
+ * and 10 batches (as many as the series allows, n >= 2 per batch), the most
+ * whose lag-1 autocorrelation r1 is at most 2 / sqrt(batches) (not
+ * significant at about 95 %), else 10 (or fewer for a short series) with
+ * *uncorrelated 0. *lag1 receives r1 (NaN with fewer than 3 batches).
+ * Returns the batches used (0: n < 2, error NaN). */
+int bm_batch_means_uncorrelated(const double *x, int n, double *mean, double *stderr_out,
+                                double *lag1, int *uncorrelated);
+
+/* The batch size of MSER-5, in sample intervals. */
+#define BM_MSER_BATCH 5
+
+/* MSER-m (White 1997, "An effective truncation heuristic for bias reduction
+ * in simulation output"; m = batch, MSER-5 with 5): the series x[0..n) is
+ * cut into batches of `batch` values (an incomplete last batch left out);
+ * the truncation d (in batches) minimises the marginal standard error
+ * sum_{j>=d} (y_j - mean_d)^2 / (k - d)^2 over the k batch means y_j, for
+ * d from 0 to k - 5 (at least five batches kept). Returns d x batch, the
+ * values to leave out; *steady (may be NULL) is 1 when k >= 10 and d <= k / 2
+ * (a truncation in the second half says the series is still trending), else 0.
+ * Returns 0 with *steady 0 when n < 10 batches. */
+int bm_mser_truncation(const double *x, int n, int batch, int *steady);
 
 #ifdef __cplusplus
 }

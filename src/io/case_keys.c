@@ -154,10 +154,18 @@ static const field bead_items[] = {
  * that the effective file says outright whether there is one, and so does
  * slurry.enabled for the slurry. */
 const field bm_case_keys[N_TOP] = {
-    {.key = "run.duration_s", .type = F_NUMBER, .unit = "s", .doc = "simulated time",
+    {.key = "run.duration_s", .type = F_NUMBER, .unit = "s",
+     .doc = "simulated time; with statistics.target_rel_error, the least a run goes",
      AT_SIM(duration_s), GT(0), LE(1e6)},
-    {.key = "run.dt_s", .type = F_NUMBER, .unit = "s", .doc = "time step (seed Table 1)",
-     AT_SIM(dt_s), GT(0), LE(1e-2)},
+    {.key = "run.max_duration_s", .type = F_NUMBER, .unit = "s",
+     .def_text = "0 (= 10 x run.duration_s)",
+     .doc = "with statistics.target_rel_error: the most a run goes on until E_w is steady and "
+            "that precise",
+     AT_SIM(max_duration_s), GE(0), LE(1e6)},
+    {.key = "run.dt_s", .type = F_NUMBER, .unit = "s",
+     .doc = "time step (seed Table 1: 1.1e-6); auto = the shortest contact at the fastest "
+            "expected impact over the steps that keep e within 0.01 (docs/model.md)",
+     AT_SIM(dt_s), GT(0), LE(1e-2), .flags = AUTO},
     {.key = "run.seed", .type = F_SEED, .unit = "-",
      .doc = "random seed for fills and velocities", AT_SIM(seed)},
     {.key = "run.threads", .type = F_INT, .unit = "-",
@@ -305,10 +313,20 @@ const field bm_case_keys[N_TOP] = {
      AT_LIST(probes.boxes, probes.n_boxes, bm_probe_box_def, BM_MAX_PROBE_BOXES)},
 
     {.key = "statistics.warmup_s", .type = F_NUMBER, .unit = "s",
-     .def_text = "run.duration_s / 4",
-     .doc = "simulated time left out of the measured window of E_w, torque and spectra; rounded "
-            "up to whole output.interval_s",
-     AT_SIM(stats.warmup_s), GE(0)},
+     .def_text = "auto",
+     .doc = "simulated time left out of E_w, torque and spectra (whole output.interval_s); "
+            "auto = found from the run's E_w series (MSER-5, docs/model.md)",
+     AT_SIM(stats.warmup_s), GE(0), .flags = AUTO},
+    {.key = "statistics.target_rel_error", .type = F_NUMBER, .unit = "-",
+     .def_text = "0 (stop at run.duration_s)",
+     .doc = "go on past run.duration_s until E_w is steady with this relative standard error "
+            "(e.g. 0.03), up to run.max_duration_s",
+     AT_SIM(stats.target_rel_error), GE(0), LT(1)},
+    {.key = "statistics.min_impact_energy_J", .type = F_NUMBER, .unit = "J",
+     .def_text = "0 (count every collision)",
+     .doc = "collisions with a smaller impact energy 1/2 m v^2 are not counted in E_w, the "
+            "collision counts and rates (the stress-energy threshold; the spectra keep them)",
+     AT_SIM(stats.min_impact_energy_j), GE(0)},
 
     {.key = "beads.material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
      .doc = "material of filled beads, and the default for listed beads",
@@ -485,6 +503,10 @@ void bm_case_fmt_value(char *buf, size_t size, const field *f, const void *base)
   switch (f->type) {
   case F_NUMBER: {
     double d = *(const double *)p;
+    if ((f->flags & AUTO) && d == BM_AUTO) {
+      snprintf(buf, size, "auto");
+      break;
+    }
     bm_case_fmt_double(buf, size, f->div > 0 ? undivide(d, f->div) : d);
     break;
   }

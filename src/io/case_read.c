@@ -114,6 +114,10 @@ static int read_field(ctx *x, const field *f, const entry *e, const char *path, 
   switch (f->type) {
   case F_NUMBER: {
     double d;
+    if ((f->flags & AUTO) && s && strcmp(s, "auto") == 0) {
+      *(double *)p = BM_AUTO;
+      return 0;
+    }
     if (!s) return bm_case_fail(x, at, path, "expected a number (got %s)", kind_name(v));
     if (parse_double(s, &d)) return bm_case_fail(x, at, path, "expected a number (got '%s')", s);
     if (check_range(x, f, d, s, at, path)) return -1;
@@ -599,7 +603,6 @@ static int check_across(ctx *x) {
   if (out->trajectory_interval_s == 0) out->trajectory_interval_s = out->interval_s;
   if (out->vtk_interval_s == 0) out->vtk_interval_s = s->duration_s / 10;
   s->record_contacts = out->contacts ? 1 : 0;
-  s->stats.warmup_s = bm_stats_def_warmup_s(s);
   return 0;
 }
 

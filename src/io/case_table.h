@@ -91,7 +91,7 @@ _Static_assert(sizeof(bm_contact_model) == sizeof(int) && sizeof(bm_fill_region)
 
 typedef enum target { T_SIM, T_OUT, T_ITEM } target;
 typedef enum bound_kind { B_NONE, B_INCL, B_EXCL } bound_kind;
-enum { REQUIRED = 1, NONZERO = 2 };
+enum { REQUIRED = 1, NONZERO = 2, AUTO = 4 /* F_NUMBER: "auto" stores BM_AUTO */ };
 
 typedef struct ctx ctx;
 
@@ -123,7 +123,7 @@ typedef struct field {
 
 /* Every key of a case file, in the order of help and the effective file
  * (case_keys.c). */
-enum { N_TOP = 65 };
+enum { N_TOP = 68 };
 extern const field bm_case_keys[N_TOP];
 
 enum { MAX_DEPTH = 64, PATH_MAX_LEN = 256 };

@@ -181,7 +181,7 @@ static const char help_intro[] =
 
 static const char *type_name(const field *f, char *buf, size_t size) {
   switch (f->type) {
-  case F_NUMBER: return "number";
+  case F_NUMBER: return (f->flags & AUTO) ? "number or auto" : "number";
   case F_INT:
   case F_SEED: return "integer";
   case F_BOOL: return "true/false";

@@ -61,7 +61,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   FILE *f = bm_whole_open(&wf, path, "w", err);
   if (!f) return err ? err->code : BM_ERR_IO;
   bm_status st = bm_sim_status(s);
-  if (st == BM_STATUS_RUNNING) st = BM_STATUS_FINISHED;
+  if (st == BM_STATUS_RUNNING) st = info->status_unsteady ? BM_STATUS_UNSTEADY : BM_STATUS_FINISHED;
   const int n = bm_sim_bead_count(s);
   bm_energy e = bm_sim_energy(s);
   bm_timestep_report ts = bm_sim_timestep(s);
@@ -112,6 +112,20 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   bm_sim_collision_summary(s, &cs);
   /* collision statistics over the measured window (MODEL.md section 5) */
   key_num(f, "warmup_s", cs.warmup_s);
+  key_str(f, "warmup_rule", cs.warmup_auto ? "MSER-5" : "given");
+  fprintf(f, ",\n  \"steady\": %s", cs.steady ? "true" : "false");
+  key_str(f, "stop", info->stop ? info->stop : bm_status_name(st));
+  key_num(f, "target_rel_error", bm_sim_definition(s)->stats.target_rel_error);
+  key_num(f, "E_w_rel_error", cs.e_w_rel_error);
+  key_num(f, "error_batch_lag1", cs.batch_lag1);
+  fprintf(f, ",\n  \"error_batches_uncorrelated\": %s", cs.batches_uncorrelated ? "true" : "false");
+  key_num(f, "min_impact_energy_J", cs.min_impact_energy_j);
+  fprintf(f, ",\n  \"E_w_share_above_J\": {");
+  for (int k = 0; k < BM_N_ABOVE; ++k) {
+    fprintf(f, "%s\"%g\": ", k ? ", " : "", bm_above_edge(k));
+    json_number(f, cs.e_w_share_above[k]);
+  }
+  fprintf(f, "}");
   key_num(f, "measured_s", cs.measured_s);
   key_num(f, "sample_mass_kg", cs.sample_mass_kg);
   key_num(f, "E_w_J_per_kg_s", cs.e_w);

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "beadmill/checkpoint.h"
 #include "beadmill/run.h"
@@ -67,6 +68,13 @@ static void tell(bm_run_callback cb, void *user, bm_run_stage stage, const bm_be
 bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_callback cb, void *user,
                               bm_bed_report *bed, bm_error *err) {
   memset(bed, 0, sizeof *bed);
+  bm_sim_def resolved;
+  if (def->dt_s == BM_AUTO) { /* the bed belongs to the step the run will take */
+    resolved = *def;
+    resolved.dt_s = bm_sim_def_auto_dt(def, NULL, err);
+    if (!(resolved.dt_s > 0.0)) return NULL;
+    def = &resolved;
+  }
   if (!def->mill.enabled || def->n_beads > 0 || (def->fill.count <= 0 && def->fill.bulk_volume_m3 <= 0))
     return bm_sim_create(def, err);
   snprintf(bed->path, sizeof bed->path, "%s/bed-%016llx.bin", dir, (unsigned long long)bed_key(def));
@@ -93,7 +101,13 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
   }
   bed->settle_wall_s = wall_s() - t0;
   bm_error werr;
-  bed->saved = !bm_dir_make(dir) && !bm_sim_write_checkpoint(sim, bed->path, &werr);
+  /* written under a name of this process's own and renamed: runs side by
+   * side (a study's ranks) may settle the same bed at once; they settle it
+   * alike, and each goes on from the file, whichever rename came last */
+  char mine[BM_PATH_MAX + 32];
+  snprintf(mine, sizeof mine, "%s.%ld", bed->path, (long)getpid());
+  bed->saved = !bm_dir_make(dir) && !bm_sim_write_checkpoint(sim, mine, &werr) && !rename(mine, bed->path);
+  if (!bed->saved) remove(mine);
   tell(cb, user, BM_RUN_SETTLED, bed);
   if (!bed->saved) return sim;
   /* go on from the saved bed, as every later run will: the first run is then

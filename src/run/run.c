@@ -123,12 +123,16 @@ typedef struct run_state {
   bm_probes *probes;
   vtk_frames frames;
   double last_progress;
+  bm_collision_summary check;  /* the last check of E_w */
+  int checked;
+  int unsteady; /* reached the longest run without E_w steady at the target */
 } run_state;
 
 static void tell(run_state *r, bm_run_stage stage, const char *message) {
   if (!r->def->callback) return;
   const bm_sim_def *d = bm_sim_definition(r->sim);
-  const bm_run_event e = {.stage = stage, .sim = r->sim, .t_end_s = d->duration_s,
+  const bm_run_event e = {.stage = stage, .sim = r->sim, .t_end_s = bm_sim_def_max_duration_s(d),
+                          .summary = stage == BM_RUN_PROGRESS && r->checked ? &r->check : NULL,
                           .step0 = bm_sim_steps(r->sim) - (stage == BM_RUN_ENDED ? r->res->steps_run : 0),
                           .restarted = r->res->restarted, .restart_path = r->res->restart_path,
                           .message = message};
@@ -167,11 +171,14 @@ static bm_error_code open_sim(const bm_case *c, run_state *r, bm_error *err) {
     snprintf(msg, sizeof msg, "%s", err->message);
     return bm_error_set(err, err->code, "%s: %s", bm_case_source(c), msg);
   }
-  if (bm_sim_time(r->sim) >= sd->duration_s - 0.5 * bm_sim_dt(r->sim))
+  const double t_max = bm_sim_def_max_duration_s(sd);
+  if (bm_sim_time(r->sim) >= t_max - 0.5 * bm_sim_dt(r->sim))
     return bm_error_set(err, BM_ERR_ARGUMENT,
-                        "the checkpoint is at t = %.9g s, at or past run.duration_s = %g s: raise it to "
-                        "go on, e.g. --set run.duration_s=%g (nothing was written)",
-                        bm_sim_time(r->sim), sd->duration_s, 2.0 * bm_sim_time(r->sim));
+                        "the checkpoint is at t = %.9g s, at or past %s = %g s: raise it to "
+                        "go on, e.g. --set %s=%g (nothing was written)",
+                        bm_sim_time(r->sim), t_max > sd->duration_s ? "run.max_duration_s" : "run.duration_s",
+                        t_max, t_max > sd->duration_s ? "run.max_duration_s" : "run.duration_s",
+                        2.0 * bm_sim_time(r->sim));
   return BM_OK;
 }
 
@@ -222,7 +229,13 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   const char *dir = r->def->out_dir;
   const double dt = bm_sim_dt(sim);
   const int64_t step0 = bm_sim_steps(sim);
-  const int64_t total = step0 + (int64_t)ceil((def->duration_s - bm_sim_time(sim)) / dt - 1e-9);
+  const double target = def->stats.target_rel_error;
+  const int auto_warmup = isnan(bm_stats_def_warmup_s(def));
+  const int64_t total = step0 + (int64_t)ceil((bm_sim_def_max_duration_s(def) - bm_sim_time(sim)) / dt - 1e-9);
+  const int64_t least = step0 + (int64_t)ceil((def->duration_s - bm_sim_time(sim)) / dt - 1e-9);
+  /* E_w is checked at the end of every block of BM_MSER_BATCH sample intervals */
+  const int64_t per_row = (int64_t)fmax(1.0, (double)llround(bm_stats_def_sample_interval_s(def) / dt));
+  const int64_t every_check = target > 0.0 || auto_warmup ? BM_MSER_BATCH * per_row : 0;
   const int64_t every_progress = out->interval_s > 0 ? (int64_t)fmax(1.0, round(out->interval_s / dt)) : total;
   const int64_t every_frame = (int64_t)fmax(1.0, round(out->trajectory_interval_s / dt));
   const int64_t every_ckpt = out->checkpoint_interval_s > 0
@@ -231,7 +244,10 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   const int64_t every_vtk = (int64_t)fmax(1.0, round(out->vtk_interval_s / dt));
   bm_collision_summary cs0;
   bm_sim_collision_summary(sim, &cs0);
-  const double warmup = cs0.warmup_s;
+  /* probes sample after the warm-up: a given one, or from the check that first
+   * found an auto warm-up's run steady (as the per-bead sums) */
+  double warmup = !auto_warmup ? cs0.warmup_s : cs0.steady_seen ? -INFINITY : INFINITY;
+  r->res->stop = target > 0.0 ? "max_duration" : "duration";
   char ckpt_path[BM_PATH_MAX + 32], probes_path[BM_PATH_MAX + 32];
   snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint.bin", dir);
   snprintf(probes_path, sizeof probes_path, "%s/probes.bin", dir);
@@ -250,8 +266,16 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
     if (out->vtk) next = next_multiple(s, every_vtk, next);
     next = next_multiple(s, every_progress, next);
     if (every_ckpt) next = next_multiple(s, every_ckpt, next);
+    if (every_check) next = next_multiple(s, every_check, next);
     bm_sim_step(sim, next - s);
     s = bm_sim_steps(sim);
+    int stop = 0;
+    if (every_check && s % every_check == 0 && bm_sim_status(sim) == BM_STATUS_RUNNING) {
+      bm_sim_collision_summary(sim, &r->check);
+      r->checked = 1;
+      if (auto_warmup && r->check.steady_seen && warmup == INFINITY) warmup = bm_sim_time(sim) - 0.5 * dt;
+      stop = target > 0.0 && s >= least && s < total && r->check.steady && r->check.e_w_rel_error <= target;
+    }
     if (cont) {
       size_t n;
       const bm_contact_record *rec = bm_sim_take_contact_records(sim, &n);
@@ -260,15 +284,25 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
     if (traj && s % every_frame == 0) bm_output_trajectory_frame(traj->f, sim);
     if (probes && s % every_probe == 0 && bm_sim_time(sim) > warmup + 0.5 * dt)
       bm_probes_sample(probes, sim, every_probe * dt);
-    if (out->vtk && s % every_vtk == 0 && s < total && vtk_frame(sim, dir, &r->frames, &werr))
+    if (out->vtk && s % every_vtk == 0 && s < total && !stop && vtk_frame(sim, dir, &r->frames, &werr))
       warn(r, "", &werr, "");
-    if (every_ckpt && s % every_ckpt == 0 && s < total &&
+    if (every_ckpt && s % every_ckpt == 0 && s < total && !stop &&
         (bm_sim_write_checkpoint(sim, ckpt_path, &werr) || (probes && bm_probes_save(probes, probes_path, &werr))))
       warn(r, "", &werr, "");
+    if (stop) {
+      r->res->stop = "target_rel_error";
+      break;
+    }
     if (s % every_progress == 0 && s < total && wall_s() - r->last_progress > r->def->progress_wall_s) {
       tell(r, BM_RUN_PROGRESS, NULL);
       r->last_progress = wall_s();
     }
+  }
+  if (bm_sim_status(sim) != BM_STATUS_RUNNING) r->res->stop = NULL;
+  if (r->res->stop && strcmp(r->res->stop, "max_duration") == 0) {
+    bm_collision_summary cs;
+    bm_sim_collision_summary(sim, &cs);
+    r->unsteady = !(cs.steady && cs.e_w_rel_error <= target);
   }
   r->res->wall_time_s = wall_s() - t0;
   r->res->steps_run = bm_sim_steps(sim) - step0;
@@ -292,7 +326,8 @@ static bm_error_code close_outputs(const bm_case *c, run_state *r, bm_error *err
                       .steps_run = r->res->steps_run, .requested_s = bm_case_sim_def(c)->duration_s,
                       .bed_path = bed->used ? bed->path : NULL, .bed_reused = bed->reused,
                       .settle_s = bed->used && !bed->reused ? bed->settle.settle_time_s : 0.0,
-                      .settle_wall_s = bed->settle_wall_s};
+                      .settle_wall_s = bed->settle_wall_s, .status_unsteady = r->unsteady,
+                      .stop = r->res->stop};
   snprintf(path, sizeof path, "%s/timeseries.csv", dir);
   if (bm_output_write_timeseries(sim, path, err)) return err->code;
   snprintf(path, sizeof path, "%s/spectra.csv", dir);
@@ -321,7 +356,7 @@ bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result
   if (!rc) rc = close_outputs(c, &r, err);
   if (r.sim) {
     res->status = bm_sim_status(r.sim);
-    if (res->status == BM_STATUS_RUNNING) res->status = BM_STATUS_FINISHED;
+    if (res->status == BM_STATUS_RUNNING) res->status = r.unsteady ? BM_STATUS_UNSTEADY : BM_STATUS_FINISHED;
     snprintf(res->detail, sizeof res->detail, "%s", bm_sim_status_detail(r.sim));
     res->time_s = bm_sim_time(r.sim);
     bm_sim_collision_summary(r.sim, &res->summary);

@@ -14,8 +14,11 @@ static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v
 
 bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err) {
   /* the case key table declares the same range (run.dt_s > 0) for file readers */
-  if (!(d->dt_s > 0.0) || !isfinite(d->dt_s))
-    return bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 (got %g)", d->dt_s);
+  if ((!(d->dt_s > 0.0) || !isfinite(d->dt_s)) && d->dt_s != BM_AUTO)
+    return bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 or auto (got %g)", d->dt_s);
+  if (d->stats.target_rel_error < 0.0 || !(d->stats.target_rel_error < 1.0))
+    return bm_error_set(err, BM_ERR_CASE, "statistics.target_rel_error: must be >= 0 and < 1 (got %g)",
+                        d->stats.target_rel_error);
   /* the case key table declares the same range for file readers */
   if (!(d->max_overlap_fraction > 0.0))
     return bm_error_set(err, BM_ERR_CASE, "contact.max_overlap_fraction: must be > 0");

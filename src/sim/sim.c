@@ -51,13 +51,18 @@ bm_sim_def bm_sim_def_default(void) {
   d.slurry.lid_layer_m = 5e-3;
   d.slurry.buoyancy = 1;
   d.slurry.solids_mass_fraction = 0.05;
-  d.stats.warmup_s = -1.0;
+  d.stats.warmup_s = BM_AUTO;
   d.probes.front_angle_deg = NAN; /* the bottom */
   return d;
 }
 
 double bm_stats_def_warmup_s(const bm_sim_def *d) {
-  return d->stats.warmup_s >= 0.0 ? d->stats.warmup_s : 0.25 * d->duration_s;
+  return d->stats.warmup_s >= 0.0 ? d->stats.warmup_s : NAN;
+}
+
+double bm_sim_def_max_duration_s(const bm_sim_def *d) {
+  if (!(d->stats.target_rel_error > 0.0)) return d->duration_s;
+  return d->max_duration_s > d->duration_s ? d->max_duration_s : 10.0 * d->duration_s;
 }
 
 double bm_stats_def_sample_interval_s(const bm_sim_def *d) {
@@ -65,7 +70,7 @@ double bm_stats_def_sample_interval_s(const bm_sim_def *d) {
 }
 
 static const char *status_names[] = {"running", "finished", "interrupted", "bead_escaped",
-                                     "overlap_too_large", "non_finite", "out_of_memory"};
+                                     "overlap_too_large", "non_finite", "out_of_memory", "unsteady"};
 
 const char *bm_status_name(bm_status status) {
   if ((int)status < 0 || (size_t)status >= sizeof status_names / sizeof status_names[0])
@@ -109,7 +114,10 @@ static double estimate_impact_speed(const bm_sim *s) {
 static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
   bm_timestep_report *ts = &s->timestep;
   const bm_beads *b = &s->beads;
-  ts->impact_speed_m_s = s->def.impact_speed_m_s > 0 ? s->def.impact_speed_m_s : estimate_impact_speed(s);
+  ts->impact_speed_m_s = s->auto_impact_speed > 0   ? s->auto_impact_speed
+                         : s->def.impact_speed_m_s > 0 ? s->def.impact_speed_m_s
+                                                       : estimate_impact_speed(s);
+  ts->auto_dt = s->auto_impact_speed > 0;
   s->law.v_ref = ts->impact_speed_m_s;
   ts->contact_time_s = INFINITY;
   ts->rayleigh_time_s = INFINITY;
@@ -337,6 +345,82 @@ static bm_error_code check_initial_overlaps(bm_sim *s, bm_error *err) {
                       s->overlap_value, s->def.max_overlap_fraction);
 }
 
+/* The agitator's fastest surface: pin tips, disc rims or the shaft, m/s. */
+static double tip_speed(const bm_mill_def *m) {
+  if (!m->enabled) return 0.0;
+  double r = 0.5 * m->shaft_diameter_m;
+  if (m->n_pin_rows > 0 && m->pin_reach_m > r) r = m->pin_reach_m;
+  for (int k = 0; k < m->n_discs; ++k)
+    if (0.5 * m->discs[k].diameter_m > r) r = 0.5 * m->discs[k].diameter_m;
+  return fabs(m->speed_rpm) * 2.0 * BM_PI / 60.0 * r;
+}
+
+int bm_auto_steps_per_contact(bm_contact_model model, double e) {
+  /* measured: tests/test_timestep.c; an e between two rows takes the lower's */
+  static const double at[] = {0.95, 0.9, 0.8, 0.7, 0.5, 0.3};
+  static const int hertz[] = {8, 10, 12, 12, 25, 30, 40}, linear[] = {10, 20, 20, 30, 50, 70, 80};
+  const int *n = model == BM_CONTACT_LINEAR ? linear : hertz;
+  int k = 0;
+  while (k < 6 && !(e >= at[k])) ++k;
+  return n[k];
+}
+
+/* The smallest restitution of the case's interactions. */
+static double smallest_restitution(const bm_sim_def *d) {
+  double e = d->default_interaction.restitution;
+  for (int i = 0; i < d->n_interactions; ++i)
+    if (d->interactions[i].restitution < e) e = d->interactions[i].restitution;
+  return e;
+}
+
+double bm_sim_def_auto_dt(const bm_sim_def *d, double *impact_speed_m_s, bm_error *err) {
+  bm_sim_def e = *d;
+  e.dt_s = 1e-9; /* any step: the empty simulation only holds materials, walls and law */
+  bm_sim *s = bm_sim_new_empty(&e, err);
+  if (!s) return NAN;
+  double v = d->impact_speed_m_s;
+  const double tip = tip_speed(&d->mill);
+  if (!(v > 0.0)) {
+    for (int i = 0; i < d->n_beads; ++i) {
+      const double w = 2.0 * bead_speed(d->beads[i].velocity_m_s);
+      if (w > v) v = w;
+    }
+    if (2.0 * d->fill.speed_m_s > v) v = 2.0 * d->fill.speed_m_s;
+    const double fall = sqrt(2.0 * bead_speed(d->gravity_m_s2) *
+                             (d->mill.enabled ? d->mill.chamber_diameter_m : 0.0));
+    if (fall > v) v = fall;
+    if (v < 0.1) v = 0.1;
+  }
+  if (tip > v) v = tip;
+  /* the beads' sizes and materials: the fill's and the listed ones */
+  double tc = INFINITY;
+  const int filled = d->fill.count > 0 || d->fill.bulk_volume_m3 > 0.0;
+  const int n_fill = filled ? (d->fill.n_sizes > 0 ? d->fill.n_sizes : 1) : 0;
+  for (int i = 0; i < n_fill + d->n_beads; ++i) {
+    const char *mat = i < n_fill ? d->fill.material : d->beads[i - n_fill].material;
+    double diam = i < n_fill ? (d->fill.n_sizes > 0 ? d->fill.sizes[i].diameter_m : d->fill.diameter_m)
+                             : d->beads[i - n_fill].diameter_m;
+    if (i >= n_fill && !(diam > 0.0)) diam = d->fill.diameter_m;
+    if (i >= n_fill && !mat[0]) mat = d->fill.material;
+    const int m = mat[0] ? bm_materials_find(&s->mat, mat) : 0;
+    if (m < 0 || !(diam > 0.0)) continue;
+    const double r = 0.5 * diam, mass = s->mat.def[m].density_kg_m3 * 4.0 / 3.0 * BM_PI * r * r * r;
+    double t = bm_contact_duration(&s->law, &s->mat.pair[m][m], 0.5 * r, 0.5 * mass, v);
+    if (t < tc) tc = t;
+    for (int w = 0; w < s->n_walls; ++w) {
+      t = bm_contact_duration(&s->law, &s->mat.pair[m][s->walls[w].material], r, mass, v);
+      if (t < tc) tc = t;
+    }
+  }
+  bm_sim_free(s);
+  if (impact_speed_m_s) *impact_speed_m_s = v;
+  const int steps = bm_auto_steps_per_contact(d->contact_model, smallest_restitution(d));
+  if (!isfinite(tc)) tc = 1.1e-6 * steps; /* no beads: the seed's step */
+  const double dt = tc / steps;
+  const double scale = pow(10.0, floor(log10(dt)) - 1.0); /* two significant digits, down */
+  return floor(dt / scale * (1.0 + 1e-12)) * scale;
+}
+
 /* The parts of a simulation that come from the definition alone: materials,
  * walls, law; no beads yet. */
 bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
@@ -349,6 +433,14 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   }
   s->def = *def;
   s->def.beads = NULL;
+  if (def->dt_s == BM_AUTO) {
+    s->def.dt_s = bm_sim_def_auto_dt(def, &s->auto_impact_speed, err);
+    if (!(s->def.dt_s > 0.0)) {
+      free(s);
+      return NULL;
+    }
+    def = &s->def;
+  }
   s->dt = def->dt_s;
   s->threads = def->threads > 0 ? def->threads : omp_get_max_threads();
   s->threads_made = s->threads;
@@ -473,9 +565,11 @@ void bm_sim_start_stats(bm_sim *s) {
   int64_t per_row = (int64_t)llround(interval / s->dt);
   if (per_row < 1) per_row = 1;
   const double warmup = bm_stats_def_warmup_s(&s->def);
-  int64_t rows = (int64_t)ceil(warmup / s->dt / (double)per_row - 1e-9);
+  const int auto_window = isnan(warmup);
+  int64_t rows = auto_window ? 0 : (int64_t)ceil(warmup / s->dt / (double)per_row - 1e-9);
   if (rows < 0) rows = 0;
-  bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s));
+  bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s), auto_window,
+                  s->def.stats.min_impact_energy_j);
   s->events.stats.window_time = s->time + (double)(rows * per_row) * s->dt;
   s->events.stats.drag_work_start = bm_sim_drag_work(s);
   s->events.stats.last_torque = s->agitator_torque;
@@ -705,7 +799,10 @@ void bm_sim_bead_impacts(const bm_sim *s, const double **events, const double **
   *events = s->events.bead_events;
   *energy = s->events.bead_energy;
 }
-const int64_t *bm_sim_spectra(const bm_sim *s) { return &s->events.stats.spectra[0][0][0]; }
+const int64_t *bm_sim_spectra(const bm_sim *s) {
+  /* the auto window's are summed from its blocks into scratch of the events */
+  return bm_events_spectra((bm_events *)&s->events);
+}
 
 static void bead_speeds(const bm_sim *s, double *vmax, double *vmean) {
   double mx = 0.0, sum = 0.0;
@@ -774,6 +871,10 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   s->agitator_omega = 0.0;
   s->settle_damping = 100.0;
   s->stats_on = 0;
+  /* the forces of the first half kick, without the agitator and the slurry
+   * the set-up computed them with: the bed is then the same whatever speed
+   * the case that settles it runs at */
+  bm_sim_compute_forces(s);
   /* Still: the mean bead speed below still_speed at every check of the last
    * 5 ms, after at least 10 ms (a bed that has to compact is faster than
    * that within half a millisecond of free fall). */

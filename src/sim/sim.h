@@ -70,6 +70,7 @@ struct bm_sim {
 
   bm_events events;
   bm_timestep_report timestep;
+  double auto_impact_speed; /* run.dt_s: auto: the impact speed the step was chosen for; 0 */
   bm_profile profile;
 };
 

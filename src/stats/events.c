@@ -65,8 +65,22 @@ void bm_events_free(bm_events *e) {
   free(e->rows);
   free(e->bead_events);
   free(e->bead_energy);
+  free(e->blocks);
   memset(e, 0, sizeof *e);
 }
+
+int bm_events_reserve_blocks(bm_events *e, int n) {
+  if (n <= e->cap_blocks) return 0;
+  int cap = e->cap_blocks ? e->cap_blocks : 16;
+  while (cap < n) cap *= 2;
+  bm_spectra_block *q = realloc(e->blocks, (size_t)cap * sizeof *q);
+  if (!q) return -1;
+  e->blocks = q;
+  e->cap_blocks = cap;
+  return 0;
+}
+
+double bm_above_edge(int k) { return 1e-8 * pow(10.0, (double)k); }
 
 int bm_events_alloc_beads(bm_events *e, int n) {
   free(e->bead_events);
@@ -123,13 +137,16 @@ void bm_events_push_record(bm_events *e, int thread, const bm_contact_record *r)
 }
 
 void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, double dt,
-                     double sample_mass) {
+                     double sample_mass, int auto_window, double min_energy) {
   memset(&e->stats, 0, sizeof e->stats);
   e->stats.steps_per_row = steps_per_row > 0 ? steps_per_row : 1;
-  e->stats.window_step = window_step;
+  e->stats.window_step = auto_window ? INT64_MAX : window_step;
   e->stats.window_time = (double)window_step * dt;
   e->stats.sample_mass = sample_mass;
+  e->stats.auto_window = auto_window != 0;
+  e->stats.min_energy = min_energy > 0.0 ? min_energy : 0.0;
   e->n_rows = 0;
+  e->n_blocks = 0;
   e->done.n = 0;
   if (e->bead_events) memset(e->bead_events, 0, sizeof(double) * (size_t)e->n_beads);
   if (e->bead_energy) memset(e->bead_energy, 0, sizeof(double) * (size_t)e->n_beads);
@@ -177,19 +194,36 @@ static int record_order(const void *pa, const void *pb) {
   return 0;
 }
 
-static void count_item(bm_events *ev, const bm_event_item *it, int in_window) {
+/* Into the fixed window's spectra, or the auto window's block under way. */
+static void spectrum_add(bm_events *ev, int k, int q, double e) {
+  if (ev->stats.auto_window) {
+    if (ev->n_blocks > 0) ev->blocks[ev->n_blocks - 1][k][q][bm_spectrum_bin(e)]++;
+  } else {
+    ev->stats.spectra[k][q][bm_spectrum_bin(e)]++;
+  }
+}
+
+/* spectra: the event is in the spectra's window; beads: in the per-bead sums'. */
+static void count_item(bm_events *ev, const bm_event_item *it, int spectra, int beads) {
   bm_stats *st = &ev->stats;
   const int k = it->kind;
   if (it->end) {
     st->row.dissipated_j[k] += it->dissipated;
-    if (in_window) st->spectra[k][BM_SPECTRUM_DISSIPATED][bm_spectrum_bin(it->dissipated)]++;
+    if (spectra) spectrum_add(ev, k, BM_SPECTRUM_DISSIPATED, it->dissipated);
     return;
   }
   const double e = 0.5 * it->mass * it->v * it->v, en = 0.5 * it->mass * it->vn * it->vn;
+  if (spectra) { /* every onset, those below the counting threshold too */
+    spectrum_add(ev, k, BM_SPECTRUM_IMPACT, e);
+    spectrum_add(ev, k, BM_SPECTRUM_IMPACT_NORMAL, en);
+    spectrum_add(ev, k, BM_SPECTRUM_STRESS, 12.0 / BM_PI * e);
+  }
+  if (e < st->min_energy) return;
   st->row.events[k]++;
   st->row.impact_j[k] += e;
   st->row.impact_normal_j[k] += en;
-  if (in_window && ev->bead_events) {
+  for (int a = 0; a < BM_N_ABOVE && e >= bm_above_edge(a); ++a) st->row.impact_above_j[a] += e;
+  if (beads && ev->bead_events) {
     const double share = it->b >= 0 ? 0.5 : 1.0;
     ev->bead_events[it->a] += share;
     ev->bead_energy[it->a] += share * e;
@@ -197,11 +231,6 @@ static void count_item(bm_events *ev, const bm_event_item *it, int in_window) {
       ev->bead_events[it->b] += share;
       ev->bead_energy[it->b] += share * e;
     }
-  }
-  if (in_window) {
-    st->spectra[k][BM_SPECTRUM_IMPACT][bm_spectrum_bin(e)]++;
-    st->spectra[k][BM_SPECTRUM_IMPACT_NORMAL][bm_spectrum_bin(en)]++;
-    st->spectra[k][BM_SPECTRUM_STRESS][bm_spectrum_bin(12.0 / BM_PI * e)]++;
   }
 }
 
@@ -211,6 +240,18 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
   int rc = 0;
   size_t n = 0;
   for (int t = 0; t < e->n_threads; ++t) n += e->items[t].n;
+  st->last_step = step;
+  if (st->auto_window) { /* the block of the row under way */
+    const int b = e->n_rows / BM_MSER_BATCH;
+    while (e->n_blocks <= b) {
+      if (bm_events_reserve_blocks(e, e->n_blocks + 1)) {
+        st->lost_items += (int64_t)n;
+        return -1;
+      }
+      memset(e->blocks[e->n_blocks], 0, sizeof *e->blocks);
+      e->n_blocks++;
+    }
+  }
   if (n > 0) {
     if (grow((void **)&e->merged.e, &e->merged.cap, n, sizeof *e->merged.e)) {
       st->lost_items += (int64_t)n;
@@ -222,13 +263,14 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
         m += e->items[t].n;
       }
       const int in_window = step > st->window_step;
+      const int spectra = st->auto_window || in_window;
       if (grow((void **)&e->keys, &e->keys_cap, 2 * n, sizeof *e->keys)) {
         st->lost_items += (int64_t)n;
         rc = -1;
       } else {
         for (size_t k = 0; k < n; ++k) e->keys[k] = (bm_item_key){item_key(&e->merged.e[k]), (uint32_t)k};
         sort_keys(e->keys, e->keys + n, n);
-        for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[e->keys[k].at], in_window);
+        for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[e->keys[k].at], spectra, in_window);
       }
     }
     for (int t = 0; t < e->n_threads; ++t) e->items[t].n = 0;
@@ -274,7 +316,29 @@ static bm_stats_row row_as_finished(const bm_stats *st, double t_end, double kin
   r.torque_nm /= d;
   r.power_w /= d;
   r.drag_power_w = (drag_work - st->drag_work_start) / d;
+  for (int k = 0; k < 3; ++k) r.chamber_force_n[k] = st->row_force[k] / d;
   return r;
+}
+
+/* E_w of each of rows[0..n) into x (impact power when W = 0). */
+static void row_ew(const bm_stats_row *rows, int n, double w, int normal, double *x) {
+  for (int r = 0; r < n; ++r) {
+    double s = 0.0;
+    for (int k = 0; k < BM_N_EVENT_KINDS; ++k) s += normal ? rows[r].impact_normal_j[k] : rows[r].impact_j[k];
+    x[r] = s / ((w > 0.0 ? w : 1.0) * rows[r].duration_s);
+  }
+}
+
+/* The auto window's first row (MSER-5 over the finished rows). */
+static int auto_first_row(const bm_events *e, int *steady) {
+  *steady = 0;
+  if (e->n_rows < 2) return 0;
+  double *x = malloc(sizeof(double) * (size_t)e->n_rows);
+  if (!x) return 0;
+  row_ew(e->rows, e->n_rows, e->stats.sample_mass, 0, x);
+  const int d = bm_mser_truncation(x, e->n_rows, BM_MSER_BATCH, steady);
+  free(x);
+  return d;
 }
 
 int bm_events_partial_row(const bm_events *e, double t_end, double kinetic, double drag_work,
@@ -299,6 +363,14 @@ int bm_events_close_row(bm_events *e, double t_end, double kinetic, double drag_
   if (first_step >= st->window_step)
     for (int k = 0; k < 3; ++k) st->window_force[k] += st->row_force[k];
   e->n_rows++;
+  if (st->auto_window && !st->steady_seen && e->n_rows % BM_MSER_BATCH == 0) {
+    int steady;
+    auto_first_row(e, &steady);
+    if (steady) { /* the per-bead sums count from here */
+      st->steady_seen = 1;
+      st->window_step = st->last_step;
+    }
+  }
   memset(&st->row, 0, sizeof st->row);
   memset(st->row_force, 0, sizeof st->row_force);
   st->row_steps = 0;
@@ -330,21 +402,106 @@ int bm_batch_means(const double *x, int n, int batches, double *mean, double *st
   return batches;
 }
 
-/* Batches for the error estimates: ten, or as many as there are rows. */
-static int batch_count(int rows) { return rows >= 10 ? 10 : rows; }
+int bm_batch_means_uncorrelated(const double *x, int n, double *mean, double *stderr_out,
+                                double *lag1, int *uncorrelated) {
+  static const int tries[] = {30, 20, 15, 10};
+  *lag1 = NAN;
+  *uncorrelated = 0;
+  int used = 0;
+  for (int t = 0; t < 4; ++t) {
+    int nb = tries[t];
+    if (n < 2 * nb) {
+      if (t < 3) continue;
+      nb = n / 2; /* a short series: as many batches of two as it has */
+    }
+    if (nb < 2) break;
+    double m, se;
+    used = bm_batch_means(x, n, nb, &m, &se);
+    *mean = m;
+    *stderr_out = se;
+    /* lag-1 autocorrelation of the batch means */
+    const int len = n / nb, skip = n - len * nb;
+    double bm[30], grand = 0.0;
+    for (int b = 0; b < nb; ++b) {
+      double s = 0.0;
+      for (int i = 0; i < len; ++i) s += x[skip + b * len + i];
+      bm[b] = s / len;
+      grand += bm[b];
+    }
+    grand /= nb;
+    double c0 = 0.0, c1 = 0.0;
+    for (int b = 0; b < nb; ++b) c0 += (bm[b] - grand) * (bm[b] - grand);
+    for (int b = 0; b + 1 < nb; ++b) c1 += (bm[b] - grand) * (bm[b + 1] - grand);
+    *lag1 = nb >= 3 && c0 > 0.0 ? c1 / c0 : NAN;
+    *uncorrelated = nb >= 3 && !(*lag1 > 2.0 / sqrt((double)nb));
+    if (*uncorrelated) return used;
+  }
+  if (!used) {
+    *mean = NAN;
+    *stderr_out = NAN;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += x[i];
+    if (n > 0) *mean = sum / n;
+  }
+  return used;
+}
+
+int bm_mser_truncation(const double *x, int n, int batch, int *steady) {
+  if (steady) *steady = 0;
+  if (batch < 1) batch = 1;
+  const int k = n / batch;
+  if (k < 10) return 0;
+  double *y = malloc(sizeof(double) * (size_t)k);
+  if (!y) return 0;
+  for (int j = 0; j < k; ++j) {
+    double s = 0.0;
+    for (int i = 0; i < batch; ++i) s += x[j * batch + i];
+    y[j] = s / batch;
+  }
+  /* suffix sums from the end; the deviations about each suffix's mean are
+   * summed directly (not as S2 - S1^2 / m, which cancels for a flat series) */
+  int best = 0;
+  double best_v = INFINITY;
+  for (int d = 0; d <= k - 5; ++d) {
+    double s = 0.0;
+    for (int j = d; j < k; ++j) s += y[j];
+    const double mean = s / (k - d);
+    double ss = 0.0;
+    for (int j = d; j < k; ++j) ss += (y[j] - mean) * (y[j] - mean);
+    const double v = ss / ((double)(k - d) * (k - d));
+    if (v < best_v) {
+      best_v = v;
+      best = d;
+    }
+  }
+  free(y);
+  if (steady) *steady = best <= k / 2;
+  return best * batch;
+}
 
 void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
   const bm_stats *st = &e->stats;
   memset(out, 0, sizeof *out);
   out->sample_mass_kg = st->sample_mass;
-  out->warmup_s = st->window_time;
-  const int first = (int)((st->window_step + st->steps_per_row - 1) / st->steps_per_row);
+  out->min_impact_energy_j = st->min_energy;
+  out->warmup_auto = st->auto_window;
+  out->steady_seen = st->steady_seen;
+  int first, mser_steady = 0;
+  if (st->auto_window) {
+    first = auto_first_row(e, &mser_steady);
+    out->warmup_s = first > 0 ? e->rows[first - 1].t_end_s
+                    : e->n_rows > 0 ? e->rows[0].t_end_s - e->rows[0].duration_s : st->window_time;
+  } else {
+    first = (int)((st->window_step + st->steps_per_row - 1) / st->steps_per_row);
+    out->warmup_s = st->window_time;
+  }
   /* the window's rows: the finished ones, and the one under way if it is in it */
   const int n_full = e->n_rows > first ? e->n_rows - first : 0;
   const int has_partial = st->row_steps > 0 && e->n_rows >= first;
   bm_stats_row partial;
   if (has_partial) partial = row_as_finished(st, 0.0, 0.0, st->drag_work_start);
-  double torque_int = 0.0, power_int = 0.0, drag_int = 0.0;
+  double torque_int = 0.0, power_int = 0.0, drag_int = 0.0, force_int[3] = {0.0, 0.0, 0.0};
+  double above[BM_N_ABOVE] = {0.0};
   for (int r = 0; r < n_full + has_partial; ++r) {
     const bm_stats_row *row = r < n_full ? &e->rows[first + r] : &partial;
     out->measured_s += row->duration_s;
@@ -354,9 +511,11 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
       out->impact_normal_j[k] += row->impact_normal_j[k];
       out->dissipated_j[k] += row->dissipated_j[k];
     }
+    for (int a = 0; a < BM_N_ABOVE; ++a) above[a] += row->impact_above_j[a];
     torque_int += row->torque_nm * row->duration_s;
     power_int += row->power_w * row->duration_s;
     drag_int += row->drag_power_w * row->duration_s;
+    for (int k = 0; k < 3; ++k) force_int[k] += row->chamber_force_n[k] * row->duration_s;
   }
   out->rows = n_full + has_partial;
   const double ts = out->measured_s, w = st->sample_mass;
@@ -371,14 +530,19 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
   out->e_w_normal = ok && w > 0.0 ? imp_n / (w * ts) : NAN;
   for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
     out->e_w_kind[k] = ok && w > 0.0 ? out->impact_j[k] / (w * ts) : NAN;
+  for (int a = 0; a < BM_N_ABOVE; ++a) out->e_w_share_above[a] = imp > 0.0 ? above[a] / imp : NAN;
   out->torque_nm = ok ? torque_int / ts : NAN;
   out->power_w = ok ? power_int / ts : NAN;
   out->drag_power_w = ok ? drag_int / ts : NAN;
-  for (int k = 0; k < 3; ++k)
-    out->chamber_force_n[k] = ok ? (st->window_force[k] + (has_partial ? st->row_force[k] : 0.0)) / ts : NAN;
+  for (int k = 0; k < 3; ++k) {
+    if (st->auto_window)
+      out->chamber_force_n[k] = ok ? force_int[k] / ts : NAN;
+    else
+      out->chamber_force_n[k] = ok ? (st->window_force[k] + (has_partial ? st->row_force[k] : 0.0)) / ts : NAN;
+  }
   /* errors from the finished rows (equal lengths) */
   out->e_w_stderr = out->e_w_normal_stderr = out->torque_stderr_nm = out->power_stderr_w = NAN;
-  out->e_w_first_half = out->e_w_second_half = NAN;
+  out->e_w_first_half = out->e_w_second_half = out->batch_lag1 = out->e_w_rel_error = NAN;
   if (n_full >= 2 && w > 0.0) {
     double en[2] = {0.0, 0.0}, t[2] = {0.0, 0.0};
     for (int r = 0; r < n_full / 2 * 2; ++r) {
@@ -390,30 +554,40 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
     out->e_w_first_half = en[0] / (w * t[0]);
     out->e_w_second_half = en[1] / (w * t[1]);
   }
-  const int nb = batch_count(n_full);
   double *x = n_full > 0 ? malloc(sizeof(double) * (size_t)n_full) : NULL;
-  if (x && nb >= 2) {
-    double mean;
+  if (x && n_full >= 4) {
+    double mean, ignore;
+    int unc;
+    row_ew(e->rows + first, n_full, w, 0, x);
+    const int nb = bm_batch_means_uncorrelated(x, n_full, &mean, &ignore, &out->batch_lag1, &unc);
+    if (!st->auto_window) bm_mser_truncation(x, n_full, BM_MSER_BATCH, &mser_steady);
+    out->batches_uncorrelated = unc;
+    out->steady = mser_steady && unc;
     if (w > 0.0) {
-      for (int r = 0; r < n_full; ++r) {
-        const bm_stats_row *row = &e->rows[first + r];
-        double s = 0.0;
-        for (int k = 0; k < BM_N_EVENT_KINDS; ++k) s += row->impact_j[k];
-        x[r] = s / (w * row->duration_s);
-      }
-      bm_batch_means(x, n_full, nb, &mean, &out->e_w_stderr);
-      for (int r = 0; r < n_full; ++r) {
-        const bm_stats_row *row = &e->rows[first + r];
-        double s = 0.0;
-        for (int k = 0; k < BM_N_EVENT_KINDS; ++k) s += row->impact_normal_j[k];
-        x[r] = s / (w * row->duration_s);
-      }
+      out->e_w_stderr = ignore;
+      out->e_w_rel_error = out->e_w > 0.0 ? out->e_w_stderr / out->e_w : NAN;
+      row_ew(e->rows + first, n_full, w, 1, x);
       bm_batch_means(x, n_full, nb, &mean, &out->e_w_normal_stderr);
     }
     for (int r = 0; r < n_full; ++r) x[r] = e->rows[first + r].torque_nm;
     bm_batch_means(x, n_full, nb, &mean, &out->torque_stderr_nm);
     for (int r = 0; r < n_full; ++r) x[r] = e->rows[first + r].power_w;
-    out->batches = bm_batch_means(x, n_full, nb, &mean, &out->power_stderr_w);
+    bm_batch_means(x, n_full, nb, &mean, &out->power_stderr_w);
+    out->batches = nb;
   }
   free(x);
+}
+
+const int64_t *bm_events_spectra(bm_events *e) {
+  if (!e->stats.auto_window) return &e->stats.spectra[0][0][0];
+  int steady;
+  const int b0 = auto_first_row(e, &steady) / BM_MSER_BATCH;
+  int64_t *w = &e->window_spectra[0][0][0];
+  const size_t cells = sizeof e->window_spectra / sizeof(int64_t);
+  memset(w, 0, sizeof e->window_spectra);
+  for (int b = b0; b < e->n_blocks; ++b) {
+    const int32_t *c = &e->blocks[b][0][0][0];
+    for (size_t i = 0; i < cells; ++i) w[i] += c[i];
+  }
+  return w;
 }

@@ -48,7 +48,15 @@ typedef struct bm_stats {
   double window_force[3];  /* integral over the window's finished rows, N s */
   int64_t spectra[BM_N_EVENT_KINDS][BM_N_SPECTRA][BM_SPECTRUM_BINS];
   int64_t lost_items;      /* pushes that failed (no memory): figures are then short */
+  double min_energy;       /* J: onsets below it are not counted (spectra apart) */
+  int32_t auto_window;     /* 1: the window is found from the rows (MSER-5); the spectra
+                              are kept per block of BM_MSER_BATCH rows */
+  int32_t steady_seen;     /* auto: the per-bead sums count from the first steady check */
+  int64_t last_step;       /* the step last counted */
 } bm_stats;
+
+/* The spectra of one block of BM_MSER_BATCH rows (auto window). */
+typedef int32_t bm_spectra_block[BM_N_EVENT_KINDS][BM_N_SPECTRA][BM_SPECTRUM_BINS];
 
 typedef struct bm_events {
   int n_threads;
@@ -67,6 +75,9 @@ typedef struct bm_events {
    * bead) and impact energy (shared the same way), J */
   int n_beads;
   double *bead_events, *bead_energy;
+  bm_spectra_block *blocks;     /* auto window: per block of rows, the block under way included */
+  int n_blocks, cap_blocks;
+  int64_t window_spectra[BM_N_EVENT_KINDS][BM_N_SPECTRA][BM_SPECTRUM_BINS]; /* scratch */
 } bm_events;
 
 int bm_events_init(bm_events *e, int n_threads);
@@ -78,9 +89,13 @@ void bm_events_push(bm_events *e, int thread, const bm_event_item *item);
 void bm_events_push_record(bm_events *e, int thread, const bm_contact_record *r);
 
 /* Start the statistics afresh: intervals of steps_per_row, window after
- * window_step, sample mass W. */
+ * window_step (auto_window: found from the rows instead), sample mass W,
+ * onsets below min_energy J not counted. */
 void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, double dt,
-                     double sample_mass);
+                     double sample_mass, int auto_window, double min_energy);
+
+/* The blocks of spectra to hold n blocks (the checkpoint's reader). 0 or -1. */
+int bm_events_reserve_blocks(bm_events *e, int n);
 
 /* After a step's force loops: merge and count its events (step = the step
  * just taken), and add the step's integrals of torque (N m), power (W) and
@@ -105,5 +120,9 @@ int bm_events_partial_row(const bm_events *e, double t_end, double kinetic, doub
 
 /* The window's figures, with the interval under way counted in. */
 void bm_events_summary(const bm_events *e, bm_collision_summary *out);
+
+/* The window's spectra [kind][quantity][bin]: the fixed window's, or the
+ * auto window's summed from its blocks into e->window_spectra. */
+const int64_t *bm_events_spectra(bm_events *e);
 
 #endif
