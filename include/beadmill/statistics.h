@@ -135,7 +135,7 @@ typedef struct bm_collision_summary {
   double chamber_force_n[3]; /* mean force of the beads on the chamber wall and lids */
   int batches;               /* batches of the error estimates */
   double batch_lag1;         /* lag-1 autocorrelation of the E_w batch means (NaN: < 3 batches) */
-  int batches_uncorrelated;  /* 1: batch_lag1 <= 2 / sqrt(batches) */
+  int batches_uncorrelated;  /* 1: batch_lag1 <= 1 / sqrt(batches) */
   double e_w_rel_error;      /* e_w_stderr / e_w */
   double min_impact_energy_j;  /* events below this were not counted (0: all counted) */
   double e_w_share_above[BM_N_ABOVE]; /* share of E_w from events >= bm_above_edge(k) */
@@ -150,8 +150,8 @@ int bm_batch_means(const double *x, int n, int batches, double *mean, double *st
 
 /* Batch means with batches long enough to be uncorrelated: of 30, 20, 15
  * and 10 batches (as many as the series allows, n >= 2 per batch), the most
- * whose lag-1 autocorrelation r1 is at most 2 / sqrt(batches) (not
- * significant at about 95 %), else 10 (or fewer for a short series) with
+ * whose lag-1 autocorrelation r1 is at most 1 / sqrt(batches) (one
+ * standard error of r1 for uncorrelated batches), else 10 (or fewer for a short series) with
  * *uncorrelated 0. *lag1 receives r1 (NaN with fewer than 3 batches).
  * Returns the batches used (0: n < 2, error NaN). */
 int bm_batch_means_uncorrelated(const double *x, int n, double *mean, double *stderr_out,

@@ -16,7 +16,7 @@
 #include "core/wholefile.h"
 #include "sim/sim.h"
 
-static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '4'};
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '5'};
 static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
 static const uint32_t byte_order = 0x01020304u;
 
@@ -27,6 +27,8 @@ typedef struct ckpt_header {
   int32_t n_rows;   /* collision statistics: time-series rows */
   int32_t has_drag; /* per-bead drag work follows */
   int32_t stats_bytes, row_bytes; /* sizes of the statistics' records, checked on reading */
+  int32_t n_blocks; /* the auto window's spectra blocks */
+  int32_t unused;
   double dt, time;
   int64_t step;
   int64_t n_bead_contacts, n_wall_contacts;
@@ -107,6 +109,7 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   h.has_drag = s->drag_work != NULL;
   h.stats_bytes = (int32_t)sizeof(bm_stats);
   h.row_bytes = (int32_t)sizeof(bm_stats_row);
+  h.n_blocks = s->events.n_blocks;
   h.dt = s->dt;
   h.time = s->time;
   h.step = s->step;
@@ -126,6 +129,8 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   if (!bad) bad = fwrite(&s->events.stats, sizeof s->events.stats, 1, f) != 1;
   if (!bad && h.n_rows)
     bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
+  if (!bad && h.n_blocks)
+    bad = fwrite(s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks, f) != (size_t)h.n_blocks;
   if (!bad && h.has_drag) bad = fwrite(s->drag_work, sizeof(double), n, f) != n;
   if (!bad) bad = write_by_id(f, s->events.bead_events, b->id, n) ||
                   write_by_id(f, s->events.bead_energy, b->id, n);
@@ -256,6 +261,11 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
       bad = fread(rows, sizeof *rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
     }
   }
+  if (!bad && h.n_blocks < 0) bad = 1;
+  if (!bad && h.n_blocks > 0) {
+    bad = bm_events_reserve_blocks(&s->events, h.n_blocks) ||
+          fread(s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks, f) != (size_t)h.n_blocks;
+  }
   double *drag = h.has_drag ? malloc(sizeof(double) * (n ? n : 1)) : NULL;
   if (!bad && h.has_drag) bad = !drag || fread(drag, sizeof(double), n, f) != n;
   double *be = malloc(sizeof(double) * (n ? n : 1)), *bi = malloc(sizeof(double) * (n ? n : 1));
@@ -277,6 +287,7 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   if (h.step > 0) {
     s->events.stats = st;
     s->events.n_rows = h.n_rows;
+    s->events.n_blocks = h.n_blocks;
   } else {
     bm_sim_start_stats(s);
   }

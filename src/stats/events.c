@@ -433,7 +433,7 @@ int bm_batch_means_uncorrelated(const double *x, int n, double *mean, double *st
     for (int b = 0; b < nb; ++b) c0 += (bm[b] - grand) * (bm[b] - grand);
     for (int b = 0; b + 1 < nb; ++b) c1 += (bm[b] - grand) * (bm[b + 1] - grand);
     *lag1 = nb >= 3 && c0 > 0.0 ? c1 / c0 : NAN;
-    *uncorrelated = nb >= 3 && !(*lag1 > 2.0 / sqrt((double)nb));
+    *uncorrelated = nb >= 3 && !(*lag1 > 1.0 / sqrt((double)nb));
     if (*uncorrelated) return used;
   }
   if (!used) {

@@ -1,9 +1,10 @@
 # A tiny study for the tests: the MiniZeta with a small charge, 2 x 2
-# conditions, short runs with an auto warm-up and checkpoints for resume.
+# conditions (2,200 and 1,300 beads), short runs with an auto warm-up and
+# checkpoints for resume.
 study:
   case: ../../examples/minizeta.yaml
   set:
-    beads.bulk_volume_cm3: 12
+    beads.bulk_volume_cm3: 30
     run.duration_s: 0.004
     statistics.warmup_s: auto
     output.interval_s: 0.0001
