@@ -8,8 +8,9 @@
 # Every key is listed, with unit, default and range, by: beadmill help case
 
 run:
-  duration_s: 0.05        # simulated time, s: one revolution of the agitator at 1200 rpm
-  dt_s: 1.1e-6            # time step, s (the seed's Table 1)
+  duration_s: 0.05        # simulated time, s: at least one revolution of the agitator at 1200 rpm,
+  max_duration_s: 0.5     # then on until E_w is steady (statistics below), at most 0.5 s
+  dt_s: 1.1e-6            # time step, s (the seed's Table 1); auto: from the contact time
   seed: 1                 # random seed of the fill
   # gravity: the default [0, 0, -9.81] m/s2, across the chamber axis (+x)
 
@@ -78,7 +79,8 @@ beads:
   region: mill            # the lowest sites of a lattice in the chamber's free volume
 
 statistics:
-  warmup_s: 0.0125        # a quarter revolution from rest, left out of E_w, torque, spectra
+  warmup_s: auto          # the start-up left out of E_w, torque, spectra: found from the run (MSER-5)
+  target_rel_error: 0.03  # go on until E_w is steady with a standard error of 3 %
 
 output:
   interval_s: 0.0005      # one timeseries.csv row (and E_w sample) per 0.5 ms

@@ -7,11 +7,16 @@ W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 fails=0; n=0
 for f in "$SRC"/examples/*.yaml; do
   n=$((n+1)); name=$(basename "$f" .yaml)
+  if grep -q '^study:' "$f"; then  # a study file: its conditions load
+    if "$BM" study "$f" --list --out "$W/$name" > "$W/$name.out" 2>&1; then echo "  ok: $name (study)"
+    else echo "  FAILED: $name: $(cat "$W/$name.out")"; fails=$((fails+1)); fi
+    continue
+  fi
   dt=$(awk '/dt_s:/ {for (i=1;i<=NF;i++) if ($i ~ /dt_s:/) {v=$(i+1); gsub(/[,}]/,"",v); print v; exit}}' "$f")
   dur=$(python3 -c "print(300 * float('${dt:-1.1e-6}'))")
   small=()  # a mill case runs with a small charge: settling 28,600 beads takes a minute
   grep -q 'bulk_volume_cm3' "$f" && small=(--set beads.bulk_volume_cm3=10)
-  if "$BM" run "$f" --out "$W/$name" --beds "$W/beds" --quiet --set run.duration_s="$dur" "${small[@]}" 2>"$W/$name.err" &&
+  if "$BM" run "$f" --out "$W/$name" --beds "$W/beds" --quiet --set run.duration_s="$dur" --set statistics.target_rel_error=0 "${small[@]}" 2>"$W/$name.err" &&
      grep -q '"status": "finished"' "$W/$name/summary.json" && grep -q '"lost_beads": 0' "$W/$name/summary.json"; then
     echo "  ok: $name"
   else

@@ -8,7 +8,7 @@ BM=$1; SRC=$2
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 fails=0; checks=0
 check() { checks=$((checks+1)); if eval "$1"; then echo "  ok: $2"; else echo "  FAILED: $2"; fails=$((fails+1)); fi; }
-small=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.duration_s=0.003
+small=(--set statistics.target_rel_error=0 --set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.duration_s=0.003
        --set statistics.warmup_s=0.001 --set output.pictures=false --set output.vtk=false --quiet)
 for n in 1200 1800 2400; do
   "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/n$n" "${small[@]}" --set agitator.speed_rpm=$n 2>/dev/null

@@ -7,7 +7,7 @@ BM=$1; SRC=$2
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 fails=0; checks=0
 check() { checks=$((checks+1)); if eval "$1"; then echo "  ok: $2"; else echo "  FAILED: $2"; fails=$((fails+1)); fi; }
-small=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.duration_s=0.003 --set statistics.warmup_s=0.001)
+small=(--set statistics.target_rel_error=0 --set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set run.duration_s=0.003 --set statistics.warmup_s=0.001)
 
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/a" "${small[@]}" 2> "$W/a.err"
 check "grep -q 'saved the settled bed' '$W/a.err' && ls '$W/runs/beds/'bed-*.bin >/dev/null" "first run settles and saves the bed beside the output"

@@ -1419,7 +1419,8 @@ static void test_minizeta(void) {
   CHECK(n_diffs == 0);
   const bm_output_def *o = bm_case_output(c);
   CHECK_REL(o->interval_s, 0.0005, 0);
-  CHECK_REL(bm_case_sim_def(c)->stats.warmup_s, 0.0125, 0);
+  CHECK(bm_case_sim_def(c)->stats.warmup_s == BM_AUTO);
+  CHECK_REL(bm_case_sim_def(c)->stats.target_rel_error, 0.03, 0);
   CHECK_REL(bm_case_sim_def(c)->stats.sample_interval_s, 0.0005, 0);
   CHECK_REL(bm_case_sim_def(c)->slurry.solids_mass_fraction, 0.05, 0);
   check_int("output.trajectory", o->trajectory, 0);
