@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "beadmill/kinetics.h"
+#include "beadmill/study.h"
 #include "cli.h"
 
 const char bm_kinetics_usage[] =
@@ -17,10 +18,11 @@ const char bm_kinetics_usage[] =
     "      fit_Q_d*mm.png (normalised size vs time by speed, the seed's Fig. 5),\n"
     "      fit_Q_n*rpm.png (by bead diameter, Fig. 6) and kp_vs_speed_Q.png (Fig. 7).\n"
     "      D_l is the finest size among all rows unless --dl gives it (e.g. --dl D50=12).\n"
-    "  beadmill correlate FITS.json RUN_DIR... [--out DIR] [--energy total|normal]\n"
+    "  beadmill correlate FITS.json RUN_DIR|STUDY_DIR... [--out DIR] [--energy total|normal]\n"
     "                     [--relation best|linear|power] [--force]\n"
     "      Pair each condition's K_p with the E_w of the run of the same agitator speed\n"
-    "      and bead diameter (from RUN_DIR/config.yaml and summary.json), fit\n"
+    "      and bead diameter (from RUN_DIR/config.yaml and summary.json; a study\n"
+    "      folder stands for its finished conditions), fit\n"
     "      K_p = a + b E_w and K_p = a E_w^b with R^2. DIR (default kinetics/model)\n"
     "      receives model.json, correlation.csv and correlation_Q.png (Fig. 9).\n"
     "  beadmill predict MODEL.json RUN_DIR --times LIST [--time-unit s|min|h]\n"
@@ -169,8 +171,25 @@ int bm_cmd_correlate(int argc, char **argv) {
   if ((rc = parse_energy("correlate", o.energy, &co.energy))) return rc;
   const char *out = o.out ? o.out : "kinetics/model";
   co.fits_path = o.positional[0];
-  co.run_dirs = o.positional + 1;
-  co.n_runs = o.n_positional - 1;
+  /* a study folder stands for its finished conditions' run folders */
+  const char *dirs[4096];
+  char **blocks[64];
+  int n_dirs = 0, n_blocks = 0;
+  for (int i = 1; i < o.n_positional; ++i) {
+    char **found;
+    int n_found;
+    bm_error serr;
+    if (bm_study_folder_runs(o.positional[i], &found, &n_found, &serr)) return bm_cli_fail(&serr);
+    if (!found) {
+      if (n_dirs < 4096) dirs[n_dirs++] = o.positional[i];
+      continue;
+    }
+    if (n_blocks < 64) blocks[n_blocks++] = found;
+    for (int k = 0; k < n_found && n_dirs < 4096; ++k) dirs[n_dirs++] = found[k];
+    fprintf(stderr, "beadmill: %s: a study, %d finished conditions\n", o.positional[i], n_found);
+  }
+  co.run_dirs = dirs;
+  co.n_runs = n_dirs;
   co.force = o.force;
   bm_error err;
   bm_correlate_result res;
@@ -202,6 +221,7 @@ int bm_cmd_correlate(int argc, char **argv) {
   fflush(stdout);
   if (!rc) fprintf(stderr, "beadmill: wrote %s/model.json, correlation.csv and correlation_*.png\n", out);
   bm_correlate_result_free(&res);
+  for (int b = 0; b < n_blocks; ++b) free(blocks[b]);
   return rc;
 }
 

@@ -14,7 +14,7 @@
 
 const char bm_study_usage[] =
     "  beadmill study STUDY.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--list]\n"
-    "                 [--no-plots] [--quiet]\n"
+    "                 [--beds DIR] [--no-plots] [--quiet]\n"
     "      Run a study: a base case at every condition of its axes (their product) or\n"
     "      list, one run folder per condition in DIR (default: the study's out, or\n"
     "      runs/STUDY), named by its values, and the study table DIR/study.csv and\n"
@@ -25,7 +25,8 @@ const char bm_study_usage[] =
     "      Ctrl-C (SIGINT, SIGTERM) checkpoints the running conditions and stops.\n"
     "      Under MPI (mpirun -n K beadmill study ..., or srun) the conditions go to the\n"
     "      ranks as they come free, costliest first; give each rank its threads with\n"
-    "      --threads. --list prints the conditions and their state, and runs nothing.\n";
+    "      --threads. --list prints the conditions and their state, and runs nothing.\n"
+    "      Settled beds are kept in DIR/beds unless --beds gives another folder.\n";
 
 static volatile sig_atomic_t g_stop = 0;
 static void on_signal(int sig) {
@@ -77,14 +78,14 @@ static int under_mpi(void) {
 }
 
 int bm_cmd_study(int argc, char **argv) {
-  const char *path = NULL, *out = NULL, *sets[64];
+  const char *path = NULL, *out = NULL, *beds = NULL, *sets[64];
   int n_sets = 0, threads = 0, list = 0, quiet = 0, no_plots = 0;
-  static char threads_set[32];
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
     if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
     else if (!strcmp(a, "--set") && i + 1 < argc && n_sets < 63) sets[n_sets++] = argv[++i];
     else if (!strcmp(a, "--threads") && i + 1 < argc) threads = atoi(argv[++i]);
+    else if (!strcmp(a, "--beds") && i + 1 < argc) beds = argv[++i];
     else if (!strcmp(a, "--list")) list = 1;
     else if (!strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--no-plots")) no_plots = 1;
@@ -98,8 +99,7 @@ int bm_cmd_study(int argc, char **argv) {
     fprintf(stderr, "beadmill: error: study: no study file given\n%s", bm_study_usage);
     return 2;
   }
-  (void)threads_set;
-  bm_error err;
+    bm_error err;
   bm_study_def *s = bm_study_load(path, sets, n_sets, out, &err);
   if (!s) return bm_cli_fail(&err);
   if (list) {
@@ -116,7 +116,7 @@ int bm_cmd_study(int argc, char **argv) {
     return 0;
   }
   study_view v = {.s = s, .quiet = quiet};
-  bm_study_run_def def = {.threads = threads, .on_condition = on_condition, .on_run = on_run, .user = &v,
+  bm_study_run_def def = {.beds_dir = beds, .threads = threads, .on_condition = on_condition, .on_run = on_run, .user = &v,
                           .stop = &g_stop, .no_plots = no_plots};
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);

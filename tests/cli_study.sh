@@ -2,8 +2,9 @@
 # beadmill study end to end on a tiny study (2 x 2 conditions, ~1,000 beads,
 # short runs): the table, the same per-condition results under mpirun -n 2
 # (when the build has MPI and mpirun is there), a study killed with SIGKILL
-# mid-way and started again ends with the same table, a finished study is
-# skipped, and a bad study file is refused with its file, line and key.
+# mid-way and started again ends with the same table (and one stopped with
+# SIGINT), a finished study is skipped, correlate takes the study folder, and
+# a bad study file is refused with its file, line and key.
 set -euo pipefail
 BM=$1
 SRC=$2
@@ -28,6 +29,7 @@ PY
 }
 
 "$BM" study "$STUDY" --out "$W/a" --threads 1 --quiet 2> "$W/a.err"
+B=(--beds "$W/a/beds")  # the later studies start from the first one's settled beds
 check "[ -s '$W/a/study.csv' ] && [ -s '$W/a/study.json' ] && python3 -c \"import json; d = json.load(open('$W/a/study.json')); assert len(d['conditions']) == 4\"" "the study writes study.csv and study.json with 4 conditions"
 check "ls '$W/a/diameter_mm-2.5_speed_rpm-600/summary.json' '$W/a/diameter_mm-3.0_speed_rpm-1200/config.yaml' >/dev/null" "one folder per condition, named by its values"
 check "[ -s '$W/a/ew_speed.png' ] && [ -s '$W/a/power_speed.png' ]" "E_w and power against the speed as pictures"
@@ -35,8 +37,38 @@ check "python3 -c \"import csv; r = list(csv.DictReader(open('$W/a/study.csv')))
 "$BM" study "$STUDY" --out "$W/a" --threads 1 2> "$W/a2.err"
 check "grep -q '0 conditions run, 4 done before' '$W/a2.err'" "a finished study started again runs nothing"
 
+# correlate takes the study folder: the same model as its run folders named one by one
+python3 - "$W" <<'PY'
+import csv, math, sys
+w = sys.argv[1]
+rows = ["condition,time_min,D50_um,speed_rpm,bead_diameter_mm"]
+for r in csv.DictReader(open(w + "/a/study.csv")):
+    k = 0.05 + 1e-4 * float(r["E_w_J_per_kg_s"])
+    for t in (0, 1, 2, 5, 10, 30, 60):
+        rows.append("c%s-%s,%g,%.15g,%s,%s" % (r["agitator.speed_rpm"], r["beads.diameter_mm"], t,
+                    4.5 + 52.3 * math.exp(-k * (60.0 * t) ** 0.25), r["agitator.speed_rpm"], r["beads.diameter_mm"]))
+open(w + "/sizes.csv", "w").write("\n".join(rows) + "\n")
+PY
+"$BM" fit "$W/sizes.csv" --out "$W/fit" > /dev/null
+"$BM" correlate "$W/fit/fits.json" "$W/a" --out "$W/cs" > "$W/cs.out" 2> "$W/cs.err"
+"$BM" correlate "$W/fit/fits.json" "$W"/a/diameter_mm-* --out "$W/cr" > "$W/cr.out" 2> /dev/null
+check "grep -q 'a study, 4 finished conditions' '$W/cs.err' && grep -q 'over 4 conditions' '$W/cs.out' && cmp -s '$W/cs/correlation.csv' '$W/cr/correlation.csv'" "correlate takes a study folder: the same correlation as its 4 run folders"
+
+# SIGINT: the running condition checkpoints, the study stops, and goes on later
+"$BM" study "$STUDY" --out "$W/i" "${B[@]}" --threads 1 --quiet 2> "$W/i.err" &
+pid=$!
+for _ in $(seq 1 600); do
+  [ -e "$W/i/diameter_mm-2.5_speed_rpm-600/checkpoint.bin" ] && break
+  sleep 0.02
+done
+kill -INT $pid
+rc=0; wait $pid || rc=$?
+check "[ $rc = 130 ] && grep -q 'stopped (start it again to go on)' '$W/i.err' && grep -q '\"status\": \"interrupted\"' '$W'/i/*/summary.json" "SIGINT stops the study with exit 130, the running condition interrupted and checkpointed"
+"$BM" study "$STUDY" --out "$W/i" "${B[@]}" --threads 1 --quiet 2> "$W/i2.err"
+check "same_tables '$W/a/study.csv' '$W/i/study.csv'" "interrupted and started again: the same table"
+
 # SIGKILL mid-way, then again: the same table
-"$BM" study "$STUDY" --out "$W/k" --threads 1 --quiet 2> "$W/k.err" &
+"$BM" study "$STUDY" --out "$W/k" "${B[@]}" --threads 1 --quiet 2> "$W/k.err" &
 pid=$!
 for _ in $(seq 1 600); do
   n_done=$(ls "$W"/k/*/summary.json 2>/dev/null | wc -l || true)
@@ -50,12 +82,12 @@ done
 kill -9 $pid 2>/dev/null || true
 wait $pid 2>/dev/null || true
 check "[ \$(ls '$W'/k/*/summary.json 2>/dev/null | wc -l) -lt 4 ]" "the study was killed before its end"
-"$BM" study "$STUDY" --out "$W/k" --threads 1 2> "$W/k2.err"
+"$BM" study "$STUDY" --out "$W/k" "${B[@]}" --threads 1 2> "$W/k2.err"
 check "grep -q 'going on from its checkpoint' '$W/k2.err'" "started again, it goes on from the killed condition's checkpoint"
 check "same_tables '$W/a/study.csv' '$W/k/study.csv'" "killed and started again: the same table as a study never stopped"
 
 if command -v mpirun >/dev/null && ldd "$BM" | grep -q libmpi; then
-  mpirun --allow-run-as-root --oversubscribe -n 2 "$BM" study "$STUDY" --out "$W/m" --threads 1 --quiet 2> "$W/m.err"
+  mpirun --allow-run-as-root --oversubscribe -n 2 "$BM" study "$STUDY" --out "$W/m" "${B[@]}" --threads 1 --quiet 2> "$W/m.err"
   check "grep -q 'on 2 ranks' '$W/m.err'" "mpirun -n 2 runs the study on two ranks"
   check "same_tables '$W/a/study.csv' '$W/m/study.csv'" "mpirun -n 2 and one process: the same per-condition results"
 else

@@ -151,6 +151,12 @@ bm_error_code bm_study_run_mpi(const bm_study_def *s, const bm_study_run_def *de
  * collisions_speed.png and speed_profiles.png (the seed's Fig. 4). */
 bm_error_code bm_study_write_table(const bm_study_def *s, int plots, bm_error *err);
 
+/* The run folders of a study folder's finished conditions, from its
+ * study.json (for `beadmill correlate STUDY_DIR`): *dirs receives n paths
+ * (DIR/condition), freed with free(*dirs) (one block). 0 when dir holds no
+ * study.json (not a study folder); -1 with err when it holds a bad one. */
+int bm_study_folder_runs(const char *dir, char ***dirs, int *n, bm_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -305,3 +305,47 @@ bm_error_code bm_study_write_table(const bm_study_def *s, int plots, bm_error *e
   free(rows);
   return rc;
 }
+
+int bm_study_folder_runs(const char *dir, char ***dirs, int *n, bm_error *err) {
+  *dirs = NULL;
+  *n = 0;
+  char path[BM_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/study.json", dir);
+  FILE *probe = fopen(path, "r");
+  if (!probe) return 0;
+  fclose(probe);
+  bm_json j;
+  if (bm_json_load(&j, path, err)) return -1;
+  yaml_node_t *list = bm_json_get(&j, bm_json_root(&j), "conditions");
+  const int m = bm_json_count(list);
+  if (!list || m < 1) {
+    bm_json_free(&j);
+    bm_error_set(err, BM_ERR_DATA, "%s: no conditions", path);
+    return -1;
+  }
+  /* one block: the pointers, then the paths */
+  const size_t each = strlen(dir) + 1 + 256;
+  char **out = malloc((size_t)m * (sizeof(char *) + each));
+  if (!out) {
+    bm_json_free(&j);
+    bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+    return -1;
+  }
+  char *text = (char *)(out + m);
+  for (int i = 0; i < m; ++i) {
+    yaml_node_t *c = bm_json_item(&j, list, i);
+    char name[256] = "", state[32] = "";
+    if (bm_json_str(&j, c, "condition", name, sizeof name, err) || bm_json_str(&j, c, "state", state, sizeof state, err)) {
+      free(out);
+      bm_json_free(&j);
+      return -1;
+    }
+    if (strcmp(state, "done")) continue;
+    out[*n] = text + (size_t)*n * each;
+    snprintf(out[*n], each, "%s/%s", dir, name);
+    (*n)++;
+  }
+  bm_json_free(&j);
+  *dirs = out;
+  return 0;
+}

@@ -5,8 +5,10 @@ study:
   case: ../../examples/minizeta.yaml
   set:
     beads.bulk_volume_cm3: 30
-    run.duration_s: 0.004
+    run.duration_s: 0.003           # at least; then on until E_w is steady within 5 %
+    run.max_duration_s: 0.006       # (the runs that reach this end unsteady)
     statistics.warmup_s: auto
+    statistics.target_rel_error: 0.05
     output.interval_s: 0.0001
     output.checkpoint_interval_s: 0.001
     output.pictures: false
