@@ -37,7 +37,7 @@ for f in config.yaml summary.json timeseries.csv spectra.csv trajectory.csv cont
   check "[ -s '$W/a/$f' ]" "run writes $f"
 done
 check "! ls '$W/a' | grep -q -e '\.part$' -e '\.tmp$'" "no partial files left"
-strip() { grep -v -e '"wall_time_s"' -e '"bead_steps_per_s"' -e '"profile_s"' -e '"neighbor"' \
+strip() { grep -v -e '"wall_time_s"' -e '"wall_time_total_s"' -e '"bead_steps_per_s"' -e '"profile_s"' -e '"neighbor"' \
   -e '"body"' -e '"contact"' -e '"wall"' -e '"integrate"' -e '"statistics"' -e '^  }' "$1"; }
 check "cmp -s <(strip '$W/a/summary.json') <(strip '$W/b/summary.json')" "same case, same threads: identical summaries less the timings"
 check "cmp -s '$W/a/trajectory.csv' '$W/c/trajectory.csv'" "1 and 2 threads: identical trajectories"

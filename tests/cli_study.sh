@@ -32,7 +32,7 @@ PY
 B=(--beds "$W/a/beds")  # the later studies start from the first one's settled beds
 check "[ -s '$W/a/study.csv' ] && [ -s '$W/a/study.json' ] && python3 -c \"import json; d = json.load(open('$W/a/study.json')); assert len(d['conditions']) == 4\"" "the study writes study.csv and study.json with 4 conditions"
 check "ls '$W/a/diameter_mm-2.5_speed_rpm-600/summary.json' '$W/a/diameter_mm-3.0_speed_rpm-1200/config.yaml' >/dev/null" "one folder per condition, named by its values"
-check "[ -s '$W/a/ew_speed.png' ] && [ -s '$W/a/power_speed.png' ]" "E_w and power against the speed as pictures"
+check "[ -s '$W/a/ew_speed.png' ] && [ -s '$W/a/power_speed.png' ] && [ -s '$W/a/profiles_bottom_2.5.png' ] && [ -s '$W/a/profiles_bottom_3.0.png' ]" "E_w and power against the speed, and the bead speed profiles per bead size, as pictures"
 check "python3 -c \"import csv; r = list(csv.DictReader(open('$W/a/study.csv'))); assert all(float(x['E_w_J_per_kg_s']) > 0 and x['steady'] in ('true', 'false') for x in r)\"" "every row has E_w and a steady flag"
 "$BM" study "$STUDY" --out "$W/a" --threads 1 2> "$W/a2.err"
 check "grep -q '0 conditions run, 4 done before' '$W/a2.err'" "a finished study started again runs nothing"
@@ -85,6 +85,7 @@ check "[ \$(ls '$W'/k/*/summary.json 2>/dev/null | wc -l) -lt 4 ]" "the study wa
 "$BM" study "$STUDY" --out "$W/k" "${B[@]}" --threads 1 2> "$W/k2.err"
 check "grep -q 'going on from its checkpoint' '$W/k2.err'" "started again, it goes on from the killed condition's checkpoint"
 check "same_tables '$W/a/study.csv' '$W/k/study.csv'" "killed and started again: the same table as a study never stopped"
+check "python3 -c \"import glob, json; s = [json.load(open(f)) for f in glob.glob('$W/k/*/summary.json')]; assert any(x['wall_time_total_s'] > x['wall_time_s'] + 1e-3 for x in s)\"" "the condition that went on counts the wall time of its killed part too"
 
 if command -v mpirun >/dev/null && ldd "$BM" | grep -q libmpi; then
   mpirun --allow-run-as-root --oversubscribe -n 2 "$BM" study "$STUDY" --out "$W/m" "${B[@]}" --threads 1 --quiet 2> "$W/m.err"

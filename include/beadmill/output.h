@@ -22,6 +22,7 @@ extern "C" {
 typedef struct bm_run_info {
   const char *case_path;   /* the case file */
   double wall_time_s;      /* wall-clock time of the stepping loop */
+  double wall_time_total_s; /* the same with the runs it went on from (restarts) */
   int64_t steps_run;       /* steps taken in that time (fewer than the total after a restart) */
   double requested_s;      /* run.duration_s */
   const char *bed_path;    /* the settled bed the run started from, or NULL */

@@ -96,6 +96,8 @@ typedef struct bm_run_result {
   bm_status status;           /* BM_STATUS_FINISHED, or why it stopped early */
   char detail[256];           /* bm_sim_status_detail of a stop */
   double wall_time_s;         /* wall-clock time of the stepping, s */
+  double wall_time_total_s;   /* the same with the runs it went on from: a restart reads the
+                                 time so far from checkpoint.json beside its checkpoint */
   int64_t steps_run;          /* steps taken by this run (after a restart: since it) */
   double time_s;              /* simulated time at the end, s */
   bm_bed_report bed;          /* the settled bed, when bed.used */
@@ -110,7 +112,8 @@ typedef struct bm_run_result {
 
 /* Run case c into def->out_dir: config.yaml (the effective configuration),
  * timeseries.csv, spectra.csv, summary.json, checkpoint.bin (every
- * output.checkpoint_interval_s and at the end; probes.bin beside it), and as
+ * output.checkpoint_interval_s and at the end; probes.bin beside it, and
+ * checkpoint.json: its step and the run's wall time so far), and as
  * the case's output section asks: trajectory.csv, contacts.csv, probes
  * (probe_*.csv, field.csv, field.vts), ParaView frames (beads.pvd, vtk/) and
  * pictures (PNG). Input errors (a folder that holds files without

@@ -148,7 +148,9 @@ bm_error_code bm_study_run_mpi(const bm_study_def *s, const bm_study_run_def *de
  * on each probe line, wall time) and study.json, each written whole and
  * atomically, and with pictures (def->no_plots 0) ew_speed.png (E_w against
  * the agitator speed per bead size, the seed's Fig. 8), power_speed.png,
- * collisions_speed.png and speed_profiles.png (the seed's Fig. 4). */
+ * collisions_speed.png, view_speed_speed.png and profiles_bottom_<value>.png
+ * (the bead speed along the bottom line per speed, a picture per value of the
+ * other axis: the seed's Fig. 4). */
 bm_error_code bm_study_write_table(const bm_study_def *s, int plots, bm_error *err);
 
 /* The run folders of a study folder's finished conditions, from its

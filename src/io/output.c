@@ -173,6 +173,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_int(f, "contacts_bead_wall", (long long)bw);
   key_int(f, "neighbor_rebuilds", (long long)pr.rebuilds);
   key_num(f, "wall_time_s", info->wall_time_s);
+  key_num(f, "wall_time_total_s", info->wall_time_total_s > 0.0 ? info->wall_time_total_s : info->wall_time_s);
   key_num(f, "bead_steps_per_s",
           info->wall_time_s > 0 ? (double)n * (double)info->steps_run / info->wall_time_s : 0.0);
   fprintf(f, ",\n  \"profile_s\": {\n");

@@ -18,6 +18,7 @@
 #include "beadmill/vtk.h"
 #include "core/dirs.h"
 #include "core/error.h"
+#include "core/wholefile.h"
 
 bm_run_def bm_run_def_default(void) {
   return (bm_run_def){.progress_wall_s = 1.0};
@@ -126,7 +127,35 @@ typedef struct run_state {
   bm_collision_summary check;  /* the last check of E_w */
   int checked;
   int unsteady; /* reached the longest run without E_w steady at the target */
+  double wall_before; /* stepping wall time of the runs restarted from, s */
 } run_state;
+
+/* checkpoint.json beside a checkpoint: its step and the run's stepping wall
+ * time so far, so that a run that goes on reports its whole time. */
+static void write_wall(const char *ckpt_dir, const bm_sim *sim, double wall_total) {
+  char path[BM_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/checkpoint.json", ckpt_dir);
+  bm_whole_file wf;
+  FILE *f = bm_whole_open(&wf, path, "w", NULL);
+  if (!f) return;
+  fprintf(f, "{\"step\": %lld, \"simulated_time_s\": %.17g, \"wall_time_total_s\": %.6f}\n",
+          (long long)bm_sim_steps(sim), bm_sim_time(sim), wall_total);
+  bm_whole_close(&wf, ferror(f), NULL);
+}
+
+static double read_wall(const char *ckpt_path, int64_t step) {
+  char path[BM_PATH_MAX + 32];
+  const char *slash = strrchr(ckpt_path, '/');
+  snprintf(path, sizeof path, "%.*s%scheckpoint.json", slash ? (int)(slash - ckpt_path) : 0, ckpt_path,
+           slash ? "/" : "");
+  FILE *f = fopen(path, "r");
+  if (!f) return 0.0;
+  long long st = -1;
+  double t, w = 0.0;
+  const int ok = fscanf(f, "{\"step\": %lld, \"simulated_time_s\": %lf, \"wall_time_total_s\": %lf", &st, &t, &w) == 3;
+  fclose(f);
+  return ok && st == step && w > 0.0 ? w : 0.0;
+}
 
 static void tell(run_state *r, bm_run_stage stage, const char *message) {
   if (!r->def->callback) return;
@@ -160,6 +189,7 @@ static bm_error_code open_sim(const bm_case *c, run_state *r, bm_error *err) {
       snprintf(res->restart_path, sizeof res->restart_path, "%s", def->restart);
     res->restarted = 1;
     r->sim = bm_sim_create_from_checkpoint(sd, res->restart_path, err);
+    if (r->sim) r->wall_before = read_wall(res->restart_path, bm_sim_steps(r->sim));
   } else {
     char beds[BM_PATH_MAX];
     bm_bed_dir(def->beds_dir, def->out_dir, beds, sizeof beds);
@@ -289,6 +319,8 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
     if (every_ckpt && s % every_ckpt == 0 && s < total && !stop &&
         (bm_sim_write_checkpoint(sim, ckpt_path, &werr) || (probes && bm_probes_save(probes, probes_path, &werr))))
       warn(r, "", &werr, "");
+    else if (every_ckpt && s % every_ckpt == 0 && s < total && !stop)
+      write_wall(dir, sim, r->wall_before + wall_s() - t0);
     if (stop) {
       r->res->stop = "target_rel_error";
       break;
@@ -305,6 +337,7 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
     r->unsteady = !(cs.steady && cs.e_w_rel_error <= target);
   }
   r->res->wall_time_s = wall_s() - t0;
+  r->res->wall_time_total_s = r->wall_before + r->res->wall_time_s;
   r->res->steps_run = bm_sim_steps(sim) - step0;
   tell(r, BM_RUN_ENDED, NULL);
   return BM_OK;
@@ -320,9 +353,11 @@ static bm_error_code close_outputs(const bm_case *c, run_state *r, bm_error *err
   if (bm_stream_close(&r->traj, err) || bm_stream_close(&r->cont, err)) return err->code;
   snprintf(path, sizeof path, "%s/checkpoint.bin", dir);
   if (bm_sim_write_checkpoint(sim, path, err)) return err->code;
+  write_wall(dir, sim, r->res->wall_time_total_s);
   snprintf(path, sizeof path, "%s/probes.bin", dir);
   if (r->probes && bm_probes_save(r->probes, path, err)) return err->code;
   bm_run_info info = {.case_path = bm_case_source(c), .wall_time_s = r->res->wall_time_s,
+                      .wall_time_total_s = r->res->wall_time_total_s,
                       .steps_run = r->res->steps_run, .requested_s = bm_case_sim_def(c)->duration_s,
                       .bed_path = bed->used ? bed->path : NULL, .bed_reused = bed->reused,
                       .settle_s = bed->used && !bed->reused ? bed->settle.settle_time_s : 0.0,

@@ -86,7 +86,7 @@ static void read_row(const bm_study_def *s, int k, row *r) {
   r->power_err = num(&j, m, "power_stderr_W");
   r->torque = num(&j, m, "torque_Nm");
   r->drag_power = num(&j, m, "drag_power_window_W");
-  r->wall_time = num(&j, m, "wall_time_s");
+  r->wall_time = num(&j, m, "wall_time_total_s"); /* the parts before a resume included */
   yaml_node_t *sh = bm_json_get(&j, m, "E_w_share_above_J");
   for (int a = 0; a < BM_N_ABOVE && sh; ++a) {
     char key[32];
@@ -277,6 +277,75 @@ static bm_error_code plot_vs_speed(const bm_study_def *s, const row *rows, int s
   return rc;
 }
 
+/* A probe file's profile: position (mm) and view speed of the bins with beads. */
+static int probe_profile(const char *path, double *x, double *y, int max) {
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  char line[1024];
+  int n = 0, header = 0;
+  while (n < max && fgets(line, sizeof line, f)) {
+    if (line[0] == '#') continue;
+    if (!header++) continue;
+    double pos, cnt, speed, view;
+    if (sscanf(line, "%lf,%lf,%lf,%lf", &pos, &cnt, &speed, &view) == 4) {
+      x[n] = 1e3 * pos;
+      y[n] = cnt > 0 ? view : NAN;
+      n++;
+    }
+  }
+  fclose(f);
+  return n;
+}
+
+/* The seed's Fig. 4: the bead speed along the chamber wall's bottom line, a
+ * curve per agitator speed, a picture per value of the grouping axis
+ * (profiles_bottom_<value>.png; one picture without one). */
+static bm_error_code plot_profiles(const bm_study_def *s, int speed, int group, bm_error *err) {
+  enum { MAXB = 512 };
+  const int n = s->n_conditions;
+  double *x = malloc(sizeof(double) * 2 * MAXB * (size_t)n);
+  bm_series *series = malloc(sizeof *series * (size_t)n);
+  char(*names)[64] = malloc(sizeof *names * (size_t)n);
+  if (!x || !series || !names) {
+    free(x), free(series), free(names);
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory (study plots)");
+  }
+  bm_error_code rc = BM_OK;
+  for (int k = 0; k < n && !rc; ++k) {
+    const char *g = group >= 0 ? s->conditions[k].values[group] : "";
+    int seen = 0;
+    for (int q = 0; q < k && !seen; ++q) seen = group < 0 || !strcmp(s->conditions[q].values[group], g);
+    if (seen) continue;
+    int ns = 0;
+    for (int q = k; q < n; ++q) {
+      if (group >= 0 && strcmp(s->conditions[q].values[group], g)) continue;
+      char path[BM_PATH_MAX + 300];
+      snprintf(path, sizeof path, "%s/%s/probe_bottom.csv", s->out_dir, s->conditions[q].name);
+      double *px = x + (size_t)2 * MAXB * ns, *py = px + MAXB;
+      const int m = probe_profile(path, px, py, MAXB);
+      if (m < 1) continue;
+      snprintf(names[ns], sizeof names[ns], "%s rpm", s->conditions[q].values[speed]);
+      series[ns] = (bm_series){.name = names[ns], .n = m, .x = px, .y = py, .style = BM_PLOT_LINE};
+      ns++;
+    }
+    if (!ns) continue;
+    char file[BM_PATH_MAX + 400], title[200];
+    if (group >= 0) {
+      snprintf(file, sizeof file, "%s/profiles_bottom_%s.png", s->out_dir, g);
+      snprintf(title, sizeof title, "bead speed along the bottom line (seed Fig. 4), %s = %s",
+               s->conditions[k].keys[group], g);
+    } else {
+      snprintf(file, sizeof file, "%s/profiles_bottom.png", s->out_dir);
+      snprintf(title, sizeof title, "bead speed along the bottom line (seed Fig. 4)");
+    }
+    const bm_plot_def pd = {.title = title, .x_label = "distance from the front lid, mm",
+                            .y_label = "bead speed in the camera's plane, m/s"};
+    rc = bm_plot_lines(file, &pd, series, ns, err);
+  }
+  free(x), free(series), free(names);
+  return rc;
+}
+
 static double pick_ew(const row *r, double *e) { *e = r->ew_err; return r->ew; }
 static double pick_power(const row *r, double *e) { *e = r->power_err; return r->power; }
 static double pick_rate(const row *r, double *e) { *e = NAN; return r->rate_bead + r->rate_wall; }
@@ -301,6 +370,7 @@ bm_error_code bm_study_write_table(const bm_study_def *s, int plots, bm_error *e
     if (!rc) rc = plot_vs_speed(s, rows, speed, group, "view_speed_speed.png",
                                 "mean bead speed at the chamber wall's bottom line (seed Fig. 4)",
                                 "bead speed in the camera's plane, m/s", pick_bottom, err);
+    if (!rc) rc = plot_profiles(s, speed, group, err);
   }
   free(rows);
   return rc;
