@@ -1,8 +1,10 @@
 /* beadmill study: the command line of a study (the library runs it). */
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #ifdef BM_HAVE_MPI
@@ -14,7 +16,7 @@
 
 const char bm_study_usage[] =
     "  beadmill study STUDY.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--list]\n"
-    "                 [--beds DIR] [--no-plots] [--quiet]\n"
+    "                 [--beds DIR] [--progress S] [--no-plots] [--quiet]\n"
     "      Run a study: a base case at every condition of its axes (their product) or\n"
     "      list, one run folder per condition in DIR (default: the study's out, or\n"
     "      runs/STUDY), named by its values, and the study table DIR/study.csv and\n"
@@ -26,7 +28,9 @@ const char bm_study_usage[] =
     "      Under MPI (mpirun -n K beadmill study ..., or srun) the conditions go to the\n"
     "      ranks as they come free, costliest first; give each rank its threads with\n"
     "      --threads. --list prints the conditions and their state, and runs nothing.\n"
-    "      Settled beds are kept in DIR/beds unless --beds gives another folder.\n";
+    "      Settled beds are kept in DIR/beds unless --beds gives another folder. Every\n"
+    "      S s (default 60) each running condition tells its time, E_w and whether it\n"
+    "      is steady yet.\n";
 
 static volatile sig_atomic_t g_stop = 0;
 static void on_signal(int sig) {
@@ -37,7 +41,37 @@ static void on_signal(int sig) {
 typedef struct study_view {
   const bm_study_def *s;
   int quiet, rank;
+  int current;              /* the condition this process runs */
+  int quiet_progress;       /* --quiet: no progress lines */
+  double every_s;           /* --progress: seconds between them */
+  double last_line, t_start; /* wall clock of the last progress line and of the run's start */
+  double sim_start;         /* its simulated time then */
 } study_view;
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* A line per running condition every minute: where it is, its E_w, whether
+ * it is steady yet, and how fast it goes (an ETA needs the end, which a
+ * target error decides: the line gives the time to the longest run). */
+static void progress_line(study_view *v, const bm_run_event *e) {
+  const double now = now_s();
+  if (now - v->last_line < v->every_s) return;
+  v->last_line = now;
+  const bm_sim_def *d = bm_sim_definition(e->sim);
+  const double t = bm_sim_time(e->sim), rate = (t - v->sim_start) / fmax(now - v->t_start, 1e-9);
+  const bm_collision_summary *cs = e->summary;
+  char ew[160] = "";
+  if (cs && isfinite(cs->e_w))
+    snprintf(ew, sizeof ew, ", E_w %.4g J/(kg s) +- %.1f %% after a warm-up of %.3g s, %s", cs->e_w,
+             100.0 * cs->e_w_rel_error, cs->warmup_s, cs->steady ? "steady" : "not steady yet");
+  fprintf(stderr, "beadmill: study: [rank %d] %s: t = %.4g s (at least %.3g, at most %.3g)%s; %.3g s "
+          "simulated per hour, at most %.1f min to go\n", v->rank, v->s->conditions[v->current].name, t,
+          d->duration_s, e->t_end_s, ew, 3600.0 * rate, rate > 0 ? (e->t_end_s - t) / rate / 60.0 : 0.0);
+}
 
 static void on_condition(const bm_study_event *e, void *user) {
   const study_view *v = user;
@@ -47,6 +81,7 @@ static void on_condition(const bm_study_event *e, void *user) {
       if (!v->quiet) fprintf(stderr, "beadmill: study: %s: done already\n", c->name);
       break;
     case BM_STUDY_CONDITION_START:
+      ((study_view *)user)->current = e->condition;
       if (!v->quiet)
         fprintf(stderr, "beadmill: study: [rank %d] %s: %s (%d beads)\n", e->rank, c->name,
                 e->state == BM_CONDITION_PARTIAL ? "going on from its checkpoint" : "starting", c->beads);
@@ -68,7 +103,12 @@ static void on_condition(const bm_study_event *e, void *user) {
 }
 
 static void on_run(const bm_run_event *e, void *user) {
-  const study_view *v = user;
+  study_view *v = user;
+  if (e->stage == BM_RUN_STARTED) {
+    v->t_start = v->last_line = now_s();
+    v->sim_start = bm_sim_time(e->sim);
+  }
+  if (e->stage == BM_RUN_PROGRESS && !v->quiet_progress) progress_line(v, e);
   if (e->stage == BM_RUN_WARNING) fprintf(stderr, "beadmill: warning: %s\n", e->message);
   if ((e->stage == BM_RUN_SETTLING || e->stage == BM_RUN_SETTLED) && !v->quiet) bm_cli_print_bed_event(e, 0);
 }
@@ -80,6 +120,7 @@ static int under_mpi(void) {
 int bm_cmd_study(int argc, char **argv) {
   const char *path = NULL, *out = NULL, *beds = NULL, *sets[64];
   int n_sets = 0, threads = 0, list = 0, quiet = 0, no_plots = 0;
+  double every = 60.0;
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
     if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
@@ -87,6 +128,7 @@ int bm_cmd_study(int argc, char **argv) {
     else if (!strcmp(a, "--threads") && i + 1 < argc) threads = atoi(argv[++i]);
     else if (!strcmp(a, "--beds") && i + 1 < argc) beds = argv[++i];
     else if (!strcmp(a, "--list")) list = 1;
+    else if (!strcmp(a, "--progress") && i + 1 < argc) every = atof(argv[++i]);
     else if (!strcmp(a, "--quiet")) quiet = 1;
     else if (!strcmp(a, "--no-plots")) no_plots = 1;
     else if (a[0] != '-' && !path) path = a;
@@ -115,7 +157,7 @@ int bm_cmd_study(int argc, char **argv) {
     bm_study_free(s);
     return 0;
   }
-  study_view v = {.s = s, .quiet = quiet};
+  study_view v = {.s = s, .quiet = quiet, .quiet_progress = quiet, .every_s = every > 0 ? every : 60.0};
   bm_study_run_def def = {.beds_dir = beds, .threads = threads, .on_condition = on_condition, .on_run = on_run, .user = &v,
                           .stop = &g_stop, .no_plots = no_plots};
   signal(SIGINT, on_signal);

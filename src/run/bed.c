@@ -1,5 +1,6 @@
 /* Settled beds: a filled mill settles once per set-up, and every later run
  * of that set-up, at any agitator speed, starts from the saved bed. */
+#include <fcntl.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -80,7 +81,38 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
   snprintf(bed->path, sizeof bed->path, "%s/bed-%016llx.bin", dir, (unsigned long long)bed_key(def));
   bed->used = 1;
   struct stat st;
+  /* one process settles a bed at a time: others of the same set-up (a
+   * study's ranks) wait for its file rather than settle it too */
+  char lock[BM_PATH_MAX + 16];
+  snprintf(lock, sizeof lock, "%s.lock", bed->path);
+  int locked = 0;
+  if (stat(bed->path, &st) && !bm_dir_make(dir)) {
+    const double waited0 = wall_s();
+    for (;;) {
+      const int fd = open(lock, O_CREAT | O_EXCL | O_WRONLY, 0644);
+      if (fd >= 0) {
+        char pid[32];
+        const int len = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+        if (write(fd, pid, (size_t)len) != len) { /* the lock works without its note */ }
+        close(fd);
+        locked = 1;
+        break;
+      }
+      if (!stat(bed->path, &st)) break; /* settled by the other process meanwhile */
+      /* a lock older than a day, or after a day of waiting, is a crashed
+       * process's: settle anyway */
+      struct stat ls;
+      if (stat(lock, &ls) || time(NULL) - ls.st_mtime > 86400 || wall_s() - waited0 > 86400) {
+        remove(lock);
+        continue;
+      }
+      struct timespec nap = {1, 0};
+      nanosleep(&nap, NULL);
+    }
+  }
   if (!stat(bed->path, &st)) {
+    if (locked) remove(lock);
+    locked = 0;
     bm_sim *sim = bm_sim_create_from_checkpoint(def, bed->path, err);
     if (sim) {
       bed->reused = 1;
@@ -91,12 +123,16 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
     snprintf(bed->warning, sizeof bed->warning, "%s", err->message);
   }
   bm_sim *sim = bm_sim_create(def, err);
-  if (!sim) return NULL;
+  if (!sim) {
+    if (locked) remove(lock);
+    return NULL;
+  }
   bed->beads = bm_sim_bead_count(sim);
   tell(cb, user, BM_RUN_SETTLING, bed);
   const double t0 = wall_s();
   if (bm_sim_settle(sim, 0.5, 0.005, &bed->settle, err)) {
     bm_sim_free(sim);
+    if (locked) remove(lock);
     return NULL;
   }
   bed->settle_wall_s = wall_s() - t0;
@@ -108,6 +144,7 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
   snprintf(mine, sizeof mine, "%s.%ld", bed->path, (long)getpid());
   bed->saved = !bm_dir_make(dir) && !bm_sim_write_checkpoint(sim, mine, &werr) && !rename(mine, bed->path);
   if (!bed->saved) remove(mine);
+  if (locked) remove(lock);
   tell(cb, user, BM_RUN_SETTLED, bed);
   if (!bed->saved) return sim;
   /* go on from the saved bed, as every later run will: the first run is then
