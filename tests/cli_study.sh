@@ -37,6 +37,13 @@ check "python3 -c \"import csv; r = list(csv.DictReader(open('$W/a/study.csv')))
 "$BM" study "$STUDY" --out "$W/a" --threads 1 2> "$W/a2.err"
 check "grep -q '0 conditions run, 4 done before' '$W/a2.err'" "a finished study started again runs nothing"
 
+# killed after its runs' last checkpoints but before their summaries: each
+# run writes its results again from there, without a step
+cp -r "$W/a" "$W/e"
+rm "$W"/e/*/summary.json "$W/e/study.csv"
+"$BM" study "$STUDY" --out "$W/e" "${B[@]}" --threads 1 2> "$W/e.err"
+check "[ \$(grep -c 'going on from its checkpoint' '$W/e.err') = 4 ] && same_tables '$W/a/study.csv' '$W/e/study.csv'" "runs at their end without a summary: written again from their checkpoints, the same table"
+
 # correlate takes the study folder: the same model as its run folders named one by one
 python3 - "$W" <<'PY'
 import csv, math, sys
@@ -91,6 +98,19 @@ if command -v mpirun >/dev/null && ldd "$BM" | grep -q libmpi; then
   mpirun --allow-run-as-root --oversubscribe -n 2 "$BM" study "$STUDY" --out "$W/m" "${B[@]}" --threads 1 --quiet 2> "$W/m.err"
   check "grep -q 'on 2 ranks' '$W/m.err'" "mpirun -n 2 runs the study on two ranks"
   check "same_tables '$W/a/study.csv' '$W/m/study.csv'" "mpirun -n 2 and one process: the same per-condition results"
+  # SIGTERM to one rank stops both at checkpoints; started again, the same table
+  mpirun --allow-run-as-root --oversubscribe -n 2 "$BM" study "$STUDY" --out "$W/t" "${B[@]}" --threads 1 --quiet 2> "$W/t.err" &
+  mp=$!
+  for _ in $(seq 1 600); do
+    [ "$(ls "$W"/t/*/checkpoint.bin 2>/dev/null | wc -l || true)" -ge 2 ] && break
+    sleep 0.02
+  done
+  rank=$(pgrep -f "beadmill study .*--out $W/t" | grep -v "^$mp\$" | tail -1 || true)
+  [ -n "$rank" ] && kill -TERM "$rank"
+  rc=0; wait $mp || rc=$?
+  check "[ -n '$rank' ] && [ $rc != 0 ] && [ \$(grep -l '\"status\": \"interrupted\"' '$W'/t/*/summary.json 2>/dev/null | wc -l) = 2 ]" "SIGTERM to one rank stops the running conditions of both ranks at checkpoints"
+  "$BM" study "$STUDY" --out "$W/t" "${B[@]}" --threads 1 --quiet 2> "$W/t2.err"
+  check "same_tables '$W/a/study.csv' '$W/t/study.csv'" "stopped on one rank and started again: the same table"
 else
   echo "skip mpirun -n 2 (no MPI in this build or no mpirun)"
 fi

@@ -83,6 +83,10 @@ typedef struct bm_run_def {
                                whose checkpoint.bin (and probes.bin) the run goes on from */
   const char *beds_dir;     /* where settled beds are kept; NULL: bm_bed_dir's default */
   int force;                /* 1: reuse an output folder that holds files; 0: refuse it */
+  int resume;               /* with restart: a checkpoint where the run had ended (at its
+                               longest, or at its target error) writes the results without a
+                               step, instead of being refused (a study going on after a kill
+                               between the last checkpoint and summary.json) */
   bm_run_callback callback; /* NULL: no events */
   void *user;               /* passed to callback */
   double progress_wall_s;   /* least wall time between BM_RUN_PROGRESS events, s; default 1 */

@@ -202,7 +202,7 @@ static bm_error_code open_sim(const bm_case *c, run_state *r, bm_error *err) {
     return bm_error_set(err, err->code, "%s: %s", bm_case_source(c), msg);
   }
   const double t_max = bm_sim_def_max_duration_s(sd);
-  if (bm_sim_time(r->sim) >= t_max - 0.5 * bm_sim_dt(r->sim))
+  if (bm_sim_time(r->sim) >= t_max - 0.5 * bm_sim_dt(r->sim) && !(def->restart && def->resume))
     return bm_error_set(err, BM_ERR_ARGUMENT,
                         "the checkpoint is at t = %.9g s, at or past %s = %g s: raise it to "
                         "go on, e.g. --set %s=%g (nothing was written)",
@@ -288,7 +288,16 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   if (traj) bm_output_trajectory_frame(traj->f, sim);
   if (out->vtk && vtk_frame(sim, dir, &r->frames, err)) return err->code;
   bm_error werr;
-  while (bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
+  /* a run that goes on from a checkpoint at a check where it stopped (its
+   * target met) stops there again, as the run that wrote it did */
+  int done = 0;
+  if (r->res->restarted && every_check && step0 % every_check == 0 && step0 >= least && step0 < total) {
+    bm_sim_collision_summary(sim, &r->check);
+    r->checked = 1;
+    done = target > 0.0 && r->check.steady && r->check.e_w_rel_error <= target;
+    if (done) r->res->stop = "target_rel_error";
+  }
+  while (!done && bm_sim_steps(sim) < total && bm_sim_status(sim) == BM_STATUS_RUNNING) {
     int64_t s = bm_sim_steps(sim);
     int64_t next = total;
     if (traj) next = next_multiple(s, every_frame, next);

@@ -398,6 +398,7 @@ bm_error_code bm_study_run_one(const bm_study_def *s, int k, const bm_study_run_
   rd.restart = state == BM_CONDITION_PARTIAL ? dir : NULL;
   rd.beds_dir = def->beds_dir ? def->beds_dir : beds;
   rd.force = 1;
+  rd.resume = 1;
   rd.callback = on_run_event;
   rd.user = &w;
   rd.progress_wall_s = 0.25;
