@@ -306,8 +306,12 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
     next = next_multiple(s, every_progress, next);
     if (every_ckpt) next = next_multiple(s, every_ckpt, next);
     if (every_check) next = next_multiple(s, every_check, next);
+    const int64_t before = s;
     bm_sim_step(sim, next - s);
     s = bm_sim_steps(sim);
+    /* stopped before its first step (an interrupt that came at the end of
+     * the last chunk): this step's outputs were made then, not again */
+    if (s == before) break;
     int stop = 0;
     if (every_check && s % every_check == 0 && bm_sim_status(sim) == BM_STATUS_RUNNING) {
       bm_sim_collision_summary(sim, &r->check);
