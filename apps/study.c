@@ -91,9 +91,9 @@ static void on_condition(const bm_study_event *e, void *user) {
     case BM_STUDY_CONDITION_END: {
       const bm_run_result *r = e->result;
       if (r->status == BM_STATUS_FINISHED || r->status == BM_STATUS_UNSTEADY)
-        fprintf(stderr, "beadmill: study: [rank %d] %s: %s, E_w = %.4g +- %.2g J/(kg s)%s, %.0f s\n", e->rank,
+        fprintf(stderr, "beadmill: study: [rank %d] %s: %s, E_w = %.4g +- %.2g J/(kg s)%s, %.0f s in all\n", e->rank,
                 c->name, bm_status_name(r->status), r->summary.e_w, r->summary.e_w_stderr,
-                r->summary.steady ? " steady" : " NOT steady", r->wall_time_s);
+                r->summary.steady ? " steady" : " NOT steady", r->wall_time_total_s);
       else
         fprintf(stderr, "beadmill: study: [rank %d] %s: %s: %s\n", e->rank, c->name,
                 r->status == BM_STATUS_RUNNING ? "failed" : bm_status_name(r->status), r->detail);
