@@ -378,15 +378,10 @@ int bm_events_close_row(bm_events *e, double t_end, double kinetic, double drag_
   return 0;
 }
 
-int bm_batch_means(const double *x, int n, int batches, double *mean, double *stderr_out) {
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += x[i];
-  *mean = n > 0 ? sum / n : NAN;
-  *stderr_out = NAN;
-  if (batches < 2 || n < batches) return 0;
+/* The means of `batches` equal consecutive batches of x[0..n) into bm (the
+ * first n % batches values left out); returns their mean. */
+static double means_of_batches(const double *x, int n, int batches, double *bm) {
   const int len = n / batches, skip = n - len * batches;
-  double bm[1024];
-  if (batches > 1024) batches = 1024;
   double grand = 0.0;
   for (int b = 0; b < batches; ++b) {
     double s = 0.0;
@@ -394,7 +389,18 @@ int bm_batch_means(const double *x, int n, int batches, double *mean, double *st
     bm[b] = s / len;
     grand += bm[b];
   }
-  grand /= batches;
+  return grand / batches;
+}
+
+int bm_batch_means(const double *x, int n, int batches, double *mean, double *stderr_out) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += x[i];
+  *mean = n > 0 ? sum / n : NAN;
+  *stderr_out = NAN;
+  if (batches < 2 || n < batches) return 0;
+  double bm[1024];
+  if (batches > 1024) batches = 1024;
+  const double grand = means_of_batches(x, n, batches, bm);
   double var = 0.0;
   for (int b = 0; b < batches; ++b) var += (bm[b] - grand) * (bm[b] - grand);
   var /= batches - 1;
@@ -420,15 +426,8 @@ int bm_batch_means_uncorrelated(const double *x, int n, double *mean, double *st
     *mean = m;
     *stderr_out = se;
     /* lag-1 autocorrelation of the batch means */
-    const int len = n / nb, skip = n - len * nb;
-    double bm[30], grand = 0.0;
-    for (int b = 0; b < nb; ++b) {
-      double s = 0.0;
-      for (int i = 0; i < len; ++i) s += x[skip + b * len + i];
-      bm[b] = s / len;
-      grand += bm[b];
-    }
-    grand /= nb;
+    double bm[30];
+    const double grand = means_of_batches(x, n, nb, bm);
     double c0 = 0.0, c1 = 0.0;
     for (int b = 0; b < nb; ++b) c0 += (bm[b] - grand) * (bm[b] - grand);
     for (int b = 0; b + 1 < nb; ++b) c1 += (bm[b] - grand) * (bm[b + 1] - grand);
