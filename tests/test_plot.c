@@ -218,6 +218,49 @@ static void test_lines(void) {
   CHECK(!exists(path));
 }
 
+/* Some pixel within r of picture coordinates (x, y) has colour rgb within 2/255. */
+static int colour_near(const picture *p, double x, double y, int r, const double rgb[3]) {
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      int ix = (int)floor(x) + dx, iy = (int)floor(y) + dy;
+      if (ix < 0 || ix >= p->w || iy < 0 || iy >= p->h) continue;
+      uint32_t c = pixel(p, ix, iy);
+      int got[3] = {(int)(c >> 16 & 255), (int)(c >> 8 & 255), (int)(c & 255)}, ok = 1;
+      for (int k = 0; k < 3; ++k) ok &= abs(got[k] - (int)lround(255 * rgb[k])) <= 2;
+      if (ok) return 1;
+    }
+  return 0;
+}
+
+/* Curves rising to the top right (E_w against speed): the legend goes where
+ * it hides no data, so the last point of the steepest curve stays visible. */
+static void test_legend_place(void) {
+  printf("legend placement\n");
+  enum { N = 11 };
+  double x[N], ya[N], yb[N];
+  for (int k = 0; k < N; ++k) x[k] = k, ya[k] = k * k, yb[k] = 0.5 * k * k;
+  bm_series s[2] = {{"beads.diameter_mm = 3.0", N, x, ya, NULL, BM_PLOT_LINE, 0},
+                    {"beads.diameter_mm = 2.0", N, x, yb, NULL, BM_PLOT_LINE, 0}};
+  bm_plot_def def = {"rising", "speed", "E_w", 0, 0, 0, 960, 640};
+  bm_error err = {0};
+  const char *path = in_dir("legend.png");
+  int rc = bm_plot_lines(path, &def, s, 2, &err);
+  CHECK(rc == BM_OK);
+  picture p;
+  int ok = picture_read(path, &p);
+  CHECK(ok);
+  if (ok) {
+    /* the frame of a 960 x 640 plot: x 88..932, y 48..578 px; ranges padded 5 % */
+    const double px = 88 + (10 + 0.5) / 11.0 * 844, py = 578 - (100 + 5) / 110.0 * 530;
+    const double blue[3] = {0.05, 0.35, 0.70};
+    int seen = colour_near(&p, px, py, 3, blue);
+    printf("  last point of the steep curve at (%.0f, %.0f) px: %s\n", px, py,
+           seen ? "visible" : "hidden");
+    CHECK(seen);
+  }
+  cairo_surface_destroy(p.sf);
+}
+
 static void test_beads(void) {
   printf("bead views\n");
   enum { N = 2000 };
@@ -357,6 +400,7 @@ int main(void) {
   printf("pictures in %s\n", dir);
   test_colormap();
   test_lines();
+  test_legend_place();
   test_beads();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {

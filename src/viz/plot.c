@@ -352,6 +352,44 @@ static void draw_series(cairo_t *cr, const bm_plot_def *def, const bm_series *s,
   cairo_stroke(cr);
 }
 
+/* How much of the series' lines lie in the box [x0, x1] x [y0, y1] (pixels):
+ * points sampled along every segment, 16 to a segment. */
+static int covered(const bm_plot_def *def, const bm_series *series, int n_series, const axis *ax,
+                   const axis *ay, double x0, double y0, double x1, double y1) {
+  int hits = 0;
+  for (int i = 0; i < n_series; ++i) {
+    const bm_series *s = &series[i];
+    for (int k = 0; k < s->n; ++k) {
+      if (!point_ok(s->x[k], s->y[k], def->log_x, def->log_y)) continue;
+      const double px = ax_px(ax, s->x[k]), py = ax_px(ay, s->y[k]);
+      int next = k + 1 < s->n && point_ok(s->x[k + 1], s->y[k + 1], def->log_x, def->log_y);
+      const double qx = next ? ax_px(ax, s->x[k + 1]) : px, qy = next ? ax_px(ay, s->y[k + 1]) : py;
+      for (int j = 0; j < (next ? 16 : 1); ++j) {
+        const double u = j / 16.0, x = px + u * (qx - px), y = py + u * (qy - py);
+        hits += x >= x0 && x <= x1 && y >= y0 && y <= y1;
+      }
+    }
+  }
+  return hits;
+}
+
+/* The legend box's top-left corner: top right, top left, bottom right or
+ * bottom left inside the frame, the first that covers the least data. */
+static void legend_corner(const bm_plot_def *def, const bm_series *series, int n_series,
+                          const axis *ax, const axis *ay, double bw, double bh, double gap,
+                          double *bx, double *by) {
+  const double l = ax->p0, r = ax->p1, t = ay->p1, b = ay->p0;
+  const double cx[4] = {r - gap - bw, l + gap, r - gap - bw, l + gap};
+  const double cy[4] = {t + gap, t + gap, b - gap - bh, b - gap - bh};
+  int best = 0, best_hits = -1;
+  for (int c = 0; c < 4; ++c) {
+    const int h = covered(def, series, n_series, ax, ay, cx[c], cy[c], cx[c] + bw, cy[c] + bh);
+    if (best_hits < 0 || h < best_hits) best = c, best_hits = h;
+  }
+  *bx = cx[best];
+  *by = cy[best];
+}
+
 bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
                             int n_series, bm_error *err) {
   if (!path || !def)
@@ -465,7 +503,7 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   font(cr, 17 * sc, 1);
   text_at(cr, def->title, 0.5 * W, 0.5 * top, 0.5, 0.5, 0);
 
-  /* Legend, top right inside the frame. */
+  /* Legend, in the corner of the frame that hides the least of the data. */
   int named = 0;
   double wmax = 0;
   font(cr, 13 * sc, 0);
@@ -477,7 +515,8 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   if (named > 1) {
     double row = 19 * sc, pad = 8 * sc, line = 26 * sc;
     double bw = pad + line + 8 * sc + wmax + pad, bh = 2 * pad + named * row - 4 * sc;
-    double bx = right - 10 * sc - bw, by = top + 10 * sc;
+    double bx, by;
+    legend_corner(def, series, n_series, &ax, &ay, bw, bh, 10 * sc, &bx, &by);
     cairo_rectangle(cr, bx, by, bw, bh);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
     cairo_fill_preserve(cr);
