@@ -310,13 +310,11 @@ static int cmd_run(int argc, char **argv) {
             "(%s); power %.4g +- %.2g W; %s\n", cs->e_w, cs->e_w_stderr, 100.0 * cs->e_w_rel_error,
             cs->measured_s, cs->warmup_s, cs->warmup_auto ? "found by MSER-5" : "given", cs->power_w,
             cs->power_stderr_w, cs->steady ? "steady" : "NOT steady");
-    /* each half has sqrt(2) times the error, their difference 2 times: a
-     * steady run keeps it within twice that */
-    const double change = cs->e_w_second_half - cs->e_w_first_half;
-    if (isfinite(change) && isfinite(cs->e_w_stderr) && fabs(change) > 4.0 * cs->e_w_stderr)
-      fprintf(stderr, "beadmill: note: E_w changed by %+.0f%% from the first to the second half of the "
-              "window, more than its error allows: the mill is not steady yet; a longer warm-up "
-              "(statistics.warmup_s) or run would tell\n", 100.0 * change / cs->e_w);
+    if (cs->e_w_trend)
+      fprintf(stderr, "beadmill: note: E_w drifts by %+.0f%% across the window (t = %.1f), more than the "
+              "%.0f%% a steady window may: the mill is not steady yet; a longer warm-up "
+              "(statistics.warmup_s) or run would tell\n", 100.0 * cs->e_w_drift, cs->e_w_drift_t,
+              100.0 * cs->drift_tolerance);
   }
   if (res.status == BM_STATUS_UNSTEADY)
     fprintf(stderr, "beadmill: note: run.max_duration_s reached before E_w was steady within "

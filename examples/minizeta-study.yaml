@@ -11,7 +11,9 @@ study:
   out: ../runs/minizeta-study
   set:
     run.dt_s: auto                  # 12 steps per contact at the fastest impact (e = 0.8)
-    run.duration_s: 0.05            # at least one revolution at 1200 rpm
+    run.duration_s: 0.05
+    run.min_revolutions: 3          # at least 3 turns at every speed: the 3 mm beads' E_w
+                                    # settled only after 1 to 3 (0.3 s at 600, 0.075 s at 2400 rpm)
     run.max_duration_s: 0.6
     statistics.warmup_s: auto       # the start-up found from each run (MSER-5)
     statistics.target_rel_error: 0.03

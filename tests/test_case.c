@@ -425,6 +425,43 @@ static void test_defaults(void) {
   bm_case_free(NULL); /* a no-op */
 }
 
+/* run.min_revolutions: the least a run goes is the ramp and that many
+ * revolutions when longer than run.duration_s; the longest follows it. */
+static void test_min_revolutions(void) {
+  printf("run.min_revolutions\n");
+  bm_error err;
+  const char *base = "run: {duration_s: 0.05, min_revolutions: 3}\nchamber: {enabled: true}\n"
+                     "agitator: {speed_rpm: %g, ramp_s: %g}\nstatistics: {target_rel_error: %g}\n";
+  const struct { double rpm, ramp, target, least, longest; } k[] = {
+      {600, 0, 0, 0.3, 0.3},        /* 3 x 0.1 s */
+      {600, 0.1, 0, 0.4, 0.4},      /* after the ramp */
+      {2400, 0, 0, 0.075, 0.075},   /* 3 x 0.025 s */
+      {6000, 0, 0, 0.05, 0.05},     /* 0.03 s < run.duration_s */
+      {600, 0, 0.03, 0.3, 3.0},     /* a target: up to 10 x the least */
+  };
+  for (size_t i = 0; i < sizeof k / sizeof k[0]; ++i) {
+    char text[512];
+    snprintf(text, sizeof text, base, k[i].rpm, k[i].ramp, k[i].target);
+    bm_case *c = bm_case_load_string(text, "rev.yaml", NULL, 0, &err);
+    CHECK(c != NULL);
+    if (!c) {
+      fprintf(stderr, "  %s\n", err.message);
+      continue;
+    }
+    const bm_sim_def *d = bm_case_sim_def(c);
+    printf("  %g rpm, ramp %g s, target %g: least %g s, longest %g s\n", k[i].rpm, k[i].ramp,
+           k[i].target, bm_sim_def_least_duration_s(d), bm_sim_def_max_duration_s(d));
+    CHECK_REL(bm_sim_def_least_duration_s(d), k[i].least, 1e-12);
+    CHECK_REL(bm_sim_def_max_duration_s(d), k[i].longest, 1e-12);
+    bm_case_free(c);
+  }
+  /* no mill: nothing turns, run.duration_s holds */
+  bm_case *c = bm_case_load_string("run: {duration_s: 0.05, min_revolutions: 3}\n", "rev.yaml", NULL, 0, &err);
+  CHECK(c != NULL);
+  if (c) CHECK_REL(bm_sim_def_least_duration_s(bm_case_sim_def(c)), 0.05, 0);
+  bm_case_free(c);
+}
+
 /* Load must fail with code and a message that starts with prefix and
  * contains want (when given). */
 static void expect_error(const char *text, const char *const *sets, int n_sets,
@@ -453,7 +490,7 @@ static void test_errors(void) {
   expect_error("run:\n  duration_s: 1\n  dt: 1e-6\n", NULL, 0, BM_ERR_CASE, "t.yaml:3: run.dt: ",
                "unknown key 'dt' (did you mean 'dt_s'?)");
   expect_error("run:\n  duration_s: 1\n  qqqqqqqq: 1e-6\n", NULL, 0, BM_ERR_CASE,
-               "t.yaml:3: run.qqqqqqqq: ", "(known: duration_s, max_duration_s, dt_s");
+               "t.yaml:3: run.qqqqqqqq: ", "(known: duration_s, max_duration_s, min_revolutions, dt_s");
   expect_error("walls:\n  planes:\n" PLANE_OK
                "    - name: lid\n      point_m: [0, 0, 1]\n      normal: [0, 0, -1]\n"
                "      nromal: [0, 0, 1]\n",
@@ -1803,6 +1840,7 @@ int main(void) {
   test_full_case();
   test_def_check();
   test_defaults();
+  test_min_revolutions();
   test_errors();
   test_null_material();
   test_overrides();

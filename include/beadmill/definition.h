@@ -217,7 +217,9 @@ typedef struct bm_sim_def {
   double duration_s;   /* simulated time of bm_sim_run; default 0.01; with
                           stats.target_rel_error, the least a run goes */
   double max_duration_s; /* with stats.target_rel_error: the most a run goes; 0 (default)
-                          = 10 x duration_s */
+                          = 10 x the least (bm_sim_def_least_duration_s) */
+  double min_revolutions; /* the least a run goes in agitator revolutions after its ramp,
+                          when longer than duration_s; default 0 */
   uint64_t seed;       /* random seed (fills, random velocities); default 1 */
   int threads;         /* OpenMP threads; 0 = the OpenMP default */
 

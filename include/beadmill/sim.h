@@ -66,7 +66,10 @@ double bm_sim_def_auto_dt(const bm_sim_def *d, double *impact_speed_m_s, bm_erro
  * stats.warmup_s, or NaN for BM_AUTO (found from the run); the sample
  * interval (s) is stats.sample_interval_s, or duration_s / 100 when that is
  * 0; the longest run (s) is duration_s, or with stats.target_rel_error
- * max_duration_s (10 x duration_s when 0). */
+ * max_duration_s (10 x the least when 0). The least a run goes (s) is
+ * duration_s, or with min_revolutions and a turning agitator the ramp and
+ * that many revolutions at speed_rpm when that is longer. */
+double bm_sim_def_least_duration_s(const bm_sim_def *d);
 double bm_stats_def_warmup_s(const bm_sim_def *d);
 double bm_stats_def_sample_interval_s(const bm_sim_def *d);
 double bm_sim_def_max_duration_s(const bm_sim_def *d);

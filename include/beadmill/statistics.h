@@ -106,12 +106,13 @@ typedef struct bm_stats_row {
  * the window is the whole intervals after it; with statistics.warmup_s: auto
  * its start is found from the run's own E_w series by MSER-5
  * (bm_mser_truncation), and the run is steady when that start lies in the
- * first half of the series and the window's batch means are uncorrelated. */
+ * first half of the series, the window's batch means are uncorrelated and
+ * the window shows no trend larger than the drift tolerance (bm_trend_test). */
 typedef struct bm_collision_summary {
   double warmup_s;        /* the window starts here */
   int warmup_auto;        /* 1: warmup_s found by MSER-5; 0: given */
-  int steady;             /* 1: warm-up found in the first half and batch means
-                             uncorrelated; 0: not (yet) steady */
+  int steady;             /* 1: warm-up found in the first half, batch means
+                             uncorrelated and no trend left (bm_trend_test); 0: not (yet) */
   int steady_seen;        /* auto: a check at a block's end found the run steady; the
                              per-bead sums (and a run's probes) count from that check on */
   double measured_s;      /* its length t_s (0: the run ended in the warm-up) */
@@ -137,6 +138,10 @@ typedef struct bm_collision_summary {
   double batch_lag1;         /* lag-1 autocorrelation of the E_w batch means (NaN: < 3 batches) */
   int batches_uncorrelated;  /* 1: batch_lag1 <= 1 / sqrt(batches) */
   double e_w_rel_error;      /* e_w_stderr / e_w */
+  double e_w_drift;          /* E_w's change across the window, relative (bm_trend_test) */
+  double e_w_drift_t;        /* its t statistic */
+  int e_w_trend;             /* 1: a significant drift larger than the drift tolerance */
+  double drift_tolerance;    /* that tolerance: statistics.target_rel_error, or 0.03 without */
   double min_impact_energy_j;  /* events below this were not counted (0: all counted) */
   double e_w_share_above[BM_N_ABOVE]; /* share of E_w from events >= bm_above_edge(k) */
 } bm_collision_summary;
@@ -156,6 +161,23 @@ int bm_batch_means(const double *x, int n, int batches, double *mean, double *st
  * Returns the batches used (0: n < 2, error NaN). */
 int bm_batch_means_uncorrelated(const double *x, int n, double *mean, double *stderr_out,
                                 double *lag1, int *uncorrelated);
+
+/* The two-sided 95 % quantile of Student's t with dof degrees of freedom
+ * (1 to 30 from the table; above 30, 1.96 + 2.4 / dof); NaN for dof < 1. */
+double bm_student_t975(int dof);
+
+/* A trend left in the window: the least-squares line through the means of
+ * `batches` equal batches of x[0..n) (the first n % batches values left out,
+ * as in bm_batch_means), its change across the window relative to the mean
+ * (*drift; -0.1: E_w falls by 10 % from the window's start to its end) and
+ * its t statistic (*t: the slope over its standard error from the residuals,
+ * batches - 2 degrees of freedom). Returns 1 when the trend is both
+ * significant (|t| > bm_student_t975(batches - 2)) and larger than
+ * `tolerance` (|drift| > tolerance), else 0 (also with batches < 3, *drift
+ * and *t NaN). MSER's truncation alone can end a slow decay's warm-up too
+ * early in a short series (a window of 10 batches falling by 20 % passed it);
+ * this test catches that. */
+int bm_trend_test(const double *x, int n, int batches, double tolerance, double *drift, double *t);
 
 /* The batch size of MSER-5, in sample intervals. */
 #define BM_MSER_BATCH 5

@@ -162,6 +162,10 @@ const field bm_case_keys[N_TOP] = {
      .doc = "with statistics.target_rel_error: the most a run goes on until E_w is steady and "
             "that precise",
      AT_SIM(max_duration_s), GE(0), LE(1e6)},
+    {.key = "run.min_revolutions", .type = F_NUMBER, .unit = "rev",
+     .doc = "the least a run goes in agitator revolutions (after agitator.ramp_s), when longer "
+            "than run.duration_s: a mill's start-up lasts some revolutions at any speed",
+     AT_SIM(min_revolutions), GE(0), LE(1e6)},
     {.key = "run.dt_s", .type = F_NUMBER, .unit = "s",
      .doc = "time step (seed Table 1: 1.1e-6); auto = the shortest contact at the fastest "
             "expected impact over the steps that keep e within 0.01 (docs/model.md)",

@@ -123,7 +123,7 @@ typedef struct field {
 
 /* Every key of a case file, in the order of help and the effective file
  * (case_keys.c). */
-enum { N_TOP = 68 };
+enum { N_TOP = 69 };
 extern const field bm_case_keys[N_TOP];
 
 enum { MAX_DEPTH = 64, PATH_MAX_LEN = 256 };

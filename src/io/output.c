@@ -119,6 +119,10 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_num(f, "E_w_rel_error", cs.e_w_rel_error);
   key_num(f, "error_batch_lag1", cs.batch_lag1);
   fprintf(f, ",\n  \"error_batches_uncorrelated\": %s", cs.batches_uncorrelated ? "true" : "false");
+  key_num(f, "E_w_drift", cs.e_w_drift);
+  key_num(f, "E_w_drift_t", cs.e_w_drift_t);
+  fprintf(f, ",\n  \"E_w_trend\": %s", cs.e_w_trend ? "true" : "false");
+  key_num(f, "drift_tolerance", cs.drift_tolerance);
   key_num(f, "min_impact_energy_J", cs.min_impact_energy_j);
   fprintf(f, ",\n  \"E_w_share_above_J\": {");
   for (int k = 0; k < BM_N_ABOVE; ++k) {

@@ -262,7 +262,7 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   const double target = def->stats.target_rel_error;
   const int auto_warmup = isnan(bm_stats_def_warmup_s(def));
   const int64_t total = step0 + (int64_t)ceil((bm_sim_def_max_duration_s(def) - bm_sim_time(sim)) / dt - 1e-9);
-  const int64_t least = step0 + (int64_t)ceil((def->duration_s - bm_sim_time(sim)) / dt - 1e-9);
+  const int64_t least = step0 + (int64_t)ceil((bm_sim_def_least_duration_s(def) - bm_sim_time(sim)) / dt - 1e-9);
   /* E_w is checked at the end of every block of BM_MSER_BATCH sample intervals */
   const int64_t per_row = (int64_t)fmax(1.0, (double)llround(bm_stats_def_sample_interval_s(def) / dt));
   const int64_t every_check = target > 0.0 || auto_warmup ? BM_MSER_BATCH * per_row : 0;

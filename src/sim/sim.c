@@ -60,9 +60,17 @@ double bm_stats_def_warmup_s(const bm_sim_def *d) {
   return d->stats.warmup_s >= 0.0 ? d->stats.warmup_s : NAN;
 }
 
+double bm_sim_def_least_duration_s(const bm_sim_def *d) {
+  double t = d->duration_s;
+  if (d->min_revolutions > 0.0 && d->mill.enabled && d->mill.speed_rpm > 0.0)
+    t = fmax(t, d->mill.ramp_s + d->min_revolutions * 60.0 / d->mill.speed_rpm);
+  return t;
+}
+
 double bm_sim_def_max_duration_s(const bm_sim_def *d) {
-  if (!(d->stats.target_rel_error > 0.0)) return d->duration_s;
-  return d->max_duration_s > d->duration_s ? d->max_duration_s : 10.0 * d->duration_s;
+  const double least = bm_sim_def_least_duration_s(d);
+  if (!(d->stats.target_rel_error > 0.0)) return least;
+  return d->max_duration_s > least ? d->max_duration_s : 10.0 * least;
 }
 
 double bm_stats_def_sample_interval_s(const bm_sim_def *d) {
@@ -458,6 +466,8 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   if (!rc) rc = bm_slurry_init(&s->slurry, def, &s->frame, err);
   if (!rc && bm_events_init(&s->events, s->threads_made))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
+  /* the drift a steady window may show: the error the run aims at, or 3 % */
+  s->events.drift_tolerance = def->stats.target_rel_error > 0.0 ? def->stats.target_rel_error : 0.03;
   if (rc) {
     bm_sim_free(s);
     return NULL;

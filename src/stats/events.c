@@ -445,6 +445,38 @@ int bm_batch_means_uncorrelated(const double *x, int n, double *mean, double *st
   return used;
 }
 
+double bm_student_t975(int dof) {
+  /* t_{0.975}(dof), dof = 1..30 (tests/test_steady.c integrates the density to check them) */
+  static const double q[30] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                               2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                               2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof < 1) return NAN;
+  return dof <= 30 ? q[dof - 1] : 1.96 + 2.4 / dof;
+}
+
+int bm_trend_test(const double *x, int n, int batches, double tolerance, double *drift, double *t) {
+  *drift = *t = NAN;
+  if (batches < 3 || batches > 1024 || n < batches) return 0;
+  double bm[1024];
+  const double grand = means_of_batches(x, n, batches, bm);
+  const double c = 0.5 * (batches - 1);
+  double sxx = 0.0, sxy = 0.0;
+  for (int b = 0; b < batches; ++b) {
+    sxx += (b - c) * (b - c);
+    sxy += (b - c) * (bm[b] - grand);
+  }
+  const double slope = sxy / sxx; /* per batch */
+  double rss = 0.0;
+  for (int b = 0; b < batches; ++b) {
+    const double r = bm[b] - grand - slope * (b - c);
+    rss += r * r;
+  }
+  const double se = sqrt(rss / (batches - 2) / sxx);
+  *drift = grand != 0.0 ? slope * batches / grand : NAN;
+  *t = se > 0.0 ? slope / se : slope != 0.0 ? copysign(INFINITY, slope) : 0.0;
+  return fabs(*t) > bm_student_t975(batches - 2) && fabs(*drift) > tolerance;
+}
+
 int bm_mser_truncation(const double *x, int n, int batch, int *steady) {
   if (steady) *steady = 0;
   if (batch < 1) batch = 1;
@@ -542,6 +574,8 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
   /* errors from the finished rows (equal lengths) */
   out->e_w_stderr = out->e_w_normal_stderr = out->torque_stderr_nm = out->power_stderr_w = NAN;
   out->e_w_first_half = out->e_w_second_half = out->batch_lag1 = out->e_w_rel_error = NAN;
+  out->e_w_drift = out->e_w_drift_t = NAN;
+  out->drift_tolerance = e->drift_tolerance;
   if (n_full >= 2 && w > 0.0) {
     double en[2] = {0.0, 0.0}, t[2] = {0.0, 0.0};
     for (int r = 0; r < n_full / 2 * 2; ++r) {
@@ -561,7 +595,8 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
     const int nb = bm_batch_means_uncorrelated(x, n_full, &mean, &ignore, &out->batch_lag1, &unc);
     if (!st->auto_window) bm_mser_truncation(x, n_full, BM_MSER_BATCH, &mser_steady);
     out->batches_uncorrelated = unc;
-    out->steady = mser_steady && unc;
+    out->e_w_trend = bm_trend_test(x, n_full, nb, e->drift_tolerance, &out->e_w_drift, &out->e_w_drift_t);
+    out->steady = mser_steady && unc && !out->e_w_trend;
     if (w > 0.0) {
       out->e_w_stderr = ignore;
       out->e_w_rel_error = out->e_w > 0.0 ? out->e_w_stderr / out->e_w : NAN;

@@ -77,6 +77,8 @@ typedef struct bm_events {
   double *bead_events, *bead_energy;
   bm_spectra_block *blocks;     /* auto window: per block of rows, the block under way included */
   int n_blocks, cap_blocks;
+  double drift_tolerance;       /* relative; a window's trend above it is not steady (from the
+                                   definition, not checkpointed: bm_trend_test) */
   int64_t window_spectra[BM_N_EVENT_KINDS][BM_N_SPECTRA][BM_SPECTRUM_BINS]; /* scratch */
 } bm_events;
 
