@@ -72,7 +72,7 @@ static void progress_line(study_view *v, const bm_run_event *e) {
              100.0 * cs->e_w_rel_error, cs->warmup_s, cs->steady ? "steady" : "not steady yet");
   fprintf(stderr, "beadmill: study: [rank %d] %s: t = %.4g s (at least %.3g, at most %.3g)%s; %.3g s "
           "simulated per hour, at most %.1f min to go\n", v->rank, v->s->conditions[v->current].name, t,
-          d->duration_s, e->t_end_s, ew, 3600.0 * rate, rate > 0 ? (e->t_end_s - t) / rate / 60.0 : 0.0);
+          bm_sim_def_least_duration_s(d), e->t_end_s, ew, 3600.0 * rate, rate > 0 ? (e->t_end_s - t) / rate / 60.0 : 0.0);
 }
 
 static void on_condition(const bm_study_event *e, void *user) {

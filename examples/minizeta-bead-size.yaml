@@ -4,8 +4,8 @@
 # condition changes one thing against Table 2's 1200 rpm runs
 # (examples/minizeta-study.yaml): the seed's contact law (a linear spring and
 # dashpot, Eq. 1), or the restitution (0.5 and 0.95, bead-bead and bead-wall).
-# The restitution runs leave out 1.5 mm: at e = 0.5 its contacts need 25
-# steps (12 at 0.8), about 1.5 hours of one core on this 2-core machine.
+# The restitution runs leave out 1.5 mm, the costliest size (its Table 2 run
+# at 1200 rpm took 27 minutes; at e = 0.5 a contact needs 25 steps, not 12).
 # The low-energy re-contacts need no run: study.csv gives every condition's
 # shares of E_w above 1e-8 to 1e-4 J.
 #   mpirun -n 2 beadmill study examples/minizeta-bead-size.yaml --threads 1

@@ -2,6 +2,7 @@
 """Print a study's table (study.csv) as Markdown, for the README and notes.
 
     python3 scripts/study_markdown.py runs/minizeta-study [--ratio beads.diameter_mm=2.0]
+    python3 scripts/study_markdown.py runs/minizeta-study --matrix
 
 One row per condition: its keys, whether it is steady, E_w with its standard
 error, the share of E_w from collisions above 1e-6 J, power, bead collision
@@ -29,12 +30,41 @@ def fmt(v, digits=3):
     return f"{v:.{digits}g}"
 
 
+def print_matrix(rows, keys):
+    """E_w +- error and wall time, the first key down, the second across."""
+    if len(keys) != 2:
+        print("study_markdown: --matrix needs a study of two axes", file=sys.stderr)
+        return 1
+    down = sorted({r[keys[0]] for r in rows}, key=num)
+    across = sorted({r[keys[1]] for r in rows}, key=num)
+    cell = {(r[keys[0]], r[keys[1]]): r for r in rows}
+    for what in ("E_w, J/(kg s)", "wall time, s"):
+        print(f"| {what}: {keys[0].split('.')[-1]} \\ {keys[1].split('.')[-1]} | "
+              + " | ".join(across) + " |")
+        print("|" + "---|" * (len(across) + 1))
+        for d in down:
+            out = []
+            for a in across:
+                r = cell.get((d, a))
+                if not r or r["state"] != "done":
+                    out.append(r["state"] if r else "")
+                elif what.startswith("E_w"):
+                    mark = "" if r["steady"] == "true" else " (unsteady)"
+                    out.append(f"{fmt(num(r['E_w_J_per_kg_s']))} ± {fmt(num(r['E_w_stderr_J_per_kg_s']), 2)}{mark}")
+                else:
+                    out.append(fmt(num(r["wall_time_s"])))
+            print(f"| {d} | " + " | ".join(out) + " |")
+        print()
+    return 0
+
+
 def main(argv):
     if len(argv) < 2 or argv[1] in ("-h", "--help"):
         print(__doc__.strip())
         return 0 if len(argv) >= 2 else 2
     folder = argv[1]
     ratio = None
+    matrix = "--matrix" in argv
     if len(argv) >= 4 and argv[2] == "--ratio" and "=" in argv[3]:
         k, v = argv[3].split("=", 1)
         ratio = (k, num(v))
@@ -49,6 +79,8 @@ def main(argv):
         return 1
     cols = list(rows[0].keys())
     keys = cols[1:cols.index("state")]
+    if matrix:
+        return print_matrix(rows, keys)
 
     def other(r):
         return tuple(r.get(k, "") for k in keys if not ratio or k != ratio[0])

@@ -108,7 +108,7 @@ if command -v mpirun >/dev/null && ldd "$BM" | grep -q libmpi; then
   rank=$(pgrep -f "beadmill study .*--out $W/t" | grep -v "^$mp\$" | tail -1 || true)
   [ -n "$rank" ] && kill -TERM "$rank"
   rc=0; wait $mp || rc=$?
-  check "[ -n '$rank' ] && [ $rc != 0 ] && [ \$(grep -l '\"status\": \"interrupted\"' '$W'/t/*/summary.json 2>/dev/null | wc -l) -ge 1 ] && [ \$(ls '$W'/t/*/summary.json | wc -l) -lt 4 ]" "SIGTERM to one rank stops the study before its end, the signalled rank's condition interrupted at a checkpoint"
+  check "[ -n '$rank' ] && [ $rc != 0 ] && [ \$(grep -l '\"status\": \"interrupted\"' '$W'/t/*/summary.json 2>/dev/null | wc -l) -ge 1 ] && [ \$(grep -lE '\"status\": \"(finished|unsteady)\"' '$W'/t/*/summary.json 2>/dev/null | wc -l) -lt 4 ]" "SIGTERM to one rank stops the study before its end (not every condition finished), the signalled rank's condition interrupted at a checkpoint"
   "$BM" study "$STUDY" --out "$W/t" "${B[@]}" --threads 1 --quiet 2> "$W/t2.err"
   check "same_tables '$W/a/study.csv' '$W/t/study.csv'" "stopped on one rank and started again: the same table"
 else

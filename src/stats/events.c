@@ -520,8 +520,9 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
   int first, mser_steady = 0;
   if (st->auto_window) {
     first = auto_first_row(e, &mser_steady);
-    out->warmup_s = first > 0 ? e->rows[first - 1].t_end_s
-                    : e->n_rows > 0 ? e->rows[0].t_end_s - e->rows[0].duration_s : st->window_time;
+    /* the window's start: the end of the last row left out, or where the
+     * statistics began (exact; a row's end less its length is not) */
+    out->warmup_s = first > 0 ? e->rows[first - 1].t_end_s : st->window_time;
   } else {
     first = (int)((st->window_step + st->steps_per_row - 1) / st->steps_per_row);
     out->warmup_s = st->window_time;
