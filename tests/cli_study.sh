@@ -115,6 +115,19 @@ else
   echo "skip mpirun -n 2 (no MPI in this build or no mpirun)"
 fi
 
+# conditions listed one by one may set different keys: a column for each,
+# every value under its own key
+cat > "$W/mixed.yaml" <<EOF
+study:
+  case: $SRC/examples/two_beads.yaml
+  set: {run.duration_s: 2e-6, output.pictures: false, output.vtk: false}
+  conditions:
+    - {contact.model: linear}
+    - {interactions.default.restitution: 0.5}
+EOF
+"$BM" study "$W/mixed.yaml" --out "$W/mixed" --quiet 2> "$W/mixed.err" || true
+check "python3 -c \"import csv; r = list(csv.DictReader(open('$W/mixed/study.csv'))); assert [(x['contact.model'], x['interactions.default.restitution']) for x in r] == [('linear', ''), ('', '0.5')], r\"" "conditions with different keys: a column for each key, each value under its own"
+
 # bad input: the file, the line and the key
 printf 'study:\n  case: %s/examples/minizeta.yaml\n  axes:\n    agitator.sped_rpm: [600]\n' "$SRC" > "$W/bad.yaml"
 "$BM" study "$W/bad.yaml" --out "$W/bad" 2> "$W/bad.err" && rc=0 || rc=$?

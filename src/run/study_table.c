@@ -141,9 +141,23 @@ static bm_error_code write_csv(const bm_study_def *s, const row *rows, bm_error 
   bm_whole_file wf;
   FILE *f = bm_whole_open(&wf, path, "w", err);
   if (!f) return BM_ERR_IO;
+  /* a column per key that any condition sets (conditions listed one by one
+   * may set different keys), in the order they first appear */
+  const char **cols = malloc(sizeof *cols * (size_t)s->n_conditions * BM_STUDY_MAX_AXES);
+  if (!cols) {
+    bm_whole_close(&wf, 1, err); /* removes the temporary file */
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory (study table)");
+  }
+  int nk = 0;
+  for (int k = 0; k < s->n_conditions; ++k)
+    for (int a = 0; a < s->conditions[k].n_keys; ++a) {
+      const char *key = s->conditions[k].keys[a];
+      int seen = 0;
+      for (int q = 0; q < nk && !seen; ++q) seen = !strcmp(cols[q], key);
+      if (!seen) cols[nk++] = key;
+    }
   fputs("condition", f);
-  const int nk = s->conditions[0].n_keys;
-  for (int a = 0; a < nk; ++a) fprintf(f, ",%s", s->conditions[0].keys[a]);
+  for (int a = 0; a < nk; ++a) fprintf(f, ",%s", cols[a]);
   fputs(",state,status,steady", f);
   double v[N_FIG];
   const int nf = figs(&rows[0], v);
@@ -154,8 +168,11 @@ static bm_error_code write_csv(const bm_study_def *s, const row *rows, bm_error 
     const bm_study_condition *c = &s->conditions[k];
     bm_csv_text(f, c->name);
     for (int a = 0; a < nk; ++a) {
+      const char *value = "";
+      for (int q = 0; q < c->n_keys; ++q)
+        if (!strcmp(c->keys[q], cols[a])) value = c->values[q];
       fputs(",", f);
-      bm_csv_text(f, a < c->n_keys ? c->values[a] : "");
+      bm_csv_text(f, value);
     }
     fprintf(f, ",%s,%s,%s", state_name(rows[k].state), rows[k].status, rows[k].steady ? "true" : "false");
     figs(&rows[k], v);
@@ -163,6 +180,7 @@ static bm_error_code write_csv(const bm_study_def *s, const row *rows, bm_error 
     for (int a = 0; a < BM_N_ABOVE; ++a) csv_num(f, rows[k].share[a]);
     fputs("\n", f);
   }
+  free(cols);
   return bm_whole_close(&wf, ferror(f), err) ? BM_ERR_IO : BM_OK;
 }
 
