@@ -3,7 +3,8 @@
 # default (Hertz-Mindlin, e = 0.8) gives E_w rising with the size. Each
 # condition changes one thing against Table 2's 1200 rpm runs
 # (examples/minizeta-study.yaml): the seed's contact law (a linear spring and
-# dashpot, Eq. 1), or the restitution (0.5 and 0.95, bead-bead and bead-wall).
+# dashpot, Eq. 1: k matched to Hertz per pair, or one K for every size), or
+# the restitution (0.5 and 0.95, bead-bead and bead-wall).
 # The restitution runs leave out 1.5 mm, the costliest size (its Table 2 run
 # at 1200 rpm took 27 minutes; at e = 0.5 a contact needs 25 steps, not 12).
 # The low-energy re-contacts need no run: study.csv gives every condition's
@@ -27,6 +28,11 @@ study:
     - {beads.diameter_mm: 1.5, contact.model: linear}
     - {beads.diameter_mm: 2.0, contact.model: linear}
     - {beads.diameter_mm: 3.0, contact.model: linear}
+    # the seed's one K for every size: the 2 mm bead-bead value of the line above
+    # (Hertz's peak overlap at 5 m/s: k = m* v^2 / delta_max^2 = 1.125e6 N/m); not
+    # at 1.5 mm, whose settling with a given K (not softened) outlasts a session
+    - {beads.diameter_mm: 2.0, contact.model: linear, contact.linear_stiffness_n_m: 1.125e6}
+    - {beads.diameter_mm: 3.0, contact.model: linear, contact.linear_stiffness_n_m: 1.125e6}
     - {beads.diameter_mm: 2.0, interactions.default.restitution: 0.5, interactions.zirconia-steel.restitution: 0.5}
     - {beads.diameter_mm: 3.0, interactions.default.restitution: 0.5, interactions.zirconia-steel.restitution: 0.5}
     - {beads.diameter_mm: 2.0, interactions.default.restitution: 0.95, interactions.zirconia-steel.restitution: 0.95}

@@ -33,7 +33,10 @@ def load(folder):
 def variant(r):
     """A bead-size condition's variant, from the keys it sets besides the size."""
     if r.get("contact.model"):
-        return f"contact law {r['contact.model']}"
+        k = r.get("contact.linear_stiffness_n_m")
+        if k:
+            return f"contact law {r['contact.model']}, one K = {num(k):.4g} N/m"
+        return f"contact law {r['contact.model']}, k per pair from Hertz at 5 m/s"
     e = r.get("interactions.default.restitution")
     if e:
         return f"restitution {e}"
