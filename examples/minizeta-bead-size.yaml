@@ -30,7 +30,7 @@ study:
     - {beads.diameter_mm: 3.0, contact.model: linear}
     # the seed's one K for every size: the 2 mm bead-bead value of the line above
     # (Hertz's peak overlap at 5 m/s: k = m* v^2 / delta_max^2 = 1.125e6 N/m); not
-    # at 1.5 mm, whose settling with a given K (not softened) outlasts a session
+    # at 1.5 mm: a given K is not softened for the settling (docs/studies.md)
     - {beads.diameter_mm: 2.0, contact.model: linear, contact.linear_stiffness_n_m: 1.125e6}
     - {beads.diameter_mm: 3.0, contact.model: linear, contact.linear_stiffness_n_m: 1.125e6}
     - {beads.diameter_mm: 2.0, interactions.default.restitution: 0.5, interactions.zirconia-steel.restitution: 0.5}
