@@ -1,0 +1,33 @@
+/* Internal: triangle meshes from STL files (ASCII and binary), the walls of a
+ * meshed mill part. The reader keeps the triangles as they are (in the
+ * file's unit, times `scale`); normals are recomputed from the vertices'
+ * order (counter-clockwise seen from outside), the file's are ignored. */
+#ifndef BM_STL_H
+#define BM_STL_H
+
+#include <stddef.h>
+
+#include "beadmill/errors.h"
+
+typedef struct bm_mesh {
+  int n_tri;
+  double (*v)[3][3]; /* n_tri triangles, 3 vertices of 3 coordinates, m */
+  int binary;        /* 1: read from a binary STL, 0: ASCII */
+} bm_mesh;
+
+/* Reads path into mesh (coordinates times scale, e.g. 1e-3 for mm). Binary
+ * when the size is 84 + 50 n for the count n in its header (a header with a
+ * NUL byte or not starting "solid" must fit so), else ASCII
+ * ("solid", then "facet normal ... outer loop, 3 x vertex, endloop,
+ * endfacet", "endsolid"). BM_OK, or BM_ERR_IO (unreadable) or BM_ERR_DATA
+ * naming the file and, for ASCII, the line: a word out of place, a
+ * coordinate that is not a finite number, a truncated file, no triangle.
+ * mesh is empty on error. */
+bm_error_code bm_mesh_read_stl(const char *path, double scale, bm_mesh *mesh, bm_error *err);
+
+void bm_mesh_free(bm_mesh *mesh);
+
+/* The area of triangle k, m2, and its unit normal (0 for a degenerate one). */
+double bm_mesh_triangle_area(const bm_mesh *mesh, int k, double normal[3]);
+
+#endif

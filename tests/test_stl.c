@@ -1,0 +1,153 @@
+/* STL meshes (src/mill/stl.h): a unit cube written as ASCII and as binary
+ * reads back as 12 triangles of total area 6 and enclosed volume 1 (the
+ * divergence theorem: positive only if the vertex order is kept), the same
+ * from both; bad files are refused naming the file and, in ASCII, the line. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "mill/stl.h"
+
+/* The cube [0,1]^3, two triangles a face, counter-clockwise from outside. */
+static const double cube[12][3][3] = {
+    {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}},  /* z = 0 */
+    {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}}, {{0, 0, 1}, {1, 1, 1}, {0, 1, 1}},  /* z = 1 */
+    {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 1}, {0, 0, 1}},  /* y = 0 */
+    {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}}, {{0, 1, 0}, {1, 1, 1}, {1, 1, 0}},  /* y = 1 */
+    {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}}, {{0, 0, 0}, {0, 1, 1}, {0, 1, 0}},  /* x = 0 */
+    {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}}, {{1, 0, 0}, {1, 1, 1}, {1, 0, 1}},  /* x = 1 */
+};
+
+static char dir[64];
+static const char *in_dir(const char *name) {
+  static char buf[4][256];
+  static int k = 0;
+  k = (k + 1) % 4;
+  snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
+  return buf[k];
+}
+
+static void write_ascii(const char *path, double unit) {
+  FILE *f = fopen(path, "w");
+  fprintf(f, "solid cube made by test_stl\n");
+  for (int k = 0; k < 12; ++k) {
+    fprintf(f, "  facet normal 0 0 0\n    outer loop\n");
+    for (int p = 0; p < 3; ++p)
+      fprintf(f, "      vertex %g %g %g\n", unit * cube[k][p][0], unit * cube[k][p][1], unit * cube[k][p][2]);
+    fprintf(f, "    endloop\n  endfacet\n");
+  }
+  fprintf(f, "endsolid cube\n");
+  fclose(f);
+}
+
+static void put_le32(unsigned char *b, uint32_t u) {
+  for (int i = 0; i < 4; ++i) b[i] = (unsigned char)(u >> (8 * i));
+}
+
+static void write_binary(const char *path, double unit, int n_write) {
+  FILE *f = fopen(path, "wb");
+  unsigned char head[84] = {0};
+  memcpy(head, "solid but binary", 16); /* a header that starts like ASCII */
+  put_le32(head + 80, 12);
+  fwrite(head, 1, sizeof head, f);
+  for (int k = 0; k < n_write; ++k) {
+    unsigned char rec[50] = {0};
+    for (int p = 0; p < 3; ++p)
+      for (int c = 0; c < 3; ++c) {
+        float x = (float)(unit * cube[k][p][c]);
+        uint32_t u;
+        memcpy(&u, &x, 4);
+        put_le32(rec + 12 + 12 * p + 4 * c, u);
+      }
+    fwrite(rec, 1, sizeof rec, f);
+  }
+  fclose(f);
+}
+
+static void measure(const bm_mesh *m, double *area, double *volume) {
+  *area = *volume = 0.0;
+  for (int k = 0; k < m->n_tri; ++k) {
+    double n[3];
+    *area += bm_mesh_triangle_area(m, k, n);
+    double(*t)[3] = m->v[k];
+    *volume += (t[0][0] * (t[1][1] * t[2][2] - t[1][2] * t[2][1]) -
+                t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0]) +
+                t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0])) / 6.0;
+  }
+}
+
+static void expect_error(const char *path, bm_error_code code, const char *want) {
+  bm_mesh m;
+  bm_error err = {0};
+  const bm_error_code rc = bm_mesh_read_stl(path, 1.0, &m, &err);
+  const int ok = rc == code && strstr(err.message, want) != NULL && m.n_tri == 0 && m.v == NULL;
+  printf("  %s %s\n       want %s\n", ok ? "ok  " : "BAD ", err.message, want);
+  CHECK(ok);
+}
+
+int main(void) {
+  snprintf(dir, sizeof dir, "/tmp/test_stl.XXXXXX");
+  if (!mkdtemp(dir)) return 1;
+
+  /* a 10 mm cube, read in mm: area 600 mm2, volume 1000 mm3 */
+  write_ascii(in_dir("cube.stl"), 10.0);
+  write_binary(in_dir("cube_bin.stl"), 10.0, 12);
+  bm_mesh a, b;
+  bm_error err = {0};
+  CHECK(bm_mesh_read_stl(in_dir("cube.stl"), 1e-3, &a, &err) == BM_OK);
+  CHECK(bm_mesh_read_stl(in_dir("cube_bin.stl"), 1e-3, &b, &err) == BM_OK);
+  printf("ASCII: %d triangles (binary %d); binary: %d triangles (binary %d)\n", a.n_tri, a.binary,
+         b.n_tri, b.binary);
+  CHECK(a.n_tri == 12 && !a.binary && b.n_tri == 12 && b.binary);
+  double area, volume;
+  measure(&a, &area, &volume);
+  CHECK_REL(area, 6e-4, 1e-12);
+  CHECK_REL(volume, 1e-6, 1e-12);
+  double maxdiff = 0.0;
+  for (int k = 0; k < 12 && b.n_tri == 12; ++k)
+    for (int p = 0; p < 3; ++p)
+      for (int c = 0; c < 3; ++c) maxdiff = fmax(maxdiff, fabs(a.v[k][p][c] - b.v[k][p][c]));
+  printf("ASCII and binary vertices differ by at most %g m\n", maxdiff);
+  CHECK(maxdiff <= 1e-9); /* binary holds floats: 10 mm to 1e-7 relative */
+  double n[3];
+  bm_mesh_triangle_area(&a, 0, n); /* the z = 0 face points down, out of the cube */
+  CHECK(fabs(n[0]) < 1e-12 && fabs(n[1]) < 1e-12 && fabs(n[2] + 1.0) < 1e-12);
+  bm_mesh_free(&a);
+  bm_mesh_free(&b);
+
+  printf("bad files\n");
+  FILE *f = fopen(in_dir("bad_vertex.stl"), "w");
+  fprintf(f, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertx 1 0 0\nvertex 0 1 0\n"
+             "endloop\nendfacet\nendsolid x\n");
+  fclose(f);
+  expect_error(in_dir("bad_vertex.stl"), BM_ERR_DATA, "bad_vertex.stl:5: ASCII STL: 'vertx' where 'vertex' belongs");
+  f = fopen(in_dir("bad_number.stl"), "w");
+  fprintf(f, "solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 nan 0\n");
+  fclose(f);
+  expect_error(in_dir("bad_number.stl"), BM_ERR_DATA, "bad_number.stl:5: ASCII STL: 'nan' is not a finite number");
+  f = fopen(in_dir("cut.stl"), "w");
+  fprintf(f, "solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n");
+  fclose(f);
+  expect_error(in_dir("cut.stl"), BM_ERR_DATA, "cut.stl:4: ASCII STL: the file ends where 'vertex' belongs");
+  f = fopen(in_dir("empty.stl"), "w");
+  fprintf(f, "solid nothing\nendsolid nothing\n");
+  fclose(f);
+  expect_error(in_dir("empty.stl"), BM_ERR_DATA, "empty.stl: STL: no triangle");
+  /* a binary file cut short: its size does not match its count */
+  write_binary(in_dir("short.stl"), 10.0, 11);
+  expect_error(in_dir("short.stl"), BM_ERR_DATA,
+               "short.stl: binary STL: its header counts 12 triangles (684 bytes), the file has 634");
+  expect_error(in_dir("missing.stl"), BM_ERR_IO, "missing.stl: cannot read");
+
+  const char *files[] = {"cube.stl", "cube_bin.stl", "bad_vertex.stl", "bad_number.stl", "cut.stl",
+                         "empty.stl", "short.stl"};
+  for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) remove(in_dir(files[i]));
+  rmdir(dir);
+
+  return check_summary("test_stl");
+}
