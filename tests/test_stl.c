@@ -90,7 +90,72 @@ static void expect_error(const char *path, bm_error_code code, const char *want)
   CHECK(ok);
 }
 
+/* The closest point of a triangle: seven points with known answers (one per
+ * region), then 500 random points against the best of a dense barycentric
+ * sampling (the exact distance is never larger, and within the sampling's
+ * spacing of it). */
+static void test_closest(void) {
+  printf("closest point on a triangle\n");
+  const double t[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const struct { double p[3], q[3], d2; bm_tri_region region; int index; } k[] = {
+      {{0.25, 0.25, 0.5}, {0.25, 0.25, 0}, 0.25, BM_TRI_FACE, 0},
+      {{0.5, -1, 0.3}, {0.5, 0, 0}, 1.09, BM_TRI_EDGE, 0},
+      {{1, 1, 0}, {0.5, 0.5, 0}, 0.5, BM_TRI_EDGE, 1},
+      {{-1, 0.5, 0}, {0, 0.5, 0}, 1.0, BM_TRI_EDGE, 2},
+      {{-1, -1, 2}, {0, 0, 0}, 6.0, BM_TRI_VERTEX, 0},
+      {{2, -0.5, 0}, {1, 0, 0}, 1.25, BM_TRI_VERTEX, 1},
+      {{-0.5, 2, 0}, {0, 1, 0}, 1.25, BM_TRI_VERTEX, 2},
+  };
+  int ok = 0;
+  for (size_t i = 0; i < sizeof k / sizeof k[0]; ++i) {
+    double q[3];
+    bm_tri_region r;
+    int idx;
+    const double d2 = bm_triangle_closest(k[i].p, t, q, &r, &idx);
+    const int good = fabs(d2 - k[i].d2) < 1e-12 && r == k[i].region && idx == k[i].index &&
+                     fabs(q[0] - k[i].q[0]) + fabs(q[1] - k[i].q[1]) + fabs(q[2] - k[i].q[2]) < 1e-12;
+    if (!good) printf("  point %zu: d2 %g (want %g), region %d/%d (want %d/%d)\n", i, d2, k[i].d2, r, idx,
+                      k[i].region, k[i].index);
+    ok += good;
+  }
+  printf("  %d of 7 known points right\n", ok);
+  CHECK(ok == 7);
+  /* a tilted triangle and random points around it */
+  const double u[3][3] = {{0.1, -0.2, 0.3}, {1.2, 0.4, -0.1}, {-0.3, 0.9, 0.6}};
+  unsigned long long s = 99;
+  int below = 0, close = 0;
+  enum { G = 300 };
+  for (int n = 0; n < 500; ++n) {
+    double p[3];
+    for (int c = 0; c < 3; ++c) {
+      s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+      p[c] = 3.0 * ((double)(s >> 11) / 9007199254740992.0) - 1.0;
+    }
+    double q[3];
+    bm_tri_region r;
+    int idx;
+    const double d = sqrt(bm_triangle_closest(p, u, q, &r, &idx));
+    double best = INFINITY;
+    for (int i = 0; i <= G; ++i)
+      for (int j = 0; i + j <= G; ++j) {
+        const double a = (double)i / G, b = (double)j / G;
+        double x2 = 0.0;
+        for (int c = 0; c < 3; ++c) {
+          const double x = (1 - a - b) * u[0][c] + a * u[1][c] + b * u[2][c] - p[c];
+          x2 += x * x;
+        }
+        if (x2 < best) best = x2;
+      }
+    best = sqrt(best);
+    below += d <= best + 1e-12;
+    close += best - d <= 0.01; /* the grid's points lie within 1.5 / 300 of any point */
+  }
+  printf("  500 random points: exact <= sampled %d, within 0.01 of it %d\n", below, close);
+  CHECK(below == 500 && close == 500);
+}
+
 int main(void) {
+  test_closest();
   snprintf(dir, sizeof dir, "/tmp/test_stl.XXXXXX");
   if (!mkdtemp(dir)) return 1;
 

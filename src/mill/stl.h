@@ -30,4 +30,16 @@ void bm_mesh_free(bm_mesh *mesh);
 /* The area of triangle k, m2, and its unit normal (0 for a degenerate one). */
 double bm_mesh_triangle_area(const bm_mesh *mesh, int k, double normal[3]);
 
+/* Where on a triangle the closest point to p lies: inside the face, on one
+ * of its edges (0: v0-v1, 1: v1-v2, 2: v2-v0), or at a vertex (0, 1, 2). A
+ * contact code uses it to keep one contact where neighbouring triangles of a
+ * surface meet (an edge or vertex point is shared by them). */
+typedef enum bm_tri_region { BM_TRI_FACE = 0, BM_TRI_EDGE = 1, BM_TRI_VERTEX = 2 } bm_tri_region;
+
+/* The point q of triangle t closest to p, the region it lies in and which
+ * edge or vertex (*index, 0 for the face); returns |p - q|^2. Barycentric
+ * regions after Ericson, "Real-Time Collision Detection", 5.1.5. */
+double bm_triangle_closest(const double p[3], const double t[3][3], double q[3], bm_tri_region *region,
+                           int *index);
+
 #endif
