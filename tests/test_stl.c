@@ -154,8 +154,53 @@ static void test_closest(void) {
   CHECK(below == 500 && close == 500);
 }
 
+/* The topology check: the closed cube is closed with volume 1 mm3 x 1000;
+ * without a triangle it has 3 open edges, around the hole; with one triangle
+ * turned, 3 flipped edges, all its own; turned whole, inside out; with a fin on one edge,
+ * a non-manifold edge. */
+static void test_topology(void) {
+  printf("mesh topology\n");
+  bm_mesh m = {12, malloc(sizeof *m.v * 13), 0};
+  memcpy(m.v, cube, sizeof cube);
+  bm_mesh_topology t;
+  bm_error err = {0};
+  CHECK(bm_mesh_topology_check(&m, &t, &err) == BM_OK);
+  printf("  cube: closed %d, volume %g, inside out %d\n", t.closed, t.volume_m3, t.inside_out);
+  CHECK(t.closed && !t.inside_out && fabs(t.volume_m3 - 1.0) < 1e-12 && t.first_bad_triangle == -1);
+  m.n_tri = 11; /* the last triangle gone */
+  bm_mesh_topology_check(&m, &t, &err);
+  printf("  without triangle 12: open edges %d, first bad triangle %d\n", t.open_edges, t.first_bad_triangle);
+  CHECK(!t.closed && t.open_edges == 3 && t.first_bad_triangle == 2); /* the hole's first neighbour */
+  m.n_tri = 12;
+  double keep[3];
+  memcpy(keep, m.v[4][1], sizeof keep); /* triangle 5 turned: swap two corners */
+  memcpy(m.v[4][1], m.v[4][2], sizeof keep);
+  memcpy(m.v[4][2], keep, sizeof keep);
+  bm_mesh_topology_check(&m, &t, &err);
+  printf("  triangle 5 turned: flipped edges %d, first bad triangle %d\n", t.flipped_edges, t.first_bad_triangle);
+  CHECK(!t.closed && t.flipped_edges == 3 && t.first_bad_triangle == 4);
+  memcpy(m.v, cube, sizeof cube);
+  for (int k = 0; k < 12; ++k) { /* all turned: inside out */
+    memcpy(keep, m.v[k][1], sizeof keep);
+    memcpy(m.v[k][1], m.v[k][2], sizeof keep);
+    memcpy(m.v[k][2], keep, sizeof keep);
+  }
+  bm_mesh_topology_check(&m, &t, &err);
+  printf("  all turned: closed %d, volume %g, inside out %d\n", t.closed, t.volume_m3, t.inside_out);
+  CHECK(t.closed && t.inside_out && fabs(t.volume_m3 + 1.0) < 1e-12);
+  memcpy(m.v, cube, sizeof cube);
+  const double fin[3][3] = {{0, 0, 0}, {1, 0, 0}, {0.5, -1, 0}}; /* on the edge (0,0,0)-(1,0,0) */
+  memcpy(m.v[12], fin, sizeof fin);
+  m.n_tri = 13;
+  bm_mesh_topology_check(&m, &t, &err);
+  printf("  a fin on an edge: non-manifold edges %d, open edges %d\n", t.nonmanifold_edges, t.open_edges);
+  CHECK(!t.closed && t.nonmanifold_edges == 1 && t.open_edges == 2);
+  bm_mesh_free(&m);
+}
+
 int main(void) {
   test_closest();
+  test_topology();
   snprintf(dir, sizeof dir, "/tmp/test_stl.XXXXXX");
   if (!mkdtemp(dir)) return 1;
 

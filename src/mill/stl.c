@@ -255,3 +255,79 @@ double bm_triangle_closest(const double p[3], const double t[3][3], double q[3],
   *region = BM_TRI_FACE, *index = 0;
   return closest_at(p, f, q);
 }
+
+/* ---- topology ---- */
+
+typedef struct vkey { double x[3]; int slot; } vkey; /* slot = 3 k + corner */
+typedef struct ekey { int a, b, tri, forward; } ekey;  /* a < b; forward: a -> b in the triangle */
+
+static int vkey_cmp(const void *pa, const void *pb) {
+  const vkey *a = pa, *b = pb;
+  for (int c = 0; c < 3; ++c)
+    if (a->x[c] != b->x[c]) return a->x[c] < b->x[c] ? -1 : 1;
+  return 0;
+}
+
+static int ekey_cmp(const void *pa, const void *pb) {
+  const ekey *a = pa, *b = pb;
+  if (a->a != b->a) return a->a < b->a ? -1 : 1;
+  if (a->b != b->b) return a->b < b->b ? -1 : 1;
+  return a->tri < b->tri ? -1 : a->tri > b->tri;
+}
+
+bm_error_code bm_mesh_topology_check(const bm_mesh *mesh, bm_mesh_topology *topo, bm_error *err) {
+  memset(topo, 0, sizeof *topo);
+  topo->first_bad_triangle = -1;
+  const int n = mesh->n_tri;
+  vkey *vk = malloc(sizeof *vk * (size_t)(3 * n + 1));
+  int *id = malloc(sizeof *id * (size_t)(3 * n + 1));
+  ekey *ek = malloc(sizeof *ek * (size_t)(3 * n + 1));
+  if (!vk || !id || !ek) {
+    free(vk), free(id), free(ek);
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory (mesh check, %d triangles)", n);
+  }
+  for (int k = 0; k < n; ++k)
+    for (int p = 0; p < 3; ++p) {
+      memcpy(vk[3 * k + p].x, mesh->v[k][p], sizeof vk[0].x);
+      vk[3 * k + p].slot = 3 * k + p;
+    }
+  qsort(vk, (size_t)(3 * n), sizeof *vk, vkey_cmp);
+  int next = -1;
+  for (int i = 0; i < 3 * n; ++i) {
+    if (i == 0 || vkey_cmp(&vk[i - 1], &vk[i])) next++;
+    id[vk[i].slot] = next;
+  }
+  for (int k = 0; k < n; ++k)
+    for (int p = 0; p < 3; ++p) {
+      const int u = id[3 * k + p], w = id[3 * k + (p + 1) % 3];
+      ek[3 * k + p] = (ekey){u < w ? u : w, u < w ? w : u, k, u < w};
+    }
+  qsort(ek, (size_t)(3 * n), sizeof *ek, ekey_cmp);
+  memset(id, 0, sizeof *id * (size_t)n);
+  for (int i = 0; i < 3 * n;) {
+    int j = i;
+    while (j < 3 * n && ek[j].a == ek[i].a && ek[j].b == ek[i].b) ++j;
+    const int uses = j - i;
+    int bad = 0;
+    if (uses == 1) topo->open_edges++, bad = 1;
+    else if (uses > 2) topo->nonmanifold_edges++, bad = 1;
+    else if (ek[i].forward == ek[i + 1].forward) topo->flipped_edges++, bad = 1;
+    if (bad)
+      for (int q = i; q < j; ++q) id[ek[q].tri]++; /* id is free now: bad edges per triangle */
+    i = j;
+  }
+  int most = 0;
+  for (int k = 0; k < n; ++k)
+    if (id[k] > most) most = id[k], topo->first_bad_triangle = k;
+  double vol = 0.0;
+  for (int k = 0; k < n; ++k) {
+    double(*t)[3] = mesh->v[k];
+    vol += (t[0][0] * (t[1][1] * t[2][2] - t[1][2] * t[2][1]) - t[0][1] * (t[1][0] * t[2][2] - t[1][2] * t[2][0]) +
+            t[0][2] * (t[1][0] * t[2][1] - t[1][1] * t[2][0])) / 6.0;
+  }
+  topo->volume_m3 = vol;
+  topo->closed = !topo->open_edges && !topo->nonmanifold_edges && !topo->flipped_edges;
+  topo->inside_out = topo->closed && vol < 0.0;
+  free(vk), free(id), free(ek);
+  return BM_OK;
+}

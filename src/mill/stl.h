@@ -30,6 +30,23 @@ void bm_mesh_free(bm_mesh *mesh);
 /* The area of triangle k, m2, and its unit normal (0 for a degenerate one). */
 double bm_mesh_triangle_area(const bm_mesh *mesh, int k, double normal[3]);
 
+/* A mesh's fitness as a closed wall. Vertices are the same when their
+ * coordinates are equal exactly (as CAD exports write them). An edge used by
+ * one triangle is open, by three or more non-manifold; two triangles that
+ * run a shared edge the same way disagree on which side is out; a closed,
+ * consistent mesh whose enclosed volume is negative is inside out. */
+typedef struct bm_mesh_topology {
+  int open_edges, nonmanifold_edges, flipped_edges;
+  int first_bad_triangle; /* 0-based: the triangle with the most bad edges (the lowest
+                             index of a tie); -1: none */
+  double volume_m3;       /* enclosed volume (divergence theorem); meaningful when closed */
+  int closed;             /* 1: no open, non-manifold or flipped edge */
+  int inside_out;         /* 1: closed with a negative volume */
+} bm_mesh_topology;
+
+/* BM_OK with *topo filled, or BM_ERR_MEMORY. */
+bm_error_code bm_mesh_topology_check(const bm_mesh *mesh, bm_mesh_topology *topo, bm_error *err);
+
 /* Where on a triangle the closest point to p lies: inside the face, on one
  * of its edges (0: v0-v1, 1: v1-v2, 2: v2-v0), or at a vertex (0, 1, 2). A
  * contact code uses it to keep one contact where neighbouring triangles of a
