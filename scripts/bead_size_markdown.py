@@ -14,12 +14,8 @@ import csv
 import os
 import sys
 
-
-def num(s):
-    try:
-        return float(s)
-    except (TypeError, ValueError):
-        return None
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from study_markdown import num  # noqa: E402  (the same reading of a CSV cell)
 
 
 def load(folder):

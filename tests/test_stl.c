@@ -154,6 +154,14 @@ static void test_closest(void) {
   CHECK(below == 500 && close == 500);
 }
 
+/* A triangle's other side out: two corners swapped. */
+static void turn(double t[3][3]) {
+  double keep[3];
+  memcpy(keep, t[1], sizeof keep);
+  memcpy(t[1], t[2], sizeof keep);
+  memcpy(t[2], keep, sizeof keep);
+}
+
 /* The topology check: the closed cube is closed with volume 1 mm3 x 1000;
  * without a triangle it has 3 open edges, around the hole; with one triangle
  * turned, 3 flipped edges, all its own; turned whole, inside out; with a fin on one edge,
@@ -172,19 +180,12 @@ static void test_topology(void) {
   printf("  without triangle 12: open edges %d, first bad triangle %d\n", t.open_edges, t.first_bad_triangle);
   CHECK(!t.closed && t.open_edges == 3 && t.first_bad_triangle == 2); /* the hole's first neighbour */
   m.n_tri = 12;
-  double keep[3];
-  memcpy(keep, m.v[4][1], sizeof keep); /* triangle 5 turned: swap two corners */
-  memcpy(m.v[4][1], m.v[4][2], sizeof keep);
-  memcpy(m.v[4][2], keep, sizeof keep);
+  turn(m.v[4]); /* triangle 5 turned */
   bm_mesh_topology_check(&m, &t, &err);
   printf("  triangle 5 turned: flipped edges %d, first bad triangle %d\n", t.flipped_edges, t.first_bad_triangle);
   CHECK(!t.closed && t.flipped_edges == 3 && t.first_bad_triangle == 4);
   memcpy(m.v, cube, sizeof cube);
-  for (int k = 0; k < 12; ++k) { /* all turned: inside out */
-    memcpy(keep, m.v[k][1], sizeof keep);
-    memcpy(m.v[k][1], m.v[k][2], sizeof keep);
-    memcpy(m.v[k][2], keep, sizeof keep);
-  }
+  for (int k = 0; k < 12; ++k) turn(m.v[k]); /* all turned: inside out */
   bm_mesh_topology_check(&m, &t, &err);
   printf("  all turned: closed %d, volume %g, inside out %d\n", t.closed, t.volume_m3, t.inside_out);
   CHECK(t.closed && t.inside_out && fabs(t.volume_m3 + 1.0) < 1e-12);

@@ -191,12 +191,16 @@ double bm_mesh_triangle_area(const bm_mesh *mesh, int k, double normal[3]) {
 
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-static double closest_at(const double p[3], const double q[3], double out[3]) {
+/* q = a + s (b - a), in region r number i; returns |p - q|^2. */
+static double found(const double p[3], const double a[3], const double b[3], double s,
+                    bm_tri_region r, int i, double q[3], bm_tri_region *region, int *index) {
   double d2 = 0.0;
   for (int c = 0; c < 3; ++c) {
-    out[c] = q[c];
+    q[c] = a[c] + s * (b[c] - a[c]);
     d2 += (p[c] - q[c]) * (p[c] - q[c]);
   }
+  *region = r;
+  *index = i;
   return d2;
 }
 
@@ -211,49 +215,24 @@ double bm_triangle_closest(const double p[3], const double t[3][3], double q[3],
     cp[c] = p[c] - t[2][c];
   }
   const double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
-  if (d1 <= 0.0 && d2 <= 0.0) { /* vertex 0 */
-    *region = BM_TRI_VERTEX, *index = 0;
-    return closest_at(p, t[0], q);
-  }
+  if (d1 <= 0.0 && d2 <= 0.0) return found(p, t[0], t[0], 0.0, BM_TRI_VERTEX, 0, q, region, index);
   const double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
-  if (d3 >= 0.0 && d4 <= d3) { /* vertex 1 */
-    *region = BM_TRI_VERTEX, *index = 1;
-    return closest_at(p, t[1], q);
-  }
+  if (d3 >= 0.0 && d4 <= d3) return found(p, t[1], t[1], 0.0, BM_TRI_VERTEX, 1, q, region, index);
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) { /* edge 0-1 */
-    const double v = d1 / (d1 - d3);
-    double e[3];
-    for (int c = 0; c < 3; ++c) e[c] = t[0][c] + v * ab[c];
-    *region = BM_TRI_EDGE, *index = 0;
-    return closest_at(p, e, q);
-  }
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
+    return found(p, t[0], t[1], d1 / (d1 - d3), BM_TRI_EDGE, 0, q, region, index);
   const double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
-  if (d6 >= 0.0 && d5 <= d6) { /* vertex 2 */
-    *region = BM_TRI_VERTEX, *index = 2;
-    return closest_at(p, t[2], q);
-  }
+  if (d6 >= 0.0 && d5 <= d6) return found(p, t[2], t[2], 0.0, BM_TRI_VERTEX, 2, q, region, index);
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) { /* edge 2-0 */
-    const double w = d2 / (d2 - d6);
-    double e[3];
-    for (int c = 0; c < 3; ++c) e[c] = t[0][c] + w * ac[c];
-    *region = BM_TRI_EDGE, *index = 2;
-    return closest_at(p, e, q);
-  }
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
+    return found(p, t[0], t[2], d2 / (d2 - d6), BM_TRI_EDGE, 2, q, region, index);
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) { /* edge 1-2 */
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    double e[3];
-    for (int c = 0; c < 3; ++c) e[c] = t[1][c] + w * (t[2][c] - t[1][c]);
-    *region = BM_TRI_EDGE, *index = 1;
-    return closest_at(p, e, q);
-  }
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
+    return found(p, t[1], t[2], (d4 - d3) / ((d4 - d3) + (d5 - d6)), BM_TRI_EDGE, 1, q, region, index);
   const double den = 1.0 / (va + vb + vc), v = vb * den, w = vc * den;
   double f[3];
   for (int c = 0; c < 3; ++c) f[c] = t[0][c] + v * ab[c] + w * ac[c];
-  *region = BM_TRI_FACE, *index = 0;
-  return closest_at(p, f, q);
+  return found(p, f, f, 0.0, BM_TRI_FACE, 0, q, region, index);
 }
 
 /* ---- topology ---- */
