@@ -254,17 +254,10 @@ static int ekey_cmp(const void *pa, const void *pb) {
   return a->tri < b->tri ? -1 : a->tri > b->tri;
 }
 
-bm_error_code bm_mesh_topology_check(const bm_mesh *mesh, bm_mesh_topology *topo, bm_error *err) {
-  memset(topo, 0, sizeof *topo);
-  topo->first_bad_triangle = -1;
+/* Vertex ids by equal coordinates, ascending in coordinate order; vk is
+ * scratch of 3 n. Returns the count. */
+static int weld(const bm_mesh *mesh, vkey *vk, int *id) {
   const int n = mesh->n_tri;
-  vkey *vk = malloc(sizeof *vk * (size_t)(3 * n + 1));
-  int *id = malloc(sizeof *id * (size_t)(3 * n + 1));
-  ekey *ek = malloc(sizeof *ek * (size_t)(3 * n + 1));
-  if (!vk || !id || !ek) {
-    free(vk), free(id), free(ek);
-    return bm_error_set(err, BM_ERR_MEMORY, "out of memory (mesh check, %d triangles)", n);
-  }
   for (int k = 0; k < n; ++k)
     for (int p = 0; p < 3; ++p) {
       memcpy(vk[3 * k + p].x, mesh->v[k][p], sizeof vk[0].x);
@@ -276,6 +269,29 @@ bm_error_code bm_mesh_topology_check(const bm_mesh *mesh, bm_mesh_topology *topo
     if (i == 0 || vkey_cmp(&vk[i - 1], &vk[i])) next++;
     id[vk[i].slot] = next;
   }
+  return next + 1;
+}
+
+int bm_mesh_weld(const bm_mesh *mesh, int *id) {
+  vkey *vk = malloc(sizeof *vk * (size_t)(3 * mesh->n_tri + 1));
+  if (!vk) return -1;
+  const int n = weld(mesh, vk, id);
+  free(vk);
+  return n;
+}
+
+bm_error_code bm_mesh_topology_check(const bm_mesh *mesh, bm_mesh_topology *topo, bm_error *err) {
+  memset(topo, 0, sizeof *topo);
+  topo->first_bad_triangle = -1;
+  const int n = mesh->n_tri;
+  vkey *vk = malloc(sizeof *vk * (size_t)(3 * n + 1));
+  int *id = malloc(sizeof *id * (size_t)(3 * n + 1));
+  ekey *ek = malloc(sizeof *ek * (size_t)(3 * n + 1));
+  if (!vk || !id || !ek) {
+    free(vk), free(id), free(ek);
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory (mesh check, %d triangles)", n);
+  }
+  weld(mesh, vk, id);
   for (int k = 0; k < n; ++k)
     for (int p = 0; p < 3; ++p) {
       const int u = id[3 * k + p], w = id[3 * k + (p + 1) % 3];

@@ -30,6 +30,11 @@ void bm_mesh_free(bm_mesh *mesh);
 /* The area of triangle k, m2, and its unit normal (0 for a degenerate one). */
 double bm_mesh_triangle_area(const bm_mesh *mesh, int k, double normal[3]);
 
+/* The vertex id of every corner (id[3 k + corner]): corners with equal
+ * coordinates share one; ids ascend in coordinate order. Returns the number
+ * of vertices, or -1 when out of memory. */
+int bm_mesh_weld(const bm_mesh *mesh, int *id);
+
 /* A mesh's fitness as a closed wall. Vertices are the same when their
  * coordinates are equal exactly (as CAD exports write them). An edge used by
  * one triangle is open, by three or more non-manifold; two triangles that

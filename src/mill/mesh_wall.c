@@ -1,0 +1,561 @@
+/* A triangle mesh as a wall: orientation, surfaces, features, grids, the
+ * contact query and the inside test (src/mill/mesh_wall.h). */
+#include "mill/mesh_wall.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+
+/* a triangle of the mesh, read only */
+#define TRI(w, k) ((const double(*)[3])(w)->v[k])
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static int find(int32_t *up, int32_t a) {
+  while (up[a] != a) a = up[a] = up[up[a]];
+  return a;
+}
+static void join(int32_t *up, int32_t a, int32_t b) {
+  a = find(up, a), b = find(up, b);
+  if (a != b) up[a < b ? b : a] = a < b ? a : b; /* the lower index is the root */
+}
+
+/* Dense labels 0.. for the roots of up, in order of first appearance. */
+static int relabel(int32_t *up, int n, int32_t *label) {
+  int count = 0;
+  for (int i = 0; i < n; ++i) label[i] = -1;
+  int32_t *map = malloc(sizeof *map * (size_t)(n + 1));
+  if (!map) return -1;
+  for (int i = 0; i < n; ++i) map[i] = -1;
+  for (int i = 0; i < n; ++i) {
+    const int r = find(up, i);
+    if (map[r] < 0) map[r] = count++;
+    label[i] = map[r];
+  }
+  free(map);
+  return count;
+}
+
+typedef struct ekey { int32_t a, b, tri, corner; } ekey;
+static int ekey_cmp(const void *pa, const void *pb) {
+  const ekey *a = pa, *b = pb;
+  if (a->a != b->a) return a->a < b->a ? -1 : 1;
+  if (a->b != b->b) return a->b < b->b ? -1 : 1;
+  return a->tri < b->tri ? -1 : a->tri > b->tri;
+}
+
+/* Edges of the triangles (tv): te, edge_vert and the edge CSR. */
+static int build_edges(bm_mesh_wall *w) {
+  const int n = w->n_tri;
+  ekey *ek = malloc(sizeof *ek * (size_t)(3 * n));
+  if (!ek) return -1;
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) {
+      const int32_t u = w->tv[k][c], v = w->tv[k][(c + 1) % 3];
+      ek[3 * k + c] = (ekey){u < v ? u : v, u < v ? v : u, k, c};
+    }
+  qsort(ek, (size_t)(3 * n), sizeof *ek, ekey_cmp);
+  int ne = 0;
+  for (int i = 0; i < 3 * n; ++i)
+    if (i == 0 || ek[i].a != ek[i - 1].a || ek[i].b != ek[i - 1].b) ++ne;
+  w->n_edge = ne;
+  w->edge_vert = malloc(sizeof *w->edge_vert * (size_t)(ne + 1));
+  w->edge_start = malloc(sizeof *w->edge_start * (size_t)(ne + 1));
+  w->edge_tri = malloc(sizeof *w->edge_tri * (size_t)(3 * n + 1));
+  if (!w->edge_vert || !w->edge_start || !w->edge_tri) {
+    free(ek);
+    return -1;
+  }
+  int e = -1;
+  for (int i = 0; i < 3 * n; ++i) {
+    if (i == 0 || ek[i].a != ek[i - 1].a || ek[i].b != ek[i - 1].b) {
+      ++e;
+      w->edge_vert[e][0] = ek[i].a;
+      w->edge_vert[e][1] = ek[i].b;
+      w->edge_start[e] = i;
+    }
+    w->edge_tri[i] = ek[i].tri;
+    w->te[ek[i].tri][ek[i].corner] = e;
+  }
+  w->edge_start[ne] = 3 * n;
+  free(ek);
+  return 0;
+}
+
+/* 1 when the two triangles at edge e run it in opposite directions. */
+static int edge_consistent(const bm_mesh_wall *w, int e) {
+  const int32_t t0 = w->edge_tri[w->edge_start[e]], t1 = w->edge_tri[w->edge_start[e] + 1];
+  int dir[2];
+  for (int s = 0; s < 2; ++s) {
+    const int32_t t = s ? t1 : t0;
+    for (int c = 0; c < 3; ++c)
+      if (w->te[t][c] == e) dir[s] = w->tv[t][c] == w->edge_vert[e][0];
+  }
+  return dir[0] != dir[1];
+}
+
+static double tri_volume6(const double t[3][3], const double o[3]) {
+  double a[3], b[3], c[3];
+  for (int k = 0; k < 3; ++k) a[k] = t[0][k] - o[k], b[k] = t[1][k] - o[k], c[k] = t[2][k] - o[k];
+  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
+}
+
+static void flip(bm_mesh_wall *w, int k) {
+  double tmp[3];
+  memcpy(tmp, w->v[k][1], sizeof tmp);
+  memcpy(w->v[k][1], w->v[k][2], sizeof tmp);
+  memcpy(w->v[k][2], tmp, sizeof tmp);
+  int32_t t = w->tv[k][1];
+  w->tv[k][1] = w->tv[k][2];
+  w->tv[k][2] = t;
+  /* edges (0-1, 1-2, 2-0) become (0-2, 2-1, 1-0): old 2, 1, 0 */
+  t = w->te[k][0];
+  w->te[k][0] = w->te[k][2];
+  w->te[k][2] = t;
+}
+
+/* Distance from point p to the triangle's nearest point, squared. */
+static double tri_dist2(const double t[3][3], const double p[3]) {
+  double q[3];
+  bm_tri_region r;
+  int i;
+  return bm_triangle_closest(p, t, q, &r, &i);
+}
+
+static int64_t clampi(double x, int64_t lo, int64_t hi) {
+  return x < (double)lo ? lo : x > (double)hi ? hi : (int64_t)x;
+}
+
+#define BM_MESH_GRID_MAX_CELLS 4000000
+
+static int build_grid(bm_mesh_wall *w, double reach) {
+  double ext = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    w->glo[k] = w->lo[k] - reach;
+    const double e = w->hi[k] - w->lo[k] + 2.0 * reach;
+    if (e > ext) ext = e;
+  }
+  double h = reach > 0.0 ? reach : ext / 64.0;
+  if (h <= 0.0) h = 1e-3;
+  for (;;) {
+    double cells = 1.0;
+    for (int k = 0; k < 3; ++k) cells *= floor((w->hi[k] - w->lo[k] + 2.0 * reach) / h) + 1.0;
+    if (cells <= BM_MESH_GRID_MAX_CELLS) break;
+    h *= 1.25;
+  }
+  w->h = h;
+  int64_t nc = 1;
+  for (int k = 0; k < 3; ++k) {
+    w->dim[k] = (int)floor((w->hi[k] - w->lo[k] + 2.0 * reach) / h) + 1;
+    nc *= w->dim[k];
+  }
+  w->cell_start = calloc((size_t)nc + 1, sizeof *w->cell_start);
+  if (!w->cell_start) return -1;
+  /* a triangle is listed in every cell whose centre lies within reach + the
+   * cell's half diagonal of it: any point of the cell within reach of the
+   * triangle then finds it */
+  const double lim = reach + 0.5 * sqrt(3.0) * h, lim2 = lim * lim;
+  int64_t total = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      for (int64_t c = 0; c < nc; ++c) w->cell_start[c + 1] += w->cell_start[c];
+      total = w->cell_start[nc];
+      w->cell_tri = malloc(sizeof *w->cell_tri * (size_t)(total + 1));
+      if (!w->cell_tri) return -1;
+      for (int64_t c = nc; c > 0; --c) w->cell_start[c] = w->cell_start[c - 1];
+      w->cell_start[0] = 0;
+    }
+    for (int t = 0; t < w->n_tri; ++t) {
+      int64_t a[3], b[3];
+      for (int k = 0; k < 3; ++k) {
+        double mn = w->v[t][0][k], mx = mn;
+        for (int c = 1; c < 3; ++c) {
+          if (w->v[t][c][k] < mn) mn = w->v[t][c][k];
+          if (w->v[t][c][k] > mx) mx = w->v[t][c][k];
+        }
+        a[k] = clampi(floor((mn - lim - w->glo[k]) / h), 0, w->dim[k] - 1);
+        b[k] = clampi(floor((mx + lim - w->glo[k]) / h), 0, w->dim[k] - 1);
+      }
+      for (int64_t z = a[2]; z <= b[2]; ++z)
+        for (int64_t y = a[1]; y <= b[1]; ++y)
+          for (int64_t x = a[0]; x <= b[0]; ++x) {
+            const double c[3] = {w->glo[0] + (x + 0.5) * h, w->glo[1] + (y + 0.5) * h, w->glo[2] + (z + 0.5) * h};
+            if (tri_dist2(TRI(w, t), c) > lim2) continue;
+            const int64_t cell = (z * w->dim[1] + y) * w->dim[0] + x;
+            if (pass == 0) w->cell_start[cell + 1]++;
+            else w->cell_tri[w->cell_start[cell + 1]++] = t;
+          }
+    }
+  }
+  return 0;
+}
+
+static int build_rays(bm_mesh_wall *w) {
+  const double ey = w->hi[1] - w->lo[1], ez = w->hi[2] - w->lo[2];
+  const double side = sqrt((ey * ez > 0.0 ? ey * ez : (ey + ez) * (ey + ez) + 1e-30) / (w->n_tri + 1.0));
+  w->rh = side > 0.0 ? side : 1.0;
+  w->rlo[0] = w->lo[1], w->rlo[1] = w->lo[2];
+  w->rdim[0] = (int)(ey / w->rh) + 1, w->rdim[1] = (int)(ez / w->rh) + 1;
+  if (w->rdim[0] > 2048) w->rdim[0] = 2048;
+  if (w->rdim[1] > 2048) w->rdim[1] = 2048;
+  const int64_t nc = (int64_t)w->rdim[0] * w->rdim[1];
+  w->col_start = calloc((size_t)nc + 1, sizeof *w->col_start);
+  if (!w->col_start) return -1;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      for (int64_t c = 0; c < nc; ++c) w->col_start[c + 1] += w->col_start[c];
+      w->col_tri = malloc(sizeof *w->col_tri * (size_t)(w->col_start[nc] + 1));
+      if (!w->col_tri) return -1;
+      for (int64_t c = nc; c > 0; --c) w->col_start[c] = w->col_start[c - 1];
+      w->col_start[0] = 0;
+    }
+    for (int t = 0; t < w->n_tri; ++t) {
+      int64_t a[2], b[2];
+      for (int k = 0; k < 2; ++k) {
+        double mn = w->v[t][0][k + 1], mx = mn;
+        for (int c = 1; c < 3; ++c) {
+          if (w->v[t][c][k + 1] < mn) mn = w->v[t][c][k + 1];
+          if (w->v[t][c][k + 1] > mx) mx = w->v[t][c][k + 1];
+        }
+        a[k] = clampi(floor((mn - w->rlo[k]) / w->rh), 0, w->rdim[k] - 1);
+        b[k] = clampi(floor((mx - w->rlo[k]) / w->rh), 0, w->rdim[k] - 1);
+      }
+      for (int64_t z = a[1]; z <= b[1]; ++z)
+        for (int64_t y = a[0]; y <= b[0]; ++y) {
+          const int64_t col = z * w->rdim[0] + y;
+          if (pass == 0) w->col_start[col + 1]++;
+          else w->col_tri[w->col_start[col + 1]++] = t;
+        }
+    }
+  }
+  return 0;
+}
+
+bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *opts, bm_mesh_wall *w,
+                                 bm_error *err) {
+  memset(w, 0, sizeof *w);
+  const int n0 = mesh->n_tri;
+  w->v = malloc(sizeof *w->v * (size_t)(n0 + 1));
+  if (!w->v) goto memory;
+  /* degenerate triangles (no area) bound nothing and have no normal: left out */
+  int n = 0;
+  for (int k = 0; k < n0; ++k) {
+    double nrm[3];
+    if (bm_mesh_triangle_area(mesh, k, nrm) > 0.0 && (nrm[0] != 0.0 || nrm[1] != 0.0 || nrm[2] != 0.0))
+      memcpy(w->v[n++], mesh->v[k], sizeof w->v[0]);
+  }
+  if (n == 0) return bm_error_set(err, BM_ERR_DATA, "every triangle is degenerate (no area)");
+  w->n_tri = n;
+  w->tv = malloc(sizeof *w->tv * (size_t)n);
+  w->te = malloc(sizeof *w->te * (size_t)n);
+  w->normal = malloc(sizeof *w->normal * (size_t)n);
+  w->surface = malloc(sizeof *w->surface * (size_t)n);
+  w->piece = malloc(sizeof *w->piece * (size_t)n);
+  int32_t *up = malloc(sizeof *up * (size_t)(3 * n));
+  if (!w->tv || !w->te || !w->normal || !w->surface || !w->piece || !up) {
+    free(up);
+    goto memory;
+  }
+  {
+    const bm_mesh welded = {.n_tri = n, .v = w->v};
+    int *id = (int *)up; /* scratch of 3 n */
+    const int nv = bm_mesh_weld(&welded, id);
+    if (nv < 0) {
+      free(up);
+      goto memory;
+    }
+    w->n_vert = nv;
+    for (int k = 0; k < n; ++k)
+      for (int c = 0; c < 3; ++c) w->tv[k][c] = id[3 * k + c];
+  }
+  w->vert = malloc(sizeof *w->vert * (size_t)w->n_vert);
+  if (!w->vert || build_edges(w)) {
+    free(up);
+    goto memory;
+  }
+  /* pieces: triangles joined through shared vertices */
+  for (int i = 0; i < w->n_vert; ++i) up[i] = i;
+  for (int k = 0; k < n; ++k) join(up, w->tv[k][0], w->tv[k][1]), join(up, w->tv[k][0], w->tv[k][2]);
+  {
+    int32_t *vlabel = malloc(sizeof *vlabel * (size_t)w->n_vert);
+    if (!vlabel) {
+      free(up);
+      goto memory;
+    }
+    w->n_piece = relabel(up, w->n_vert, vlabel);
+    if (w->n_piece < 0) {
+      free(up), free(vlabel);
+      goto memory;
+    }
+    for (int k = 0; k < n; ++k) w->piece[k] = vlabel[w->tv[k][0]];
+    free(vlabel);
+  }
+  w->piece_closed = malloc(sizeof *w->piece_closed * (size_t)w->n_piece);
+  w->piece_volume = calloc((size_t)w->n_piece, sizeof *w->piece_volume);
+  double (*ref)[3] = calloc((size_t)w->n_piece, sizeof *ref);
+  if (!w->piece_closed || !w->piece_volume || !ref) {
+    free(up), free(ref);
+    goto memory;
+  }
+  for (int p = 0; p < w->n_piece; ++p) w->piece_closed[p] = 1;
+  for (int e = 0; e < w->n_edge; ++e)
+    if (w->edge_start[e + 1] - w->edge_start[e] != 2 || !edge_consistent(w, e))
+      w->piece_closed[w->piece[w->edge_tri[w->edge_start[e]]]] = 0;
+  /* the volume about a point of the piece (less rounding than about 0) */
+  for (int k = n - 1; k >= 0; --k) memcpy(ref[w->piece[k]], w->v[k][0], sizeof ref[0]);
+  for (int k = 0; k < n; ++k) w->piece_volume[w->piece[k]] += tri_volume6(TRI(w, k), ref[w->piece[k]]) / 6.0;
+  for (int p = 0; p < w->n_piece; ++p) {
+    if (!w->piece_closed[p]) {
+      w->piece_volume[p] = 0.0;
+      continue;
+    }
+    const int turn = opts->beads_inside ? w->piece_volume[p] > 0.0 : w->piece_volume[p] < 0.0;
+    for (int k = 0; k < n && turn; ++k)
+      if (w->piece[k] == p) flip(w, k);
+    w->piece_volume[p] = fabs(w->piece_volume[p]);
+  }
+  free(ref);
+  for (int k = 0; k < n; ++k) {
+    const bm_mesh one = {.n_tri = 1, .v = &w->v[k]};
+    bm_mesh_triangle_area(&one, 0, w->normal[k]);
+    for (int c = 0; c < 3; ++c) memcpy(w->vert[w->tv[k][c]], w->v[k][c], sizeof w->vert[0]);
+  }
+  /* surfaces: triangles joined across manifold, consistent edges where
+   * their faces meet at less than the feature angle */
+  const double cos_feature = cos(opts->feature_angle);
+  for (int k = 0; k < n; ++k) up[k] = k;
+  for (int e = 0; e < w->n_edge; ++e) {
+    if (w->edge_start[e + 1] - w->edge_start[e] != 2 || !edge_consistent(w, e)) continue;
+    const int32_t a = w->edge_tri[w->edge_start[e]], b = w->edge_tri[w->edge_start[e] + 1];
+    if (dot3(w->normal[a], w->normal[b]) >= cos_feature) join(up, a, b);
+  }
+  w->n_surface = relabel(up, n, w->surface);
+  free(up);
+  if (w->n_surface < 0) goto memory;
+  /* the triangles at each vertex */
+  w->vert_start = calloc((size_t)w->n_vert + 1, sizeof *w->vert_start);
+  w->vert_tri = malloc(sizeof *w->vert_tri * (size_t)(3 * n));
+  if (!w->vert_start || !w->vert_tri) goto memory;
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) w->vert_start[w->tv[k][c] + 1]++;
+  for (int i = 0; i < w->n_vert; ++i) w->vert_start[i + 1] += w->vert_start[i];
+  {
+    int32_t *fill = malloc(sizeof *fill * (size_t)(w->n_vert + 1));
+    if (!fill) goto memory;
+    memcpy(fill, w->vert_start, sizeof *fill * (size_t)w->n_vert);
+    for (int k = 0; k < n; ++k)
+      for (int c = 0; c < 3; ++c) w->vert_tri[fill[w->tv[k][c]]++] = k;
+    free(fill);
+  }
+  for (int c = 0; c < 3; ++c) w->lo[c] = w->hi[c] = w->v[0][0][c];
+  for (int k = 0; k < n; ++k)
+    for (int p = 0; p < 3; ++p)
+      for (int c = 0; c < 3; ++c) {
+        if (w->v[k][p][c] < w->lo[c]) w->lo[c] = w->v[k][p][c];
+        if (w->v[k][p][c] > w->hi[c]) w->hi[c] = w->v[k][p][c];
+      }
+  if (build_grid(w, opts->reach) || build_rays(w)) goto memory;
+  return BM_OK;
+memory:
+  bm_mesh_wall_free(w);
+  return bm_error_set(err, BM_ERR_MEMORY, "out of memory (mesh wall of %d triangles)", n0);
+}
+
+void bm_mesh_wall_free(bm_mesh_wall *w) {
+  free(w->v), free(w->normal), free(w->tv), free(w->te), free(w->edge_vert), free(w->edge_start);
+  free(w->edge_tri), free(w->vert_start), free(w->vert_tri), free(w->vert), free(w->surface);
+  free(w->piece), free(w->piece_closed), free(w->piece_volume), free(w->cell_start), free(w->cell_tri);
+  free(w->col_start), free(w->col_tri);
+  memset(w, 0, sizeof *w);
+}
+
+/* The nearest point of triangle k to p, as every triangle at an edge or a
+ * vertex computes it (from the welded vertices, the edge in its vertices'
+ * order), so that equally near triangles tie exactly. feature: the edge or
+ * vertex id (-1 for the face). Returns the squared distance. */
+static double closest(const bm_mesh_wall *w, int k, const double p[3], double q[3], bm_tri_region *region,
+                      int32_t *feature) {
+  int idx;
+  double d2 = bm_triangle_closest(p, TRI(w, k), q, region, &idx);
+  *feature = -1;
+  if (*region == BM_TRI_VERTEX) {
+    *feature = w->tv[k][idx];
+    const double *a = w->vert[*feature];
+    d2 = 0.0;
+    for (int c = 0; c < 3; ++c) q[c] = a[c], d2 += (p[c] - a[c]) * (p[c] - a[c]);
+  } else if (*region == BM_TRI_EDGE) {
+    *feature = w->te[k][idx];
+    const double *a = w->vert[w->edge_vert[*feature][0]], *b = w->vert[w->edge_vert[*feature][1]];
+    double ab[3], ap[3];
+    for (int c = 0; c < 3; ++c) ab[c] = b[c] - a[c], ap[c] = p[c] - a[c];
+    double s = dot3(ap, ab) / dot3(ab, ab);
+    s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
+    d2 = 0.0;
+    for (int c = 0; c < 3; ++c) q[c] = a[c] + s * ab[c], d2 += (p[c] - q[c]) * (p[c] - q[c]);
+  }
+  return d2;
+}
+
+static const int32_t *cell_of(const bm_mesh_wall *w, const double x[3], int32_t *count) {
+  int64_t i[3];
+  for (int k = 0; k < 3; ++k) {
+    const double f = floor((x[k] - w->glo[k]) / w->h);
+    if (!(f >= 0.0 && f < w->dim[k])) { /* outside (NaN too) */
+      *count = 0;
+      return NULL;
+    }
+    i[k] = (int64_t)f;
+  }
+  const int64_t c = (i[2] * w->dim[1] + i[1]) * w->dim[0] + i[0];
+  *count = w->cell_start[c + 1] - w->cell_start[c];
+  return &w->cell_tri[w->cell_start[c]];
+}
+
+/* Whether a triangle other than k at the edge or vertex `feature` is nearer
+ * to p than d2 (equally near with a lower index). */
+static int beaten(const bm_mesh_wall *w, int k, bm_tri_region region, int32_t feature, const double p[3],
+                  double d2) {
+  const int32_t *list, *end;
+  if (region == BM_TRI_EDGE) {
+    list = &w->edge_tri[w->edge_start[feature]];
+    end = &w->edge_tri[w->edge_start[feature + 1]];
+  } else {
+    list = &w->vert_tri[w->vert_start[feature]];
+    end = &w->vert_tri[w->vert_start[feature + 1]];
+  }
+  for (; list < end; ++list) {
+    const int t = *list;
+    if (t == k) continue;
+    double q[3];
+    bm_tri_region r;
+    int32_t f;
+    const double dt = closest(w, t, p, q, &r, &f);
+    if (dt < d2 || (dt == d2 && t < k)) return 1;
+  }
+  return 0;
+}
+
+int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_contact *out,
+                          int max) {
+  int32_t count;
+  const int32_t *list = cell_of(w, x, &count);
+  int n = 0;
+  bm_tri_region region[BM_MESH_MAX_CONTACTS];
+  int32_t feature[BM_MESH_MAX_CONTACTS];
+  double d2s[BM_MESH_MAX_CONTACTS];
+  if (max > BM_MESH_MAX_CONTACTS) max = BM_MESH_MAX_CONTACTS;
+  for (int32_t j = 0; j < count; ++j) {
+    const int t = list[j], s = w->surface[t];
+    double q[3];
+    bm_tri_region rg;
+    int32_t f;
+    const double d2 = closest(w, t, x, q, &rg, &f);
+    int e = 0;
+    while (e < n && out[e].surface != s) ++e;
+    if (e == n) {
+      if (n == max) continue;
+      ++n;
+    } else if (!(d2 < d2s[e] || (d2 == d2s[e] && t < out[e].tri))) {
+      continue;
+    }
+    out[e].surface = s;
+    out[e].tri = t;
+    memcpy(out[e].q, q, sizeof q);
+    d2s[e] = d2;
+    region[e] = rg;
+    feature[e] = f;
+  }
+  for (int e = 0; e < n; ++e) {
+    const double d = sqrt(d2s[e]);
+    const double side = (x[0] - out[e].q[0]) * w->normal[out[e].tri][0] +
+                        (x[1] - out[e].q[1]) * w->normal[out[e].tri][1] +
+                        (x[2] - out[e].q[2]) * w->normal[out[e].tri][2];
+    out[e].dist = side < 0.0 ? -d : d;
+    out[e].touching = d < r && (region[e] == BM_TRI_FACE || !beaten(w, out[e].tri, region[e], feature[e], x, d2s[e]));
+  }
+  /* by surface: the caller walks its pairs in wall order */
+  for (int a = 1; a < n; ++a) {
+    bm_mesh_contact c = out[a];
+    int b = a - 1;
+    while (b >= 0 && out[b].surface > c.surface) out[b + 1] = out[b], --b;
+    out[b + 1] = c;
+  }
+  return n;
+}
+
+int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, uint8_t *near) {
+  int32_t count;
+  const int32_t *list = cell_of(w, x, &count);
+  int marked = 0;
+  const double r2 = reach * reach;
+  for (int32_t j = 0; j < count; ++j) {
+    const int t = list[j];
+    if (near[w->surface[t]]) continue;
+    if (tri_dist2(TRI(w, t), x) < r2) near[w->surface[t]] = 1, ++marked;
+  }
+  return marked;
+}
+
+double bm_mesh_wall_distance(const bm_mesh_wall *w, const double x[3]) {
+  int32_t count;
+  const int32_t *list = cell_of(w, x, &count);
+  double best = INFINITY;
+  if (list)
+    for (int32_t j = 0; j < count; ++j) {
+      const double d2 = tri_dist2(TRI(w, list[j]), x);
+      if (d2 < best) best = d2;
+    }
+  if (!list || best == INFINITY) /* far: every triangle */
+    for (int t = 0; t < w->n_tri; ++t) {
+      const double d2 = tri_dist2(TRI(w, t), x);
+      if (d2 < best) best = d2;
+    }
+  return sqrt(best);
+}
+
+/* The (y, z) orientation of p against the edge a -> b, computed from the
+ * edge's vertices in one order, so that the two triangles at an edge get
+ * exactly opposite values. */
+static double orient_yz(const double a[3], const double b[3], const double p[3]) {
+  const int swap = a[1] > b[1] || (a[1] == b[1] && a[2] > b[2]);
+  const double *u = swap ? b : a, *v = swap ? a : b;
+  const double o = (v[1] - u[1]) * (p[2] - u[2]) - (v[2] - u[2]) * (p[1] - u[1]);
+  return swap ? -o : o;
+}
+
+int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]) {
+  const double fy = floor((x[1] - w->rlo[0]) / w->rh), fz = floor((x[2] - w->rlo[1]) / w->rh);
+  if (!(fy >= 0.0 && fy < w->rdim[0] && fz >= 0.0 && fz < w->rdim[1])) return 0;
+  const int64_t col = (int64_t)fz * w->rdim[0] + (int64_t)fy;
+  uint8_t small[256], *parity = w->n_piece <= 256 ? small : calloc((size_t)w->n_piece, 1);
+  if (!parity) return 0;
+  memset(parity, 0, w->n_piece <= 256 ? (size_t)w->n_piece : 0);
+  for (int32_t j = w->col_start[col]; j < w->col_start[col + 1]; ++j) {
+    const int t = w->col_tri[j];
+    if (!w->piece_closed[w->piece[t]]) continue;
+    const double *A = w->v[t][0], *B = w->v[t][1], *C = w->v[t][2];
+    const double a2 = (B[1] - A[1]) * (C[2] - A[2]) - (B[2] - A[2]) * (C[1] - A[1]);
+    if (a2 == 0.0) continue; /* edge-on to the ray */
+    const double *P[3] = {A, a2 > 0.0 ? B : C, a2 > 0.0 ? C : B}; /* counter-clockwise in (y, z) */
+    int in = 1;
+    for (int e = 0; e < 3 && in; ++e) {
+      const double *a = P[e], *b = P[(e + 1) % 3];
+      const double o = orient_yz(a, b, x);
+      /* a point on an edge belongs to one of its two triangles: the
+       * half-open rule, antisymmetric in the edge's direction */
+      const double dy = b[1] - a[1], dz = b[2] - a[2];
+      in = o > 0.0 || (o == 0.0 && (dz < 0.0 || (dz == 0.0 && dy > 0.0)));
+    }
+    if (!in) continue;
+    const double *nm = w->normal[t];
+    const double xh = A[0] - (nm[1] * (x[1] - A[1]) + nm[2] * (x[2] - A[2])) / nm[0];
+    if (xh > x[0]) parity[w->piece[t]] ^= 1;
+  }
+  int inside = 0;
+  for (int p = 0; p < w->n_piece && !inside; ++p) inside = parity[p];
+  if (parity != small) free(parity);
+  return inside;
+}

@@ -1,0 +1,100 @@
+/* Internal: a triangle mesh as a wall. The triangles are kept in the part's
+ * own frame (a turning part's at agitator angle 0, so that it is binned once)
+ * with what the contact needs:
+ *   surfaces  triangles joined across edges whose faces meet at less than
+ *             the feature angle: a flat floor or a tessellated drum is one
+ *             surface, a box has six. A bead has at most one contact with a
+ *             surface (the nearest triangle's), so a surface of many
+ *             triangles acts as one smooth wall and the contact's tangential
+ *             spring carries across its triangles;
+ *   features  the welded edges and vertices: a contact whose nearest point is
+ *             on an edge or a vertex is dropped when another triangle at that
+ *             edge or vertex is nearer (equally near: the lower index wins),
+ *             which removes the duplicates where surfaces meet (a box's edge
+ *             counts once) and keeps a real second contact in a corner;
+ *   grid      cells of the part's frame listing the triangles within reach
+ *             of any point of the cell, so a contact looks at a handful;
+ *   solids    the connected pieces; a closed one bounds a solid (the inside
+ *             test of the fill, the free volume).
+ * Every triangle's normal (counter-clockwise vertex order) points into the
+ * bead space: closed pieces are turned at set-up to point out of their solid
+ * (side outside) or into it (side inside, a vessel); open pieces keep the
+ * file's order. Units: m. */
+#ifndef BM_MESH_WALL_H
+#define BM_MESH_WALL_H
+
+#include <stdint.h>
+
+#include "beadmill/errors.h"
+#include "mill/stl.h"
+
+/* How a mesh becomes a wall. */
+typedef struct bm_mesh_wall_opts {
+  int beads_inside;        /* 1: the beads are inside the closed pieces (a vessel) */
+  double feature_angle;    /* rad: faces meeting at more are different surfaces */
+  double reach;            /* m: the largest distance a query needs (bead radius + skin) */
+} bm_mesh_wall_opts;
+
+typedef struct bm_mesh_wall {
+  int n_tri, n_vert, n_edge, n_surface, n_piece;
+  double (*v)[3][3];       /* triangles, oriented as above */
+  double (*normal)[3];     /* unit normals, into the bead space */
+  int32_t (*tv)[3];        /* vertex ids of the corners */
+  int32_t (*te)[3];        /* edge ids: te[k][e] joins corners e and e + 1 (as bm_triangle_closest) */
+  int32_t (*edge_vert)[2]; /* the two vertex ids of an edge, ascending */
+  int32_t *edge_start, *edge_tri; /* the triangles at each edge (CSR) */
+  int32_t *vert_start, *vert_tri; /* the triangles at each vertex (CSR) */
+  double (*vert)[3];       /* vertex coordinates */
+  int32_t *surface;        /* per triangle */
+  int32_t *piece;          /* per triangle: its connected piece */
+  int *piece_closed;       /* per piece */
+  double *piece_volume;    /* per piece: the solid's volume when closed, m3 */
+  double lo[3], hi[3];     /* bounding box of the triangles */
+  /* the contact grid */
+  double glo[3], h;
+  int dim[3];
+  int32_t *cell_start, *cell_tri;
+  /* the ray grid of the inside test: columns along x over (y, z) */
+  double rlo[2], rh;
+  int rdim[2];
+  int32_t *col_start, *col_tri;
+} bm_mesh_wall;
+
+/* Makes the wall of mesh (which it copies) with opts. BM_OK; BM_ERR_MEMORY;
+ * or BM_ERR_DATA naming what (the caller prefixes the file): degenerate
+ * triangles only. */
+bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *opts, bm_mesh_wall *w,
+                                 bm_error *err);
+void bm_mesh_wall_free(bm_mesh_wall *w);
+
+/* The contact of a bead with one surface: the nearest triangle of the
+ * surface, its nearest point q (part frame) and distance; touching when
+ * dist < the radius and not dropped as a duplicate. */
+typedef struct bm_mesh_contact {
+  int32_t surface, tri;
+  int touching;
+  double dist;             /* m, >= 0; negative when the centre is behind the surface */
+  double q[3];             /* m */
+} bm_mesh_contact;
+
+#define BM_MESH_MAX_CONTACTS 16 /* surfaces near one bead; more are not looked at */
+
+/* The surfaces near a bead (centre x in the part's frame, radius r): for
+ * each surface with a triangle in x's cell, its nearest triangle, sorted by
+ * surface, at most max. Returns the count. */
+int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_contact *out,
+                          int max);
+
+/* Marks in near[surface] (n_surface flags, cleared by the caller) the
+ * surfaces with a triangle within reach of x (part frame). Returns how many
+ * it marked. */
+int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, uint8_t *near);
+
+/* 1 when x (part frame) lies inside the solid of a closed piece. */
+int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]);
+
+/* The distance from x to the nearest triangle, m (the brute-force scan when
+ * x is outside the grid); for set-up checks. */
+double bm_mesh_wall_distance(const bm_mesh_wall *w, const double x[3]);
+
+#endif
