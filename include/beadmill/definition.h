@@ -21,6 +21,8 @@ extern "C" {
 #define BM_MAX_PIN_ROWS 16
 #define BM_MAX_DISCS 16
 #define BM_MAX_SIZES 8
+#define BM_MAX_MESHES 16
+#define BM_MESH_PATH_MAX 512
 
 typedef enum bm_contact_model {
   BM_CONTACT_HERTZ_MINDLIN = 0, /* Hertz normal, Mindlin tangential stiffness */
@@ -52,6 +54,39 @@ typedef struct bm_plane_def {
   double normal[3]; /* any length > 0; normalised at set-up */
   char material[BM_NAME_MAX];
 } bm_plane_def;
+
+/* What a mesh wall's contacts count as in the collision statistics. */
+typedef enum bm_mesh_part {
+  BM_MESH_PART_AUTO = 0, /* disc when it turns, else chamber */
+  BM_MESH_PART_CHAMBER,
+  BM_MESH_PART_LID,
+  BM_MESH_PART_SHAFT,
+  BM_MESH_PART_PIN,
+  BM_MESH_PART_DISC,
+  BM_MESH_PART_PLANE
+} bm_mesh_part;
+
+typedef enum bm_mesh_unit { BM_MESH_MM = 0, BM_MESH_M = 1 } bm_mesh_unit;
+
+/* A wall made of the triangles of an STL file (ASCII or binary). Placed by
+ * turning the file's coordinates (times the unit) about x, then y, then z by
+ * rotation_deg and then moving them by offset_m. Closed pieces bound
+ * solids: the beads are outside them (side 0) or inside (side 1, a vessel);
+ * an open piece has its beads on the side its triangles' normals (their
+ * counter-clockwise vertex order) point to. */
+typedef struct bm_mesh_def {
+  char file[BM_MESH_PATH_MAX]; /* required; a case file's relative path is from its folder */
+  char name[BM_NAME_MAX];      /* required, unique among walls; in messages and outputs */
+  char material[BM_NAME_MAX];  /* default: the first material */
+  bm_mesh_unit unit;           /* the file's unit of length; default mm */
+  double rotation_deg[3];      /* default 0 */
+  double offset_m[3];          /* default 0 */
+  int turning;                 /* 1: turns with the agitator about the mill's axis (needs a
+                                  mill); default 0 */
+  int inside;                  /* 1: the beads are inside its closed pieces; default 0 */
+  bm_mesh_part part;           /* default auto */
+  double feature_angle_deg;    /* faces meeting at more are separate surfaces; default 30 */
+} bm_mesh_def;
 
 /* One explicitly placed bead. */
 typedef struct bm_bead_def {
@@ -128,6 +163,10 @@ typedef struct bm_mill_def {
   int n_discs;                        /* default 0 */
   bm_disc_def discs[BM_MAX_DISCS];
   char agitator_material[BM_NAME_MAX];/* default first material */
+  int chamber_meshed;                 /* 1: the chamber wall and lids are not analytic walls
+                                         (meshes bound the beads); default 0 */
+  int agitator_meshed;                /* 1: the shaft, pins and discs are not analytic walls;
+                                         default 0 */
   double speed_rpm;                   /* agitator speed; default 1200 */
   double ramp_s;                      /* linear ramp-up from rest; default 0 (full speed at once) */
 } bm_mill_def;
@@ -244,6 +283,8 @@ typedef struct bm_sim_def {
 
   int n_planes;
   bm_plane_def planes[BM_MAX_PLANES];
+  int n_meshes;
+  bm_mesh_def meshes[BM_MAX_MESHES];
 
   int n_beads;               /* explicit beads (not owned: the caller keeps them) */
   const bm_bead_def *beads;

@@ -1,9 +1,11 @@
 /* Folders: made with their parents; asked whether they hold files. */
+#define _XOPEN_SOURCE 700
 #include "core/dirs.h"
 
 #include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -33,4 +35,24 @@ int bm_dir_has_files(const char *path) {
     if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) { any = 1; break; }
   closedir(d);
   return any;
+}
+
+int bm_path_resolve(const char *from_file, const char *path, char *out, size_t size) {
+  char joined[4096];
+  const char *slash = from_file ? strrchr(from_file, '/') : NULL;
+  if (path[0] == '/' || !slash)
+    snprintf(joined, sizeof joined, "%s", path);
+  else
+    snprintf(joined, sizeof joined, "%.*s/%s", (int)(slash - from_file), from_file, path);
+  char *full = realpath(joined, NULL);
+  if (!full) return -1;
+  const size_t len = strlen(full);
+  if (len >= size) {
+    free(full);
+    errno = ENAMETOOLONG;
+    return -1;
+  }
+  memcpy(out, full, len + 1);
+  free(full);
+  return 0;
 }

@@ -31,6 +31,10 @@
 static const char *const region_names[] = {"box", "mill"};           /* by bm_fill_region */
 static const char *const flow_field_names[] = {"couette", "still", "solid-body"}; /* bm_flow_field */
 static const char *const drag_law_names[] = {"seed", "schiller-naumann"};          /* bm_drag_law */
+static const char *const mesh_unit_names[] = {"mm", "m"};                          /* bm_mesh_unit */
+static const char *const mesh_side_names[] = {"outside", "inside"};                /* bm_mesh_def.inside */
+static const char *const mesh_part_names[] = {"auto", "chamber", "lid", "shaft", "pin", "disc", "plane"};
+static const char *const part_walls_names[] = {"analytic", "none"}; /* mill.chamber_meshed, agitator_meshed */
 
 static const char *enum_name(const char *const *names, int n, int v) {
   return v >= 0 && v < n ? names[v] : "?";
@@ -76,6 +80,40 @@ static const field plane_items[] = {
     {.key = "material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
      .doc = "wall material", AT_ITEM(bm_plane_def, material)},
 };
+
+static const field mesh_items[] = {
+    {.key = "file", .type = F_PATH, .unit = "-", .def_text = "required",
+     .doc = "an STL file (ASCII or binary); a relative path is from the case file's folder",
+     AT_ITEM(bm_mesh_def, file), .flags = REQUIRED},
+    {.key = "name", .type = F_NAME, .unit = "-", .def_text = "required",
+     .doc = "part name, unique among the walls; used in messages and outputs",
+     AT_ITEM(bm_mesh_def, name), .flags = REQUIRED},
+    {.key = "material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
+     .doc = "wall material", AT_ITEM(bm_mesh_def, material)},
+    {.key = "unit", .type = F_ENUM, .unit = "-", .doc = "the file's unit of length",
+     AT_ITEM(bm_mesh_def, unit), CHOICES(mesh_unit_names)},
+    {.key = "rotation_deg", .type = F_VEC3, .unit = "deg",
+     .doc = "turns about x, then y, then z, before the offset", AT_ITEM(bm_mesh_def, rotation_deg)},
+    {.key = "offset_m", .type = F_VEC3, .unit = "m", .doc = "moves the turned mesh by this",
+     AT_ITEM(bm_mesh_def, offset_m)},
+    {.key = "turning", .type = F_BOOL, .unit = "-",
+     .doc = "turns with the agitator about chamber.axis, at its speed and ramp (needs the mill)",
+     AT_ITEM(bm_mesh_def, turning)},
+    {.key = "side", .type = F_ENUM, .unit = "-",
+     .doc = "where the beads are: outside the solids its closed pieces bound (a part), or inside "
+            "(a vessel); an open piece's beads are on the side of its normals (counter-clockwise "
+            "vertex order)",
+     AT_ITEM(bm_mesh_def, inside), CHOICES(mesh_side_names)},
+    {.key = "part", .type = F_ENUM, .unit = "-",
+     .doc = "what its contacts count as in the collision statistics; auto: disc when turning, "
+            "else chamber",
+     AT_ITEM(bm_mesh_def, part), CHOICES(mesh_part_names)},
+    {.key = "feature_angle_deg", .type = F_NUMBER, .unit = "deg",
+     .doc = "faces meeting at a larger angle are separate surfaces (one contact each); within a "
+            "surface a bead has one contact, carried across its triangles",
+     AT_ITEM(bm_mesh_def, feature_angle_deg), GT(0), LT(180)},
+};
+static const bm_mesh_def mesh_proto = {.feature_angle_deg = 30.0};
 
 static const field pin_row_items[] = {
     {.key = "axial_mm", .type = F_NUMBER, .unit = "mm", .def_text = "required",
@@ -211,6 +249,11 @@ const field bm_case_keys[N_TOP] = {
      .doc = "a list of plane walls", .items = plane_items, .n_items = COUNT(plane_items),
      .noun = "plane", AT_LIST(planes, n_planes, bm_plane_def, BM_MAX_PLANES),
      .check = bm_case_check_plane_names},
+    {.key = "walls.meshes", .type = F_LIST, .unit = "-", .def_text = "[] (no meshes)",
+     .doc = "a list of walls made of STL triangle meshes, still or turning with the agitator",
+     .items = mesh_items, .n_items = COUNT(mesh_items), .noun = "mesh",
+     AT_LIST(meshes, n_meshes, bm_mesh_def, BM_MAX_MESHES), .proto = &mesh_proto,
+     .check = bm_case_check_mesh_names},
 
     {.key = "chamber.enabled", .type = F_BOOL, .unit = "-",
      .def_text = "true when the case has a chamber or an agitator section, else false",
@@ -230,6 +273,11 @@ const field bm_case_keys[N_TOP] = {
      AT_SIM(mill.axis), .flags = NONZERO},
     {.key = "chamber.material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
      .doc = "material of the chamber wall and lids", AT_SIM(mill.chamber_material)},
+    {.key = "chamber.walls", .type = F_ENUM, .unit = "-",
+     .doc = "analytic: the cylinder wall and the two lids are walls; none: they are not (meshes "
+            "bound the beads), while the chamber's sizes still set the frame, the slurry's flow "
+            "and the fill",
+     AT_SIM(mill.chamber_meshed), CHOICES(part_walls_names)},
 
     {.key = "agitator.speed_rpm", .type = F_NUMBER, .unit = "rpm",
      .doc = "agitator speed, right-handed about chamber.axis", AT_SIM(mill.speed_rpm), GE(0),
@@ -240,6 +288,10 @@ const field bm_case_keys[N_TOP] = {
     {.key = "agitator.material", .type = F_MATERIAL, .unit = "-",
      .def_text = "the first material", .doc = "material of the shaft, pins and discs",
      AT_SIM(mill.agitator_material)},
+    {.key = "agitator.walls", .type = F_ENUM, .unit = "-",
+     .doc = "analytic: the shaft, pins and discs are walls; none: they are not (turning meshes "
+            "stand in for them), while their sizes still set the slurry's flow",
+     AT_SIM(mill.agitator_meshed), CHOICES(part_walls_names)},
     {.key = "agitator.shaft_diameter_mm", .type = F_NUMBER, .unit = "mm",
      .doc = "shaft diameter, below chamber.diameter_mm", AT_SIM(mill.shaft_diameter_m), GT(0),
      MM},
@@ -532,7 +584,8 @@ void bm_case_fmt_value(char *buf, size_t size, const field *f, const void *base)
     break;
   }
   case F_NAME:
-  case F_MATERIAL: fmt_quoted(buf, size, p); break;
+  case F_MATERIAL:
+  case F_PATH: fmt_quoted(buf, size, p); break;
   default: snprintf(buf, size, "?"); break;
   }
 }

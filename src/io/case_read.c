@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "beadmill/sim.h"
+#include "core/dirs.h"
 
 static int valid_material_name(const char *s) {
   if (!*s) return 0;
@@ -38,6 +39,22 @@ static int parse_double(const char *s, double *out) {
   double v = strtod(s, &end);
   if (end == s || *end != '\0' || !isfinite(v)) return -1;
   *out = v;
+  return 0;
+}
+
+int bm_case_check_mesh_names(ctx *x, const field *f, const entry *e) {
+  const bm_sim_def *s = x->sim;
+  for (int i = 0; i < s->n_meshes; ++i) {
+    char sub[PATH_MAX_LEN], w[32];
+    snprintf(sub, sizeof sub, "%s.%d.name", f->key, i);
+    for (int k = 0; k < i; ++k)
+      if (strcmp(s->meshes[k].name, s->meshes[i].name) == 0)
+        return bm_case_fail(x, e->val->items[i].at, sub, "duplicate mesh name '%s' (first at %s)",
+                            s->meshes[i].name, bm_case_describe_loc(e->val->items[k].at, w, sizeof w));
+    for (int k = 0; k < s->n_planes; ++k)
+      if (strcmp(s->planes[k].name, s->meshes[i].name) == 0)
+        return bm_case_fail(x, e->val->items[i].at, sub, "'%s' is a plane's name too", s->meshes[i].name);
+  }
   return 0;
 }
 
@@ -196,6 +213,22 @@ static int read_field(ctx *x, const field *f, const entry *e, const char *path, 
         return bm_case_fail(x, at, path, "must not contain control characters");
     snprintf((char *)p, BM_NAME_MAX, "%s", s);
     return 0;
+  case F_PATH: {
+    if (!s || !*s) return bm_case_fail(x, at, path, "expected a file name (got %s)", s ? "''" : kind_name(v));
+    for (const char *c = s; *c; ++c)
+      if ((unsigned char)*c < 0x20 || *c == 0x7f)
+        return bm_case_fail(x, at, path, "must not contain control characters");
+    const char *from = at.src == bm_case_set_src ? NULL : at.src;
+    if (bm_path_resolve(from, s, (char *)p, BM_MESH_PATH_MAX)) {
+      const int why = errno;
+      const int rel = from && s[0] != '/' && strchr(from, '/');
+      return bm_case_fail(x, at, path, "cannot use '%s': %s%s%.*s%s", s,
+                          why == ENAMETOOLONG ? "path too long" : strerror(why),
+                          rel ? " (a relative path is from the folder " : "",
+                          rel ? (int)(strrchr(from, '/') - from) : 0, rel ? from : "", rel ? ")" : "");
+    }
+    return 0;
+  }
   default:
     return bm_case_fail(x, at, path, "internal: unhandled field type");
   }

@@ -77,6 +77,8 @@ typedef enum field_type {
   F_ENUM,     /* an int-sized enum, by the names in field.names */
   F_NAME,     /* char[BM_NAME_MAX], free text */
   F_MATERIAL, /* char[BM_NAME_MAX], must name a material */
+  F_PATH,     /* char[BM_MESH_PATH_MAX], an existing file; stored absolute (a relative
+                 path is from the case file's folder, or from the working folder in --set) */
   /* sections with an item table of their own */
   F_MATERIALS,
   F_INTERACTIONS,
@@ -87,6 +89,8 @@ typedef enum field_type {
 /* F_ENUM stores through an int. */
 _Static_assert(sizeof(bm_contact_model) == sizeof(int) && sizeof(bm_fill_region) == sizeof(int) &&
                    sizeof(bm_flow_field) == sizeof(int) && sizeof(bm_drag_law) == sizeof(int),
+               "enums read as int");
+_Static_assert(sizeof(bm_mesh_part) == sizeof(int) && sizeof(bm_mesh_unit) == sizeof(int),
                "enums read as int");
 
 typedef enum target { T_SIM, T_OUT, T_ITEM } target;
@@ -123,7 +127,7 @@ typedef struct field {
 
 /* Every key of a case file, in the order of help and the effective file
  * (case_keys.c). */
-enum { N_TOP = 69 };
+enum { N_TOP = 72 };
 extern const field bm_case_keys[N_TOP];
 
 enum { MAX_DEPTH = 64, PATH_MAX_LEN = 256 };
@@ -209,5 +213,7 @@ int bm_case_apply_override(ctx *x, node **root, const char *arg);
 extern const node bm_case_empty_map;
 
 int bm_case_check_plane_names(ctx *x, const field *f, const entry *e);
+/* Mesh names unique, and unlike every plane's. */
+int bm_case_check_mesh_names(ctx *x, const field *f, const entry *e);
 
 #endif

@@ -20,7 +20,7 @@ static void write_comment(FILE *fp, int col, const field *f) {
 
 static void write_kv(FILE *fp, int indent, const char *lead, const char *key, const field *f,
                      const void *base) {
-  char val[256];
+  char val[2 * BM_MESH_PATH_MAX + 8];
   bm_case_fmt_value(val, sizeof val, f, base);
   int col = fprintf(fp, "%*s%s%s: %s", indent, "", lead, key, val);
   write_comment(fp, col, f);
@@ -188,6 +188,7 @@ static const char *type_name(const field *f, char *buf, size_t size) {
   case F_VEC3: return "3 numbers";
   case F_ENUM: bm_case_join_names(buf, size, f, "|"); return buf;
   case F_NAME: return "text";
+  case F_PATH: return "file";
   case F_MATERIAL: return "material name";
   case F_MATERIALS:
   case F_INTERACTIONS: return "mapping";

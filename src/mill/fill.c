@@ -63,10 +63,7 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
     double x[3];
     for (int k = 0; k < 3; ++k) x[k] = lo[k] + (hi[k] - lo[k]) * bm_rng_uniform(rng);
     int ok = 1;
-    for (int w = 0; w < n_walls && ok; ++w) {
-      double nrm[3];
-      if (bm_wall_distance(&walls[w], x, nrm) < r) ok = 0;
-    }
+    for (int w = 0; w < n_walls && ok; ++w) ok = bm_wall_point_clear(&walls[w], x, r);
     int c[3];
     for (int k = 0; k < 3; ++k) c[k] = CELL_OF(x[k], k);
     for (int dz = -1; dz <= 1 && ok; ++dz)
@@ -195,10 +192,7 @@ bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, d
                       jitter * (2.0 * bm_rng_uniform(rng) - 1.0);
           s->order = generated++;
           int ok = 1;
-          for (int w = 0; w < n_walls && ok; ++w) {
-            double nrm[3];
-            if (bm_wall_distance(&walls[w], s->x, nrm) < clear) ok = 0;
-          }
+          for (int w = 0; w < n_walls && ok; ++w) ok = bm_wall_point_clear(&walls[w], s->x, clear);
           if (!ok) continue;
           s->height = -(down[0] * s->x[0] + down[1] * s->x[1] + down[2] * s->x[2]);
           ++n_sites;

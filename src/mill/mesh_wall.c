@@ -357,6 +357,8 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
         if (w->v[k][p][c] < w->lo[c]) w->lo[c] = w->v[k][p][c];
         if (w->v[k][p][c] > w->hi[c]) w->hi[c] = w->v[k][p][c];
       }
+  w->reach = opts->reach;
+  w->beads_inside = opts->beads_inside;
   if (build_grid(w, opts->reach) || build_rays(w)) goto memory;
   return BM_OK;
 memory:
@@ -502,17 +504,11 @@ int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, ui
 double bm_mesh_wall_distance(const bm_mesh_wall *w, const double x[3]) {
   int32_t count;
   const int32_t *list = cell_of(w, x, &count);
-  double best = INFINITY;
-  if (list)
-    for (int32_t j = 0; j < count; ++j) {
-      const double d2 = tri_dist2(TRI(w, list[j]), x);
-      if (d2 < best) best = d2;
-    }
-  if (!list || best == INFINITY) /* far: every triangle */
-    for (int t = 0; t < w->n_tri; ++t) {
-      const double d2 = tri_dist2(TRI(w, t), x);
-      if (d2 < best) best = d2;
-    }
+  double best = w->reach * w->reach; /* a triangle not listed is farther than reach */
+  for (int32_t j = 0; j < count; ++j) {
+    const double d2 = tri_dist2(TRI(w, list[j]), x);
+    if (d2 < best) best = d2;
+  }
   return sqrt(best);
 }
 

@@ -50,6 +50,8 @@ typedef struct bm_mesh_wall {
   int *piece_closed;       /* per piece */
   double *piece_volume;    /* per piece: the solid's volume when closed, m3 */
   double lo[3], hi[3];     /* bounding box of the triangles */
+  double reach;            /* m: the grid finds every triangle within this of a point */
+  int beads_inside;        /* as built (bm_mesh_wall_opts) */
   /* the contact grid */
   double glo[3], h;
   int dim[3];
@@ -93,8 +95,8 @@ int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, ui
 /* 1 when x (part frame) lies inside the solid of a closed piece. */
 int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]);
 
-/* The distance from x to the nearest triangle, m (the brute-force scan when
- * x is outside the grid); for set-up checks. */
+/* The distance from x (part frame) to the nearest triangle, m, or reach
+ * when that is farther. */
 double bm_mesh_wall_distance(const bm_mesh_wall *w, const double x[3]);
 
 #endif

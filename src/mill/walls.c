@@ -10,6 +10,227 @@
 #include "beadmill/geometry.h"
 #include "core/error.h"
 #include "engine/contact_life.h"
+#include "mill/stl.h"
+
+/* ---- mesh surfaces ---- */
+
+void bm_wall_mesh_to_part(const bm_wall *w, const double st[3], const double x[3], double out[3]) {
+  if (!w->rotating) {
+    for (int k = 0; k < 3; ++k) out[k] = x[k];
+    return;
+  }
+  const double d[3] = {x[0] - w->point[0], x[1] - w->point[1], x[2] - w->point[2]};
+  const double t = bm_dot(d, w->normal), p = bm_dot(d, w->e1), q = bm_dot(d, w->e2);
+  const double p2 = st[0] * p + st[1] * q, q2 = -st[1] * p + st[0] * q; /* turned back */
+  for (int k = 0; k < 3; ++k) out[k] = w->point[k] + t * w->normal[k] + p2 * w->e1[k] + q2 * w->e2[k];
+}
+
+/* A vector of the mesh's frame in the world's. */
+static void part_to_world(const bm_wall *w, const double st[3], const double v[3], double out[3]) {
+  if (!w->rotating) {
+    for (int k = 0; k < 3; ++k) out[k] = v[k];
+    return;
+  }
+  const double t = bm_dot(v, w->normal), p = bm_dot(v, w->e1), q = bm_dot(v, w->e2);
+  const double p2 = st[0] * p - st[1] * q, q2 = st[1] * p + st[0] * q;
+  for (int k = 0; k < 3; ++k) out[k] = t * w->normal[k] + p2 * w->e1[k] + q2 * w->e2[k];
+}
+
+/* The distance and world normal (into the bead space) of contact c of a
+ * bead at xl (part frame) of radius r: INFINITY when it touches but is a
+ * duplicate another surface holds. */
+static double mesh_contact_result(const bm_wall *w, const double st[3], const double xl[3],
+                                  const bm_mesh_contact *c, double r, double nrm[3]) {
+  const double d = fabs(c->dist);
+  double v[3];
+  if (d > 0.0) {
+    const double s = (c->dist < 0.0 ? -1.0 : 1.0) / d;
+    for (int k = 0; k < 3; ++k) v[k] = (xl[k] - c->q[k]) * s;
+  } else {
+    for (int k = 0; k < 3; ++k) v[k] = w->mesh->normal[c->tri][k];
+  }
+  part_to_world(w, st, v, nrm);
+  return !c->touching && d < r ? INFINITY : c->dist;
+}
+
+double bm_wall_mesh_distance(const bm_wall *w, const double st[3], const double x[3], double nrm[3]) {
+  double xl[3];
+  bm_wall_mesh_to_part(w, st, x, xl);
+  bm_mesh_contact c[BM_MESH_MAX_CONTACTS];
+  const int n = bm_mesh_wall_contacts(w->mesh, xl, INFINITY, c, BM_MESH_MAX_CONTACTS);
+  for (int e = 0; e < n; ++e)
+    if (c[e].surface == w->surface) return mesh_contact_result(w, st, xl, &c[e], INFINITY, nrm);
+  nrm[0] = nrm[1] = nrm[2] = 0.0;
+  return INFINITY;
+}
+
+void bm_wall_state(const bm_wall *w, const bm_frame *f, double angle, double st[3]) {
+  if (w->kind == BM_WALL_MESH) {
+    st[0] = w->rotating ? cos(angle) : 1.0;
+    st[1] = w->rotating ? sin(angle) : 0.0;
+    st[2] = 0.0;
+  } else if (w->swept) {
+    bm_wall_pin_axis(w, f, angle, st);
+  } else {
+    for (int k = 0; k < 3; ++k) st[k] = w->normal[k];
+  }
+}
+
+int bm_wall_point_clear(const bm_wall *w, const double x[3], double clear) {
+  if (w->kind != BM_WALL_MESH) {
+    double nrm[3];
+    return bm_wall_distance(w, x, nrm) >= clear;
+  }
+  if (w->surface != 0) return 1; /* the whole mesh is checked at its first surface */
+  const bm_mesh_wall *m = w->mesh;
+  if (bm_mesh_wall_distance(m, x) < clear) return 0;
+  int closed = 0;
+  for (int p = 0; p < m->n_piece && !closed; ++p) closed = m->piece_closed[p];
+  if (!closed) return 1;
+  return bm_mesh_wall_inside(m, x) == m->beads_inside;
+}
+
+/* The surfaces of a mesh (its first wall w0) that bead x (reach r + skin)
+ * may touch before the next rebuild, appended to out as wall indices. */
+static int32_t mesh_candidates(const bm_wall *w0, int32_t first, const bm_frame *f, const double x[3],
+                               double reach, int32_t *out) {
+  const int ns = w0->mesh_surfaces;
+  int32_t got = 0;
+  if (w0->rotating) { /* the rings they sweep */
+    const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
+    const double t = bm_dot(d, f->axis);
+    const double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
+    const double rho = bm_norm(rv);
+    for (int s = 0; s < ns; ++s) {
+      const bm_wall *w = w0 + s;
+      if (t > w->t_lo - reach && t < w->t_hi + reach && rho > w->rho_lo - reach && rho < w->rho_hi + reach)
+        out[got++] = first + s;
+    }
+    return got;
+  }
+  uint8_t near[BM_MAX_WALLS];
+  memset(near, 0, (size_t)ns);
+  if (bm_mesh_wall_near(w0->mesh, x, reach, near) == 0) return 0;
+  for (int s = 0; s < ns; ++s)
+    if (near[s]) out[got++] = first + s;
+  return got;
+}
+
+static void rotate_deg(double v[3], const double deg[3]) {
+  for (int a = 0; a < 3; ++a) { /* about x, then y, then z */
+    if (deg[a] == 0.0) continue;
+    const double c = cos(deg[a] * BM_PI / 180.0), s = sin(deg[a] * BM_PI / 180.0);
+    const int i = (a + 1) % 3, j = (a + 2) % 3;
+    const double vi = v[i], vj = v[j];
+    v[i] = c * vi - s * vj;
+    v[j] = s * vi + c * vj;
+  }
+}
+
+bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, double reach,
+                                const bm_frame *frame, const bm_mill_def *mill, bm_mesh_wall *mw,
+                                bm_wall *walls, int *n, bm_error *err) {
+  if (md->turning && !frame)
+    return bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d.turning: a turning mesh needs the mill "
+                        "(a chamber section) to turn about", k);
+  bm_mesh mesh;
+  if (bm_mesh_read_stl(md->file, md->unit == BM_MESH_M ? 1.0 : 1e-3, &mesh, err)) {
+    char msg[BM_MESSAGE_MAX];
+    snprintf(msg, sizeof msg, "%s", err->message);
+    return bm_error_set(err, err->code, "walls.meshes.%d.file: %s", k, msg);
+  }
+  for (int t = 0; t < mesh.n_tri; ++t)
+    for (int c = 0; c < 3; ++c) {
+      rotate_deg(mesh.v[t][c], md->rotation_deg);
+      for (int a = 0; a < 3; ++a) mesh.v[t][c][a] += md->offset_m[a];
+    }
+  const bm_mesh_wall_opts opts = {.beads_inside = md->inside, .feature_angle = md->feature_angle_deg * BM_PI / 180.0,
+                                  .reach = reach};
+  bm_error_code rc = bm_mesh_wall_build(&mesh, &opts, mw, err);
+  bm_mesh_free(&mesh);
+  if (rc) {
+    char msg[BM_MESSAGE_MAX];
+    snprintf(msg, sizeof msg, "%s", err->message);
+    return bm_error_set(err, rc, "walls.meshes.%d.file: %s: %s", k, md->file, msg);
+  }
+  int closed = 0;
+  for (int p = 0; p < mw->n_piece; ++p) closed += mw->piece_closed[p];
+  if (md->inside && !closed) {
+    bm_mesh_wall_free(mw);
+    return bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d.side: inside needs a closed mesh, and %s "
+                        "has none (check it with beadmill check)", k, md->file);
+  }
+  if (mill && mill->enabled) { /* a mesh that misses the chamber: most likely its unit */
+    double lo[3], hi[3], size = 0.0;
+    const double rc_m = 0.5 * mill->chamber_diameter_m;
+    for (int a = 0; a < 3; ++a) {
+      const double e0 = frame->origin[a], e1 = frame->origin[a] + mill->chamber_length_m * frame->axis[a];
+      const double side = rc_m * sqrt(fmax(0.0, 1.0 - frame->axis[a] * frame->axis[a]));
+      lo[a] = fmin(e0, e1) - side, hi[a] = fmax(e0, e1) + side;
+      if (mw->hi[a] - mw->lo[a] > size) size = mw->hi[a] - mw->lo[a];
+    }
+    int misses = 0;
+    for (int a = 0; a < 3; ++a) misses |= mw->hi[a] < lo[a] - reach || mw->lo[a] > hi[a] + reach;
+    if (misses || size > 20.0 * (mill->chamber_length_m + mill->chamber_diameter_m)) {
+      const char *unit = md->unit == BM_MESH_M ? "m" : "mm";
+      rc = bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d: %s spans (%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m "
+                        "read in %s, %s the chamber: is walls.meshes.%d.unit right?", k, md->file,
+                        mw->lo[0], mw->lo[1], mw->lo[2], mw->hi[0], mw->hi[1], mw->hi[2], unit,
+                        misses ? "which misses" : "far larger than", k);
+      bm_mesh_wall_free(mw);
+      return rc;
+    }
+  }
+  if (*n + mw->n_surface > BM_MAX_WALLS) {
+    rc = bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d: %s has %d surfaces, and a case may have %d "
+                      "walls in all: raise walls.meshes.%d.feature_angle_deg", k, md->file, mw->n_surface,
+                      BM_MAX_WALLS, k);
+    bm_mesh_wall_free(mw);
+    return rc;
+  }
+  const int first = *n;
+  for (int s = 0; s < mw->n_surface; ++s) {
+    bm_wall *w = &walls[(*n)++];
+    *w = (bm_wall){.kind = BM_WALL_MESH, .part = BM_PART_MESH, .index = s, .material = material,
+                   .mesh = mw, .surface = s, .mesh_first = first, .mesh_surfaces = mw->n_surface,
+                   .rotating = md->turning, .swept = md->turning};
+    snprintf(w->name, BM_NAME_MAX, "%s", md->name);
+    static const bm_event_kind kinds[] = {BM_EVENT_CHAMBER, BM_EVENT_CHAMBER, BM_EVENT_LID, BM_EVENT_SHAFT,
+                                          BM_EVENT_PIN, BM_EVENT_DISC, BM_EVENT_PLANE};
+    w->event_kind = md->part == BM_MESH_PART_AUTO && md->turning ? BM_EVENT_DISC : kinds[md->part];
+    if (frame) {
+      for (int a = 0; a < 3; ++a) {
+        w->point[a] = frame->origin[a];
+        w->normal[a] = frame->axis[a];
+        w->e1[a] = frame->e1[a];
+        w->e2[a] = frame->e2[a];
+      }
+    }
+    w->rho_lo = w->t_lo = INFINITY;
+    w->rho_hi = w->t_hi = -INFINITY;
+  }
+  if (frame) /* the rings the surfaces sweep, about the mill's axis */
+    for (int t = 0; t < mw->n_tri; ++t) {
+      bm_wall *w = &walls[first + mw->surface[t]];
+      double longest = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const double *p = mw->v[t][c], *q = mw->v[t][(c + 1) % 3];
+        const double e[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+        if (bm_norm(e) > longest) longest = bm_norm(e);
+      }
+      for (int c = 0; c < 3; ++c) {
+        const double *p = mw->v[t][c];
+        const double d[3] = {p[0] - frame->origin[0], p[1] - frame->origin[1], p[2] - frame->origin[2]};
+        const double ta = bm_dot(d, frame->axis);
+        const double rv[3] = {d[0] - ta * frame->axis[0], d[1] - ta * frame->axis[1], d[2] - ta * frame->axis[2]};
+        const double rho = bm_norm(rv);
+        w->t_lo = fmin(w->t_lo, ta), w->t_hi = fmax(w->t_hi, ta);
+        w->rho_hi = fmax(w->rho_hi, rho);
+        w->rho_lo = fmin(w->rho_lo, fmax(0.0, rho - longest)); /* no point of it is nearer the axis */
+      }
+    }
+  return BM_OK;
+}
 
 int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double x[3], double reach) {
   double nrm[3];
@@ -49,7 +270,9 @@ bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int 
   if (bm_mill_check(m, err)) return BM_ERR_SETUP;
   frame_init(m, f);
   const double rc = 0.5 * m->chamber_diameter_m, rs = 0.5 * m->shaft_diameter_m;
-  bm_wall *w = new_wall(walls, n, BM_WALL_CYLINDER_INSIDE, BM_PART_CHAMBER, 0, "chamber", chamber_material);
+  bm_wall *w;
+  if (m->chamber_meshed) goto agitator;
+  w = new_wall(walls, n, BM_WALL_CYLINDER_INSIDE, BM_PART_CHAMBER, 0, "chamber", chamber_material);
   for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
   w->radius = rc;
   w = new_wall(walls, n, BM_WALL_PLANE, BM_PART_FRONT_LID, 0, "front_lid", chamber_material);
@@ -59,6 +282,8 @@ bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int 
     w->point[k] = f->origin[k] + m->chamber_length_m * f->axis[k];
     w->normal[k] = -f->axis[k];
   }
+agitator:
+  if (m->agitator_meshed) return BM_OK;
   w = new_wall(walls, n, BM_WALL_SOLID_CYLINDER, BM_PART_SHAFT, 0, "shaft", agitator_material);
   for (int k = 0; k < 3; ++k) { w->point[k] = f->origin[k]; w->normal[k] = f->axis[k]; }
   w->radius = rs;
@@ -113,8 +338,14 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
       mine = bm_chunk_room(mine, &cap, used, n_walls);
       if (!mine) break;
       int32_t got = 0;
-      for (int w = 0; w < n_walls; ++w)
-        if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) mine[used + got++] = w;
+      for (int w = 0; w < n_walls; ++w) {
+        if (walls[w].kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
+          got += mesh_candidates(&walls[w], w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
+          w += walls[w].mesh_surfaces - 1;
+        } else if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) {
+          mine[used + got++] = w;
+        }
+      }
       start[i + 1] = got;
       used += got;
     }
@@ -125,6 +356,31 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
   /* parts of whole blocks: the force loop's sums are per block */
   if (bm_pairlist_set_parts(out, threads, BM_WALL_BLOCK, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
+}
+
+/* A thread's last mesh query: the contacts of one bead with one mesh, for
+ * the pairs of its surfaces that follow (a bead's pairs are in wall order,
+ * a mesh's surfaces consecutive walls). */
+typedef struct mesh_cache {
+  int bead;
+  const bm_mesh_wall *mesh;
+  int n;
+  double xl[3];
+  bm_mesh_contact c[BM_MESH_MAX_CONTACTS];
+} mesh_cache;
+
+static double mesh_cached(mesh_cache *mc, const bm_wall *w, const double st[3], int i, const double x[3],
+                          double r, double nrm[3]) {
+  if (mc->bead != i || mc->mesh != w->mesh) {
+    mc->bead = i;
+    mc->mesh = w->mesh;
+    bm_wall_mesh_to_part(w, st, x, mc->xl);
+    mc->n = bm_mesh_wall_contacts(w->mesh, mc->xl, r, mc->c, BM_MESH_MAX_CONTACTS);
+  }
+  for (int e = 0; e < mc->n; ++e)
+    if (mc->c[e].surface == w->surface) return mesh_contact_result(w, st, mc->xl, &mc->c[e], r, nrm);
+  nrm[0] = nrm[1] = nrm[2] = 0.0;
+  return INFINITY;
 }
 
 void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
@@ -146,6 +402,7 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
   {
     const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
     const bm_contact_life life = bm_contact_pass_life(pass, thread);
+    mesh_cache mc = {.bead = -1};
     for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];
@@ -165,7 +422,9 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
           for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
             const bm_wall *wall = &walls[l->other[p]];
             double nw[3];
-            const double dist = bm_wall_distance_at(wall, &wall_axis[3 * l->other[p]], xi, nw);
+            const double *state = &wall_axis[3 * l->other[p]];
+            const double dist = wall->kind == BM_WALL_MESH ? mesh_cached(&mc, wall, state, i, xi, ri, nw)
+                                                          : bm_wall_distance_at(wall, state, xi, nw);
             if (dist < 0.0 && i < escaped) escaped = i;
             /* contact normal from the bead to the wall */
             const double nn[3] = {-nw[0], -nw[1], -nw[2]};

@@ -10,13 +10,15 @@
 #include "core/vec.h"
 #include "engine/contact.h"
 #include "engine/neighbor.h"
+#include "mill/mesh_wall.h"
 
-#define BM_MAX_WALLS 256
+#define BM_MAX_WALLS 1024
 
 typedef enum bm_wall_kind {
   BM_WALL_PLANE = 0,       /* beads on the side the normal points to */
   BM_WALL_CYLINDER_INSIDE, /* beads inside radius about the axis (the chamber wall) */
-  BM_WALL_SOLID_CYLINDER   /* beads outside a closed cylinder (shaft, pin, disc) */
+  BM_WALL_SOLID_CYLINDER,  /* beads outside a closed cylinder (shaft, pin, disc) */
+  BM_WALL_MESH             /* one surface of a mesh (src/mill/mesh_wall.h) */
 } bm_wall_kind;
 
 /* Which part of the mill a wall is; every contact and event knows it. */
@@ -27,7 +29,8 @@ typedef enum bm_wall_part {
   BM_PART_BACK_LID,
   BM_PART_SHAFT,
   BM_PART_PIN,
-  BM_PART_DISC
+  BM_PART_DISC,
+  BM_PART_MESH
 } bm_wall_part;
 
 typedef struct bm_wall {
@@ -45,6 +48,14 @@ typedef struct bm_wall {
   double t0, t1;    /* solid cylinder: extent along the axis from point, m */
   /* pins: the rotating frame; the axis is cos(phi + angle) e1 + sin(phi + angle) e2 */
   double phi;       /* rad */
+  /* mesh surfaces: the mesh, the surface, the mesh's first wall and its
+   * number of surfaces; a turning one also the mill's frame (point: origin,
+   * normal: axis, e1, e2) and the ring its surface sweeps (radius from the
+   * axis rho_lo..rho_hi, axial t_lo..t_hi from the origin), m */
+  const bm_mesh_wall *mesh;
+  int surface, mesh_first, mesh_surfaces;
+  double e1[3], e2[3];
+  double rho_lo, rho_hi, t_lo, t_hi;
 } bm_wall;
 
 /* The mill's frame: the axis origin and unit vectors (axis, e1, e2). */
@@ -107,12 +118,25 @@ static inline void bm_wall_pin_axis(const bm_wall *w, const bm_frame *f, double 
   for (int k = 0; k < 3; ++k) u[k] = c * f->e1[k] + s * f->e2[k];
 }
 
+/* A mesh surface's distance (bm_wall_distance_at): through its mesh's
+ * contact query, so the distance is INFINITY where another surface or
+ * triangle holds the contact (src/mill/mesh_wall.h). */
+double bm_wall_mesh_distance(const bm_wall *w, const double state[3], const double x[3], double nrm[3]);
+
+/* A point of the mesh's frame for world point x: turned back by the
+ * agitator's angle (state: cos, sin of it) for a turning mesh. */
+void bm_wall_mesh_to_part(const bm_wall *w, const double state[3], const double x[3], double out[3]);
+
 /* Signed distance from x to the wall surface, m, and the unit normal pointing
- * from the surface towards x (into the bead space). u_pin: the current axis
- * of a swept wall (ignored otherwise). */
+ * from the surface towards x (into the bead space). state: the wall's
+ * motion now, from bm_wall_state: the current axis of a swept wall (a pin),
+ * cos and sin of the agitator's angle for a turning mesh (ignored
+ * otherwise). */
 static inline double bm_wall_distance_at(const bm_wall *w, const double u_pin[3],
                                          const double x[3], double nrm[3]) {
   switch (w->kind) {
+    case BM_WALL_MESH:
+      return bm_wall_mesh_distance(w, u_pin, x, nrm);
     case BM_WALL_PLANE: {
       const double d[3] = {x[0] - w->point[0], x[1] - w->point[1], x[2] - w->point[2]};
       for (int k = 0; k < 3; ++k) nrm[k] = w->normal[k];
@@ -136,10 +160,28 @@ static inline double bm_wall_distance_at(const bm_wall *w, const double u_pin[3]
   }
 }
 
-/* The same for static and axisymmetric walls (no angle needed). */
+/* The wall's motion state at agitator angle (see bm_wall_distance_at). */
+void bm_wall_state(const bm_wall *w, const bm_frame *f, double angle, double state[3]);
+
+/* The same at agitator angle 0 (set-up: the fill). */
 static inline double bm_wall_distance(const bm_wall *w, const double x[3], double nrm[3]) {
-  return bm_wall_distance_at(w, w->normal, x, nrm);
+  double state[3] = {w->normal[0], w->normal[1], w->normal[2]};
+  if (w->kind == BM_WALL_MESH) state[0] = 1.0, state[1] = state[2] = 0.0;
+  return bm_wall_distance_at(w, state, x, nrm);
 }
+
+/* Whether x (m) is clear of wall w by clear at agitator angle 0: farther
+ * than clear from its surface and, for a mesh, on the beads' side of its
+ * closed pieces (outside their solids, or inside a vessel). For the fill. */
+int bm_wall_point_clear(const bm_wall *w, const double x[3], double clear);
+
+/* The surfaces of mesh md (file read and placed, index k in
+ * walls.meshes) as walls appended to walls (n in, n out), its mesh built into
+ * mw for queries within reach (m). frame: the mill's (NULL without a mill;
+ * a turning mesh needs it). BM_OK or an error naming the key and the file. */
+bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, double reach,
+                                const bm_frame *frame, const bm_mill_def *mill, bm_mesh_wall *mw,
+                                bm_wall *walls, int *n, bm_error *err);
 
 /* Whether bead centre x (radius r) may touch wall w before the next rebuild:
  * the distance, or for a swept wall the distance to the ring it sweeps. */

@@ -161,6 +161,24 @@ static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
   return BM_OK;
 }
 
+/* The reach of the mesh walls' grids: the largest bead radius plus the
+ * skin, both as the definition will give them (bm_sim_finish_setup). */
+static double mesh_reach(const bm_sim_def *d) {
+  double dmin = INFINITY, dmax = 0.0;
+  for (int i = 0; i < d->n_beads && d->beads; ++i) {
+    dmin = fmin(dmin, d->beads[i].diameter_m);
+    dmax = fmax(dmax, d->beads[i].diameter_m);
+  }
+  if (bm_fill_count(&d->fill) > 0) {
+    double cd[BM_MAX_SIZES];
+    int cc[BM_MAX_SIZES];
+    const int n = bm_fill_classes(&d->fill, cd, cc);
+    for (int k = 0; k < n; ++k) dmin = fmin(dmin, cd[k]), dmax = fmax(dmax, cd[k]);
+  }
+  const double skin = d->skin_m > 0.0 ? d->skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
+  return 0.5 * dmax + skin;
+}
+
 static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
   s->n_walls = s->def.n_planes;
   for (int w = 0; w < s->def.n_planes; ++w) {
@@ -187,10 +205,20 @@ static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
     bm_error_code rc = bm_walls_add_mill(m, cm, am, s->walls, &s->n_walls, &s->frame, err);
     if (rc) return rc;
   }
-  for (int w = 0; w < s->n_walls; ++w) {
-    for (int k = 0; k < 3; ++k) s->wall_axis[w][k] = s->walls[w].normal[k];
-    s->walls[w].event_kind = bm_wall_part_event_kind(s->walls[w].part);
+  for (int w = 0; w < s->n_walls; ++w) s->walls[w].event_kind = bm_wall_part_event_kind(s->walls[w].part);
+  const double reach = s->mesh_reach;
+  for (int k = 0; k < s->def.n_meshes; ++k) {
+    const bm_mesh_def *md = &s->def.meshes[k];
+    char what[64];
+    snprintf(what, sizeof what, "walls.meshes.%d.material", k);
+    const int mat = material_index(s, md->material, what, err);
+    if (mat < 0) return BM_ERR_CASE;
+    bm_error_code rc = bm_walls_add_mesh(md, k, mat, reach, m->enabled ? &s->frame : NULL, m, &s->meshes[k],
+                                         s->walls, &s->n_walls, err);
+    if (rc) return rc;
+    s->n_meshes = k + 1;
   }
+  for (int w = 0; w < s->n_walls; ++w) bm_wall_state(&s->walls[w], &s->frame, 0.0, s->wall_axis[w]);
   return BM_OK;
 }
 
@@ -200,7 +228,7 @@ double bm_sim_agitator_speed_at(const bm_sim *s, double t) {
 
 void bm_sim_update_walls(bm_sim *s) {
   for (int w = 0; w < s->n_walls; ++w)
-    if (s->walls[w].swept) bm_wall_pin_axis(&s->walls[w], &s->frame, s->agitator_angle, s->wall_axis[w]);
+    if (s->walls[w].swept) bm_wall_state(&s->walls[w], &s->frame, s->agitator_angle, s->wall_axis[w]);
 }
 
 static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err) {
@@ -441,6 +469,7 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   }
   s->def = *def;
   s->def.beads = NULL;
+  s->mesh_reach = mesh_reach(def);
   if (def->dt_s == BM_AUTO) {
     s->def.dt_s = bm_sim_def_auto_dt(def, &s->auto_impact_speed, err);
     if (!(s->def.dt_s > 0.0)) {
@@ -482,6 +511,11 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
     if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
   s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
   bm_error_code rc = check_timestep(s, err);
+  double rmax = 0.0;
+  for (int i = 0; i < s->beads.n; ++i) rmax = fmax(rmax, s->beads.radius[i]);
+  if (!rc && s->n_meshes > 0 && rmax + s->skin > s->mesh_reach * (1.0 + 1e-12))
+    rc = bm_error_set(err, BM_ERR_SETUP, "walls.meshes: beads of radius %g m with a skin of %g m reach "
+                      "beyond the %g m the meshes were binned for", rmax, s->skin, s->mesh_reach);
   const size_t n = (size_t)(s->beads.n > 0 ? s->beads.n : 1);
   if (s->slurry.enabled && !(s->drag_work = calloc(n, sizeof(double))))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
@@ -545,6 +579,7 @@ void bm_sim_free(bm_sim *s) {
   free(s->wall_blocks);
   free(s->inverse);
   free(s->index_of_id);
+  for (int k = 0; k < s->n_meshes; ++k) bm_mesh_wall_free(&s->meshes[k]);
   free(s);
 }
 

@@ -25,7 +25,10 @@ struct bm_sim {
   bm_wall walls[BM_MAX_WALLS];
   int n_walls;
   bm_frame frame;              /* the mill's axis frame (when there is a mill) */
-  double wall_axis[BM_MAX_WALLS][3]; /* current axis of each wall (pins turn) */
+  double wall_axis[BM_MAX_WALLS][3]; /* each wall's motion now (bm_wall_state) */
+  bm_mesh_wall meshes[BM_MAX_MESHES]; /* the walls.meshes; their surfaces are walls */
+  int n_meshes;
+  double mesh_reach;           /* m: what their grids find (largest bead radius + skin) */
   double agitator_angle;       /* rad, right-handed about frame.axis */
   double agitator_omega;       /* rad/s, now */
   int agitator_hold;           /* 1: held at rest (settling) */
