@@ -379,9 +379,9 @@ static int cmp_i64(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* Every edge of each group used exactly twice, once in each direction;
- * the shaft's rim on a lid it reaches is the one allowed open edge loop.
- * Returns the number of open shaft edges seen (all on that lid). */
+/* Every edge of each group used exactly twice, once in each direction (the
+ * shaft closed at both ends, on a lid too). Returns the number of open
+ * edges seen. */
 static int check_closed(const bm_mill_def *m, const bm_surface *s) {
   /* vertices belong to one group only */
   int *vgroup = malloc(sizeof(int) * (size_t)s->n_vertices);
@@ -564,7 +564,7 @@ static void check_volumes(const bm_mill_def *m, int segments, const bm_surface *
   const double x = 2.0 * PI / segments, factor = sin(x) / x, bound = x * x / 6.0;
   double ax[3], e1[3], e2[3];
   bm_mill_frame(m, ax, e1, e2);
-  double ref[3]; /* the centre of the back lid: the open shaft rim adds nothing there */
+  double ref[3]; /* the centre of the back lid: any point will do for a closed surface */
   for (int k = 0; k < 3; ++k) ref[k] = m->origin_m[k] + L * ax[k];
 
   double v_ch = -enclosed_volume(s, 0, BM_SURFACE_PART_BACK_LID, ref); /* normals point inwards */
@@ -686,7 +686,7 @@ static void test_surface(void) {
       continue;
     }
     int n_solids = bm_mill_pin_count(m) + m->n_discs;
-    int faces = (m->shaft_start_m > 0) + (m->shaft_end_m < m->chamber_length_m);
+    const int faces = 2; /* the shaft is closed at both ends, on a lid too */
     int want_t = 4 * n + (2 + faces) * n + 4 * n * n_solids;
     int want_v = 2 * n + 2 + 2 * n + faces + (2 * n + 2) * n_solids;
     printf("  %d vertices (want %d), %d triangles (want %d)\n", s.n_vertices, want_v,
@@ -697,7 +697,7 @@ static void test_surface(void) {
       if (s.part[t] > max_part) max_part = s.part[t];
     CHECK(max_part == BM_SURFACE_PART_PIN0 + n_solids - 1);
     int open = check_closed(m, &s);
-    CHECK(open == (m->shaft_end_m >= m->chamber_length_m ? n : 0));
+    CHECK(open == 0);
     check_on_surfaces(m, cases[c].angle, &s);
     check_normals(m, cases[c].angle, n, &s);
     check_volumes(m, n, &s);

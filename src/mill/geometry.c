@@ -442,7 +442,9 @@ bm_error_code bm_mill_surface(const bm_mill_def *m, double angle_rad, int segmen
   const double R = 0.5 * m->shaft_diameter_m, a = 0.5 * m->pin_diameter_m;
   const int n = segments, n_pins = bm_mill_pin_count(m);
   const int chamber = which & BM_SURFACE_CHAMBER, agitator = which & BM_SURFACE_AGITATOR;
-  const int front_face = m->shaft_start_m > 0.0, back_face = m->shaft_end_m < L;
+  /* the shaft is closed at both ends, also where an end lies on a lid: a
+   * closed solid (its inside known) is what a mesh wall of it needs */
+  const int front_face = 1, back_face = 1;
   const double t_base = bm_mill_pin_base(m);
   if (agitator && n_pins > 0) {
     /* the base rim (radius sqrt(t_base^2 + a^2) from the axis) must clear

@@ -475,7 +475,9 @@ int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm
     const double side = (x[0] - out[e].q[0]) * w->normal[out[e].tri][0] +
                         (x[1] - out[e].q[1]) * w->normal[out[e].tri][1] +
                         (x[2] - out[e].q[2]) * w->normal[out[e].tri][2];
-    out[e].dist = side < 0.0 ? -d : d;
+    /* behind: only a face tells (off an edge or a vertex, x - q leans out of the
+     * faces' normals on the bead's side too) */
+    out[e].dist = side < 0.0 && region[e] == BM_TRI_FACE ? -d : d;
     out[e].touching = d < r && (region[e] == BM_TRI_FACE || !beaten(w, out[e].tri, region[e], feature[e], x, d2s[e]));
   }
   /* by surface: the caller walks its pairs in wall order */

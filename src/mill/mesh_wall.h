@@ -75,7 +75,8 @@ void bm_mesh_wall_free(bm_mesh_wall *w);
 typedef struct bm_mesh_contact {
   int32_t surface, tri;
   int touching;
-  double dist;             /* m, >= 0; negative when the centre is behind the surface */
+  double dist;             /* m, >= 0; negative when the centre is behind the face of the
+                              nearest triangle */
   double q[3];             /* m */
 } bm_mesh_contact;
 

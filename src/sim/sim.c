@@ -547,8 +547,10 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
     s->stats_on = 1;
     rc = check_initial_overlaps(s, err);
     if (!rc && s->escaped_bead >= 0)
-      rc = bm_error_set(err, BM_ERR_SETUP, "beads: bead %d starts behind wall %s",
-                        s->beads.id[s->escaped_bead], s->walls[s->escaped_wall].name);
+      rc = bm_error_set(err, BM_ERR_SETUP, "beads: bead %d at (%.6g, %.6g, %.6g) m starts behind wall %s",
+                        s->beads.id[s->escaped_bead], s->beads.x[3 * s->escaped_bead],
+                        s->beads.x[3 * s->escaped_bead + 1], s->beads.x[3 * s->escaped_bead + 2],
+                        s->walls[s->escaped_wall].name);
   }
   if (rc) {
     bm_sim_free(s);
