@@ -350,6 +350,22 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
       for (int c = 0; c < 3; ++c) w->vert_tri[fill[w->tv[k][c]]++] = k;
     free(fill);
   }
+  /* pseudo-normals: an edge's the sum of its faces' normals, a vertex's
+   * the sum weighted by each face's angle there */
+  w->edge_normal = calloc((size_t)w->n_edge, sizeof *w->edge_normal);
+  w->vert_normal = calloc((size_t)w->n_vert, sizeof *w->vert_normal);
+  if (!w->edge_normal || !w->vert_normal) goto memory;
+  for (int e = 0; e < w->n_edge; ++e)
+    for (int32_t j = w->edge_start[e]; j < w->edge_start[e + 1]; ++j)
+      for (int c = 0; c < 3; ++c) w->edge_normal[e][c] += w->normal[w->edge_tri[j]][c];
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) {
+      const double *p = w->v[k][c], *a = w->v[k][(c + 1) % 3], *b = w->v[k][(c + 2) % 3];
+      const double u[3] = {a[0] - p[0], a[1] - p[1], a[2] - p[2]}, v[3] = {b[0] - p[0], b[1] - p[1], b[2] - p[2]};
+      const double cosang = dot3(u, v) / sqrt(dot3(u, u) * dot3(v, v));
+      const double ang = acos(cosang < -1.0 ? -1.0 : cosang > 1.0 ? 1.0 : cosang);
+      for (int q = 0; q < 3; ++q) w->vert_normal[w->tv[k][c]][q] += ang * w->normal[k][q];
+    }
   for (int c = 0; c < 3; ++c) w->lo[c] = w->hi[c] = w->v[0][0][c];
   for (int k = 0; k < n; ++k)
     for (int p = 0; p < 3; ++p)
@@ -370,7 +386,7 @@ void bm_mesh_wall_free(bm_mesh_wall *w) {
   free(w->v), free(w->normal), free(w->tv), free(w->te), free(w->edge_vert), free(w->edge_start);
   free(w->edge_tri), free(w->vert_start), free(w->vert_tri), free(w->vert), free(w->surface);
   free(w->piece), free(w->piece_closed), free(w->piece_volume), free(w->cell_start), free(w->cell_tri);
-  free(w->col_start), free(w->col_tri);
+  free(w->col_start), free(w->col_tri), free(w->edge_normal), free(w->vert_normal);
   memset(w, 0, sizeof *w);
 }
 
@@ -449,12 +465,21 @@ int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm
   int32_t feature[BM_MESH_MAX_CONTACTS];
   double d2s[BM_MESH_MAX_CONTACTS];
   if (max > BM_MESH_MAX_CONTACTS) max = BM_MESH_MAX_CONTACTS;
+  /* the mesh's nearest triangle: whether x is behind the mesh */
+  double best_d2 = INFINITY, best_q[3] = {0.0, 0.0, 0.0};
+  int best_t = -1;
+  bm_tri_region best_r = BM_TRI_FACE;
+  int32_t best_f = -1;
   for (int32_t j = 0; j < count; ++j) {
     const int t = list[j], s = w->surface[t];
     double q[3];
     bm_tri_region rg;
     int32_t f;
     const double d2 = closest(w, t, x, q, &rg, &f);
+    if (d2 < best_d2 || (d2 == best_d2 && t < best_t)) {
+      best_d2 = d2, best_t = t, best_r = rg, best_f = f;
+      memcpy(best_q, q, sizeof q);
+    }
     int e = 0;
     while (e < n && out[e].surface != s) ++e;
     if (e == n) {
@@ -470,14 +495,18 @@ int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm
     region[e] = rg;
     feature[e] = f;
   }
+  /* behind the mesh: against the nearest point's face normal, or its edge's
+   * or vertex's pseudo-normal (the sign test of Baerentzen and Aanaes 2005,
+   * which holds for the nearest point of the whole mesh only) */
+  int behind = 0;
+  if (best_t >= 0) {
+    const double *pn = best_r == BM_TRI_FACE ? w->normal[best_t]
+                       : best_r == BM_TRI_EDGE ? w->edge_normal[best_f] : w->vert_normal[best_f];
+    behind = (x[0] - best_q[0]) * pn[0] + (x[1] - best_q[1]) * pn[1] + (x[2] - best_q[2]) * pn[2] < 0.0;
+  }
   for (int e = 0; e < n; ++e) {
     const double d = sqrt(d2s[e]);
-    const double side = (x[0] - out[e].q[0]) * w->normal[out[e].tri][0] +
-                        (x[1] - out[e].q[1]) * w->normal[out[e].tri][1] +
-                        (x[2] - out[e].q[2]) * w->normal[out[e].tri][2];
-    /* behind: only a face tells (off an edge or a vertex, x - q leans out of the
-     * faces' normals on the bead's side too) */
-    out[e].dist = side < 0.0 && region[e] == BM_TRI_FACE ? -d : d;
+    out[e].dist = behind && out[e].tri == best_t ? -d : d;
     out[e].touching = d < r && (region[e] == BM_TRI_FACE || !beaten(w, out[e].tri, region[e], feature[e], x, d2s[e]));
   }
   /* by surface: the caller walks its pairs in wall order */

@@ -45,6 +45,7 @@ typedef struct bm_mesh_wall {
   int32_t *edge_start, *edge_tri; /* the triangles at each edge (CSR) */
   int32_t *vert_start, *vert_tri; /* the triangles at each vertex (CSR) */
   double (*vert)[3];       /* vertex coordinates */
+  double (*edge_normal)[3], (*vert_normal)[3]; /* pseudo-normals (not unit), for the side test */
   int32_t *surface;        /* per triangle */
   int32_t *piece;          /* per triangle: its connected piece */
   int *piece_closed;       /* per piece */
@@ -75,8 +76,8 @@ void bm_mesh_wall_free(bm_mesh_wall *w);
 typedef struct bm_mesh_contact {
   int32_t surface, tri;
   int touching;
-  double dist;             /* m, >= 0; negative when the centre is behind the face of the
-                              nearest triangle */
+  double dist;             /* m, >= 0; negative when the centre is behind the surface
+                              (against the nearest feature's pseudo-normal) */
   double q[3];             /* m */
 } bm_mesh_contact;
 
