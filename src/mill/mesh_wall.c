@@ -470,12 +470,18 @@ int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm
   int best_t = -1;
   bm_tri_region best_r = BM_TRI_FACE;
   int32_t best_f = -1;
+  const double r2 = r * r;
   for (int32_t j = 0; j < count; ++j) {
     const int t = list[j], s = w->surface[t];
+    /* first the plane: no nearer than it (the common case: near, not touching) */
+    const double *v0 = w->v[t][0], *nt = w->normal[t];
+    const double pd = (x[0] - v0[0]) * nt[0] + (x[1] - v0[1]) * nt[1] + (x[2] - v0[2]) * nt[2];
+    if (pd * pd >= r2) continue;
     double q[3];
     bm_tri_region rg;
     int32_t f;
     const double d2 = closest(w, t, x, q, &rg, &f);
+    if (d2 >= r2) continue;
     if (d2 < best_d2 || (d2 == best_d2 && t < best_t)) {
       best_d2 = d2, best_t = t, best_r = rg, best_f = f;
       memcpy(best_q, q, sizeof q);

@@ -83,9 +83,9 @@ typedef struct bm_mesh_contact {
 
 #define BM_MESH_MAX_CONTACTS 16 /* surfaces near one bead; more are not looked at */
 
-/* The surfaces near a bead (centre x in the part's frame, radius r): for
- * each surface with a triangle in x's cell, its nearest triangle, sorted by
- * surface, at most max. Returns the count. */
+/* The surfaces a bead touches (centre x in the part's frame, radius r; r =
+ * INFINITY: every surface of x's cell): for each, its nearest triangle,
+ * sorted by surface, at most max. Returns the count. */
 int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_contact *out,
                           int max);
 

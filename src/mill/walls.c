@@ -431,6 +431,8 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
             const double delta = ri - dist;
             const int was = l->touching[p];
             if (delta <= 0.0 && !was) continue; /* the common case: near, not touching */
+            if (delta <= 0.0 && wall->kind == BM_WALL_MESH) /* ended: the normal for its record */
+              bm_wall_mesh_distance(wall, state, xi, nw);
             const int32_t ko = bm_contact_life_read(was, &rk);
             const bm_contact_state *old = was ? &rd->cs[ko] : NULL;
             const bm_contact_track *old_track = was && track ? &rd->track[ko] : NULL;
