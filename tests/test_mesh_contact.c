@@ -9,7 +9,9 @@
  *    plane's restitution, with one contact at a time;
  *  - a bead at rest on the bottom of a turning tessellated drum is dragged
  *    by the wall speed omega x r: the same force as from the analytic shaft
- *    turning with its surface at that radius. */
+ *    turning with its surface at that radius;
+ *  - 1200 beads in a mill stirred by a turning mesh paddle on a meshed shaft,
+ *    run on 1 and 2 threads, end bit for bit the same, torque included. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -292,6 +294,68 @@ static void test_drum(void) {
   CHECK(fabs(f[0][0]) < 1e-9 * fabs(f[0][2]));
 }
 
+/* Two closed boxes turning about +x: a shaft (radius 12 mm as a square)
+ * and a paddle across it, in the default chamber; the analytic agitator
+ * off. */
+static bm_sim *stirred(const char *path, int threads, double *torque_sum) {
+  bm_sim_def d = scene_def(0.5, 0.3);
+  d.gravity_m_s2[2] = -9.81;
+  d.threads = threads;
+  d.mill.enabled = 1;
+  d.mill.agitator_meshed = 1;
+  d.mill.speed_rpm = 900.0;
+  use_mesh(&d, 0, path, "paddle");
+  d.meshes[0].turning = 1;
+  d.fill = (bm_fill_def){.count = 1200, .diameter_m = 2e-3, .region = BM_FILL_MILL, .packing_fraction = 0.6};
+  d.dt_s = 1e-6;
+  d.stats.warmup_s = 0.0;
+  bm_sim *s = scene_create(&d);
+  *torque_sum = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const bm_status st = bm_sim_step(s, 1500); /* 30 ms in all: the beads settle and the paddle sweeps them */
+    if (st != BM_STATUS_RUNNING) printf("  status %d: %s\n", (int)st, bm_sim_status_detail(s));
+    CHECK(st == BM_STATUS_RUNNING);
+    *torque_sum += bm_sim_agitator_torque(s);
+  }
+  return s;
+}
+
+static void box(tris *t, const double lo[3], const double hi[3]) {
+  tris c = cube_mesh(1.0);
+  for (int k = 0; k < c.n; ++k) {
+    double p[3][3];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) p[a][b] = lo[b] + c.v[k][a][b] * (hi[b] - lo[b]);
+    add(t, p[0], p[1], p[2]);
+  }
+  free(c.v);
+}
+
+static void test_threads(void) {
+  tris t = {0};
+  const double s_lo[3] = {5e-3, -12e-3, -12e-3}, s_hi[3] = {75e-3, 12e-3, 12e-3};
+  const double p_lo[3] = {30e-3, -40e-3, -3e-3}, p_hi[3] = {42e-3, 40e-3, 3e-3};
+  box(&t, s_lo, s_hi);
+  box(&t, p_lo, p_hi);
+  const char *path = write_stl("paddle.stl", &t);
+  free(t.v);
+  double ta, tb;
+  bm_sim *a = stirred(path, 1, &ta), *b = stirred(path, 2, &tb);
+  const int n = bm_sim_bead_count(a);
+  const size_t bytes = sizeof(double) * 3 * (size_t)n;
+  int64_t bw;
+  bm_sim_contact_counts(a, NULL, &bw);
+  printf("  stirred by a mesh: %d beads, %lld touching the walls at the end, torque sum %.9g and %.9g N m\n", n,
+         (long long)bw, ta, tb);
+  CHECK(n == 1200 && bw > 100);
+  CHECK(ta != 0.0 && memcmp(&ta, &tb, sizeof ta) == 0);
+  CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(b), bytes) == 0);
+  CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(b), bytes) == 0);
+  CHECK(memcmp(bm_sim_angular_velocities(a), bm_sim_angular_velocities(b), bytes) == 0);
+  bm_sim_free(a);
+  bm_sim_free(b);
+}
+
 int main(void) {
   snprintf(tmpdir, sizeof tmpdir, "/tmp/test_mesh_contact.XXXXXX");
   if (!mkdtemp(tmpdir)) return 2;
@@ -307,6 +371,7 @@ int main(void) {
   free(cube.v);
   test_rebound(cube_path);
   test_drum();
+  test_threads();
   char cmd[128];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
   if (system(cmd)) return 2;

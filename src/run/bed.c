@@ -29,8 +29,9 @@ void bm_bed_dir(const char *beds_dir, const char *out_dir, char *dir, size_t siz
 }
 
 /* A settled bed is kept for every run of the same mill, fill, materials,
- * contact law, gravity, step and seed: the 64-bit FNV-1a hash of those parts
- * of the definition names its file. The agitator's speed is not part of it. */
+ * contact law, gravity, step, seed and mesh walls (their files' bytes too):
+ * the 64-bit FNV-1a hash of those parts of the definition names its file.
+ * The agitator's speed is not part of it. */
 static uint64_t bed_key(const bm_sim_def *d) {
   bm_sim_def k = bm_sim_def_default();
   k.dt_s = d->dt_s;
@@ -48,6 +49,8 @@ static uint64_t bed_key(const bm_sim_def *d) {
   memcpy(k.interactions, d->interactions, sizeof k.interactions);
   k.n_planes = d->n_planes;
   memcpy(k.planes, d->planes, sizeof k.planes);
+  k.n_meshes = d->n_meshes;
+  memcpy(k.meshes, d->meshes, sizeof k.meshes);
   k.fill = d->fill;
   k.mill = d->mill;
   k.mill.speed_rpm = 0.0;
@@ -57,6 +60,16 @@ static uint64_t bed_key(const bm_sim_def *d) {
   /* the settling procedure's version: a changed procedure makes new beds */
   for (const char *v = "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
   for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  /* and what the mesh files hold (a file changed under its name is another set-up) */
+  for (int m = 0; m < d->n_meshes; ++m) {
+    FILE *f = fopen(d->meshes[m].file, "rb");
+    if (!f) continue; /* the set-up will say why */
+    unsigned char buf[65536];
+    size_t got;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0)
+      for (size_t i = 0; i < got; ++i) h = (h ^ buf[i]) * 1099511628211ULL;
+    fclose(f);
+  }
   return h;
 }
 
