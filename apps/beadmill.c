@@ -176,6 +176,31 @@ static void print_setup(const bm_sim *sim) {
             "are resolved coarsely; consider run.dt_s <= %.2g\n", ts.contact_time_s / 10.0);
 }
 
+/* What check says of each mesh wall: its make-up, and what is wrong with it. */
+static void print_meshes(const bm_sim *sim) {
+  for (int k = 0; k < bm_sim_mesh_count(sim); ++k) {
+    bm_mesh_info m;
+    bm_error err;
+    if (bm_sim_mesh_info(sim, k, &m, &err)) continue;
+    fprintf(stderr, "beadmill: mesh %s (%s): %d triangles, %d surfaces, %d of %d pieces closed "
+            "(solids %.3f cm3), %s, spans (%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) mm\n",
+            m.name, m.file, m.triangles, m.surfaces, m.closed_pieces, m.pieces, 1e6 * m.solid_volume_m3,
+            m.turning ? "turning" : "still", 1e3 * m.lo_m[0], 1e3 * m.lo_m[1], 1e3 * m.lo_m[2], 1e3 * m.hi_m[0],
+            1e3 * m.hi_m[1], 1e3 * m.hi_m[2]);
+    if (m.open_edges || m.nonmanifold_edges || m.flipped_edges)
+      fprintf(stderr, "beadmill: warning: mesh %s (%s): %d open, %d non-manifold and %d flipped edges "
+              "(the worst: triangle %d of the file, counted from 0): an open piece bounds no solid, so "
+              "the fill only keeps clear of it, and its beads stay on the side its normals point to\n",
+              m.name, m.file, m.open_edges, m.nonmanifold_edges, m.flipped_edges, m.first_bad_triangle);
+    if (m.turned_pieces)
+      fprintf(stderr, "beadmill: note: mesh %s (%s): %d closed pieces were inside out for side %s and "
+              "were turned\n", m.name, m.file, m.turned_pieces, m.inside ? "inside" : "outside");
+    if (m.degenerate)
+      fprintf(stderr, "beadmill: note: mesh %s (%s): %d triangles without area left out\n", m.name, m.file,
+              m.degenerate);
+  }
+}
+
 static int cmd_check(int argc, char **argv) {
   options o;
   bm_case *c = load_case(argc, argv, &o);
@@ -187,9 +212,14 @@ static int cmd_check(int argc, char **argv) {
     return fail_setup(o.case_path, &err);
   }
   print_setup(sim);
+  print_meshes(sim);
+  double overlap;
+  const double free_m3 = bm_sim_free_volume(sim, &overlap);
   if (bm_case_sim_def(c)->mill.enabled)
-    fprintf(stderr, "beadmill: mill free volume %.2f cm3, agitator %g rpm\n",
-            1e6 * bm_mill_free_volume(&bm_case_sim_def(c)->mill), bm_case_sim_def(c)->mill.speed_rpm);
+    fprintf(stderr, "beadmill: mill free volume %.2f cm3%s, agitator %g rpm\n", 1e6 * free_m3,
+            bm_sim_mesh_count(sim) ? " (with the meshes)" : "", bm_case_sim_def(c)->mill.speed_rpm);
+  else if (isfinite(free_m3))
+    fprintf(stderr, "beadmill: free volume %.2f cm3 (inside the meshes)\n", 1e6 * free_m3);
   fprintf(stderr, "beadmill: %s is ready to run\n", o.case_path);
   bm_sim_free(sim);
   bm_case_free(c);
@@ -431,6 +461,15 @@ static int cmd_geometry(int argc, char **argv) {
     for (int p = 0; p < 3; ++p) fprintf(stderr, "beadmill: %s: %d triangles\n", part[p], tri[p]);
     fprintf(stderr, "beadmill: wrote %s/chamber.stl, agitator.stl and chamber/agitator/mill.vtp at "
             "agitator angle %g deg; free volume %.2f cm3\n", dir, angle_deg, 1e6 * bm_mill_free_volume(m));
+    if (bm_case_sim_def(c)->n_meshes > 0) {
+      double overlap;
+      const double v = bm_sim_def_free_volume(bm_case_sim_def(c), &overlap, &err);
+      if (isnan(v) && err.code) rc = fail_setup(o.case_path, &err);
+      else
+        fprintf(stderr, "beadmill: free volume with the case's walls (its %d meshes and the analytic parts "
+                "it keeps): %.2f cm3 (overlapping solids counted once: %.3f cm3)\n",
+                bm_case_sim_def(c)->n_meshes, 1e6 * v, 1e6 * overlap);
+    }
   }
   bm_case_free(c);
   return rc;

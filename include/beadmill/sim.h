@@ -201,6 +201,37 @@ double bm_sim_sample_mass(const bm_sim *sim);
 const char *bm_sim_wall_name(const bm_sim *sim, int w);
 int bm_sim_wall_count(const bm_sim *sim);
 
+/* A mesh wall (walls.meshes item k) as set up: what its file held and what
+ * became of it. */
+typedef struct bm_mesh_info {
+  char name[BM_NAME_MAX];
+  const char *file;         /* the absolute path read */
+  int triangles;            /* used: the file's less the degenerate */
+  int degenerate;           /* left out: no area */
+  int surfaces;             /* each a wall, one contact per bead */
+  int pieces, closed_pieces;
+  int turned_pieces;        /* closed pieces whose normals were reversed to face the beads */
+  int open_edges, nonmanifold_edges, flipped_edges;
+  int first_bad_triangle;   /* 0-based in the file: the one with the most such edges; -1 none */
+  double solid_volume_m3;   /* the closed pieces' volumes summed */
+  double lo_m[3], hi_m[3];  /* bounding box as placed (a turning mesh at angle 0) */
+  int turning, inside;
+} bm_mesh_info;
+
+int bm_sim_mesh_count(const bm_sim *sim);
+/* BM_OK, or BM_ERR_ARGUMENT for k out of range. */
+bm_error_code bm_sim_mesh_info(const bm_sim *sim, int k, bm_mesh_info *info, bm_error *err);
+
+/* The bead space's volume, m3, from the walls as set up: the analytic mill's
+ * (bm_mill_free_volume) or with mesh walls the chamber (analytic, or the
+ * closed meshes the beads are inside) less the solids (the analytic
+ * agitator, the closed meshes the beads are outside), overlapping solids
+ * counted once (*overlap_m3, sampled); NaN when nothing bounds the beads. */
+double bm_sim_free_volume(const bm_sim *sim, double *overlap_m3);
+/* The same from a definition (its walls set up, no beads placed); NaN with
+ * err set when the set-up fails. */
+double bm_sim_def_free_volume(const bm_sim_def *def, double *overlap_m3, bm_error *err);
+
 /* -------------------------------------------------------------- profile */
 
 /* Wall-clock seconds spent in each phase of the step since creation. */

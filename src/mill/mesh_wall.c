@@ -239,14 +239,18 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
   memset(w, 0, sizeof *w);
   const int n0 = mesh->n_tri;
   w->v = malloc(sizeof *w->v * (size_t)(n0 + 1));
-  if (!w->v) goto memory;
+  w->file_tri = malloc(sizeof *w->file_tri * (size_t)(n0 + 1));
+  if (!w->v || !w->file_tri) goto memory;
   /* degenerate triangles (no area) bound nothing and have no normal: left out */
   int n = 0;
   for (int k = 0; k < n0; ++k) {
     double nrm[3];
-    if (bm_mesh_triangle_area(mesh, k, nrm) > 0.0 && (nrm[0] != 0.0 || nrm[1] != 0.0 || nrm[2] != 0.0))
+    if (bm_mesh_triangle_area(mesh, k, nrm) > 0.0 && (nrm[0] != 0.0 || nrm[1] != 0.0 || nrm[2] != 0.0)) {
+      w->file_tri[n] = k;
       memcpy(w->v[n++], mesh->v[k], sizeof w->v[0]);
+    }
   }
+  w->degenerate = n0 - n;
   if (n == 0) return bm_error_set(err, BM_ERR_DATA, "every triangle is degenerate (no area)");
   w->n_tri = n;
   w->tv = malloc(sizeof *w->tv * (size_t)n);
@@ -313,6 +317,7 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
       continue;
     }
     const int turn = opts->beads_inside ? w->piece_volume[p] > 0.0 : w->piece_volume[p] < 0.0;
+    w->turned_pieces += turn;
     for (int k = 0; k < n && turn; ++k)
       if (w->piece[k] == p) flip(w, k);
     w->piece_volume[p] = fabs(w->piece_volume[p]);
@@ -366,6 +371,17 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
       const double ang = acos(cosang < -1.0 ? -1.0 : cosang > 1.0 ? 1.0 : cosang);
       for (int q = 0; q < 3; ++q) w->vert_normal[w->tv[k][c]][q] += ang * w->normal[k][q];
     }
+  w->piece_lo = malloc(sizeof *w->piece_lo * (size_t)w->n_piece);
+  w->piece_hi = malloc(sizeof *w->piece_hi * (size_t)w->n_piece);
+  if (!w->piece_lo || !w->piece_hi) goto memory;
+  for (int p = 0; p < w->n_piece; ++p)
+    for (int c = 0; c < 3; ++c) w->piece_lo[p][c] = INFINITY, w->piece_hi[p][c] = -INFINITY;
+  for (int k = 0; k < n; ++k)
+    for (int q = 0; q < 3; ++q)
+      for (int c = 0; c < 3; ++c) {
+        w->piece_lo[w->piece[k]][c] = fmin(w->piece_lo[w->piece[k]][c], w->v[k][q][c]);
+        w->piece_hi[w->piece[k]][c] = fmax(w->piece_hi[w->piece[k]][c], w->v[k][q][c]);
+      }
   for (int c = 0; c < 3; ++c) w->lo[c] = w->hi[c] = w->v[0][0][c];
   for (int k = 0; k < n; ++k)
     for (int p = 0; p < 3; ++p)
@@ -387,6 +403,7 @@ void bm_mesh_wall_free(bm_mesh_wall *w) {
   free(w->edge_tri), free(w->vert_start), free(w->vert_tri), free(w->vert), free(w->surface);
   free(w->piece), free(w->piece_closed), free(w->piece_volume), free(w->cell_start), free(w->cell_tri);
   free(w->col_start), free(w->col_tri), free(w->edge_normal), free(w->vert_normal);
+  free(w->piece_lo), free(w->piece_hi), free(w->file_tri);
   memset(w, 0, sizeof *w);
 }
 
@@ -525,6 +542,23 @@ int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm
   return n;
 }
 
+void bm_mesh_wall_edges(const bm_mesh_wall *w, int *open, int *nonmanifold, int *flipped, int *worst) {
+  *open = *nonmanifold = *flipped = 0;
+  *worst = -1;
+  int most = 0;
+  int32_t *bad = calloc((size_t)w->n_tri, sizeof *bad);
+  for (int e = 0; e < w->n_edge; ++e) {
+    const int uses = w->edge_start[e + 1] - w->edge_start[e];
+    const int is_bad = uses == 1 ? ++*open : uses > 2 ? ++*nonmanifold : !edge_consistent(w, e) ? ++*flipped : 0;
+    if (is_bad && bad)
+      for (int32_t j = w->edge_start[e]; j < w->edge_start[e + 1]; ++j) bad[w->edge_tri[j]]++;
+  }
+  for (int k = 0; bad && k < w->n_tri; ++k)
+    if (bad[k] > most || (bad[k] == most && most > 0 && w->file_tri[k] < *worst))
+      most = bad[k], *worst = w->file_tri[k];
+  free(bad);
+}
+
 int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, uint8_t *near) {
   int32_t count;
   const int32_t *list = cell_of(w, x, &count);
@@ -559,7 +593,9 @@ static double orient_yz(const double a[3], const double b[3], const double p[3])
   return swap ? -o : o;
 }
 
-int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]) {
+/* The parity of the crossings of the ray from x along +x with each closed
+ * piece (piece < 0) or with one: 1 when x is inside one. */
+static int inside(const bm_mesh_wall *w, const double x[3], int piece) {
   const double fy = floor((x[1] - w->rlo[0]) / w->rh), fz = floor((x[2] - w->rlo[1]) / w->rh);
   if (!(fy >= 0.0 && fy < w->rdim[0] && fz >= 0.0 && fz < w->rdim[1])) return 0;
   const int64_t col = (int64_t)fz * w->rdim[0] + (int64_t)fy;
@@ -568,7 +604,7 @@ int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]) {
   memset(parity, 0, w->n_piece <= 256 ? (size_t)w->n_piece : 0);
   for (int32_t j = w->col_start[col]; j < w->col_start[col + 1]; ++j) {
     const int t = w->col_tri[j];
-    if (!w->piece_closed[w->piece[t]]) continue;
+    if (!w->piece_closed[w->piece[t]] || (piece >= 0 && w->piece[t] != piece)) continue;
     const double *A = w->v[t][0], *B = w->v[t][1], *C = w->v[t][2];
     const double a2 = (B[1] - A[1]) * (C[2] - A[2]) - (B[2] - A[2]) * (C[1] - A[1]);
     if (a2 == 0.0) continue; /* edge-on to the ray */
@@ -587,8 +623,14 @@ int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]) {
     const double xh = A[0] - (nm[1] * (x[1] - A[1]) + nm[2] * (x[2] - A[2])) / nm[0];
     if (xh > x[0]) parity[w->piece[t]] ^= 1;
   }
-  int inside = 0;
-  for (int p = 0; p < w->n_piece && !inside; ++p) inside = parity[p];
+  int in = 0;
+  for (int p = 0; p < w->n_piece && !in; ++p) in = parity[p];
   if (parity != small) free(parity);
-  return inside;
+  return in;
+}
+
+int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]) { return inside(w, x, -1); }
+
+int bm_mesh_wall_inside_piece(const bm_mesh_wall *w, const double x[3], int piece) {
+  return piece >= 0 && piece < w->n_piece && inside(w, x, piece);
 }

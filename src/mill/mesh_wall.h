@@ -50,6 +50,10 @@ typedef struct bm_mesh_wall {
   int32_t *piece;          /* per triangle: its connected piece */
   int *piece_closed;       /* per piece */
   double *piece_volume;    /* per piece: the solid's volume when closed, m3 */
+  double (*piece_lo)[3], (*piece_hi)[3]; /* per piece: its bounding box */
+  int32_t *file_tri;       /* per triangle: its index in the file (0-based) */
+  int degenerate;          /* the file's triangles left out: no area */
+  int turned_pieces;       /* closed pieces turned at set-up (their normals reversed) */
   double lo[3], hi[3];     /* bounding box of the triangles */
   double reach;            /* m: the grid finds every triangle within this of a point */
   int beads_inside;        /* as built (bm_mesh_wall_opts) */
@@ -94,8 +98,16 @@ int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm
  * it marked. */
 int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, uint8_t *near);
 
-/* 1 when x (part frame) lies inside the solid of a closed piece. */
+/* Edges of the mesh that keep a piece from being closed: used by one
+ * triangle (open), by three or more (non-manifold), or by two that run it
+ * the same way (flipped); worst: the file's index of the triangle with the
+ * most of them (the lowest of a tie), -1 for none. */
+void bm_mesh_wall_edges(const bm_mesh_wall *w, int *open, int *nonmanifold, int *flipped, int *worst);
+
+/* 1 when x (part frame) lies inside the solid of a closed piece; of piece
+ * number `piece`. */
 int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]);
+int bm_mesh_wall_inside_piece(const bm_mesh_wall *w, const double x[3], int piece);
 
 /* The distance from x (part frame) to the nearest triangle, m, or reach
  * when that is farther. */

@@ -127,26 +127,78 @@ static void rotate_deg(double v[3], const double deg[3]) {
   }
 }
 
-bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, double reach,
-                                const bm_frame *frame, const bm_mill_def *mill, bm_mesh_wall *mw,
-                                bm_wall *walls, int *n, bm_error *err) {
-  if (md->turning && !frame)
+/* The STL of md read and placed into mesh; errors name the key and file. */
+static bm_error_code read_placed(const bm_mesh_def *md, int k, const bm_mill_def *mill, bm_mesh *mesh,
+                                 bm_error *err) {
+  if (md->turning && !(mill && mill->enabled))
     return bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d.turning: a turning mesh needs the mill "
                         "(a chamber section) to turn about", k);
-  bm_mesh mesh;
-  if (bm_mesh_read_stl(md->file, md->unit == BM_MESH_M ? 1.0 : 1e-3, &mesh, err)) {
+  if (bm_mesh_read_stl(md->file, md->unit == BM_MESH_M ? 1.0 : 1e-3, mesh, err)) {
     char msg[BM_MESSAGE_MAX];
     snprintf(msg, sizeof msg, "%s", err->message);
     return bm_error_set(err, err->code, "walls.meshes.%d.file: %s", k, msg);
   }
-  for (int t = 0; t < mesh.n_tri; ++t)
+  for (int t = 0; t < mesh->n_tri; ++t)
     for (int c = 0; c < 3; ++c) {
-      rotate_deg(mesh.v[t][c], md->rotation_deg);
-      for (int a = 0; a < 3; ++a) mesh.v[t][c][a] += md->offset_m[a];
+      rotate_deg(mesh->v[t][c], md->rotation_deg);
+      for (int a = 0; a < 3; ++a) mesh->v[t][c][a] += md->offset_m[a];
     }
+  return BM_OK;
+}
+
+/* What a placed mesh (box lo..hi, every piece closed or not) must be for its
+ * case: closed for side inside, and where the chamber is (a mesh that misses
+ * it most likely has the wrong unit). */
+static bm_error_code check_placed(const bm_mesh_def *md, int k, const double lo_m[3], const double hi_m[3],
+                                  int all_closed, const bm_mill_def *mill, double reach, bm_error *err) {
+  if (md->inside && !all_closed)
+    return bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d.side: inside needs a closed mesh, and %s "
+                        "is not (beadmill check names its open edges)", k, md->file);
+  if (!(mill && mill->enabled)) return BM_OK;
+  double axis[3], e1[3], e2[3], lo[3], hi[3], size = 0.0;
+  bm_mill_frame(mill, axis, e1, e2);
+  const double rc_m = 0.5 * mill->chamber_diameter_m;
+  for (int a = 0; a < 3; ++a) {
+    const double p0 = mill->origin_m[a], p1 = mill->origin_m[a] + mill->chamber_length_m * axis[a];
+    const double side = rc_m * sqrt(fmax(0.0, 1.0 - axis[a] * axis[a]));
+    lo[a] = fmin(p0, p1) - side, hi[a] = fmax(p0, p1) + side;
+    if (hi_m[a] - lo_m[a] > size) size = hi_m[a] - lo_m[a];
+  }
+  int misses = 0;
+  for (int a = 0; a < 3; ++a) misses |= hi_m[a] < lo[a] - reach || lo_m[a] > hi[a] + reach;
+  const double mill_size = mill->chamber_length_m + mill->chamber_diameter_m;
+  if (misses || size > 20.0 * mill_size || size < 2e-3 * mill_size)
+    return bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d.unit: %s spans (%.4g, %.4g, %.4g) to (%.4g, %.4g, "
+                        "%.4g) m read in %s, %s the chamber: is the unit right?", k, md->file, lo_m[0],
+                        lo_m[1], lo_m[2], hi_m[0], hi_m[1], hi_m[2], md->unit == BM_MESH_M ? "m" : "mm",
+                        misses ? "which misses" : size > mill_size ? "far larger than" : "far smaller than");
+  return BM_OK;
+}
+
+bm_error_code bm_walls_check_mesh(const bm_mesh_def *md, int k, const bm_mill_def *mill, bm_error *err) {
+  bm_mesh mesh;
+  bm_error_code rc = read_placed(md, k, mill, &mesh, err);
+  if (rc) return rc;
+  bm_mesh_topology topo;
+  rc = bm_mesh_topology_check(&mesh, &topo, err);
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = mesh.v[0][0][a];
+  for (int t = 0; t < mesh.n_tri; ++t)
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a) lo[a] = fmin(lo[a], mesh.v[t][c][a]), hi[a] = fmax(hi[a], mesh.v[t][c][a]);
+  bm_mesh_free(&mesh);
+  return rc ? rc : check_placed(md, k, lo, hi, topo.closed, mill, 0.0, err);
+}
+
+bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, double reach,
+                                const bm_frame *frame, const bm_mill_def *mill, bm_mesh_wall *mw,
+                                bm_wall *walls, int *n, bm_error *err) {
+  bm_mesh mesh;
+  bm_error_code rc = read_placed(md, k, mill, &mesh, err);
+  if (rc) return rc;
   const bm_mesh_wall_opts opts = {.beads_inside = md->inside, .feature_angle = md->feature_angle_deg * BM_PI / 180.0,
                                   .reach = reach};
-  bm_error_code rc = bm_mesh_wall_build(&mesh, &opts, mw, err);
+  rc = bm_mesh_wall_build(&mesh, &opts, mw, err);
   bm_mesh_free(&mesh);
   if (rc) {
     char msg[BM_MESSAGE_MAX];
@@ -155,31 +207,10 @@ bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, doub
   }
   int closed = 0;
   for (int p = 0; p < mw->n_piece; ++p) closed += mw->piece_closed[p];
-  if (md->inside && !closed) {
+  rc = check_placed(md, k, mw->lo, mw->hi, closed == mw->n_piece, mill, reach, err);
+  if (rc) {
     bm_mesh_wall_free(mw);
-    return bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d.side: inside needs a closed mesh, and %s "
-                        "has none (check it with beadmill check)", k, md->file);
-  }
-  if (mill && mill->enabled) { /* a mesh that misses the chamber: most likely its unit */
-    double lo[3], hi[3], size = 0.0;
-    const double rc_m = 0.5 * mill->chamber_diameter_m;
-    for (int a = 0; a < 3; ++a) {
-      const double e0 = frame->origin[a], e1 = frame->origin[a] + mill->chamber_length_m * frame->axis[a];
-      const double side = rc_m * sqrt(fmax(0.0, 1.0 - frame->axis[a] * frame->axis[a]));
-      lo[a] = fmin(e0, e1) - side, hi[a] = fmax(e0, e1) + side;
-      if (mw->hi[a] - mw->lo[a] > size) size = mw->hi[a] - mw->lo[a];
-    }
-    int misses = 0;
-    for (int a = 0; a < 3; ++a) misses |= mw->hi[a] < lo[a] - reach || mw->lo[a] > hi[a] + reach;
-    if (misses || size > 20.0 * (mill->chamber_length_m + mill->chamber_diameter_m)) {
-      const char *unit = md->unit == BM_MESH_M ? "m" : "mm";
-      rc = bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d: %s spans (%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m "
-                        "read in %s, %s the chamber: is walls.meshes.%d.unit right?", k, md->file,
-                        mw->lo[0], mw->lo[1], mw->lo[2], mw->hi[0], mw->hi[1], mw->hi[2], unit,
-                        misses ? "which misses" : "far larger than", k);
-      bm_mesh_wall_free(mw);
-      return rc;
-    }
+    return rc;
   }
   if (*n + mw->n_surface > BM_MAX_WALLS) {
     rc = bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d: %s has %d surfaces, and a case may have %d "
@@ -565,4 +596,52 @@ bm_event_kind bm_wall_part_event_kind(bm_wall_part part) {
     case BM_PART_PLANE:
     default: return BM_EVENT_PLANE;
   }
+}
+
+/* The volume inside both closed pieces pa of a and pb of b, m3: the points
+ * of a lattice of n^3 cells over their boxes' overlap inside both. */
+static double pieces_overlap(const bm_mesh_wall *a, int pa, const bm_mesh_wall *b, int pb, int n) {
+  double lo[3], hi[3], cell = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = fmax(a->piece_lo[pa][k], b->piece_lo[pb][k]);
+    hi[k] = fmin(a->piece_hi[pa][k], b->piece_hi[pb][k]);
+    if (!(hi[k] > lo[k])) return 0.0;
+    cell *= (hi[k] - lo[k]) / n;
+  }
+  int64_t in = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const double x[3] = {lo[0] + (i + 0.5) * (hi[0] - lo[0]) / n, lo[1] + (j + 0.5) * (hi[1] - lo[1]) / n,
+                             lo[2] + (k + 0.5) * (hi[2] - lo[2]) / n};
+        in += bm_mesh_wall_inside_piece(a, x, pa) && bm_mesh_wall_inside_piece(b, x, pb);
+      }
+  return (double)in * cell;
+}
+
+double bm_walls_free_volume(const bm_mill_def *m, const bm_mesh_wall *meshes, int n_meshes, double *overlap) {
+  double region = 0.0, solids = 0.0, shared = 0.0;
+  int bounded = 0;
+  if (m->enabled) {
+    const double rc = 0.5 * m->chamber_diameter_m, cylinder = BM_PI * rc * rc * m->chamber_length_m;
+    if (!m->chamber_meshed) region = cylinder, bounded = 1;
+    if (!m->agitator_meshed) solids += cylinder - bm_mill_free_volume(m);
+  }
+  for (int k = 0; k < n_meshes; ++k)
+    for (int p = 0; p < meshes[k].n_piece; ++p) {
+      if (!meshes[k].piece_closed[p]) continue;
+      if (meshes[k].beads_inside) region += meshes[k].piece_volume[p], bounded = 1;
+      else solids += meshes[k].piece_volume[p];
+    }
+  /* solids that overlap (a pin into a shaft) count once */
+  for (int k = 0; k < n_meshes; ++k)
+    for (int p = 0; p < meshes[k].n_piece; ++p)
+      for (int k2 = k; k2 < n_meshes; ++k2)
+        for (int p2 = k2 == k ? p + 1 : 0; p2 < meshes[k2].n_piece; ++p2) {
+          if (meshes[k].beads_inside || meshes[k2].beads_inside) continue;
+          if (!meshes[k].piece_closed[p] || !meshes[k2].piece_closed[p2]) continue;
+          shared += pieces_overlap(&meshes[k], p, &meshes[k2], p2, BM_MESH_OVERLAP_LATTICE);
+        }
+  if (overlap) *overlap = shared;
+  return bounded ? region - solids + shared : NAN;
 }

@@ -179,6 +179,11 @@ int bm_wall_point_clear(const bm_wall *w, const double x[3], double clear);
  * walls.meshes) as walls appended to walls (n in, n out), its mesh built into
  * mw for queries within reach (m). frame: the mill's (NULL without a mill;
  * a turning mesh needs it). BM_OK or an error naming the key and the file. */
+/* The checks of bm_walls_add_mesh that need no beads (the file read and
+ * placed, closed where side inside needs it, where the chamber is): for
+ * bm_sim_def_check. */
+bm_error_code bm_walls_check_mesh(const bm_mesh_def *md, int k, const bm_mill_def *mill, bm_error *err);
+
 bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, double reach,
                                 const bm_frame *frame, const bm_mill_def *mill, bm_mesh_wall *mw,
                                 bm_wall *walls, int *n, bm_error *err);
@@ -226,6 +231,15 @@ typedef struct bm_wall_pass {
  * to f and t; every kind of wall goes through the same contact life
  * (src/engine/contact_life.h). */
 void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *walls);
+
+/* The bead space's volume, m3: the chamber (analytic, or the closed pieces
+ * of meshes with the beads inside) less the analytic agitator and the
+ * closed pieces of the other meshes, their overlaps counted once (*overlap,
+ * sampled on a lattice of BM_MESH_OVERLAP_LATTICE^3 cells over each pair's
+ * common box); solids are taken to lie inside the chamber and meshes not to
+ * overlap the analytic parts. NaN when nothing bounds the beads. */
+#define BM_MESH_OVERLAP_LATTICE 64
+double bm_walls_free_volume(const bm_mill_def *m, const bm_mesh_wall *meshes, int n_meshes, double *overlap);
 
 /* The collision-event kind that a wall part's contacts count as. */
 bm_event_kind bm_wall_part_event_kind(bm_wall_part part);

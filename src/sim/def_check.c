@@ -33,6 +33,15 @@ bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err) {
     bm_error_code rc = bm_mill_check(&d->mill, err);
     if (rc) return rc;
   }
+  if (d->n_meshes < 0 || d->n_meshes > BM_MAX_MESHES)
+    return bm_error_set(err, BM_ERR_CASE, "walls.meshes: at most %d meshes", BM_MAX_MESHES);
+  for (int k = 0; k < d->n_meshes; ++k) {
+    const bm_mesh_def *md = &d->meshes[k];
+    if (!(md->feature_angle_deg > 0.0 && md->feature_angle_deg < 180.0))
+      return bm_error_set(err, BM_ERR_CASE, "walls.meshes.%d.feature_angle_deg: must be in (0, 180)", k);
+    bm_error_code rc = bm_walls_check_mesh(md, k, &d->mill, err);
+    if (rc) return rc;
+  }
   const bm_slurry_def *sl = &d->slurry;
   if (sl->enabled) {
     /* the case key table declares these two ranges too, for file readers */

@@ -749,6 +749,48 @@ const char *bm_sim_wall_name(const bm_sim *s, int w) {
   return w >= 0 && w < s->n_walls ? s->walls[w].name : "?";
 }
 
+int bm_sim_mesh_count(const bm_sim *s) { return s->n_meshes; }
+
+bm_error_code bm_sim_mesh_info(const bm_sim *s, int k, bm_mesh_info *info, bm_error *err) {
+  if (k < 0 || k >= s->n_meshes)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "mesh %d: the case has %d", k, s->n_meshes);
+  const bm_mesh_wall *w = &s->meshes[k];
+  const bm_mesh_def *d = &s->def.meshes[k];
+  memset(info, 0, sizeof *info);
+  snprintf(info->name, sizeof info->name, "%s", d->name);
+  info->file = d->file;
+  info->triangles = w->n_tri;
+  info->degenerate = w->degenerate;
+  info->surfaces = w->n_surface;
+  info->pieces = w->n_piece;
+  info->turned_pieces = w->turned_pieces;
+  for (int p = 0; p < w->n_piece; ++p)
+    if (w->piece_closed[p]) info->closed_pieces++, info->solid_volume_m3 += w->piece_volume[p];
+  bm_mesh_wall_edges(w, &info->open_edges, &info->nonmanifold_edges, &info->flipped_edges,
+                     &info->first_bad_triangle);
+  memcpy(info->lo_m, w->lo, sizeof info->lo_m);
+  memcpy(info->hi_m, w->hi, sizeof info->hi_m);
+  info->turning = d->turning;
+  info->inside = d->inside;
+  return BM_OK;
+}
+
+double bm_sim_free_volume(const bm_sim *s, double *overlap_m3) {
+  if (s->n_meshes == 0) {
+    if (overlap_m3) *overlap_m3 = 0.0;
+    return s->def.mill.enabled ? bm_mill_free_volume(&s->def.mill) : NAN;
+  }
+  return bm_walls_free_volume(&s->def.mill, s->meshes, s->n_meshes, overlap_m3);
+}
+
+double bm_sim_def_free_volume(const bm_sim_def *def, double *overlap_m3, bm_error *err) {
+  bm_sim *s = bm_sim_new_empty(def, err);
+  if (!s) return NAN;
+  const double v = bm_sim_free_volume(s, overlap_m3);
+  bm_sim_free(s);
+  return v;
+}
+
 bm_energy bm_sim_energy(const bm_sim *s) {
   bm_energy e = {0, 0, 0, 0};
   const bm_beads *b = &s->beads;
