@@ -22,7 +22,7 @@ static const char usage[] =
     "\n"
     "Usage:\n"
     "  beadmill run CASE.yaml [--out DIR] [--set KEY=VALUE]... [--threads N] [--force]\n"
-    "               [--restart DIR|FILE] [--beds DIR] [--quiet]\n"
+    "               [--restart DIR|FILE] [--beds DIR] [--bed FILE] [--quiet]\n"
     "      Run a case. DIR (default: runs/CASE) receives config.yaml (the effective\n"
     "      configuration, every default filled in), summary.json (E_w, collision rates,\n"
     "      agitator torque and power over the measured window), timeseries.csv (one row\n"
@@ -33,7 +33,8 @@ static const char usage[] =
     "      frames (beads.pvd, vtk/), checkpoint.bin, and trajectory.csv / contacts.csv\n"
     "      when the case asks for them (output.trajectory, output.contacts).\n"
     "  beadmill check CASE.yaml [--set KEY=VALUE]...\n"
-    "      Load and set up a case without running it: bead count, time-step check.\n"
+    "      Load and set up a case without running it: bead count, time-step check, the\n"
+    "      mesh walls (triangles, surfaces, closed solids, open edges) and free volume.\n"
     "  beadmill geometry CASE.yaml [--out DIR] [--angle DEG] [--segments N]\n"
     "      The mill's chamber and agitator (agitator turned by DEG) as STL and VTK\n"
     "      surfaces for ParaView, in DIR (default geometry/), and its free volume.\n"
@@ -66,6 +67,9 @@ static const char usage_end[] =
     "                   e.g. runs/beds): a filled mill settles once with the agitator at\n"
     "                   rest, and every later run of the same geometry and fill (at any\n"
     "                   agitator speed) starts from that bed\n"
+    "  --bed FILE       Start from this settled bed (runs/beds/bed-*.bin) of another set-up\n"
+    "                   with the same beads, e.g. the analytic mill's bed for its meshed\n"
+    "                   twin (examples/minizeta-mesh.yaml): a comparison from one bed\n"
     "  --quiet          No progress lines\n"
     "\n"
     "Examples:\n"
@@ -104,6 +108,7 @@ typedef struct options {
   const char *out_dir;
   const char *restart;
   const char *beds_dir;
+  const char *bed;
   const char *overrides[256];
   int n_overrides;
   char threads_override[64];
@@ -115,7 +120,7 @@ static int parse_options(int argc, char **argv, options *o) {
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
     if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--threads") ||
-        !strcmp(a, "--restart") || !strcmp(a, "--beds")) {
+        !strcmp(a, "--restart") || !strcmp(a, "--beds") || !strcmp(a, "--bed")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "beadmill: error: %s needs a value\n", a);
         return -1;
@@ -124,6 +129,7 @@ static int parse_options(int argc, char **argv, options *o) {
       if (!strcmp(a, "--out")) o->out_dir = v;
       else if (!strcmp(a, "--restart")) o->restart = v;
       else if (!strcmp(a, "--beds")) o->beds_dir = v;
+      else if (!strcmp(a, "--bed")) o->bed = v;
       else if (!strcmp(a, "--threads")) {
         char *end;
         long t = strtol(v, &end, 10);
@@ -323,6 +329,7 @@ static int cmd_run(int argc, char **argv) {
   rd.out_dir = o.out_dir;
   rd.restart = o.restart;
   rd.beds_dir = o.beds_dir;
+  rd.bed = o.bed;
   rd.force = o.force;
   rd.callback = on_run_event;
   rd.user = &ps;

@@ -23,6 +23,14 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *sim, const char *path, bm_er
  * had never stopped. */
 bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err);
 
+/* A simulation from a definition and the beads of a settled bed (a
+ * checkpoint at step 0) of another set-up with the same materials: the same
+ * beads in other walls (a mesh against the analytic walls it stands for).
+ * The bed's bead-bead contacts are kept, its wall contacts dropped: the
+ * definition's walls start touching where the beads overlap them, as
+ * bm_sim_create starts (not counted as collisions). */
+bm_sim *bm_sim_create_from_bed(const bm_sim_def *def, const char *path, bm_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -82,6 +82,10 @@ typedef struct bm_run_def {
   const char *restart;      /* NULL: from the start; else a checkpoint file, or a run folder
                                whose checkpoint.bin (and probes.bin) the run goes on from */
   const char *beds_dir;     /* where settled beds are kept; NULL: bm_bed_dir's default */
+  const char *bed;          /* NULL: this set-up's own settled bed; else a bed file (bed-*.bin)
+                               of another set-up of the same beads to start from (the same
+                               beads in other walls: meshes against analytic walls), its wall
+                               contacts dropped (bm_sim_create_from_bed) */
   int force;                /* 1: reuse an output folder that holds files; 0: refuse it */
   int resume;               /* with restart: a checkpoint where the run had ended (at its
                                longest, or at its target error) writes the results without a

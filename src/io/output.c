@@ -83,7 +83,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_int(f, "lost_beads", bm_sim_lost_beads(s));
   const bm_mill_def *mill = &bm_sim_definition(s)->mill;
   if (mill->enabled) {
-    key_num(f, "free_volume_cm3", 1e6 * bm_mill_free_volume(mill));
+    key_num(f, "free_volume_cm3", 1e6 * bm_sim_free_volume(s, NULL));
     key_num(f, "agitator_speed_rpm", mill->speed_rpm);
     key_num(f, "agitator_angle_rad", bm_sim_agitator_angle(s));
   }

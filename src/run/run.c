@@ -190,6 +190,13 @@ static bm_error_code open_sim(const bm_case *c, run_state *r, bm_error *err) {
     res->restarted = 1;
     r->sim = bm_sim_create_from_checkpoint(sd, res->restart_path, err);
     if (r->sim) r->wall_before = read_wall(res->restart_path, bm_sim_steps(r->sim));
+  } else if (def->bed) {
+    r->sim = bm_sim_create_from_bed(sd, def->bed, err);
+    if (r->sim) {
+      snprintf(res->bed.path, sizeof res->bed.path, "%s", def->bed);
+      res->bed.used = res->bed.reused = 1;
+      res->bed.beads = bm_sim_bead_count(r->sim);
+    }
   } else {
     char beds[BM_PATH_MAX];
     bm_bed_dir(def->beds_dir, def->out_dir, beds, sizeof beds);

@@ -176,7 +176,18 @@ static int read_contacts(FILE *f, bm_pairlist *l, int64_t n, int bead_partners, 
   return rc;
 }
 
+static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, bm_error *err);
+
 bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err) {
+  return create(def, path, 0, err);
+}
+
+bm_sim *bm_sim_create_from_bed(const bm_sim_def *def, const char *path, bm_error *err) {
+  return create(def, path, 1, err);
+}
+
+/* other_walls: a bed of another set-up's walls (bm_sim_create_from_bed). */
+static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, bm_error *err) {
   FILE *f = fopen(path, "rb");
   if (!f) {
     bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
@@ -196,7 +207,12 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   }
   s = bm_sim_new_empty(def, err);
   if (!s) goto fail;
-  if (h.n_walls != s->n_walls || h.n_materials != s->mat.n) {
+  if (other_walls && h.step != 0) {
+    bm_error_set(err, BM_ERR_SETUP, "%s: a run's checkpoint (step %lld), not a settled bed", path,
+                 (long long)h.step);
+    goto fail;
+  }
+  if ((!other_walls && h.n_walls != s->n_walls) || h.n_materials != s->mat.n) {
     bm_error_set(err, BM_ERR_SETUP,
                  "%s: written for a case with %d walls and %d materials, this one has %d and %d",
                  path, h.n_walls, h.n_materials, s->n_walls, s->mat.n);
@@ -244,9 +260,24 @@ bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, b
   s->no_sort = 0;
   char end[8];
   if (read_contacts(f, &s->pairs, h.n_bead_contacts, 1, s->threads) ||
-      read_contacts(f, &s->wpairs, h.n_wall_contacts, 0, s->threads)) {
+      (!other_walls && read_contacts(f, &s->wpairs, h.n_wall_contacts, 0, s->threads))) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (contact data)", path);
     goto fail;
+  }
+  if (other_walls) { /* the walls' contacts begin now, as at a set-up's start */
+    fclose(f);
+    bm_sim_start_stats(s);
+    s->stats_on = 0;
+    bm_sim_compute_forces(s);
+    s->stats_on = 1;
+    if (s->escaped_bead >= 0) {
+      bm_error_set(err, BM_ERR_SETUP, "%s: bead %d lies behind wall %s of this case", path,
+                   s->beads.id[s->escaped_bead], s->walls[s->escaped_wall].name);
+      bm_sim_free(s);
+      return NULL;
+    }
+    s->overlap_bead = -1; /* overlaps with the new walls are the start's, not a fault */
+    return s;
   }
   /* the statistics: a settled bed (step 0) starts them afresh with this
    * case's intervals; a run that goes on keeps its own */

@@ -219,6 +219,10 @@ static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
     s->n_meshes = k + 1;
   }
   for (int w = 0; w < s->n_walls; ++w) bm_wall_state(&s->walls[w], &s->frame, 0.0, s->wall_axis[w]);
+  /* once: with meshes it samples where solids overlap */
+  s->free_overlap_m3 = 0.0;
+  s->free_volume_m3 = s->n_meshes ? bm_walls_free_volume(m, s->meshes, s->n_meshes, &s->free_overlap_m3)
+                      : m->enabled ? bm_mill_free_volume(m) : NAN;
   return BM_OK;
 }
 
@@ -603,7 +607,7 @@ static double sample_mass(const bm_sim *s) {
   if (!s->def.mill.enabled || !(sd->solids_mass_fraction > 0.0)) return 0.0;
   double beads = 0.0;
   for (int i = 0; i < s->beads.n; ++i) beads += 4.0 / 3.0 * BM_PI * pow(s->beads.radius[i], 3.0);
-  const double v = bm_mill_free_volume(&s->def.mill) - beads;
+  const double v = bm_sim_free_volume(s, NULL) - beads;
   return v > 0.0 ? sd->solids_mass_fraction * sd->density_kg_m3 * v : 0.0;
 }
 
@@ -776,11 +780,8 @@ bm_error_code bm_sim_mesh_info(const bm_sim *s, int k, bm_mesh_info *info, bm_er
 }
 
 double bm_sim_free_volume(const bm_sim *s, double *overlap_m3) {
-  if (s->n_meshes == 0) {
-    if (overlap_m3) *overlap_m3 = 0.0;
-    return s->def.mill.enabled ? bm_mill_free_volume(&s->def.mill) : NAN;
-  }
-  return bm_walls_free_volume(&s->def.mill, s->meshes, s->n_meshes, overlap_m3);
+  if (overlap_m3) *overlap_m3 = s->free_overlap_m3;
+  return s->free_volume_m3;
 }
 
 double bm_sim_def_free_volume(const bm_sim_def *def, double *overlap_m3, bm_error *err) {

@@ -29,6 +29,7 @@ struct bm_sim {
   bm_mesh_wall meshes[BM_MAX_MESHES]; /* the walls.meshes; their surfaces are walls */
   int n_meshes;
   double mesh_reach;           /* m: what their grids find (largest bead radius + skin) */
+  double free_volume_m3, free_overlap_m3; /* bm_sim_free_volume, found at set-up */
   double agitator_angle;       /* rad, right-handed about frame.axis */
   double agitator_omega;       /* rad/s, now */
   int agitator_hold;           /* 1: held at rest (settling) */
