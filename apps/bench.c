@@ -8,12 +8,14 @@
 #include <sys/resource.h>
 
 #include "beadmill/case.h"
+#include "beadmill/checkpoint.h"
 #include "beadmill/run.h"
 #include "cli.h"
 
 const char bm_bench_usage[] =
     "  beadmill bench [CASE.yaml] [--dry|--wet] [--bead-mm D] [--threads N|N,M,...]\n"
     "                 [--block N] [--warmup N] [--steps N] [--set KEY=VALUE]... [--beds DIR]\n"
+    "                 [--bed FILE]\n"
     "      Speed of a case (default examples/minizeta.yaml): from its settled bed (made\n"
     "      once, kept in DIR, default runs/beds), the agitator started from rest, N warm-up\n"
     "      steps (default 2000), then N timed steps (default 10000). Prints bead-steps/s,\n"
@@ -22,7 +24,9 @@ const char bm_bench_usage[] =
     "      --threads 1,2: thread scaling, measured in one run: the timed steps are run\n"
     "      for each count, in turns of --block steps (default 250), so that a machine\n"
     "      whose speed drifts slows every count alike; prints each count's speed and\n"
-    "      its ratio to the first's ('bench: ... scaling=...').\n";
+    "      its ratio to the first's ('bench: ... scaling=...'). --bed FILE: start from\n"
+    "      that settled bed of another set-up with the same beads (a meshed mill timed\n"
+    "      from its analytic twin's bed, bench/mesh_speed.sh).\n";
 
 static void on_bed_event(const bm_run_event *e, void *quiet) {
   bm_cli_print_bed_event(e, *(const int *)quiet);
@@ -77,7 +81,7 @@ static int parse_count(const char *s, long long *out) {
 }
 
 int bm_cmd_bench(int argc, char **argv) {
-  const char *case_path = "examples/minizeta.yaml", *beds = "runs/beds";
+  const char *case_path = "examples/minizeta.yaml", *beds = "runs/beds", *bed_file = NULL;
   const char *overrides[256 + 8]; /* --set, plus the bench's own */
   int n_over = 0, quiet = 0;
   long long warmup = 2000, steps = 10000, block = 250;
@@ -110,6 +114,7 @@ int bm_cmd_bench(int argc, char **argv) {
       if (n_over == 256) return bench_error("too many --set");
       overrides[n_over++] = argv[++i];
     } else if (!strcmp(a, "--beds") && has) beds = argv[++i];
+    else if (!strcmp(a, "--bed") && has) bed_file = argv[++i];
     else if (a[0] == '-') {
       char msg[300];
       snprintf(msg, sizeof msg, "unknown option or missing value: %s", a);
@@ -137,7 +142,8 @@ int bm_cmd_bench(int argc, char **argv) {
   if (!c) return bm_cli_fail(&err);
   const bm_sim_def *def = bm_case_sim_def(c);
   bm_bed_report bed;
-  bm_sim *sim = bm_bed_create_settled(def, beds, on_bed_event, &quiet, &bed, &err);
+  bm_sim *sim = bed_file ? bm_sim_create_from_bed(def, bed_file, &err)
+                         : bm_bed_create_settled(def, beds, on_bed_event, &quiet, &bed, &err);
   if (!sim) {
     bm_case_free(c);
     return bm_cli_fail(&err);

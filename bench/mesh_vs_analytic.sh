@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# The MiniZeta from meshes (examples/minizeta-mesh.yaml, the STL files of
+# beadmill geometry at SEGMENTS facets around) against the analytic MiniZeta
+# (examples/minizeta.yaml), dry and wet, every run from the one settled bed of
+# the analytic mill (beadmill run --bed) and measured over its own steady
+# window. Prints a table: E_w, power and the mean bead speed in the seed's two
+# camera views, each with its standard error, and each mesh run's difference
+# from the analytic one in units of their combined error.
+#   bash bench/mesh_vs_analytic.sh [BUILD_DIR]
+#   env: OUT (runs/mesh-vs-analytic), SEGMENTS ("24 48 72", dry), WET_SEGMENTS ("72"), THREADS (2)
+# Each run goes until E_w is steady at 3 % (the case's target), 3 to 8 minutes
+# on 2 cores; the table is remade from the folders with TABLE_ONLY=1.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BM=${1:-build}/beadmill
+OUT=${OUT:-runs/mesh-vs-analytic}
+SEGMENTS=${SEGMENTS:-"24 48 72"}
+WET_SEGMENTS=${WET_SEGMENTS:-"72"}
+THREADS=${THREADS:-2}
+[ -x "$BM" ] || { echo "bench/mesh_vs_analytic.sh: no $BM; build first" >&2; exit 2; }
+mkdir -p "$OUT"
+run() { # NAME CASE ARGS...
+  local name=$1 case=$2; shift 2
+  [ -f "$OUT/$name/summary.json" ] && return 0 # done before: kept
+  echo "bench/mesh_vs_analytic.sh: $name ($(date -u +%H:%M))" >&2
+  "$BM" run "$case" --out "$OUT/$name" --force --quiet --threads "$THREADS" --beds "$OUT/beds" \
+    --set output.vtk=false "$@"
+}
+if [ -z "${TABLE_ONLY:-}" ]; then
+  for n in $(echo "$SEGMENTS $WET_SEGMENTS" | tr ' ' '\n' | sort -un); do
+    [ -f "$OUT/meshes-$n/agitator.stl" ] || "$BM" geometry examples/minizeta.yaml --segments "$n" --out "$OUT/meshes-$n" 2>/dev/null
+  done
+  for slurry in dry wet; do
+    wet=$([ $slurry = wet ] && echo true || echo false)
+    run "analytic-$slurry" examples/minizeta.yaml --set slurry.enabled=$wet
+    bed=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["settled_bed"])' "$OUT/analytic-$slurry/summary.json")
+    segs=$([ $slurry = dry ] && echo "$SEGMENTS" || echo "$WET_SEGMENTS")
+    for n in $segs; do
+      run "mesh$n-$slurry" examples/minizeta-mesh.yaml --bed "$bed" --set slurry.enabled=$wet \
+        --set walls.meshes.0.file="$PWD/$OUT/meshes-$n/chamber.stl" \
+        --set walls.meshes.1.file="$PWD/$OUT/meshes-$n/agitator.stl"
+    done
+  done
+fi
+python3 - "$OUT" <<'EOF'
+import csv, json, math, os, sys
+out = sys.argv[1]
+
+def view(run, probe):
+    """Sample-weighted mean view speed and its error from the probe's bins (m/s)."""
+    path = os.path.join(out, run, "probe_%s.csv" % probe)
+    if not os.path.exists(path):
+        return float("nan"), float("nan")
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(l for l in f if not l.startswith("#"))]
+    n = [float(r["bead_samples"]) for r in rows]
+    v = [float(r["view_speed_m_s"]) for r in rows]
+    ok = [(a, b) for a, b in zip(n, v) if a > 0 and math.isfinite(b)]
+    sw = sum(a for a, _ in ok)
+    return (sum(a * b for a, b in ok) / sw if sw else float("nan")), float("nan")
+
+def load(run):
+    p = os.path.join(out, run, "summary.json")
+    return json.load(open(p)) if os.path.exists(p) else None
+
+print("| run | steady | window s | E_w J/(kg s) | diff | power W | diff | torque N m | view speed bottom m/s | front m/s | free volume cm3 | bead-steps/s |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+runs = sorted(d for d in os.listdir(out) if os.path.exists(os.path.join(out, d, "summary.json")))
+runs.sort(key=lambda d: (d.split("-")[-1], d.startswith("mesh"), int("".join(c for c in d.split("-")[0] if c.isdigit()) or 0)))
+for r in runs:
+    s = load(r)
+    ref = load("analytic-" + r.split("-")[-1])
+    def diff(key, err):
+        if not ref or r.startswith("analytic"):
+            return ""
+        e = math.hypot(s[err], ref[err])
+        return "%+.2f %% (%+.1f sigma)" % (100 * (s[key] / ref[key] - 1), (s[key] - ref[key]) / e)
+    vb, _ = view(r, "bottom")
+    vf, _ = view(r, "front")
+    print("| %s | %s | %.3f | %.4g +- %.2g | %s | %.4g +- %.2g | %s | %.4g | %.4f | %.4f | %.2f | %.3g |" % (
+        r, "yes" if s["steady"] else "NO", s["measured_s"], s["E_w_J_per_kg_s"], s["E_w_stderr"],
+        diff("E_w_J_per_kg_s", "E_w_stderr"), s["power_W"], s["power_stderr_W"], diff("power_W", "power_stderr_W"),
+        s["torque_Nm"], vb, vf, s["free_volume_cm3"], s["bead_steps_per_s"]))
+EOF
