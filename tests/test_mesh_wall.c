@@ -7,7 +7,9 @@
  *  - in a concave corner (floor and wall) a bead touching both has two;
  *  - in a tessellated drum (the beads inside) a bead at the wall has one;
  *  - the inside test of a closed cube, rays through its edges included, and
- *    an inside-out cube turned at set-up. */
+ *    an inside-out cube turned at set-up;
+ *  - the free volume of a vessel holding two overlapping cubes: the overlap
+ *    counted once. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -18,6 +20,7 @@
 #include "core/rng.h"
 #include "core/vec.h"
 #include "mill/mesh_wall.h"
+#include "mill/walls.h"
 
 static const double cube[12][3][3] = {
     {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}},
@@ -223,10 +226,39 @@ static void test_drum(void) {
   free(m.v);
 }
 
+/* The cube scaled by s and moved by (dx, 0, 0) into m's triangles from k on. */
+static void put_cube(bm_mesh *m, int k, double s, double o, double dx) {
+  for (int t = 0; t < 12; ++t)
+    for (int p = 0; p < 3; ++p)
+      for (int c = 0; c < 3; ++c) m->v[k + t][p][c] = o + s * cube[t][p][c] + (c == 0 ? dx : 0.0);
+}
+
+static void test_free_volume(void) {
+  /* a vessel [-1, 3]^3 (volume 64), and two unit cubes overlapping by half */
+  bm_mesh vessel = {.n_tri = 12, .v = malloc(sizeof cube)}, parts = {.n_tri = 24, .v = malloc(2 * sizeof cube)};
+  put_cube(&vessel, 0, 4.0, -1.0, 0.0);
+  put_cube(&parts, 0, 1.0, 0.0, 0.0);
+  put_cube(&parts, 12, 1.0, 0.0, 0.5);
+  bm_mesh_wall w[2];
+  build(&vessel, 1, 0.2, &w[0]);
+  build(&parts, 0, 0.2, &w[1]);
+  CHECK(w[1].n_piece == 2);
+  const bm_mill_def no_mill = {0};
+  double overlap;
+  const double v = bm_walls_free_volume(&no_mill, w, 2, &overlap);
+  CHECK_REL(overlap, 0.5, 1e-12);
+  CHECK_REL(v, 64.0 - 1.5, 1e-12);
+  bm_mesh_wall_free(&w[0]);
+  bm_mesh_wall_free(&w[1]);
+  free(vessel.v);
+  free(parts.v);
+}
+
 int main(void) {
   test_floor();
   test_cube();
   test_corner();
   test_drum();
+  test_free_volume();
   return check_summary("test_mesh_wall");
 }

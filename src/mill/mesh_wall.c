@@ -138,7 +138,9 @@ static int build_grid(bm_mesh_wall *w, double reach) {
     const double e = w->hi[k] - w->lo[k] + 2.0 * reach;
     if (e > ext) ext = e;
   }
-  double h = reach > 0.0 ? reach : ext / 64.0;
+  /* cells of half the reach: a cell lists the triangles within reach plus its
+   * half diagonal, so smaller cells list fewer per bead (a turning pin's facets) */
+  double h = reach > 0.0 ? 0.5 * reach : ext / 64.0;
   if (h <= 0.0) h = 1e-3;
   for (;;) {
     double cells = 1.0;
