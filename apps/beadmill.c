@@ -195,8 +195,9 @@ static void print_meshes(const bm_sim *sim) {
             1e3 * m.hi_m[1], 1e3 * m.hi_m[2]);
     if (m.open_edges || m.nonmanifold_edges || m.flipped_edges)
       fprintf(stderr, "beadmill: warning: mesh %s (%s): %d open, %d non-manifold and %d flipped edges "
-              "(the worst: triangle %d of the file, counted from 0): an open piece bounds no solid, so "
-              "the fill only keeps clear of it, and its beads stay on the side its normals point to\n",
+              "(the worst: triangle %d of the file, counted from 0): the fill tells an open piece's inside "
+              "by most of six rays (right for small holes), its volume is left out of the free volume, and "
+              "its beads stay on the side its normals point to\n",
               m.name, m.file, m.open_edges, m.nonmanifold_edges, m.flipped_edges, m.first_bad_triangle);
     if (m.turned_pieces)
       fprintf(stderr, "beadmill: note: mesh %s (%s): %d closed pieces were inside out for side %s and "

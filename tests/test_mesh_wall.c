@@ -9,7 +9,9 @@
  *  - the inside test of a closed cube, rays through its edges included, and
  *    an inside-out cube turned at set-up;
  *  - the free volume of a vessel holding two overlapping cubes: the overlap
- *    counted once. */
+ *    counted once;
+ *  - the inside of a shaft left open at one end (as on a lid) by the vote of
+ *    six rays. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -254,11 +256,48 @@ static void test_free_volume(void) {
   free(parts.v);
 }
 
+static void test_open_shaft(void) {
+  /* radius 1, x from 0 to 4, 36 facets, the cap at x = 0 only */
+  const int na = 36;
+  bm_mesh m = {.n_tri = 3 * na, .v = malloc(sizeof(double[3][3]) * 3 * na)};
+  int k = 0;
+  for (int i = 0; i < na; ++i) {
+    const double a0 = 2 * BM_PI * i / na, a1 = 2 * BM_PI * ((i + 1) % na) / na;
+    const double p00[3] = {0, cos(a0), sin(a0)}, p10[3] = {0, cos(a1), sin(a1)};
+    const double p01[3] = {4, cos(a0), sin(a0)}, p11[3] = {4, cos(a1), sin(a1)}, c0[3] = {0, 0, 0};
+    const double *tr[3][3] = {{p00, p10, p11}, {p00, p11, p01}, {c0, p10, p00}};
+    for (int s = 0; s < 3; ++s, ++k)
+      for (int p = 0; p < 3; ++p) memcpy(m.v[k][p], tr[s][p], sizeof(double[3]));
+  }
+  bm_mesh_wall w;
+  build(&m, 0, 0.2, &w);
+  CHECK(w.n_piece == 1 && !w.piece_closed[0]);
+  bm_rng rng;
+  bm_rng_seed(&rng, 5);
+  int wrong = 0, near = 0;
+  const double apothem = cos(BM_PI / na);
+  for (int s = 0; s < 4000; ++s) {
+    const double p[3] = {-1 + 6 * bm_rng_uniform(&rng), -1.5 + 3 * bm_rng_uniform(&rng), -1.5 + 3 * bm_rng_uniform(&rng)};
+    const double rho = hypot(p[1], p[2]);
+    if (fabs(rho - apothem) < 0.05 || fabs(rho - 1.0) < 0.05 || fabs(p[0]) < 0.05 || fabs(p[0] - 4) < 0.05) {
+      ++near; /* within the facets' sag or at an end: no clear answer */
+      continue;
+    }
+    const int want = p[0] > 0 && p[0] < 4 && rho < apothem;
+    if (bm_mesh_wall_inside(&w, p) != want) ++wrong;
+  }
+  printf("  open shaft: %d points (%d at its surface left out), %d misplaced by six rays\n", 4000 - near, near, wrong);
+  CHECK(wrong == 0);
+  bm_mesh_wall_free(&w);
+  free(m.v);
+}
+
 int main(void) {
   test_floor();
   test_cube();
   test_corner();
   test_drum();
   test_free_volume();
+  test_open_shaft();
   return check_summary("test_mesh_wall");
 }

@@ -195,41 +195,43 @@ static int build_grid(bm_mesh_wall *w, double reach) {
   return 0;
 }
 
-static int build_rays(bm_mesh_wall *w) {
-  const double ey = w->hi[1] - w->lo[1], ez = w->hi[2] - w->lo[2];
-  const double side = sqrt((ey * ez > 0.0 ? ey * ez : (ey + ez) * (ey + ez) + 1e-30) / (w->n_tri + 1.0));
-  w->rh = side > 0.0 ? side : 1.0;
-  w->rlo[0] = w->lo[1], w->rlo[1] = w->lo[2];
-  w->rdim[0] = (int)(ey / w->rh) + 1, w->rdim[1] = (int)(ez / w->rh) + 1;
-  if (w->rdim[0] > 2048) w->rdim[0] = 2048;
-  if (w->rdim[1] > 2048) w->rdim[1] = 2048;
-  const int64_t nc = (int64_t)w->rdim[0] * w->rdim[1];
-  w->col_start = calloc((size_t)nc + 1, sizeof *w->col_start);
-  if (!w->col_start) return -1;
+/* The ray grid along axis a: columns over the other two coordinates (u, v)
+ * = (a + 1, a + 2) mod 3, each listing the triangles whose box it meets. */
+static int build_rays(bm_mesh_wall *w, int a) {
+  bm_mesh_ray_grid *g = &w->rays[a];
+  const int iu = (a + 1) % 3, iv = (a + 2) % 3;
+  const double eu = w->hi[iu] - w->lo[iu], ev = w->hi[iv] - w->lo[iv];
+  const double side = sqrt((eu * ev > 0.0 ? eu * ev : (eu + ev) * (eu + ev) + 1e-30) / (w->n_tri + 1.0));
+  g->h = side > 0.0 ? side : 1.0;
+  g->lo[0] = w->lo[iu], g->lo[1] = w->lo[iv];
+  g->dim[0] = (int)(eu / g->h) + 1, g->dim[1] = (int)(ev / g->h) + 1;
+  if (g->dim[0] > 2048) g->dim[0] = 2048;
+  if (g->dim[1] > 2048) g->dim[1] = 2048;
+  const int64_t nc = (int64_t)g->dim[0] * g->dim[1];
+  g->start = calloc((size_t)nc + 1, sizeof *g->start);
+  if (!g->start) return -1;
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1) {
-      for (int64_t c = 0; c < nc; ++c) w->col_start[c + 1] += w->col_start[c];
-      w->col_tri = malloc(sizeof *w->col_tri * (size_t)(w->col_start[nc] + 1));
-      if (!w->col_tri) return -1;
-      for (int64_t c = nc; c > 0; --c) w->col_start[c] = w->col_start[c - 1];
-      w->col_start[0] = 0;
+      for (int64_t c = 0; c < nc; ++c) g->start[c + 1] += g->start[c];
+      g->tri = malloc(sizeof *g->tri * (size_t)(g->start[nc] + 1));
+      if (!g->tri) return -1;
+      for (int64_t c = nc; c > 0; --c) g->start[c] = g->start[c - 1];
+      g->start[0] = 0;
     }
     for (int t = 0; t < w->n_tri; ++t) {
-      int64_t a[2], b[2];
+      int64_t lo[2], hi[2];
       for (int k = 0; k < 2; ++k) {
-        double mn = w->v[t][0][k + 1], mx = mn;
-        for (int c = 1; c < 3; ++c) {
-          if (w->v[t][c][k + 1] < mn) mn = w->v[t][c][k + 1];
-          if (w->v[t][c][k + 1] > mx) mx = w->v[t][c][k + 1];
-        }
-        a[k] = clampi(floor((mn - w->rlo[k]) / w->rh), 0, w->rdim[k] - 1);
-        b[k] = clampi(floor((mx - w->rlo[k]) / w->rh), 0, w->rdim[k] - 1);
+        const int ax = k ? iv : iu;
+        double mn = w->v[t][0][ax], mx = mn;
+        for (int c = 1; c < 3; ++c) mn = fmin(mn, w->v[t][c][ax]), mx = fmax(mx, w->v[t][c][ax]);
+        lo[k] = clampi(floor((mn - g->lo[k]) / g->h), 0, g->dim[k] - 1);
+        hi[k] = clampi(floor((mx - g->lo[k]) / g->h), 0, g->dim[k] - 1);
       }
-      for (int64_t z = a[1]; z <= b[1]; ++z)
-        for (int64_t y = a[0]; y <= b[0]; ++y) {
-          const int64_t col = z * w->rdim[0] + y;
-          if (pass == 0) w->col_start[col + 1]++;
-          else w->col_tri[w->col_start[col + 1]++] = t;
+      for (int64_t cv = lo[1]; cv <= hi[1]; ++cv)
+        for (int64_t cu = lo[0]; cu <= hi[0]; ++cu) {
+          const int64_t col = cv * g->dim[0] + cu;
+          if (pass == 0) g->start[col + 1]++;
+          else g->tri[g->start[col + 1]++] = t;
         }
     }
   }
@@ -393,7 +395,7 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
       }
   w->reach = opts->reach;
   w->beads_inside = opts->beads_inside;
-  if (build_grid(w, opts->reach) || build_rays(w)) goto memory;
+  if (build_grid(w, opts->reach) || build_rays(w, 0) || build_rays(w, 1) || build_rays(w, 2)) goto memory;
   return BM_OK;
 memory:
   bm_mesh_wall_free(w);
@@ -404,7 +406,8 @@ void bm_mesh_wall_free(bm_mesh_wall *w) {
   free(w->v), free(w->normal), free(w->tv), free(w->te), free(w->edge_vert), free(w->edge_start);
   free(w->edge_tri), free(w->vert_start), free(w->vert_tri), free(w->vert), free(w->surface);
   free(w->piece), free(w->piece_closed), free(w->piece_volume), free(w->cell_start), free(w->cell_tri);
-  free(w->col_start), free(w->col_tri), free(w->edge_normal), free(w->vert_normal);
+  for (int a = 0; a < 3; ++a) free(w->rays[a].start), free(w->rays[a].tri);
+  free(w->edge_normal), free(w->vert_normal);
   free(w->piece_lo), free(w->piece_hi), free(w->file_tri);
   memset(w, 0, sizeof *w);
 }
@@ -585,49 +588,77 @@ double bm_mesh_wall_distance(const bm_mesh_wall *w, const double x[3]) {
   return sqrt(best);
 }
 
-/* The (y, z) orientation of p against the edge a -> b, computed from the
+/* The (u, v) orientation of p against the edge a -> b, computed from the
  * edge's vertices in one order, so that the two triangles at an edge get
  * exactly opposite values. */
-static double orient_yz(const double a[3], const double b[3], const double p[3]) {
-  const int swap = a[1] > b[1] || (a[1] == b[1] && a[2] > b[2]);
-  const double *u = swap ? b : a, *v = swap ? a : b;
-  const double o = (v[1] - u[1]) * (p[2] - u[2]) - (v[2] - u[2]) * (p[1] - u[1]);
+static double orient_uv(const double a[3], const double b[3], const double p[3], int iu, int iv) {
+  const int swap = a[iu] > b[iu] || (a[iu] == b[iu] && a[iv] > b[iv]);
+  const double *s = swap ? b : a, *t = swap ? a : b;
+  const double o = (t[iu] - s[iu]) * (p[iv] - s[iv]) - (t[iv] - s[iv]) * (p[iu] - s[iu]);
   return swap ? -o : o;
 }
 
-/* The parity of the crossings of the ray from x along +x with each closed
- * piece (piece < 0) or with one: 1 when x is inside one. */
-static int inside(const bm_mesh_wall *w, const double x[3], int piece) {
-  const double fy = floor((x[1] - w->rlo[0]) / w->rh), fz = floor((x[2] - w->rlo[1]) / w->rh);
-  if (!(fy >= 0.0 && fy < w->rdim[0] && fz >= 0.0 && fz < w->rdim[1])) return 0;
-  const int64_t col = (int64_t)fz * w->rdim[0] + (int64_t)fy;
-  uint8_t small[256], *parity = w->n_piece <= 256 ? small : calloc((size_t)w->n_piece, 1);
-  if (!parity) return 0;
-  memset(parity, 0, w->n_piece <= 256 ? (size_t)w->n_piece : 0);
-  for (int32_t j = w->col_start[col]; j < w->col_start[col + 1]; ++j) {
-    const int t = w->col_tri[j];
-    if (!w->piece_closed[w->piece[t]] || (piece >= 0 && w->piece[t] != piece)) continue;
+/* Flips parity[piece] for every crossing of the ray from x along sign * axis
+ * a with a triangle of the pieces wanted (want[piece]). */
+static void cast(const bm_mesh_wall *w, const double x[3], int a, double sign, const uint8_t *want,
+                 uint8_t *parity) {
+  const bm_mesh_ray_grid *g = &w->rays[a];
+  const int iu = (a + 1) % 3, iv = (a + 2) % 3;
+  const double fu = floor((x[iu] - g->lo[0]) / g->h), fv = floor((x[iv] - g->lo[1]) / g->h);
+  if (!(fu >= 0.0 && fu < g->dim[0] && fv >= 0.0 && fv < g->dim[1])) return;
+  const int64_t col = (int64_t)fv * g->dim[0] + (int64_t)fu;
+  for (int32_t j = g->start[col]; j < g->start[col + 1]; ++j) {
+    const int t = g->tri[j];
+    if (!want[w->piece[t]]) continue;
     const double *A = w->v[t][0], *B = w->v[t][1], *C = w->v[t][2];
-    const double a2 = (B[1] - A[1]) * (C[2] - A[2]) - (B[2] - A[2]) * (C[1] - A[1]);
+    const double a2 = (B[iu] - A[iu]) * (C[iv] - A[iv]) - (B[iv] - A[iv]) * (C[iu] - A[iu]);
     if (a2 == 0.0) continue; /* edge-on to the ray */
-    const double *P[3] = {A, a2 > 0.0 ? B : C, a2 > 0.0 ? C : B}; /* counter-clockwise in (y, z) */
+    const double *P[3] = {A, a2 > 0.0 ? B : C, a2 > 0.0 ? C : B}; /* counter-clockwise in (u, v) */
     int in = 1;
     for (int e = 0; e < 3 && in; ++e) {
-      const double *a = P[e], *b = P[(e + 1) % 3];
-      const double o = orient_yz(a, b, x);
+      const double *p = P[e], *q = P[(e + 1) % 3];
+      const double o = orient_uv(p, q, x, iu, iv);
       /* a point on an edge belongs to one of its two triangles: the
        * half-open rule, antisymmetric in the edge's direction */
-      const double dy = b[1] - a[1], dz = b[2] - a[2];
-      in = o > 0.0 || (o == 0.0 && (dz < 0.0 || (dz == 0.0 && dy > 0.0)));
+      const double du = q[iu] - p[iu], dv = q[iv] - p[iv];
+      in = o > 0.0 || (o == 0.0 && (dv < 0.0 || (dv == 0.0 && du > 0.0)));
     }
     if (!in) continue;
     const double *nm = w->normal[t];
-    const double xh = A[0] - (nm[1] * (x[1] - A[1]) + nm[2] * (x[2] - A[2])) / nm[0];
-    if (xh > x[0]) parity[w->piece[t]] ^= 1;
+    const double hit = A[a] - (nm[iu] * (x[iu] - A[iu]) + nm[iv] * (x[iv] - A[iv])) / nm[a];
+    if (sign * (hit - x[a]) > 0.0) parity[w->piece[t]] ^= 1;
+  }
+}
+
+/* 1 when x is inside a piece (piece < 0: any, else that one): a closed
+ * piece by the parity along +x (exact); an open one (a hole in it) by most
+ * of the six rays along +-x, +-y, +-z, so that a ray out through the hole
+ * is outvoted. */
+static int inside(const bm_mesh_wall *w, const double x[3], int piece) {
+  const size_t np = (size_t)w->n_piece;
+  uint8_t small[3 * 256], *buf = np <= 256 ? small : calloc(3 * np, 1);
+  if (!buf) return 0;
+  uint8_t *want = buf, *parity = buf + np, *votes = buf + 2 * np;
+  memset(buf, 0, 3 * np);
+  int open = 0;
+  for (size_t p = 0; p < np; ++p) {
+    want[p] = piece < 0 || (int)p == piece;
+    if (want[p] && !w->piece_closed[p]) open = 1;
+  }
+  cast(w, x, 0, 1.0, want, parity);
+  for (size_t p = 0; p < np; ++p) votes[p] = parity[p];
+  if (open) {
+    for (size_t p = 0; p < np; ++p) want[p] = want[p] && !w->piece_closed[p];
+    for (int d = 1; d < 6; ++d) {
+      memset(parity, 0, np);
+      cast(w, x, d / 2, d % 2 ? -1.0 : 1.0, want, parity);
+      for (size_t p = 0; p < np; ++p) votes[p] += parity[p];
+    }
   }
   int in = 0;
-  for (int p = 0; p < w->n_piece && !in; ++p) in = parity[p];
-  if (parity != small) free(parity);
+  for (size_t p = 0; p < np && !in; ++p)
+    in = (piece < 0 || (int)p == piece) && (w->piece_closed[p] ? votes[p] : votes[p] >= 4);
+  if (buf != small) free(buf);
   return in;
 }
 

@@ -35,6 +35,14 @@ typedef struct bm_mesh_wall_opts {
   double reach;            /* m: the largest distance a query needs (bead radius + skin) */
 } bm_mesh_wall_opts;
 
+/* Columns along one axis over the other two coordinates, each listing the
+ * triangles whose bounding box it meets (the inside test's rays). */
+typedef struct bm_mesh_ray_grid {
+  double lo[2], h;
+  int dim[2];
+  int32_t *start, *tri;
+} bm_mesh_ray_grid;
+
 typedef struct bm_mesh_wall {
   int n_tri, n_vert, n_edge, n_surface, n_piece;
   double (*v)[3][3];       /* triangles, oriented as above */
@@ -61,10 +69,8 @@ typedef struct bm_mesh_wall {
   double glo[3], h;
   int dim[3];
   int32_t *cell_start, *cell_tri;
-  /* the ray grid of the inside test: columns along x over (y, z) */
-  double rlo[2], rh;
-  int rdim[2];
-  int32_t *col_start, *col_tri;
+  /* the ray grids of the inside test, one per axis */
+  bm_mesh_ray_grid rays[3];
 } bm_mesh_wall;
 
 /* Makes the wall of mesh (which it copies) with opts. BM_OK; BM_ERR_MEMORY;
@@ -104,8 +110,10 @@ int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, ui
  * most of them (the lowest of a tie), -1 for none. */
 void bm_mesh_wall_edges(const bm_mesh_wall *w, int *open, int *nonmanifold, int *flipped, int *worst);
 
-/* 1 when x (part frame) lies inside the solid of a closed piece; of piece
- * number `piece`. */
+/* 1 when x (part frame) lies inside the solid of a piece, or of piece
+ * number `piece`: a closed piece's by the parity of a ray's crossings; an
+ * open one's (a hole in it, as a shaft left open on a lid) by most of six
+ * rays, which tells its inside when the holes are small. */
 int bm_mesh_wall_inside(const bm_mesh_wall *w, const double x[3]);
 int bm_mesh_wall_inside_piece(const bm_mesh_wall *w, const double x[3], int piece);
 

@@ -84,9 +84,6 @@ int bm_wall_point_clear(const bm_wall *w, const double x[3], double clear) {
   if (w->surface != 0) return 1; /* the whole mesh is checked at its first surface */
   const bm_mesh_wall *m = w->mesh;
   if (bm_mesh_wall_distance(m, x) < clear) return 0;
-  int closed = 0;
-  for (int p = 0; p < m->n_piece && !closed; ++p) closed = m->piece_closed[p];
-  if (!closed) return 1;
   return bm_mesh_wall_inside(m, x) == m->beads_inside;
 }
 

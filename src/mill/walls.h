@@ -234,7 +234,8 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *walls);
 
 /* The bead space's volume, m3: the chamber (analytic, or the closed pieces
  * of meshes with the beads inside) less the analytic agitator and the
- * closed pieces of the other meshes, their overlaps counted once (*overlap,
+ * closed pieces of the other meshes (an open piece's volume is not known), their
+ * overlaps counted once (*overlap,
  * sampled on a lattice of BM_MESH_OVERLAP_LATTICE^3 cells over each pair's
  * common box); solids are taken to lie inside the chamber and meshes not to
  * overlap the analytic parts. NaN when nothing bounds the beads. */
