@@ -192,6 +192,19 @@ static int build_grid(bm_mesh_wall *w, double reach) {
           }
     }
   }
+  /* each entry's plane in single precision, read in order by the query's
+   * first test; its rounding is covered by plane_margin */
+  w->cell_plane = malloc(sizeof *w->cell_plane * (size_t)(total + 1));
+  if (!w->cell_plane) return -1;
+  double big = 0.0;
+  for (int k = 0; k < 3; ++k) big = fmax(big, fmax(fabs(w->glo[k]), fabs(w->glo[k] + w->dim[k] * h)));
+  w->plane_margin = 1e-6 * (big + reach);
+  for (int64_t e = 0; e < total; ++e) {
+    const int t = w->cell_tri[e];
+    const double *n = w->normal[t], *v0 = w->v[t][0];
+    w->cell_plane[e] = (bm_mesh_plane){{(float)n[0], (float)n[1], (float)n[2]},
+                                       (float)(n[0] * v0[0] + n[1] * v0[1] + n[2] * v0[2])};
+  }
   return 0;
 }
 
@@ -406,6 +419,7 @@ void bm_mesh_wall_free(bm_mesh_wall *w) {
   free(w->v), free(w->normal), free(w->tv), free(w->te), free(w->edge_vert), free(w->edge_start);
   free(w->edge_tri), free(w->vert_start), free(w->vert_tri), free(w->vert), free(w->surface);
   free(w->piece), free(w->piece_closed), free(w->piece_volume), free(w->cell_start), free(w->cell_tri);
+  free(w->cell_plane);
   for (int a = 0; a < 3; ++a) free(w->rays[a].start), free(w->rays[a].tri);
   free(w->edge_normal), free(w->vert_normal);
   free(w->piece_lo), free(w->piece_hi), free(w->file_tri);
@@ -439,18 +453,21 @@ static double closest(const bm_mesh_wall *w, int k, const double p[3], double q[
   return d2;
 }
 
-static const int32_t *cell_of(const bm_mesh_wall *w, const double x[3], int32_t *count) {
+static const int32_t *cell_of(const bm_mesh_wall *w, const double x[3], int32_t *count,
+                              const bm_mesh_plane **planes) {
   int64_t i[3];
   for (int k = 0; k < 3; ++k) {
     const double f = floor((x[k] - w->glo[k]) / w->h);
     if (!(f >= 0.0 && f < w->dim[k])) { /* outside (NaN too) */
       *count = 0;
+      if (planes) *planes = NULL;
       return NULL;
     }
     i[k] = (int64_t)f;
   }
   const int64_t c = (i[2] * w->dim[1] + i[1]) * w->dim[0] + i[0];
   *count = w->cell_start[c + 1] - w->cell_start[c];
+  if (planes) *planes = &w->cell_plane[w->cell_start[c]];
   return &w->cell_tri[w->cell_start[c]];
 }
 
@@ -481,7 +498,8 @@ static int beaten(const bm_mesh_wall *w, int k, bm_tri_region region, int32_t fe
 int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_contact *out,
                           int max) {
   int32_t count;
-  const int32_t *list = cell_of(w, x, &count);
+  const bm_mesh_plane *plane;
+  const int32_t *list = cell_of(w, x, &count, &plane);
   int n = 0;
   bm_tri_region region[BM_MESH_MAX_CONTACTS];
   int32_t feature[BM_MESH_MAX_CONTACTS];
@@ -493,12 +511,14 @@ int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm
   bm_tri_region best_r = BM_TRI_FACE;
   int32_t best_f = -1;
   const double r2 = r * r;
+  const float xf[3] = {(float)x[0], (float)x[1], (float)x[2]};
+  const float lim = r < INFINITY ? (float)(r + w->plane_margin) : INFINITY;
   for (int32_t j = 0; j < count; ++j) {
-    const int t = list[j], s = w->surface[t];
     /* first the plane: no nearer than it (the common case: near, not touching) */
-    const double *v0 = w->v[t][0], *nt = w->normal[t];
-    const double pd = (x[0] - v0[0]) * nt[0] + (x[1] - v0[1]) * nt[1] + (x[2] - v0[2]) * nt[2];
-    if (pd * pd >= r2) continue;
+    const bm_mesh_plane *pl = &plane[j];
+    const float pd = pl->n[0] * xf[0] + pl->n[1] * xf[1] + pl->n[2] * xf[2] - pl->d;
+    if (!(fabsf(pd) < lim)) continue;
+    const int t = list[j], s = w->surface[t];
     double q[3];
     bm_tri_region rg;
     int32_t f;
@@ -566,7 +586,7 @@ void bm_mesh_wall_edges(const bm_mesh_wall *w, int *open, int *nonmanifold, int 
 
 int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, uint8_t *near) {
   int32_t count;
-  const int32_t *list = cell_of(w, x, &count);
+  const int32_t *list = cell_of(w, x, &count, NULL);
   int marked = 0;
   const double r2 = reach * reach;
   for (int32_t j = 0; j < count; ++j) {
@@ -579,7 +599,7 @@ int bm_mesh_wall_near(const bm_mesh_wall *w, const double x[3], double reach, ui
 
 double bm_mesh_wall_distance(const bm_mesh_wall *w, const double x[3]) {
   int32_t count;
-  const int32_t *list = cell_of(w, x, &count);
+  const int32_t *list = cell_of(w, x, &count, NULL);
   double best = w->reach * w->reach; /* a triangle not listed is farther than reach */
   for (int32_t j = 0; j < count; ++j) {
     const double d2 = tri_dist2(TRI(w, list[j]), x);

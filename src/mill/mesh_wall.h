@@ -35,6 +35,12 @@ typedef struct bm_mesh_wall_opts {
   double reach;            /* m: the largest distance a query needs (bead radius + skin) */
 } bm_mesh_wall_opts;
 
+/* A triangle's plane n . x = d, in single precision: the query's cheap
+ * first test, read in cell order. */
+typedef struct bm_mesh_plane {
+  float n[3], d;
+} bm_mesh_plane;
+
 /* Columns along one axis over the other two coordinates, each listing the
  * triangles whose bounding box it meets (the inside test's rays). */
 typedef struct bm_mesh_ray_grid {
@@ -69,6 +75,8 @@ typedef struct bm_mesh_wall {
   double glo[3], h;
   int dim[3];
   int32_t *cell_start, *cell_tri;
+  bm_mesh_plane *cell_plane; /* per entry of cell_tri: its triangle's plane */
+  double plane_margin;     /* m: covers the planes' single-precision rounding */
   /* the ray grids of the inside test, one per axis */
   bm_mesh_ray_grid rays[3];
 } bm_mesh_wall;
