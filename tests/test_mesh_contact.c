@@ -122,8 +122,10 @@ static void test_resting(const char *floor_path) {
 }
 
 /* Rolls a bead across the floor from (x0, y0) at v, the mesh and an analytic
- * plane side by side. */
-static void test_rolling(const char *floor_path, double x0, double y0, double vx, double vy) {
+ * plane side by side; slide: it starts without spin and slides, its
+ * tangential spring at the Coulomb limit (a spring that did not carry across
+ * the triangles would start again from zero at each, and the force jump). */
+static void test_rolling(const char *floor_path, double x0, double y0, double vx, double vy, int slide) {
   const double r = 1e-3;
   bm_sim *s[2];
   double mg = 0.0;
@@ -137,7 +139,8 @@ static void test_rolling(const char *floor_path, double x0, double y0, double vx
       d.planes[0] = (bm_plane_def){.name = "floor", .normal = {0, 0, 1}};
     }
     bm_bead_def bead = {.position_m = {x0, y0, r}, .velocity_m_s = {vx, vy, 0},
-                        .angular_velocity_rad_s = {-vy / r, vx / r, 0}, .diameter_m = 2 * r};
+                        .angular_velocity_rad_s = {slide ? 0 : -vy / r, slide ? 0 : vx / r, 0},
+                        .diameter_m = 2 * r};
     d.beads = &bead;
     d.n_beads = 1;
     d.dt_s = 5e-7;
@@ -157,11 +160,14 @@ static void test_rolling(const char *floor_path, double x0, double y0, double vx
   }
   const double *v0 = s[0]->beads.v, *v1 = s[1]->beads.v;
   const double speed0 = hypot(v0[0], v0[1]), speed1 = hypot(v1[0], v1[1]), start = hypot(vx, vy);
-  printf("  rolling at %.3g m/s over %.1f mm: speed %.12g (plane %.12g); largest force difference "
+  printf("  %s at %.3g m/s over %.1f mm: speed %.12g (plane %.12g); largest force difference "
          "%.2e of the weight (at x = %.3f mm)\n",
-         start, 1e3 * hypot(s[0]->beads.x[0] - x0, s[0]->beads.x[1] - y0), speed0, speed1, worst / mg, 1e3 * worst_pos);
+         slide ? "sliding" : "rolling", start, 1e3 * hypot(s[0]->beads.x[0] - x0, s[0]->beads.x[1] - y0), speed0, speed1, worst / mg, 1e3 * worst_pos);
   CHECK_REL(speed0, speed1, 1e-9);
-  CHECK_REL(speed0, start, 1e-3); /* rolling: friction takes nothing */
+  if (slide) /* still sliding (it would roll after 2 v / (7 mu g) = 0.15 s): v - mu g t */
+    CHECK_REL(speed0, start - 0.2 * 9.81 * steps * 5e-7, 1e-4);
+  else /* rolling: friction takes nothing */
+    CHECK_REL(speed0, start, 1e-3);
   CHECK(worst < 1e-6 * mg);
   CHECK(fabs(s[0]->beads.x[2] - s[1]->beads.x[2]) < 1e-12);
   bm_sim_free(s[0]);
@@ -363,9 +369,10 @@ int main(void) {
   const char *floor_path = write_stl("floor.stl", &fl);
   free(fl.v);
   test_resting(floor_path);
-  test_rolling(floor_path, 6e-3, 10.3e-3, 1.0, 0.0);   /* across edges */
-  test_rolling(floor_path, 6e-3, 6e-3, 0.7, 0.7);      /* over vertices and diagonals */
-  test_rolling(floor_path, 6e-3, 7.1e-3, 1.0, 0.3731); /* anywhere */
+  test_rolling(floor_path, 6e-3, 10.3e-3, 1.0, 0.0, 0);   /* across edges */
+  test_rolling(floor_path, 6e-3, 6e-3, 0.7, 0.7, 0);      /* over vertices and diagonals */
+  test_rolling(floor_path, 6e-3, 7.1e-3, 1.0, 0.3731, 0); /* anywhere */
+  test_rolling(floor_path, 6e-3, 10.3e-3, 1.0, 0.0, 1);   /* sliding across edges */
   tris cube = cube_mesh(10e-3);
   const char *cube_path = write_stl("cube.stl", &cube);
   free(cube.v);
