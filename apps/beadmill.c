@@ -200,8 +200,9 @@ static void print_meshes(const bm_sim *sim) {
               "its beads stay on the side its normals point to\n",
               m.name, m.file, m.open_edges, m.nonmanifold_edges, m.flipped_edges, m.first_bad_triangle);
     if (m.turned_pieces)
-      fprintf(stderr, "beadmill: note: mesh %s (%s): %d closed pieces were inside out for side %s and "
-              "were turned\n", m.name, m.file, m.turned_pieces, m.inside ? "inside" : "outside");
+      fprintf(stderr, "beadmill: note: mesh %s (%s): %d closed pieces were inside out for side %s (the "
+              "first from triangle %d of the file, counted from 0) and were turned\n", m.name, m.file,
+              m.turned_pieces, m.inside ? "inside" : "outside", m.first_turned_triangle);
     if (m.degenerate)
       fprintf(stderr, "beadmill: note: mesh %s (%s): %d triangles without area left out\n", m.name, m.file,
               m.degenerate);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The MiniZeta from meshes (examples/minizeta-mesh.yaml, the STL files of
-# beadmill geometry at SEGMENTS facets around) against the analytic MiniZeta
+# beadmill geometry at SEGMENTS facets around, the chamber's moved out to touch
+# the analytic cylinder) against the analytic MiniZeta
 # (examples/minizeta.yaml), dry and wet, every run from the one settled bed of
 # the analytic mill (beadmill run --bed) and measured over its own steady
 # window. Prints a table: E_w, power and the mean bead speed in the seed's two
@@ -29,6 +30,21 @@ run() { # NAME CASE ARGS...
 if [ -z "${TABLE_ONLY:-}" ]; then
   for n in $(echo "$SEGMENTS $WET_SEGMENTS" | tr ' ' '\n' | sort -un); do
     [ -f "$OUT/meshes-$n/agitator.stl" ] || "$BM" geometry examples/minizeta.yaml --segments "$n" --out "$OUT/meshes-$n" 2>/dev/null
+    # the chamber's facets moved out to touch the analytic cylinder (vertices at
+    # R / cos(pi / n)), as the shaft's and pins' facets lie inside theirs: every
+    # bead of the analytic bed then clears every mesh, at any n
+    python3 - "$OUT/meshes-$n/chamber.stl" "$OUT/meshes-$n/chamber-out.stl" "$n" <<'PY'
+import math, sys
+src, dst, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+k = 1.0 / math.cos(math.pi / n)
+with open(src) as f, open(dst, "w") as g:
+    for line in f:
+        w = line.split()
+        if w and w[0] == "vertex":
+            x, y, z = map(float, w[1:])
+            line = "    vertex %.17g %.17g %.17g\n" % (x, k * y, k * z)
+        g.write(line)
+PY
   done
   for slurry in dry wet; do
     wet=$([ $slurry = wet ] && echo true || echo false)
@@ -37,7 +53,7 @@ if [ -z "${TABLE_ONLY:-}" ]; then
     segs=$([ $slurry = dry ] && echo "$SEGMENTS" || echo "$WET_SEGMENTS")
     for n in $segs; do
       run "mesh$n-$slurry" examples/minizeta-mesh.yaml --bed "$bed" --set slurry.enabled=$wet \
-        --set walls.meshes.0.file="$PWD/$OUT/meshes-$n/chamber.stl" \
+        --set walls.meshes.0.file="$PWD/$OUT/meshes-$n/chamber-out.stl" \
         --set walls.meshes.1.file="$PWD/$OUT/meshes-$n/agitator.stl"
     done
   done

@@ -78,6 +78,26 @@ if [ $rc -eq 0 ] && grep -qF "mesh part ($W/cube.stl): 12 triangles, 6 surfaces,
   ok "check of a closed mesh, free volume $want cm3"
 else bad "check of a closed mesh (rc $rc), want free volume $want: $out"; fi
 
+# an inside-out cube (every triangle's vertices reversed): turned, and said so
+python3 - "$W/cube.stl" "$W/inverted.stl" <<'EOF'
+import sys
+out, verts = [], []
+for l in open(sys.argv[1]).read().split("\n"):
+    if l.strip().startswith("vertex"):
+        verts.append(l)
+        if len(verts) == 3:
+            out += [verts[0], verts[2], verts[1]]
+            verts = []
+    else:
+        out.append(l)
+open(sys.argv[2], "w").write("\n".join(out))
+EOF
+printf '%s%s\n' "$base" "$(mesh inverted.stl)" > "$W/inverted.yaml"
+out=$("$BM" check "$W/inverted.yaml" 2>&1); rc=$?
+if [ $rc -eq 0 ] && grep -qF "mesh part ($W/inverted.stl): 1 closed pieces were inside out for side outside (the first from triangle 0" <<<"$out" \
+   && grep -qF "(solids 1.000 cm3)" <<<"$out"; then ok "an inside-out mesh is turned and named"
+else bad "inside-out mesh (rc $rc): $out"; fi
+
 # the MiniZeta from meshes: its STL files are what beadmill geometry writes now
 "$BM" geometry "$SRC/examples/minizeta.yaml" --out "$W/geo" >/dev/null 2>&1
 for f in chamber agitator; do

@@ -211,6 +211,7 @@ typedef struct bm_mesh_info {
   int surfaces;             /* each a wall, one contact per bead */
   int pieces, closed_pieces;
   int turned_pieces;        /* closed pieces whose normals were reversed to face the beads */
+  int first_turned_triangle; /* 0-based in the file: the first of them; -1 none */
   int open_edges, nonmanifold_edges, flipped_edges;
   int first_bad_triangle;   /* 0-based in the file: the one with the most such edges; -1 none */
   double solid_volume_m3;   /* the closed pieces' volumes summed */

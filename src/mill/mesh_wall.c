@@ -314,6 +314,7 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
     for (int k = 0; k < n; ++k) w->piece[k] = vlabel[w->tv[k][0]];
     free(vlabel);
   }
+  w->turned_first = -1;
   w->piece_closed = malloc(sizeof *w->piece_closed * (size_t)w->n_piece);
   w->piece_volume = calloc((size_t)w->n_piece, sizeof *w->piece_volume);
   double (*ref)[3] = calloc((size_t)w->n_piece, sizeof *ref);
@@ -336,7 +337,10 @@ bm_error_code bm_mesh_wall_build(const bm_mesh *mesh, const bm_mesh_wall_opts *o
     const int turn = opts->beads_inside ? w->piece_volume[p] > 0.0 : w->piece_volume[p] < 0.0;
     w->turned_pieces += turn;
     for (int k = 0; k < n && turn; ++k)
-      if (w->piece[k] == p) flip(w, k);
+      if (w->piece[k] == p) {
+        if (w->turned_first < 0) w->turned_first = w->file_tri[k];
+        flip(w, k);
+      }
     w->piece_volume[p] = fabs(w->piece_volume[p]);
   }
   free(ref);

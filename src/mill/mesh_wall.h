@@ -68,6 +68,7 @@ typedef struct bm_mesh_wall {
   int32_t *file_tri;       /* per triangle: its index in the file (0-based) */
   int degenerate;          /* the file's triangles left out: no area */
   int turned_pieces;       /* closed pieces turned at set-up (their normals reversed) */
+  int turned_first;        /* the file's index of the first triangle turned, -1: none */
   double lo[3], hi[3];     /* bounding box of the triangles */
   double reach;            /* m: the grid finds every triangle within this of a point */
   int beads_inside;        /* as built (bm_mesh_wall_opts) */

@@ -768,6 +768,7 @@ bm_error_code bm_sim_mesh_info(const bm_sim *s, int k, bm_mesh_info *info, bm_er
   info->surfaces = w->n_surface;
   info->pieces = w->n_piece;
   info->turned_pieces = w->turned_pieces;
+  info->first_turned_triangle = w->turned_first;
   for (int p = 0; p < w->n_piece; ++p)
     if (w->piece_closed[p]) info->closed_pieces++, info->solid_volume_m3 += w->piece_volume[p];
   bm_mesh_wall_edges(w, &info->open_edges, &info->nonmanifold_edges, &info->flipped_edges,
