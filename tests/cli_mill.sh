@@ -22,7 +22,7 @@ check "cmp -s '$W/runs/a/checkpoint.bin' '$W/runs/a2/checkpoint.bin' && cmp -s '
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/h2" "${small[@]}" --restart "$W/runs/h1" --quiet 2>/dev/null
 check "[ -s '$W/runs/h1/probes.bin' ] && cmp -s '$W/runs/a/probe_bottom.csv' '$W/runs/h2/probe_bottom.csv' && cmp -s '$W/runs/a/field.csv' '$W/runs/h2/field.csv'" "a restarted run's probes and field equal the uninterrupted run's"
 # what a user looks at: pictures, ParaView frames, probes; beadmill plot remakes the pictures
-for f in front_view.png bottom_view.png profile_bottom.png power.png spectra.png \
+for f in front_view.png bottom_view.png side_section.png profile_bottom.png power.png spectra.png \
          beads.pvd vtk/chamber.vtp vtk/beads_0000.vtp vtk/agitator_0000.vtp probe_bottom.csv \
          probe_front.csv field.csv field.vts; do
   check "[ -s '$W/runs/b/$f' ]" "run writes $f"

@@ -7,6 +7,8 @@
  *   bottom_view.png  through the chamber wall from below, the wall unrolled
  *                    (axial distance across, arc length from the bottom up),
  *                    the beads within three diameters of the wall (Fig. 3c/d)
+ *   side_section.png the beads within three radii of the upright plane through
+ *                    the axis, axial distance across (where the agitator sweeps)
  * Plots, from a run folder's CSV files:
  *   profile_bottom.png, profile_front.png  the probe profiles (Fig. 4)
  *   ew.png, power.png                      E_w and the power per sample interval

@@ -583,8 +583,7 @@ void bm_mesh_wall_edges(const bm_mesh_wall *w, int *open, int *nonmanifold, int 
       for (int32_t j = w->edge_start[e]; j < w->edge_start[e + 1]; ++j) bad[w->edge_tri[j]]++;
   }
   for (int k = 0; bad && k < w->n_tri; ++k)
-    if (bad[k] > most || (bad[k] == most && most > 0 && w->file_tri[k] < *worst))
-      most = bad[k], *worst = w->file_tri[k];
+    if (bad[k] > most) most = bad[k], *worst = w->file_tri[k]; /* the first of a tie: file order */
   free(bad);
 }
 

@@ -83,7 +83,30 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
                     .v_min = -0.52 * BM_PI * R, .v_max = 0.52 * BM_PI * R, .value_min = 0.0,
                     .value_max = tip > 0 ? tip : 1.0, .n_rects = 1, .rects = rects};
   snprintf(path, sizeof path, "%s/bottom_view.png", dir);
-  rc = bm_plot_beads(path, &bv, k, u, w, depth, rr, speed, err);
+  if ((rc = bm_plot_beads(path, &bv, k, u, w, depth, rr, speed, err))) goto done;
+  /* side section: the beads within three radii of the plane of the axis and
+   * e2 (upright), axial position to the right, e2 up, seen along -e1; where
+   * the agitator's parts (pins, discs, a mesh's slots) sweep, beads are few */
+  k = 0;
+  for (int i = 0; i < n; ++i) {
+    const double q[3] = {x[3 * i] - m->origin_m[0], x[3 * i + 1] - m->origin_m[1], x[3 * i + 2] - m->origin_m[2]};
+    const double a = bm_dot(q, e1);
+    if (fabs(a) > 3.0 * rad[i]) continue;
+    u[k] = bm_dot(q, axis);
+    w[k] = bm_dot(q, e2);
+    depth[k] = -a;
+    rr[k] = rad[i];
+    speed[k] = bm_norm(&v[3 * i]);
+    ++k;
+  }
+  const double rs = 0.5 * m->shaft_diameter_m;
+  const double srects[8] = {0.0, -R, L, R, m->shaft_start_m, -rs, m->shaft_end_m, rs};
+  snprintf(title, sizeof title, "side section through the axis, %g rpm, t = %.4f s", m->speed_rpm, bm_sim_time(sim));
+  bm_view_def sv = {.title = title, .value_label = "speed, m/s", .u_min = -0.02 * L, .u_max = 1.02 * L,
+                    .v_min = -1.05 * R, .v_max = 1.05 * R, .value_min = 0.0, .value_max = tip > 0 ? tip : 1.0,
+                    .n_rects = m->agitator_meshed ? 1 : 2, .rects = srects};
+  snprintf(path, sizeof path, "%s/side_section.png", dir);
+  rc = bm_plot_beads(path, &sv, k, u, w, depth, rr, speed, err);
 done:
   free(u);
   free(w);
