@@ -19,7 +19,8 @@ OLD=$1; NEW=$2; W=${3:-runs/same_results}; NN=${NEW_NAME:-new}
 export OMP_WAIT_POLICY=PASSIVE
 mkdir -p "$W"
 common=(--set output.pictures=false --set output.vtk=false --set output.trajectory=true --quiet)
-mill=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set statistics.warmup_s=0.001)
+mill=(--set beads.bulk_volume_cm3=15 --set beads.diameter_mm=3 --set statistics.warmup_s=0.001
+      --set statistics.target_rel_error=0) # the duration as given, not on to a target error
 cases=(dry wet box two_beads n1200 n1800 n2400 fit model pred)
 for v in old "$NN"; do
   B=$OLD; [ "$v" = old ] || B=$NEW

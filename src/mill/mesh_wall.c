@@ -149,6 +149,7 @@ static int build_grid(bm_mesh_wall *w, double reach) {
     h *= 1.25;
   }
   w->h = h;
+  w->inv_h = 1.0 / h;
   int64_t nc = 1;
   for (int k = 0; k < 3; ++k) {
     w->dim[k] = (int)floor((w->hi[k] - w->lo[k] + 2.0 * reach) / h) + 1;
@@ -461,7 +462,9 @@ static const int32_t *cell_of(const bm_mesh_wall *w, const double x[3], int32_t 
                               const bm_mesh_plane **planes) {
   int64_t i[3];
   for (int k = 0; k < 3; ++k) {
-    const double f = floor((x[k] - w->glo[k]) / w->h);
+    /* a point a rounding off its cell's box is still within reach of what the
+     * cell lists (the lists hold a skin's margin) */
+    const double f = floor((x[k] - w->glo[k]) * w->inv_h);
     if (!(f >= 0.0 && f < w->dim[k])) { /* outside (NaN too) */
       *count = 0;
       if (planes) *planes = NULL;

@@ -73,7 +73,7 @@ typedef struct bm_mesh_wall {
   double reach;            /* m: the grid finds every triangle within this of a point */
   int beads_inside;        /* as built (bm_mesh_wall_opts) */
   /* the contact grid */
-  double glo[3], h;
+  double glo[3], h, inv_h;
   int dim[3];
   int32_t *cell_start, *cell_tri;
   bm_mesh_plane *cell_plane; /* per entry of cell_tri: its triangle's plane */
