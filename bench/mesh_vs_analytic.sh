@@ -79,8 +79,8 @@ def load(run):
     p = os.path.join(out, run, "summary.json")
     return json.load(open(p)) if os.path.exists(p) else None
 
-print("| run | steady | window s | E_w J/(kg s) | diff | power W | diff | torque N m | view speed bottom m/s | front m/s | free volume cm3 | bead-steps/s |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| run | steady | window s | E_w J/(kg s) | diff | impact power W | power W | diff | view speed bottom m/s | diff | front m/s | diff | free volume cm3 |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 runs = sorted(d for d in os.listdir(out) if os.path.exists(os.path.join(out, d, "summary.json")))
 runs.sort(key=lambda d: (d.split("-")[-1], d.startswith("mesh"), int("".join(c for c in d.split("-")[0] if c.isdigit()) or 0)))
 for r in runs:
@@ -93,8 +93,13 @@ for r in runs:
         return "%+.2f %% (%+.1f sigma)" % (100 * (s[key] / ref[key] - 1), (s[key] - ref[key]) / e)
     vb, _ = view(r, "bottom")
     vf, _ = view(r, "front")
-    print("| %s | %s | %.3f | %.4g +- %.2g | %s | %.4g +- %.2g | %s | %.4g | %.4f | %.4f | %.2f | %.3g |" % (
+    def vdiff(v, probe):
+        if not ref or r.startswith("analytic"):
+            return ""
+        v0, _ = view("analytic-" + r.split("-")[-1], probe)
+        return "%+.1f %%" % (100 * (v / v0 - 1))
+    print("| %s | %s | %.3f | %.4g +- %.2g | %s | %.4g | %.4g +- %.2g | %s | %.4f | %s | %.4f | %s | %.2f |" % (
         r, "yes" if s["steady"] else "NO", s["measured_s"], s["E_w_J_per_kg_s"], s["E_w_stderr"],
-        diff("E_w_J_per_kg_s", "E_w_stderr"), s["power_W"], s["power_stderr_W"], diff("power_W", "power_stderr_W"),
-        s["torque_Nm"], vb, vf, s["free_volume_cm3"], s["bead_steps_per_s"]))
+        diff("E_w_J_per_kg_s", "E_w_stderr"), s["impact_power_W"], s["power_W"], s["power_stderr_W"],
+        diff("power_W", "power_stderr_W"), vb, vdiff(vb, "bottom"), vf, vdiff(vf, "front"), s["free_volume_cm3"]))
 EOF

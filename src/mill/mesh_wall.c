@@ -458,21 +458,27 @@ static double closest(const bm_mesh_wall *w, int k, const double p[3], double q[
   return d2;
 }
 
-static const int32_t *cell_of(const bm_mesh_wall *w, const double x[3], int32_t *count,
-                              const bm_mesh_plane **planes) {
+/* The grid cell of x, -1 outside (NaN too). */
+static int64_t cell_index(const bm_mesh_wall *w, const double x[3]) {
   int64_t i[3];
   for (int k = 0; k < 3; ++k) {
     /* a point a rounding off its cell's box is still within reach of what the
      * cell lists (the lists hold a skin's margin) */
     const double f = floor((x[k] - w->glo[k]) * w->inv_h);
-    if (!(f >= 0.0 && f < w->dim[k])) { /* outside (NaN too) */
-      *count = 0;
-      if (planes) *planes = NULL;
-      return NULL;
-    }
+    if (!(f >= 0.0 && f < w->dim[k])) return -1;
     i[k] = (int64_t)f;
   }
-  const int64_t c = (i[2] * w->dim[1] + i[1]) * w->dim[0] + i[0];
+  return (i[2] * w->dim[1] + i[1]) * w->dim[0] + i[0];
+}
+
+static const int32_t *cell_of(const bm_mesh_wall *w, const double x[3], int32_t *count,
+                              const bm_mesh_plane **planes) {
+  const int64_t c = cell_index(w, x);
+  if (c < 0) {
+    *count = 0;
+    if (planes) *planes = NULL;
+    return NULL;
+  }
   *count = w->cell_start[c + 1] - w->cell_start[c];
   if (planes) *planes = &w->cell_plane[w->cell_start[c]];
   return &w->cell_tri[w->cell_start[c]];
@@ -502,11 +508,33 @@ static int beaten(const bm_mesh_wall *w, int k, bm_tri_region region, int32_t fe
   return 0;
 }
 
+static int contacts_in(const bm_mesh_wall *w, const double x[3], double r, const int32_t *list,
+                       const bm_mesh_plane *plane, int32_t count, bm_mesh_contact *out, int max);
+
 int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_contact *out,
                           int max) {
   int32_t count;
   const bm_mesh_plane *plane;
   const int32_t *list = cell_of(w, x, &count, &plane);
+  return contacts_in(w, x, r, list, plane, count, out, max);
+}
+
+int bm_mesh_wall_contacts_memo(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_memo *memo,
+                               bm_mesh_contact *out, int max) {
+  const int64_t c = cell_index(w, x);
+  if (c < 0) return 0;
+  if (c != memo->cell) {
+    memo->cell = c;
+    memo->start = w->cell_start[c];
+    memo->count = w->cell_start[c + 1] - memo->start;
+  }
+  return contacts_in(w, x, r, &w->cell_tri[memo->start], &w->cell_plane[memo->start], memo->count, out, max);
+}
+
+/* The contacts of x (bm_mesh_wall_contacts) among the count triangles of
+ * list, with their planes. */
+static int contacts_in(const bm_mesh_wall *w, const double x[3], double r, const int32_t *list,
+                       const bm_mesh_plane *plane, int32_t count, bm_mesh_contact *out, int max) {
   int n = 0;
   bm_tri_region region[BM_MESH_MAX_CONTACTS];
   int32_t feature[BM_MESH_MAX_CONTACTS];

@@ -108,6 +108,18 @@ typedef struct bm_mesh_contact {
 int bm_mesh_wall_contacts(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_contact *out,
                           int max);
 
+/* A bead's last cell of a mesh's grid and that cell's list, so that a bead
+ * that stays in its cell (most steps) reads its own memo, in bead order,
+ * instead of the grid (a cache miss). cell -1: none yet. */
+typedef struct bm_mesh_memo {
+  int64_t cell;
+  int32_t start, count;
+} bm_mesh_memo;
+
+/* bm_mesh_wall_contacts through the bead's memo. */
+int bm_mesh_wall_contacts_memo(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_memo *memo,
+                               bm_mesh_contact *out, int max);
+
 /* Marks in near[surface] (n_surface flags, cleared by the caller) the
  * surfaces with a triangle within reach of x (part frame). Returns how many
  * it marked. */

@@ -220,7 +220,7 @@ bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, doub
   for (int s = 0; s < mw->n_surface; ++s) {
     bm_wall *w = &walls[(*n)++];
     *w = (bm_wall){.kind = BM_WALL_MESH, .part = BM_PART_MESH, .index = s, .material = material,
-                   .mesh = mw, .surface = s, .mesh_first = first, .mesh_surfaces = mw->n_surface,
+                   .mesh = mw, .mesh_index = k, .surface = s, .mesh_first = first, .mesh_surfaces = mw->n_surface,
                    .rotating = md->turning, .swept = md->turning};
     snprintf(w->name, BM_NAME_MAX, "%s", md->name);
     static const bm_event_kind kinds[] = {BM_EVENT_CHAMBER, BM_EVENT_CHAMBER, BM_EVENT_LID, BM_EVENT_SHAFT,
@@ -398,12 +398,13 @@ typedef struct mesh_cache {
 } mesh_cache;
 
 static double mesh_cached(mesh_cache *mc, const bm_wall *w, const double st[3], int i, const double x[3],
-                          double r, double nrm[3]) {
+                          double r, bm_mesh_memo *const *memo, double nrm[3]) {
   if (mc->bead != i || mc->mesh != w->mesh) {
     mc->bead = i;
     mc->mesh = w->mesh;
     bm_wall_mesh_to_part(w, st, x, mc->xl);
-    mc->n = bm_mesh_wall_contacts(w->mesh, mc->xl, r, mc->c, BM_MESH_MAX_CONTACTS);
+    mc->n = memo ? bm_mesh_wall_contacts_memo(w->mesh, mc->xl, r, &memo[w->mesh_index][i], mc->c, BM_MESH_MAX_CONTACTS)
+                 : bm_mesh_wall_contacts(w->mesh, mc->xl, r, mc->c, BM_MESH_MAX_CONTACTS);
   }
   for (int e = 0; e < mc->n; ++e)
     if (mc->c[e].surface == w->surface) return mesh_contact_result(w, st, mc->xl, &mc->c[e], r, nrm);
@@ -451,7 +452,7 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
             const bm_wall *wall = &walls[l->other[p]];
             double nw[3];
             const double *state = &wall_axis[3 * l->other[p]];
-            const double dist = wall->kind == BM_WALL_MESH ? mesh_cached(&mc, wall, state, i, xi, ri, nw)
+            const double dist = wall->kind == BM_WALL_MESH ? mesh_cached(&mc, wall, state, i, xi, ri, wp->mesh_memo, nw)
                                                           : bm_wall_distance_at(wall, state, xi, nw);
             if (dist < 0.0 && i < escaped) escaped = i;
             /* contact normal from the bead to the wall */

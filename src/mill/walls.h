@@ -53,6 +53,7 @@ typedef struct bm_wall {
    * normal: axis, e1, e2) and the ring its surface sweeps (radius from the
    * axis rho_lo..rho_hi, axial t_lo..t_hi from the origin), m */
   const bm_mesh_wall *mesh;
+  int mesh_index;   /* k of walls.meshes */
   int surface, mesh_first, mesh_surfaces;
   double e1[3], e2[3];
   double rho_lo, rho_hi, t_lo, t_hi;
@@ -222,6 +223,7 @@ typedef struct bm_wall_pass {
   bm_wall_sums *blocks;     /* scratch, one per BM_WALL_BLOCK beads */
   double *agitator_torque;  /* out: N m, given to the beads about the axis */
   double *chamber_force;    /* out [3]: N, of the beads on the chamber wall and lids */
+  bm_mesh_memo *const *mesh_memo; /* per mesh, per bead: its grid cell (NULL: none kept) */
   /* The first bead (lowest index) found outside a wall, unless one is set
    * already (*escaped_bead >= 0), and that wall. */
   int *escaped_bead, *escaped_wall;
