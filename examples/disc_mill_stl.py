@@ -10,9 +10,11 @@ Each disc is an annulus on a polar grid (rings in radius, sectors in angle);
 the slots are whole cells of the grid left out. The faces are the kept cells,
 the walls the cell edges between a kept cell and a gap, each triangle turned
 to face out of the disc, so every disc is a closed solid (beadmill check says
-so). Coordinates in mm; the mill's axis is x, angles from +y towards +z."""
+so). Binary STL, coordinates in mm; the mill's axis is x, angles from +y
+towards +z."""
 import math
 import os
+import struct
 import sys
 
 SHAFT_R = 15.0                         # the disc's bore: the shaft's radius (examples/disc-mill.yaml)
@@ -100,14 +102,11 @@ def main():
     tris = []
     for centre, turn in DISCS:
         disc(tris, centre, turn)
-    with open(out, "w") as f:
-        f.write("solid discs\n")
+    with open(out, "wb") as f:  # binary STL: an 80-byte header, the count, 50 bytes a triangle
+        f.write(b"beadmill examples/disc_mill_stl.py: three discs with kidney slots, mm".ljust(80, b" "))
+        f.write(struct.pack("<I", len(tris)))
         for t in tris:
-            f.write("  facet normal 0 0 0\n    outer loop\n")
-            for v in t:
-                f.write("      vertex %.17g %.17g %.17g\n" % v)
-            f.write("    endloop\n  endfacet\n")
-        f.write("endsolid discs\n")
+            f.write(struct.pack("<12fH", 0.0, 0.0, 0.0, *[c for v in t for c in v], 0))
     print("wrote %s: %d discs, %d triangles" % (out, len(DISCS), len(tris)))
 
 

@@ -4,7 +4,7 @@
 # a mesh's make-up and its open edges with the triangle; the MiniZeta from
 # the STL files that beadmill geometry writes (examples/minizeta-mesh.yaml)
 # matches them byte for byte, checks with the free volume of its facets, and
-# runs.
+# runs; the disc mill's STL is its script's and its discs are closed.
 set -uo pipefail
 BM=$1; SRC=$2
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
@@ -108,6 +108,14 @@ out=$("$BM" check "$SRC/examples/minizeta-mesh.yaml" 2>&1); rc=$?
 if [ $rc -eq 0 ] && grep -qF "mill free volume 318.94 cm3 (with the meshes)" <<<"$out"; then
   ok "minizeta-mesh checks: $(grep -F 'free volume' <<<"$out")"
 else bad "minizeta-mesh check (rc $rc): $out"; fi
+# the disc mill: its STL is what examples/disc_mill_stl.py writes, its discs closed solids
+python3 "$SRC/examples/disc_mill_stl.py" "$W/discs.stl" > /dev/null
+if cmp -s "$W/discs.stl" "$SRC/examples/meshes/disc-mill/discs.stl"; then ok "examples/meshes/disc-mill/discs.stl is current"
+else bad "examples/meshes/disc-mill/discs.stl differs from examples/disc_mill_stl.py's: regenerate it"; fi
+out=$("$BM" check "$SRC/examples/disc-mill.yaml" 2>&1); rc=$?
+if [ $rc -eq 0 ] && grep -qF "5664 triangles, 60 surfaces, 3 of 3 pieces closed" <<<"$out"; then
+  ok "disc-mill checks: $(grep -F 'free volume' <<<"$out")"
+else bad "disc-mill check (rc $rc): $out"; fi
 # a short run of it with a small charge: the agitator's mesh gives a torque
 out=$("$BM" run "$SRC/examples/minizeta-mesh.yaml" --out "$W/run" --quiet --set beads.bulk_volume_cm3=40 \
       --set run.duration_s=0.004 --set run.max_duration_s=0.004 --set statistics.target_rel_error=0 \
