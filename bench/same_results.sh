@@ -44,8 +44,10 @@ for v in old "$NN"; do
 done
 # FILE, the run folder's prefix to drop, the file's name: its comparable text
 comparable() {
-  case $3 in
+  case $(basename "$3") in
     *.out) grep -av '^<!-- beadmill' "$1" | sed "s#$2#DIR/#g" | tr -s ' ' ;;
+    # the wall time so far is the machine's, not a result
+    checkpoint.json) sed 's/"wall_time_total_s": [^,}]*//' "$1" ;;
     *) grep -av '^<!-- beadmill' "$1" | sed "s#$2#DIR/#g" ;;
   esac
 }
