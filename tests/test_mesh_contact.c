@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "cube.h"
 #include "core/vec.h"
 #include "scene.h"
 #include "sim/sim.h"
@@ -176,19 +177,11 @@ static void test_rolling(const char *floor_path, double x0, double y0, double vx
 
 /* A cube [0, L]^3, two triangles a face, counter-clockwise from outside. */
 static tris cube_mesh(double L) {
-  static const double c[12][3][3] = {
-      {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}},
-      {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}}, {{0, 0, 1}, {1, 1, 1}, {0, 1, 1}},
-      {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 1}, {0, 0, 1}},
-      {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}}, {{0, 1, 0}, {1, 1, 1}, {1, 1, 0}},
-      {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}}, {{0, 0, 0}, {0, 1, 1}, {0, 1, 0}},
-      {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}}, {{1, 0, 0}, {1, 1, 1}, {1, 0, 1}},
-  };
   tris t = {0};
   for (int k = 0; k < 12; ++k) {
     double p[3][3];
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) p[a][b] = L * c[k][a][b];
+      for (int b = 0; b < 3; ++b) p[a][b] = L * cube[k][a][b];
     add(&t, p[0], p[1], p[2]);
   }
   return t;
@@ -373,9 +366,9 @@ int main(void) {
   test_rolling(floor_path, 6e-3, 6e-3, 0.7, 0.7, 0);      /* over vertices and diagonals */
   test_rolling(floor_path, 6e-3, 7.1e-3, 1.0, 0.3731, 0); /* anywhere */
   test_rolling(floor_path, 6e-3, 10.3e-3, 1.0, 0.0, 1);   /* sliding across edges */
-  tris cube = cube_mesh(10e-3);
-  const char *cube_path = write_stl("cube.stl", &cube);
-  free(cube.v);
+  tris cm = cube_mesh(10e-3);
+  const char *cube_path = write_stl("cube.stl", &cm);
+  free(cm.v);
   test_rebound(cube_path);
   test_drum();
   test_threads();

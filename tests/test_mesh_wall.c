@@ -19,19 +19,12 @@
 #include <string.h>
 
 #include "check.h"
+#include "cube.h"
 #include "core/rng.h"
 #include "core/vec.h"
 #include "mill/mesh_wall.h"
 #include "mill/walls.h"
 
-static const double cube[12][3][3] = {
-    {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}},
-    {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}}, {{0, 0, 1}, {1, 1, 1}, {0, 1, 1}},
-    {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 1}, {0, 0, 1}},
-    {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}}, {{0, 1, 0}, {1, 1, 1}, {1, 1, 0}},
-    {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}}, {{0, 0, 0}, {0, 1, 1}, {0, 1, 0}},
-    {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}}, {{1, 0, 0}, {1, 1, 1}, {1, 0, 1}},
-};
 
 static int touching(const bm_mesh_wall *w, const double x[3], double r, bm_mesh_contact *c) {
   bm_mesh_contact out[BM_MESH_MAX_CONTACTS];

@@ -125,6 +125,19 @@ static double tri_dist2(const double t[3][3], const double p[3]) {
   return bm_triangle_closest(p, t, q, &r, &i);
 }
 
+/* Counts per slot in start[1..nc] become offsets (start[c] = first entry
+ * of slot c, start[nc] = the total), and a list of that many entries is
+ * allocated: the second pass of a two-pass bucket fill then writes slot c at
+ * start[c + 1]++ and leaves start as the slots' offsets. NULL when out of
+ * memory. */
+static int32_t *buckets_begin(int32_t *start, int64_t nc) {
+  for (int64_t c = 0; c < nc; ++c) start[c + 1] += start[c];
+  int32_t *list = malloc(sizeof *list * (size_t)(start[nc] + 1));
+  for (int64_t c = nc; c > 0; --c) start[c] = start[c - 1];
+  start[0] = 0;
+  return list;
+}
+
 static int64_t clampi(double x, int64_t lo, int64_t hi) {
   return x < (double)lo ? lo : x > (double)hi ? hi : (int64_t)x;
 }
@@ -161,16 +174,8 @@ static int build_grid(bm_mesh_wall *w, double reach) {
    * cell's half diagonal of it: any point of the cell within reach of the
    * triangle then finds it */
   const double lim = reach + 0.5 * sqrt(3.0) * h, lim2 = lim * lim;
-  int64_t total = 0;
   for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1) {
-      for (int64_t c = 0; c < nc; ++c) w->cell_start[c + 1] += w->cell_start[c];
-      total = w->cell_start[nc];
-      w->cell_tri = malloc(sizeof *w->cell_tri * (size_t)(total + 1));
-      if (!w->cell_tri) return -1;
-      for (int64_t c = nc; c > 0; --c) w->cell_start[c] = w->cell_start[c - 1];
-      w->cell_start[0] = 0;
-    }
+    if (pass == 1 && !(w->cell_tri = buckets_begin(w->cell_start, nc))) return -1;
     for (int t = 0; t < w->n_tri; ++t) {
       int64_t a[3], b[3];
       for (int k = 0; k < 3; ++k) {
@@ -195,6 +200,7 @@ static int build_grid(bm_mesh_wall *w, double reach) {
   }
   /* each entry's plane in single precision, read in order by the query's
    * first test; its rounding is covered by plane_margin */
+  const int64_t total = w->cell_start[nc];
   w->cell_plane = malloc(sizeof *w->cell_plane * (size_t)(total + 1));
   if (!w->cell_plane) return -1;
   double big = 0.0;
@@ -225,13 +231,7 @@ static int build_rays(bm_mesh_wall *w, int a) {
   g->start = calloc((size_t)nc + 1, sizeof *g->start);
   if (!g->start) return -1;
   for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1) {
-      for (int64_t c = 0; c < nc; ++c) g->start[c + 1] += g->start[c];
-      g->tri = malloc(sizeof *g->tri * (size_t)(g->start[nc] + 1));
-      if (!g->tri) return -1;
-      for (int64_t c = nc; c > 0; --c) g->start[c] = g->start[c - 1];
-      g->start[0] = 0;
-    }
+    if (pass == 1 && !(g->tri = buckets_begin(g->start, nc))) return -1;
     for (int t = 0; t < w->n_tri; ++t) {
       int64_t lo[2], hi[2];
       for (int k = 0; k < 2; ++k) {
