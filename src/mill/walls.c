@@ -91,7 +91,7 @@ int bm_wall_point_clear(const bm_wall *w, const double x[3], double clear) {
  * may touch before the next rebuild, appended to out as wall indices. */
 static int32_t mesh_candidates(const bm_wall *w0, int32_t first, const bm_frame *f, const double x[3],
                                double reach, int32_t *out) {
-  const int ns = w0->mesh_surfaces;
+  const int ns = w0->mesh->n_surface;
   int32_t got = 0;
   if (w0->rotating) { /* the rings they sweep */
     const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
@@ -220,7 +220,7 @@ bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, doub
   for (int s = 0; s < mw->n_surface; ++s) {
     bm_wall *w = &walls[(*n)++];
     *w = (bm_wall){.kind = BM_WALL_MESH, .part = BM_PART_MESH, .index = s, .material = material,
-                   .mesh = mw, .mesh_index = k, .surface = s, .mesh_first = first, .mesh_surfaces = mw->n_surface,
+                   .mesh = mw, .mesh_index = k, .surface = s,
                    .rotating = md->turning, .swept = md->turning};
     snprintf(w->name, BM_NAME_MAX, "%s", md->name);
     static const bm_event_kind kinds[] = {BM_EVENT_CHAMBER, BM_EVENT_CHAMBER, BM_EVENT_LID, BM_EVENT_SHAFT,
@@ -369,7 +369,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
       for (int w = 0; w < n_walls; ++w) {
         if (walls[w].kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
           got += mesh_candidates(&walls[w], w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
-          w += walls[w].mesh_surfaces - 1;
+          w += walls[w].mesh->n_surface - 1;
         } else if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) {
           mine[used + got++] = w;
         }

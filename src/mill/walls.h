@@ -48,13 +48,13 @@ typedef struct bm_wall {
   double t0, t1;    /* solid cylinder: extent along the axis from point, m */
   /* pins: the rotating frame; the axis is cos(phi + angle) e1 + sin(phi + angle) e2 */
   double phi;       /* rad */
-  /* mesh surfaces: the mesh, the surface, the mesh's first wall and its
-   * number of surfaces; a turning one also the mill's frame (point: origin,
+  /* mesh surfaces (a mesh's surfaces are consecutive walls from its
+   * surface 0): the mesh, the surface; a turning one also the mill's frame (point: origin,
    * normal: axis, e1, e2) and the ring its surface sweeps (radius from the
    * axis rho_lo..rho_hi, axial t_lo..t_hi from the origin), m */
   const bm_mesh_wall *mesh;
   int mesh_index;   /* k of walls.meshes */
-  int surface, mesh_first, mesh_surfaces;
+  int surface;
   double e1[3], e2[3];
   double rho_lo, rho_hi, t_lo, t_hi;
 } bm_wall;
