@@ -76,9 +76,17 @@ static const char usage_end[] =
     "  --quiet          No progress lines\n"
     "\n"
     "Examples:\n"
+    "  beadmill run examples/minizeta.yaml --out runs/n1800 --set agitator.speed_rpm=1800\n"
     "  beadmill run examples/box.yaml --out runs/box\n"
     "  beadmill run examples/box.yaml --out runs/box2 --set run.duration_s=0.2 --threads 2\n"
     "  beadmill run examples/box.yaml --out runs/box3 --restart runs/box --set run.duration_s=0.6\n"
+    "  beadmill check examples/minizeta.yaml --set beads.diameter_mm=3\n"
+    "  beadmill geometry examples/minizeta.yaml --out runs/geometry --angle 30\n"
+    "  beadmill flow examples/minizeta.yaml --out runs/flow.csv --axial-mm 40\n"
+    "  beadmill plot runs/minizeta\n"
+    "  beadmill study examples/minizeta-quick-study.yaml\n"
+    "  beadmill study examples/minizeta-study.yaml --list\n"
+    "  beadmill bench --dry --threads 1,2 --steps 3000\n"
     "  beadmill help case | less\n"
     "  beadmill fit examples/kinetics/sizes_synthetic.csv\n"
     "  beadmill correlate kinetics/fit/fits.json runs/n600 runs/n1200 runs/n2400\n"
@@ -491,19 +499,101 @@ static int cmd_geometry(int argc, char **argv) {
   return rc;
 }
 
+/* The whole help text, every command's block in order. */
+static void format_usage(char *buf, size_t size) {
+  snprintf(buf, size, usage, bm_version());
+  size_t n = strlen(buf);
+  snprintf(buf + n, size - n, "%s%s%s%s", bm_study_usage, bm_kinetics_usage, bm_bench_usage, usage_end);
+}
+
+/* From the line of text starting at p, print lines while keep(line) holds;
+ * returns where it stopped. */
+static const char *print_lines_from(const char *p, int (*keep)(const char *line, const char *first)) {
+  const char *first = p;
+  while (*p && keep(p, first)) {
+    const char *end = strchr(p, '\n');
+    size_t len = end ? (size_t)(end - p + 1) : strlen(p);
+    fwrite(p, 1, len, stdout);
+    p += len;
+  }
+  return p;
+}
+
+/* A command's block: its first line, then its indented lines up to the next
+ * command or a blank line. */
+static int in_command_block(const char *line, const char *first) {
+  return line == first || (line[0] != '\n' && strncmp(line, "  beadmill ", 11));
+}
+static int in_section(const char *line, const char *first) {
+  (void)first;
+  return line[0] != '\n';
+}
+
+/* beadmill CMD --help: the command's block of the help text, the options of
+ * run and check where CMD takes them, its examples and the exit status; 0 when
+ * CMD is not a command. */
+static int print_command_help(const char *cmd) {
+  static char text[16384];
+  format_usage(text, sizeof text);
+  char head[64];
+  snprintf(head, sizeof head, "\n  beadmill %s", cmd);
+  size_t hl = strlen(head);
+  const char *p = text;
+  const char *blocks_end = strstr(text, "\nOptions of run and check:"); /* then options and examples */
+  int found = 0;
+  while ((p = strstr(p, head)) != NULL && p < blocks_end) {
+    if (p[hl] == ' ' || p[hl] == '\n') {
+      if (!found++) printf("Usage:\n");
+      p = print_lines_from(p + 1, in_command_block);
+    } else {
+      p += hl;
+    }
+  }
+  if (!found) return 0;
+  if (!strcmp(cmd, "run") || !strcmp(cmd, "check")) {
+    printf("\n");
+    print_lines_from(blocks_end + 1, in_section);
+  }
+  const char *ex = strstr(text, "\nExamples:\n");
+  int n_ex = 0;
+  for (const char *line = ex ? ex + 11 : NULL; line && *line && *line != '\n';) {
+    const char *end = strchr(line, '\n');
+    size_t len = end ? (size_t)(end - line + 1) : strlen(line);
+    if (!strncmp(line + 2, head + 3, hl - 3) && (line[hl - 1] == ' ' || line[hl - 1] == '\n')) {
+      if (!n_ex++) printf("\nExamples:\n");
+      fwrite(line, 1, len, stdout);
+    }
+    line += len;
+  }
+  const char *status = strstr(text, "\nExit status:");
+  if (status && (!strcmp(cmd, "run") || !strcmp(cmd, "study"))) fputs(status, stdout);
+  printf("\nEvery command: beadmill --help. Every case key: beadmill help case.\n");
+  return 1;
+}
+
+static int asks_help(int argc, char **argv) {
+  for (int i = 2; i < argc; i++)
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return 1;
+  return 0;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
     if (argc >= 3 && !strcmp(argv[1], "help") && !strcmp(argv[2], "case")) {
       bm_case_print_help(stdout);
       return 0;
     }
-    printf(usage, bm_version());
-    fputs(bm_study_usage, stdout);
-    fputs(bm_kinetics_usage, stdout);
-    fputs(bm_bench_usage, stdout);
-    fputs(usage_end, stdout);
+    if (argc >= 3 && !strcmp(argv[1], "help")) {
+      if (print_command_help(argv[2])) return 0;
+      fprintf(stderr, "beadmill: error: help: no command '%s' (see beadmill --help)\n", argv[2]);
+      return 2;
+    }
+    static char text[16384];
+    format_usage(text, sizeof text);
+    fputs(text, stdout);
     return argc < 2 ? 2 : 0;
   }
+  if (asks_help(argc, argv) && print_command_help(argv[1])) return 0;
   if (!strcmp(argv[1], "--version")) {
     printf("beadmill %s (git %s)\n", bm_version(), bm_git_hash());
 #ifdef BM_HAVE_MPI

@@ -13,6 +13,8 @@ PACKAGES=(
   python3-numpy    # the Python bindings (python/beadmill): bead arrays, tables
   python3-pandas   # ... run folders as data frames (optional for users)
   python3-pytest   # ... their test suite
+  python3-venv     # ... `pip install ./python` into a venv (docs/python.md)
+  python3-wheel    # ... which then builds offline with Debian's setuptools
   libopenmpi-dev   # studies across cores and machines (mpirun -n K beadmill study)
   openmpi-bin      # mpirun
 )

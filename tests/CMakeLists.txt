@@ -56,3 +56,9 @@ if(TARGET beadmill_shared)
            $<TARGET_FILE:beadmill_cli> ${CMAKE_SOURCE_DIR})
   set_tests_properties(python PROPERTIES LABELS unit TIMEOUT 600 SKIP_RETURN_CODE 77 ENVIRONMENT "${BM_TEST_ENV}")
 endif()
+
+# The README's commands, in order, in a clean copy of the source tree (a quarter
+# of an hour: labelled long and readme, run by .ci/run after the suite).
+add_test(NAME readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${CMAKE_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/readme)
+set_tests_properties(readme PROPERTIES LABELS "long;readme" TIMEOUT 3000)
