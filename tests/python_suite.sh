@@ -28,7 +28,8 @@ fi
 VENV=$(mktemp -d)
 trap 'rm -rf "$VENV"' EXIT
 "$PY" -m venv --system-site-packages "$VENV/env"
-PIP_NO_INDEX=1 PIP_DISABLE_PIP_VERSION_CHECK=1 "$VENV/env/bin/pip" install -q "$SRC/python" > "$VENV/pip.log" 2>&1 ||
+cp -r "$SRC/python" "$VENV/python"   # pip builds in the tree it is given: not in the source's
+PIP_NO_INDEX=1 PIP_DISABLE_PIP_VERSION_CHECK=1 "$VENV/env/bin/pip" install -q "$VENV/python" > "$VENV/pip.log" 2>&1 ||
   { cat "$VENV/pip.log"; echo "python_suite: FAIL: pip install ./python (offline)"; exit 1; }
 cd "$VENV"
 BEADMILL_LIBRARY=$LIB "$VENV/env/bin/python" - "$SRC/examples/two_beads.yaml" <<'PYEOF'
