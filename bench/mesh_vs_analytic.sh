@@ -78,7 +78,7 @@ def view(run, probe):
     if not os.path.exists(path):
         return float("nan"), float("nan")
     with open(path) as f:
-        rows = [r for r in csv.DictReader(l for l in f if not l.startswith("#"))]
+        rows = list(csv.DictReader(f))
     n = [float(r["bead_samples"]) for r in rows]
     v = [float(r["view_speed_m_s"]) for r in rows]
     ok = [(a, b) for a, b in zip(n, v) if a > 0 and math.isfinite(b)]
@@ -109,7 +109,7 @@ for r in runs:
         v0, _ = view("analytic-" + r.split("-")[-1], probe)
         return "%+.1f %%" % (100 * (v / v0 - 1))
     print("| %s | %s | %.3f | %.4g +- %.2g | %s | %.4g | %.4g +- %.2g | %s | %.4f | %s | %.4f | %s | %.2f |" % (
-        r, "yes" if s["steady"] else "NO", s["measured_s"], s["E_w_J_per_kg_s"], s["E_w_stderr"],
-        diff("E_w_J_per_kg_s", "E_w_stderr"), s["impact_power_W"], s["power_W"], s["power_stderr_W"],
+        r, "yes" if s["steady"] else "NO", s["measured_s"], s["E_w_J_per_kg_s"], s["E_w_stderr_J_per_kg_s"],
+        diff("E_w_J_per_kg_s", "E_w_stderr_J_per_kg_s"), s["impact_power_W"], s["power_W"], s["power_stderr_W"],
         diff("power_W", "power_stderr_W"), vb, vdiff(vb, "bottom"), vf, vdiff(vf, "front"), s["free_volume_cm3"]))
 EOF

@@ -30,7 +30,7 @@ for rpm in speeds:
                        force=True, beds_dir=os.path.join(out, "beds"))
     s = beadmill.read_run(folder)["summary"]
     num = lambda k: float("nan") if s.get(k) is None else s[k]  # null: too short to tell
-    rows.append((rpm, num("E_w_J_per_kg_s"), num("E_w_stderr"), num("power_W"), res["status"]))
+    rows.append((rpm, num("E_w_J_per_kg_s"), num("E_w_stderr_J_per_kg_s"), num("power_W"), res["status"]))
 
 print("%10s %16s %12s %10s  %s" % ("speed rpm", "E_w J/(kg s)", "+-", "power W", "status"))
 for r in rows:

@@ -58,7 +58,7 @@ for q, s in (("D10", 0.9), ("D50", 1.0), ("D90", 1.1)):
     assert abs(lin["R2"] - 1) < 1e-12, lin
 assert worst < 1e-8, worst
 print("  ok: correlate recovers K_p = a + b E_w from three real runs (max rel error %.1e, tol 1e-8)" % worst)
-rows = [r for r in csv.reader(l for l in open(w + "/pred/prediction.csv") if not l.startswith("#"))]
+rows = list(csv.reader(open(w + "/pred/prediction.csv")))  # one header row, then data
 head, rows = rows[0], rows[1:]
 data = {}
 for r in csv.DictReader(l for l in open(w + "/exact.csv") if not l.startswith("#")):

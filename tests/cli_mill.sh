@@ -67,7 +67,7 @@ for s in (a, b):
     assert abs(s["free_volume_cm3"] - 319.34) < 0.01, s["free_volume_cm3"]
 n = round(15e-6 * 0.6 / (4 / 3 * 3.141592653589793 * 1.5e-3 ** 3))
 assert a["beads"] == n == b["beads"], (a["beads"], n)
-assert a["settled_bed_reused"] == 0 and b["settled_bed_reused"] == 1
+assert a["settled_bed_reused"] is False and b["settled_bed_reused"] is True
 assert a["settle_time_s"] > 0.01
 # the agitator turned as asked: angle = omega t
 for s, rpm in ((a, 1200), (b, 2400)):
@@ -85,14 +85,14 @@ check "[ \$(grep -c 'facet normal' '$W/geo/agitator.stl') -gt 1000 ]" "agitator 
 python3 - "$W/runs/a/summary.json" <<'PY' || fails=$((fails+1))
 import json, math, sys
 s = json.load(open(sys.argv[1]))
-assert s["slurry_enabled"] == 1 and s["slurry_field"] == "couette" and s["slurry_drag_law"] == "seed", s
+assert s["slurry_enabled"] is True and s["slurry_field"] == "couette" and s["slurry_drag_law"] == "seed", s
 assert s["slurry_density_kg_m3"] == 1029 and abs(s["slurry_viscosity_pa_s"] - 1.1e-3) < 1e-15
 assert math.isfinite(s["drag_power_W"]) and s["drag_work_J"] != 0
 print("  ok: wet summary: drag power %.4g W" % s["drag_power_W"])
 PY
 checks=$((checks+1))
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/dry" "${small[@]}" --set slurry.enabled=false --quiet 2>/dev/null
-check "grep -q '\"slurry_enabled\": 0' '$W/runs/dry/summary.json' && ! grep -q drag_power '$W/runs/dry/summary.json'" "dry on request"
+check "grep -q '\"slurry_enabled\": false' '$W/runs/dry/summary.json' && ! grep -q drag_power '$W/runs/dry/summary.json'" "dry on request"
 
 # beadmill flow: the Couette profile's ends along the radius, the lids along the axis
 "$BM" flow "$SRC/examples/minizeta.yaml" --out "$W/flow.csv" --points 101 2> /dev/null

@@ -68,14 +68,14 @@ for r in c:
     assert float(r["max_overlap_m"]) > 0 and float(r["max_normal_force_N"]) > 0
 print("  ok: summary keys, trajectory frames, contact rows (%d)" % len(c))
 # the statistics: the keys, and agreement with the records
-need = ["E_w_J_per_kg_s", "E_w_stderr", "E_w_normal_J_per_kg_s", "warmup_s", "measured_s",
+need = ["E_w_J_per_kg_s", "E_w_stderr_J_per_kg_s", "E_w_normal_J_per_kg_s", "warmup_s", "measured_s",
         "collisions_per_s", "torque_Nm", "power_W", "power_stderr_W", "sample_mass_kg",
         "E_w_first_half_J_per_kg_s", "E_w_second_half_J_per_kg_s"]
 missing = [k for k in need if k not in s]
 assert not missing, f"summary.json lacks {missing}"
 assert abs(s["sample_mass_kg"] - 1e-3) < 1e-15 and abs(s["warmup_s"] - 0.001) < 1e-12, s
 assert abs(s["measured_s"] - 0.003) < 1e-9, s["measured_s"]
-assert s["E_w_J_per_kg_s"] > s["E_w_normal_J_per_kg_s"] > 0 and s["E_w_stderr"] > 0, s
+assert s["E_w_J_per_kg_s"] > s["E_w_normal_J_per_kg_s"] > 0 and s["E_w_stderr_J_per_kg_s"] > 0, s
 assert s["collisions_per_s"]["bead"] > 0 and s["collisions_per_s"]["plane"] > 0, s["collisions_per_s"]
 ts = list(csv.DictReader(open(d + "/timeseries.csv")))
 assert len(ts) == 8, len(ts)

@@ -653,8 +653,8 @@ static void model_round_trip(void) {
       while ((ch = fgetc(f)) != EOF) lines += ch == '\n';
       fclose(f);
     }
-    printf("    fits.csv: %d lines (want %d)\n", lines, 2 + n * 3);
-    CHECK(lines == 2 + n * 3);
+    printf("    fits.csv: %d lines (want %d: one header row, then data)\n", lines, 1 + n * 3);
+    CHECK(lines == 1 + n * 3);
   }
 
   printf("  model errors\n");
@@ -1005,7 +1005,6 @@ static void comma_name(void) {
     char line[2048];
     int header = -1, row = -1;
     while (f && fgets(line, sizeof line, f)) {
-      if (line[0] == '#') continue;
       if (header < 0) header = csv_fields(line);
       else row = csv_fields(line);
     }
@@ -1037,9 +1036,9 @@ static void run_folder(void) {
              "{\n"
              "  \"status\": \"completed\",\n"
              "  \"E_w_J_per_kg_s\": 123456.5,\n"
-             "  \"E_w_stderr\": 2345.25,\n"
+             "  \"E_w_stderr_J_per_kg_s\": 2345.25,\n"
              "  \"E_w_normal_J_per_kg_s\": 98765.125,\n"
-             "  \"E_w_normal_stderr\": 1500.5,\n"
+             "  \"E_w_normal_stderr_J_per_kg_s\": 1500.5,\n"
              "  \"E_w_first_half_J_per_kg_s\": 120000,\n"
              "  \"E_w_second_half_J_per_kg_s\": 126913\n"
              "}\n");
@@ -1074,9 +1073,9 @@ static void run_folder(void) {
   write_text(path,
              "{\n"
              "  \"status\": \"completed\",\n"
-             "  \"E_w_stderr\": 2345.25,\n"
+             "  \"E_w_stderr_J_per_kg_s\": 2345.25,\n"
              "  \"E_w_normal_J_per_kg_s\": 98765.125,\n"
-             "  \"E_w_normal_stderr\": 1500.5\n"
+             "  \"E_w_normal_stderr_J_per_kg_s\": 1500.5\n"
              "}\n");
   memset(&err, 0, sizeof err);
   rc = bm_kp_run_read(dir, BM_ENERGY_TOTAL, &r, &err);
@@ -1321,8 +1320,8 @@ static void fake_run(const char *dir, double rpm, double mm, const char *status,
   write_text(path, text);
   snprintf(path, sizeof path, "%s/summary.json", dir);
   snprintf(text, sizeof text,
-           "{\"status\": \"%s\", \"E_w_J_per_kg_s\": %.17g, \"E_w_stderr\": %.17g,\n"
-           " \"E_w_normal_J_per_kg_s\": %.17g, \"E_w_normal_stderr\": %.17g,\n"
+           "{\"status\": \"%s\", \"E_w_J_per_kg_s\": %.17g, \"E_w_stderr_J_per_kg_s\": %.17g,\n"
+           " \"E_w_normal_J_per_kg_s\": %.17g, \"E_w_normal_stderr_J_per_kg_s\": %.17g,\n"
            " \"E_w_first_half_J_per_kg_s\": %.17g, \"E_w_second_half_J_per_kg_s\": %.17g}\n",
            status, e_w, se, 0.8 * e_w, 0.8 * se, half1, half2);
   write_text(path, text);
@@ -1387,7 +1386,8 @@ static void correlate_predict_jobs(void) {
   char *csv = read_whole(path, &n);
   int lines = 0;
   for (size_t i = 0; csv && i < n; ++i) lines += csv[i] == '\n';
-  CHECK(csv && lines == 2 + 3 && strstr(csv, "\n2mm-1800rpm,"));
+  CHECK(csv && lines == 1 + 3 && !strncmp(csv, "condition,run,speed_rpm,bead_diameter_mm,E_w_J_per_kg_s,", 56) &&
+        strstr(csv, "\n2mm-1800rpm,"));
   free(csv);
   bm_correlate_result_free(&cr);
 
@@ -1444,7 +1444,8 @@ static void correlate_predict_jobs(void) {
   csv = read_whole(path, &n);
   lines = 0;
   for (size_t i = 0; csv && i < n; ++i) lines += csv[i] == '\n';
-  CHECK(csv && lines == 2 + 3 + 1 + 61 && strstr(csv, "\ntime_min,D10_um,D10_lo_um,D10_hi_um,"));
+  CHECK(csv && lines == 1 + 61 && !strncmp(csv, "time_min,D10_um,D10_lo_um,D10_hi_um,", 36));
+  CHECK(file_nonempty(out, "prediction.json"));
   free(csv);
   bm_predict_result_free(&pr);
 

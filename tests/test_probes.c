@@ -66,6 +66,8 @@ int main(void) {
   CHECK_REL(b[30].speed_m_s, 2.0, 1e-12);
   /* across the axis at the bottom is the tangential direction: theta component */
   CHECK_REL(fabs(b[30].v_theta_m_s), 2.0, 1e-12);
+  CHECK_REL(b[10].speed_sd_m_s, 1.0, 1e-12); /* 1 and 3 m/s */
+  CHECK(b[30].speed_sd_m_s == 0.0);          /* one bead, sampled twice */
   double total = 0.0;
   for (int k = 0; k < nb; ++k) total += b[k].bead_samples;
   CHECK(total == 6.0);
@@ -76,6 +78,11 @@ int main(void) {
   CHECK(b[k20].bead_samples == 4.0);
   CHECK_REL(b[k20].view_speed_m_s, 3.0, 1e-12); /* (2 + 4) / 2: the axial 3 m/s is not in view */
   CHECK_REL(b[k20].speed_m_s, 0.5 * (2.0 + 5.0), 1e-12);
+  CHECK_REL(b[k20].speed_sd_m_s, 1.5, 1e-12); /* 2 and 5 m/s: 1.5 either side of the mean */
+  int empty_nan = 1;
+  for (int k = 0; k < nb; ++k)
+    if (b[k].bead_samples == 0.0) empty_nan &= isnan(b[k].speed_sd_m_s) != 0;
+  CHECK(empty_nan); /* no samples, no spread */
   total = 0.0;
   for (int k = 0; k < nb; ++k) total += b[k].bead_samples;
   CHECK(total == 4.0);
@@ -89,6 +96,7 @@ int main(void) {
   printf("  box: %.0f bead samples\n", bx.bead_samples);
   CHECK(bx.bead_samples == 2.0 * 4); /* the three bottom beads and the one 3 mm off the wall */
   CHECK_REL(bx.speed_m_s, (1.0 + 3.0 + 2.0 + 100.0) / 4.0, 1e-12);
+  CHECK_REL(bx.speed_sd_m_s, sqrt((1.0 + 9.0 + 4.0 + 1e4) / 4.0 - 26.5 * 26.5), 1e-12);
   CHECK(bm_probes_samples(p) == 2);
   /* the field: files, and the solid fraction of the bottom beads' bin */
   char dir[] = "/tmp/bm_test_probes_XXXXXX";
@@ -118,8 +126,9 @@ int main(void) {
   printf("  field: bead volume from the solid fractions %.6g m3 (beads %.6g m3)\n", frac_sum,
          n * 4.0 / 3.0 * BM_PI * r * r * r);
   CHECK_REL(frac_sum, n * 4.0 / 3.0 * BM_PI * r * r * r, 1e-5);
-  const char *files[] = {"probe_bottom.csv", "probe_front.csv", "probe_lines.csv", "probe_boxes.csv", "field.vts"};
-  for (int k = 0; k < 5; ++k) {
+  const char *files[] = {"probe_bottom.csv", "probe_front.csv", "probe_lines.csv", "probe_boxes.csv", "field.vts",
+                         "probes.json"};
+  for (int k = 0; k < 6; ++k) {
     snprintf(path, sizeof path, "%s/%s", dir, files[k]);
     f = fopen(path, "r");
     CHECK(f != NULL);

@@ -35,6 +35,8 @@ typedef struct bm_probe_bin {
                             along the wall surface); user lines and boxes: |v| */
   double v_axial_m_s, v_radial_m_s, v_theta_m_s; /* mean cylindrical components (without a
                                                     mill: the lab's vx, vy, vz) */
+  double speed_sd_m_s;   /* standard deviation of |v| among the bin's bead samples (over n,
+                            not n - 1: 0 for one sample); NaN without samples */
 } bm_probe_bin;
 
 typedef struct bm_probes bm_probes;
@@ -68,11 +70,14 @@ int bm_probes_profile(const bm_probes *p, int which, bm_probe_bin *out, int max)
 /* The mean over box k (position_m 0). */
 bm_probe_bin bm_probes_box(const bm_probes *p, int k);
 
-/* CSV files in dir: probe_bottom.csv, probe_front.csv, probe_lines.csv,
- * probe_boxes.csv, field.csv (cylindrical bins: centres, solid fraction, mean
- * velocity, collisions and impact energy per second and per m3), and
- * field.vts for ParaView. Whole files (tmp + rename). BM_OK, or BM_ERR_IO /
- * BM_ERR_MEMORY naming the file. */
+/* CSV files in dir, each one header row of names with units, then data:
+ * probe_bottom.csv, probe_front.csv, probe_lines.csv, probe_boxes.csv,
+ * field.csv (cylindrical bins: centres, solid fraction, mean velocity,
+ * collisions and impact energy per second and per m3); probes.json, what the
+ * CSV files cannot say (samples, the time they stand for, what position_m
+ * and theta_rad are measured from, the frame); and field.vts for ParaView.
+ * Whole files (tmp + rename). BM_OK, or BM_ERR_IO / BM_ERR_MEMORY naming the
+ * file. */
 bm_error_code bm_probes_write(const bm_probes *p, const char *dir, bm_error *err);
 
 BM_API_END

@@ -144,3 +144,16 @@ int bm_json_str(bm_json *j, yaml_node_t *map, const char *key, char *out, size_t
   out[v->data.scalar.length] = '\0';
   return BM_OK;
 }
+
+int bm_json_bool(bm_json *j, yaml_node_t *map, const char *key, int *x, bm_error *err) {
+  yaml_node_t *v = need(j, map, key, err);
+  if (!v) return BM_ERR_DATA;
+  const char *s = (const char *)v->data.scalar.value;
+  const int plain = v->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+  if (plain && (!strcmp(s, "true") || !strcmp(s, "false"))) {
+    *x = s[0] == 't';
+    return BM_OK;
+  }
+  return bm_error_set(err, BM_ERR_DATA, "%s:%d: %s: not true or false (%s)", j->path,
+                      bm_json_line(v), key, s);
+}

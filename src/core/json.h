@@ -44,5 +44,8 @@ int bm_json_node_num(bm_json *j, yaml_node_t *node, const char *what, double *x,
 int bm_json_int(bm_json *j, yaml_node_t *map, const char *key, int *x, bm_error *err);
 int bm_json_str(bm_json *j, yaml_node_t *map, const char *key, char *out, size_t size,
                 bm_error *err);
+/* A JSON boolean (true or false, unquoted) as 1 or 0; anything else, 0/1
+ * included, is BM_ERR_DATA "...: not true or false". */
+int bm_json_bool(bm_json *j, yaml_node_t *map, const char *key, int *x, bm_error *err);
 
 #endif

@@ -54,6 +54,8 @@ static void key_num(FILE *f, const char *key, double v) {
   json_number(f, v);
 }
 static void key_int(FILE *f, const char *key, long long v) { fprintf(f, ",\n  \"%s\": %lld", key, v); }
+/* flags as JSON booleans, so that a reader gets True/False, not 1/0 */
+static void key_bool(FILE *f, const char *key, int v) { fprintf(f, ",\n  \"%s\": %s", key, v ? "true" : "false"); }
 
 bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, const char *path,
                             bm_error *err) {
@@ -89,7 +91,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   }
   if (info->bed_path) {
     key_str(f, "settled_bed", info->bed_path);
-    key_int(f, "settled_bed_reused", info->bed_reused);
+    key_bool(f, "settled_bed_reused", info->bed_reused);
     key_num(f, "settle_time_s", info->settle_s);
     key_num(f, "settle_wall_time_s", info->settle_wall_s);
   }
@@ -98,7 +100,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_num(f, "steps_per_contact", ts.steps_per_contact);
   key_num(f, "rayleigh_time_s", ts.rayleigh_time_s);
   const bm_slurry_def *sl = &bm_sim_definition(s)->slurry;
-  key_int(f, "slurry_enabled", sl->enabled);
+  key_bool(f, "slurry_enabled", sl->enabled);
   if (sl->enabled) {
     key_num(f, "slurry_density_kg_m3", sl->density_kg_m3);
     key_num(f, "slurry_viscosity_pa_s", sl->viscosity_pa_s);
@@ -113,15 +115,15 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   /* collision statistics over the measured window (MODEL.md section 5) */
   key_num(f, "warmup_s", cs.warmup_s);
   key_str(f, "warmup_rule", cs.warmup_auto ? "MSER-5" : "given");
-  fprintf(f, ",\n  \"steady\": %s", cs.steady ? "true" : "false");
+  key_bool(f, "steady", cs.steady);
   key_str(f, "stop", info->stop ? info->stop : bm_status_name(st));
   key_num(f, "target_rel_error", bm_sim_definition(s)->stats.target_rel_error);
   key_num(f, "E_w_rel_error", cs.e_w_rel_error);
   key_num(f, "error_batch_lag1", cs.batch_lag1);
-  fprintf(f, ",\n  \"error_batches_uncorrelated\": %s", cs.batches_uncorrelated ? "true" : "false");
+  key_bool(f, "error_batches_uncorrelated", cs.batches_uncorrelated);
   key_num(f, "E_w_drift", cs.e_w_drift);
   key_num(f, "E_w_drift_t", cs.e_w_drift_t);
-  fprintf(f, ",\n  \"E_w_trend\": %s", cs.e_w_trend ? "true" : "false");
+  key_bool(f, "E_w_trend", cs.e_w_trend);
   key_num(f, "drift_tolerance", cs.drift_tolerance);
   key_num(f, "min_impact_energy_J", cs.min_impact_energy_j);
   fprintf(f, ",\n  \"E_w_share_above_J\": {");
@@ -133,15 +135,15 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_num(f, "measured_s", cs.measured_s);
   key_num(f, "sample_mass_kg", cs.sample_mass_kg);
   key_num(f, "E_w_J_per_kg_s", cs.e_w);
-  key_num(f, "E_w_stderr", cs.e_w_stderr);
+  key_num(f, "E_w_stderr_J_per_kg_s", cs.e_w_stderr);
   key_num(f, "E_w_normal_J_per_kg_s", cs.e_w_normal);
-  key_num(f, "E_w_normal_stderr", cs.e_w_normal_stderr);
+  key_num(f, "E_w_normal_stderr_J_per_kg_s", cs.e_w_normal_stderr);
   key_num(f, "E_w_first_half_J_per_kg_s", cs.e_w_first_half);
   key_num(f, "E_w_second_half_J_per_kg_s", cs.e_w_second_half);
   key_num(f, "impact_power_W", cs.impact_power_w);
   key_int(f, "error_batches", cs.batches);
   const double ts_s = cs.measured_s;
-  fprintf(f, ",\n  \"E_w_by_kind\": {");
+  fprintf(f, ",\n  \"E_w_by_kind_J_per_kg_s\": {");
   for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
     fprintf(f, "%s\"%s\": ", k ? ", " : "", bm_event_kind_name((bm_event_kind)k));
     json_number(f, cs.e_w_kind[k]);
@@ -164,7 +166,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_num(f, "power_W", cs.power_w);
   key_num(f, "power_stderr_W", cs.power_stderr_w);
   if (sl->enabled) key_num(f, "drag_power_window_W", cs.drag_power_w);
-  fprintf(f, ",\n  \"chamber_force_N\": [");
+  fprintf(f, ",\n  \"chamber_force_lab_N\": [");
   for (int k = 0; k < 3; ++k) {
     if (k) fputs(", ", f);
     json_number(f, cs.chamber_force_n[k]);

@@ -12,12 +12,14 @@
 #include "beadmill/geometry.h"
 #include "beadmill/vtk.h"
 #include "core/error.h"
+#include "core/json.h"
 #include "core/wholefile.h"
 #include "core/vec.h"
 
-/* Sums of one bin. */
+/* Sums of one bin; m2: the sum of squared deviations of |v| from the mean,
+ * updated as Welford does, so a narrow spread does not cancel to noise. */
 typedef struct bin_sums {
-  double n, speed, view, va, vr, vt;
+  double n, speed, view, va, vr, vt, m2;
 } bin_sums;
 
 typedef struct profile {
@@ -136,8 +138,10 @@ bm_probes *bm_probes_create(const bm_probes_def *def, const bm_sim *sim, bm_erro
 }
 
 static void add(bin_sums *b, double speed, double view, const double cyl[3]) {
+  const double before = b->n > 0.0 ? speed - b->speed / b->n : 0.0;
   b->n += 1.0;
   b->speed += speed;
+  b->m2 += before * (speed - b->speed / b->n);
   b->view += view;
   b->va += cyl[0];
   b->vr += cyl[1];
@@ -237,6 +241,7 @@ static bm_probe_bin mean_of(const bin_sums *s, double position) {
   b.v_axial_m_s = s->va * k;
   b.v_radial_m_s = s->vr * k;
   b.v_theta_m_s = s->vt * k;
+  b.speed_sd_m_s = sqrt(s->m2 * k);
   return b;
 }
 
@@ -266,17 +271,18 @@ static FILE *open_in(const char *dir, const char *name, bm_whole_file *wf, bm_er
 }
 
 static void bin_row(FILE *f, const char *name, const bm_probe_bin *b) {
-  fprintf(f, "%s%s%.6g,%.0f,%.6g,%.6g,%.6g,%.6g,%.6g\n", name, name[0] ? "," : "", b->position_m,
+  fprintf(f, "%s%s%.6g,%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", name, name[0] ? "," : "", b->position_m,
           b->bead_samples, b->speed_m_s, b->view_speed_m_s, b->v_axial_m_s, b->v_radial_m_s,
-          b->v_theta_m_s);
+          b->v_theta_m_s, b->speed_sd_m_s);
 }
 
 static const char *bin_header = "position_m,bead_samples,speed_m_s,view_speed_m_s,v_axial_m_s,"
-                                "v_radial_m_s,v_theta_m_s\n";
+                                "v_radial_m_s,v_theta_m_s,speed_sd_m_s\n";
 
 static bm_error_code write_profiles(const bm_probes *p, const char *dir, bm_probe_bin *b, int mb,
                                     bm_error *err);
 static bm_error_code write_field(const bm_probes *p, const char *dir, bm_error *err);
+static bm_error_code write_sidecar(const bm_probes *p, const char *dir, bm_error *err);
 
 bm_error_code bm_probes_write(const bm_probes *p, const char *dir, bm_error *err) {
   const int mb = max_bins(p);
@@ -284,6 +290,7 @@ bm_error_code bm_probes_write(const bm_probes *p, const char *dir, bm_error *err
   if (!b) return bm_error_set(err, BM_ERR_MEMORY, "out of memory (probes)");
   bm_error_code rc = write_profiles(p, dir, b, mb, err);
   free(b);
+  if (!rc && (p->mill || p->def.n_lines || p->def.n_boxes)) rc = write_sidecar(p, dir, err);
   if (rc || !p->mill) return rc;
   return write_field(p, dir, err);
 }
@@ -296,9 +303,6 @@ static bm_error_code write_profiles(const bm_probes *p, const char *dir, bm_prob
     const char *names[2] = {"probe_bottom.csv", "probe_front.csv"};
     for (int w = 0; w < 2; ++w) {
       if (!(f = open_in(dir, names[w], &wf, err))) return BM_ERR_IO;
-      fprintf(f, "# %s: beads adjacent to the %s, %d samples; position: %s\n", names[w],
-              w ? "front lid along its radial line" : "chamber wall along its bottom line", p->samples,
-              w ? "radius from the axis" : "axial distance from the front lid");
       fputs(bin_header, f);
       const int nb = bm_probes_profile(p, w, b, mb);
       for (int k = 0; k < nb; ++k) bin_row(f, "", &b[k]);
@@ -326,6 +330,64 @@ static bm_error_code write_profiles(const bm_probes *p, const char *dir, bm_prob
   return BM_OK;
 }
 
+static void json_vec(FILE *f, const char *key, const double v[3]) {
+  fprintf(f, "\"%s\": [", key);
+  for (int k = 0; k < 3; ++k) {
+    if (k) fputs(", ", f);
+    bm_json_number(f, v[k], 17);
+  }
+  fputc(']', f);
+}
+
+/* probes.json: what the CSV files' header rows cannot say (they hold one
+ * row of names and then data only, so every CSV reader takes them as they are). */
+static bm_error_code write_sidecar(const bm_probes *p, const char *dir, bm_error *err) {
+  bm_whole_file wf;
+  FILE *f = open_in(dir, "probes.json", &wf, err);
+  if (!f) return BM_ERR_IO;
+  fprintf(f, "{\n  \"format\": \"beadmill probes 1\",\n  \"samples\": %d,\n  \"sampled_s\": ", p->samples);
+  bm_json_number(f, p->time, 17);
+  fputs(",\n  \"band_m\": ", f);
+  bm_json_number(f, p->band, 17);
+  fputs(",\n  \"speed_sd_m_s\": \"the standard deviation of |v| among the bin's bead samples (over n)\"", f);
+  fputs(",\n  \"files\": {", f);
+  const char *sep = "\n";
+  if (p->mill) {
+    fprintf(f, "%s    \"probe_bottom.csv\": {\"beads\": \"at the chamber wall, within band_m of its bottom "
+            "line\", \"position_m\": \"axial distance from the front lid\", \"bins\": %d, "
+            "\"line_theta_rad\": ", sep, p->prof[0].bins);
+    bm_json_number(f, p->theta_bottom, 17);
+    fprintf(f, "},\n    \"probe_front.csv\": {\"beads\": \"at the front lid, within band_m of its radial "
+            "line\", \"position_m\": \"radius from the axis\", \"bins\": %d, \"line_theta_rad\": ",
+            p->prof[1].bins);
+    bm_json_number(f, p->theta_front, 17);
+    fprintf(f, "},\n    \"field.csv\": {\"bins_r_theta_t\": [%d, %d, %d], \"r_m\": \"radius from the "
+            "axis\", \"theta_rad\": \"angle about the axis from e1 towards e2, -pi to pi\", \"t_m\": "
+            "\"axial distance from the front lid\"}", p->nf[0], p->nf[1], p->nf[2]);
+    sep = ",\n";
+  }
+  if (p->def.n_lines) {
+    fprintf(f, "%s    \"probe_lines.csv\": {\"position_m\": \"distance from the line's a_m\"}", sep);
+    sep = ",\n";
+  }
+  if (p->def.n_boxes)
+    fprintf(f, "%s    \"probe_boxes.csv\": {\"position_m\": \"0: a box is one bin\"}", sep);
+  fputs("\n  }", f);
+  if (p->mill) {
+    fputs(",\n  \"frame\": {", f);
+    json_vec(f, "origin_m", p->origin);
+    fputs(", ", f);
+    json_vec(f, "axis", p->axis);
+    fputs(", ", f);
+    json_vec(f, "e1", p->e1);
+    fputs(", ", f);
+    json_vec(f, "e2", p->e2);
+    fputs("}", f);
+  }
+  fputs("\n}\n", f);
+  return bm_whole_close(&wf, ferror(f), err) ? BM_ERR_IO : BM_OK;
+}
+
 /* The field: CSV and a structured grid for ParaView. */
 static bm_error_code write_field(const bm_probes *p, const char *dir, bm_error *err) {
   char path[4200];
@@ -342,8 +404,6 @@ static bm_error_code write_field(const bm_probes *p, const char *dir, bm_error *
     goto done;
   }
   if (!(f = open_in(dir, "field.csv", &wf, err))) goto done;
-  fprintf(f, "# field.csv: cylindrical bins over %d samples (%.6g s); theta from e1 towards e2\n",
-          p->samples, p->time);
   fputs("r_m,theta_rad,t_m,solid_fraction,bead_samples,speed_m_s,v_axial_m_s,v_radial_m_s,"
         "v_theta_m_s,collisions_per_s_m3,impact_power_W_m3\n", f);
   const double dr = p->radius / nr, dth = 2.0 * BM_PI / nt, dz = p->length / nz;
@@ -409,7 +469,8 @@ static int sums_layout(const bm_probes *p, void **ptr, size_t *bytes) {
   return k;
 }
 
-static const char probes_magic[8] = {'B', 'M', 'P', 'R', 'O', 'B', '0', '1'};
+/* 02: the bins hold the spread of |v| too */
+static const char probes_magic[8] = {'B', 'M', 'P', 'R', 'O', 'B', '0', '2'};
 
 bm_error_code bm_probes_save(const bm_probes *p, const char *path, bm_error *err) {
   void *ptr[2 + BM_MAX_PROBE_LINES + 8];

@@ -28,12 +28,16 @@ static bm_error_code write_correlation_csv(const char *path, const bm_kp_model *
   bm_whole_file w;
   FILE *f = bm_whole_open(&w, path, "w", err);
   if (!f) return BM_ERR_IO;
-  fprintf(f, "# K_p (s^-0.25) of each condition against the %s of its run; the fitted relations' "
-          "K_p at that E_w\n", m->energy == BM_ENERGY_NORMAL ? "E_w_normal" : "E_w");
-  fputs("condition,run,speed_rpm,bead_diameter_mm,E_w_J_per_kg_s,E_w_stderr", f);
+  /* one header row, then data: the columns say which E_w; each condition's
+   * K_p and the fitted relations' K_p at its E_w */
+  fputs(m->energy == BM_ENERGY_NORMAL
+            ? "condition,run,speed_rpm,bead_diameter_mm,E_w_normal_J_per_kg_s,E_w_normal_stderr_J_per_kg_s"
+            : "condition,run,speed_rpm,bead_diameter_mm,E_w_J_per_kg_s,E_w_stderr_J_per_kg_s",
+        f);
   for (int q = 0; q < m->n_quantiles; ++q) {
     const char *n = m->quantile_name[q];
-    fprintf(f, ",K_p_%s,K_p_%s_stderr,K_p_%s_linear,K_p_%s_power", n, n, n, n);
+    fprintf(f, ",K_p_%s_per_s025,K_p_%s_stderr_per_s025,K_p_%s_linear_per_s025,K_p_%s_power_per_s025", n, n,
+            n, n);
   }
   fputc('\n', f);
   for (int i = 0; i < m->n_points; ++i) {

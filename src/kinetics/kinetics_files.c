@@ -11,8 +11,9 @@
 #include "core/json.h"
 #include "core/wholefile.h"
 
-#define FITS_FORMAT "beadmill fits 1"
-#define MODEL_FORMAT "beadmill model 1"
+/* 2: units in the keys' names (K_p_per_s025, E_w_J_per_kg_s), Dl_given true/false */
+#define FITS_FORMAT "beadmill fits 2"
+#define MODEL_FORMAT "beadmill model 2"
 
 static void key_num(FILE *f, const char *key, double x) {
   fprintf(f, "\"%s\": ", key);
@@ -50,10 +51,9 @@ bm_error_code bm_kp_table_write_csv(const char *path, const bm_kp_table *t, bm_e
   bm_whole_file w;
   FILE *f = bm_whole_open(&w, path, "w", err);
   if (!f) return BM_ERR_IO;
-  fprintf(f, "# K_p of (D_t - D_l)/(D_0 - D_l) = exp(-K_p t^0.25), t in s; from %s\n",
-          t->data_path);
+  /* one header row, then data: the model and the data's path are in fits.json */
   fputs("condition,speed_rpm,bead_diameter_mm,quantile,D0_um,Dl_um,Dl_given,K_p_per_s025,"
-        "K_p_stderr,K_p_per_unit025,R2,points\n", f);
+        "K_p_stderr_per_s025,K_p_per_unit025,R2,points\n", f);
   double per_unit = pow(t->time_scale_s, 0.25); /* K in the data's time unit */
   for (int c = 0; c < t->n_conditions; ++c) {
     const bm_kp_condition *kc = &t->conditions[c];
@@ -84,7 +84,7 @@ bm_error_code bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_
   per_quantile_json(f, t->n_quantiles, (char(*)[8])t->quantile_name, t->dl_um);
   fputs(",\n  \"Dl_given\": {", f);
   for (int q = 0; q < t->n_quantiles; ++q)
-    fprintf(f, "%s\"%s\": %d", q ? ", " : "", t->quantile_name[q], t->dl_given[q]);
+    fprintf(f, "%s\"%s\": %s", q ? ", " : "", t->quantile_name[q], t->dl_given[q] ? "true" : "false");
   fputs("},\n  \"conditions\": [", f);
   for (int c = 0; c < t->n_conditions; ++c) {
     const bm_kp_condition *kc = &t->conditions[c];
@@ -100,13 +100,13 @@ bm_error_code bm_kp_table_write_json(const char *path, const bm_kp_table *t, bm_
       fprintf(f, "%s\n       \"%s\": {", q ? "," : "", t->quantile_name[q]);
       key_num(f, "D0_um", kc->d0_um[q]);
       fputs(", ", f);
-      key_num(f, "K_p", k->k);
+      key_num(f, "K_p_per_s025", k->k);
       fputs(", ", f);
-      key_num(f, "K_p_stderr", k->k_stderr);
+      key_num(f, "K_p_stderr_per_s025", k->k_stderr);
       fputs(", ", f);
       key_num(f, "R2", k->r2);
       fputs(", ", f);
-      key_num(f, "rss", k->rss);
+      key_num(f, "rss_um2", k->rss);
       fprintf(f, ", \"points\": %d}", k->n);
     }
     fputs("}}", f);
@@ -178,9 +178,11 @@ bm_error_code bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err) 
   if (!rc) rc = read_quantiles(&j, &t->n_quantiles, t->quantile_pct, t->quantile_name, err);
   int Q = t->n_quantiles;
   if (!rc) rc = per_quantile(&j, root, "Dl_um", Q, t->quantile_name, t->dl_um, err);
-  double given[BM_KIN_MAX_QUANTILES];
-  if (!rc) rc = per_quantile(&j, root, "Dl_given", Q, t->quantile_name, given, err);
-  for (int q = 0; !rc && q < Q; ++q) t->dl_given[q] = given[q] != 0;
+  yaml_node_t *given = rc ? NULL : bm_json_get(&j, root, "Dl_given");
+  if (!rc && (!given || given->type != YAML_MAPPING_NODE))
+    rc = bm_error_set(err, BM_ERR_DATA, "%s:%d: Dl_given: missing (a mapping by quantile)", path,
+                      bm_json_line(given ? given : root));
+  for (int q = 0; !rc && q < Q; ++q) rc = bm_json_bool(&j, given, t->quantile_name[q], &t->dl_given[q], err);
   yaml_node_t *cs = rc ? NULL : bm_json_get(&j, root, "conditions");
   int n = bm_json_count(cs);
   if (!rc && n < 1)
@@ -207,10 +209,10 @@ bm_error_code bm_kp_table_read(const char *path, bm_kp_table *t, bm_error *err) 
       }
       bm_kp_fit *k = &kc->fit[q];
       rc = bm_json_num(&j, fq, "D0_um", &kc->d0_um[q], err);
-      if (!rc) rc = bm_json_num(&j, fq, "K_p", &k->k, err);
-      if (!rc) rc = bm_json_num(&j, fq, "K_p_stderr", &k->k_stderr, err);
+      if (!rc) rc = bm_json_num(&j, fq, "K_p_per_s025", &k->k, err);
+      if (!rc) rc = bm_json_num(&j, fq, "K_p_stderr_per_s025", &k->k_stderr, err);
       if (!rc) rc = bm_json_num(&j, fq, "R2", &k->r2, err);
-      if (!rc) rc = bm_json_num(&j, fq, "rss", &k->rss, err);
+      if (!rc) rc = bm_json_num(&j, fq, "rss_um2", &k->rss, err);
       if (!rc) rc = bm_json_int(&j, fq, "points", &k->n, err);
       if (!rc && !(k->k > 0 && isfinite(k->k) && kc->d0_um[q] > t->dl_um[q] && t->dl_um[q] > 0 &&
                    isfinite(kc->d0_um[q])))
@@ -254,7 +256,7 @@ bm_error_code bm_kp_run_read(const char *dir, bm_energy_kind energy, bm_kp_run *
   if (rc) return rc;
   yaml_node_t *root = bm_json_root(&j);
   const char *key = energy == BM_ENERGY_NORMAL ? "E_w_normal_J_per_kg_s" : "E_w_J_per_kg_s";
-  const char *key_se = energy == BM_ENERGY_NORMAL ? "E_w_normal_stderr" : "E_w_stderr";
+  const char *key_se = energy == BM_ENERGY_NORMAL ? "E_w_normal_stderr_J_per_kg_s" : "E_w_stderr_J_per_kg_s";
   rc = bm_json_str(&j, root, "status", r->status, sizeof r->status, err);
   if (!rc) rc = bm_json_num(&j, root, key, &r->e_w, err);
   if (!rc) rc = bm_json_num(&j, root, key_se, &r->e_w_stderr, err);
@@ -328,12 +330,12 @@ bm_error_code bm_kp_model_write_json(const char *path, const bm_kp_model *m, bm_
     fputs(", ", f);
     key_num(f, "bead_diameter_mm", p->bead_diameter_m * 1e3);
     fputs(", ", f);
-    key_num(f, "E_w", p->e_w);
+    key_num(f, "E_w_J_per_kg_s", p->e_w);
     fputs(", ", f);
-    key_num(f, "E_w_stderr", p->e_w_stderr);
-    fputs(",\n     \"K_p\": ", f);
+    key_num(f, "E_w_stderr_J_per_kg_s", p->e_w_stderr);
+    fputs(",\n     \"K_p_per_s025\": ", f);
     per_quantile_json(f, m->n_quantiles, (char(*)[8])m->quantile_name, p->k);
-    fputs(", \"K_p_stderr\": ", f);
+    fputs(", \"K_p_stderr_per_s025\": ", f);
     per_quantile_json(f, m->n_quantiles, (char(*)[8])m->quantile_name, p->k_stderr);
     fputs("}", f);
   }
@@ -426,11 +428,11 @@ bm_error_code bm_kp_model_read(const char *path, bm_kp_model *m, bm_error *err) 
     if (!rc) rc = bm_json_str(&j, it, "run", p->run, sizeof p->run, err);
     if (!rc) rc = bm_json_num(&j, it, "speed_rpm", &p->speed_rpm, err);
     if (!rc) rc = bm_json_num(&j, it, "bead_diameter_mm", &dmm, err);
-    if (!rc) rc = bm_json_num(&j, it, "E_w", &p->e_w, err);
-    if (!rc) rc = bm_json_num(&j, it, "E_w_stderr", &p->e_w_stderr, err);
-    if (!rc) rc = per_quantile(&j, it, "K_p", m->n_quantiles, m->quantile_name, p->k, err);
+    if (!rc) rc = bm_json_num(&j, it, "E_w_J_per_kg_s", &p->e_w, err);
+    if (!rc) rc = bm_json_num(&j, it, "E_w_stderr_J_per_kg_s", &p->e_w_stderr, err);
+    if (!rc) rc = per_quantile(&j, it, "K_p_per_s025", m->n_quantiles, m->quantile_name, p->k, err);
     if (!rc)
-      rc = per_quantile(&j, it, "K_p_stderr", m->n_quantiles, m->quantile_name, p->k_stderr, err);
+      rc = per_quantile(&j, it, "K_p_stderr_per_s025", m->n_quantiles, m->quantile_name, p->k_stderr, err);
     p->bead_diameter_m = dmm * 1e-3;
   }
   bm_json_free(&j);

@@ -1,5 +1,6 @@
 /* The predict job (bm_kinetics_predict): model.json and a run folder -> the
- * sizes over grinding time, prediction.csv and the seed's Fig. 10. */
+ * sizes over grinding time, prediction.csv (with prediction.json: what it
+ * rests on) and the seed's Fig. 10. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +9,7 @@
 #include "beadmill/kinetics.h"
 #include "beadmill/plot.h"
 #include "core/error.h"
+#include "core/json.h"
 #include "core/wholefile.h"
 #include "kinetics/kinetics_jobs.h"
 
@@ -35,23 +37,13 @@ static bm_error_code check_times(const bm_predict_options *o, bm_error *err) {
                            "finite times >= 0");
 }
 
-static bm_error_code write_prediction_csv(const char *path, const bm_predict_options *o,
-                                          const bm_kp_model *m, const bm_predict_result *res,
-                                          bm_error *err) {
-  const bm_kp_run *r = &res->run;
+static bm_error_code write_prediction_csv(const char *path, const bm_kp_model *m,
+                                          const bm_predict_result *res, bm_error *err) {
   int Q = res->n_quantiles, nt = res->n_times;
   bm_whole_file w;
   FILE *f = bm_whole_open(&w, path, "w", err);
   if (!f) return BM_ERR_IO;
-  fprintf(f, "# predicted sizes for %s: %g rpm, %g mm beads, E_w %.6g +- %.3g J/(kg s)\n",
-          r->dir, r->speed_rpm, r->bead_diameter_m * 1e3, r->e_w, r->e_w_stderr);
-  fprintf(f, "# model %s; D = D_l + (D_0 - D_l) exp(-K_p t^0.25), t in s; lo/hi: K_p +- one "
-          "standard error\n", o->model_path);
-  for (int q = 0; q < Q; ++q)
-    fprintf(f, "# %s: %s relation, K_p %.6g (%.6g to %.6g) s^-0.25, D_0 %.6g um, D_l %.6g um\n",
-            m->quantile_name[q], bm_relation_name(res->relation[q]), res->k[q], res->k_lo[q],
-            res->k_hi[q], m->d0_um[q], m->dl_um[q]);
-  fprintf(f, "time_%s", res->time_unit);
+  fprintf(f, "time_%s", res->time_unit); /* one header row, then data: the rest is in prediction.json */
   for (int q = 0; q < Q; ++q)
     fprintf(f, ",%s_um,%s_lo_um,%s_hi_um", m->quantile_name[q], m->quantile_name[q],
             m->quantile_name[q]);
@@ -63,6 +55,48 @@ static bm_error_code write_prediction_csv(const char *path, const bm_predict_opt
               res->d_hi_um[q * nt + i]);
     fputc('\n', f);
   }
+  return bm_whole_close(&w, ferror(f), err);
+}
+
+/* prediction.json: what prediction.csv rests on (the run, the model, each
+ * quantile's K_p and sizes). */
+static bm_error_code write_prediction_json(const char *path, const bm_predict_options *o,
+                                           const bm_kp_model *m, const bm_predict_result *res,
+                                           bm_error *err) {
+  const bm_kp_run *r = &res->run;
+  bm_whole_file w;
+  FILE *f = bm_whole_open(&w, path, "w", err);
+  if (!f) return BM_ERR_IO;
+  fputs("{\n  \"format\": \"beadmill prediction 1\",\n  \"run\": ", f);
+  bm_json_string(f, r->dir);
+  fputs(",\n  \"speed_rpm\": ", f);
+  bm_json_number(f, r->speed_rpm, 17);
+  fputs(",\n  \"bead_diameter_mm\": ", f);
+  bm_json_number(f, r->bead_diameter_m * 1e3, 17);
+  fprintf(f, ",\n  \"energy\": \"%s\",\n  \"E_w_J_per_kg_s\": ",
+          m->energy == BM_ENERGY_NORMAL ? "E_w_normal_J_per_kg_s" : "E_w_J_per_kg_s");
+  bm_json_number(f, r->e_w, 17);
+  fputs(",\n  \"E_w_stderr_J_per_kg_s\": ", f);
+  bm_json_number(f, r->e_w_stderr, 17);
+  fputs(",\n  \"model\": ", f);
+  bm_json_string(f, o->model_path);
+  fprintf(f, ",\n  \"time_unit\": \"%s\",\n  \"sizes\": \"D = D_l + (D_0 - D_l) exp(-K_p t^0.25), t in s; "
+          "lo/hi: K_p +- one standard error\",\n  \"by_quantile\": {", res->time_unit);
+  for (int q = 0; q < res->n_quantiles; ++q) {
+    fprintf(f, "%s\n    \"%s\": {\"relation\": \"%s\", \"K_p_per_s025\": ", q ? "," : "",
+            m->quantile_name[q], bm_relation_name(res->relation[q]));
+    bm_json_number(f, res->k[q], 17);
+    fputs(", \"K_p_lo_per_s025\": ", f);
+    bm_json_number(f, res->k_lo[q], 17);
+    fputs(", \"K_p_hi_per_s025\": ", f);
+    bm_json_number(f, res->k_hi[q], 17);
+    fputs(", \"D0_um\": ", f);
+    bm_json_number(f, m->d0_um[q], 17);
+    fputs(", \"Dl_um\": ", f);
+    bm_json_number(f, m->dl_um[q], 17);
+    fputs("}", f);
+  }
+  fputs("\n  }\n}\n", f);
   return bm_whole_close(&w, ferror(f), err);
 }
 
@@ -216,7 +250,11 @@ bm_error_code bm_kinetics_predict(const bm_predict_options *o, const char *out_d
   char path[4300];
   if (!rc) {
     bm_kin_path(path, sizeof path, out_dir, "prediction.csv");
-    rc = write_prediction_csv(path, o, &m, res, err);
+    rc = write_prediction_csv(path, &m, res, err);
+  }
+  if (!rc) {
+    bm_kin_path(path, sizeof path, out_dir, "prediction.json");
+    rc = write_prediction_json(path, o, &m, res, err);
   }
   if (!rc) {
     res->csv_written = 1;

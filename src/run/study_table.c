@@ -41,7 +41,6 @@ static double probe_mean(const char *path) {
   double sw = 0.0, s = 0.0;
   int header = 0;
   while (fgets(line, sizeof line, f)) {
-    if (line[0] == '#') continue;
     if (!header) { /* position_m,bead_samples,speed_m_s,view_speed_m_s,... */
       header = 1;
       continue;
@@ -79,7 +78,7 @@ static void read_row(const bm_study_def *s, int k, row *r) {
   r->warmup = num(&j, m, "warmup_s");
   r->measured = num(&j, m, "measured_s");
   r->ew = num(&j, m, "E_w_J_per_kg_s");
-  r->ew_err = num(&j, m, "E_w_stderr");
+  r->ew_err = num(&j, m, "E_w_stderr_J_per_kg_s");
   r->ew_rel = num(&j, m, "E_w_rel_error");
   r->ew_normal = num(&j, m, "E_w_normal_J_per_kg_s");
   r->power = num(&j, m, "power_W");
@@ -302,8 +301,7 @@ static int probe_profile(const char *path, double *x, double *y, int max) {
   char line[1024];
   int n = 0, header = 0;
   while (n < max && fgets(line, sizeof line, f)) {
-    if (line[0] == '#') continue;
-    if (!header++) continue;
+    if (!header++) continue; /* position_m,bead_samples,speed_m_s,view_speed_m_s,... */
     double pos, cnt, speed, view;
     if (sscanf(line, "%lf,%lf,%lf,%lf", &pos, &cnt, &speed, &view) == 4) {
       x[n] = 1e3 * pos;
