@@ -14,11 +14,11 @@ except ImportError:  # pandas is optional
 
 
 def read_csv(path, pandas=None):
-    """A CSV file of beadmill's (lines starting with '#' are comments) as a
-    pandas DataFrame (pandas=None: when pandas is installed) or a numpy
-    structured array (numbers as float, the rest as str)."""
+    """A CSV file of beadmill's (one header row of names with units, then
+    data) as a pandas DataFrame (pandas=None: when pandas is installed) or a
+    numpy structured array (numbers as float, the rest as str)."""
     with open(path, encoding="utf-8") as f:
-        text = "".join(line for line in f if not line.startswith("#"))
+        text = f.read()
     use_pandas = (_pd is not None) if pandas is None else pandas
     if use_pandas:
         if _pd is None:
