@@ -30,7 +30,8 @@ static const char usage[] =
     "      agitator torque and power over the measured window), timeseries.csv (one row\n"
     "      per output.interval_s), spectra.csv (collision-energy histograms),\n"
     "      probe_bottom.csv / probe_front.csv (bead speeds where the seed's cameras\n"
-    "      looked), field.csv / field.vts (binned fields), PNG pictures (front_view.png,\n"
+    "      looked), field.csv / field.vts (binned fields), probes.json (what the probe\n"
+    "      files' positions are measured from), PNG pictures (front_view.png,\n"
     "      bottom_view.png, side_section.png, profile_*.png, ew.png, power.png, spectra.png),\n"
     "      ParaView\n"
     "      frames (beads.pvd, vtk/), checkpoint.bin, and trajectory.csv / contacts.csv\n"
@@ -375,7 +376,7 @@ static int cmd_run(int argc, char **argv) {
             bm_case_sim_def(c)->stats.target_rel_error, res.time_s);
   if (res.status == BM_STATUS_FINISHED || res.status == BM_STATUS_UNSTEADY) {
     fprintf(stderr, "beadmill: finished; results in %s/ (summary.json, timeseries.csv, spectra.csv, "
-            "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, res.probes ? ", probe_*.csv, field.*" : "",
+            "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, res.probes ? ", probe_*.csv, probes.json, field.*" : "",
             out->pictures && bm_plot_available() ? ", *.png" : "", out->vtk ? ", beads.pvd + vtk/" : "",
             out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
   } else {

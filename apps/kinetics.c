@@ -32,8 +32,8 @@ const char bm_kinetics_usage[] =
     "      exp(-K_p t^0.25) with K_p from the model at the run's E_w, and the band\n"
     "      one standard error of K_p gives. LIST: 0,5,10,30 or FROM:TO:N (N points);\n"
     "      unit: the size data's (default). DIR (default kinetics/predict) receives\n"
-    "      prediction.csv and prediction.png (Fig. 10, with --data's measured points\n"
-    "      of the same condition).\n";
+    "      prediction.csv, prediction.json (the run, model and K_p it rests on) and\n"
+    "      prediction.png (Fig. 10, with --data's measured points of the same condition).\n";
 
 /* ------------------------------------------------------------ options */
 
@@ -314,7 +314,7 @@ int bm_cmd_predict(int argc, char **argv) {
   }
   rc = code ? bm_cli_fail(&err) : 0;
   fflush(stdout);
-  if (!rc) fprintf(stderr, "beadmill: wrote %s/prediction.csv%s\n", out, bm_plot_available() ? " and prediction.png" : "");
+  if (!rc) fprintf(stderr, "beadmill: wrote %s/prediction.csv, prediction.json%s\n", out, bm_plot_available() ? " and prediction.png" : "");
   bm_predict_result_free(&res);
   free(times);
   return rc;
