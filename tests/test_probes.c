@@ -5,6 +5,7 @@
  * they should. */
 #define _GNU_SOURCE
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "scene.h"
@@ -136,6 +137,23 @@ int main(void) {
     remove(path);
   }
   snprintf(path, sizeof path, "%s/field.csv", dir);
+  remove(path);
+  /* probes.bin: a fresh set of probes that loads it has the same sums, spread
+   * included (a restart goes on bit for bit); an older format is named */
+  printf("probes.bin\n");
+  snprintf(path, sizeof path, "%s/probes.bin", dir);
+  CHECK(bm_probes_save(p, path, &err) == BM_OK);
+  bm_probes *q = bm_probes_create(&pd, s, &err);
+  CHECK(q && bm_probes_load(q, path, &err) == BM_OK);
+  if (q) {
+    const bm_probe_bin a0 = bm_probes_box(p, 0), a1 = bm_probes_box(q, 0);
+    CHECK(a1.speed_sd_m_s == a0.speed_sd_m_s && a1.bead_samples == a0.bead_samples && bm_probes_samples(q) == 2);
+    FILE *bin = fopen(path, "r+b");
+    CHECK(bin && fseek(bin, 7, SEEK_SET) == 0 && fputc('1', bin) == '1' && fclose(bin) == 0);
+    CHECK(bm_probes_load(q, path, &err) == BM_ERR_SETUP && strstr(err.message, "older beadmill"));
+    printf("  %s\n", err.message);
+    bm_probes_free(q);
+  }
   remove(path);
   remove(dir);
   bm_probes_free(p);

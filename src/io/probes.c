@@ -498,8 +498,17 @@ bm_error_code bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
   uint64_t head[2];
   double time;
   char *buf = malloc(total ? total : 1);
-  int bad = !buf || fread(magic, sizeof magic, 1, f) != 1 || memcmp(magic, probes_magic, sizeof magic) ||
+  int bad = !buf || fread(magic, sizeof magic, 1, f) != 1 || memcmp(magic, probes_magic, 6) ||
             fread(head, sizeof head, 1, f) != 1 || fread(&time, sizeof time, 1, f) != 1;
+  if (!bad && memcmp(magic, probes_magic, sizeof magic) && !(magic[6] == '0' && magic[7] < probes_magic[7]))
+    bad = 1; /* a format this build does not know */
+  if (!bad && !memcmp(magic, probes_magic, 7) && magic[7] < probes_magic[7]) {
+    fclose(f);
+    free(buf);
+    return bm_error_set(err, BM_ERR_SETUP, "%s: probes format %.2s, from an older beadmill (this one reads "
+                        "%.2s, with the speed spread)",
+                        path, magic + 6, probes_magic + 6);
+  }
   if (!bad && head[0] != total) {
     fclose(f);
     free(buf);
