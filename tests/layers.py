@@ -34,7 +34,7 @@ LAYERS = {"core": 0, "stats": 1, "engine": 2, "mill": 3, "sim": 4, "io": 5, "viz
 # stats, engine and mill layers can use its types
 PUBLIC = {"export": 0, "errors": 0, "definition": 0, "statistics": 1, "geometry": 3, "sim": 4,
           "checkpoint": 4, "case": 5, "output": 5, "vtk": 5, "probes": 5, "plot": 6,
-          "pictures": 6, "kinetics": 6, "run": 7, "study": 7, "beadmill": 8}
+          "pictures": 6, "report": 6, "kinetics": 6, "run": 7, "study": 7, "beadmill": 8}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 SOURCE = (".c", ".h", ".in")
 

@@ -15,6 +15,7 @@
  *   probes.h      time-averaged bead velocities along lines, in boxes, fields
  *   plot.h        PNG line plots and bead views
  *   pictures.h    a run's pictures (views and plots)
+ *   report.h      report.html: a static page per run and per study
  *   kinetics.h    grinding kinetics: K_p fits, K_p(E_w), predictions
  *   run.h         a case run into a folder, settled beds, the other commands
  *
@@ -38,6 +39,7 @@
 #include "beadmill/probes.h"
 #include "beadmill/plot.h"
 #include "beadmill/pictures.h"
+#include "beadmill/report.h"
 #include "beadmill/kinetics.h"
 #include "beadmill/run.h"
 #include "beadmill/study.h"

@@ -15,6 +15,7 @@
 #include "beadmill/geometry.h"
 #include "beadmill/output.h"
 #include "beadmill/pictures.h"
+#include "beadmill/report.h"
 #include "beadmill/plot.h"
 #include "beadmill/probes.h"
 #include "beadmill/run.h"
@@ -398,7 +399,8 @@ static bm_error_code close_outputs(const bm_case *c, run_state *r, bm_error *err
   if (out->vtk && vtk_frame(sim, dir, &r->frames, err)) return err->code;
   if (r->probes && bm_probes_write(r->probes, dir, err)) return err->code;
   if (out->pictures && (bm_pictures_views(sim, dir, err) || bm_pictures_plots(dir, err))) return err->code;
-  return BM_OK;
+  /* last: the page links to whatever the run wrote */
+  return bm_report_run(dir, err);
 }
 
 bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result *res, bm_error *err) {

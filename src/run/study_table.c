@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "beadmill/plot.h"
+#include "beadmill/report.h"
 #include "beadmill/statistics.h"
 #include "beadmill/study.h"
 #include "core/csv.h"
@@ -390,6 +391,7 @@ bm_error_code bm_study_write_table(const bm_study_def *s, int plots, bm_error *e
                                 "bead speed in the camera's plane, m/s", pick_bottom, err);
     if (!rc) rc = plot_profiles(s, speed, group, err);
   }
+  if (!rc) rc = bm_report_study(s->out_dir, err); /* after the table and plots it shows */
   free(rows);
   return rc;
 }
