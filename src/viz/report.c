@@ -399,9 +399,14 @@ static void num(FILE *f, double x) {
   else fputs("&ndash;", f);
 }
 
+/* x +- e, the error to two significant digits in plain notation where it
+ * reads well (170, 3.2, 0.012). */
 static void num_pm(FILE *f, double x, double e) {
   num(f, x);
-  if (isfinite(x) && isfinite(e)) fprintf(f, " &plusmn; %.2g", e);
+  if (!isfinite(x) || !isfinite(e)) return;
+  const double a = fabs(e);
+  if (a >= 1e-3 && a < 1e6) fprintf(f, " &plusmn; %.*f", a >= 10 ? 0 : (int)(1 - floor(log10(a))), e);
+  else fprintf(f, " &plusmn; %.2g", e);
 }
 
 static void row_begin(FILE *f, const char *label) {
