@@ -17,6 +17,9 @@ PACKAGES=(
   python3-wheel    # ... which then builds offline with Debian's setuptools
   libopenmpi-dev   # studies across cores and machines (mpirun -n K beadmill study)
   openmpi-bin      # mpirun
+  chromium         # the browser test of report.html (ctest -L browser) and its screenshot
+  chromium-driver  # ... driven through chromedriver
+  python3-selenium # ... from Python (tests/report_browser.py)
 )
 
 missing=()

@@ -62,3 +62,18 @@ endif()
 add_test(NAME readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${CMAKE_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/readme)
 set_tests_properties(readme PROPERTIES LABELS "long;readme" TIMEOUT 3000)
+
+# report.html: the pages of a short run and a two-condition study whose names
+# hold markup (well-formed, escaped, links that exist), then the same pages in
+# headless Chromium (label browser; skipped, exit 77, without chromium,
+# chromium-driver or python3-selenium). The second reads the first's folders.
+set(BM_REPORT_WORK ${CMAKE_CURRENT_BINARY_DIR}/report_pages)
+add_test(NAME report_check_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_check.py --self-test)
+set_tests_properties(report_check_self_test PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME report_pages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_pages.sh $<TARGET_FILE:beadmill_cli>
+         ${CMAKE_SOURCE_DIR} ${BM_REPORT_WORK})
+set_tests_properties(report_pages PROPERTIES LABELS cli TIMEOUT 600 ENVIRONMENT "${BM_TEST_ENV}"
+                     FIXTURES_SETUP report_pages)
+add_test(NAME report_browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.py ${BM_REPORT_WORK})
+set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 300 SKIP_RETURN_CODE 77
+                     FIXTURES_REQUIRED report_pages)
