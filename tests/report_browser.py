@@ -60,7 +60,7 @@ def screenshot(drv, page, png):
     """The whole page's height, so the pictures show."""
     open_page(drv, page)
     h = drv.execute_script("return document.documentElement.scrollHeight")
-    drv.set_window_size(1200, min(max(h, 600), 4000))
+    drv.set_window_size(1200, min(max(h + 160, 600), 4000))  # the outer size: room for the frame
     drv.save_screenshot(png)
 
 
