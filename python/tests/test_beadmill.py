@@ -22,7 +22,8 @@ TWO = os.path.join(SRC, "examples", "two_beads.yaml")
 BOX = os.path.join(SRC, "examples", "box.yaml")
 BOX_SHORT = {"run.duration_s": 0.004, "output.pictures": False, "output.contacts": True}
 # files that hold timings or versions, not results
-NOT_RESULTS = {"summary.json", "config.yaml", "checkpoint.json"}
+# (report.html shows the wall time and file sizes of these, so it differs too)
+NOT_RESULTS = {"summary.json", "config.yaml", "checkpoint.json", "report.html"}
 
 
 def cli_run(case, out, overrides):
