@@ -391,6 +391,69 @@ static void test_beads(void) {
   CHECK(rc == BM_ERR_ARGUMENT);
 }
 
+/* The percentile that sets a view's colour scale: linear between order
+ * statistics, non-finite values left out. */
+static void test_percentile(void) {
+  printf("percentile\n");
+  const double x[] = {3, 1, NAN, 2, 4, INFINITY};
+  double p50 = bm_plot_percentile(x, 6, 50), p0 = bm_plot_percentile(x, 6, 0),
+         p100 = bm_plot_percentile(x, 6, 100), p25 = bm_plot_percentile(x, 6, 25);
+  printf("  of 1..4 (+ NaN, inf): p0 %g p25 %g p50 %g p100 %g, want 1 1.75 2.5 4\n", p0, p25, p50, p100);
+  CHECK(p0 == 1.0 && p25 == 1.75 && p50 == 2.5 && p100 == 4.0);
+  static double y[101];
+  for (int i = 0; i < 101; ++i) y[i] = 100 - i; /* 0..100, in reverse */
+  double p99 = bm_plot_percentile(y, 101, 99);
+  printf("  99th of 0..100: %g, want 99\n", p99);
+  CHECK(p99 == 99.0);
+  const double none[] = {NAN, NAN};
+  CHECK(isnan(bm_plot_percentile(none, 2, 50)));
+  CHECK(isnan(bm_plot_percentile(x, 6, 101)));
+  CHECK(isnan(bm_plot_percentile(x, 6, -1)));
+  CHECK(isnan(bm_plot_percentile(x, 0, 50)));
+}
+
+/* A view's extras: the ticked axis below adds its band; the turning arrow
+ * and a pin's outline are red where they must be. */
+static void test_view_extras(void) {
+  printf("view extras\n");
+  bm_view_def def = {.title = "extras", .value_label = "speed, m/s", .u_min = -0.05, .u_max = 0.05,
+                     .v_min = -0.05, .v_max = 0.05, .value_min = 0, .value_max = 1};
+  int W0, H0, W, H;
+  bm_plot_view_size(&def, &W0, &H0);
+  const double marks[2] = {-0.03, 0.04};
+  const char *labels[2] = {"front lid", NULL};
+  const double bars[5] = {0.01, -0.03, 0.04, -0.03, 0.006}; /* a pin along u at v = -30 mm */
+  def.u_axis_label = "axial distance, mm", def.u_axis_unit = 1e-3;
+  def.n_u_marks = 2, def.u_marks = marks, def.u_mark_labels = labels;
+  def.n_bars = 1, def.bars = bars;
+  def.scale_bar_m = 0.01, def.scale_bar_label = "10 mm";
+  def.arrow[0] = 0, def.arrow[1] = 0, def.arrow[2] = 0.02, def.arrow[3] = 0, def.arrow[4] = 1.5;
+  def.arrow_label = "1200 rpm";
+  bm_plot_view_size(&def, &W, &H);
+  printf("  size %d x %d without the axis, %d x %d with it\n", W0, H0, W, H);
+  CHECK(W == W0 && H == H0 + 60);
+  bm_error err = {0};
+  const char *path = in_dir("extras.png");
+  int rc = bm_plot_beads(path, &def, 0, NULL, NULL, NULL, NULL, NULL, &err);
+  CHECK(rc == BM_OK);
+  picture p;
+  if (!picture_read(path, &p)) {
+    CHECK(0);
+    return;
+  }
+  const double red[3] = {0.8, 0.1, 0.1}, white[3] = {1, 1, 1};
+  double x, y;
+  bm_plot_view_pixel(&def, 0.02 * cos(0.75), 0.02 * sin(0.75), &x, &y); /* mid-arc */
+  check_colour_at("arrow mid-arc", &p, x, y, red);
+  bm_plot_view_pixel(&def, 0.025, -0.03 + 0.003, &x, &y); /* the pin's upper edge */
+  check_colour_at("pin outline", &p, x, y, red);
+  bm_plot_view_pixel(&def, 0.025, -0.03, &x, &y); /* inside it: light fill on white */
+  check_colour_at("pin inside", &p, x, y, white);
+  bm_plot_view_pixel(&def, 0.02 * cos(3.0), 0.02 * sin(3.0), &x, &y); /* where the arc is not */
+  check_colour_at("off the arc", &p, x, y, white);
+  cairo_surface_destroy(p.sf);
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/test_plot.XXXXXX");
   if (!mkdtemp(dir)) {
@@ -402,9 +465,11 @@ int main(void) {
   test_lines();
   test_legend_place();
   test_beads();
+  test_percentile();
+  test_view_extras();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
-    const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png"};
+    const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) remove(in_dir(names[i]));
     rmdir(dir);
   }

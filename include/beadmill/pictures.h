@@ -1,14 +1,19 @@
 /* beadmill pictures of a run (PNG, through plot.h).
  *
- * Views, from the bead state, coloured by speed on one scale from 0 to the
- * pins' tip speed (so runs at different speeds compare):
+ * Views, from the bead state, coloured by speed from 0 to the 99th
+ * percentile of the shown beads' speeds (stated on the colour bar), with a
+ * 10 mm scale bar:
  *   front_view.png   through the front lid along the axis, the layers within
- *                    three bead diameters of the lid (the seed's Fig. 3a/b)
+ *                    three bead diameters of the lid (the seed's Fig. 3a/b);
+ *                    the pins outlined, an arrow for the agitator's turning
  *   bottom_view.png  through the chamber wall from below, the wall unrolled
  *                    (axial distance across, arc length from the bottom up),
- *                    the beads within three diameters of the wall (Fig. 3c/d)
+ *                    the beads within three diameters of the wall (Fig. 3c/d);
+ *                    an axis in mm from the front lid, the lids and the pin
+ *                    rows marked
  *   side_section.png the beads within three radii of the upright plane through
- *                    the axis, axial distance across (where the agitator sweeps)
+ *                    the axis, axial distance across (where the agitator sweeps);
+ *                    the same axis and marks, the pins near the plane outlined
  * Plots, from a run folder's CSV files:
  *   profile_bottom.png, profile_front.png  the probe profiles (Fig. 4)
  *   ew.png, power.png                      E_w and the power per sample interval

@@ -83,6 +83,20 @@ typedef struct bm_view_def {
   const double *circles;      /* 3 per circle */
   int n_rects;                /* and rectangles (u0, v0, u1, v1), m */
   const double *rects;        /* 4 per rectangle */
+  int n_bars;                 /* and bands (u0, v0, u1, v1, width), m: a pin seen side-on, */
+  const double *bars;         /* 5 per band, drawn as a filled light outline on the beads */
+  double scale_bar_m;         /* a length scale bar at the bottom left, m; 0 = none */
+  const char *scale_bar_label;/* its text, e.g. "10 mm" */
+  double arrow[5];            /* a curved arrow: centre (u, v), m, radius, m, and the angles
+                                 it runs from and to, rad, counterclockwise from +u as seen;
+                                 radius <= 0 = none (e.g. the agitator's turning) */
+  const char *arrow_label;    /* beside the arrow; NULL = none */
+  const char *u_axis_label;   /* non-NULL: a ticked axis under the view along u, with this
+                                 label, showing u / u_axis_unit (e.g. "... , mm" and 1e-3) */
+  double u_axis_unit;         /* m per axis unit; 0 = 1 */
+  int n_u_marks;              /* dashed lines across the window at u = u_marks[k], m, */
+  const double *u_marks;      /* labelled u_mark_labels[k] at the window's top edge */
+  const char *const *u_mark_labels; /* NULL or an entry NULL = unlabelled */
 } bm_view_def;
 
 /* Beads at (u[i], v[i]) with radius[i] (m), drawn far to near (largest
@@ -111,6 +125,13 @@ typedef struct bm_view_def {
 bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
                             const double *v, const double *depth, const double *radius,
                             const double *value, bm_error *err);
+
+/* The p-th percentile (0 <= p <= 100) of the finite values of x[0..n-1]:
+ * linear between the order statistics (x sorted, rank p/100 (m - 1) of the
+ * m finite values, as numpy's default). NaN when none is finite or p is out
+ * of range. Colour scales that fit a run use it (0 to the 99th percentile of
+ * the shown speeds), so a few fast beads do not darken all the others. */
+double bm_plot_percentile(const double *x, int n, double p);
 
 /* 1 when this build draws pictures (cairo); 0 when it was built without
  * (cmake -DBM_CAIRO=OFF): bm_plot_lines and bm_plot_beads then write no file

@@ -13,6 +13,65 @@
 #include "core/error.h"
 #include "core/vec.h"
 
+/* The colour scale of a view that fits the run: 0 to the 99th percentile of
+ * the shown beads' speeds (the pins' tip speed would leave nearly every bead
+ * dark), and the colour bar's label that says so. */
+static double speed_scale(const double *speed, int n, char *label, size_t size) {
+  double hi = bm_plot_percentile(speed, n, 99.0);
+  if (!(hi > 0.0)) hi = 1.0; /* no bead, or all at rest: any range will do */
+  snprintf(label, size, "bead speed, m/s (scale: 0 to the 99th percentile, %.3g)", hi);
+  return hi;
+}
+
+/* The pins at agitator angle phi as bands in a view: (u, v) of a point q
+ * relative to the front lid's centre is (q.eu, q.ev); the band runs from the
+ * shaft's surface to the tip. keep(dir) = 0 leaves a pin out. Returns the bands. */
+static int pin_bands(const bm_mill_def *m, double phi, const double eu[3], const double ev[3],
+                     int along_axis, const double axis[3], double max_cos_e1, const double e1[3],
+                     double *bars) {
+  int nb = 0;
+  const double rs = 0.5 * m->shaft_diameter_m;
+  for (int k = 0; k < bm_mill_pin_count(m) && nb < 64; ++k) {
+    double base[3], dir[3];
+    if (bm_mill_pin_axis(m, phi, k, base, dir)) continue;
+    if (fabs(bm_dot(dir, e1)) > max_cos_e1) continue; /* far from the section's plane */
+    double a[3], b[3];
+    for (int c = 0; c < 3; ++c) {
+      const double q = base[c] - m->origin_m[c];
+      a[c] = q + rs * dir[c];
+      b[c] = q + m->pin_reach_m * dir[c];
+    }
+    double *o = bars + 5 * nb++;
+    o[0] = along_axis ? bm_dot(a, axis) : bm_dot(a, eu);
+    o[1] = bm_dot(a, ev);
+    o[2] = along_axis ? bm_dot(b, axis) : bm_dot(b, eu);
+    o[3] = bm_dot(b, ev);
+    o[4] = m->pin_diameter_m;
+  }
+  return nb;
+}
+
+/* Marks along the axis: the two lids and each pin row, labelled. */
+typedef struct axial_marks {
+  int n;
+  double u[BM_MAX_PIN_ROWS + 2];
+  char text[BM_MAX_PIN_ROWS + 2][64];
+  const char *labels[BM_MAX_PIN_ROWS + 2];
+} axial_marks;
+
+static void axial_marks_of(const bm_mill_def *m, axial_marks *am) {
+  am->n = 0;
+  am->u[am->n] = 0.0;
+  snprintf(am->text[am->n++], 64, "front lid");
+  for (int r = 0; r < m->n_pin_rows && am->n < BM_MAX_PIN_ROWS + 1; ++r) {
+    am->u[am->n] = m->pin_rows[r].axial_m;
+    snprintf(am->text[am->n++], 64, "pin row %d, %.4g mm", r + 1, 1e3 * m->pin_rows[r].axial_m);
+  }
+  am->u[am->n] = m->chamber_length_m;
+  snprintf(am->text[am->n++], 64, "back lid");
+  for (int i = 0; i < am->n; ++i) am->labels[i] = am->text[i];
+}
+
 bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
   const bm_sim_def *sd = bm_sim_definition(sim);
   const bm_mill_def *m = &sd->mill;
@@ -25,6 +84,8 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
   const double *g = sd->gravity_m_s2, ga = bm_dot(g, axis);
   const double gp[3] = {g[0] - ga * axis[0], g[1] - ga * axis[1], g[2] - ga * axis[2]};
   const double th_b = bm_norm(gp) > 0.0 ? atan2(bm_dot(gp, e2), bm_dot(gp, e1)) : -0.5 * BM_PI;
+  const double phi = bm_sim_agitator_angle(sim);
+  const double me1[3] = {-e1[0], -e1[1], -e1[2]}; /* seen from the front, e1 points left */
   double *u = malloc(sizeof(double) * (n + 1)), *w = malloc(sizeof(double) * (n + 1)),
          *depth = malloc(sizeof(double) * (n + 1)), *speed = malloc(sizeof(double) * (n + 1)),
          *rr = malloc(sizeof(double) * (n + 1));
@@ -33,17 +94,19 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory (pictures)");
     goto done;
   }
-  /* one colour scale for every speed: 0 to the pins' tip speed */
-  const double tip = fabs(bm_mill_agitator_speed(m, INFINITY)) * m->pin_reach_m;
-  char title[256], path[4200];
+  char title[256], path[4200], label[160], rpm[64];
+  double bars[5 * 64];
+  axial_marks am;
+  axial_marks_of(m, &am);
+  snprintf(rpm, sizeof rpm, "agitator, %g rpm", fabs(m->speed_rpm));
   /* front view: through the front lid, looking along the axis; e1 to the
-   * right, e2 up; the nearest beads last */
+   * left, e2 up; the nearest beads last */
   int k = 0;
   for (int i = 0; i < n; ++i) {
     const double q[3] = {x[3 * i] - m->origin_m[0], x[3 * i + 1] - m->origin_m[1], x[3 * i + 2] - m->origin_m[2]};
     const double t = bm_dot(q, axis);
     if (t > 6.0 * rad[i]) continue; /* only the layers a camera sees */
-    u[k] = -bm_dot(q, e1); /* seen from the front, e1 points left */
+    u[k] = bm_dot(q, me1);
     w[k] = bm_dot(q, e2);
     depth[k] = t;
     rr[k] = rad[i];
@@ -51,11 +114,19 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
     ++k;
   }
   const double circles[6] = {0.0, 0.0, R, 0.0, 0.0, 0.5 * m->shaft_diameter_m};
-  snprintf(title, sizeof title, "front view through the lid, %g rpm, t = %.4f s", m->speed_rpm,
+  snprintf(title, sizeof title, "front view through the lid, %g rpm, t = %.4f s (pins outlined)", m->speed_rpm,
            bm_sim_time(sim));
-  bm_view_def fv = {.title = title, .value_label = "speed, m/s", .u_min = -1.05 * R, .u_max = 1.05 * R,
-                    .v_min = -1.05 * R, .v_max = 1.05 * R, .value_min = 0.0, .value_max = tip > 0 ? tip : 1.0,
-                    .n_circles = 2, .circles = circles};
+  double hi = speed_scale(speed, k, label, sizeof label);
+  /* right-handed about the axis, seen along it from the front: clockwise
+   * (angles as seen run counterclockwise, so a positive speed runs them down) */
+  const double ra = 0.6 * 0.5 * m->shaft_diameter_m, sgn = m->speed_rpm >= 0 ? -1.0 : 1.0;
+  bm_view_def fv = {.title = title, .value_label = label, .u_min = -1.05 * R, .u_max = 1.05 * R,
+                    .v_min = -1.05 * R, .v_max = 1.05 * R, .value_min = 0.0, .value_max = hi,
+                    .n_circles = 2, .circles = circles, .scale_bar_m = 0.01, .scale_bar_label = "10 mm",
+                    .n_bars = m->agitator_meshed ? 0 : pin_bands(m, phi, me1, e2, 0, axis, 2.0, e1, bars), .bars = bars,
+                    .arrow = {0.0, 0.0, ra, 0.5 * BM_PI - sgn * 0.6 * BM_PI, 0.5 * BM_PI + sgn * 0.6 * BM_PI},
+                    .arrow_label = m->speed_rpm != 0 ? rpm : NULL};
+  if (m->speed_rpm == 0) fv.arrow[2] = 0.0;
   snprintf(path, sizeof path, "%s/front_view.png", dir);
   if ((rc = bm_plot_beads(path, &fv, k, u, w, depth, rr, speed, err))) goto done;
   /* bottom view: through the chamber wall from below, the wall unrolled:
@@ -79,9 +150,12 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
   const double rects[4] = {0.0, -0.5 * BM_PI * R, L, 0.5 * BM_PI * R};
   snprintf(title, sizeof title, "bottom view through the wall (unrolled), %g rpm, t = %.4f s",
            m->speed_rpm, bm_sim_time(sim));
-  bm_view_def bv = {.title = title, .value_label = "speed, m/s", .u_min = -0.02 * L, .u_max = 1.02 * L,
+  hi = speed_scale(speed, k, label, sizeof label);
+  bm_view_def bv = {.title = title, .value_label = label, .u_min = -0.02 * L, .u_max = 1.02 * L,
                     .v_min = -0.52 * BM_PI * R, .v_max = 0.52 * BM_PI * R, .value_min = 0.0,
-                    .value_max = tip > 0 ? tip : 1.0, .n_rects = 1, .rects = rects};
+                    .value_max = hi, .n_rects = 1, .rects = rects, .scale_bar_m = 0.01,
+                    .scale_bar_label = "10 mm", .u_axis_label = "axial distance from the front lid, mm",
+                    .u_axis_unit = 1e-3, .n_u_marks = am.n, .u_marks = am.u, .u_mark_labels = am.labels};
   snprintf(path, sizeof path, "%s/bottom_view.png", dir);
   if ((rc = bm_plot_beads(path, &bv, k, u, w, depth, rr, speed, err))) goto done;
   /* side section: the beads within three radii of the plane of the axis and
@@ -101,10 +175,17 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
   }
   const double rs = 0.5 * m->shaft_diameter_m;
   const double srects[8] = {0.0, -R, L, R, m->shaft_start_m, -rs, m->shaft_end_m, rs};
-  snprintf(title, sizeof title, "side section through the axis, %g rpm, t = %.4f s", m->speed_rpm, bm_sim_time(sim));
-  bm_view_def sv = {.title = title, .value_label = "speed, m/s", .u_min = -0.02 * L, .u_max = 1.02 * L,
-                    .v_min = -1.05 * R, .v_max = 1.05 * R, .value_min = 0.0, .value_max = tip > 0 ? tip : 1.0,
-                    .n_rects = m->agitator_meshed ? 1 : 2, .rects = srects};
+  snprintf(title, sizeof title, "side section through the axis, %g rpm, t = %.4f s (pins near it outlined)",
+           m->speed_rpm, bm_sim_time(sim));
+  hi = speed_scale(speed, k, label, sizeof label);
+  /* the pins within 30 degrees of the section's plane (|dir . e1| < 1/2) */
+  bm_view_def sv = {.title = title, .value_label = label, .u_min = -0.02 * L, .u_max = 1.02 * L,
+                    .v_min = -1.05 * R, .v_max = 1.05 * R, .value_min = 0.0, .value_max = hi,
+                    .n_rects = m->agitator_meshed ? 1 : 2, .rects = srects, .scale_bar_m = 0.01,
+                    .scale_bar_label = "10 mm", .u_axis_label = "axial distance from the front lid, mm",
+                    .u_axis_unit = 1e-3, .n_u_marks = am.n, .u_marks = am.u, .u_mark_labels = am.labels,
+                    .n_bars = m->agitator_meshed ? 0 : pin_bands(m, phi, axis, e2, 1, axis, 0.5, e1, bars),
+                    .bars = bars};
   snprintf(path, sizeof path, "%s/side_section.png", dir);
   rc = bm_plot_beads(path, &sv, k, u, w, depth, rr, speed, err);
 done:

@@ -39,6 +39,29 @@ void bm_plot_colormap(double t, double rgb[3]) {
   for (int c = 0; c < 3; ++c) rgb[c] = a[c + 1] + f * (b[c + 1] - a[c + 1]);
 }
 
+static int cmp_double(const void *pa, const void *pb) {
+  const double a = *(const double *)pa, b = *(const double *)pb;
+  return (a > b) - (a < b);
+}
+
+double bm_plot_percentile(const double *x, int n, double p) {
+  if (!x || n <= 0 || !(p >= 0.0 && p <= 100.0)) return NAN;
+  double *s = malloc(sizeof(double) * (size_t)n);
+  if (!s) return NAN;
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (isfinite(x[i])) s[m++] = x[i];
+  double q = NAN;
+  if (m > 0) {
+    qsort(s, (size_t)m, sizeof *s, cmp_double);
+    const double rank = p / 100.0 * (m - 1);
+    const int k = (int)floor(rank);
+    q = k + 1 < m ? s[k] + (rank - k) * (s[k + 1] - s[k]) : s[m - 1];
+  }
+  free(s);
+  return q;
+}
+
 int bm_plot_available(void) {
 #ifdef BM_HAVE_CAIRO
   return 1;
@@ -576,7 +599,7 @@ static void view_layout_of(const bm_view_def *def, view_layout *L) {
   L->sc = fmax(0.5, fmin(w, h) / 900.0);
   L->top = floor(40 * L->sc);
   L->W = w + (int)floor(170 * L->sc);
-  L->H = h + (int)L->top;
+  L->H = h + (int)L->top + (def->u_axis_label ? (int)floor(60 * L->sc) : 0);
   L->vx0 = 0;
   L->vy0 = L->top;
   L->vw = w;
@@ -653,6 +676,135 @@ static void color_bar(cairo_t *cr, const view_layout *L, double lo, double hi, c
   text_at(cr, label, lx, 0.5 * (y0 + y1), 0.5, 0.5, 1);
 }
 
+static double view_x(const view_layout *L, double u) { return L->cx + (u - L->uc) * L->k; }
+static double view_y(const view_layout *L, double v) { return L->cy - (v - L->vc) * L->k; }
+
+/* Text on a white box, so it reads on top of beads of any colour. */
+static void text_boxed(cairo_t *cr, const char *s, double x, double y, double ha, double va,
+                       double sc) {
+  cairo_font_extents_t fe;
+  cairo_font_extents(cr, &fe);
+  const double w = text_width(cr, s), cap = 0.72 * fe.ascent, pad = 3 * sc;
+  const double x0 = x - ha * w - pad, y0 = y - va * cap - pad;
+  cairo_rectangle(cr, x0, y0, w + 2 * pad, cap + 2 * pad + 0.25 * cap);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_fill(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  text_at(cr, s, x, y, ha, va, 0);
+}
+
+/* What a view shows besides the beads: pins (bands), marked positions, the
+ * turning arrow and the length scale, on top of the beads. */
+static void view_extras(cairo_t *cr, const bm_view_def *def, const view_layout *L) {
+  const double sc = L->sc;
+  for (int i = 0; i < def->n_bars; ++i) { /* a band of the given width along (u0,v0)-(u1,v1) */
+    const double *b = def->bars + 5 * i;
+    const double x0 = view_x(L, b[0]), y0 = view_y(L, b[1]), x1 = view_x(L, b[2]), y1 = view_y(L, b[3]);
+    const double len = hypot(x1 - x0, y1 - y0), hw = 0.5 * b[4] * L->k;
+    if (!(len > 0) || !(hw > 0) || !isfinite(len) || !isfinite(hw)) continue;
+    const double nx = -(y1 - y0) / len * hw, ny = (x1 - x0) / len * hw;
+    cairo_move_to(cr, x0 + nx, y0 + ny);
+    cairo_line_to(cr, x1 + nx, y1 + ny);
+    cairo_line_to(cr, x1 - nx, y1 - ny);
+    cairo_line_to(cr, x0 - nx, y0 - ny);
+    cairo_close_path(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.4);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+    cairo_set_line_width(cr, 1.5 * sc);
+    cairo_stroke(cr);
+  }
+  font(cr, 13 * sc, 0);
+  const double dash[2] = {6 * sc, 4 * sc};
+  for (int i = 0; i < def->n_u_marks; ++i) {
+    const double x = view_x(L, def->u_marks[i]);
+    const double yt = view_y(L, def->v_max), yb = view_y(L, def->v_min);
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+    cairo_set_line_width(cr, 1.2 * sc);
+    cairo_move_to(cr, x, yt);
+    cairo_line_to(cr, x, yb);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0);
+    const char *lab = def->u_mark_labels ? def->u_mark_labels[i] : NULL;
+    /* labels alternate between two rows, so neighbours do not overlap */
+    if (lab) {
+      const double ha = x < L->vx0 + 0.15 * L->vw ? 0.0 : x > L->vx0 + 0.85 * L->vw ? 1.0 : 0.5;
+      text_boxed(cr, lab, x, yt + (6 + 20 * (i % 2)) * sc, ha, 0, sc);
+    }
+  }
+  const double *a = def->arrow;
+  if (a[2] > 0 && isfinite(a[0] + a[1] + a[2] + a[3] + a[4]) && a[3] != a[4]) {
+    /* in pixels y runs down, so a counterclockwise angle as seen is -angle */
+    const double cx = view_x(L, a[0]), cy = view_y(L, a[1]), r = a[2] * L->k;
+    const double t0 = -a[3], t1 = -a[4];
+    for (int pass = 0; pass < 2; ++pass) { /* a white halo first, then the arrow */
+      cairo_set_line_width(cr, (pass ? 3.0 : 7.0) * sc);
+      cairo_set_source_rgb(cr, pass ? 0.8 : 1, pass ? 0.1 : 1, pass ? 0.1 : 1);
+      cairo_new_path(cr);
+      if (t1 > t0) cairo_arc(cr, cx, cy, r, t0, t1); else cairo_arc_negative(cr, cx, cy, r, t0, t1);
+      cairo_stroke(cr);
+      /* the head: a triangle at the end, pointing along the arc */
+      const double ex = cx + r * cos(t1), ey = cy + r * sin(t1), s = t1 > t0 ? 1.0 : -1.0;
+      const double tx = -sin(t1) * s, ty = cos(t1) * s, hl = (pass ? 14.0 : 17.0) * sc, hw = (pass ? 7.0 : 9.0) * sc;
+      cairo_move_to(cr, ex + tx * hl * 0.6, ey + ty * hl * 0.6);
+      cairo_line_to(cr, ex - tx * hl * 0.4 + ty * hw, ey - ty * hl * 0.4 - tx * hw);
+      cairo_line_to(cr, ex - tx * hl * 0.4 - ty * hw, ey - ty * hl * 0.4 + tx * hw);
+      cairo_close_path(cr);
+      cairo_fill(cr);
+    }
+    if (def->arrow_label) {
+      font(cr, 13 * sc, 0);
+      text_boxed(cr, def->arrow_label, cx, cy, 0.5, 0.5, sc); /* in the arrow's middle */
+    }
+  }
+  if (def->scale_bar_m > 0 && isfinite(def->scale_bar_m)) {
+    /* at the window's bottom left corner, inside it */
+    const double len = def->scale_bar_m * L->k, x0 = fmax(view_x(L, def->u_min), L->vx0) + 14 * sc;
+    const double y = fmin(view_y(L, def->v_min), L->vy0 + L->vh) - 12 * sc;
+    cairo_rectangle(cr, x0 - 6 * sc, y - 26 * sc, fmax(len, 60 * sc) + 12 * sc, 34 * sc);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 3 * sc);
+    cairo_move_to(cr, x0, y);
+    cairo_line_to(cr, x0 + len, y);
+    cairo_stroke(cr);
+    cairo_set_line_width(cr, 1.5 * sc);
+    cairo_move_to(cr, x0, y - 5 * sc);
+    cairo_line_to(cr, x0, y + 5 * sc);
+    cairo_move_to(cr, x0 + len, y - 5 * sc);
+    cairo_line_to(cr, x0 + len, y + 5 * sc);
+    cairo_stroke(cr);
+    font(cr, 13 * sc, 0);
+    text_at(cr, def->scale_bar_label, x0 + 0.5 * len, y - 10 * sc, 0.5, 1, 0);
+  }
+}
+
+/* The ticked axis under the view along u, in u_axis_unit. */
+static void u_axis(cairo_t *cr, const bm_view_def *def, const view_layout *L) {
+  const double sc = L->sc, unit = def->u_axis_unit > 0 ? def->u_axis_unit : 1.0;
+  const double x0 = view_x(L, def->u_min), x1 = view_x(L, def->u_max);
+  const double y = fmin(view_y(L, def->v_min) + 2 * sc, L->vy0 + L->vh);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_move_to(cr, x0, y);
+  cairo_line_to(cr, x1, y);
+  cairo_stroke(cr);
+  ticks tk;
+  ticks_linear(&tk, def->u_min / unit, def->u_max / unit, (int)((x1 - x0) / (90 * sc)));
+  font(cr, 13 * sc, 0);
+  for (int i = 0; i < tk.n; ++i) {
+    const double x = view_x(L, tk.t[i].pos * unit);
+    cairo_move_to(cr, x, y);
+    cairo_line_to(cr, x, y + 6 * sc);
+    cairo_stroke(cr);
+    text_at(cr, tk.t[i].label, x, y + 9 * sc, 0.5, 0, 0);
+  }
+  font(cr, 15 * sc, 0);
+  text_at(cr, def->u_axis_label, 0.5 * (x0 + x1), y + 50 * sc, 0.5, 1, 0);
+}
+
 bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
                             const double *v, const double *depth, const double *radius,
                             const double *value, bm_error *err) {
@@ -667,7 +819,8 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
   if (n < 0 || (n > 0 && (!u || !v || !radius || !value)))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: bad beads (n = %d)", path, n);
   if (def->n_circles < 0 || (def->n_circles > 0 && !def->circles) || def->n_rects < 0 ||
-      (def->n_rects > 0 && !def->rects))
+      (def->n_rects > 0 && !def->rects) || def->n_bars < 0 || (def->n_bars > 0 && !def->bars) ||
+      def->n_u_marks < 0 || (def->n_u_marks > 0 && !def->u_marks))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: bad outlines", path);
   if (!size_ok(def->width_px) || !size_ok(def->height_px))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: size %d x %d px out of range",
@@ -754,7 +907,9 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
     cairo_rectangle(cr, fmin(x0, x1), fmin(y0, y1), fabs(x1 - x0), fabs(y1 - y0));
   }
   cairo_stroke(cr);
+  view_extras(cr, def, &L);
   cairo_restore(cr);
+  if (def->u_axis_label) u_axis(cr, def, &L);
 
   /* A light frame shows where the window ends. */
   double fx0 = L.cx - 0.5 * (def->u_max - def->u_min) * L.k;
