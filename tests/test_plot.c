@@ -160,7 +160,7 @@ static void test_lines(void) {
   y2[N - 1] = 0; /* skipped on a log axis */
   e2[5] = 2 * y2[5]; /* a bar reaching below 0 */
   bm_series s[2] = {{"impact", N, x, y1, NULL, BM_PLOT_LINE, 0}, {"stress", N, x, y2, e2, BM_PLOT_LINE, 0}};
-  bm_plot_def def = {"collision energy spectra", "energy, J", "collisions per bin", 1, 1, 0, 0, 0};
+  bm_plot_def def = {.title = "collision energy spectra", .x_label = "energy, J", .y_label = "collisions per bin", .log_x = 1, .log_y = 1};
   bm_error err = {0};
   const char *path = in_dir("spectra.png");
   int rc = bm_plot_lines(path, &def, s, 2, &err);
@@ -186,7 +186,7 @@ static void test_lines(void) {
     cerr[k] = sqrt(count[k]);
   }
   bm_series h = {"", B + 1, edge, count, cerr, BM_PLOT_LINE, 0};
-  bm_plot_def hd = {"bead speeds", "speed, m/s", "beads", 0, 0, 1, 640, 480};
+  bm_plot_def hd = {.title = "bead speeds", .x_label = "speed, m/s", .y_label = "beads", .steps = 1, .width_px = 640, .height_px = 480};
   path = in_dir("hist.png");
   rc = bm_plot_lines(path, &hd, &h, 1, &err);
   printf("  step histogram: rc %d (%s)\n", rc, rc ? err.message : "ok");
@@ -241,7 +241,7 @@ static void test_legend_place(void) {
   for (int k = 0; k < N; ++k) x[k] = k, ya[k] = k * k, yb[k] = 0.5 * k * k;
   bm_series s[2] = {{"beads.diameter_mm = 3.0", N, x, ya, NULL, BM_PLOT_LINE, 0},
                     {"beads.diameter_mm = 2.0", N, x, yb, NULL, BM_PLOT_LINE, 0}};
-  bm_plot_def def = {"rising", "speed", "E_w", 0, 0, 0, 960, 640};
+  bm_plot_def def = {.title = "rising", .x_label = "speed", .y_label = "E_w", .width_px = 960, .height_px = 640};
   bm_error err = {0};
   const char *path = in_dir("legend.png");
   int rc = bm_plot_lines(path, &def, s, 2, &err);
@@ -374,7 +374,7 @@ static void test_beads(void) {
   CHECK(err.code == BM_ERR_IO);
   CHECK(strstr(err.message, missing) != NULL);
   CHECK(!exists(missing) && !exists(missing_tmp));
-  bm_plot_def ld = {"t", "x", "y", 0, 0, 0, 0, 0};
+  bm_plot_def ld = {.title = "t", .x_label = "x", .y_label = "y"};
   double lx[2] = {0, 1}, ly[2] = {1, 2};
   bm_series ls = {"a", 2, lx, ly, NULL, BM_PLOT_LINE, 0};
   rc = bm_plot_lines(missing, &ld, &ls, 1, &err);
@@ -454,6 +454,49 @@ static void test_view_extras(void) {
   cairo_surface_destroy(p.sf);
 }
 
+/* A time series' extras: the y range given, the warm-up shade and the mean's
+ * band at the pixels the axes put them (960 x 640: frame 88 .. 932 across,
+ * 48 .. 578 down). */
+static void test_window_band(void) {
+  printf("shade and band\n");
+  double x[11], y[11];
+  for (int i = 0; i < 11; ++i) x[i] = i, y[i] = 1.0;
+  y[0] = 50.0; /* a start-up spike, off the top */
+  bm_series s = {.name = "E_w", .n = 11, .x = x, .y = y};
+  bm_plot_def d = {.title = "band", .x_label = "t", .y_label = "y", .y_min = 0, .y_max = 10,
+                   .shade_x0 = -1e30, .shade_x1 = 3, .shade_label = "warm-up", .band = 1,
+                   .band_y = 5, .band_dy = 2, .band_label = "mean"};
+  bm_error err = {0};
+  const char *path = in_dir("band.png");
+  int rc = bm_plot_lines(path, &d, &s, 1, &err);
+  CHECK(rc == BM_OK);
+  picture p;
+  if (!picture_read(path, &p)) {
+    CHECK(0);
+    return;
+  }
+  /* x from the data: 0 .. 10 widened by 5 % a side */
+  const double xlo = -0.5, xhi = 10.5;
+#define PX(v) (88.0 + ((v) - xlo) / (xhi - xlo) * (932.0 - 88.0))
+#define PY(v) (578.0 + (v) / 10.0 * (48.0 - 578.0))
+  const double tint[3] = {1 - 0.22 * (1 - 0.05), 1 - 0.22 * (1 - 0.35), 1 - 0.22 * (1 - 0.70)};
+  const double shade[3] = {1 - 0.18 * 0.5, 1 - 0.18 * 0.5, 1 - 0.18 * 0.5}, white[3] = {1, 1, 1};
+  check_colour_at("inside the band", &p, PX(8.3), PY(6.5), tint);
+  check_colour_at("above the band", &p, PX(8.3), PY(7.5), white);
+  check_colour_at("in the warm-up", &p, PX(1.5), PY(8.5), shade);
+  check_colour_at("in the warm-up and the band", &p, PX(1.5), PY(3.5),
+                  (const double[3]){shade[0] - 0.22 * (shade[0] - 0.05), shade[1] - 0.22 * (shade[1] - 0.35),
+                                    shade[2] - 0.22 * (shade[2] - 0.70)});
+#undef PX
+#undef PY
+  cairo_surface_destroy(p.sf);
+  bm_plot_def bad = {.title = "log", .log_y = 1, .y_min = 1, .y_max = 10};
+  rc = bm_plot_lines(in_dir("bad.png"), &bad, &s, 1, &err);
+  printf("  a y range on a log axis: rc %d, want %d\n", rc, BM_ERR_ARGUMENT);
+  CHECK(rc == BM_ERR_ARGUMENT);
+  CHECK(!exists(in_dir("bad.png")));
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/test_plot.XXXXXX");
   if (!mkdtemp(dir)) {
@@ -467,9 +510,10 @@ int main(void) {
   test_beads();
   test_percentile();
   test_view_extras();
+  test_window_band();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
-    const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png"};
+    const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png", "band.png"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) remove(in_dir(names[i]));
     rmdir(dir);
   }

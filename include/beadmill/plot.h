@@ -47,6 +47,16 @@ typedef struct bm_plot_def {
   int log_x, log_y;      /* logarithmic axes (points <= 0 skipped) */
   int steps;             /* draw as steps (histograms): each y holds from x[k] to x[k+1] */
   int width_px, height_px; /* 0 = 960 x 640 */
+  double y_min, y_max;   /* the y range when y_min < y_max (linear y; points beyond it are
+                            clipped); else from the data */
+  double shade_x0, shade_x1; /* a grey band over x in [shade_x0, shade_x1] when x0 < x1
+                                (e.g. the warm-up left out of the figures) */
+  const char *shade_label;   /* written at the band's top, e.g. "warm-up" */
+  int band;                  /* 1: a horizontal line at band_y with a light band of
+                                +- band_dy (e.g. a mean and its standard error), when
+                                band_y is finite; band_dy 0 = the line alone */
+  double band_y, band_dy;
+  const char *band_label;    /* in the legend, with the line's colour */
 } bm_plot_def;
 
 /* An XY line plot with axes, ticks with round numbers (decades on log axes),
@@ -66,6 +76,11 @@ typedef struct bm_plot_def {
  *   so pass n = bins + 1 with y[n-1] = 0 (or a repeat of y[n-2]). Error bars
  *   sit in the middle of their bin (geometric middle on a log x axis).
  * - Series colours cycle through 8 distinct colours in series order.
+ * - The shade (light grey) and the band (a light tint of the first series'
+ *   colour, its line black and dashed) lie under the series; the band's ends
+ *   count in the y range when that comes from the data; a band label makes a
+ *   legend entry and the shade's label is written at its top.
+ * - y_min < y_max: also BM_ERR_ARGUMENT with log_y or a non-finite range.
  * - Also BM_ERR_ARGUMENT for a NULL path or def, n_series < 0, a series with
  *   n < 0 or n > 0 and x or y NULL, a bad size; BM_ERR_MEMORY when cairo runs
  *   out of memory. */

@@ -11,6 +11,7 @@
 #include "beadmill/geometry.h"
 #include "beadmill/plot.h"
 #include "core/error.h"
+#include "core/json.h"
 #include "core/vec.h"
 
 /* The colour scale of a view that fits the run: 0 to the 99th percentile of
@@ -311,22 +312,115 @@ static bm_error_code plot_profiles(const char *dir, bm_error *err) {
   return rc;
 }
 
+/* The figures of summary.json the plots use; NaN where one is missing (a run
+ * folder from before a figure existed, or no summary at all). */
+typedef struct summary_figs {
+  double ew, ew_se, power, power_se, warmup, rpm;
+} summary_figs;
+
+static double summary_num(bm_json *j, const char *key) {
+  bm_error e;
+  double x = NAN;
+  if (bm_json_num(j, bm_json_root(j), key, &x, &e)) return NAN;
+  return x;
+}
+
+/* E_w's standard error: E_w_stderr_J_per_kg_s, or E_w_stderr, its name in
+ * run folders written before the rename (drop it once none are left). */
+static double summary_ew_stderr(bm_json *j) {
+  const double x = summary_num(j, "E_w_stderr_J_per_kg_s");
+  return isfinite(x) ? x : summary_num(j, "E_w_stderr");
+}
+
+static void summary_read(const char *dir, summary_figs *f) {
+  f->ew = f->ew_se = f->power = f->power_se = f->warmup = f->rpm = NAN;
+  char path[4200];
+  snprintf(path, sizeof path, "%s/summary.json", dir);
+  bm_json j;
+  bm_error e;
+  if (bm_json_load(&j, path, &e)) return;
+  f->ew = summary_num(&j, "E_w_J_per_kg_s");
+  f->ew_se = summary_ew_stderr(&j);
+  f->power = summary_num(&j, "power_W");
+  f->power_se = summary_num(&j, "power_stderr_W");
+  f->warmup = summary_num(&j, "warmup_s");
+  f->rpm = summary_num(&j, "agitator_speed_rpm");
+  bm_json_free(&j);
+}
+
+/* The y range that shows the measured window (t >= warm-up): its points and
+ * the mean's band, widened by 15 % a side; the start-up spike runs off the
+ * top. 0 when the window has no finite point. */
+static int window_range(const double *t, const double *y, int n, double warmup, double mean,
+                        double se, double *lo, double *hi) {
+  double a = INFINITY, b = -INFINITY;
+  for (int i = 0; i < n; ++i)
+    if (isfinite(t[i]) && isfinite(y[i]) && t[i] > warmup) {
+      a = fmin(a, y[i]);
+      b = fmax(b, y[i]);
+    }
+  if (!(a <= b)) return 0;
+  if (isfinite(mean)) {
+    const double d = isfinite(se) ? fabs(se) : 0.0;
+    a = fmin(a, mean - d);
+    b = fmax(b, mean + d);
+  }
+  double span = b - a;
+  if (!(span > 0)) span = a != 0 ? 0.1 * fabs(a) : 1.0;
+  *lo = a - 0.15 * span;
+  *hi = b + 0.15 * span;
+  return 1;
+}
+
+/* One time series with its warm-up shaded and the window's mean +- standard
+ * error as a line and band, the y range fitted to the window. */
+static bm_error_code plot_series_in_window(const char *path, bm_plot_def *d, const char *name,
+                                           const double *t, const double *y, int n, double warmup,
+                                           double mean, double se, const char *unit, bm_error *err) {
+  char band[160];
+  bm_series s = {.name = name, .n = n, .x = t, .y = y};
+  if (isfinite(warmup) && warmup > 0) {
+    d->shade_x0 = -1e30; /* from the left edge */
+    d->shade_x1 = warmup;
+    d->shade_label = "warm-up (not measured)";
+  }
+  if (isfinite(mean)) {
+    d->band = 1;
+    d->band_y = mean;
+    d->band_dy = isfinite(se) ? se : 0.0;
+    /* the mean to the standard error's second significant digit */
+    const int dec = isfinite(se) && se > 0 ? (int)fmax(0.0, 1.0 - floor(log10(se))) : 3;
+    snprintf(band, sizeof band, "window mean %.*f \u00b1 %.*f %s (standard error)", dec, mean, dec,
+             isfinite(se) ? se : 0.0, unit);
+    d->band_label = band;
+  }
+  if (isfinite(warmup)) window_range(t, y, n, warmup, mean, se, &d->y_min, &d->y_max);
+  return plot(path, d, &s, 1, err);
+}
+
 static bm_error_code plot_timeseries(const char *dir, bm_error *err) {
   char path[4200];
   table t;
   if (!table_read_in(dir, "timeseries.csv", &t)) return BM_OK;
+  summary_figs f;
+  summary_read(dir, &f);
   double *x = table_column(&t, table_col(&t, "t_end_s")), *ew = table_column(&t, table_col(&t, "E_w_J_per_kg_s")),
          *pw = table_column(&t, table_col(&t, "power_W"));
   bm_error_code rc = BM_OK;
-  bm_series s1 = {.name = "E_w", .n = t.rows, .x = x, .y = ew};
   bm_plot_def d1 = {.title = "specific impact energy per sample interval (seed Eq. 9)", .x_label = "time, s",
                     .y_label = "E_w, J/(kg s)"};
   snprintf(path, sizeof path, "%s/ew.png", dir);
-  if (table_col(&t, "E_w_J_per_kg_s") >= 0) rc = plot(path, &d1, &s1, 1, err);
-  bm_series s2 = {.name = "power", .n = t.rows, .x = x, .y = pw};
+  if (table_col(&t, "E_w_J_per_kg_s") >= 0)
+    rc = plot_series_in_window(path, &d1, "E_w per interval", x, ew, t.rows, f.warmup, f.ew, f.ew_se,
+                               "J/(kg s)", err);
+  /* no agitator (no mill, or standing still), or no power measured: no plot */
+  int any_power = 0;
+  for (int r = 0; r < t.rows; ++r) any_power |= isfinite(pw[r]) && pw[r] != 0.0;
   bm_plot_def d2 = {.title = "agitator power draw per sample interval", .x_label = "time, s", .y_label = "power, W"};
   snprintf(path, sizeof path, "%s/power.png", dir);
-  if (!rc) rc = plot(path, &d2, &s2, 1, err);
+  if (!rc && any_power && f.rpm != 0.0)
+    rc = plot_series_in_window(path, &d2, "power per interval", x, pw, t.rows, f.warmup, f.power, f.power_se,
+                               "W", err);
   free(x);
   free(ew);
   free(pw);

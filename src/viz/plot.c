@@ -459,8 +459,21 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   if (!n_ok)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: no finite%s point to draw", path,
                         def->log_x || def->log_y ? " (positive on log axes)" : "");
+  const int band = def->band && isfinite(def->band_y) && !(def->log_y && def->band_y <= 0);
+  const double bdy = isfinite(def->band_dy) ? fabs(def->band_dy) : 0.0;
+  if (band) {
+    grow(&ylo, &yhi, def->log_y ? log10(def->band_y) : def->band_y + bdy);
+    if (!def->log_y) grow(&ylo, &yhi, def->band_y - bdy);
+  }
   pad_range(&xlo, &xhi, def->log_x);
   pad_range(&ylo, &yhi, def->log_y);
+  if (def->y_min < def->y_max) {
+    if (def->log_y || !isfinite(def->y_min) || !isfinite(def->y_max))
+      return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: bad y range %g .. %g", path, def->y_min,
+                          def->y_max);
+    ylo = def->y_min;
+    yhi = def->y_max;
+  }
 
   int W = def->width_px ? def->width_px : 960, H = def->height_px ? def->height_px : 640;
   double sc = fmin(W / 960.0, H / 640.0);
@@ -499,6 +512,34 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   cairo_save(cr);
   cairo_rectangle(cr, left, top, right - left, bottom - top);
   cairo_clip(cr);
+  if (def->shade_x0 < def->shade_x1 && !(def->log_x && def->shade_x0 <= 0)) {
+    const double x0 = fmax(ax_px(&ax, def->shade_x0), left), x1 = fmin(ax_px(&ax, def->shade_x1), right);
+    cairo_set_source_rgba(cr, 0.5, 0.5, 0.5, 0.18);
+    cairo_rectangle(cr, x0, top, x1 - x0, bottom - top);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+    font(cr, 13 * sc, 0);
+    if (def->shade_label && x1 > x0) text_at(cr, def->shade_label, 0.5 * (x0 + x1), top + 8 * sc, 0.5, 0, 0);
+  }
+  if (band) {
+    const double *c = series_rgb[0];
+    const double yb = ax_px(&ay, def->band_y);
+    if (bdy > 0) {
+      const double ya = ax_px(&ay, def->band_y + bdy);
+      const double yc = def->log_y && def->band_y - bdy <= 0 ? bottom : ax_px(&ay, def->band_y - bdy);
+      cairo_set_source_rgba(cr, c[0], c[1], c[2], 0.22);
+      cairo_rectangle(cr, left, fmin(ya, yc), right - left, fmax(fabs(yc - ya), 1.0 * sc));
+      cairo_fill(cr);
+    }
+    const double dash[2] = {7.0 * sc, 4.0 * sc};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.5 * sc);
+    cairo_move_to(cr, left, yb);
+    cairo_line_to(cr, right, yb);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0);
+  }
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   for (int i = 0; i < n_series; ++i) {
@@ -546,6 +587,11 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
       ++named;
       wmax = fmax(wmax, text_width(cr, series[i].name));
     }
+  const int band_named = band && def->band_label && *def->band_label;
+  if (band_named) {
+    ++named;
+    wmax = fmax(wmax, text_width(cr, def->band_label));
+  }
   if (named > 1) {
     double row = 19 * sc, pad = 8 * sc, line = 26 * sc;
     double bw = pad + line + 8 * sc + wmax + pad, bh = 2 * pad + named * row - 4 * sc;
@@ -576,6 +622,22 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
       cairo_set_dash(cr, NULL, 0, 0);
       cairo_set_source_rgb(cr, 0, 0, 0);
       text_at(cr, series[i].name, bx + pad + line + 8 * sc, y, 0, 0.5, 0);
+    }
+    if (band_named) { /* the band's entry: its tint with the dashed line through it */
+      const double y = by + pad + (r + 0.5) * row - 2 * sc;
+      const double *c = series_rgb[0];
+      cairo_set_source_rgba(cr, c[0], c[1], c[2], 0.22);
+      cairo_rectangle(cr, bx + pad, y - 5 * sc, line, 10 * sc);
+      cairo_fill(cr);
+      const double dash[2] = {7.0 * sc, 4.0 * sc};
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_set_line_width(cr, 1.5 * sc);
+      cairo_move_to(cr, bx + pad, y);
+      cairo_line_to(cr, bx + pad + line, y);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, NULL, 0, 0);
+      text_at(cr, def->band_label, bx + pad + line + 8 * sc, y, 0, 0.5, 0);
     }
   }
   return canvas_close(path, sf, cr, err);
