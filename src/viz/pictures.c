@@ -292,21 +292,50 @@ static const profile_plot profile_plots[2] = {
      "front view: bead speed along the lid's radius (seed Fig. 4)", "radius, mm",
      "mean speed in the lid's plane, m/s"}};
 
+/* Bins with fewer samples than this are drawn apart (open markers): their
+ * mean is noisy. */
+#define FEW_SAMPLES 30
+
 static bm_error_code plot_profiles(const char *dir, bm_error *err) {
   bm_error_code rc = BM_OK;
   for (int k = 0; k < 2 && !rc; ++k) {
     const profile_plot *pp = &profile_plots[k];
     table t;
     if (!table_read_in(dir, pp->csv, &t)) continue;
-    double *x = table_column(&t, table_col(&t, "position_m")), *y = table_column(&t, table_col(&t, "view_speed_m_s"));
-    for (int r = 0; r < t.rows; ++r) x[r] *= 1e3;
-    bm_series s = {.name = pp->series, .n = t.rows, .x = x, .y = y};
-    bm_plot_def d = {.title = pp->title, .x_label = pp->x_label, .y_label = pp->y_label};
+    const int c_sd = table_col(&t, "speed_sd_m_s"); /* written by newer runs only */
+    double *x = table_column(&t, table_col(&t, "position_m")), *y = table_column(&t, table_col(&t, "view_speed_m_s")),
+           *n = table_column(&t, table_col(&t, "bead_samples")), *sd = table_column(&t, c_sd),
+           *y_few = table_column(&t, -1);
+    double n_lo = INFINITY, n_hi = -INFINITY;
+    int n_few = 0;
+    for (int r = 0; r < t.rows; ++r) {
+      x[r] *= 1e3;
+      if (isfinite(n[r])) n_lo = fmin(n_lo, n[r]), n_hi = fmax(n_hi, n[r]);
+      if (isfinite(n[r]) && n[r] < FEW_SAMPLES) { /* apart, without a bar */
+        y_few[r] = y[r];
+        y[r] = NAN;
+        ++n_few;
+      }
+    }
+    char name[160], few[96], title[320];
+    snprintf(name, sizeof name, "%s: mean%s", pp->series,
+             c_sd >= 0 ? ", bars: \u00b1 1 SD of bead speed" : "");
+    snprintf(few, sizeof few, "bins with under %d samples (%d)", FEW_SAMPLES, n_few);
+    bm_series s[2] = {{.name = name, .n = t.rows, .x = x, .y = y, .y_err = c_sd >= 0 ? sd : NULL},
+                      {.name = few, .n = t.rows, .x = x, .y = y_few, .style = BM_PLOT_MARKERS, .color = 4}};
+    if (n_lo <= n_hi)
+      snprintf(title, sizeof title, "%s; %.0f to %.0f samples per bin", pp->title, n_lo, n_hi);
+    else
+      snprintf(title, sizeof title, "%s", pp->title);
+    bm_plot_def d = {.title = title, .x_label = pp->x_label, .y_label = pp->y_label};
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, pp->png);
-    rc = plot(path, &d, &s, 1, err);
+    rc = plot(path, &d, s, n_few ? 2 : 1, err);
     free(x);
     free(y);
+    free(n);
+    free(sd);
+    free(y_few);
     free(t.v);
   }
   return rc;

@@ -611,6 +611,7 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
       cairo_set_line_width(cr, 2.2 * sc);
       if (series[i].style == BM_PLOT_MARKERS) {
+        cairo_new_path(cr); /* the text left a current point: no line from it */
         cairo_arc(cr, bx + pad + 0.5 * line, y, 4.0 * sc, 0, 2 * PLOT_PI);
       } else {
         double dash[2] = {7.0 * sc, 4.0 * sc};
