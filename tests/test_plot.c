@@ -497,6 +497,55 @@ static void test_window_band(void) {
   CHECK(!exists(in_dir("bad.png")));
 }
 
+/* A cell map: each cell's colour at its centre pixel, grey for no value,
+ * equal scales, and the refusals. */
+static void test_cells(void) {
+  printf("cell map\n");
+  const double xe[4] = {0, 10, 20, 40}, ye[3] = {0, 5, 10}; /* mm: unequal widths */
+  const double val[6] = {0.0, 0.5, 1.0, /* bottom row */ 0.25, NAN, 2.0 /* above the range */};
+  bm_map_def d = {.title = "map", .x_label = "axial, mm", .y_label = "r, mm", .value_label = "speed",
+                  .nx = 3, .ny = 2, .x_edges = xe, .y_edges = ye, .value_min = 0, .value_max = 1};
+  int W, H;
+  bm_plot_map_size(&d, &W, &H);
+  double xa, ya, xb, yb;
+  bm_plot_map_pixel(&d, 0, 0, &xa, &ya);
+  bm_plot_map_pixel(&d, 40, 10, &xb, &yb);
+  printf("  %d x %d px; frame (%.1f, %.1f) .. (%.1f, %.1f)\n", W, H, xa, ya, xb, yb);
+  CHECK(W == 960 && H > 0 && H < 640);
+  CHECK_REL((xb - xa) / 40.0, (ya - yb) / 10.0, 1e-12); /* 1 mm across = 1 mm up */
+  bm_error err = {0};
+  const char *path = in_dir("cells.png");
+  int rc = bm_plot_cells(path, &d, val, &err);
+  printf("  rc %d (%s)\n", rc, rc ? err.message : "ok");
+  CHECK(rc == BM_OK);
+  CHECK(!exists(in_dir("cells.png.tmp")));
+  picture p;
+  if (!picture_read(path, &p)) {
+    CHECK(0);
+    return;
+  }
+  CHECK(p.w == W && p.h == H);
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 3; ++i) {
+      double c[3] = {0.82, 0.82, 0.82}, x, y;
+      if (isfinite(val[3 * j + i])) bm_plot_colormap(val[3 * j + i], c);
+      bm_plot_map_pixel(&d, 0.5 * (xe[i] + xe[i + 1]), 0.5 * (ye[j] + ye[j + 1]), &x, &y);
+      char what[64];
+      snprintf(what, sizeof what, "cell (%d, %d) = %g", i, j, val[3 * j + i]);
+      check_colour_at(what, &p, x, y, c);
+    }
+  cairo_surface_destroy(p.sf);
+  const double bad_e[4] = {0, 10, 10, 40};
+  bm_map_def bad = d;
+  bad.x_edges = bad_e;
+  rc = bm_plot_cells(in_dir("bad_cells.png"), &bad, val, &err);
+  printf("  edges that do not rise: rc %d, want %d\n", rc, BM_ERR_ARGUMENT);
+  CHECK(rc == BM_ERR_ARGUMENT && !exists(in_dir("bad_cells.png")));
+  bad = d;
+  bad.nx = 0;
+  CHECK(bm_plot_cells(in_dir("bad_cells.png"), &bad, val, &err) == BM_ERR_ARGUMENT);
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/test_plot.XXXXXX");
   if (!mkdtemp(dir)) {
@@ -511,9 +560,10 @@ int main(void) {
   test_percentile();
   test_view_extras();
   test_window_band();
+  test_cells();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
-    const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png", "band.png"};
+    const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png", "band.png", "cells.png"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) remove(in_dir(names[i]));
     rmdir(dir);
   }

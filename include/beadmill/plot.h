@@ -141,6 +141,35 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
                             const double *v, const double *depth, const double *radius,
                             const double *value, bm_error *err);
 
+/* A map of cells coloured by value: nx x ny cells between the edges given,
+ * in axis units (e.g. mm), x across and y up, on equal scales. */
+typedef struct bm_map_def {
+  const char *title, *x_label, *y_label;
+  const char *value_label;    /* colour bar label */
+  int nx, ny;                 /* cells across and up, >= 1 */
+  const double *x_edges;      /* nx + 1, rising */
+  const double *y_edges;      /* ny + 1, rising */
+  double value_min, value_max;/* colour range; value_min >= value_max = from the data */
+  int width_px, height_px;    /* 0 = 960 wide, and as high as equal scales need */
+} bm_map_def;
+
+/* Cell (i, j) (i across, j up) filled with the colour of value[j nx + i]
+ * on the map of bm_plot_colormap (a non-finite value: light grey, e.g. a
+ * cell no bead visited), edge to edge without seams; a frame with ticked
+ * axes, the axis labels, a colour bar at the right and the title on top.
+ * The colour range from the data is as in bm_plot_beads. BM_OK;
+ * BM_ERR_ARGUMENT for a NULL argument, nx or ny < 1, edges that do not
+ * rise or are not finite, a bad size; BM_ERR_IO (err names the path),
+ * BM_ERR_MEMORY. */
+bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const double *value,
+                            bm_error *err);
+
+/* The size of that picture, and where the point (x, y), axis units, lands
+ * in it (pixels from the top-left corner, as bm_plot_view_pixel); 0 x 0 and
+ * (0, 0)-based nonsense for a def bm_plot_cells refuses. */
+void bm_plot_map_size(const bm_map_def *def, int *width_px, int *height_px);
+void bm_plot_map_pixel(const bm_map_def *def, double x, double y, double *x_px, double *y_px);
+
 /* The p-th percentile (0 <= p <= 100) of the finite values of x[0..n-1]:
  * linear between the order statistics (x sorted, rank p/100 (m - 1) of the
  * m finite values, as numpy's default). NaN when none is finite or p is out

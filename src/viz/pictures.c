@@ -488,9 +488,96 @@ static bm_error_code plot_spectra(const char *dir, bm_error *err) {
   return rc;
 }
 
+/* The distinct values of column c (bin centres), sorted; their count. */
+static int distinct_sorted(const table *t, int c, double *out, int max) {
+  int n = 0;
+  for (int r = 0; r < t->rows; ++r) {
+    const double x = t->v[(size_t)r * t->cols + c];
+    if (!isfinite(x)) continue;
+    int k = 0;
+    while (k < n && out[k] != x) ++k;
+    if (k < n) continue;
+    if (n == max) return -1;
+    for (k = n++; k > 0 && out[k - 1] > x; --k) out[k] = out[k - 1];
+    out[k] = x;
+  }
+  return n;
+}
+
+/* Edges of bins from their centres (halfway between, the ends as far out
+ * again), in mm. */
+static void edges_of(const double *c, int n, double *e) {
+  for (int i = 1; i < n; ++i) e[i] = 0.5e3 * (c[i - 1] + c[i]);
+  e[0] = n > 1 ? 1e3 * c[0] - (e[1] - 1e3 * c[0]) : 1e3 * c[0] - 1.0;
+  e[n] = n > 1 ? 1e3 * c[n - 1] + (1e3 * c[n - 1] - e[n - 1]) : 1e3 * c[0] + 1.0;
+}
+
+#define MAP_MAX_BINS 1024
+
+/* field_map_speed.png and field_map_solid.png: field.csv's bins averaged
+ * over the angle on the (axial, r) plane, as papers on stirred mills show
+ * them. The speed is weighted by bead_samples (a mean over the beads seen);
+ * the solid fraction is a plain mean (the bins of a ring hold equal volumes). */
+static bm_error_code plot_field_map(const char *dir, bm_error *err) {
+  table t;
+  if (!table_read_in(dir, "field.csv", &t)) return BM_OK;
+  const int cr = table_col(&t, "r_m"), ct = table_col(&t, "t_m"), cf = table_col(&t, "solid_fraction"),
+            cn = table_col(&t, "bead_samples"), cv = table_col(&t, "speed_m_s");
+  static double rc_[MAP_MAX_BINS], tc_[MAP_MAX_BINS], re[MAP_MAX_BINS + 1], te[MAP_MAX_BINS + 1];
+  const int nr = cr >= 0 ? distinct_sorted(&t, cr, rc_, MAP_MAX_BINS) : 0;
+  const int nt = ct >= 0 ? distinct_sorted(&t, ct, tc_, MAP_MAX_BINS) : 0;
+  bm_error_code rc = BM_OK;
+  if (nr < 1 || nt < 1 || cf < 0 || cn < 0 || cv < 0) goto done; /* not a field we know */
+  double *sw = calloc((size_t)nr * nt, sizeof *sw), *swv = calloc((size_t)nr * nt, sizeof *swv),
+         *sf = calloc((size_t)nr * nt, sizeof *sf), *nf = calloc((size_t)nr * nt, sizeof *nf);
+  if (!sw || !swv || !sf || !nf) {
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory (field map)");
+    goto freed;
+  }
+  for (int r = 0; r < t.rows; ++r) {
+    const double *row = t.v + (size_t)r * t.cols;
+    int i = 0, j = 0;
+    while (i < nt && tc_[i] != row[ct]) ++i;
+    while (j < nr && rc_[j] != row[cr]) ++j;
+    if (i == nt || j == nr) continue;
+    const int k = j * nt + i;
+    if (isfinite(row[cf])) sf[k] += row[cf], nf[k] += 1.0;
+    if (isfinite(row[cn]) && row[cn] > 0 && isfinite(row[cv])) sw[k] += row[cn], swv[k] += row[cn] * row[cv];
+  }
+  double hi_v = 0.0, hi_f = 0.0;
+  for (int k = 0; k < nr * nt; ++k) {
+    swv[k] = sw[k] > 0 ? swv[k] / sw[k] : NAN; /* no bead seen: no speed */
+    sf[k] = nf[k] > 0 && sw[k] > 0 ? sf[k] / nf[k] : NAN; /* no bead ever: in the shaft */
+    if (isfinite(swv[k])) hi_v = fmax(hi_v, swv[k]);
+    if (isfinite(sf[k])) hi_f = fmax(hi_f, sf[k]);
+  }
+  edges_of(tc_, nt, te);
+  edges_of(rc_, nr, re);
+  char path[4200];
+  bm_map_def d = {.title = "bead speed averaged over the angle (by bead samples), (axial, r) plane", .x_label = "axial distance from the front lid, mm",
+                  .y_label = "radius, mm", .value_label = "bead speed, m/s (grey: no bead)",
+                  .nx = nt, .ny = nr, .x_edges = te, .y_edges = re, .value_min = 0.0, .value_max = hi_v > 0 ? hi_v : 1.0};
+  snprintf(path, sizeof path, "%s/field_map_speed.png", dir);
+  if ((rc = bm_plot_cells(path, &d, swv, err))) goto freed;
+  d.title = "solid fraction averaged over the angle, (axial, r) plane";
+  d.value_label = "solid fraction (bead volume / bin volume; grey: no bead)";
+  d.value_max = hi_f > 0 ? hi_f : 1.0;
+  snprintf(path, sizeof path, "%s/field_map_solid.png", dir);
+  rc = bm_plot_cells(path, &d, sf, err);
+freed:
+  free(sw);
+  free(swv);
+  free(sf);
+  free(nf);
+done:
+  free(t.v);
+  return rc;
+}
+
 bm_error_code bm_pictures_plots(const char *dir, bm_error *err) {
   bm_error_code rc = plot_profiles(dir, err);
   if (!rc) rc = plot_timeseries(dir, err);
   if (!rc) rc = plot_spectra(dir, err);
+  if (!rc) rc = plot_field_map(dir, err);
   return rc;
 }

@@ -706,10 +706,11 @@ static int order_cmp(const void *pa, const void *pb) {
   return (a->index > b->index) - (a->index < b->index);
 }
 
-static void color_bar(cairo_t *cr, const view_layout *L, double lo, double hi, const char *label) {
-  double sc = L->sc;
-  double x = L->vx0 + L->vw + 22 * sc, w = 22 * sc;
-  double y0 = L->vy0 + 30 * sc, y1 = L->vy0 + L->vh - 30 * sc; /* y1 = lo at the bottom */
+/* A colour bar with its left edge at x, from y0 (hi) down to y1 (lo), its
+ * label no further right than x_max. */
+static void color_bar(cairo_t *cr, double sc, double x, double y0, double y1, double x_max, double lo,
+                      double hi, const char *label) {
+  double w = 22 * sc;
   cairo_pattern_t *g = cairo_pattern_create_linear(0, y1, 0, y0);
   for (int i = 0; i < CMAP_N; ++i)
     cairo_pattern_add_color_stop_rgb(g, cmap_pts[i][0], cmap_pts[i][1], cmap_pts[i][2],
@@ -735,7 +736,7 @@ static void color_bar(cairo_t *cr, const view_layout *L, double lo, double hi, c
     wmax = fmax(wmax, text_width(cr, tk.t[i].label));
   }
   font(cr, 15 * sc, 0);
-  double lx = fmin(x + w + 8 * sc + wmax + 20 * sc, L->W - 8 * sc);
+  double lx = fmin(x + w + 8 * sc + wmax + 20 * sc, x_max);
   text_at(cr, label, lx, 0.5 * (y0 + y1), 0.5, 0.5, 1);
 }
 
@@ -982,13 +983,154 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
   cairo_rectangle(cr, fx0, fy0, (def->u_max - def->u_min) * L.k, (def->v_max - def->v_min) * L.k);
   cairo_stroke(cr);
 
-  color_bar(cr, &L, lo, hi, def->value_label);
+  color_bar(cr, sc, L.vx0 + L.vw + 22 * sc, L.vy0 + 30 * sc, L.vy0 + L.vh - 30 * sc, L.W - 8 * sc, lo, hi,
+            def->value_label);
   cairo_set_source_rgb(cr, 0, 0, 0);
   font(cr, 17 * sc, 1);
   text_at(cr, def->title, 0.5 * L.W, 0.55 * L.top, 0.5, 0.5, 0);
   return canvas_close(path, sf, cr, err);
 }
+/* ------------------------------------------------------------ cell maps */
+#endif /* BM_HAVE_CAIRO */
+
+typedef struct map_layout {
+  double sc;
+  int W, H;
+  double x0, y0, k; /* the frame's top-left corner, px; px per axis unit (both axes) */
+  double xlo, ylo, xhi, yhi;
+} map_layout;
+
+static void map_layout_of(const bm_map_def *def, map_layout *M) {
+  const int W = def->width_px > 0 ? def->width_px : 960;
+  M->sc = fmax(0.5, W / 960.0);
+  const double sc = M->sc, left = 88 * sc, right = 170 * sc, top = 48 * sc, bottom = 62 * sc;
+  M->xlo = def->x_edges[0], M->xhi = def->x_edges[def->nx];
+  M->ylo = def->y_edges[0], M->yhi = def->y_edges[def->ny];
+  const double dx = M->xhi - M->xlo, dy = M->yhi - M->ylo;
+  double aw = W - left - right, k = aw / dx;
+  if (def->height_px > 0) k = fmin(k, (def->height_px - top - bottom) / dy); /* equal scales */
+  M->k = k;
+  M->W = W;
+  M->H = def->height_px > 0 ? def->height_px : (int)ceil(top + bottom + dy * k);
+  M->x0 = left;
+  M->y0 = top;
+}
+
+/* The edges must rise and the map be non-empty; 0 when not. */
+static int map_def_ok(const bm_map_def *def) {
+  if (!def || def->nx < 1 || def->ny < 1 || !def->x_edges || !def->y_edges) return 0;
+  for (int i = 0; i < def->nx; ++i)
+    if (!(def->x_edges[i] < def->x_edges[i + 1]) || !isfinite(def->x_edges[i + 1] - def->x_edges[i])) return 0;
+  for (int j = 0; j < def->ny; ++j)
+    if (!(def->y_edges[j] < def->y_edges[j + 1]) || !isfinite(def->y_edges[j + 1] - def->y_edges[j])) return 0;
+  return 1;
+}
+
+void bm_plot_map_size(const bm_map_def *def, int *width_px, int *height_px) {
+  map_layout M = {0};
+  if (map_def_ok(def)) map_layout_of(def, &M);
+  if (width_px) *width_px = M.W;
+  if (height_px) *height_px = M.H;
+}
+
+void bm_plot_map_pixel(const bm_map_def *def, double x, double y, double *x_px, double *y_px) {
+  map_layout M = {0};
+  if (map_def_ok(def)) map_layout_of(def, &M);
+  if (x_px) *x_px = M.x0 + (x - M.xlo) * M.k;
+  if (y_px) *y_px = M.y0 + (M.yhi - y) * M.k;
+}
+
+#ifdef BM_HAVE_CAIRO
+bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const double *value,
+                            bm_error *err) {
+  if (!path || !def || !value)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: no path, definition or values",
+                        path ? path : "(null)");
+  if (!map_def_ok(def))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: bad cells (%d x %d, edges must rise)", path,
+                        def->nx, def->ny);
+  if (!size_ok(def->width_px) || !size_ok(def->height_px))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: size %d x %d px out of range", path,
+                        def->width_px, def->height_px);
+  const int n = def->nx * def->ny;
+  double lo = def->value_min, hi = def->value_max;
+  if (!(isfinite(lo) && isfinite(hi) && lo < hi)) { /* from the data, as the bead views */
+    lo = DBL_MAX;
+    hi = -DBL_MAX;
+    for (int i = 0; i < n; ++i)
+      if (isfinite(value[i])) grow(&lo, &hi, value[i]);
+    if (lo > hi) {
+      lo = 0;
+      hi = 1;
+    } else if (lo == hi) {
+      const double d = lo != 0 ? 0.05 * fabs(lo) : 1.0;
+      lo -= d;
+      hi += d;
+    }
+  }
+  map_layout M;
+  map_layout_of(def, &M);
+  if (!(M.k > 0) || M.H > BM_PLOT_MAX_PX)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: no room for %d x %d cells", path, def->nx,
+                        def->ny);
+  cairo_surface_t *sf;
+  cairo_t *cr;
+  bm_error_code rc = canvas_open(path, M.W, M.H, &sf, &cr, err);
+  if (rc) return rc;
+  const double sc = M.sc, fw = (M.xhi - M.xlo) * M.k, fh = (M.yhi - M.ylo) * M.k;
+  /* cells edge to edge, without antialiasing, so no seam shows between them */
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  for (int j = 0; j < def->ny; ++j)
+    for (int i = 0; i < def->nx; ++i) {
+      double c[3] = {0.82, 0.82, 0.82}; /* no value: light grey */
+      const double q = value[j * def->nx + i];
+      if (isfinite(q)) bm_plot_colormap((q - lo) / (hi - lo), c);
+      const double xa = M.x0 + (def->x_edges[i] - M.xlo) * M.k, xb = M.x0 + (def->x_edges[i + 1] - M.xlo) * M.k;
+      const double ya = M.y0 + (M.yhi - def->y_edges[j + 1]) * M.k, yb = M.y0 + (M.yhi - def->y_edges[j]) * M.k;
+      cairo_rectangle(cr, xa, ya, xb - xa, yb - ya);
+      cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+      cairo_fill(cr);
+    }
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_rectangle(cr, M.x0, M.y0, fw, fh);
+  cairo_stroke(cr);
+  ticks tx, ty;
+  ticks_linear(&tx, M.xlo, M.xhi, (int)(fw / (90 * sc)));
+  ticks_linear(&ty, M.ylo, M.yhi, (int)fmax(2, fh / (60 * sc)));
+  font(cr, 13 * sc, 0);
+  for (int i = 0; i < tx.n; ++i) {
+    const double p = M.x0 + (tx.t[i].pos - M.xlo) * M.k;
+    cairo_move_to(cr, p, M.y0 + fh);
+    cairo_line_to(cr, p, M.y0 + fh + 6 * sc);
+    cairo_stroke(cr);
+    text_at(cr, tx.t[i].label, p, M.y0 + fh + 9 * sc, 0.5, 0, 0);
+  }
+  for (int i = 0; i < ty.n; ++i) {
+    const double p = M.y0 + (M.yhi - ty.t[i].pos) * M.k;
+    cairo_move_to(cr, M.x0, p);
+    cairo_line_to(cr, M.x0 - 6 * sc, p);
+    cairo_stroke(cr);
+    text_at(cr, ty.t[i].label, M.x0 - 9 * sc, p, 1, 0.5, 0);
+  }
+  font(cr, 15 * sc, 0);
+  text_at(cr, def->x_label, M.x0 + 0.5 * fw, M.y0 + fh + 50 * sc, 0.5, 1, 0);
+  text_at(cr, def->y_label, 18 * sc, M.y0 + 0.5 * fh, 0.5, 0.5, 1);
+  color_bar(cr, sc, M.x0 + fw + 22 * sc, M.y0, M.y0 + fh, M.W - 8 * sc, lo, hi, def->value_label);
+  font(cr, 17 * sc, 1);
+  text_at(cr, def->title, 0.5 * M.W, 24 * sc, 0.5, 0.5, 0);
+  return canvas_close(path, sf, cr, err);
+}
+
 #else /* without cairo: nothing is drawn (bm_plot_available) */
+
+bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const double *value,
+                            bm_error *err) {
+  (void)path, (void)def, (void)value, (void)err;
+  return BM_OK;
+}
+
 
 bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
                             int n_series, bm_error *err) {
