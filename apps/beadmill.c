@@ -46,9 +46,11 @@ static const char usage[] =
     "      The slurry's circular and axial velocity along a radius at T mm from the front\n"
     "      lid and along the axis at radius R mm (defaults: mid-shaft, mid-annulus), at\n"
     "      simulated time S (default: full speed), as CSV (default flow.csv).\n"
-    "  beadmill plot DIR\n"
-    "      Remake the pictures of a finished run in DIR (front and bottom views coloured\n"
-    "      by speed, probe profiles, E_w and power, spectra) from its files.\n";
+    "  beadmill plot DIR [--format png,svg,pdf]\n"
+    "      Remake the pictures of a finished run in DIR from its files: front and bottom\n"
+    "      views and side section coloured by speed, probe profiles, E_w and power with\n"
+    "      the window's mean, spectra, (axial, r) maps of speed and solid fraction; in\n"
+    "      the formats given (default: the run's output.picture_formats).\n";
 
 /* After the kinetics commands (apps/kinetics.c). */
 static const char usage_end[] =
@@ -444,9 +446,40 @@ static int cmd_flow(int argc, char **argv) {
 /* beadmill geometry: the chamber and agitator as STL and VTK surfaces. */
 /* beadmill plot DIR: the pictures of a finished run again, from its
  * config.yaml and checkpoint.bin (the views) and its CSV files (the plots). */
+/* "png,svg" as BM_PLOT_* bits; 0 for a word that is none of them. */
+static int parse_formats(const char *s) {
+  static const char *const names[3] = {"png", "svg", "pdf"};
+  int bits = 0;
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s", s);
+  for (char *w = strtok(buf, ","); w; w = strtok(NULL, ",")) {
+    int k = 0;
+    while (k < 3 && strcmp(w, names[k])) ++k;
+    if (k == 3) return 0;
+    bits |= 1 << k;
+  }
+  return bits;
+}
+
 static int cmd_plot(int argc, char **argv) {
-  if (argc != 1 || argv[0][0] == '-') {
-    fprintf(stderr, "beadmill: error: usage: beadmill plot DIR (a folder written by beadmill run)\n");
+  const char *dir = NULL;
+  int formats = 0; /* the run's own */
+  for (int i = 0; i < argc; ++i) {
+    if (!strcmp(argv[i], "--format") && i + 1 < argc) {
+      formats = parse_formats(argv[++i]);
+      if (!formats) {
+        fprintf(stderr, "beadmill: error: --format: a list of png, svg, pdf, e.g. png,svg (got '%s')\n", argv[i]);
+        return 2;
+      }
+    } else if (argv[i][0] != '-' && !dir) {
+      dir = argv[i];
+    } else {
+      dir = NULL;
+      break;
+    }
+  }
+  if (!dir) {
+    fprintf(stderr, "beadmill: error: usage: beadmill plot DIR [--format png,svg,pdf] (a folder written by beadmill run)\n");
     return 2;
   }
   if (!bm_plot_available()) {
@@ -454,8 +487,8 @@ static int cmd_plot(int argc, char **argv) {
     return 2;
   }
   bm_error err;
-  if (bm_run_remake_pictures(argv[0], &err)) return bm_cli_fail(&err);
-  fprintf(stderr, "beadmill: pictures remade in %s/\n", argv[0]);
+  if (bm_run_remake_pictures_as(dir, formats, &err)) return bm_cli_fail(&err);
+  fprintf(stderr, "beadmill: pictures remade in %s/\n", dir);
   return 0;
 }
 

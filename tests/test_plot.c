@@ -546,6 +546,133 @@ static void test_cells(void) {
   CHECK(bm_plot_cells(in_dir("bad_cells.png"), &bad, val, &err) == BM_ERR_ARGUMENT);
 }
 
+/* The whole of a small file, NUL-terminated (NULL when unreadable). */
+static char *slurp(const char *path, long *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  *len = ftell(f);
+  rewind(f);
+  char *b = malloc((size_t)*len + 1);
+  if (b && fread(b, 1, (size_t)*len, f) != (size_t)*len) *len = -1;
+  fclose(f);
+  if (b) b[*len > 0 ? *len : 0] = '\0';
+  return b;
+}
+
+/* Well-formed XML, as far as tags go: every element closed in order,
+ * attribute values quoted, one root; counts the elements named want[k].
+ * Returns the root's name's first letters in root (or "" when not
+ * well-formed). */
+static int xml_well_formed(const char *s, char *root, size_t root_size, const char *const *want,
+                           int n_want, int *counts) {
+  enum { DEPTH = 256 };
+  char stack[DEPTH][32];
+  int depth = 0, roots = 0;
+  root[0] = '\0';
+  for (const char *c = s; *c; ++c) {
+    if (*c != '<') continue;
+    if (!strncmp(c, "<?", 2)) { c = strstr(c, "?>"); if (!c) return 0; ++c; continue; }
+    if (!strncmp(c, "<!--", 4)) { c = strstr(c, "-->"); if (!c) return 0; c += 2; continue; }
+    if (!strncmp(c, "<![CDATA[", 9)) { c = strstr(c, "]]>"); if (!c) return 0; c += 2; continue; }
+    if (!strncmp(c, "<!", 2)) { c = strchr(c, '>'); if (!c) return 0; continue; } /* a DOCTYPE */
+    const int closing = c[1] == '/';
+    const char *n0 = c + 1 + closing, *n1 = n0;
+    while (*n1 && !strchr(" \t\r\n/>", *n1)) ++n1;
+    if (n1 == n0 || n1 - n0 >= 32) return 0;
+    char name[32];
+    memcpy(name, n0, (size_t)(n1 - n0));
+    name[n1 - n0] = '\0';
+    const char *e = n1; /* to the tag's end, past quoted values */
+    char q = 0;
+    while (*e && (q || *e != '>')) {
+      if (q && *e == q) q = 0;
+      else if (!q && (*e == '"' || *e == '\'')) q = *e;
+      else if (!q && *e == '<') return 0;
+      ++e;
+    }
+    if (!*e) return 0;
+    const int self = e[-1] == '/';
+    if (closing) {
+      if (depth == 0 || strcmp(stack[depth - 1], name)) return 0;
+      --depth;
+    } else {
+      if (depth == 0 && ++roots == 1) snprintf(root, root_size, "%s", name);
+      if (depth == 0 && roots > 1) return 0;
+      for (int k = 0; k < n_want; ++k) counts[k] += !strcmp(name, want[k]);
+      if (!self) {
+        if (depth == DEPTH) return 0;
+        snprintf(stack[depth++], 32, "%s", name);
+      }
+    }
+    c = e;
+  }
+  return depth == 0 && roots == 1;
+}
+
+/* The same picture as SVG and PDF, by the path's ending: whole files (no
+ * .tmp left), an SVG of well-formed XML with an svg root, paths and
+ * glyphs, a PDF that starts %PDF-; and the well-formedness check itself
+ * fails on broken XML. */
+static void test_formats(void) {
+  printf("formats\n");
+  const char *const want[3] = {"svg", "path", "g"};
+  int counts[3] = {0, 0, 0};
+  char root[32];
+  CHECK(!xml_well_formed("<svg><g></svg></g>", root, sizeof root, want, 3, counts));
+  CHECK(!xml_well_formed("<svg a=\"1\"><g>", root, sizeof root, want, 3, counts));
+  CHECK(!xml_well_formed("<svg/><svg/>", root, sizeof root, want, 3, counts));
+  CHECK(xml_well_formed("<?xml version=\"1.0\"?><svg a=\"x>y\"><g/></svg>", root, sizeof root, want, 3,
+                        counts));
+  double x[20], y[20];
+  for (int i = 0; i < 20; ++i) x[i] = i, y[i] = sin(0.3 * i);
+  bm_series s = {.name = "sine", .n = 20, .x = x, .y = y};
+  bm_plot_def d = {.title = "formats", .x_label = "x", .y_label = "y", .band = 1, .band_y = 0, .band_dy = 0.2};
+  const double xe[3] = {0, 1, 2}, ye[2] = {0, 1}, val[2] = {0.2, 0.8};
+  bm_map_def md = {.title = "map", .x_label = "x", .y_label = "y", .value_label = "v", .nx = 2, .ny = 1,
+                   .x_edges = xe, .y_edges = ye};
+  const double bu[2] = {0, 0.01}, bv[2] = {0, 0}, br[2] = {0.004, 0.004}, bval[2] = {0, 1};
+  bm_view_def vd = {.title = "view", .value_label = "v", .u_min = -0.02, .u_max = 0.03, .v_min = -0.02,
+                    .v_max = 0.02};
+  const char *names[3] = {"lines", "map", "view"};
+  for (int k = 0; k < 3; ++k) {
+    char svg[300], pdf[300], tmp[310];
+    snprintf(svg, sizeof svg, "%s", in_dir(names[k]));
+    strcat(svg, ".svg");
+    snprintf(pdf, sizeof pdf, "%s", in_dir(names[k]));
+    strcat(pdf, ".pdf");
+    bm_error err = {0};
+    int rc1, rc2;
+    if (k == 0) rc1 = bm_plot_lines(svg, &d, &s, 1, &err), rc2 = bm_plot_lines(pdf, &d, &s, 1, &err);
+    else if (k == 1) rc1 = bm_plot_cells(svg, &md, val, &err), rc2 = bm_plot_cells(pdf, &md, val, &err);
+    else rc1 = bm_plot_beads(svg, &vd, 2, bu, bv, NULL, br, bval, &err),
+         rc2 = bm_plot_beads(pdf, &vd, 2, bu, bv, NULL, br, bval, &err);
+    CHECK(rc1 == BM_OK && rc2 == BM_OK);
+    snprintf(tmp, sizeof tmp, "%s.tmp", svg);
+    CHECK(!exists(tmp));
+    snprintf(tmp, sizeof tmp, "%s.tmp", pdf);
+    CHECK(!exists(tmp));
+    long n = 0;
+    char *b = slurp(svg, &n);
+    int c[3] = {0, 0, 0};
+    const int ok = b && xml_well_formed(b, root, sizeof root, want, 3, c);
+    printf("  %s.svg: %ld bytes, well-formed %d, root <%s>, %d path, %d g\n", names[k], n, ok, root, c[1], c[2]);
+    CHECK(ok && !strcmp(root, "svg") && c[0] == 1 && c[1] >= 1 && c[2] >= 1);
+    free(b);
+    b = slurp(pdf, &n);
+    printf("  %s.pdf: %ld bytes, starts %.8s\n", names[k], n, b ? b : "(unreadable)");
+    CHECK(b && n > 100 && !strncmp(b, "%PDF-", 5));
+    CHECK(b && n > 16 && strstr(b + n - 16, "%%EOF") != NULL); /* finished, not cut off */
+    free(b);
+    remove(svg);
+    remove(pdf);
+  }
+  bm_error err = {0};
+  int rc = bm_plot_lines(in_dir("no_such_dir/x.svg"), &d, &s, 1, &err);
+  printf("  missing directory, SVG: rc %d, want %d: %s\n", rc, BM_ERR_IO, err.message);
+  CHECK(rc == BM_ERR_IO);
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/test_plot.XXXXXX");
   if (!mkdtemp(dir)) {
@@ -561,6 +688,7 @@ int main(void) {
   test_view_extras();
   test_window_band();
   test_cells();
+  test_formats();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
     const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png", "band.png", "cells.png"};

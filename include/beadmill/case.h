@@ -29,7 +29,9 @@ typedef struct bm_output_def {
   double trajectory_interval_s; /* frame interval; 0 = interval_s */
   int contacts;                 /* write contacts.csv; default 0 */
   double checkpoint_interval_s; /* checkpoint.bin this often; 0 = only when the run stops */
-  int pictures;                 /* write the PNG pictures at the end; default 1 */
+  int pictures;                 /* write the pictures at the end; default 1 */
+  int picture_formats;          /* their formats: BM_PLOT_PNG | BM_PLOT_SVG | BM_PLOT_PDF
+                                   (plot.h; bits 1, 2, 4); default BM_PLOT_PNG */
   int vtk;                      /* write ParaView frames (vtk/, beads.pvd); default 1 */
   double vtk_interval_s;        /* frame interval; 0 = run.duration_s / 10 */
   int probes;                   /* sample the probes in the window; default 1 */

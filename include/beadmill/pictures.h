@@ -25,6 +25,7 @@
 #include "beadmill/export.h"
 
 #include "beadmill/errors.h"
+#include "beadmill/plot.h"
 #include "beadmill/sim.h"
 
 #ifdef __cplusplus
@@ -32,13 +33,23 @@ extern "C" {
 #endif
 BM_API_BEGIN
 
-/* The two views of sim's beads now, into dir (a mill only; else nothing).
+/* The formats a run folder's pictures are written in: the sum of the
+ * BM_PLOT_* bits (plot.h) named by output.picture_formats in dir/config.yaml
+ * (png, svg, pdf), or BM_PLOT_PNG when it names none (or there is none). */
+int bm_pictures_formats(const char *dir);
+
+/* The three views of sim's beads now, into dir (a mill only; else nothing),
+ * in each of formats (BM_PLOT_* bits; NAME.png, NAME.svg, NAME.pdf).
  * BM_OK, or the error of the picture that failed (BM_ERR_IO, BM_ERR_MEMORY). */
-bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err);
+bm_error_code bm_pictures_views_as(const bm_sim *sim, const char *dir, int formats, bm_error *err);
 
 /* The plots from the CSV files in dir (those that are there; a plot with
- * nothing to draw yet is left out). BM_OK, or the error of the plot that
- * failed. */
+ * nothing to draw yet is left out), in each of formats. BM_OK, or the error
+ * of the plot that failed. */
+bm_error_code bm_pictures_plots_as(const char *dir, int formats, bm_error *err);
+
+/* The same in the run's formats (bm_pictures_formats(dir)). */
+bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err);
 bm_error_code bm_pictures_plots(const char *dir, bm_error *err);
 
 BM_API_END

@@ -1,5 +1,8 @@
-/* beadmill pictures: PNG line plots (time series, spectra, histograms) and
- * views of beads coloured by a value, drawn with cairo.
+/* beadmill pictures: line plots (time series, spectra, histograms), views
+ * of beads coloured by a value and maps of coloured cells, drawn with cairo.
+ *
+ * The format follows PATH's ending: ".svg" an SVG file, ".pdf" a one-page
+ * PDF (both vector, 1 px = 1 pt), anything else a PNG.
  *
  * Every picture is written to PATH.tmp and renamed to PATH, so a reader never
  * sees half a file and an old picture is replaced only by a whole new one.
@@ -19,6 +22,14 @@
 extern "C" {
 #endif
 BM_API_BEGIN
+
+/* Picture formats, as bits (a list of them is their sum). */
+typedef enum bm_plot_format {
+  BM_PLOT_PNG = 1,
+  BM_PLOT_SVG = 2,
+  BM_PLOT_PDF = 4
+} bm_plot_format;
+#define BM_PLOT_FORMATS_ALL 7
 
 /* Picture sizes accepted: 0 (the default) or BM_PLOT_MIN_PX .. BM_PLOT_MAX_PX. */
 #define BM_PLOT_MIN_PX 64

@@ -204,6 +204,9 @@ bm_error_code bm_geometry_write(const bm_mill_def *m, double angle_rad, int segm
 /* The pictures of a finished run in dir again, from its config.yaml and
  * checkpoint.bin (the views) and its CSV files (the plots). */
 bm_error_code bm_run_remake_pictures(const char *dir, bm_error *err);
+/* The same in formats (BM_PLOT_* bits of plot.h; 0 = the run's own,
+ * output.picture_formats of its config.yaml). */
+bm_error_code bm_run_remake_pictures_as(const char *dir, int formats, bm_error *err);
 
 BM_API_END
 #ifdef __cplusplus

@@ -35,6 +35,7 @@ static const char *const mesh_unit_names[] = {"mm", "m"};                       
 static const char *const mesh_side_names[] = {"outside", "inside"};                /* bm_mesh_def.inside */
 static const char *const mesh_part_names[] = {"auto", "chamber", "lid", "shaft", "pin", "disc", "plane"};
 static const char *const part_walls_names[] = {"analytic", "none"}; /* mill.chamber_meshed, agitator_meshed */
+static const char *const picture_format_names[] = {"png", "svg", "pdf"}; /* BM_PLOT_PNG, _SVG, _PDF bits */
 
 static const char *enum_name(const char *const *names, int n, int v) {
   return v >= 0 && v < n ? names[v] : "?";
@@ -443,6 +444,10 @@ const field bm_case_keys[N_TOP] = {
      .doc = "write the PNG pictures when the run ends: front and bottom views coloured by speed, "
             "probe profiles, E_w and power, spectra (beadmill plot DIR remakes them)",
      AT_OUT(pictures)},
+    {.key = "output.picture_formats", .type = F_FLAGS, .unit = "-", .def_text = "[png]",
+     .doc = "the pictures' formats, one or more of png, svg, pdf (SVG and PDF are vector pictures; "
+            "beadmill plot DIR --format overrides)",
+     AT_OUT(picture_formats), CHOICES(picture_format_names)},
     {.key = "output.vtk", .type = F_BOOL, .unit = "-", .def_text = "true",
      .doc = "write ParaView frames: vtk/beads_NNNN.vtp and vtk/agitator_NNNN.vtp, listed in "
             "beads.pvd, and vtk/chamber.vtp",
@@ -581,6 +586,17 @@ void bm_case_fmt_value(char *buf, size_t size, const field *f, const void *base)
   case F_ENUM: {
     int m = *(const int *)p;
     snprintf(buf, size, "%s", m >= 0 && m < f->n_names ? f->names[m] : "?");
+    break;
+  }
+  case F_FLAGS: { /* [png, svg] */
+    const int bits = *(const int *)p;
+    size_t k = (size_t)snprintf(buf, size, "[");
+    for (int i = 0, first = 1; i < f->n_names && k < size; ++i)
+      if (bits & 1 << i) {
+        k += (size_t)snprintf(buf + k, size - k, "%s%s", first ? "" : ", ", f->names[i]);
+        first = 0;
+      }
+    if (k < size) snprintf(buf + k, size - k, "]");
     break;
   }
   case F_NAME:

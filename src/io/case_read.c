@@ -201,6 +201,27 @@ static int read_field(ctx *x, const field *f, const entry *e, const char *path, 
     return bm_case_fail(x, at, path, "expected one of: %s (got %s%s%s)", names, s ? "'" : "",
                         s ? s : kind_name(v), s ? "'" : "");
   }
+  case F_FLAGS: { /* a list of names (or one name), at least one, each once or more */
+    char names[160];
+    bm_case_join_names(names, sizeof names, f, ", ");
+    const int n = v->kind == N_SEQ ? v->n : 1;
+    if ((v->kind != N_SEQ && !s) || n == 0)
+      return bm_case_fail(x, at, path, "expected a list of some of: %s (got %s)", names,
+                          n == 0 ? "an empty list" : kind_name(v));
+    int bits = 0;
+    for (int k = 0; k < n; ++k) {
+      const node *it = v->kind == N_SEQ ? v->items[k].val : v;
+      const char *w = it && it->kind == N_SCALAR ? it->text : NULL;
+      int i = 0;
+      while (w && i < f->n_names && strcmp(w, f->names[i]) != 0) ++i;
+      if (!w || i == f->n_names)
+        return bm_case_fail(x, at, path, "expected a list of some of: %s (item %d is %s%s%s)", names, k,
+                            w ? "'" : "", w ? w : "not a name", w ? "'" : "");
+      bits |= 1 << i;
+    }
+    *(int *)p = bits;
+    return 0;
+  }
   case F_NAME:
   case F_MATERIAL:
     if (!s) return bm_case_fail(x, at, path, "expected a name (got %s)", kind_name(v));
@@ -798,6 +819,7 @@ static bm_case *load_text(const char *text, size_t len, const char *name, const 
   x.defaults = bm_sim_def_default();
   c->sim = x.defaults;
   c->out.pictures = c->out.vtk = c->out.probes = 1;
+  c->out.picture_formats = 1; /* png */
 
   node *root = NULL;
   int rc = bm_case_parse_yaml(&x, text, len, name, 0, NULL, &root);

@@ -76,6 +76,7 @@ typedef enum field_type {
   F_VEC3,     /* double[3] */
   F_ENUM,     /* an int-sized enum, by the names in field.names */
   F_NAME,     /* char[BM_NAME_MAX], free text */
+  F_FLAGS,    /* an int of bits: a list of names from field.names, bit i for names[i] */
   F_MATERIAL, /* char[BM_NAME_MAX], must name a material */
   F_PATH,     /* char[BM_MESH_PATH_MAX], an existing file; stored absolute (a relative
                  path is from the case file's folder, or from the working folder in --set) */
@@ -111,7 +112,7 @@ typedef struct field {
   double lo, hi;
   double div; /* stored = value in the file / div (mm -> m); 0 = as is */
   unsigned flags;
-  const char *const *names; /* F_ENUM: the name of each value, by value */
+  const char *const *names; /* F_ENUM: the name of each value, by value; F_FLAGS: of each bit */
   int n_names;
   const struct field *items; /* F_MATERIALS .. F_BEADS */
   int n_items;
@@ -127,7 +128,7 @@ typedef struct field {
 
 /* Every key of a case file, in the order of help and the effective file
  * (case_keys.c). */
-enum { N_TOP = 72 };
+enum { N_TOP = 73 };
 extern const field bm_case_keys[N_TOP];
 
 enum { MAX_DEPTH = 64, PATH_MAX_LEN = 256 };

@@ -188,6 +188,12 @@ static const char *type_name(const field *f, char *buf, size_t size) {
   case F_VEC3: return "3 numbers";
   case F_ENUM: bm_case_join_names(buf, size, f, "|"); return buf;
   case F_NAME: return "text";
+  case F_FLAGS: {
+    char names[128];
+    bm_case_join_names(names, sizeof names, f, "|");
+    snprintf(buf, size, "list of %s", names);
+    return buf;
+  }
   case F_PATH: return "file";
   case F_MATERIAL: return "material name";
   case F_MATERIALS:

@@ -93,6 +93,10 @@ bm_error_code bm_geometry_write(const bm_mill_def *m, double angle_rad, int segm
 }
 
 bm_error_code bm_run_remake_pictures(const char *dir, bm_error *err) {
+  return bm_run_remake_pictures_as(dir, 0, err);
+}
+
+bm_error_code bm_run_remake_pictures_as(const char *dir, int formats, bm_error *err) {
   char cfg[BM_PATH_MAX + 32], ckpt[BM_PATH_MAX + 32];
   snprintf(cfg, sizeof cfg, "%s/config.yaml", dir);
   snprintf(ckpt, sizeof ckpt, "%s/checkpoint.bin", dir);
@@ -100,7 +104,9 @@ bm_error_code bm_run_remake_pictures(const char *dir, bm_error *err) {
   if (!c) return err->code;
   bm_error_code rc = BM_OK;
   bm_sim *sim = bm_sim_create_from_checkpoint(bm_case_sim_def(c), ckpt, err);
-  if (!sim || bm_pictures_views(sim, dir, err) || bm_pictures_plots(dir, err)) rc = err->code;
+  if (!formats) formats = bm_pictures_formats(dir);
+  if (!sim || bm_pictures_views_as(sim, dir, formats, err) || bm_pictures_plots_as(dir, formats, err))
+    rc = err->code;
   bm_sim_free(sim);
   bm_case_free(c);
   return rc;

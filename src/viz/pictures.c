@@ -14,6 +14,67 @@
 #include "core/json.h"
 #include "core/vec.h"
 
+/* The formats' endings, by bit (BM_PLOT_PNG, _SVG, _PDF). */
+#define N_FORMATS 3
+static const char *const format_ending[N_FORMATS] = {"png", "svg", "pdf"};
+
+/* png_path with its ending "png" swapped for that of format bit k. */
+static void path_as(char *out, size_t size, const char *png_path, int k) {
+  const size_t n = strlen(png_path);
+  snprintf(out, size, "%.*s%s", (int)(n >= 3 ? n - 3 : n), png_path, format_ending[k]);
+}
+
+/* A bead view, or a cell map, in each of the formats. */
+static bm_error_code beads_out(const char *png_path, int formats, const bm_view_def *def, int n,
+                               const double *u, const double *v, const double *depth,
+                               const double *radius, const double *value, bm_error *err) {
+  char path[4200];
+  bm_error_code rc = BM_OK;
+  for (int k = 0; k < N_FORMATS && !rc; ++k)
+    if (formats & 1 << k) {
+      path_as(path, sizeof path, png_path, k);
+      rc = bm_plot_beads(path, def, n, u, v, depth, radius, value, err);
+    }
+  return rc;
+}
+
+static bm_error_code cells_out(const char *png_path, int formats, const bm_map_def *def,
+                               const double *value, bm_error *err) {
+  char path[4200];
+  bm_error_code rc = BM_OK;
+  for (int k = 0; k < N_FORMATS && !rc; ++k)
+    if (formats & 1 << k) {
+      path_as(path, sizeof path, png_path, k);
+      rc = bm_plot_cells(path, def, value, err);
+    }
+  return rc;
+}
+
+int bm_pictures_formats(const char *dir) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/config.yaml", dir);
+  bm_json j;
+  bm_error e;
+  if (bm_json_load(&j, path, &e)) return BM_PLOT_PNG;
+  yaml_node_t *list = bm_json_get(&j, bm_json_get(&j, bm_json_root(&j), "output"), "picture_formats");
+  int formats = 0;
+  for (int i = 0; i < bm_json_count(list); ++i) {
+    yaml_node_t *it = bm_json_item(&j, list, i);
+    for (int k = 0; it && it->type == YAML_SCALAR_NODE && k < N_FORMATS; ++k)
+      if (!strcmp((const char *)it->data.scalar.value, format_ending[k])) formats |= 1 << k;
+  }
+  bm_json_free(&j);
+  return formats ? formats : BM_PLOT_PNG;
+}
+
+bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
+  return bm_pictures_views_as(sim, dir, bm_pictures_formats(dir), err);
+}
+
+bm_error_code bm_pictures_plots(const char *dir, bm_error *err) {
+  return bm_pictures_plots_as(dir, bm_pictures_formats(dir), err);
+}
+
 /* The colour scale of a view that fits the run: 0 to the 99th percentile of
  * the shown beads' speeds (the pins' tip speed would leave nearly every bead
  * dark), and the colour bar's label that says so. */
@@ -73,7 +134,7 @@ static void axial_marks_of(const bm_mill_def *m, axial_marks *am) {
   for (int i = 0; i < am->n; ++i) am->labels[i] = am->text[i];
 }
 
-bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *err) {
+bm_error_code bm_pictures_views_as(const bm_sim *sim, const char *dir, int formats, bm_error *err) {
   const bm_sim_def *sd = bm_sim_definition(sim);
   const bm_mill_def *m = &sd->mill;
   if (!m->enabled) return BM_OK;
@@ -129,7 +190,7 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
                     .arrow_label = m->speed_rpm != 0 ? rpm : NULL};
   if (m->speed_rpm == 0) fv.arrow[2] = 0.0;
   snprintf(path, sizeof path, "%s/front_view.png", dir);
-  if ((rc = bm_plot_beads(path, &fv, k, u, w, depth, rr, speed, err))) goto done;
+  if ((rc = beads_out(path, formats, &fv, k, u, w, depth, rr, speed, err))) goto done;
   /* bottom view: through the chamber wall from below, the wall unrolled:
    * axial position to the right, arc length from the bottom line up */
   k = 0;
@@ -158,7 +219,7 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
                     .scale_bar_label = "10 mm", .u_axis_label = "axial distance from the front lid, mm",
                     .u_axis_unit = 1e-3, .n_u_marks = am.n, .u_marks = am.u, .u_mark_labels = am.labels};
   snprintf(path, sizeof path, "%s/bottom_view.png", dir);
-  if ((rc = bm_plot_beads(path, &bv, k, u, w, depth, rr, speed, err))) goto done;
+  if ((rc = beads_out(path, formats, &bv, k, u, w, depth, rr, speed, err))) goto done;
   /* side section: the beads within three radii of the plane of the axis and
    * e2 (upright), axial position to the right, e2 up, seen along -e1; where
    * the agitator's parts (pins, discs, a mesh's slots) sweep, beads are few */
@@ -188,7 +249,7 @@ bm_error_code bm_pictures_views(const bm_sim *sim, const char *dir, bm_error *er
                     .n_bars = m->agitator_meshed ? 0 : pin_bands(m, phi, axis, e2, 1, axis, 0.5, e1, bars),
                     .bars = bars};
   snprintf(path, sizeof path, "%s/side_section.png", dir);
-  rc = bm_plot_beads(path, &sv, k, u, w, depth, rr, speed, err);
+  rc = beads_out(path, formats, &sv, k, u, w, depth, rr, speed, err);
 done:
   free(u);
   free(w);
@@ -260,13 +321,21 @@ static double *table_column(const table *t, int c) {
 
 /* A plot, or none when there is nothing to draw yet (a run that ended in its
  * warm-up): only real failures (I/O, memory) count. */
-static bm_error_code plot(const char *path, const bm_plot_def *d, const bm_series *s, int n,
-                          bm_error *err) {
-  bm_error e;
-  bm_error_code rc = bm_plot_lines(path, d, s, n, &e);
-  if (rc == BM_ERR_ARGUMENT) return BM_OK;
-  if (rc && err) *err = e;
-  return rc;
+static bm_error_code plot(const char *png_path, int formats, const bm_plot_def *d, const bm_series *s,
+                          int n, bm_error *err) {
+  char path[4200];
+  for (int k = 0; k < N_FORMATS; ++k) {
+    if (!(formats & 1 << k)) continue;
+    path_as(path, sizeof path, png_path, k);
+    bm_error e;
+    bm_error_code rc = bm_plot_lines(path, d, s, n, &e);
+    if (rc == BM_ERR_ARGUMENT) return BM_OK;
+    if (rc) {
+      if (err) *err = e;
+      return rc;
+    }
+  }
+  return BM_OK;
 }
 
 /* dir/name as a table: its rows, or 0 (nothing kept) when it is missing or empty. */
@@ -296,7 +365,7 @@ static const profile_plot profile_plots[2] = {
  * mean is noisy. */
 #define FEW_SAMPLES 30
 
-static bm_error_code plot_profiles(const char *dir, bm_error *err) {
+static bm_error_code plot_profiles(const char *dir, int formats, bm_error *err) {
   bm_error_code rc = BM_OK;
   for (int k = 0; k < 2 && !rc; ++k) {
     const profile_plot *pp = &profile_plots[k];
@@ -330,7 +399,7 @@ static bm_error_code plot_profiles(const char *dir, bm_error *err) {
     bm_plot_def d = {.title = title, .x_label = pp->x_label, .y_label = pp->y_label};
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, pp->png);
-    rc = plot(path, &d, s, n_few ? 2 : 1, err);
+    rc = plot(path, formats, &d, s, n_few ? 2 : 1, err);
     free(x);
     free(y);
     free(n);
@@ -403,7 +472,7 @@ static int window_range(const double *t, const double *y, int n, double warmup, 
 
 /* One time series with its warm-up shaded and the window's mean +- standard
  * error as a line and band, the y range fitted to the window. */
-static bm_error_code plot_series_in_window(const char *path, bm_plot_def *d, const char *name,
+static bm_error_code plot_series_in_window(const char *path, int formats, bm_plot_def *d, const char *name,
                                            const double *t, const double *y, int n, double warmup,
                                            double mean, double se, const char *unit, bm_error *err) {
   char band[160];
@@ -424,10 +493,10 @@ static bm_error_code plot_series_in_window(const char *path, bm_plot_def *d, con
     d->band_label = band;
   }
   if (isfinite(warmup)) window_range(t, y, n, warmup, mean, se, &d->y_min, &d->y_max);
-  return plot(path, d, &s, 1, err);
+  return plot(path, formats, d, &s, 1, err);
 }
 
-static bm_error_code plot_timeseries(const char *dir, bm_error *err) {
+static bm_error_code plot_timeseries(const char *dir, int formats, bm_error *err) {
   char path[4200];
   table t;
   if (!table_read_in(dir, "timeseries.csv", &t)) return BM_OK;
@@ -440,7 +509,7 @@ static bm_error_code plot_timeseries(const char *dir, bm_error *err) {
                     .y_label = "E_w, J/(kg s)"};
   snprintf(path, sizeof path, "%s/ew.png", dir);
   if (table_col(&t, "E_w_J_per_kg_s") >= 0)
-    rc = plot_series_in_window(path, &d1, "E_w per interval", x, ew, t.rows, f.warmup, f.ew, f.ew_se,
+    rc = plot_series_in_window(path, formats, &d1, "E_w per interval", x, ew, t.rows, f.warmup, f.ew, f.ew_se,
                                "J/(kg s)", err);
   /* no agitator (no mill, or standing still), or no power measured: no plot */
   int any_power = 0;
@@ -448,7 +517,7 @@ static bm_error_code plot_timeseries(const char *dir, bm_error *err) {
   bm_plot_def d2 = {.title = "agitator power draw per sample interval", .x_label = "time, s", .y_label = "power, W"};
   snprintf(path, sizeof path, "%s/power.png", dir);
   if (!rc && any_power && f.rpm != 0.0)
-    rc = plot_series_in_window(path, &d2, "power per interval", x, pw, t.rows, f.warmup, f.power, f.power_se,
+    rc = plot_series_in_window(path, formats, &d2, "power per interval", x, pw, t.rows, f.warmup, f.power, f.power_se,
                                "W", err);
   free(x);
   free(ew);
@@ -457,7 +526,7 @@ static bm_error_code plot_timeseries(const char *dir, bm_error *err) {
   return rc;
 }
 
-static bm_error_code plot_spectra(const char *dir, bm_error *err) {
+static bm_error_code plot_spectra(const char *dir, int formats, bm_error *err) {
   char path[4200];
   table t;
   if (!table_read_in(dir, "spectra.csv", &t)) return BM_OK;
@@ -481,7 +550,7 @@ static bm_error_code plot_spectra(const char *dir, bm_error *err) {
   bm_plot_def d = {.title = "collision energy spectra of the measured window, by what the bead hit",
                    .x_label = "impact energy 1/2 m v^2, J", .y_label = "events per bin", .log_x = 1, .log_y = 1};
   snprintf(path, sizeof path, "%s/spectra.png", dir);
-  bm_error_code rc = ns ? plot(path, &d, s, ns, err) : BM_OK;
+  bm_error_code rc = ns ? plot(path, formats, &d, s, ns, err) : BM_OK;
   for (int k = 0; k < ns; ++k) free(col[k]);
   free(x);
   free(t.v);
@@ -518,7 +587,7 @@ static void edges_of(const double *c, int n, double *e) {
  * over the angle on the (axial, r) plane, as papers on stirred mills show
  * them. The speed is weighted by bead_samples (a mean over the beads seen);
  * the solid fraction is a plain mean (the bins of a ring hold equal volumes). */
-static bm_error_code plot_field_map(const char *dir, bm_error *err) {
+static bm_error_code plot_field_map(const char *dir, int formats, bm_error *err) {
   table t;
   if (!table_read_in(dir, "field.csv", &t)) return BM_OK;
   const int cr = table_col(&t, "r_m"), ct = table_col(&t, "t_m"), cf = table_col(&t, "solid_fraction"),
@@ -558,12 +627,12 @@ static bm_error_code plot_field_map(const char *dir, bm_error *err) {
                   .y_label = "radius, mm", .value_label = "bead speed, m/s (grey: no bead)",
                   .nx = nt, .ny = nr, .x_edges = te, .y_edges = re, .value_min = 0.0, .value_max = hi_v > 0 ? hi_v : 1.0};
   snprintf(path, sizeof path, "%s/field_map_speed.png", dir);
-  if ((rc = bm_plot_cells(path, &d, swv, err))) goto freed;
+  if ((rc = cells_out(path, formats, &d, swv, err))) goto freed;
   d.title = "solid fraction averaged over the angle, (axial, r) plane";
   d.value_label = "solid fraction (bead volume / bin volume; grey: no bead)";
   d.value_max = hi_f > 0 ? hi_f : 1.0;
   snprintf(path, sizeof path, "%s/field_map_solid.png", dir);
-  rc = bm_plot_cells(path, &d, sf, err);
+  rc = cells_out(path, formats, &d, sf, err);
 freed:
   free(sw);
   free(swv);
@@ -574,10 +643,10 @@ done:
   return rc;
 }
 
-bm_error_code bm_pictures_plots(const char *dir, bm_error *err) {
-  bm_error_code rc = plot_profiles(dir, err);
-  if (!rc) rc = plot_timeseries(dir, err);
-  if (!rc) rc = plot_spectra(dir, err);
-  if (!rc) rc = plot_field_map(dir, err);
+bm_error_code bm_pictures_plots_as(const char *dir, int formats, bm_error *err) {
+  bm_error_code rc = plot_profiles(dir, formats, err);
+  if (!rc) rc = plot_timeseries(dir, formats, err);
+  if (!rc) rc = plot_spectra(dir, formats, err);
+  if (!rc) rc = plot_field_map(dir, formats, err);
   return rc;
 }

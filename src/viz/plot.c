@@ -3,6 +3,8 @@
 
 #ifdef BM_HAVE_CAIRO
 #include <cairo.h>
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
 #endif
 #include <float.h>
 #include <math.h>
@@ -119,52 +121,95 @@ static void font(cairo_t *cr, double size_px, int bold) {
   cairo_set_font_size(cr, size_px);
 }
 
-/* A white ARGB32 canvas with its context; BM_OK or an error naming path. */
-static bm_error_code canvas_open(const char *path, int w, int h, cairo_surface_t **sf,
-                                 cairo_t **cr, bm_error *err) {
-  *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
-  cairo_status_t st = cairo_surface_status(*sf);
-  if (st == CAIRO_STATUS_SUCCESS) {
-    *cr = cairo_create(*sf);
-    st = cairo_status(*cr);
-    if (st != CAIRO_STATUS_SUCCESS) cairo_destroy(*cr);
-  }
-  if (st != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(*sf);
-    *sf = NULL;
-    *cr = NULL;
-    return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
-                        "%s: cannot make a %d x %d picture: %s", path, w, h,
-                        cairo_status_to_string(st));
-  }
-  cairo_set_source_rgb(*cr, 1, 1, 1);
-  cairo_paint(*cr);
-  return BM_OK;
-}
-
-/* cairo's PNG stream into the whole file being written. */
+/* cairo's output stream into the whole file being written. */
 typedef struct png_sink {
   FILE *f;
   int failed;
 } png_sink;
 
+/* A picture being drawn: a PNG in memory (written when closed), or an SVG
+ * or PDF streamed into its whole file (path.tmp, renamed when finished). */
+typedef struct canvas {
+  const char *path;
+  int vector;
+  cairo_surface_t *sf;
+  cairo_t *cr;
+  bm_whole_file wf;
+  png_sink sink;
+} canvas;
+
+/* The file's format by its ending: .svg, .pdf, else PNG. */
+static int format_of(const char *path) {
+  const size_t n = strlen(path);
+  if (n >= 4 && !strcmp(path + n - 4, ".svg")) return BM_PLOT_SVG;
+  if (n >= 4 && !strcmp(path + n - 4, ".pdf")) return BM_PLOT_PDF;
+  return BM_PLOT_PNG;
+}
+
 static cairo_status_t sink_write(void *closure, const unsigned char *data, unsigned int len) {
   png_sink *s = closure;
-  if (fwrite(data, 1, len, s->f) != len) {
+  if (!s->f || fwrite(data, 1, len, s->f) != len) {
     s->failed = 1;
     return CAIRO_STATUS_WRITE_ERROR;
   }
   return CAIRO_STATUS_SUCCESS;
 }
 
+/* A white canvas of w x h px (points for SVG and PDF) with its context;
+ * BM_OK or an error naming path, nothing left behind. */
+static bm_error_code canvas_open(canvas *cv, const char *path, int w, int h, bm_error *err) {
+  memset(cv, 0, sizeof *cv);
+  cv->path = path;
+  const int fmt = format_of(path);
+  cv->vector = fmt != BM_PLOT_PNG;
+  if (cv->vector) {
+    cv->sink.f = bm_whole_open(&cv->wf, path, "wb", err);
+    if (!cv->sink.f) return BM_ERR_IO;
+    cv->sf = fmt == BM_PLOT_SVG ? cairo_svg_surface_create_for_stream(sink_write, &cv->sink, w, h)
+                                : cairo_pdf_surface_create_for_stream(sink_write, &cv->sink, w, h);
+  } else {
+    cv->sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  }
+  cairo_status_t st = cairo_surface_status(cv->sf);
+  if (st == CAIRO_STATUS_SUCCESS) {
+    cv->cr = cairo_create(cv->sf);
+    st = cairo_status(cv->cr);
+    if (st != CAIRO_STATUS_SUCCESS) cairo_destroy(cv->cr);
+  }
+  if (st != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(cv->sf);
+    if (cv->vector) bm_whole_close(&cv->wf, 1, NULL);
+    cv->sf = NULL;
+    cv->cr = NULL;
+    return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+                        "%s: cannot make a %d x %d picture: %s", path, w, h,
+                        cairo_status_to_string(st));
+  }
+  cairo_set_source_rgb(cv->cr, 1, 1, 1);
+  cairo_paint(cv->cr);
+  return BM_OK;
+}
+
 /* Finish the drawing and write it as a whole file (path.tmp renamed to path,
- * core/wholefile.h); frees both. */
-static bm_error_code canvas_close(const char *path, cairo_surface_t *sf, cairo_t *cr,
-                                  bm_error *err) {
-  cairo_status_t st = cairo_status(cr);
-  cairo_destroy(cr);
-  cairo_surface_flush(sf);
+ * core/wholefile.h); frees the canvas. */
+static bm_error_code canvas_close(canvas *cv, bm_error *err) {
+  const char *path = cv->path;
+  cairo_surface_t *sf = cv->sf;
+  cairo_status_t st = cairo_status(cv->cr);
+  cairo_destroy(cv->cr);
+  if (cv->vector) cairo_surface_finish(sf); /* the last of the stream */
+  else cairo_surface_flush(sf);
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(sf);
+  if (cv->vector) {
+    cairo_surface_destroy(sf);
+    const int failed = st != CAIRO_STATUS_SUCCESS || cv->sink.failed;
+    if (st != CAIRO_STATUS_SUCCESS && !cv->sink.failed) {
+      bm_whole_close(&cv->wf, 1, NULL);
+      return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+                          "%s: cannot draw: %s", path, cairo_status_to_string(st));
+    }
+    return bm_whole_close(&cv->wf, failed, err) ? BM_ERR_IO : BM_OK;
+  }
   if (st != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(sf);
     return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
@@ -482,9 +527,9 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   axis ax = {def->log_x, xlo, xhi, left, right};
   axis ay = {def->log_y, ylo, yhi, bottom, top};
 
-  cairo_surface_t *sf;
-  cairo_t *cr;
-  bm_error_code rc = canvas_open(path, W, H, &sf, &cr, err);
+  canvas cv;
+  bm_error_code rc = canvas_open(&cv, path, W, H, err);
+  cairo_t *cr = cv.cr;
   if (rc) return rc;
 
   ticks tx, ty;
@@ -641,7 +686,7 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
       text_at(cr, def->band_label, bx + pad + line + 8 * sc, y, 0, 0.5, 0);
     }
   }
-  return canvas_close(path, sf, cr, err);
+  return canvas_close(&cv, err);
 }
 
 #endif /* BM_HAVE_CAIRO */
@@ -919,9 +964,9 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
 
   view_layout L;
   view_layout_of(def, &L);
-  cairo_surface_t *sf;
-  cairo_t *cr;
-  bm_error_code rc = canvas_open(path, L.W, L.H, &sf, &cr, err);
+  canvas cv;
+  bm_error_code rc = canvas_open(&cv, path, L.W, L.H, err);
+  cairo_t *cr = cv.cr;
   if (rc) {
     free(order);
     return rc;
@@ -988,7 +1033,7 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
   cairo_set_source_rgb(cr, 0, 0, 0);
   font(cr, 17 * sc, 1);
   text_at(cr, def->title, 0.5 * L.W, 0.55 * L.top, 0.5, 0.5, 0);
-  return canvas_close(path, sf, cr, err);
+  return canvas_close(&cv, err);
 }
 /* ------------------------------------------------------------ cell maps */
 #endif /* BM_HAVE_CAIRO */
@@ -1073,9 +1118,9 @@ bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const doubl
   if (!(M.k > 0) || M.H > BM_PLOT_MAX_PX)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: no room for %d x %d cells", path, def->nx,
                         def->ny);
-  cairo_surface_t *sf;
-  cairo_t *cr;
-  bm_error_code rc = canvas_open(path, M.W, M.H, &sf, &cr, err);
+  canvas cv;
+  bm_error_code rc = canvas_open(&cv, path, M.W, M.H, err);
+  cairo_t *cr = cv.cr;
   if (rc) return rc;
   const double sc = M.sc, fw = (M.xhi - M.xlo) * M.k, fh = (M.yhi - M.ylo) * M.k;
   /* cells edge to edge, without antialiasing, so no seam shows between them */
@@ -1120,7 +1165,7 @@ bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const doubl
   color_bar(cr, sc, M.x0 + fw + 22 * sc, M.y0, M.y0 + fh, M.W - 8 * sc, lo, hi, def->value_label);
   font(cr, 17 * sc, 1);
   text_at(cr, def->title, 0.5 * M.W, 24 * sc, 0.5, 0.5, 0);
-  return canvas_close(path, sf, cr, err);
+  return canvas_close(&cv, err);
 }
 
 #else /* without cairo: nothing is drawn (bm_plot_available) */
