@@ -6,8 +6,10 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "beadmill/pictures.h"
 #include "beadmill/plot.h"
 #include "check.h"
 
@@ -673,6 +675,137 @@ static void test_formats(void) {
   CHECK(rc == BM_ERR_IO);
 }
 
+static void write_text(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  CHECK(f != NULL);
+  if (!f) return;
+  fputs(text, f);
+  fclose(f);
+}
+
+/* Same bytes (two pictures drawn alike)? */
+static int same_file(const char *a, const char *b) {
+  long na = 0, nb = 0;
+  char *x = slurp(a, &na), *y = slurp(b, &nb);
+  const int same = x && y && na == nb && na > 0 && !memcmp(x, y, (size_t)na);
+  free(x);
+  free(y);
+  return same;
+}
+
+/* A run folder's plots from its files (bm_pictures_plots_as): the rules
+ * that pick what is drawn. */
+static void test_run_plots(void) {
+  printf("a run folder's plots\n");
+  char a[300], b[300], c[300];
+  snprintf(a, sizeof a, "%s/run_a", dir);
+  snprintf(b, sizeof b, "%s/run_b", dir);
+  snprintf(c, sizeof c, "%s/run_c", dir);
+  CHECK(mkdir(a, 0755) == 0 && mkdir(b, 0755) == 0 && mkdir(c, 0755) == 0);
+  char path[400];
+  /* the time series: power all zero (the agitator stands) */
+  const char *ts = "t_end_s,in_window,E_w_J_per_kg_s,power_W\n0.01,0,900,0\n0.02,0,300,0\n0.03,1,110,0\n"
+                   "0.04,1,90,0\n0.05,1,105,0\n0.06,1,95,0\n";
+  const char *const dirs[3] = {a, b, c};
+  for (int k = 0; k < 3; ++k) {
+    snprintf(path, sizeof path, "%s/timeseries.csv", dirs[k]);
+    write_text(path, ts);
+  }
+  /* E_w's standard error under its new name (a), its old one (b), none (c) */
+  snprintf(path, sizeof path, "%s/summary.json", a);
+  write_text(path, "{\"warmup_s\": 0.025, \"E_w_J_per_kg_s\": 100, \"E_w_stderr_J_per_kg_s\": 4, "
+                   "\"agitator_speed_rpm\": 0}\n");
+  snprintf(path, sizeof path, "%s/summary.json", b);
+  write_text(path, "{\"warmup_s\": 0.025, \"E_w_J_per_kg_s\": 100, \"E_w_stderr\": 4, \"agitator_speed_rpm\": 0}\n");
+  snprintf(path, sizeof path, "%s/summary.json", c);
+  write_text(path, "{\"warmup_s\": 0.025, \"E_w_J_per_kg_s\": 100, \"agitator_speed_rpm\": 0}\n");
+  /* profiles with the SD column (a, b) and without (c) */
+  const char *probe_sd = "position_m,bead_samples,speed_m_s,view_speed_m_s,speed_sd_m_s\n0.001,100,0.2,0.2,0.05\n"
+                         "0.003,120,0.4,0.4,0.1\n0.005,10,0.5,0.5,0.2\n0.007,90,0.3,0.3,0.08\n";
+  const char *probe = "position_m,bead_samples,speed_m_s,view_speed_m_s\n0.001,100,0.2,0.2\n"
+                      "0.003,120,0.4,0.4\n0.005,10,0.5,0.5\n0.007,90,0.3,0.3\n";
+  for (int k = 0; k < 3; ++k) {
+    snprintf(path, sizeof path, "%s/probe_bottom.csv", dirs[k]);
+    write_text(path, k < 2 ? probe_sd : probe);
+  }
+  /* a field of 1 radius x 2 axial x 2 angle bins: at t = 5 mm speeds 1 (3
+   * samples) and 3 (1 sample), weighted mean 1.5 (plain: 2); at t = 15 mm
+   * 3 and 3; solid fractions 0.2 and 0.4 (mean 0.3), 0.6 and 0.6 */
+  snprintf(path, sizeof path, "%s/field.csv", a);
+  write_text(path, "# field\nr_m,theta_rad,t_m,solid_fraction,bead_samples,speed_m_s\n"
+                   "0.005,0,0.005,0.2,3,1\n0.005,3,0.005,0.4,1,3\n0.005,0,0.015,0.6,5,3\n0.005,3,0.015,0.6,5,3\n");
+  snprintf(path, sizeof path, "%s/config.yaml", a);
+  write_text(path, "# a run's configuration\noutput:\n  pictures: true\n  picture_formats: [png, pdf]\n");
+  const int fa = bm_pictures_formats(a), fb = bm_pictures_formats(b);
+  printf("  formats: %d from [png, pdf], %d with no config.yaml (want %d, %d)\n", fa, fb,
+         BM_PLOT_PNG | BM_PLOT_PDF, BM_PLOT_PNG);
+  CHECK(fa == (BM_PLOT_PNG | BM_PLOT_PDF) && fb == BM_PLOT_PNG);
+  bm_error err = {0};
+  for (int k = 0; k < 3; ++k) {
+    const int rc = bm_pictures_plots_as(dirs[k], BM_PLOT_PNG, &err);
+    printf("  %s: rc %d (%s)\n", dirs[k], rc, rc ? err.message : "ok");
+    CHECK(rc == BM_OK);
+  }
+  char pa[400], pb[400], pc[400];
+#define IN3(name)                                                                                  \
+  (snprintf(pa, sizeof pa, "%s/%s", a, name), snprintf(pb, sizeof pb, "%s/%s", b, name),          \
+   snprintf(pc, sizeof pc, "%s/%s", c, name))
+  IN3("ew.png");
+  CHECK(exists(pa) && exists(pb) && exists(pc));
+  printf("  ew.png: new name = old name %d (want 1), = without a standard error %d (want 0)\n",
+         same_file(pa, pb), same_file(pa, pc));
+  CHECK(same_file(pa, pb));
+  CHECK(!same_file(pa, pc));
+  IN3("power.png");
+  printf("  power.png with the agitator standing: %d (want 0)\n", exists(pa));
+  CHECK(!exists(pa) && !exists(pc));
+  IN3("profile_bottom.png");
+  printf("  profile_bottom.png: with SD bars = without %d (want 0)\n", same_file(pa, pc));
+  CHECK(exists(pa) && exists(pc) && !same_file(pa, pc));
+  IN3("field_map_speed.png");
+  CHECK(!exists(pb)); /* no field.csv, no map */
+  picture p;
+  if (picture_read(pa, &p)) {
+    const double xe[3] = {0, 10, 20}, ye[2] = {0, 10}; /* mm */
+    bm_map_def md = {.nx = 2, .ny = 1, .x_edges = xe, .y_edges = ye};
+    double x, y, want[3];
+    bm_plot_map_pixel(&md, 5, 5, &x, &y);
+    bm_plot_colormap(1.5 / 3.0, want);
+    check_colour_at("speed at 5 mm: 1.5 of 0..3", &p, x, y, want);
+    bm_plot_map_pixel(&md, 15, 5, &x, &y);
+    bm_plot_colormap(1.0, want);
+    check_colour_at("speed at 15 mm: 3 of 0..3", &p, x, y, want);
+    cairo_surface_destroy(p.sf);
+  } else {
+    CHECK(0);
+  }
+  IN3("field_map_solid.png");
+  if (picture_read(pa, &p)) {
+    const double xe[3] = {0, 10, 20}, ye[2] = {0, 10};
+    bm_map_def md = {.nx = 2, .ny = 1, .x_edges = xe, .y_edges = ye};
+    double x, y, want[3];
+    bm_plot_map_pixel(&md, 5, 5, &x, &y);
+    bm_plot_colormap(0.3 / 0.6, want);
+    check_colour_at("solid fraction at 5 mm: 0.3 of 0..0.6", &p, x, y, want);
+    cairo_surface_destroy(p.sf);
+  } else {
+    CHECK(0);
+  }
+#undef IN3
+  if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
+    const char *const names[] = {"timeseries.csv", "summary.json", "probe_bottom.csv", "field.csv",
+                                 "config.yaml", "ew.png", "profile_bottom.png", "field_map_speed.png",
+                                 "field_map_solid.png"};
+    for (int k = 0; k < 3; ++k) {
+      for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
+        snprintf(path, sizeof path, "%s/%s", dirs[k], names[i]);
+        remove(path);
+      }
+      rmdir(dirs[k]);
+    }
+  }
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/test_plot.XXXXXX");
   if (!mkdtemp(dir)) {
@@ -689,6 +822,7 @@ int main(void) {
   test_window_band();
   test_cells();
   test_formats();
+  test_run_plots();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
     const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png", "band.png", "cells.png"};

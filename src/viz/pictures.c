@@ -574,11 +574,17 @@ static int distinct_sorted(const table *t, int c, double *out, int max) {
 }
 
 /* Edges of bins from their centres (halfway between, the ends as far out
- * again), in mm. */
+ * again), in mm; a single bin starts at 0 (the axis, the front lid), where
+ * the field's bins start, or is 2 mm wide when its centre is not above 0. */
 static void edges_of(const double *c, int n, double *e) {
   for (int i = 1; i < n; ++i) e[i] = 0.5e3 * (c[i - 1] + c[i]);
-  e[0] = n > 1 ? 1e3 * c[0] - (e[1] - 1e3 * c[0]) : 1e3 * c[0] - 1.0;
-  e[n] = n > 1 ? 1e3 * c[n - 1] + (1e3 * c[n - 1] - e[n - 1]) : 1e3 * c[0] + 1.0;
+  if (n == 1) {
+    e[0] = c[0] > 0 ? 0.0 : 1e3 * c[0] - 1.0;
+    e[1] = c[0] > 0 ? 2e3 * c[0] : 1e3 * c[0] + 1.0;
+    return;
+  }
+  e[0] = 1e3 * c[0] - (e[1] - 1e3 * c[0]);
+  e[n] = 1e3 * c[n - 1] + (1e3 * c[n - 1] - e[n - 1]);
 }
 
 #define MAP_MAX_BINS 1024
