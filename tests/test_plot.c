@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "beadmill/case.h"
 #include "beadmill/pictures.h"
 #include "beadmill/plot.h"
 #include "check.h"
@@ -806,6 +807,46 @@ static void test_run_plots(void) {
   }
 }
 
+/* output.picture_formats: a list of png, svg, pdf as BM_PLOT_* bits, [png]
+ * by default, written to the effective configuration so that the run's
+ * pictures (bm_pictures_formats) and a reload read it back; a bad or empty
+ * list is refused with the names allowed. */
+static void test_formats_key(void) {
+  printf("output.picture_formats\n");
+  bm_error err = {0};
+  bm_case *c = bm_case_load(NULL, NULL, 0, &err);
+  CHECK(c && bm_case_output(c)->picture_formats == BM_PLOT_PNG);
+  bm_case_free(c);
+  const char *set[] = {"output.picture_formats=[svg, pdf]"};
+  c = bm_case_load(NULL, set, 1, &err);
+  CHECK(c != NULL);
+  if (c) {
+    printf("  [svg, pdf]: %d, want %d\n", bm_case_output(c)->picture_formats, BM_PLOT_SVG | BM_PLOT_PDF);
+    CHECK(bm_case_output(c)->picture_formats == (BM_PLOT_SVG | BM_PLOT_PDF));
+    char sub[300], cfg[320];
+    snprintf(sub, sizeof sub, "%s/key", dir);
+    CHECK(mkdir(sub, 0755) == 0);
+    snprintf(cfg, sizeof cfg, "%s/config.yaml", sub);
+    CHECK(bm_case_write_effective(c, cfg, &err) == BM_OK);
+    const int f = bm_pictures_formats(sub);
+    printf("  read back from config.yaml: %d\n", f);
+    CHECK(f == (BM_PLOT_SVG | BM_PLOT_PDF));
+    bm_case *back = bm_case_load(cfg, NULL, 0, &err);
+    CHECK(back && bm_case_output(back)->picture_formats == (BM_PLOT_SVG | BM_PLOT_PDF));
+    bm_case_free(back);
+    remove(cfg);
+    rmdir(sub);
+  }
+  bm_case_free(c);
+  const char *bad[] = {"output.picture_formats=[png, gif]", "output.picture_formats=[]"};
+  for (int k = 0; k < 2; ++k) {
+    c = bm_case_load(NULL, &bad[k], 1, &err);
+    printf("  %s: %s\n", bad[k], c ? "accepted" : err.message);
+    CHECK(c == NULL && strstr(err.message, "png, svg, pdf") != NULL);
+    bm_case_free(c);
+  }
+}
+
 int main(void) {
   snprintf(dir, sizeof dir, "/tmp/test_plot.XXXXXX");
   if (!mkdtemp(dir)) {
@@ -823,6 +864,7 @@ int main(void) {
   test_cells();
   test_formats();
   test_run_plots();
+  test_formats_key();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
     const char *names[] = {"spectra.png", "hist.png", "view.png", "empty.png", "one.png", "two.png", "extras.png", "band.png", "cells.png"};

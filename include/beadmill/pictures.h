@@ -1,4 +1,4 @@
-/* beadmill pictures of a run (PNG, through plot.h).
+/* beadmill pictures of a run (PNG, SVG, PDF, through plot.h).
  *
  * Views, from the bead state, coloured by speed from 0 to the 99th
  * percentile of the shown beads' speeds (stated on the colour bar), with a
@@ -15,10 +15,17 @@
  *                    the axis, axial distance across (where the agitator sweeps);
  *                    the same axis and marks, the pins near the plane outlined
  * Plots, from a run folder's CSV files:
- *   profile_bottom.png, profile_front.png  the probe profiles (Fig. 4)
- *   ew.png, power.png                      E_w and the power per sample interval
+ *   profile_bottom.png, profile_front.png  the probe profiles (Fig. 4), with
+ *                    +-1 SD bars when probe_*.csv has speed_sd_m_s
+ *   ew.png, power.png                      E_w and the power per sample interval,
+ *                    the warm-up shaded, the window's mean +- standard error
+ *                    (summary.json); no power.png without a turning agitator
  *   spectra.png                            impact-energy spectra by kind
- * Whole files (tmp + rename). */
+ *   field_map_speed.png, field_map_solid.png  field.csv averaged over the
+ *                    angle on the (axial, r) plane: bead speed (weighted by
+ *                    bead samples) and solid fraction
+ * Each in the formats asked (NAME.png, NAME.svg, NAME.pdf). Whole files
+ * (tmp + rename). */
 #ifndef BEADMILL_PICTURES_H
 #define BEADMILL_PICTURES_H
 

@@ -441,8 +441,9 @@ const field bm_case_keys[N_TOP] = {
      .doc = "write checkpoint.bin this often (and always when the run stops), for --restart",
      AT_OUT(checkpoint_interval_s), GE(0)},
     {.key = "output.pictures", .type = F_BOOL, .unit = "-", .def_text = "true",
-     .doc = "write the PNG pictures when the run ends: front and bottom views coloured by speed, "
-            "probe profiles, E_w and power, spectra (beadmill plot DIR remakes them)",
+     .doc = "write the pictures when the run ends, in output.picture_formats: front and bottom "
+            "views and side section coloured by speed, probe profiles, E_w and power, spectra, "
+            "(axial, r) field maps (beadmill plot DIR remakes them)",
      AT_OUT(pictures)},
     {.key = "output.picture_formats", .type = F_FLAGS, .unit = "-", .def_text = "[png]",
      .doc = "the pictures' formats, one or more of png, svg, pdf (SVG and PDF are vector pictures; "
