@@ -1,5 +1,8 @@
-/* beadmill pictures: PNG line plots (time series, spectra, histograms) and
- * views of beads coloured by a value, drawn with cairo.
+/* beadmill pictures: line plots (time series, spectra, histograms), views
+ * of beads coloured by a value and maps of coloured cells, drawn with cairo.
+ *
+ * The format follows PATH's ending: ".svg" an SVG file, ".pdf" a one-page
+ * PDF (both vector, 1 px = 1 pt), anything else a PNG.
  *
  * Every picture is written to PATH.tmp and renamed to PATH, so a reader never
  * sees half a file and an old picture is replaced only by a whole new one.
@@ -19,6 +22,14 @@
 extern "C" {
 #endif
 BM_API_BEGIN
+
+/* Picture formats, as bits (a list of them is their sum). */
+typedef enum bm_plot_format {
+  BM_PLOT_PNG = 1,
+  BM_PLOT_SVG = 2,
+  BM_PLOT_PDF = 4
+} bm_plot_format;
+#define BM_PLOT_FORMATS_ALL 7
 
 /* Picture sizes accepted: 0 (the default) or BM_PLOT_MIN_PX .. BM_PLOT_MAX_PX. */
 #define BM_PLOT_MIN_PX 64
@@ -47,6 +58,16 @@ typedef struct bm_plot_def {
   int log_x, log_y;      /* logarithmic axes (points <= 0 skipped) */
   int steps;             /* draw as steps (histograms): each y holds from x[k] to x[k+1] */
   int width_px, height_px; /* 0 = 960 x 640 */
+  double y_min, y_max;   /* the y range when y_min < y_max (linear y; points beyond it are
+                            clipped); else from the data */
+  double shade_x0, shade_x1; /* a grey band over x in [shade_x0, shade_x1] when x0 < x1
+                                (e.g. the warm-up left out of the figures) */
+  const char *shade_label;   /* written at the band's top, e.g. "warm-up" */
+  int band;                  /* 1: a horizontal line at band_y with a light band of
+                                +- band_dy (e.g. a mean and its standard error), when
+                                band_y is finite; band_dy 0 = the line alone */
+  double band_y, band_dy;
+  const char *band_label;    /* in the legend, with the line's colour */
 } bm_plot_def;
 
 /* An XY line plot with axes, ticks with round numbers (decades on log axes),
@@ -66,6 +87,11 @@ typedef struct bm_plot_def {
  *   so pass n = bins + 1 with y[n-1] = 0 (or a repeat of y[n-2]). Error bars
  *   sit in the middle of their bin (geometric middle on a log x axis).
  * - Series colours cycle through 8 distinct colours in series order.
+ * - The shade (light grey) and the band (a light tint of the first series'
+ *   colour, its line black and dashed) lie under the series; the band's ends
+ *   count in the y range when that comes from the data; a band label makes a
+ *   legend entry and the shade's label is written at its top.
+ * - y_min < y_max: also BM_ERR_ARGUMENT with log_y or a non-finite range.
  * - Also BM_ERR_ARGUMENT for a NULL path or def, n_series < 0, a series with
  *   n < 0 or n > 0 and x or y NULL, a bad size; BM_ERR_MEMORY when cairo runs
  *   out of memory. */
@@ -83,6 +109,20 @@ typedef struct bm_view_def {
   const double *circles;      /* 3 per circle */
   int n_rects;                /* and rectangles (u0, v0, u1, v1), m */
   const double *rects;        /* 4 per rectangle */
+  int n_bars;                 /* and bands (u0, v0, u1, v1, width), m: a pin seen side-on, */
+  const double *bars;         /* 5 per band, drawn as a filled light outline on the beads */
+  double scale_bar_m;         /* a length scale bar at the bottom left, m; 0 = none */
+  const char *scale_bar_label;/* its text, e.g. "10 mm" */
+  double arrow[5];            /* a curved arrow: centre (u, v), m, radius, m, and the angles
+                                 it runs from and to, rad, counterclockwise from +u as seen;
+                                 radius <= 0 = none (e.g. the agitator's turning) */
+  const char *arrow_label;    /* beside the arrow; NULL = none */
+  const char *u_axis_label;   /* non-NULL: a ticked axis under the view along u, with this
+                                 label, showing u / u_axis_unit (e.g. "... , mm" and 1e-3) */
+  double u_axis_unit;         /* m per axis unit; 0 = 1 */
+  int n_u_marks;              /* dashed lines across the window at u = u_marks[k], m, */
+  const double *u_marks;      /* labelled u_mark_labels[k] at the window's top edge */
+  const char *const *u_mark_labels; /* NULL or an entry NULL = unlabelled */
 } bm_view_def;
 
 /* Beads at (u[i], v[i]) with radius[i] (m), drawn far to near (largest
@@ -111,6 +151,42 @@ typedef struct bm_view_def {
 bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
                             const double *v, const double *depth, const double *radius,
                             const double *value, bm_error *err);
+
+/* A map of cells coloured by value: nx x ny cells between the edges given,
+ * in axis units (e.g. mm), x across and y up, on equal scales. */
+typedef struct bm_map_def {
+  const char *title, *x_label, *y_label;
+  const char *value_label;    /* colour bar label */
+  int nx, ny;                 /* cells across and up, >= 1 */
+  const double *x_edges;      /* nx + 1, rising */
+  const double *y_edges;      /* ny + 1, rising */
+  double value_min, value_max;/* colour range; value_min >= value_max = from the data */
+  int width_px, height_px;    /* 0 = 960 wide, and as high as equal scales need */
+} bm_map_def;
+
+/* Cell (i, j) (i across, j up) filled with the colour of value[j nx + i]
+ * on the map of bm_plot_colormap (a non-finite value: light grey, e.g. a
+ * cell no bead visited), edge to edge without seams; a frame with ticked
+ * axes, the axis labels, a colour bar at the right and the title on top.
+ * The colour range from the data is as in bm_plot_beads. BM_OK;
+ * BM_ERR_ARGUMENT for a NULL argument, nx or ny < 1, edges that do not
+ * rise or are not finite, a bad size; BM_ERR_IO (err names the path),
+ * BM_ERR_MEMORY. */
+bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const double *value,
+                            bm_error *err);
+
+/* The size of that picture, and where the point (x, y), axis units, lands
+ * in it (pixels from the top-left corner, as bm_plot_view_pixel); 0 x 0 and
+ * (0, 0)-based nonsense for a def bm_plot_cells refuses. */
+void bm_plot_map_size(const bm_map_def *def, int *width_px, int *height_px);
+void bm_plot_map_pixel(const bm_map_def *def, double x, double y, double *x_px, double *y_px);
+
+/* The p-th percentile (0 <= p <= 100) of the finite values of x[0..n-1]:
+ * linear between the order statistics (x sorted, rank p/100 (m - 1) of the
+ * m finite values, as numpy's default). NaN when none is finite or p is out
+ * of range. Colour scales that fit a run use it (0 to the 99th percentile of
+ * the shown speeds), so a few fast beads do not darken all the others. */
+double bm_plot_percentile(const double *x, int n, double p);
 
 /* 1 when this build draws pictures (cairo); 0 when it was built without
  * (cmake -DBM_CAIRO=OFF): bm_plot_lines and bm_plot_beads then write no file

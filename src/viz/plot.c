@@ -3,6 +3,8 @@
 
 #ifdef BM_HAVE_CAIRO
 #include <cairo.h>
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
 #endif
 #include <float.h>
 #include <math.h>
@@ -37,6 +39,29 @@ void bm_plot_colormap(double t, double rgb[3]) {
   const double *a = cmap_pts[k], *b = cmap_pts[k + 1];
   double f = (t - a[0]) / (b[0] - a[0]);
   for (int c = 0; c < 3; ++c) rgb[c] = a[c + 1] + f * (b[c + 1] - a[c + 1]);
+}
+
+static int cmp_double(const void *pa, const void *pb) {
+  const double a = *(const double *)pa, b = *(const double *)pb;
+  return (a > b) - (a < b);
+}
+
+double bm_plot_percentile(const double *x, int n, double p) {
+  if (!x || n <= 0 || !(p >= 0.0 && p <= 100.0)) return NAN;
+  double *s = malloc(sizeof(double) * (size_t)n);
+  if (!s) return NAN;
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (isfinite(x[i])) s[m++] = x[i];
+  double q = NAN;
+  if (m > 0) {
+    qsort(s, (size_t)m, sizeof *s, cmp_double);
+    const double rank = p / 100.0 * (m - 1);
+    const int k = (int)floor(rank);
+    q = k + 1 < m ? s[k] + (rank - k) * (s[k + 1] - s[k]) : s[m - 1];
+  }
+  free(s);
+  return q;
 }
 
 int bm_plot_available(void) {
@@ -96,52 +121,95 @@ static void font(cairo_t *cr, double size_px, int bold) {
   cairo_set_font_size(cr, size_px);
 }
 
-/* A white ARGB32 canvas with its context; BM_OK or an error naming path. */
-static bm_error_code canvas_open(const char *path, int w, int h, cairo_surface_t **sf,
-                                 cairo_t **cr, bm_error *err) {
-  *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
-  cairo_status_t st = cairo_surface_status(*sf);
-  if (st == CAIRO_STATUS_SUCCESS) {
-    *cr = cairo_create(*sf);
-    st = cairo_status(*cr);
-    if (st != CAIRO_STATUS_SUCCESS) cairo_destroy(*cr);
-  }
-  if (st != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(*sf);
-    *sf = NULL;
-    *cr = NULL;
-    return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
-                        "%s: cannot make a %d x %d picture: %s", path, w, h,
-                        cairo_status_to_string(st));
-  }
-  cairo_set_source_rgb(*cr, 1, 1, 1);
-  cairo_paint(*cr);
-  return BM_OK;
-}
-
-/* cairo's PNG stream into the whole file being written. */
+/* cairo's output stream into the whole file being written. */
 typedef struct png_sink {
   FILE *f;
   int failed;
 } png_sink;
 
+/* A picture being drawn: a PNG in memory (written when closed), or an SVG
+ * or PDF streamed into its whole file (path.tmp, renamed when finished). */
+typedef struct canvas {
+  const char *path;
+  int vector;
+  cairo_surface_t *sf;
+  cairo_t *cr;
+  bm_whole_file wf;
+  png_sink sink;
+} canvas;
+
+/* The file's format by its ending: .svg, .pdf, else PNG. */
+static int format_of(const char *path) {
+  const size_t n = strlen(path);
+  if (n >= 4 && !strcmp(path + n - 4, ".svg")) return BM_PLOT_SVG;
+  if (n >= 4 && !strcmp(path + n - 4, ".pdf")) return BM_PLOT_PDF;
+  return BM_PLOT_PNG;
+}
+
 static cairo_status_t sink_write(void *closure, const unsigned char *data, unsigned int len) {
   png_sink *s = closure;
-  if (fwrite(data, 1, len, s->f) != len) {
+  if (!s->f || fwrite(data, 1, len, s->f) != len) {
     s->failed = 1;
     return CAIRO_STATUS_WRITE_ERROR;
   }
   return CAIRO_STATUS_SUCCESS;
 }
 
+/* A white canvas of w x h px (points for SVG and PDF) with its context;
+ * BM_OK or an error naming path, nothing left behind. */
+static bm_error_code canvas_open(canvas *cv, const char *path, int w, int h, bm_error *err) {
+  memset(cv, 0, sizeof *cv);
+  cv->path = path;
+  const int fmt = format_of(path);
+  cv->vector = fmt != BM_PLOT_PNG;
+  if (cv->vector) {
+    cv->sink.f = bm_whole_open(&cv->wf, path, "wb", err);
+    if (!cv->sink.f) return BM_ERR_IO;
+    cv->sf = fmt == BM_PLOT_SVG ? cairo_svg_surface_create_for_stream(sink_write, &cv->sink, w, h)
+                                : cairo_pdf_surface_create_for_stream(sink_write, &cv->sink, w, h);
+  } else {
+    cv->sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  }
+  cairo_status_t st = cairo_surface_status(cv->sf);
+  if (st == CAIRO_STATUS_SUCCESS) {
+    cv->cr = cairo_create(cv->sf);
+    st = cairo_status(cv->cr);
+    if (st != CAIRO_STATUS_SUCCESS) cairo_destroy(cv->cr);
+  }
+  if (st != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(cv->sf);
+    if (cv->vector) bm_whole_close(&cv->wf, 1, NULL);
+    cv->sf = NULL;
+    cv->cr = NULL;
+    return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+                        "%s: cannot make a %d x %d picture: %s", path, w, h,
+                        cairo_status_to_string(st));
+  }
+  cairo_set_source_rgb(cv->cr, 1, 1, 1);
+  cairo_paint(cv->cr);
+  return BM_OK;
+}
+
 /* Finish the drawing and write it as a whole file (path.tmp renamed to path,
- * core/wholefile.h); frees both. */
-static bm_error_code canvas_close(const char *path, cairo_surface_t *sf, cairo_t *cr,
-                                  bm_error *err) {
-  cairo_status_t st = cairo_status(cr);
-  cairo_destroy(cr);
-  cairo_surface_flush(sf);
+ * core/wholefile.h); frees the canvas. */
+static bm_error_code canvas_close(canvas *cv, bm_error *err) {
+  const char *path = cv->path;
+  cairo_surface_t *sf = cv->sf;
+  cairo_status_t st = cairo_status(cv->cr);
+  cairo_destroy(cv->cr);
+  if (cv->vector) cairo_surface_finish(sf); /* the last of the stream */
+  else cairo_surface_flush(sf);
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(sf);
+  if (cv->vector) {
+    cairo_surface_destroy(sf);
+    const int failed = st != CAIRO_STATUS_SUCCESS || cv->sink.failed;
+    if (st != CAIRO_STATUS_SUCCESS && !cv->sink.failed) {
+      bm_whole_close(&cv->wf, 1, NULL);
+      return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
+                          "%s: cannot draw: %s", path, cairo_status_to_string(st));
+    }
+    return bm_whole_close(&cv->wf, failed, err) ? BM_ERR_IO : BM_OK;
+  }
   if (st != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(sf);
     return bm_error_set(err, st == CAIRO_STATUS_NO_MEMORY ? BM_ERR_MEMORY : BM_ERR_IO,
@@ -436,8 +504,21 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   if (!n_ok)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: no finite%s point to draw", path,
                         def->log_x || def->log_y ? " (positive on log axes)" : "");
+  const int band = def->band && isfinite(def->band_y) && !(def->log_y && def->band_y <= 0);
+  const double bdy = isfinite(def->band_dy) ? fabs(def->band_dy) : 0.0;
+  if (band) {
+    grow(&ylo, &yhi, def->log_y ? log10(def->band_y) : def->band_y + bdy);
+    if (!def->log_y) grow(&ylo, &yhi, def->band_y - bdy);
+  }
   pad_range(&xlo, &xhi, def->log_x);
   pad_range(&ylo, &yhi, def->log_y);
+  if (def->y_min < def->y_max) {
+    if (def->log_y || !isfinite(def->y_min) || !isfinite(def->y_max))
+      return bm_error_set(err, BM_ERR_ARGUMENT, "%s: plot: bad y range %g .. %g", path, def->y_min,
+                          def->y_max);
+    ylo = def->y_min;
+    yhi = def->y_max;
+  }
 
   int W = def->width_px ? def->width_px : 960, H = def->height_px ? def->height_px : 640;
   double sc = fmin(W / 960.0, H / 640.0);
@@ -446,9 +527,9 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   axis ax = {def->log_x, xlo, xhi, left, right};
   axis ay = {def->log_y, ylo, yhi, bottom, top};
 
-  cairo_surface_t *sf;
-  cairo_t *cr;
-  bm_error_code rc = canvas_open(path, W, H, &sf, &cr, err);
+  canvas cv;
+  bm_error_code rc = canvas_open(&cv, path, W, H, err);
+  cairo_t *cr = cv.cr;
   if (rc) return rc;
 
   ticks tx, ty;
@@ -476,6 +557,34 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
   cairo_save(cr);
   cairo_rectangle(cr, left, top, right - left, bottom - top);
   cairo_clip(cr);
+  if (def->shade_x0 < def->shade_x1 && !(def->log_x && def->shade_x0 <= 0)) {
+    const double x0 = fmax(ax_px(&ax, def->shade_x0), left), x1 = fmin(ax_px(&ax, def->shade_x1), right);
+    cairo_set_source_rgba(cr, 0.5, 0.5, 0.5, 0.18);
+    cairo_rectangle(cr, x0, top, x1 - x0, bottom - top);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+    font(cr, 13 * sc, 0);
+    if (def->shade_label && x1 > x0) text_at(cr, def->shade_label, 0.5 * (x0 + x1), top + 8 * sc, 0.5, 0, 0);
+  }
+  if (band) {
+    const double *c = series_rgb[0];
+    const double yb = ax_px(&ay, def->band_y);
+    if (bdy > 0) {
+      const double ya = ax_px(&ay, def->band_y + bdy);
+      const double yc = def->log_y && def->band_y - bdy <= 0 ? bottom : ax_px(&ay, def->band_y - bdy);
+      cairo_set_source_rgba(cr, c[0], c[1], c[2], 0.22);
+      cairo_rectangle(cr, left, fmin(ya, yc), right - left, fmax(fabs(yc - ya), 1.0 * sc));
+      cairo_fill(cr);
+    }
+    const double dash[2] = {7.0 * sc, 4.0 * sc};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.5 * sc);
+    cairo_move_to(cr, left, yb);
+    cairo_line_to(cr, right, yb);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0);
+  }
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   for (int i = 0; i < n_series; ++i) {
@@ -523,6 +632,11 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
       ++named;
       wmax = fmax(wmax, text_width(cr, series[i].name));
     }
+  const int band_named = band && def->band_label && *def->band_label;
+  if (band_named) {
+    ++named;
+    wmax = fmax(wmax, text_width(cr, def->band_label));
+  }
   if (named > 1) {
     double row = 19 * sc, pad = 8 * sc, line = 26 * sc;
     double bw = pad + line + 8 * sc + wmax + pad, bh = 2 * pad + named * row - 4 * sc;
@@ -542,6 +656,7 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
       cairo_set_line_width(cr, 2.2 * sc);
       if (series[i].style == BM_PLOT_MARKERS) {
+        cairo_new_path(cr); /* the text left a current point: no line from it */
         cairo_arc(cr, bx + pad + 0.5 * line, y, 4.0 * sc, 0, 2 * PLOT_PI);
       } else {
         double dash[2] = {7.0 * sc, 4.0 * sc};
@@ -554,8 +669,24 @@ bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_s
       cairo_set_source_rgb(cr, 0, 0, 0);
       text_at(cr, series[i].name, bx + pad + line + 8 * sc, y, 0, 0.5, 0);
     }
+    if (band_named) { /* the band's entry: its tint with the dashed line through it */
+      const double y = by + pad + (r + 0.5) * row - 2 * sc;
+      const double *c = series_rgb[0];
+      cairo_set_source_rgba(cr, c[0], c[1], c[2], 0.22);
+      cairo_rectangle(cr, bx + pad, y - 5 * sc, line, 10 * sc);
+      cairo_fill(cr);
+      const double dash[2] = {7.0 * sc, 4.0 * sc};
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_set_line_width(cr, 1.5 * sc);
+      cairo_move_to(cr, bx + pad, y);
+      cairo_line_to(cr, bx + pad + line, y);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, NULL, 0, 0);
+      text_at(cr, def->band_label, bx + pad + line + 8 * sc, y, 0, 0.5, 0);
+    }
   }
-  return canvas_close(path, sf, cr, err);
+  return canvas_close(&cv, err);
 }
 
 #endif /* BM_HAVE_CAIRO */
@@ -576,7 +707,7 @@ static void view_layout_of(const bm_view_def *def, view_layout *L) {
   L->sc = fmax(0.5, fmin(w, h) / 900.0);
   L->top = floor(40 * L->sc);
   L->W = w + (int)floor(170 * L->sc);
-  L->H = h + (int)L->top;
+  L->H = h + (int)L->top + (def->u_axis_label ? (int)floor(60 * L->sc) : 0);
   L->vx0 = 0;
   L->vy0 = L->top;
   L->vw = w;
@@ -620,10 +751,11 @@ static int order_cmp(const void *pa, const void *pb) {
   return (a->index > b->index) - (a->index < b->index);
 }
 
-static void color_bar(cairo_t *cr, const view_layout *L, double lo, double hi, const char *label) {
-  double sc = L->sc;
-  double x = L->vx0 + L->vw + 22 * sc, w = 22 * sc;
-  double y0 = L->vy0 + 30 * sc, y1 = L->vy0 + L->vh - 30 * sc; /* y1 = lo at the bottom */
+/* A colour bar with its left edge at x, from y0 (hi) down to y1 (lo), its
+ * label no further right than x_max. */
+static void color_bar(cairo_t *cr, double sc, double x, double y0, double y1, double x_max, double lo,
+                      double hi, const char *label) {
+  double w = 22 * sc;
   cairo_pattern_t *g = cairo_pattern_create_linear(0, y1, 0, y0);
   for (int i = 0; i < CMAP_N; ++i)
     cairo_pattern_add_color_stop_rgb(g, cmap_pts[i][0], cmap_pts[i][1], cmap_pts[i][2],
@@ -649,8 +781,137 @@ static void color_bar(cairo_t *cr, const view_layout *L, double lo, double hi, c
     wmax = fmax(wmax, text_width(cr, tk.t[i].label));
   }
   font(cr, 15 * sc, 0);
-  double lx = fmin(x + w + 8 * sc + wmax + 20 * sc, L->W - 8 * sc);
+  double lx = fmin(x + w + 8 * sc + wmax + 20 * sc, x_max);
   text_at(cr, label, lx, 0.5 * (y0 + y1), 0.5, 0.5, 1);
+}
+
+static double view_x(const view_layout *L, double u) { return L->cx + (u - L->uc) * L->k; }
+static double view_y(const view_layout *L, double v) { return L->cy - (v - L->vc) * L->k; }
+
+/* Text on a white box, so it reads on top of beads of any colour. */
+static void text_boxed(cairo_t *cr, const char *s, double x, double y, double ha, double va,
+                       double sc) {
+  cairo_font_extents_t fe;
+  cairo_font_extents(cr, &fe);
+  const double w = text_width(cr, s), cap = 0.72 * fe.ascent, pad = 3 * sc;
+  const double x0 = x - ha * w - pad, y0 = y - va * cap - pad;
+  cairo_rectangle(cr, x0, y0, w + 2 * pad, cap + 2 * pad + 0.25 * cap);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_fill(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  text_at(cr, s, x, y, ha, va, 0);
+}
+
+/* What a view shows besides the beads: pins (bands), marked positions, the
+ * turning arrow and the length scale, on top of the beads. */
+static void view_extras(cairo_t *cr, const bm_view_def *def, const view_layout *L) {
+  const double sc = L->sc;
+  for (int i = 0; i < def->n_bars; ++i) { /* a band of the given width along (u0,v0)-(u1,v1) */
+    const double *b = def->bars + 5 * i;
+    const double x0 = view_x(L, b[0]), y0 = view_y(L, b[1]), x1 = view_x(L, b[2]), y1 = view_y(L, b[3]);
+    const double len = hypot(x1 - x0, y1 - y0), hw = 0.5 * b[4] * L->k;
+    if (!(len > 0) || !(hw > 0) || !isfinite(len) || !isfinite(hw)) continue;
+    const double nx = -(y1 - y0) / len * hw, ny = (x1 - x0) / len * hw;
+    cairo_move_to(cr, x0 + nx, y0 + ny);
+    cairo_line_to(cr, x1 + nx, y1 + ny);
+    cairo_line_to(cr, x1 - nx, y1 - ny);
+    cairo_line_to(cr, x0 - nx, y0 - ny);
+    cairo_close_path(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.4);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+    cairo_set_line_width(cr, 1.5 * sc);
+    cairo_stroke(cr);
+  }
+  font(cr, 13 * sc, 0);
+  const double dash[2] = {6 * sc, 4 * sc};
+  for (int i = 0; i < def->n_u_marks; ++i) {
+    const double x = view_x(L, def->u_marks[i]);
+    const double yt = view_y(L, def->v_max), yb = view_y(L, def->v_min);
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+    cairo_set_line_width(cr, 1.2 * sc);
+    cairo_move_to(cr, x, yt);
+    cairo_line_to(cr, x, yb);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, NULL, 0, 0);
+    const char *lab = def->u_mark_labels ? def->u_mark_labels[i] : NULL;
+    /* labels alternate between two rows, so neighbours do not overlap */
+    if (lab) {
+      const double ha = x < L->vx0 + 0.15 * L->vw ? 0.0 : x > L->vx0 + 0.85 * L->vw ? 1.0 : 0.5;
+      text_boxed(cr, lab, x, yt + (6 + 20 * (i % 2)) * sc, ha, 0, sc);
+    }
+  }
+  const double *a = def->arrow;
+  if (a[2] > 0 && isfinite(a[0] + a[1] + a[2] + a[3] + a[4]) && a[3] != a[4]) {
+    /* in pixels y runs down, so a counterclockwise angle as seen is -angle */
+    const double cx = view_x(L, a[0]), cy = view_y(L, a[1]), r = a[2] * L->k;
+    const double t0 = -a[3], t1 = -a[4];
+    for (int pass = 0; pass < 2; ++pass) { /* a white halo first, then the arrow */
+      cairo_set_line_width(cr, (pass ? 3.0 : 7.0) * sc);
+      cairo_set_source_rgb(cr, pass ? 0.8 : 1, pass ? 0.1 : 1, pass ? 0.1 : 1);
+      cairo_new_path(cr);
+      if (t1 > t0) cairo_arc(cr, cx, cy, r, t0, t1); else cairo_arc_negative(cr, cx, cy, r, t0, t1);
+      cairo_stroke(cr);
+      /* the head: a triangle at the end, pointing along the arc */
+      const double ex = cx + r * cos(t1), ey = cy + r * sin(t1), s = t1 > t0 ? 1.0 : -1.0;
+      const double tx = -sin(t1) * s, ty = cos(t1) * s, hl = (pass ? 14.0 : 17.0) * sc, hw = (pass ? 7.0 : 9.0) * sc;
+      cairo_move_to(cr, ex + tx * hl * 0.6, ey + ty * hl * 0.6);
+      cairo_line_to(cr, ex - tx * hl * 0.4 + ty * hw, ey - ty * hl * 0.4 - tx * hw);
+      cairo_line_to(cr, ex - tx * hl * 0.4 - ty * hw, ey - ty * hl * 0.4 + tx * hw);
+      cairo_close_path(cr);
+      cairo_fill(cr);
+    }
+    if (def->arrow_label) {
+      font(cr, 13 * sc, 0);
+      text_boxed(cr, def->arrow_label, cx, cy, 0.5, 0.5, sc); /* in the arrow's middle */
+    }
+  }
+  if (def->scale_bar_m > 0 && isfinite(def->scale_bar_m)) {
+    /* at the window's bottom left corner, inside it */
+    const double len = def->scale_bar_m * L->k, x0 = fmax(view_x(L, def->u_min), L->vx0) + 14 * sc;
+    const double y = fmin(view_y(L, def->v_min), L->vy0 + L->vh) - 12 * sc;
+    cairo_rectangle(cr, x0 - 6 * sc, y - 26 * sc, fmax(len, 60 * sc) + 12 * sc, 34 * sc);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 3 * sc);
+    cairo_move_to(cr, x0, y);
+    cairo_line_to(cr, x0 + len, y);
+    cairo_stroke(cr);
+    cairo_set_line_width(cr, 1.5 * sc);
+    cairo_move_to(cr, x0, y - 5 * sc);
+    cairo_line_to(cr, x0, y + 5 * sc);
+    cairo_move_to(cr, x0 + len, y - 5 * sc);
+    cairo_line_to(cr, x0 + len, y + 5 * sc);
+    cairo_stroke(cr);
+    font(cr, 13 * sc, 0);
+    text_at(cr, def->scale_bar_label, x0 + 0.5 * len, y - 10 * sc, 0.5, 1, 0);
+  }
+}
+
+/* The ticked axis under the view along u, in u_axis_unit. */
+static void u_axis(cairo_t *cr, const bm_view_def *def, const view_layout *L) {
+  const double sc = L->sc, unit = def->u_axis_unit > 0 ? def->u_axis_unit : 1.0;
+  const double x0 = view_x(L, def->u_min), x1 = view_x(L, def->u_max);
+  const double y = fmin(view_y(L, def->v_min) + 2 * sc, L->vy0 + L->vh);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_move_to(cr, x0, y);
+  cairo_line_to(cr, x1, y);
+  cairo_stroke(cr);
+  ticks tk;
+  ticks_linear(&tk, def->u_min / unit, def->u_max / unit, (int)((x1 - x0) / (90 * sc)));
+  font(cr, 13 * sc, 0);
+  for (int i = 0; i < tk.n; ++i) {
+    const double x = view_x(L, tk.t[i].pos * unit);
+    cairo_move_to(cr, x, y);
+    cairo_line_to(cr, x, y + 6 * sc);
+    cairo_stroke(cr);
+    text_at(cr, tk.t[i].label, x, y + 9 * sc, 0.5, 0, 0);
+  }
+  font(cr, 15 * sc, 0);
+  text_at(cr, def->u_axis_label, 0.5 * (x0 + x1), y + 50 * sc, 0.5, 1, 0);
 }
 
 bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, const double *u,
@@ -667,7 +928,8 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
   if (n < 0 || (n > 0 && (!u || !v || !radius || !value)))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: bad beads (n = %d)", path, n);
   if (def->n_circles < 0 || (def->n_circles > 0 && !def->circles) || def->n_rects < 0 ||
-      (def->n_rects > 0 && !def->rects))
+      (def->n_rects > 0 && !def->rects) || def->n_bars < 0 || (def->n_bars > 0 && !def->bars) ||
+      def->n_u_marks < 0 || (def->n_u_marks > 0 && !def->u_marks))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: bad outlines", path);
   if (!size_ok(def->width_px) || !size_ok(def->height_px))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: size %d x %d px out of range",
@@ -702,9 +964,9 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
 
   view_layout L;
   view_layout_of(def, &L);
-  cairo_surface_t *sf;
-  cairo_t *cr;
-  bm_error_code rc = canvas_open(path, L.W, L.H, &sf, &cr, err);
+  canvas cv;
+  bm_error_code rc = canvas_open(&cv, path, L.W, L.H, err);
+  cairo_t *cr = cv.cr;
   if (rc) {
     free(order);
     return rc;
@@ -754,7 +1016,9 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
     cairo_rectangle(cr, fmin(x0, x1), fmin(y0, y1), fabs(x1 - x0), fabs(y1 - y0));
   }
   cairo_stroke(cr);
+  view_extras(cr, def, &L);
   cairo_restore(cr);
+  if (def->u_axis_label) u_axis(cr, def, &L);
 
   /* A light frame shows where the window ends. */
   double fx0 = L.cx - 0.5 * (def->u_max - def->u_min) * L.k;
@@ -764,13 +1028,154 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
   cairo_rectangle(cr, fx0, fy0, (def->u_max - def->u_min) * L.k, (def->v_max - def->v_min) * L.k);
   cairo_stroke(cr);
 
-  color_bar(cr, &L, lo, hi, def->value_label);
+  color_bar(cr, sc, L.vx0 + L.vw + 22 * sc, L.vy0 + 30 * sc, L.vy0 + L.vh - 30 * sc, L.W - 8 * sc, lo, hi,
+            def->value_label);
   cairo_set_source_rgb(cr, 0, 0, 0);
   font(cr, 17 * sc, 1);
   text_at(cr, def->title, 0.5 * L.W, 0.55 * L.top, 0.5, 0.5, 0);
-  return canvas_close(path, sf, cr, err);
+  return canvas_close(&cv, err);
 }
+/* ------------------------------------------------------------ cell maps */
+#endif /* BM_HAVE_CAIRO */
+
+typedef struct map_layout {
+  double sc;
+  int W, H;
+  double x0, y0, k; /* the frame's top-left corner, px; px per axis unit (both axes) */
+  double xlo, ylo, xhi, yhi;
+} map_layout;
+
+static void map_layout_of(const bm_map_def *def, map_layout *M) {
+  const int W = def->width_px > 0 ? def->width_px : 960;
+  M->sc = fmax(0.5, W / 960.0);
+  const double sc = M->sc, left = 88 * sc, right = 170 * sc, top = 48 * sc, bottom = 62 * sc;
+  M->xlo = def->x_edges[0], M->xhi = def->x_edges[def->nx];
+  M->ylo = def->y_edges[0], M->yhi = def->y_edges[def->ny];
+  const double dx = M->xhi - M->xlo, dy = M->yhi - M->ylo;
+  double aw = W - left - right, k = aw / dx;
+  if (def->height_px > 0) k = fmin(k, (def->height_px - top - bottom) / dy); /* equal scales */
+  M->k = k;
+  M->W = W;
+  M->H = def->height_px > 0 ? def->height_px : (int)ceil(top + bottom + dy * k);
+  M->x0 = left;
+  M->y0 = top;
+}
+
+/* The edges must rise and the map be non-empty; 0 when not. */
+static int map_def_ok(const bm_map_def *def) {
+  if (!def || def->nx < 1 || def->ny < 1 || !def->x_edges || !def->y_edges) return 0;
+  for (int i = 0; i < def->nx; ++i)
+    if (!(def->x_edges[i] < def->x_edges[i + 1]) || !isfinite(def->x_edges[i + 1] - def->x_edges[i])) return 0;
+  for (int j = 0; j < def->ny; ++j)
+    if (!(def->y_edges[j] < def->y_edges[j + 1]) || !isfinite(def->y_edges[j + 1] - def->y_edges[j])) return 0;
+  return 1;
+}
+
+void bm_plot_map_size(const bm_map_def *def, int *width_px, int *height_px) {
+  map_layout M = {0};
+  if (map_def_ok(def)) map_layout_of(def, &M);
+  if (width_px) *width_px = M.W;
+  if (height_px) *height_px = M.H;
+}
+
+void bm_plot_map_pixel(const bm_map_def *def, double x, double y, double *x_px, double *y_px) {
+  map_layout M = {0};
+  if (map_def_ok(def)) map_layout_of(def, &M);
+  if (x_px) *x_px = M.x0 + (x - M.xlo) * M.k;
+  if (y_px) *y_px = M.y0 + (M.yhi - y) * M.k;
+}
+
+#ifdef BM_HAVE_CAIRO
+bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const double *value,
+                            bm_error *err) {
+  if (!path || !def || !value)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: no path, definition or values",
+                        path ? path : "(null)");
+  if (!map_def_ok(def))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: bad cells (%d x %d, edges must rise)", path,
+                        def->nx, def->ny);
+  if (!size_ok(def->width_px) || !size_ok(def->height_px))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: size %d x %d px out of range", path,
+                        def->width_px, def->height_px);
+  const int n = def->nx * def->ny;
+  double lo = def->value_min, hi = def->value_max;
+  if (!(isfinite(lo) && isfinite(hi) && lo < hi)) { /* from the data, as the bead views */
+    lo = DBL_MAX;
+    hi = -DBL_MAX;
+    for (int i = 0; i < n; ++i)
+      if (isfinite(value[i])) grow(&lo, &hi, value[i]);
+    if (lo > hi) {
+      lo = 0;
+      hi = 1;
+    } else if (lo == hi) {
+      const double d = lo != 0 ? 0.05 * fabs(lo) : 1.0;
+      lo -= d;
+      hi += d;
+    }
+  }
+  map_layout M;
+  map_layout_of(def, &M);
+  if (!(M.k > 0) || M.H > BM_PLOT_MAX_PX)
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: no room for %d x %d cells", path, def->nx,
+                        def->ny);
+  canvas cv;
+  bm_error_code rc = canvas_open(&cv, path, M.W, M.H, err);
+  cairo_t *cr = cv.cr;
+  if (rc) return rc;
+  const double sc = M.sc, fw = (M.xhi - M.xlo) * M.k, fh = (M.yhi - M.ylo) * M.k;
+  /* cells edge to edge, without antialiasing, so no seam shows between them */
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  for (int j = 0; j < def->ny; ++j)
+    for (int i = 0; i < def->nx; ++i) {
+      double c[3] = {0.82, 0.82, 0.82}; /* no value: light grey */
+      const double q = value[j * def->nx + i];
+      if (isfinite(q)) bm_plot_colormap((q - lo) / (hi - lo), c);
+      const double xa = M.x0 + (def->x_edges[i] - M.xlo) * M.k, xb = M.x0 + (def->x_edges[i + 1] - M.xlo) * M.k;
+      const double ya = M.y0 + (M.yhi - def->y_edges[j + 1]) * M.k, yb = M.y0 + (M.yhi - def->y_edges[j]) * M.k;
+      cairo_rectangle(cr, xa, ya, xb - xa, yb - ya);
+      cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+      cairo_fill(cr);
+    }
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.0 * sc);
+  cairo_rectangle(cr, M.x0, M.y0, fw, fh);
+  cairo_stroke(cr);
+  ticks tx, ty;
+  ticks_linear(&tx, M.xlo, M.xhi, (int)(fw / (90 * sc)));
+  ticks_linear(&ty, M.ylo, M.yhi, (int)fmax(2, fh / (60 * sc)));
+  font(cr, 13 * sc, 0);
+  for (int i = 0; i < tx.n; ++i) {
+    const double p = M.x0 + (tx.t[i].pos - M.xlo) * M.k;
+    cairo_move_to(cr, p, M.y0 + fh);
+    cairo_line_to(cr, p, M.y0 + fh + 6 * sc);
+    cairo_stroke(cr);
+    text_at(cr, tx.t[i].label, p, M.y0 + fh + 9 * sc, 0.5, 0, 0);
+  }
+  for (int i = 0; i < ty.n; ++i) {
+    const double p = M.y0 + (M.yhi - ty.t[i].pos) * M.k;
+    cairo_move_to(cr, M.x0, p);
+    cairo_line_to(cr, M.x0 - 6 * sc, p);
+    cairo_stroke(cr);
+    text_at(cr, ty.t[i].label, M.x0 - 9 * sc, p, 1, 0.5, 0);
+  }
+  font(cr, 15 * sc, 0);
+  text_at(cr, def->x_label, M.x0 + 0.5 * fw, M.y0 + fh + 50 * sc, 0.5, 1, 0);
+  text_at(cr, def->y_label, 18 * sc, M.y0 + 0.5 * fh, 0.5, 0.5, 1);
+  color_bar(cr, sc, M.x0 + fw + 22 * sc, M.y0, M.y0 + fh, M.W - 8 * sc, lo, hi, def->value_label);
+  font(cr, 17 * sc, 1);
+  text_at(cr, def->title, 0.5 * M.W, 24 * sc, 0.5, 0.5, 0);
+  return canvas_close(&cv, err);
+}
+
 #else /* without cairo: nothing is drawn (bm_plot_available) */
+
+bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const double *value,
+                            bm_error *err) {
+  (void)path, (void)def, (void)value, (void)err;
+  return BM_OK;
+}
+
 
 bm_error_code bm_plot_lines(const char *path, const bm_plot_def *def, const bm_series *series,
                             int n_series, bm_error *err) {
