@@ -16,6 +16,7 @@
 #include "beadmill/beadmill.h"
 #include "beadmill/case.h"
 #include "beadmill/geometry.h"
+#include "beadmill/report.h"
 #include "beadmill/run.h"
 #include "cli.h"
 
@@ -31,11 +32,11 @@ static const char usage[] =
     "      per output.interval_s), spectra.csv (collision-energy histograms),\n"
     "      probe_bottom.csv / probe_front.csv (bead speeds where the seed's cameras\n"
     "      looked), field.csv / field.vts (binned fields), probes.json (what the probe\n"
-    "      files' positions are measured from), PNG pictures (front_view.png,\n"
-    "      bottom_view.png, side_section.png, profile_*.png, ew.png, power.png, spectra.png),\n"
-    "      ParaView\n"
-    "      frames (beads.pvd, vtk/), checkpoint.bin, and trajectory.csv / contacts.csv\n"
-    "      when the case asks for them (output.trajectory, output.contacts).\n"
+    "      files' positions are measured from), pictures (front_view, bottom_view,\n"
+    "      side_section, profile_*, ew, power, spectra, field_map_*; PNG, and SVG or PDF\n"
+    "      with output.picture_formats), report.html (one page with all of it, for any\n"
+    "      browser), ParaView frames (beads.pvd, vtk/), checkpoint.bin, and\n"
+    "      trajectory.csv / contacts.csv when the case asks for them.\n"
     "  beadmill check CASE.yaml [--set KEY=VALUE]...\n"
     "      Load and set up a case without running it: bead count, time-step check, the\n"
     "      mesh walls (triangles, surfaces, closed solids, open edges) and free volume.\n"
@@ -51,7 +52,8 @@ static const char usage[] =
     "      Remake the pictures of a finished run in DIR from its files: front and bottom\n"
     "      views and side section coloured by speed, probe profiles, E_w and power with\n"
     "      the window's mean, spectra, (axial, r) maps of speed and solid fraction; in\n"
-    "      the formats given (default: the run's output.picture_formats).\n";
+    "      the formats given (default: the run's output.picture_formats); then its\n"
+    "      report.html.\n";
 
 /* After the kinetics commands (apps/kinetics.c). */
 static const char usage_end[] =
@@ -489,7 +491,9 @@ static int cmd_plot(int argc, char **argv) {
   }
   bm_error err;
   if (bm_run_remake_pictures_as(dir, formats, &err)) return bm_cli_fail(&err);
-  fprintf(stderr, "beadmill: pictures remade in %s/\n", dir);
+  /* the page lists the pictures: remade after them */
+  if (bm_report_folder(dir, &err)) return bm_cli_fail(&err);
+  fprintf(stderr, "beadmill: pictures and report.html remade in %s/\n", dir);
   return 0;
 }
 

@@ -52,9 +52,12 @@ print("  ok: beads.pvd lists %d datasets that parse; a frame of %d beads with ev
 PY
 checks=$((checks+1))
 if [ $PICTURES = 1 ]; then
-  rm "$W/runs/b/front_view.png" "$W/runs/b/spectra.png"
+  rm "$W/runs/b/front_view.png" "$W/runs/b/spectra.png" "$W/runs/b/report.html"
   "$BM" plot "$W/runs/b" 2> "$W/plot.err"
-  check "[ -s '$W/runs/b/front_view.png' ] && [ -s '$W/runs/b/spectra.png' ]" "beadmill plot remakes the pictures"
+  check "[ -s '$W/runs/b/front_view.png' ] && [ -s '$W/runs/b/spectra.png' ] && grep -q 'front_view.png' '$W/runs/b/report.html'" "beadmill plot remakes the pictures and report.html"
+  "$BM" plot "$W/runs/b" --format svg,pdf 2> "$W/plot.err"
+  check "head -c 400 '$W/runs/b/front_view.svg' | grep -q '<svg' && head -c 5 '$W/runs/b/ew.pdf' | grep -q '%PDF' && grep -q 'front_view.svg' '$W/runs/b/report.html'" "beadmill plot --format svg,pdf writes SVG and PDF, and the page links them"
+  check "! '$BM' plot '$W/runs/b' --format gif 2> '$W/plot.err' && grep -q 'png, svg, pdf' '$W/plot.err'" "beadmill plot --format gif is refused, naming the formats"
 else
   check "! '$BM' plot '$W/runs/b' 2> '$W/plot.err' && grep -q 'built without cairo' '$W/plot.err'" "without cairo, beadmill plot says so and fails"
 fi
