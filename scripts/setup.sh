@@ -8,6 +8,7 @@ PACKAGES=(
   cmake
   pkg-config
   libyaml-dev      # case files
+  zlib1g-dev       # the ParaView files' compression (vtkZLibDataCompressor)
   libcairo2-dev    # PNG pictures
   python3          # the CLI tests read JSON and CSV with it
   python3-numpy    # the Python bindings (python/beadmill): bead arrays, tables

@@ -1,13 +1,19 @@
-/* VTK XML writers: a bead frame, a mill surface, a binned grid and a .pvd
+/* VTK XML writers: bead frames, a mill surface, a binned grid and a .pvd
  * collection are written into a temporary directory and read back by a
- * Python script (written there too) with a real XML parser
- * (xml.etree.ElementTree): it checks the root and the counts, decodes every
- * appended base64 block at its offset, checks the UInt64 byte-count headers
- * and that the blocks tile the appended data, and prints sums and entries
- * of every array, which are compared here with what was written. Also: the
- * base64 encoder on the RFC 4648 vectors, errors (a missing directory gives
- * BM_ERR_IO naming the path and leaves nothing; bad arguments write
- * nothing) and the size of a 70,000-bead frame. */
+ * Python script (written there too): the XML head before the raw appended
+ * data is parsed with a real XML parser (xml.etree.ElementTree), what
+ * follows the data must be exactly its closing tags; it checks the root
+ * (compressor, header type) and the counts, reads every array's block at
+ * its offset, checks VTK's compression header (blocks, block size, the
+ * partial last block) against the values' byte count, inflates every block
+ * with zlib (Python's zlib module) to the size the header gives, checks that
+ * the blocks tile the appended data, and prints sums and entries of every
+ * array, which are compared here with what was written. Frames of 8,192
+ * beads (every array a whole number of blocks: the header's last size 0)
+ * and 70,000 (partial last blocks) test the block boundaries. Also: errors
+ * (a missing directory gives BM_ERR_IO naming the path and leaves nothing;
+ * bad arguments write nothing) and that a 70,000-bead frame is smaller
+ * than its values uncompressed. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdint.h>
@@ -31,7 +37,7 @@
  * double additions (not sum(), which compensates since Python 3.12), so
  * they equal the same sums done here bit for bit. */
 static const char *const script[] = {
-    "import base64, math, os, struct, sys\n",
+    "import math, os, struct, sys, zlib\n",
     "import xml.etree.ElementTree as ET\n",
     "D = sys.argv[1]\n",
     "TAB = chr(9)\n",
@@ -42,23 +48,39 @@ static const char *const script[] = {
     "def out(key, val):\n",
     "    print(key + TAB + repr(val))\n",
     "SIZE = {'Float32': ('f', 4), 'Int32': ('i', 4), 'Int64': ('q', 8)}\n",
-    "def parse(name, want):\n",
-    "    root = ET.parse(os.path.join(D, name)).getroot()\n",
+    "RAW = {}\n",
+    "TAIL = b'\\n  </AppendedData>\\n</VTKFile>\\n'\n",
+    "def parse(name, want, compressed=True):\n",
+    "    data = open(os.path.join(D, name), 'rb').read()\n",
+    "    i = data.find(b'<AppendedData')\n",
+    "    if i < 0:\n",
+    "        head = data\n",
+    "    else:\n",
+    "        gt = data.index(b'>', i)\n",
+    "        if data[i:gt + 1] != b'<AppendedData encoding=\"raw\">':\n",
+    "            fail(name + ': ' + repr(data[i:gt + 1]))\n",
+    "        u = data.index(b'_', gt)\n",
+    "        if data[gt + 1:u].strip():\n",
+    "            fail(name + ': text before _')\n",
+    "        if not data.endswith(TAIL):\n",
+    "            fail(name + ': does not end with the closing tags')\n",
+    "        RAW[name] = data[u + 1:len(data) - len(TAIL)]\n",
+    "        head = data[:u] + b'</AppendedData></VTKFile>'\n",
+    "    root = ET.fromstring(head)\n",
     "    if root.tag != 'VTKFile':\n",
     "        fail(name + ': root ' + root.tag)\n",
-    "    for k, v in (('type', want), ('version', '1.0'), ('byte_order', 'LittleEndian'), ('header_type', 'UInt64')):\n",
+    "    want_attr = (('type', want), ('version', '1.0'), ('byte_order', 'LittleEndian'), ('header_type', 'UInt64'),\n",
+    "                 ('compressor', 'vtkZLibDataCompressor' if compressed else None))\n",
+    "    for k, v in want_attr:\n",
     "        if root.get(k) != v:\n",
     "            fail('%s: %s=%r, want %r' % (name, k, root.get(k), v))\n",
     "    return root\n",
     "def appended(root, name):\n",
-    "    app = root.find('AppendedData')\n",
-    "    if app is None or app.get('encoding') != 'base64':\n",
-    "        fail(name + ': no base64 AppendedData')\n",
-    "        return ''\n",
-    "    i = app.text.index('_')\n",
-    "    if app.text[:i].strip():\n",
-    "        fail(name + ': text before _')\n",
-    "    return app.text[i + 1:].rstrip()\n",
+    "    if name not in RAW:\n",
+    "        fail(name + ': no raw AppendedData')\n",
+    "        return b''\n",
+    "    return RAW[name]\n",
+    "BLOCK = 32768\n",
     "def read(raw, da, tuples, key, used, ncomp=None):\n",
     "    code, size = SIZE[da.get('type')]\n",
     "    nc = int(da.get('NumberOfComponents', '1'))\n",
@@ -67,15 +89,26 @@ static const char *const script[] = {
     "    if da.get('format') != 'appended':\n",
     "        fail(key + ': not appended')\n",
     "    off = int(da.get('offset'))\n",
-    "    hdr = struct.unpack('<Q', base64.b64decode(raw[off:off + 12], validate=True)[:8])[0]\n",
-    "    if hdr != tuples * nc * size:\n",
-    "        fail('%s: header says %d bytes, want %d' % (key, hdr, tuples * nc * size))\n",
-    "    n = 4 * ((8 + hdr + 2) // 3)\n",
-    "    blk = base64.b64decode(raw[off:off + n], validate=True)\n",
-    "    if len(blk) != 8 + hdr:\n",
-    "        fail('%s: block decodes to %d bytes, want %d' % (key, len(blk), 8 + hdr))\n",
-    "    used.append((off, n))\n",
-    "    vals = struct.unpack('<%d%s' % (hdr // size, code), blk[8:8 + hdr])\n",
+    "    nb, bs, last = struct.unpack_from('<3Q', raw, off)\n",
+    "    want = tuples * nc * size\n",
+    "    if bs != BLOCK or nb != (want + bs - 1) // bs or last != want % bs:\n",
+    "        fail('%s: header %d blocks of %d, last %d; want %d bytes' % (key, nb, bs, last, want))\n",
+    "        return ()\n",
+    "    sizes = struct.unpack_from('<%dQ' % nb, raw, off + 24)\n",
+    "    pos = off + 24 + 8 * nb\n",
+    "    parts = []\n",
+    "    for b, c in enumerate(sizes):\n",
+    "        d = zlib.decompress(raw[pos:pos + c])\n",
+    "        expect = last if b == nb - 1 and last else bs\n",
+    "        if len(d) != expect:\n",
+    "            fail('%s: block %d inflates to %d bytes, want %d' % (key, b, len(d), expect))\n",
+    "        parts.append(d)\n",
+    "        pos += c\n",
+    "    blk = b''.join(parts)\n",
+    "    used.append((off, pos - off))\n",
+    "    out(key + '.blocks', nb)\n",
+    "    out(key + '.zbytes', pos - off)\n",
+    "    vals = struct.unpack('<%d%s' % (len(blk) // size, code), blk)\n",
     "    s = 0.0 if code == 'f' else 0\n",
     "    ws = s\n",
     "    for k, x in enumerate(vals):\n",
@@ -96,7 +129,7 @@ static const char *const script[] = {
     "            fail('%s: block at %d, want %d' % (name, off, pos))\n",
     "        pos = off + n\n",
     "    if pos != len(raw):\n",
-    "        fail('%s: blocks end at %d of %d characters' % (name, pos, len(raw)))\n",
+    "        fail('%s: blocks end at %d of %d bytes' % (name, pos, len(raw)))\n",
     "def cells(raw, piece, sec, ncell, label, used, arrays):\n",
     "    el = piece.find(sec)\n",
     "    if el is None:\n",
@@ -133,6 +166,15 @@ static const char *const script[] = {
     "            arrays[da.get('Name')] = read(raw, da, n, label + da.get('Name'), used)\n",
     "    print(label + 'arrays' + TAB + ','.join(names))\n",
     "    coverage(raw, used, name)\n",
+    "    fd = root.find(\"PolyData/FieldData/DataArray[@Name='material_names']\")\n",
+    "    if fd is not None:\n",
+    "        codes = [int(t) for t in fd.text.split()]\n",
+    "        if fd.get('type') != 'String' or fd.get('format') != 'ascii' or not codes or codes[-1] != 0:\n",
+    "            fail(name + ': material_names not an ASCII String array')\n",
+    "        names = ''.join(chr(c) if c else TAB for c in codes).split(TAB)[:-1]\n",
+    "        if len(names) != int(fd.get('NumberOfTuples')):\n",
+    "            fail(name + ': material_names NumberOfTuples')\n",
+    "        print(label + 'material_names' + TAB + ','.join(names))\n",
     "    return arrays\n",
     "def beads(name, label):\n",
     "    b = polydata(name, label)\n",
@@ -147,6 +189,7 @@ static const char *const script[] = {
     "beads('beads.vtp', 'beads:')\n",
     "beads('empty.vtp', 'empty:')\n",
     "beads('big.vtp', 'big:')\n",
+    "beads('full.vtp', 'full:')\n",
     "s = polydata('surface.vtp', 'surface:')\n",
     "if list(s['Polys'][0]) != list(range(3, 3 * len(s['Polys'][0]) + 1, 3)):\n",
     "    fail('surface.vtp: offsets not 3, 6, 9, ...')\n",
@@ -168,7 +211,7 @@ static const char *const script[] = {
     "    read(raw, da, dims[0] * dims[1] * dims[2], 'grid:' + da.get('Name'), used)\n",
     "print('grid:arrays' + TAB + ','.join(names))\n",
     "coverage(raw, used, 'grid.vts')\n",
-    "root = parse('frames.pvd', 'Collection')\n",
+    "root = parse('frames.pvd', 'Collection', False)\n",
     "if root.find('AppendedData') is not None:\n",
     "    fail('frames.pvd: AppendedData')\n",
     "ds = root.findall('Collection/DataSet')\n",
@@ -284,11 +327,16 @@ static double lcg(double lo, double hi) {
 
 typedef struct frame {
   bm_vtk_beads b;
-  double *x, *v, *w, *r, *e;
-  int32_t *id;
+  double *x, *v, *w, *r, *e, *f;
+  int32_t *id, *coord;
+  uint8_t *mat;
 } frame;
 
-static frame make_frame(int n, int with_energy) {
+static const char *const material_names[3] = {"zirconia", "glass & <steel>", "x"};
+
+/* n random beads; with_extras: also impact energy, force, material (of 3,
+ * named) and coordination. */
+static frame make_frame(int n, int with_extras) {
   frame f;
   size_t m = n ? (size_t)n : 1;
   f.x = malloc(3 * m * sizeof(double));
@@ -297,6 +345,9 @@ static frame make_frame(int n, int with_energy) {
   f.r = malloc(m * sizeof(double));
   f.e = malloc(m * sizeof(double));
   f.id = malloc(m * sizeof(int32_t));
+  f.f = malloc(3 * m * sizeof(double));
+  f.coord = malloc(m * sizeof(int32_t));
+  f.mat = malloc(m);
   for (int i = 0; i < n; ++i) {
     f.x[3 * i] = lcg(0.0, 0.08);
     f.x[3 * i + 1] = lcg(-0.0425, 0.0425);
@@ -304,13 +355,23 @@ static frame make_frame(int n, int with_energy) {
     for (int c = 0; c < 3; ++c) {
       f.v[3 * i + c] = lcg(-3.0, 3.0);
       f.w[3 * i + c] = lcg(-3000.0, 3000.0);
+      f.f[3 * i + c] = lcg(-0.5, 0.5);
     }
+    f.coord[i] = (int32_t)lcg(0.0, 13.0);
+    f.mat[i] = (uint8_t)lcg(0.0, 3.0);
     f.r[i] = lcg(0.2e-3, 0.5e-3);
     f.e[i] = lcg(0.0, 1e-6);
     f.id[i] = (int32_t)lcg(0.0, 2147483647.0);
   }
-  f.b = (bm_vtk_beads){.n = n, .x = f.x, .v = f.v, .w = f.w, .radius = f.r, .id = f.id,
-                       .impact_energy = with_energy ? f.e : NULL};
+  f.b = (bm_vtk_beads){.n = n, .x = f.x, .v = f.v, .w = f.w, .radius = f.r, .id = f.id};
+  if (with_extras) {
+    f.b.impact_energy = f.e;
+    f.b.force = f.f;
+    f.b.material = f.mat;
+    f.b.coordination = f.coord;
+    f.b.n_materials = 3;
+    f.b.material_names = material_names;
+  }
   return f;
 }
 
@@ -321,6 +382,9 @@ static void free_frame(frame *f) {
   free(f->r);
   free(f->e);
   free(f->id);
+  free(f->f);
+  free(f->coord);
+  free(f->mat);
 }
 
 static void check_frame(const char *label, const frame *f) {
@@ -348,6 +412,8 @@ static void check_frame(const char *label, const frame *f) {
   check_f32(key, f->w, 3 * n, 3, 1.0);
   snprintf(key, sizeof key, "%s:diameter", label);
   check_f32(key, f->r, n, 1, 2.0);
+  snprintf(key, sizeof key, "%s:radius", label);
+  check_f32(key, f->r, n, 1, 1.0);
   double *sp = malloc((n ? n : 1) * sizeof *sp);
   for (size_t i = 0; i < n; ++i) {
     const double *v = f->v + 3 * i;
@@ -362,14 +428,29 @@ static void check_frame(const char *label, const frame *f) {
   free(id);
   snprintf(key, sizeof key, "%s:arrays", label);
   const char *arrays = lookup(key);
-  const char *want = f->b.impact_energy
-                         ? "velocity,speed,angular_velocity,diameter,id,impact_energy"
-                         : "velocity,speed,angular_velocity,diameter,id";
+  const char *want = f->b.impact_energy ? "velocity,speed,angular_velocity,diameter,radius,id,"
+                                          "material,coordination,force,impact_energy"
+                                        : "velocity,speed,angular_velocity,diameter,radius,id";
   CHECK(arrays && !strcmp(arrays, want));
   if (f->b.impact_energy) {
     snprintf(key, sizeof key, "%s:impact_energy", label);
     check_f32(key, f->e, n, 1, 1.0);
+    snprintf(key, sizeof key, "%s:force", label);
+    check_f32(key, f->f, 3 * n, 3, 1.0);
+    double *c = as_dbl_i32(f->coord, n);
+    snprintf(key, sizeof key, "%s:coordination", label);
+    check_array(key, c, n, 1);
+    for (size_t i = 0; i < n; ++i) c[i] = f->mat[i];
+    snprintf(key, sizeof key, "%s:material", label);
+    check_array(key, c, n, 1);
+    free(c);
+    snprintf(key, sizeof key, "%s:material_names", label);
+    const char *mn = lookup(key);
+    CHECK(mn && !strcmp(mn, "zirconia,glass & <steel>,x"));
   }
+  /* the compression header: ceil(bytes / 32768) blocks */
+  snprintf(key, sizeof key, "%s:Points.blocks", label);
+  check_close(key, num(key), (double)((12 * n + BM_VTK_BLOCK_BYTES - 1) / BM_VTK_BLOCK_BYTES), 0.0);
   if (n) {
     snprintf(key, sizeof key, "%s:speed_relerr", label);
     double e = num(key);
@@ -380,24 +461,6 @@ static void check_frame(const char *label, const frame *f) {
 }
 
 /* ------------------------------------------------------------- tests */
-
-static void test_base64(void) {
-  static const char *const in[] = {"", "f", "fo", "foo", "foob", "fooba", "foobar"};
-  static const char *const want[] = {"", "Zg==", "Zm8=", "Zm9v", "Zm9vYg==", "Zm9vYmE=",
-                                     "Zm9vYmFy"};
-  for (int i = 0; i < 7; ++i) {
-    char buf[16] = {0};
-    size_t n = bm_vtk_base64(in[i], strlen(in[i]), buf);
-    CHECK(n == bm_vtk_base64_length(strlen(in[i])));
-    CHECK(n == strlen(want[i]) && !memcmp(buf, want[i], n));
-  }
-  /* Every byte value, against the alphabet's positions. */
-  unsigned char all[3] = {0xfb, 0xff, 0xbf};
-  char buf[4];
-  bm_vtk_base64(all, 3, buf);
-  CHECK(!memcmp(buf, "+/+/", 4));
-  printf("base64: RFC 4648 vectors\n");
-}
 
 static void test_errors(void) {
   frame f = make_frame(10, 1);
@@ -471,14 +534,16 @@ int main(void) {
     return 1;
   }
   printf("test_vtk in %s\n", dir);
-  test_base64();
   test_errors();
 
   char path[128];
   bm_error err = {0};
 
   /* Beads: 1000 with impact energy, an empty frame without, 70,000. */
-  frame f = make_frame(1000, 1), f0 = make_frame(0, 0), big = make_frame(70000, 1);
+  frame f = make_frame(1000, 1), f0 = make_frame(0, 0), big = make_frame(70000, 1),
+        full = make_frame(8192, 0);
+  path_of(path, sizeof path, "full.vtp");
+  CHECK(bm_vtk_write_beads(path, &full.b, &err) == BM_OK);
   path_of(path, sizeof path, "beads.vtp");
   CHECK(bm_vtk_write_beads(path, &f.b, &err) == BM_OK);
   path_of(path, sizeof path, "empty.vtp");
@@ -486,8 +551,11 @@ int main(void) {
   path_of(path, sizeof path, "big.vtp");
   CHECK(bm_vtk_write_beads(path, &big.b, &err) == BM_OK);
   long size = file_size(path);
-  printf("70,000-bead frame: %ld bytes, %.1f bytes per bead\n", size, size / 70000.0);
-  CHECK(size > 0 && size < 100L * 70000);
+  /* uncompressed: 16 Float32 and 4 Int32 values and 2 Int64 per bead */
+  const long raw = (16 * 4 + 4 * 4 + 2 * 8) * 70000L;
+  printf("70,000-bead frame: %ld bytes, %.1f bytes per bead (%.1f uncompressed)\n", size,
+         size / 70000.0, raw / 70000.0);
+  CHECK(size > 0 && size < raw);
 
   /* Surface: the default mill, chamber and agitator. */
   bm_sim_def def = bm_sim_def_default();
@@ -545,9 +613,9 @@ int main(void) {
   if (err.code) printf("unexpected error: %s\n", err.message);
 
   /* No temporary file left behind. */
-  static const char *const written[] = {"beads.vtp", "empty.vtp",  "big.vtp",
-                                        "surface.vtp", "grid.vts", "frames.pvd"};
-  for (int i = 0; i < 6; ++i) {
+  static const char *const written[] = {"beads.vtp",   "empty.vtp", "big.vtp",   "full.vtp",
+                                        "surface.vtp", "grid.vts",  "frames.pvd"};
+  for (int i = 0; i < 7; ++i) {
     char tmp[160];
     path_of(path, sizeof path, written[i]);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -591,6 +659,7 @@ int main(void) {
   check_frame("beads", &f);
   check_frame("empty", &f0);
   check_frame("big", &big);
+  check_frame("full", &full);
 
   check_close("surface:NumberOfPoints", num("surface:NumberOfPoints"), s.n_vertices, 0.0);
   check_close("surface:NumberOfPolys", num("surface:NumberOfPolys"), s.n_triangles, 0.0);
@@ -635,9 +704,10 @@ int main(void) {
 
   /* Clean up unless something failed (then keep the files to look at). */
   if (!check_failures) {
-    static const char *const all[] = {"beads.vtp", "empty.vtp", "big.vtp",   "surface.vtp",
-                                      "grid.vts",  "frames.pvd", "check.py", "no_such_dir"};
-    for (int i = 0; i < 8; ++i) {
+    static const char *const all[] = {"beads.vtp",  "empty.vtp", "big.vtp",    "full.vtp",
+                                      "surface.vtp", "grid.vts", "frames.pvd", "check.py",
+                                      "no_such_dir"};
+    for (int i = 0; i < 9; ++i) {
       path_of(path, sizeof path, all[i]);
       remove(path);
     }
@@ -649,5 +719,6 @@ int main(void) {
   free_frame(&f);
   free_frame(&f0);
   free_frame(&big);
+  free_frame(&full);
   return check_summary("test_vtk");
 }

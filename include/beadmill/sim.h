@@ -125,6 +125,16 @@ const double *bm_sim_radii(const bm_sim *sim);             /* m */
 const int32_t *bm_sim_ids(const bm_sim *sim);              /* stable bead ids */
 double bm_sim_bead_mass(const bm_sim *sim, int index);     /* kg */
 int bm_sim_bead_index(const bm_sim *sim, int32_t id);      /* -1 if no such id */
+/* The total force on each bead (3 per bead, N) from the last force pass:
+ * contacts with beads and walls, gravity, the slurry's drag and buoyancy (what
+ * the step's second half-kick used; at set-up, the forces of the start). */
+const double *bm_sim_forces(const bm_sim *sim);
+/* Each bead's material index (into bm_sim_definition(sim)->materials). */
+const uint8_t *bm_sim_materials(const bm_sim *sim);
+/* Each bead's coordination number into out (bm_sim_bead_count entries): the
+ * contacts it has now (touching at the last force pass), with beads and
+ * walls; a bead-bead contact counts for both beads. */
+void bm_sim_coordination(const bm_sim *sim, int32_t *out);
 
 /* Energies, J. The elastic term is the normal spring energy stored in the
  * contacts that are active now. */

@@ -3,16 +3,23 @@
  * (.pvd).
  *
  * Format: VTK XML version="1.0", byte_order="LittleEndian",
- * header_type="UInt64". Every data array is format="appended" and lives in
- * one <AppendedData encoding="base64"> element: after its leading '_' come
- * the arrays' blocks, each the base64 of (UInt64 byte count, little-endian,
- * then the raw little-endian values), padded on its own; an array's offset
- * attribute is the character offset of its block after the '_'. The file
- * stays well-formed XML (any XML parser reads it) and ParaView reads it
- * without parsing numbers.
+ * header_type="UInt64", compressor="vtkZLibDataCompressor" (the .pvd, which
+ * holds no arrays, names no compressor). Every data array is
+ * format="appended" and lives in one <AppendedData encoding="raw"> element:
+ * after its leading '_' come the arrays' blocks, back to back, and an
+ * array's offset attribute is the byte offset of its block after the '_'.
+ * A block is VTK's compressed form of the array's little-endian values:
+ * UInt64 header words (the number of blocks B = ceil(bytes /
+ * BM_VTK_BLOCK_BYTES), BM_VTK_BLOCK_BYTES, the uncompressed size of a
+ * partial last block, 0 when the last block is full (VTK's convention), then
+ * the compressed size of each of the B blocks), then each block's zlib
+ * stream (compress2 at level 6). VTK's XML readers (ParaView) read it as it
+ * is; the XML head before the appended data is plain XML, but the file as a
+ * whole is not (it holds raw bytes). Sizes: a MiniZeta frame of 28,648
+ * beads is about 1.7 MB (about 60 bytes a bead, every array below).
  *
  * Types: real values are Float32 (positions too: 4e-9 m resolution at 4 cm
- * is plenty for viewing; a 70,000-bead frame is 6.3 MB, 91 bytes a bead); ids and
+ * is plenty for viewing); ids, material indices, coordination numbers and
  * part numbers Int32; cell connectivity and offsets Int64 (vtkIdType, what
  * VTK stores them as, so nothing is converted on reading).
  *
@@ -40,19 +47,32 @@ extern "C" {
 #endif
 BM_API_BEGIN
 
+/* Uncompressed bytes per compressed block (VTK's default). */
+#define BM_VTK_BLOCK_BYTES 32768
+
 /* One frame of beads as VTK PolyData (.vtp): points at the centres (m), one
  * vertex cell per bead (Verts, so ParaView shows the points without a
- * filter), point data: velocity (3, m/s), speed (|velocity|, m/s, computed
- * in double then rounded; the active scalars), angular_velocity (3, rad/s),
- * diameter (2 radius, m; for the Glyph filter's scale array), id (Int32),
- * impact_energy (J per bead; not written when the pointer is NULL).
- * n >= 0; for n > 0 x, v, w, radius and id must not be NULL. */
+ * filter), point data, in this order: velocity (3, m/s), speed (|velocity|,
+ * m/s, computed in double then rounded; the active scalars),
+ * angular_velocity (3, rad/s), diameter (2 radius, m; for the Glyph filter's
+ * scale array), radius (m), id (Int32), then those of the optional arrays
+ * given (each not written when its pointer is NULL): material (Int32, the
+ * bead's material index), coordination (Int32, the contacts the bead has
+ * now, with beads and walls), force (3, N), impact_energy (J per bead).
+ * material_names (n_materials >= 0 of them, none NULL) go into the file's
+ * FieldData as the String array "material_names": entry k names material
+ * index k. n >= 0; for n > 0 x, v, w, radius and id must not be NULL. */
 typedef struct bm_vtk_beads {
   int n;
   const double *x, *v, *w;     /* 3 per bead: position m, velocity m/s, angular velocity rad/s */
   const double *radius;        /* m */
   const int32_t *id;
   const double *impact_energy; /* J per bead, or NULL */
+  const double *force;         /* 3 per bead, N, or NULL */
+  const uint8_t *material;     /* material index per bead, or NULL */
+  const int32_t *coordination; /* contacts per bead, or NULL */
+  int n_materials;             /* names of the material indices 0 .. n_materials-1 */
+  const char *const *material_names;
 } bm_vtk_beads;
 bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *beads, bm_error *err);
 
@@ -79,14 +99,6 @@ bm_error_code bm_vtk_write_grid(const char *path, const int dims[3], const doubl
  * Rewritten whole each time (call it again after every new frame). */
 bm_error_code bm_vtk_write_pvd(const char *path, int n, const double *times, const int *parts,
                                const char *const *files, bm_error *err);
-
-/* Base64 (RFC 4648, standard alphabet, '=' padding) of n bytes into out,
- * which must hold bm_vtk_base64_length(n) characters; no terminating NUL is
- * written. Returns the number of characters written. */
-size_t bm_vtk_base64(const void *in, size_t n, char *out);
-
-/* 4 ceil(n / 3): the base64 length of n bytes. */
-size_t bm_vtk_base64_length(size_t n);
 
 BM_API_END
 #ifdef __cplusplus

@@ -372,13 +372,30 @@ static bm_error_code write_field(const bm_probes *p, const char *dir, bm_error *
         for (int k = 0; k < 3; ++k)
           pts[3 * q + k] = p->origin[k] + tt * p->axis[k] + rr * (cos(th) * p->e1[k] + sin(th) * p->e2[k]);
       }
+  /* ParaView's arrows want Cartesian vectors: each bin's cylindrical mean
+   * turned into x y z at the angle of the cell's centre */
+  double *xyz = malloc(sizeof(double) * 3 * nb);
+  if (!xyz) {
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory (probes)");
+    goto done;
+  }
+  for (size_t b = 0; b < nb; ++b) {
+    const double th = -BM_PI + ((double)(b / nr % nt) + 0.5) * dth;
+    const double *c = &vel[3 * b]; /* r, theta, axial */
+    for (int k = 0; k < 3; ++k) {
+      const double er = cos(th) * p->e1[k] + sin(th) * p->e2[k];
+      const double et = -sin(th) * p->e1[k] + cos(th) * p->e2[k];
+      xyz[3 * b + k] = c[0] * er + c[1] * et + c[2] * p->axis[k];
+    }
+  }
   const int dims[3] = {nr, nt, nz};
-  const char *names[4] = {"solid_fraction", "velocity_r_theta_axial", "collisions_per_s_m3",
-                          "impact_power_W_m3"};
-  const int comps[4] = {1, 3, 1, 1};
-  const double *data[4] = {frac, vel, rate, power};
+  const char *names[5] = {"solid_fraction", "velocity", "velocity_r_theta_axial",
+                          "collisions_per_s_m3", "impact_power_W_m3"};
+  const int comps[5] = {1, 3, 3, 1, 1};
+  const double *data[5] = {frac, xyz, vel, rate, power};
   snprintf(path, sizeof path, "%s/field.vts", dir);
-  rc = bm_vtk_write_grid(path, dims, pts, 4, names, comps, data, err);
+  rc = bm_vtk_write_grid(path, dims, pts, 5, names, comps, data, err);
+  free(xyz);
 done:
   free(frac);
   free(vel);

@@ -1,7 +1,7 @@
-/* VTK XML writers (see beadmill/vtk.h): the XML head is printed first with
- * every array's offset already known (a block's base64 length depends only
- * on its byte count), then the blocks are streamed through a base64 encoder,
- * so no frame is ever held in memory whole. */
+/* VTK XML writers (see beadmill/vtk.h). Each array is compressed as it is
+ * declared, block by block (only the compressed bytes are kept), so its
+ * offset is known when its DataArray element is printed; the appended data
+ * then goes out in one pass after the XML head. */
 #include "beadmill/vtk.h"
 
 #include <math.h>
@@ -9,72 +9,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #include "core/error.h"
 #include "core/wholefile.h"
 #include "version.h"
 
-/* ------------------------------------------------------------- base64 */
-
-static const char b64_alphabet[] =
-    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-/* n (1 .. 3) bytes into 4 characters, '=' for the missing ones. */
-static void b64_group(const unsigned char *in, int n, char *out) {
-  unsigned long g = (unsigned long)in[0] << 16;
-  if (n > 1) g |= (unsigned long)in[1] << 8;
-  if (n > 2) g |= in[2];
-  out[0] = b64_alphabet[(g >> 18) & 63];
-  out[1] = b64_alphabet[(g >> 12) & 63];
-  out[2] = n > 1 ? b64_alphabet[(g >> 6) & 63] : '=';
-  out[3] = n > 2 ? b64_alphabet[g & 63] : '=';
-}
-
-size_t bm_vtk_base64_length(size_t n) { return 4 * ((n + 2) / 3); }
-
-size_t bm_vtk_base64(const void *in, size_t n, char *out) {
-  const unsigned char *p = in;
-  size_t k = 0;
-  for (size_t i = 0; i < n; i += 3, k += 4) b64_group(p + i, n - i < 3 ? (int)(n - i) : 3, out + k);
-  return k;
-}
-
-/* Streaming encoder: bytes go in one at a time, whole groups come out
- * through a buffer; b64_end pads the last group. */
-typedef struct b64_stream {
-  FILE *fp;
-  unsigned char pend[3];
-  int npend;
-  size_t nout;
-  int bad;
-  char out[4096];
-} b64_stream;
-
-static void b64_flush(b64_stream *s) {
-  if (s->nout && fwrite(s->out, 1, s->nout, s->fp) != s->nout) s->bad = 1;
-  s->nout = 0;
-}
-
-static void b64_put(b64_stream *s, const unsigned char *bytes, int n) {
-  for (int i = 0; i < n; ++i) {
-    s->pend[s->npend++] = bytes[i];
-    if (s->npend == 3) {
-      b64_group(s->pend, 3, s->out + s->nout);
-      s->nout += 4;
-      s->npend = 0;
-      if (s->nout == sizeof s->out) b64_flush(s);
-    }
-  }
-}
-
-static void b64_end(b64_stream *s) {
-  if (s->npend) {
-    b64_group(s->pend, s->npend, s->out + s->nout);
-    s->nout += 4;
-    s->npend = 0;
-  }
-  b64_flush(s);
-}
+/* zlib's default: level 9 makes a bead frame 1 % smaller in twice the time. */
+#define ZLIB_LEVEL 6
 
 /* ------------------------------------------------------------- arrays */
 
@@ -87,10 +29,11 @@ static const int vt_size[] = {4, 4, 8};
  * flattened):
  *   SRC_F64   scale d[k]
  *   SRC_I32   i[k]
+ *   SRC_U8    u8[k]             (material indices)
  *   SRC_RAMP  a + scale k       (vertex connectivity and offsets)
  *   SRC_NORM3 |d[3k .. 3k+2]|   (speed)
  * Values pass through double: exact for Int32 and for Int64 below 2^53. */
-typedef enum src_kind { SRC_F64, SRC_I32, SRC_RAMP, SRC_NORM3 } src_kind;
+typedef enum src_kind { SRC_F64, SRC_I32, SRC_U8, SRC_RAMP, SRC_NORM3 } src_kind;
 
 typedef struct vt_array {
   const char *name;
@@ -100,6 +43,7 @@ typedef struct vt_array {
   src_kind src;
   const double *d;
   const int32_t *i;
+  const uint8_t *u8;
   double a, scale;
 } vt_array;
 
@@ -107,6 +51,7 @@ static double vt_value(const vt_array *arr, size_t k) {
   switch (arr->src) {
   case SRC_F64: return arr->scale * arr->d[k];
   case SRC_I32: return arr->i[k];
+  case SRC_U8: return arr->u8[k];
   case SRC_RAMP: return arr->a + arr->scale * (double)k;
   case SRC_NORM3: {
     const double *p = arr->d + 3 * k;
@@ -123,42 +68,83 @@ static void le_bytes(uint64_t u, int size, unsigned char *out) {
   for (int b = 0; b < size; ++b) out[b] = (unsigned char)(u >> (8 * b));
 }
 
-static void vt_encode(const vt_array *arr, b64_stream *s) {
-  unsigned char buf[8];
-  le_bytes((uint64_t)vt_bytes(arr), 8, buf);
-  b64_put(s, buf, 8);
-  for (size_t k = 0; k < arr->n_values && !s->bad; ++k) {
-    double v = vt_value(arr, k);
-    uint64_t u;
-    if (arr->type == VT_FLOAT32) {
-      float f = (float)v;
-      uint32_t u32;
-      memcpy(&u32, &f, 4);
-      u = u32;
-    } else if (arr->type == VT_INT32) {
-      u = (uint32_t)(int32_t)v;
-    } else {
-      u = (uint64_t)(int64_t)v;
-    }
-    le_bytes(u, vt_size[arr->type], buf);
-    b64_put(s, buf, vt_size[arr->type]);
+/* Value k's little-endian bytes (vt_size of the type). */
+static void vt_put(const vt_array *arr, size_t k, unsigned char *out) {
+  double v = vt_value(arr, k);
+  uint64_t u;
+  if (arr->type == VT_FLOAT32) {
+    float f = (float)v;
+    uint32_t u32;
+    memcpy(&u32, &f, 4);
+    u = u32;
+  } else if (arr->type == VT_INT32) {
+    u = (uint32_t)(int32_t)v;
+  } else {
+    u = (uint64_t)(int64_t)v;
   }
-  b64_end(s);
+  le_bytes(u, vt_size[arr->type], out);
+}
+
+/* An array's appended block: VTK's compression header (UInt64 each: the
+ * number of blocks, BM_VTK_BLOCK_BYTES, the size of a partial last block or
+ * 0, then every block's compressed size) and the zlib streams of its
+ * blocks. */
+typedef struct vt_block {
+  unsigned char *bytes;
+  size_t size;
+} vt_block;
+
+/* 0, or -1 when out of memory. */
+static int vt_compress(const vt_array *arr, vt_block *out) {
+  const size_t nbytes = vt_bytes(arr), block = BM_VTK_BLOCK_BYTES;
+  const size_t nblocks = (nbytes + block - 1) / block, head = 8 * (3 + nblocks);
+  const size_t bound = compressBound((uLong)block);
+  unsigned char *raw = malloc(block), *z = malloc(head + nblocks * bound);
+  if (!raw || !z) {
+    free(raw);
+    free(z);
+    return -1;
+  }
+  le_bytes(nblocks, 8, z);
+  le_bytes(block, 8, z + 8);
+  le_bytes(nbytes % block, 8, z + 16);
+  const int size = vt_size[arr->type];
+  const size_t per_block = block / (size_t)size; /* 4 and 8 divide the block */
+  size_t pos = head;
+  for (size_t b = 0; b < nblocks; ++b) {
+    const size_t k0 = b * per_block;
+    const size_t k1 = k0 + per_block < arr->n_values ? k0 + per_block : arr->n_values;
+    for (size_t k = k0; k < k1; ++k) vt_put(arr, k, raw + (k - k0) * (size_t)size);
+    uLongf zlen = (uLongf)bound;
+    if (compress2(z + pos, &zlen, raw, (uLong)((k1 - k0) * (size_t)size), ZLIB_LEVEL) != Z_OK) {
+      free(raw);
+      free(z);
+      return -1; /* only Z_MEM_ERROR can happen with a full bound */
+    }
+    le_bytes(zlen, 8, z + 24 + 8 * b);
+    pos += zlen;
+  }
+  free(raw);
+  unsigned char *shrunk = realloc(z, pos ? pos : 1);
+  out->bytes = shrunk ? shrunk : z;
+  out->size = pos;
+  return 0;
 }
 
 /* ------------------------------------------------------------- document */
 
 /* A file being written: the head goes out through doc_printf, arrays are
- * declared with doc_array (printing their element) and encoded by doc_close. */
+ * compressed by doc_array (printing their element) and written by
+ * doc_close. */
 typedef struct vt_doc {
   const char *path;
   bm_whole_file wf; /* PATH.tmp, renamed into place by doc_close */
   FILE *fp;         /* wf.f */
   int bad;
   bm_error_code code; /* first failure other than a write error */
-  vt_array *arrays;
-  int n_arrays, cap_arrays;
-  size_t offset; /* base64 characters of the arrays declared so far */
+  vt_block *blocks;
+  int n_blocks, cap_blocks;
+  size_t offset; /* bytes of the blocks so far */
 } vt_doc;
 
 static bm_error_code doc_open(vt_doc *doc, const char *path, bm_error *err) {
@@ -191,44 +177,66 @@ static void doc_escaped(vt_doc *doc, const char *s) {
   }
 }
 
-/* Declare an array and print its DataArray element at the given indent. */
+/* Compress an array and print its DataArray element at the given indent. */
 static void doc_array(vt_doc *doc, int indent, const vt_array *arr) {
-  if (doc->n_arrays == doc->cap_arrays) {
-    int cap = doc->cap_arrays ? 2 * doc->cap_arrays : 16;
-    vt_array *a = realloc(doc->arrays, (size_t)cap * sizeof *a);
+  if (doc->code) return;
+  if (doc->n_blocks == doc->cap_blocks) {
+    int cap = doc->cap_blocks ? 2 * doc->cap_blocks : 16;
+    vt_block *a = realloc(doc->blocks, (size_t)cap * sizeof *a);
     if (!a) {
       doc->code = BM_ERR_MEMORY;
       return;
     }
-    doc->arrays = a;
-    doc->cap_arrays = cap;
+    doc->blocks = a;
+    doc->cap_blocks = cap;
   }
-  doc->arrays[doc->n_arrays++] = *arr;
+  vt_block *blk = &doc->blocks[doc->n_blocks];
+  if (vt_compress(arr, blk)) {
+    doc->code = BM_ERR_MEMORY;
+    return;
+  }
+  doc->n_blocks++;
   doc_printf(doc, "%*s<DataArray type=\"%s\" Name=\"", indent, "", vt_name[arr->type]);
   doc_escaped(doc, arr->name);
   doc_printf(doc, "\" NumberOfComponents=\"%d\" format=\"appended\" offset=\"%zu\"/>\n",
              arr->ncomp, doc->offset);
-  doc->offset += bm_vtk_base64_length(8 + vt_bytes(arr));
+  doc->offset += blk->size;
 }
 
-static void doc_head(vt_doc *doc, const char *type) {
+/* Strings as an ASCII String array (each string's character codes, then 0:
+ * VTK's XML form of a string array), e.g. the names of the material indices. */
+static void doc_strings(vt_doc *doc, int indent, const char *name, int n, const char *const *s) {
+  doc_printf(doc, "%*s<DataArray type=\"String\" Name=\"", indent, "");
+  doc_escaped(doc, name);
+  doc_printf(doc, "\" NumberOfTuples=\"%d\" format=\"ascii\">\n%*s", n, indent + 2, "");
+  for (int k = 0; k < n; ++k) {
+    for (const unsigned char *c = (const unsigned char *)s[k]; *c; ++c) doc_printf(doc, "%d ", *c);
+    doc_printf(doc, "0%s", k + 1 < n ? " " : "");
+  }
+  doc_printf(doc, "\n%*s</DataArray>\n", indent, "");
+}
+
+/* The root element; compressed files name their compressor. */
+static void doc_head(vt_doc *doc, const char *type, int compressed) {
   doc_printf(doc,
              "<?xml version=\"1.0\"?>\n"
              "<!-- beadmill %s (%s) -->\n"
              "<VTKFile type=\"%s\" version=\"1.0\" byte_order=\"LittleEndian\" "
-             "header_type=\"UInt64\">\n",
-             BM_VERSION_STRING, BM_GIT_HASH_STRING, type);
+             "header_type=\"UInt64\"%s>\n",
+             BM_VERSION_STRING, BM_GIT_HASH_STRING, type,
+             compressed ? " compressor=\"vtkZLibDataCompressor\"" : "");
 }
 
 /* Finish: appended data (when any array was declared), close, rename into
  * place (core/wholefile.h); on any failure the temporary file is removed. */
 static bm_error_code doc_close(vt_doc *doc, const char *tail, bm_error *err) {
   doc_printf(doc, "%s", tail);
-  if (doc->n_arrays && !doc->code) {
-    doc_printf(doc, "  <AppendedData encoding=\"base64\">\n   _");
-    b64_stream s = {.fp = doc->fp};
-    for (int a = 0; a < doc->n_arrays && !s.bad; ++a) vt_encode(&doc->arrays[a], &s);
-    doc->bad |= s.bad;
+  if (doc->n_blocks && !doc->code) {
+    doc_printf(doc, "  <AppendedData encoding=\"raw\">\n   _");
+    for (int a = 0; a < doc->n_blocks && !doc->bad; ++a)
+      if (doc->blocks[a].size &&
+          fwrite(doc->blocks[a].bytes, 1, doc->blocks[a].size, doc->fp) != doc->blocks[a].size)
+        doc->bad = 1;
     doc_printf(doc, "\n  </AppendedData>\n");
   }
   doc_printf(doc, "</VTKFile>\n");
@@ -239,7 +247,8 @@ static bm_error_code doc_close(vt_doc *doc, const char *tail, bm_error *err) {
   } else if (bm_whole_close(&doc->wf, doc->bad, err)) {
     rc = BM_ERR_IO;
   }
-  free(doc->arrays);
+  for (int a = 0; a < doc->n_blocks; ++a) free(doc->blocks[a].bytes);
+  free(doc->blocks);
   return rc;
 }
 
@@ -264,13 +273,23 @@ bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_err
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: %s", path, b ? "negative bead count" : "no beads");
   if (b->n > 0 && (!b->x || !b->v || !b->w || !b->radius || !b->id))
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: missing bead arrays", path);
+  if (b->n_materials < 0 || (b->n_materials > 0 && !b->material_names))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bad material names (%d)", path, b->n_materials);
+  for (int k = 0; k < b->n_materials; ++k)
+    if (!b->material_names[k])
+      return bm_error_set(err, BM_ERR_ARGUMENT, "%s: material %d has no name", path, k);
   size_t n = (size_t)b->n;
   vt_doc doc;
   bm_error_code rc = doc_open(&doc, path, err);
   if (rc) return rc;
-  doc_head(&doc, "PolyData");
+  doc_head(&doc, "PolyData", 1);
+  doc_printf(&doc, "  <PolyData>\n");
+  if (b->n_materials) {
+    doc_printf(&doc, "    <FieldData>\n");
+    doc_strings(&doc, 6, "material_names", b->n_materials, b->material_names);
+    doc_printf(&doc, "    </FieldData>\n");
+  }
   doc_printf(&doc,
-             "  <PolyData>\n"
              "    <Piece NumberOfPoints=\"%d\" NumberOfVerts=\"%d\" " EMPTY_POLY_CELLS
              " NumberOfPolys=\"0\">\n"
              "      <Points>\n",
@@ -289,13 +308,29 @@ bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_err
                     .src = SRC_NORM3, .d = b->v};
   vt_array omega = f64_array("angular_velocity", 3, 3 * n, b->w, 1.0);
   vt_array diam = f64_array("diameter", 1, n, b->radius, 2.0);
+  vt_array radius = f64_array("radius", 1, n, b->radius, 1.0);
   vt_array id = {.name = "id", .type = VT_INT32, .ncomp = 1, .n_values = n, .src = SRC_I32,
                  .i = b->id};
   doc_array(&doc, 8, &vel);
   doc_array(&doc, 8, &speed);
   doc_array(&doc, 8, &omega);
   doc_array(&doc, 8, &diam);
+  doc_array(&doc, 8, &radius);
   doc_array(&doc, 8, &id);
+  if (b->material) {
+    vt_array m = {.name = "material", .type = VT_INT32, .ncomp = 1, .n_values = n, .src = SRC_U8,
+                  .u8 = b->material};
+    doc_array(&doc, 8, &m);
+  }
+  if (b->coordination) {
+    vt_array c = {.name = "coordination", .type = VT_INT32, .ncomp = 1, .n_values = n,
+                  .src = SRC_I32, .i = b->coordination};
+    doc_array(&doc, 8, &c);
+  }
+  if (b->force) {
+    vt_array f = f64_array("force", 3, 3 * n, b->force, 1.0);
+    doc_array(&doc, 8, &f);
+  }
   if (b->impact_energy) {
     vt_array e = f64_array("impact_energy", 1, n, b->impact_energy, 1.0);
     doc_array(&doc, 8, &e);
@@ -318,7 +353,7 @@ bm_error_code bm_vtk_write_surface(const char *path, const bm_surface *s, bm_err
   vt_doc doc;
   bm_error_code rc = doc_open(&doc, path, err);
   if (rc) return rc;
-  doc_head(&doc, "PolyData");
+  doc_head(&doc, "PolyData", 1);
   doc_printf(&doc,
              "  <PolyData>\n"
              "    <Piece NumberOfPoints=\"%d\" NumberOfVerts=\"0\" " EMPTY_POLY_CELLS
@@ -371,7 +406,7 @@ bm_error_code bm_vtk_write_grid(const char *path, const int dims[3], const doubl
   vt_doc doc;
   bm_error_code rc = doc_open(&doc, path, err);
   if (rc) return rc;
-  doc_head(&doc, "StructuredGrid");
+  doc_head(&doc, "StructuredGrid", 1);
   doc_printf(&doc,
              "  <StructuredGrid WholeExtent=\"0 %d 0 %d 0 %d\">\n"
              "    <Piece Extent=\"0 %d 0 %d 0 %d\">\n"
@@ -400,7 +435,7 @@ bm_error_code bm_vtk_write_pvd(const char *path, int n, const double *times, con
   vt_doc doc;
   bm_error_code rc = doc_open(&doc, path, err);
   if (rc) return rc;
-  doc_head(&doc, "Collection");
+  doc_head(&doc, "Collection", 0);
   doc_printf(&doc, "  <Collection>\n");
   for (int k = 0; k < n; ++k) {
     doc_printf(&doc, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"%d\" file=\"", times[k],

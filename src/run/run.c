@@ -41,13 +41,16 @@ static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
   return n < limit ? n : limit;
 }
 
-/* ParaView frames: vtk/beads_NNNN.vtp and vtk/agitator_NNNN.vtp, listed in
- * beads.pvd (rewritten whole at every frame, so it is always complete). */
+/* ParaView frames: vtk/beads_NNNN.vtp and vtk/agitator_NNNN.vtp (NNNN the
+ * frame's number, whatever parts a frame has), listed in beads.pvd
+ * (rewritten whole at every frame, so it is always complete). */
 typedef struct vtk_frames {
-  int n, cap;
+  int n, cap;    /* pvd entries */
+  int n_frames;  /* frames written */
   double *times;
   int *parts;
   char (*files)[64];
+  const char **names; /* cap pointers into files, for bm_vtk_write_pvd */
 } vtk_frames;
 
 static int vtk_add(vtk_frames *v, double t, int part, const char *file) {
@@ -59,7 +62,9 @@ static int vtk_add(vtk_frames *v, double t, int part, const char *file) {
     if (pp) v->parts = pp;
     char(*ff)[64] = realloc(v->files, sizeof *ff * cap);
     if (ff) v->files = ff;
-    if (!tt || !pp || !ff) return -1;
+    const char **nn = realloc(v->names, sizeof *nn * cap);
+    if (nn) v->names = nn;
+    if (!tt || !pp || !ff || !nn) return -1;
     v->cap = cap;
   }
   v->times[v->n] = t;
@@ -71,24 +76,36 @@ static int vtk_add(vtk_frames *v, double t, int part, const char *file) {
 
 static bm_error_code vtk_frame(const bm_sim *sim, const char *out_dir, vtk_frames *v, bm_error *err) {
   char path[BM_PATH_MAX + 80], file[64];
-  const int k = v->n / 2;
+  const int k = v->n_frames;
   const double *ev, *en;
   bm_sim_bead_impacts(sim, &ev, &en);
   const int n = bm_sim_bead_count(sim);
+  const bm_sim_def *def = bm_sim_definition(sim);
   double *energy = malloc(sizeof(double) * (n ? n : 1));
-  if (!energy) return bm_error_set(err, BM_ERR_MEMORY, "out of memory writing a ParaView frame");
+  int32_t *coord = malloc(sizeof(int32_t) * (n ? n : 1));
+  if (!energy || !coord) {
+    free(energy);
+    free(coord);
+    return bm_error_set(err, BM_ERR_MEMORY, "out of memory writing a ParaView frame");
+  }
   const int32_t *id = bm_sim_ids(sim);
   for (int i = 0; i < n; ++i) energy[i] = en ? en[i] : 0.0;
+  bm_sim_coordination(sim, coord);
+  const char *materials[BM_MAX_MATERIALS];
+  for (int m = 0; m < def->n_materials; ++m) materials[m] = def->materials[m].name;
   bm_vtk_beads b = {.n = n, .x = bm_sim_positions(sim), .v = bm_sim_velocities(sim),
                     .w = bm_sim_angular_velocities(sim), .radius = bm_sim_radii(sim), .id = id,
-                    .impact_energy = energy};
+                    .impact_energy = energy, .force = bm_sim_forces(sim),
+                    .material = bm_sim_materials(sim), .coordination = coord,
+                    .n_materials = def->n_materials, .material_names = materials};
   snprintf(file, sizeof file, "vtk/beads_%04d.vtp", k);
   snprintf(path, sizeof path, "%s/%s", out_dir, file);
   int rc = bm_vtk_write_beads(path, &b, err);
   free(energy);
+  free(coord);
   if (rc) return err->code;
   if (vtk_add(v, bm_sim_time(sim), 0, file)) return bm_error_set(err, BM_ERR_MEMORY, "out of memory (ParaView frames)");
-  const bm_mill_def *m = &bm_sim_definition(sim)->mill;
+  const bm_mill_def *m = &def->mill;
   if (m->enabled) {
     bm_surface surf = {0};
     snprintf(file, sizeof file, "vtk/agitator_%04d.vtp", k);
@@ -101,11 +118,10 @@ static bm_error_code vtk_frame(const bm_sim *sim, const char *out_dir, vtk_frame
     bm_surface_free(&surf);
     if (vtk_add(v, bm_sim_time(sim), 1, file)) return bm_error_set(err, BM_ERR_MEMORY, "out of memory (ParaView frames)");
   }
-  const char *files[4096];
-  const int nf = v->n < 4096 ? v->n : 4096;
-  for (int i = 0; i < nf; ++i) files[i] = v->files[i];
+  v->n_frames++;
+  for (int i = 0; i < v->n; ++i) v->names[i] = v->files[i];
   snprintf(path, sizeof path, "%s/beads.pvd", out_dir);
-  return bm_vtk_write_pvd(path, nf, v->times, v->parts, files, err) ? err->code : BM_OK;
+  return bm_vtk_write_pvd(path, v->n, v->times, v->parts, v->names, err) ? err->code : BM_OK;
 }
 
 /* The chamber as one surface (it does not move). */
@@ -429,6 +445,7 @@ bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result
   free(r.frames.times);
   free(r.frames.parts);
   free(r.frames.files);
+  free(r.frames.names);
   bm_sim_free(r.sim);
   return rc;
 }

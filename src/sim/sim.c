@@ -750,6 +750,23 @@ double bm_sim_bead_mass(const bm_sim *s, int i) { return 1.0 / s->beads.inv_mass
 int bm_sim_bead_index(const bm_sim *s, int32_t id) {
   return id >= 0 && id < s->beads.n ? s->index_of_id[id] : -1;
 }
+const double *bm_sim_forces(const bm_sim *s) { return s->beads.f; }
+const uint8_t *bm_sim_materials(const bm_sim *s) { return s->beads.material; }
+
+void bm_sim_coordination(const bm_sim *s, int32_t *out) {
+  const bm_pairlist *l = &s->pairs, *wl = &s->wpairs;
+  const int n = s->beads.n;
+  for (int i = 0; i < n; ++i) out[i] = 0;
+  /* the lists' owners are the bead indices of now (rebuilt after every sort) */
+  for (int i = 0; i < n && i < l->n_owner; ++i)
+    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p)
+      if (l->touching[p]) {
+        out[i]++;
+        out[l->other[p]]++;
+      }
+  for (int i = 0; i < n && i < wl->n_owner; ++i)
+    for (int32_t p = wl->start[i]; p < wl->start[i + 1]; ++p) out[i] += wl->touching[p];
+}
 bm_profile bm_sim_profile(const bm_sim *s) { return s->profile; }
 int bm_sim_wall_count(const bm_sim *s) { return s->n_walls; }
 const char *bm_sim_wall_name(const bm_sim *s, int w) {
