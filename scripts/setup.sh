@@ -16,6 +16,7 @@ PACKAGES=(
   python3-pytest   # ... their test suite
   python3-venv     # ... `pip install ./python` into a venv (docs/python.md)
   python3-wheel    # ... which then builds offline with Debian's setuptools
+  python3-vtk9     # test cli_vtk: VTK's own XML readers (ParaView's) open the run's files
   libopenmpi-dev   # studies across cores and machines (mpirun -n K beadmill study)
   openmpi-bin      # mpirun
 )

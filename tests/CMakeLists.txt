@@ -35,6 +35,8 @@ foreach(script ${BM_SCRIPT_TESTS})
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:beadmill_cli> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 600 ENVIRONMENT "${BM_TEST_ENV}")
 endforeach()
+# cli_vtk opens the ParaView files with VTK's readers: skipped without python3-vtk9
+set_tests_properties(cli_vtk PROPERTIES SKIP_RETURN_CODE 77)
 foreach(name ${BM_TESTS_TWO_THREADS})
   set_tests_properties(${name} PROPERTIES PROCESSORS 2)
 endforeach()
