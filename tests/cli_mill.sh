@@ -32,13 +32,16 @@ done
 python3 - "$W/runs/b" $PICTURES <<'PY' || fails=$((fails+1))
 import sys, struct, xml.etree.ElementTree as ET
 d = sys.argv[1]
+def head(path):  # the XML before the raw appended data (test cli_vtk reads it all with VTK)
+    data = open(path, "rb").read()
+    return ET.fromstring(data[:data.index(b"<AppendedData")] + b"</VTKFile>")
 pvd = ET.parse(d + "/beads.pvd").getroot()
 sets = pvd.findall("./Collection/DataSet")
 assert len(sets) >= 4 and {s.get("part") for s in sets} == {"0", "1"}, len(sets)
 for s in sets:
-    root = ET.parse(d + "/" + s.get("file")).getroot()
+    root = head(d + "/" + s.get("file"))
     assert root.get("type") == "PolyData", s.get("file")
-beads = ET.parse(d + "/" + sets[0].get("file")).getroot()
+beads = head(d + "/" + sets[0].get("file"))
 n = int(beads.find("./PolyData/Piece").get("NumberOfPoints"))
 names = {a.get("Name") for a in beads.iter("DataArray")}
 assert {"velocity", "speed", "angular_velocity", "diameter", "id", "impact_energy"} <= names, names
@@ -48,7 +51,7 @@ if sys.argv[2] == "1":
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     w, h = struct.unpack(">II", png[16:24])
     assert w > 500 and h > 500, (w, h)
-print("  ok: beads.pvd lists %d datasets that parse; a frame of %d beads with every array; front view %dx%d" % (len(sets), n, w, h))
+print("  ok: beads.pvd lists %d datasets whose heads parse; a frame of %d beads with every array; front view %dx%d" % (len(sets), n, w, h))
 PY
 checks=$((checks+1))
 if [ $PICTURES = 1 ]; then

@@ -16,7 +16,7 @@
  * stream (compress2 at level 6). VTK's XML readers (ParaView) read it as it
  * is; the XML head before the appended data is plain XML, but the file as a
  * whole is not (it holds raw bytes). Sizes: a MiniZeta frame of 28,648
- * beads is about 1.7 MB (about 60 bytes a bead, every array below).
+ * beads is about 1.7 MB (58 bytes a bead with every array below).
  *
  * Types: real values are Float32 (positions too: 4e-9 m resolution at 4 cm
  * is plenty for viewing); ids, material indices, coordination numbers and
