@@ -44,7 +44,7 @@ for s in sets:
 beads = head(d + "/" + sets[0].get("file"))
 n = int(beads.find("./PolyData/Piece").get("NumberOfPoints"))
 names = {a.get("Name") for a in beads.iter("DataArray")}
-assert {"velocity", "speed", "angular_velocity", "diameter", "id", "impact_energy"} <= names, names
+assert {"velocity", "angular_velocity", "radius", "id", "impact_energy"} <= names, names
 w = h = 0
 if sys.argv[2] == "1":
     png = open(d + "/front_view.png", "rb").read(24)

@@ -7,7 +7,8 @@
 #  - bead frames (vtkXMLPolyDataReader): points and vertices = summary.json
 #    "beads", the arrays and their components, material_names (FieldData)
 #    = the case's materials, positions and velocities = trajectory.csv at the
-#    same time (to Float32 rounding), speed = |velocity|, diameter = 2 radius,
+#    same time (to Float32 rounding), velocity the active vectors and no active
+#    scalars,
 #    and at the last frame the coordination numbers add up to 2 bead-bead +
 #    bead-wall contacts of summary.json; agitator and chamber surfaces.
 #  - field.vts (vtkXMLStructuredGridReader): the grid's size, and at every bin
@@ -89,8 +90,8 @@ ds = ET.parse(os.path.join(d, 'beads.pvd')).getroot().findall('Collection/DataSe
 frames = [(float(e.get('timestep')), e.get('file')) for e in ds if e.get('part') == '0']
 surfaces = [e.get('file') for e in ds if e.get('part') == '1']
 check(len(frames) >= 3 and len(surfaces) == len(frames), '%d bead frames, %d agitator surfaces' % (len(frames), len(surfaces)))
-want_arrays = ['velocity', 'speed', 'angular_velocity', 'diameter', 'radius', 'id', 'material',
-               'coordination', 'force', 'impact_energy']
+want_arrays = ['velocity', 'angular_velocity', 'radius', 'id', 'material', 'coordination', 'force',
+               'impact_energy']
 want_comps = {'velocity': 3, 'angular_velocity': 3, 'force': 3}
 # Float32 rounding (2^-24 relative) of a value the CSV gives to 10 digits
 def f32_close(a, b):
@@ -111,10 +112,11 @@ for t, file in frames:
           '%s: material_names %s = the case\'s materials %s, indices in range' % (file, got, materials))
     a = {k: vtk_to_numpy(pts.GetArray(k)).astype(float) for k in names}
     x = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
-    speed_ok = np.all(np.abs(a['speed'] - np.linalg.norm(a['velocity'], axis=1)) <= 4 * 2.0 ** -24 * a['speed'] + 1e-30)
-    check(speed_ok and np.array_equal(a['diameter'], 2 * a['radius']) and
+    active = (pts.GetScalars(), pts.GetVectors().GetName() if pts.GetVectors() else None)
+    # the run's beads are 3 mm: Glyph's scale factor 2 on radius gives the diameter
+    check(active == (None, 'velocity') and np.all(np.abs(2 * a['radius'] - 3e-3) <= 3e-3 * 2.0 ** -23) and
           np.all(np.isfinite(a['force'])) and np.any(a['force'] != 0) and a['coordination'].min() >= 0,
-          '%s: speed = |velocity|, diameter = 2 radius, force finite, coordination >= 0' % file)
+          '%s: velocity the active vectors, no active scalars; 2 radius = 3 mm, force finite, coordination >= 0' % file)
     rows = next((r for tt, r in traj.items() if abs(tt - t) <= 1e-9 * max(1.0, t) + 1e-12), None)
     if rows is not None:
         bad = 0

@@ -8,7 +8,8 @@
  * partial last block) against the values' byte count, inflates every block
  * with zlib (Python's zlib module) to the size the header gives, checks that
  * the blocks tile the appended data, and prints sums and entries of every
- * array, which are compared here with what was written. Frames of 8,192
+ * array, which are compared here with what was written, and the arrays'
+ * types and the active point arrays. Frames of 8,192
  * beads (every array a whole number of blocks: the header's last size 0)
  * and 70,000 (partial last blocks) test the block boundaries. Also: errors
  * (a missing directory gives BM_ERR_IO naming the path and leaves nothing;
@@ -106,6 +107,7 @@ static const char *const script[] = {
     "        pos += c\n",
     "    blk = b''.join(parts)\n",
     "    used.append((off, pos - off))\n",
+    "    print(key + '.type' + TAB + da.get('type'))\n",
     "    out(key + '.blocks', nb)\n",
     "    out(key + '.zbytes', pos - off)\n",
     "    vals = struct.unpack('<%d%s' % (len(blk) // size, code), blk)\n",
@@ -178,14 +180,11 @@ static const char *const script[] = {
     "    return arrays\n",
     "def beads(name, label):\n",
     "    b = polydata(name, label)\n",
-    "    v, sp, m = b['velocity'], b['speed'], 0.0\n",
-    "    for k in range(len(sp)):\n",
-    "        vv = math.sqrt(v[3 * k] ** 2 + v[3 * k + 1] ** 2 + v[3 * k + 2] ** 2)\n",
-    "        m = max(m, abs(sp[k] - vv) / vv)\n",
-    "    out(label + 'speed_relerr', m)\n",
     "    offs, conn = b['Verts']\n",
     "    if list(conn) != list(range(len(conn))) or list(offs) != list(range(1, len(offs) + 1)):\n",
     "        fail(name + ': vertex cells not 0, 1, 2, ...')\n",
+    "    pd = ET.fromstring(open(os.path.join(D, name), 'rb').read().split(b'<AppendedData')[0] + b'</VTKFile>').find('PolyData/Piece/PointData')\n",
+    "    print(label + 'active' + TAB + '%s,%s' % (pd.get('Scalars'), pd.get('Vectors')))\n",
     "beads('beads.vtp', 'beads:')\n",
     "beads('empty.vtp', 'empty:')\n",
     "beads('big.vtp', 'big:')\n",
@@ -410,28 +409,29 @@ static void check_frame(const char *label, const frame *f) {
   check_f32(key, f->v, 3 * n, 3, 1.0);
   snprintf(key, sizeof key, "%s:angular_velocity", label);
   check_f32(key, f->w, 3 * n, 3, 1.0);
-  snprintf(key, sizeof key, "%s:diameter", label);
-  check_f32(key, f->r, n, 1, 2.0);
   snprintf(key, sizeof key, "%s:radius", label);
   check_f32(key, f->r, n, 1, 1.0);
-  double *sp = malloc((n ? n : 1) * sizeof *sp);
-  for (size_t i = 0; i < n; ++i) {
-    const double *v = f->v + 3 * i;
-    sp[i] = (float)sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  }
-  snprintf(key, sizeof key, "%s:speed", label);
-  check_array(key, sp, n, 1);
-  free(sp);
   double *id = as_dbl_i32(f->id, n);
   snprintf(key, sizeof key, "%s:id", label);
   check_array(key, id, n, 1);
   free(id);
   snprintf(key, sizeof key, "%s:arrays", label);
   const char *arrays = lookup(key);
-  const char *want = f->b.impact_energy ? "velocity,speed,angular_velocity,diameter,radius,id,"
+  const char *want = f->b.impact_energy ? "velocity,angular_velocity,radius,id,"
                                           "material,coordination,force,impact_energy"
-                                        : "velocity,speed,angular_velocity,diameter,radius,id";
+                                        : "velocity,angular_velocity,radius,id";
   CHECK(arrays && !strcmp(arrays, want));
+  /* no active scalars (speed is velocity's Magnitude in ParaView) */
+  snprintf(key, sizeof key, "%s:active", label);
+  const char *active = lookup(key);
+  CHECK(active && !strcmp(active, "None,velocity"));
+  /* vertex cells in Int32 (VTK converts them to vtkIdType on reading) */
+  static const char *const int32_arrays[] = {"Verts.connectivity", "Verts.offsets", "id"};
+  for (int a = 0; a < 3; ++a) {
+    snprintf(key, sizeof key, "%s:%s.type", label, int32_arrays[a]);
+    const char *type = lookup(key);
+    CHECK(type && !strcmp(type, "Int32"));
+  }
   if (f->b.impact_energy) {
     snprintf(key, sizeof key, "%s:impact_energy", label);
     check_f32(key, f->e, n, 1, 1.0);
@@ -451,13 +451,6 @@ static void check_frame(const char *label, const frame *f) {
   /* the compression header: ceil(bytes / 32768) blocks */
   snprintf(key, sizeof key, "%s:Points.blocks", label);
   check_close(key, num(key), (double)((12 * n + BM_VTK_BLOCK_BYTES - 1) / BM_VTK_BLOCK_BYTES), 0.0);
-  if (n) {
-    snprintf(key, sizeof key, "%s:speed_relerr", label);
-    double e = num(key);
-    printf("  %s: speed vs |velocity| of the stored Float32 velocity: max rel. error %.2e\n",
-           label, e);
-    CHECK(e < 3e-7);
-  }
 }
 
 /* ------------------------------------------------------------- tests */
@@ -551,8 +544,8 @@ int main(void) {
   path_of(path, sizeof path, "big.vtp");
   CHECK(bm_vtk_write_beads(path, &big.b, &err) == BM_OK);
   long size = file_size(path);
-  /* uncompressed: 16 Float32 and 4 Int32 values and 2 Int64 per bead */
-  const long raw = (16 * 4 + 4 * 4 + 2 * 8) * 70000L;
+  /* uncompressed: 14 Float32 and 5 Int32 values per bead */
+  const long raw = (14 * 4 + 5 * 4) * 70000L;
   printf("70,000-bead frame: %ld bytes, %.1f bytes per bead (%.1f uncompressed)\n", size,
          size / 70000.0, raw / 70000.0);
   CHECK(size > 0 && size < raw);

@@ -20,8 +20,8 @@
  *
  * Types: real values are Float32 (positions too: 4e-9 m resolution at 4 cm
  * is plenty for viewing); ids, material indices, coordination numbers and
- * part numbers Int32; cell connectivity and offsets Int64 (vtkIdType, what
- * VTK stores them as, so nothing is converted on reading).
+ * part numbers Int32; the bead frames' vertex cells Int32 (VTK converts them
+ * to vtkIdType on reading), the surfaces' cells Int64.
  *
  * Files: every file is written to PATH.tmp and renamed onto PATH, so a
  * reader (ParaView following a running simulation) never sees half a file;
@@ -52,16 +52,18 @@ BM_API_BEGIN
 
 /* One frame of beads as VTK PolyData (.vtp): points at the centres (m), one
  * vertex cell per bead (Verts, so ParaView shows the points without a
- * filter), point data, in this order: velocity (3, m/s), speed (|velocity|,
- * m/s, computed in double then rounded; the active scalars),
- * angular_velocity (3, rad/s), diameter (2 radius, m; for the Glyph filter's
- * scale array), radius (m), id (Int32), then those of the optional arrays
- * given (each not written when its pointer is NULL): material (Int32, the
+ * filter), point data, in this order: velocity (3, m/s; the active vectors),
+ * angular_velocity (3, rad/s), radius (m), id (Int32), then those of the
+ * optional arrays given (each not written when its pointer is NULL):
+ * material (Int32, the
  * bead's material index), coordination (Int32, the contacts the bead has
  * now, with beads and walls), force (3, N), impact_energy (J per bead).
  * material_names (n_materials >= 0 of them, none NULL) go into the file's
  * FieldData as the String array "material_names": entry k names material
- * index k. n >= 0; for n > 0 x, v, w, radius and id must not be NULL. */
+ * index k. n >= 0; for n > 0 x, v, w, radius and id must not be NULL.
+ * Nothing derivable is stored: no active scalars (ParaView colours by
+ * velocity's Magnitude for the speed), and the Glyph filter scales by radius
+ * with a scale factor of 2 for the diameter. */
 typedef struct bm_vtk_beads {
   int n;
   const double *x, *v, *w;     /* 3 per bead: position m, velocity m/s, angular velocity rad/s */

@@ -30,10 +30,9 @@ static const int vt_size[] = {4, 4, 8};
  *   SRC_F64   scale d[k]
  *   SRC_I32   i[k]
  *   SRC_U8    u8[k]             (material indices)
- *   SRC_RAMP  a + scale k       (vertex connectivity and offsets)
- *   SRC_NORM3 |d[3k .. 3k+2]|   (speed)
+ *   SRC_RAMP  a + scale k       (cell connectivity and offsets)
  * Values pass through double: exact for Int32 and for Int64 below 2^53. */
-typedef enum src_kind { SRC_F64, SRC_I32, SRC_U8, SRC_RAMP, SRC_NORM3 } src_kind;
+typedef enum src_kind { SRC_F64, SRC_I32, SRC_U8, SRC_RAMP } src_kind;
 
 typedef struct vt_array {
   const char *name;
@@ -53,10 +52,6 @@ static double vt_value(const vt_array *arr, size_t k) {
   case SRC_I32: return arr->i[k];
   case SRC_U8: return arr->u8[k];
   case SRC_RAMP: return arr->a + arr->scale * (double)k;
-  case SRC_NORM3: {
-    const double *p = arr->d + 3 * k;
-    return sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-  }
   }
   return 0.0;
 }
@@ -258,8 +253,9 @@ static vt_array f64_array(const char *name, int ncomp, size_t n_values, const do
                     .src = SRC_F64, .d = d, .scale = scale};
 }
 
-static vt_array ramp_array(const char *name, size_t n_values, double a, double step) {
-  return (vt_array){.name = name, .type = VT_INT64, .ncomp = 1, .n_values = n_values,
+static vt_array ramp_array(const char *name, vt_type type, size_t n_values, double a,
+                           double step) {
+  return (vt_array){.name = name, .type = type, .ncomp = 1, .n_values = n_values,
                     .src = SRC_RAMP, .a = a, .scale = step};
 }
 
@@ -297,24 +293,20 @@ bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_err
   vt_array pts = f64_array("Points", 3, 3 * n, b->x, 1.0);
   doc_array(&doc, 8, &pts);
   doc_printf(&doc, "      </Points>\n      <Verts>\n");
-  vt_array conn = ramp_array("connectivity", n, 0.0, 1.0);
-  vt_array offs = ramp_array("offsets", n, 1.0, 1.0);
+  /* Int32: n <= INT_MAX, and a quarter of Int64's bytes before zlib. */
+  vt_array conn = ramp_array("connectivity", VT_INT32, n, 0.0, 1.0);
+  vt_array offs = ramp_array("offsets", VT_INT32, n, 1.0, 1.0);
   doc_array(&doc, 8, &conn);
   doc_array(&doc, 8, &offs);
   doc_printf(&doc, "      </Verts>\n"
-                   "      <PointData Scalars=\"speed\" Vectors=\"velocity\">\n");
+                   "      <PointData Vectors=\"velocity\">\n");
   vt_array vel = f64_array("velocity", 3, 3 * n, b->v, 1.0);
-  vt_array speed = {.name = "speed", .type = VT_FLOAT32, .ncomp = 1, .n_values = n,
-                    .src = SRC_NORM3, .d = b->v};
   vt_array omega = f64_array("angular_velocity", 3, 3 * n, b->w, 1.0);
-  vt_array diam = f64_array("diameter", 1, n, b->radius, 2.0);
   vt_array radius = f64_array("radius", 1, n, b->radius, 1.0);
   vt_array id = {.name = "id", .type = VT_INT32, .ncomp = 1, .n_values = n, .src = SRC_I32,
                  .i = b->id};
   doc_array(&doc, 8, &vel);
-  doc_array(&doc, 8, &speed);
   doc_array(&doc, 8, &omega);
-  doc_array(&doc, 8, &diam);
   doc_array(&doc, 8, &radius);
   doc_array(&doc, 8, &id);
   if (b->material) {
@@ -365,7 +357,7 @@ bm_error_code bm_vtk_write_surface(const char *path, const bm_surface *s, bm_err
   doc_printf(&doc, "      </Points>\n      <Polys>\n");
   vt_array conn = {.name = "connectivity", .type = VT_INT64, .ncomp = 1, .n_values = 3 * nt,
                    .src = SRC_I32, .i = s->triangles};
-  vt_array offs = ramp_array("offsets", nt, 3.0, 3.0);
+  vt_array offs = ramp_array("offsets", VT_INT64, nt, 3.0, 3.0);
   doc_array(&doc, 8, &conn);
   doc_array(&doc, 8, &offs);
   doc_printf(&doc, "      </Polys>\n      <CellData Scalars=\"part\">\n");
