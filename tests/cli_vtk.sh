@@ -7,8 +7,10 @@
 #  - bead frames (vtkXMLPolyDataReader): points and vertices = summary.json
 #    "beads", the arrays and their components, material_names (FieldData)
 #    = the case's materials, positions and velocities = trajectory.csv at the
-#    same time (to Float32 rounding), velocity the active vectors and no active
-#    scalars,
+#    same time (to Float32 rounding; velocities to 2^-16, as they are rounded to
+#    16 significant bits, like angular velocity and force: their low 8 mantissa
+#    bits are 0, the positions' are not), the vertex cells, velocity the active
+#    vectors and no active scalars,
 #    and at the last frame the coordination numbers add up to 2 bead-bead +
 #    bead-wall contacts of summary.json; agitator and chamber surfaces.
 #  - field.vts (vtkXMLStructuredGridReader): the grid's size, and at every bin
@@ -93,9 +95,10 @@ check(len(frames) >= 3 and len(surfaces) == len(frames), '%d bead frames, %d agi
 want_arrays = ['velocity', 'angular_velocity', 'radius', 'id', 'material', 'coordination', 'force',
                'impact_energy']
 want_comps = {'velocity': 3, 'angular_velocity': 3, 'force': 3}
-# Float32 rounding (2^-24 relative) of a value the CSV gives to 10 digits
-def f32_close(a, b):
-    return abs(a - b) <= (2.0 ** -24 + 5e-10) * abs(b) + 1e-300
+# Float32 rounding (2^-24 relative) of a value the CSV gives to 10 digits;
+# the vectors are rounded on to 16 significant bits (2^-16 relative)
+def f32_close(a, b, rel=2.0 ** -24):
+    return abs(a - b) <= (rel + 5e-10) * abs(b) + 1e-300
 compared = 0
 for t, file in frames:
     pd = read(vtkXMLPolyDataReader, os.path.join(d, file))
@@ -112,6 +115,13 @@ for t, file in frames:
           '%s: material_names %s = the case\'s materials %s, indices in range' % (file, got, materials))
     a = {k: vtk_to_numpy(pts.GetArray(k)).astype(float) for k in names}
     x = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
+    low8 = lambda arr: int(np.bitwise_or.reduce(vtk_to_numpy(arr).astype(np.float32).view(np.uint32).ravel() & 255))
+    conn = vtk_to_numpy(pd.GetVerts().GetConnectivityArray())
+    offs = vtk_to_numpy(pd.GetVerts().GetOffsetsArray())
+    check([low8(pts.GetArray(k)) for k in ('velocity', 'angular_velocity', 'force')] == [0, 0, 0] and
+          low8(pd.GetPoints().GetData()) == 255 and np.array_equal(conn, np.arange(n)) and
+          np.array_equal(offs, np.arange(n + 1)),
+          '%s: velocity, angular_velocity, force at 16 significant bits (low 8 bits 0), points full Float32; vertices 0 .. n-1' % file)
     active = (pts.GetScalars(), pts.GetVectors().GetName() if pts.GetVectors() else None)
     # the run's beads are 3 mm: Glyph's scale factor 2 on radius gives the diameter
     check(active == (None, 'velocity') and np.all(np.abs(2 * a['radius'] - 3e-3) <= 3e-3 * 2.0 ** -23) and
@@ -123,7 +133,7 @@ for t, file in frames:
         for k, i in enumerate(a['id'].astype(int)):
             r = rows[i]
             bad += not all(f32_close(x[k][c], float(r[q])) for c, q in enumerate(('x_m', 'y_m', 'z_m')))
-            bad += not all(f32_close(a['velocity'][k][c], float(r[q])) for c, q in enumerate(('vx_m_s', 'vy_m_s', 'vz_m_s')))
+            bad += not all(f32_close(a['velocity'][k][c], float(r[q]), 2.0 ** -16 + 2.0 ** -24) for c, q in enumerate(('vx_m_s', 'vy_m_s', 'vz_m_s')))
         compared += 1
         check(bad == 0 and len(rows) == n, '%s: positions and velocities of %d beads = trajectory.csv at t = %.6g s (%d off)' % (file, len(rows), t, bad))
 check(compared >= 2, '%d frames compared with trajectory.csv' % compared)

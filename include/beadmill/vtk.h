@@ -16,10 +16,16 @@
  * stream (compress2 at level 6). VTK's XML readers (ParaView) read it as it
  * is; the XML head before the appended data is plain XML, but the file as a
  * whole is not (it holds raw bytes). Sizes: a MiniZeta frame of 28,648
- * beads is about 1.7 MB (58 bytes a bead with every array below).
+ * beads is about 1.37 MB (48 bytes a bead with every array below; the
+ * base64 frames before were 2.6 MB with fewer arrays).
  *
  * Types: real values are Float32 (positions too: 4e-9 m resolution at 4 cm
- * is plenty for viewing); ids, material indices, coordination numbers and
+ * is plenty for viewing); the bead frames' velocity, angular_velocity and
+ * force are Float32 rounded to 16 significant bits (to nearest, ties to
+ * even, on the Float32 bits: the low 8 mantissa bits are 0, the relative
+ * error at most 2^-16, about 1.5e-5), as random low bits do not compress
+ * and frames are for viewing: exact values are in the checkpoint and
+ * trajectory.csv. Ids, material indices, coordination numbers and
  * part numbers Int32; the bead frames' vertex cells Int32 (VTK converts them
  * to vtkIdType on reading), the surfaces' cells Int64.
  *
@@ -53,11 +59,11 @@ BM_API_BEGIN
 /* One frame of beads as VTK PolyData (.vtp): points at the centres (m), one
  * vertex cell per bead (Verts, so ParaView shows the points without a
  * filter), point data, in this order: velocity (3, m/s; the active vectors),
- * angular_velocity (3, rad/s), radius (m), id (Int32), then those of the
+ * angular_velocity (3, rad/s) (both rounded to 16 bits, see Types), radius (m), id (Int32), then those of the
  * optional arrays given (each not written when its pointer is NULL):
  * material (Int32, the
  * bead's material index), coordination (Int32, the contacts the bead has
- * now, with beads and walls), force (3, N), impact_energy (J per bead).
+ * now, with beads and walls), force (3, N, rounded as velocity), impact_energy (J per bead).
  * material_names (n_materials >= 0 of them, none NULL) go into the file's
  * FieldData as the String array "material_names": entry k names material
  * index k. n >= 0; for n > 0 x, v, w, radius and id must not be NULL.
