@@ -6,9 +6,10 @@
 #    are numbered by frame, not by .pvd entry); checked with any python3.
 #  - bead frames (vtkXMLPolyDataReader): points and vertices = summary.json
 #    "beads", the arrays and their components, material_names (FieldData)
-#    = the case's materials, positions and velocities = trajectory.csv at the
-#    same time (to Float32 rounding; velocities to 2^-16, as they are rounded to
-#    16 significant bits, like angular velocity and force: their low 8 mantissa
+#    = the case's materials, rows in id order (the id array is 0 .. n-1), row
+#    k's position and velocity = trajectory.csv's bead of id k at the same
+#    time (to Float32 rounding; velocities to 2^-16, as they are rounded to
+#    16 significant bits, like angular velocity, force and impact energy: their low 8 mantissa
 #    bits are 0, the positions' are not), the vertex cells, velocity the active
 #    vectors and no active scalars,
 #    and at the last frame the coordination numbers add up to 2 bead-bead +
@@ -118,20 +119,26 @@ for t, file in frames:
     low8 = lambda arr: int(np.bitwise_or.reduce(vtk_to_numpy(arr).astype(np.float32).view(np.uint32).ravel() & 255))
     conn = vtk_to_numpy(pd.GetVerts().GetConnectivityArray())
     offs = vtk_to_numpy(pd.GetVerts().GetOffsetsArray())
-    check([low8(pts.GetArray(k)) for k in ('velocity', 'angular_velocity', 'force')] == [0, 0, 0] and
+    check([low8(pts.GetArray(k)) for k in ('velocity', 'angular_velocity', 'force', 'impact_energy')] == [0, 0, 0, 0] and
           low8(pd.GetPoints().GetData()) == 255 and np.array_equal(conn, np.arange(n)) and
           np.array_equal(offs, np.arange(n + 1)),
-          '%s: velocity, angular_velocity, force at 16 significant bits (low 8 bits 0), points full Float32; vertices 0 .. n-1' % file)
+          '%s: velocity, angular_velocity, force, impact_energy at 16 significant bits (low 8 bits 0), points full Float32; vertices 0 .. n-1' % file)
     active = (pts.GetScalars(), pts.GetVectors().GetName() if pts.GetVectors() else None)
     # the run's beads are 3 mm: Glyph's scale factor 2 on radius gives the diameter
     check(active == (None, 'velocity') and np.all(np.abs(2 * a['radius'] - 3e-3) <= 3e-3 * 2.0 ** -23) and
           np.all(np.isfinite(a['force'])) and np.any(a['force'] != 0) and a['coordination'].min() >= 0,
           '%s: velocity the active vectors, no active scalars; 2 radius = 3 mm, force finite, coordination >= 0' % file)
+    # rows in id order: row k is the bead with id k, in every frame
+    ids = vtk_to_numpy(pts.GetArray('id'))
+    check(np.array_equal(ids, np.arange(n)), '%s: id = row (0 .. n-1), beads in id order' % file)
     rows = next((r for tt, r in traj.items() if abs(tt - t) <= 1e-9 * max(1.0, t) + 1e-12), None)
     if rows is not None:
         bad = 0
-        for k, i in enumerate(a['id'].astype(int)):
-            r = rows[i]
+        for k in range(n):
+            r = rows.get(k)  # the bead of id k, by row, not through the id array
+            if r is None:
+                bad += 1
+                continue
             bad += not all(f32_close(x[k][c], float(r[q])) for c, q in enumerate(('x_m', 'y_m', 'z_m')))
             bad += not all(f32_close(a['velocity'][k][c], float(r[q]), 2.0 ** -16 + 2.0 ** -24) for c, q in enumerate(('vx_m_s', 'vy_m_s', 'vz_m_s')))
         compared += 1

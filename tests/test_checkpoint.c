@@ -1,6 +1,6 @@
 /* A run stopped at a checkpoint and restarted continues bit for bit: same
  * positions, velocities, spins and contact records as the run that never
- * stopped. A damaged checkpoint is refused. */
+ * stopped. A damaged checkpoint is refused (truncated; two beads with one id). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <unistd.h>
@@ -60,6 +60,9 @@ int main(void) {
   bm_sim_take_contact_records(b, &nb);
   bm_error err;
   CHECK(bm_sim_write_checkpoint(b, path, &err) == 0);
+  const int n_ids = bm_sim_bead_count(b);
+  int32_t *ids = malloc(sizeof(int32_t) * (size_t)n_ids);
+  memcpy(ids, bm_sim_ids(b), sizeof(int32_t) * (size_t)n_ids);
   int64_t touching_before;
   bm_sim_contact_counts(b, &touching_before, NULL);
   bm_sim_free(b);
@@ -98,6 +101,40 @@ int main(void) {
   CHECK(na == nb && differ == 0);
   bm_sim_free(a);
   bm_sim_free(b);
+
+  /* two beads with the same id (each id in range): refused, as the id ->
+   * index map and the id-ordered ParaView frames need each id once */
+  FILE *g = fopen(path, "rb");
+  CHECK(g != NULL);
+  if (g) {
+    fseek(g, 0, SEEK_END);
+    const long size = ftell(g);
+    rewind(g);
+    unsigned char *file = malloc((size_t)size);
+    CHECK(fread(file, 1, (size_t)size, g) == (size_t)size);
+    fclose(g);
+    const size_t id_bytes = sizeof(int32_t) * (size_t)n_ids;
+    long at = -1;
+    for (long o = 0; o + (long)id_bytes <= size && at < 0; ++o)
+      if (!memcmp(file + o, ids, id_bytes)) at = o;
+    CHECK(at >= 0 && ids[0] != ids[1]);
+    if (at >= 0) {
+      memcpy(file + at + sizeof(int32_t), ids, sizeof(int32_t)); /* bead 1 gets bead 0's id */
+      char dup[sizeof path + 8];
+      snprintf(dup, sizeof dup, "%s.dup", path);
+      FILE *h = fopen(dup, "wb");
+      CHECK(h && fwrite(file, 1, (size_t)size, h) == (size_t)size);
+      if (h) fclose(h);
+      bm_sim *c = bm_sim_create_from_checkpoint(&def, dup, &err);
+      CHECK(c == NULL);
+      CHECK(err.code == BM_ERR_IO && strstr(err.message, "bead ids") != NULL);
+      printf("  duplicate id: %s\n", err.message);
+      bm_sim_free(c);
+      remove(dup);
+    }
+    free(file);
+  }
+  free(ids);
 
   /* truncate the file: refused with a message naming it */
   FILE *f = fopen(path, "r+b");

@@ -480,7 +480,7 @@ static void check_frame(const char *label, const frame *f) {
   }
   if (f->b.impact_energy) {
     snprintf(key, sizeof key, "%s:impact_energy", label);
-    check_f32(key, f->e, n, 1, 1.0);
+    check_round16(key, f->e, n, 1);
     snprintf(key, sizeof key, "%s:force", label);
     check_round16(key, f->f, 3 * n, 3);
     double *c = as_dbl_i32(f->coord, n);

@@ -16,12 +16,12 @@
  * stream (compress2 at level 6). VTK's XML readers (ParaView) read it as it
  * is; the XML head before the appended data is plain XML, but the file as a
  * whole is not (it holds raw bytes). Sizes: a MiniZeta frame of 28,648
- * beads is about 1.37 MB (48 bytes a bead with every array below; the
+ * beads is about 1.33 MB (47 bytes a bead with every array below; the
  * base64 frames before were 2.6 MB with fewer arrays).
  *
  * Types: real values are Float32 (positions too: 4e-9 m resolution at 4 cm
- * is plenty for viewing); the bead frames' velocity, angular_velocity and
- * force are Float32 rounded to 16 significant bits (to nearest, ties to
+ * is plenty for viewing); the bead frames' velocity, angular_velocity,
+ * force and impact_energy are Float32 rounded to 16 significant bits (to nearest, ties to
  * even, on the Float32 bits: the low 8 mantissa bits are 0, the relative
  * error at most 2^-16, about 1.5e-5), as random low bits do not compress
  * and frames are for viewing: exact values are in the checkpoint and
@@ -63,7 +63,11 @@ BM_API_BEGIN
  * optional arrays given (each not written when its pointer is NULL):
  * material (Int32, the
  * bead's material index), coordination (Int32, the contacts the bead has
- * now, with beads and walls), force (3, N, rounded as velocity), impact_energy (J per bead).
+ * now, with beads and walls), force (3, N, rounded as velocity), impact_energy
+ * (J per bead, rounded as velocity). Rows are written in the order given;
+ * beadmill's runs give them in id order (row k = the bead with id k, ids
+ * 0 .. n-1), so a bead is the same row in every frame of a run (ParaView's
+ * point ids follow a bead) and the id array is 0 .. n-1.
  * material_names (n_materials >= 0 of them, none NULL) go into the file's
  * FieldData as the String array "material_names": entry k names material
  * index k. n >= 0; for n > 0 x, v, w, radius and id must not be NULL.

@@ -340,6 +340,7 @@ bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_err
   }
   if (b->impact_energy) {
     vt_array e = f64_array("impact_energy", 1, n, b->impact_energy, 1.0);
+    e.round16 = 1;
     doc_array(&doc, 8, &e);
   }
   return doc_close(&doc, "      </PointData>\n    </Piece>\n  </PolyData>\n", err);

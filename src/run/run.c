@@ -74,35 +74,93 @@ static int vtk_add(vtk_frames *v, double t, int part, const char *file) {
   return 0;
 }
 
+/* The frame's bead arrays gathered in id order: row k is the bead with id k
+ * (bm_sim_bead_index; ids are 0 .. n-1, one each: beads are never removed
+ * and a checkpoint's ids are checked), so a bead keeps its row in every
+ * frame whatever the engine's storage order. */
+typedef struct vtk_rows {
+  double *x, *v, *w, *f, *radius, *energy;
+  int32_t *id, *coord, *coord_stored;
+  uint8_t *material;
+} vtk_rows;
+
+static void vtk_rows_free(vtk_rows *r) {
+  free(r->x);
+  free(r->v);
+  free(r->w);
+  free(r->f);
+  free(r->radius);
+  free(r->energy);
+  free(r->id);
+  free(r->coord);
+  free(r->coord_stored);
+  free(r->material);
+}
+
+/* 0, -1 when out of memory, -2 when an id has no bead (nothing to write). */
+static int vtk_rows_gather(const bm_sim *sim, vtk_rows *r) {
+  const int n = bm_sim_bead_count(sim);
+  const size_t m = n ? (size_t)n : 1;
+  memset(r, 0, sizeof *r);
+  r->x = malloc(sizeof(double) * 3 * m);
+  r->v = malloc(sizeof(double) * 3 * m);
+  r->w = malloc(sizeof(double) * 3 * m);
+  r->f = malloc(sizeof(double) * 3 * m);
+  r->radius = malloc(sizeof(double) * m);
+  r->energy = malloc(sizeof(double) * m);
+  r->id = malloc(sizeof(int32_t) * m);
+  r->coord = malloc(sizeof(int32_t) * m);
+  r->coord_stored = malloc(sizeof(int32_t) * m);
+  r->material = malloc(m);
+  if (!r->x || !r->v || !r->w || !r->f || !r->radius || !r->energy || !r->id || !r->coord ||
+      !r->coord_stored || !r->material)
+    return -1;
+  const double *ev, *en;
+  bm_sim_bead_impacts(sim, &ev, &en);
+  bm_sim_coordination(sim, r->coord_stored);
+  const double *x = bm_sim_positions(sim), *v = bm_sim_velocities(sim),
+               *w = bm_sim_angular_velocities(sim), *f = bm_sim_forces(sim),
+               *radius = bm_sim_radii(sim);
+  const uint8_t *mat = bm_sim_materials(sim);
+  for (int k = 0; k < n; ++k) {
+    const int i = bm_sim_bead_index(sim, k);
+    if (i < 0 || i >= n || bm_sim_ids(sim)[i] != k) return -2;
+    for (int c = 0; c < 3; ++c) {
+      r->x[3 * k + c] = x[3 * i + c];
+      r->v[3 * k + c] = v[3 * i + c];
+      r->w[3 * k + c] = w[3 * i + c];
+      r->f[3 * k + c] = f[3 * i + c];
+    }
+    r->radius[k] = radius[i];
+    r->energy[k] = en ? en[i] : 0.0;
+    r->id[k] = k;
+    r->coord[k] = r->coord_stored[i];
+    r->material[k] = mat[i];
+  }
+  return 0;
+}
+
 static bm_error_code vtk_frame(const bm_sim *sim, const char *out_dir, vtk_frames *v, bm_error *err) {
   char path[BM_PATH_MAX + 80], file[64];
   const int k = v->n_frames;
-  const double *ev, *en;
-  bm_sim_bead_impacts(sim, &ev, &en);
-  const int n = bm_sim_bead_count(sim);
   const bm_sim_def *def = bm_sim_definition(sim);
-  double *energy = malloc(sizeof(double) * (n ? n : 1));
-  int32_t *coord = malloc(sizeof(int32_t) * (n ? n : 1));
-  if (!energy || !coord) {
-    free(energy);
-    free(coord);
-    return bm_error_set(err, BM_ERR_MEMORY, "out of memory writing a ParaView frame");
+  vtk_rows rows;
+  const int gathered = vtk_rows_gather(sim, &rows);
+  if (gathered) {
+    vtk_rows_free(&rows);
+    return gathered == -1 ? bm_error_set(err, BM_ERR_MEMORY, "out of memory writing a ParaView frame")
+                          : bm_error_set(err, BM_ERR_DATA, "bead ids are not 0 .. n-1: no ParaView frame");
   }
-  const int32_t *id = bm_sim_ids(sim);
-  for (int i = 0; i < n; ++i) energy[i] = en ? en[i] : 0.0;
-  bm_sim_coordination(sim, coord);
   const char *materials[BM_MAX_MATERIALS];
   for (int m = 0; m < def->n_materials; ++m) materials[m] = def->materials[m].name;
-  bm_vtk_beads b = {.n = n, .x = bm_sim_positions(sim), .v = bm_sim_velocities(sim),
-                    .w = bm_sim_angular_velocities(sim), .radius = bm_sim_radii(sim), .id = id,
-                    .impact_energy = energy, .force = bm_sim_forces(sim),
-                    .material = bm_sim_materials(sim), .coordination = coord,
+  bm_vtk_beads b = {.n = bm_sim_bead_count(sim), .x = rows.x, .v = rows.v, .w = rows.w,
+                    .radius = rows.radius, .id = rows.id, .impact_energy = rows.energy,
+                    .force = rows.f, .material = rows.material, .coordination = rows.coord,
                     .n_materials = def->n_materials, .material_names = materials};
   snprintf(file, sizeof file, "vtk/beads_%04d.vtp", k);
   snprintf(path, sizeof path, "%s/%s", out_dir, file);
   int rc = bm_vtk_write_beads(path, &b, err);
-  free(energy);
-  free(coord);
+  vtk_rows_free(&rows);
   if (rc) return err->code;
   if (vtk_add(v, bm_sim_time(sim), 0, file)) return bm_error_set(err, BM_ERR_MEMORY, "out of memory (ParaView frames)");
   const bm_mill_def *m = &def->mill;

@@ -237,7 +237,18 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead data)", path);
     goto fail;
   }
-  for (size_t i = 0; i < n && !bad; ++i) bad = b->id[i] < 0 || (size_t)b->id[i] >= n;
+  /* each of 0 .. n-1 once: the engine's id -> index map and the id-ordered
+   * ParaView frames rely on it */
+  unsigned char *seen = calloc(n ? n : 1, 1);
+  if (!seen) {
+    bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
+    goto fail;
+  }
+  for (size_t i = 0; i < n && !bad; ++i) {
+    bad = b->id[i] < 0 || (size_t)b->id[i] >= n || seen[b->id[i]];
+    if (!bad) seen[b->id[i]] = 1;
+  }
+  free(seen);
   if (bad) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead ids)", path);
     goto fail;
