@@ -8,6 +8,7 @@ PACKAGES=(
   cmake
   pkg-config
   libyaml-dev      # case files
+  zlib1g-dev       # the ParaView files' compression (vtkZLibDataCompressor)
   libcairo2-dev    # PNG pictures
   python3          # the CLI tests read JSON and CSV with it
   python3-numpy    # the Python bindings (python/beadmill): bead arrays, tables
@@ -15,6 +16,7 @@ PACKAGES=(
   python3-pytest   # ... their test suite
   python3-venv     # ... `pip install ./python` into a venv (docs/python.md)
   python3-wheel    # ... which then builds offline with Debian's setuptools
+  python3-vtk9     # test cli_vtk: VTK's own XML readers (ParaView's) open the run's files
   libopenmpi-dev   # studies across cores and machines (mpirun -n K beadmill study)
   openmpi-bin      # mpirun
   chromium         # the browser test of report.html (ctest -L browser) and its screenshot

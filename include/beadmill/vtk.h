@@ -3,18 +3,31 @@
  * (.pvd).
  *
  * Format: VTK XML version="1.0", byte_order="LittleEndian",
- * header_type="UInt64". Every data array is format="appended" and lives in
- * one <AppendedData encoding="base64"> element: after its leading '_' come
- * the arrays' blocks, each the base64 of (UInt64 byte count, little-endian,
- * then the raw little-endian values), padded on its own; an array's offset
- * attribute is the character offset of its block after the '_'. The file
- * stays well-formed XML (any XML parser reads it) and ParaView reads it
- * without parsing numbers.
+ * header_type="UInt64", compressor="vtkZLibDataCompressor" (the .pvd, which
+ * holds no arrays, names no compressor). Every data array is
+ * format="appended" and lives in one <AppendedData encoding="raw"> element:
+ * after its leading '_' come the arrays' blocks, back to back, and an
+ * array's offset attribute is the byte offset of its block after the '_'.
+ * A block is VTK's compressed form of the array's little-endian values:
+ * UInt64 header words (the number of blocks B = ceil(bytes /
+ * BM_VTK_BLOCK_BYTES), BM_VTK_BLOCK_BYTES, the uncompressed size of a
+ * partial last block, 0 when the last block is full (VTK's convention), then
+ * the compressed size of each of the B blocks), then each block's zlib
+ * stream (compress2 at level 6). VTK's XML readers (ParaView) read it as it
+ * is; the XML head before the appended data is plain XML, but the file as a
+ * whole is not (it holds raw bytes). Sizes: a MiniZeta frame of 28,648
+ * beads is about 1.33 MB (47 bytes a bead with every array below; the
+ * base64 frames before were 2.6 MB with fewer arrays).
  *
  * Types: real values are Float32 (positions too: 4e-9 m resolution at 4 cm
- * is plenty for viewing; a 70,000-bead frame is 6.3 MB, 91 bytes a bead); ids and
- * part numbers Int32; cell connectivity and offsets Int64 (vtkIdType, what
- * VTK stores them as, so nothing is converted on reading).
+ * is plenty for viewing); the bead frames' velocity, angular_velocity,
+ * force and impact_energy are Float32 rounded to 16 significant bits (to nearest, ties to
+ * even, on the Float32 bits: the low 8 mantissa bits are 0, the relative
+ * error at most 2^-16, about 1.5e-5), as random low bits do not compress
+ * and frames are for viewing: exact values are in the checkpoint and
+ * trajectory.csv. Ids, material indices, coordination numbers and
+ * part numbers Int32; the bead frames' vertex cells Int32 (VTK converts them
+ * to vtkIdType on reading), the surfaces' cells Int64.
  *
  * Files: every file is written to PATH.tmp and renamed onto PATH, so a
  * reader (ParaView following a running simulation) never sees half a file;
@@ -40,19 +53,38 @@ extern "C" {
 #endif
 BM_API_BEGIN
 
+/* Uncompressed bytes per compressed block (VTK's default). */
+#define BM_VTK_BLOCK_BYTES 32768
+
 /* One frame of beads as VTK PolyData (.vtp): points at the centres (m), one
  * vertex cell per bead (Verts, so ParaView shows the points without a
- * filter), point data: velocity (3, m/s), speed (|velocity|, m/s, computed
- * in double then rounded; the active scalars), angular_velocity (3, rad/s),
- * diameter (2 radius, m; for the Glyph filter's scale array), id (Int32),
- * impact_energy (J per bead; not written when the pointer is NULL).
- * n >= 0; for n > 0 x, v, w, radius and id must not be NULL. */
+ * filter), point data, in this order: velocity (3, m/s; the active vectors),
+ * angular_velocity (3, rad/s) (both rounded to 16 bits, see Types), radius (m), id (Int32), then those of the
+ * optional arrays given (each not written when its pointer is NULL):
+ * material (Int32, the
+ * bead's material index), coordination (Int32, the contacts the bead has
+ * now, with beads and walls), force (3, N, rounded as velocity), impact_energy
+ * (J per bead, rounded as velocity). Rows are written in the order given;
+ * beadmill's runs give them in id order (row k = the bead with id k, ids
+ * 0 .. n-1), so a bead is the same row in every frame of a run (ParaView's
+ * point ids follow a bead) and the id array is 0 .. n-1.
+ * material_names (n_materials >= 0 of them, none NULL) go into the file's
+ * FieldData as the String array "material_names": entry k names material
+ * index k. n >= 0; for n > 0 x, v, w, radius and id must not be NULL.
+ * Nothing derivable is stored: no active scalars (ParaView colours by
+ * velocity's Magnitude for the speed), and the Glyph filter scales by radius
+ * with a scale factor of 2 for the diameter. */
 typedef struct bm_vtk_beads {
   int n;
   const double *x, *v, *w;     /* 3 per bead: position m, velocity m/s, angular velocity rad/s */
   const double *radius;        /* m */
   const int32_t *id;
   const double *impact_energy; /* J per bead, or NULL */
+  const double *force;         /* 3 per bead, N, or NULL */
+  const uint8_t *material;     /* material index per bead, or NULL */
+  const int32_t *coordination; /* contacts per bead, or NULL */
+  int n_materials;             /* names of the material indices 0 .. n_materials-1 */
+  const char *const *material_names;
 } bm_vtk_beads;
 bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *beads, bm_error *err);
 
@@ -79,14 +111,6 @@ bm_error_code bm_vtk_write_grid(const char *path, const int dims[3], const doubl
  * Rewritten whole each time (call it again after every new frame). */
 bm_error_code bm_vtk_write_pvd(const char *path, int n, const double *times, const int *parts,
                                const char *const *files, bm_error *err);
-
-/* Base64 (RFC 4648, standard alphabet, '=' padding) of n bytes into out,
- * which must hold bm_vtk_base64_length(n) characters; no terminating NUL is
- * written. Returns the number of characters written. */
-size_t bm_vtk_base64(const void *in, size_t n, char *out);
-
-/* 4 ceil(n / 3): the base64 length of n bytes. */
-size_t bm_vtk_base64_length(size_t n);
 
 BM_API_END
 #ifdef __cplusplus
