@@ -132,7 +132,8 @@ static const caption run_pictures[] = {
     {"bottom_view", "Bottom view: the beads at the chamber wall seen from below, the wall unrolled "
                     "(the seed's Fig. 3c/d)"},
     {"side_section", "Side section: the beads near the upright plane through the axis"},
-    {"field_map", "Field map: binned fields of the chamber"},
+    {"field_map_speed", "Mean bead speed on the (axial, r) plane, averaged over the angle"},
+    {"field_map_solid", "Solid fraction on the (axial, r) plane, averaged over the angle"},
     {"profile_bottom", "Mean bead speed along the wall, bottom line from the front to the back lid "
                        "(the seed's Fig. 4)"},
     {"profile_front", "Mean bead speed at the front lid along a radius (the seed's Fig. 4)"},
