@@ -203,6 +203,12 @@ void bm_sim_bead_impacts(const bm_sim *sim, const double **events, const double 
 /* Histogram counts of the window: [kind][quantity][bin] (with an auto
  * warm-up summed anew at each call: valid until the next step or call). */
 const int64_t *bm_sim_spectra(const bm_sim *sim);
+/* The agitator parts' wear over the window (docs/outputs.md, "Wear"): up to
+ * max of them into out; returns how many parts there are. */
+int bm_sim_wear_parts(const bm_sim *sim, bm_wear_part_summary *out, int max);
+/* wear.csv, wear_parts.csv and spectra_parts.csv into folder dir (nothing
+ * without an analytic agitator). */
+bm_error_code bm_sim_write_wear(const bm_sim *sim, const char *dir, bm_error *err);
 /* Torque the agitator needs now (N m, positive against the beads' drag on it
  * when it turns forward) and the sample mass W. */
 double bm_sim_agitator_torque(const bm_sim *sim);

@@ -196,6 +196,19 @@ int bm_trend_test(const double *x, int n, int batches, double tolerance, double 
  * Returns 0 with *steady 0 when n < 10 batches. */
 int bm_mser_truncation(const double *x, int n, int batch, int *steady);
 
+/* One agitator part's wear over the window (docs/outputs.md, "Wear"):
+ * impact energy at the onsets (as E_w counts it) and tangential work
+ * -(F_t . v_t) dt of its contacts, as powers and per unit area. */
+typedef struct bm_wear_part_summary {
+  char name[32];             /* shaft, pin1.., disc1.. */
+  const char *kind;          /* "shaft", "pin", "disc" */
+  double area_m2;            /* its surface */
+  double onsets_per_s;
+  double impact_power_w, tangential_power_w;
+  double impact_w_m2_mean, impact_w_m2_max;         /* over its bins, the mean = power / area */
+  double tangential_w_m2_mean, tangential_w_m2_max;
+} bm_wear_part_summary;
+
 BM_API_END
 #ifdef __cplusplus
 }

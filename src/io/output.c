@@ -149,6 +149,28 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
     json_number(f, cs.e_w_kind[k]);
   }
   fprintf(f, "}");
+  /* the agitator's wear, per part (docs/outputs.md, "Wear") */
+  bm_wear_part_summary *wp = NULL;
+  const int n_wear = bm_sim_wear_parts(s, NULL, 0);
+  if (n_wear > 0 && (wp = calloc((size_t)n_wear, sizeof *wp)) && bm_sim_wear_parts(s, wp, n_wear) == n_wear) {
+    fprintf(f, ",\n  \"wear_by_part\": {");
+    for (int k = 0; k < n_wear; ++k) {
+      fprintf(f, "%s\n    \"%s\": {\"kind\": \"%s\", \"area_m2\": ", k ? "," : "", wp[k].name, wp[k].kind);
+      json_number(f, wp[k].area_m2);
+      const char *keys[] = {"onsets_per_s", "impact_power_W", "tangential_power_W", "impact_W_m2_mean",
+                            "impact_W_m2_max", "tangential_W_m2_mean", "tangential_W_m2_max"};
+      const double v[] = {wp[k].onsets_per_s, wp[k].impact_power_w, wp[k].tangential_power_w,
+                          wp[k].impact_w_m2_mean, wp[k].impact_w_m2_max, wp[k].tangential_w_m2_mean,
+                          wp[k].tangential_w_m2_max};
+      for (int q = 0; q < 7; ++q) {
+        fprintf(f, ", \"%s\": ", keys[q]);
+        json_number(f, v[q]);
+      }
+      fputc('}', f);
+    }
+    fprintf(f, "\n  }");
+  }
+  free(wp);
   fprintf(f, ",\n  \"collisions_per_s\": {");
   for (int k = 0; k < BM_N_EVENT_KINDS; ++k) {
     fprintf(f, "%s\"%s\": ", k ? ", " : "", bm_event_kind_name((bm_event_kind)k));

@@ -570,6 +570,19 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
             c->pw = pw;
             const double p_new = bm_contact_power(fj, tq, NULL, pw, vi, NULL, wi, NULL);
             c->work = bm_contact_life_work(was, was ? old->work : 0.0, p_old, p_new, pass->dt);
+            if (wp->wear && wall->rotating && wp->wear->part_of_wall[l->other[p]] >= 0) {
+              /* wear, at the surface point: the onset's impact, the step's slip work */
+              const int wpart = wp->wear->part_of_wall[l->other[p]];
+              const double cs[3] = {xi[0] - dist * nw[0], xi[1] - dist * nw[1], xi[2] - dist * nw[2]};
+              const int bin = bm_wear_bin_of(wp->wear, wpart, wall->swept ? state : wall->normal, cs, nw);
+              const double vn = bm_dot(vrel, nn);
+              const double vt[3] = {vrel[0] - vn * nn[0], vrel[1] - vn * nn[1], vrel[2] - vn * nn[2]};
+              bm_wear_tangential(wp->wear, thread, bin, -bm_dot(out.ft, vt) * pass->dt);
+              if (!was) {
+                const double m = 1.0 / b->inv_mass[i], v2 = bm_norm(vc);
+                bm_wear_onset(wp->wear, thread, wpart, bin, 0.5 * m * v2 * v2);
+              }
+            }
             bm_contact_track *tr = track ? &wr->track[w] : NULL;
             if (!was) { /* onset: a collision event */
               bm_contact_life_begin(&life, i, -1 - l->other[p], kind, 1.0 / b->inv_mass[i], bm_norm(vc),

@@ -11,6 +11,7 @@
 #include "engine/contact.h"
 #include "engine/neighbor.h"
 #include "mill/mesh_wall.h"
+#include "stats/wear.h"
 
 #define BM_MAX_WALLS 1024
 
@@ -238,6 +239,7 @@ typedef struct bm_wall_pass {
   double *agitator_torque;  /* out: N m, given to the beads about the axis */
   double *chamber_force;    /* out [3]: N, of the beads on the chamber wall and lids */
   bm_mesh_memos *mesh_memos; /* of pass->pairs (bm_walls_memo_layout); NULL: none kept */
+  bm_wear *wear;            /* the agitator's wear sums; NULL: not counted this step */
   /* The first bead (lowest index) found outside a wall, unless one is set
    * already (*escaped_bead >= 0), and that wall. */
   int *escaped_bead, *escaped_wall;

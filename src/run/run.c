@@ -468,6 +468,7 @@ static bm_error_code close_outputs(const bm_case *c, run_state *r, bm_error *err
   if (bm_output_write_timeseries(sim, path, err)) return err->code;
   snprintf(path, sizeof path, "%s/spectra.csv", dir);
   if (bm_output_write_spectra(sim, path, err)) return err->code;
+  if (bm_sim_write_wear(sim, dir, err)) return err->code;
   snprintf(path, sizeof path, "%s/summary.json", dir);
   if (bm_output_write_summary(sim, &info, path, err)) return err->code;
   if (out->vtk && vtk_frame(sim, dir, &r->frames, err)) return err->code;

@@ -329,6 +329,31 @@ int bm_sim_rebuild(bm_sim *s) {
   return 0;
 }
 
+/* The wear map's parts: the analytic agitator's shaft, pins and discs (a
+ * turning mesh has none). */
+static int setup_wear(bm_sim *s) {
+  const bm_mill_def *m = &s->def.mill;
+  const double sign = m->enabled && m->speed_rpm < 0.0 ? -1.0 : 1.0;
+  if (bm_wear_init(&s->wear, s->threads_made, s->frame.origin, s->frame.axis, s->frame.e1, s->frame.e2, sign))
+    return -1;
+  for (int k = 0; k < s->n_walls; ++k) {
+    const bm_wall *w = &s->walls[k];
+    if (!w->rotating || w->kind != BM_WALL_SOLID_CYLINDER) continue;
+    bm_wear_part p = {.wall = k, .radius = w->radius, .t0 = w->t0, .t1 = w->t1,
+                      .r_in = 0.5 * m->shaft_diameter_m};
+    snprintf(p.name, sizeof p.name, "%s", w->name);
+    for (int a = 0; a < 3; ++a) p.point[a] = w->point[a];
+    if (w->part == BM_PART_PIN) {
+      p.kind = BM_WEAR_PIN;
+      p.t0 = 0.5 * m->shaft_diameter_m; /* its root: the shaft's surface */
+    } else {
+      p.kind = w->part == BM_PART_DISC ? BM_WEAR_DISC : BM_WEAR_SHAFT;
+    }
+    if (bm_wear_add_part(&s->wear, &p)) return -1;
+  }
+  return 0;
+}
+
 /* The inputs of a contact pass over list l (the bead pairs or the wall
  * candidates). */
 static bm_contact_pass contact_pass(bm_sim *s, bm_pairlist *l) {
@@ -358,8 +383,13 @@ void bm_sim_compute_forces(bm_sim *s) {
   bm_contact_beads(&beads, s->batch);
   double t1 = omp_get_wtime();
   const bm_contact_pass walls = contact_pass(s, &s->wpairs);
+  /* wear counts where the spectra do: in the window, or every block (auto) */
+  const int wear = s->stats_on && s->wear.n_parts > 0 && s->wear.window &&
+                   (s->events.stats.auto_window || s->step > s->events.stats.window_step);
+  if (wear) s->wear.cos_a = cos(s->agitator_angle), s->wear.sin_a = sin(s->agitator_angle);
   const bm_wall_pass wp = {.walls = s->walls, .axis = &s->wall_axis[0][0], .frame = &s->frame,
                            .mesh_memos = s->n_meshes && s->mesh_memos.slot ? &s->mesh_memos : NULL,
+                           .wear = wear ? &s->wear : NULL,
                            .omega = s->agitator_omega, .blocks = s->wall_blocks,
                            .agitator_torque = &s->agitator_torque,
                            .chamber_force = s->chamber_force, .escaped_bead = &s->escaped_bead,
@@ -499,7 +529,7 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   bm_error_code rc = bm_materials_init(&s->mat, def, err);
   if (!rc) rc = setup_walls(s, err);
   if (!rc) rc = bm_slurry_init(&s->slurry, def, &s->frame, err);
-  if (!rc && bm_events_init(&s->events, s->threads_made))
+  if (!rc && (bm_events_init(&s->events, s->threads_made) || setup_wear(s)))
     rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   /* the drift a steady window may show: the error the run aims at, or 3 % */
   s->events.drift_tolerance = def->stats.target_rel_error > 0.0 ? def->stats.target_rel_error : 0.03;
@@ -576,6 +606,7 @@ void bm_sim_free(bm_sim *s) {
   }
   bm_cells_free(&s->cells);
   bm_events_free(&s->events);
+  bm_wear_free(&s->wear);
   free(s->order);
   free(s->drag_work);
   if (s->batch)
@@ -625,6 +656,7 @@ void bm_sim_start_stats(bm_sim *s) {
   bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s), auto_window,
                   s->def.stats.min_impact_energy_j);
   s->events.stats.window_time = s->time + (double)(rows * per_row) * s->dt;
+  bm_wear_reset(&s->wear, auto_window, s->def.stats.min_impact_energy_j);
   s->events.stats.drag_work_start = bm_sim_drag_work(s);
   s->events.stats.last_torque = s->agitator_torque;
   s->events.stats.last_power = s->agitator_torque * s->agitator_omega;
@@ -706,8 +738,11 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     if (s->stats_on) {
       bm_events_step(&s->events, s->step, s->dt, s->agitator_torque,
                      s->agitator_torque * s->agitator_omega, s->chamber_force);
-      if (bm_events_row_due(&s->events, s->step))
+      if (bm_events_row_due(&s->events, s->step)) {
+        /* the row's wear into its block: sums are exact, so when is free */
+        bm_wear_flush(&s->wear, s->events.n_rows / BM_MSER_BATCH);
         bm_events_close_row(&s->events, s->time, kinetic_energy(s), bm_sim_drag_work(s));
+      }
     }
     s->profile.statistics_s += omp_get_wtime() - t1;
     check_stops(s, bad);
@@ -1041,4 +1076,36 @@ int bm_threads_available(void) {
 #else
   return 0;
 #endif
+}
+
+/* The window's wear sums, the pending ones flushed into the block under way. */
+static const int64_t *wear_window(bm_sim *s, double *duration_s) {
+  bm_collision_summary cs;
+  bm_events_summary(&s->events, &cs);
+  *duration_s = cs.measured_s;
+  if (bm_wear_flush(&s->wear, s->events.n_rows / BM_MSER_BATCH)) return NULL;
+  return bm_wear_window(&s->wear, bm_events_window_block(&s->events));
+}
+
+int bm_sim_wear_parts(const bm_sim *sim, bm_wear_part_summary *out, int max) {
+  bm_sim *s = (bm_sim *)sim; /* the flush changes no figure */
+  if (s->wear.n_parts == 0 || max < s->wear.n_parts) return s->wear.n_parts;
+  double t;
+  const int64_t *sums = wear_window(s, &t);
+  if (!sums) return 0;
+  bm_wear_parts_summary(&s->wear, sums, t, out);
+  return s->wear.n_parts;
+}
+
+bm_error_code bm_sim_write_wear(const bm_sim *sim, const char *dir, bm_error *err) {
+  bm_sim *s = (bm_sim *)sim;
+  if (s->wear.n_parts == 0) return BM_OK;
+  double t;
+  const int64_t *sums = wear_window(s, &t);
+  if (!sums) return bm_error_set(err, BM_ERR_MEMORY, "wear: out of memory");
+  char a[4096], b[4096], c[4096];
+  snprintf(a, sizeof a, "%s/wear.csv", dir);
+  snprintf(b, sizeof b, "%s/wear_parts.csv", dir);
+  snprintf(c, sizeof c, "%s/spectra_parts.csv", dir);
+  return bm_wear_write(&s->wear, sums, t, a, b, c, err) ? err->code : BM_OK;
 }

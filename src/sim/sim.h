@@ -12,6 +12,7 @@
 #include "engine/beads.h"
 #include "engine/contact.h"
 #include "stats/events.h"
+#include "stats/wear.h"
 #include "engine/material.h"
 #include "engine/neighbor.h"
 #include "mill/slurry.h"
@@ -60,6 +61,7 @@ struct bm_sim {
   int threads;
   int threads_made;      /* what the per-thread buffers were made for: the most threads */
   int records;           /* keep a bm_contact_record per finished contact */
+  bm_wear wear;          /* the agitator's wear map (stats/wear.h) */
   int stats_on;          /* count collision events (off while settling) */
   bm_wall_sums *wall_blocks; /* per block of beads, this step */
   double agitator_torque;    /* N m, given to the beads about the axis, this step */

@@ -613,6 +613,11 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out) {
   free(x);
 }
 
+int bm_events_window_block(const bm_events *e) {
+  int steady;
+  return e->stats.auto_window ? auto_first_row(e, &steady) / BM_MSER_BATCH : 0;
+}
+
 const int64_t *bm_events_spectra(bm_events *e) {
   if (!e->stats.auto_window) return &e->stats.spectra[0][0][0];
   int steady;

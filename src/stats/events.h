@@ -127,4 +127,7 @@ void bm_events_summary(const bm_events *e, bm_collision_summary *out);
  * auto window's summed from its blocks into e->window_spectra. */
 const int64_t *bm_events_spectra(bm_events *e);
 
+/* The auto window's first block of rows (0 for a fixed window). */
+int bm_events_window_block(const bm_events *e);
+
 #endif
