@@ -16,7 +16,7 @@
 #include "core/wholefile.h"
 #include "sim/sim.h"
 
-static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '5'};
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '6'};
 static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
 static const uint32_t byte_order = 0x01020304u;
 
@@ -28,6 +28,8 @@ typedef struct ckpt_header {
   int32_t has_drag; /* per-bead drag work follows */
   int32_t stats_bytes, row_bytes; /* sizes of the statistics' records, checked on reading */
   int32_t n_blocks; /* the auto window's spectra blocks */
+  int32_t wear_blocks; /* the wear map's blocks (auto window); its cells: wear_cells */
+  int32_t wear_cells;
   int32_t unused;
   double dt, time;
   int64_t step;
@@ -94,6 +96,10 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
     return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
                         "memory ran out", path);
   bm_whole_file wf;
+  /* the wear sums pending into the block under way: exact, so the same later */
+  bm_wear *wear = (bm_wear *)&s->wear;
+  if (wear->window && bm_wear_flush(wear, s->events.n_rows / BM_MSER_BATCH))
+    return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
   FILE *f = bm_whole_open(&wf, path, "wb", err);
   if (!f) return BM_ERR_IO;
   const bm_beads *b = &s->beads;
@@ -110,6 +116,8 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   h.stats_bytes = (int32_t)sizeof(bm_stats);
   h.row_bytes = (int32_t)sizeof(bm_stats_row);
   h.n_blocks = s->events.n_blocks;
+  h.wear_blocks = wear->window ? wear->n_blocks : 0;
+  h.wear_cells = wear->window ? wear->n_cells : 0;
   h.dt = s->dt;
   h.time = s->time;
   h.step = s->step;
@@ -134,6 +142,11 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   if (!bad && h.has_drag) bad = fwrite(s->drag_work, sizeof(double), n, f) != n;
   if (!bad) bad = write_by_id(f, s->events.bead_events, b->id, n) ||
                   write_by_id(f, s->events.bead_energy, b->id, n);
+  if (!bad && h.wear_cells) {
+    const size_t c = (size_t)h.wear_cells;
+    bad = fwrite(wear->window, sizeof(int64_t), c, f) != c ||
+          fwrite(wear->blocks, sizeof(int64_t), c * (size_t)h.wear_blocks, f) != c * (size_t)h.wear_blocks;
+  }
   if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
   return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;
 }
@@ -319,6 +332,21 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
     }
   free(be);
   free(bi);
+  /* the wear sums: kept when the run goes on (the same parts: the same walls) */
+  const size_t wc = (size_t)h.wear_cells, wn = wc * (size_t)(h.wear_blocks > 0 ? h.wear_blocks : 0);
+  int64_t *wear = !bad && wc ? malloc(sizeof(int64_t) * (wc + wn)) : NULL;
+  if (!bad && wc) bad = !wear || fread(wear, sizeof(int64_t), wc + wn, f) != wc + wn;
+  if (!bad && h.step > 0 && !other_walls && wc) {
+    s->wear.auto_window = st.auto_window;
+    bad = (int)wc != s->wear.n_cells || !s->wear.window ||
+          (h.wear_blocks > 0 && bm_wear_flush(&s->wear, h.wear_blocks - 1));
+    if (!bad) {
+      memcpy(s->wear.window, wear, sizeof(int64_t) * wc);
+      if (wn) memcpy(s->wear.blocks, wear + wc, sizeof(int64_t) * wn);
+      s->wear.n_blocks = h.wear_blocks;
+    }
+  }
+  free(wear);
   if (bad || fread(end, sizeof end, 1, f) != 1 || memcmp(end, trailer, sizeof end)) {
     free(drag);
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (statistics)", path);
