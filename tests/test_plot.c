@@ -807,6 +807,94 @@ static void test_run_plots(void) {
   }
 }
 
+/* wear.png and wear_impact.png from a hand-made wear.csv: two pins of six
+ * 1 mm bins from a root 5 mm off the axis x 12 of 30 deg, all cold but one
+ * tangential bin of pin0 (3.5 mm up, 60 deg: the mean of the pins there is
+ * the map's top) and one impact bin of pin1 (0.5 mm up, 330 deg = -30); the
+ * shaft's hot rows must not count. A disc mill's file (no pin rows): no
+ * picture. */
+static void test_wear_map(void) {
+  printf("wear map of the pins\n");
+  char a[300], b[300], path[400];
+  snprintf(a, sizeof a, "%s/wear_pins", dir);
+  snprintf(b, sizeof b, "%s/wear_discs", dir);
+  CHECK(mkdir(a, 0755) == 0 && mkdir(b, 0755) == 0);
+  const char *head = "part,part_kind,surface,along_mm,angle_deg,area_m2,onsets,impact_J,tangential_J,impact_W_m2,"
+                     "tangential_W_m2\n";
+  size_t cap = 64000, len = 0;
+  char *csv = malloc(cap);
+  CHECK(csv != NULL);
+  if (!csv) return;
+  len += (size_t)snprintf(csv + len, cap - len, "%s", head);
+  for (int j = 0; j < 12; ++j) /* the shaft: hot everywhere */
+    len += (size_t)snprintf(csv + len, cap - len, "shaft,shaft,side,10,%d,1e-5,1,1,1,9e9,9e9\n", 30 * j);
+  for (int pin = 0; pin < 2; ++pin) {
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 12; ++j) {
+        const int hot_t = pin == 0 && i == 3 && j == 2, hot_i = pin == 1 && i == 0 && j == 11;
+        len += (size_t)snprintf(csv + len, cap - len, "pin%d,pin,side,%.1f,%d,1e-6,0,0,0,%g,%g\n", pin, 5.5 + i,
+                                30 * j, hot_i ? 200.0 : 0.0, hot_t ? 1000.0 : 0.0);
+      }
+    len += (size_t)snprintf(csv + len, cap - len, "pin%d,pin,tip,11,0,2e-6,0,0,0,7,7\n", pin);
+  }
+  snprintf(path, sizeof path, "%s/wear.csv", a);
+  write_text(path, csv);
+  snprintf(path, sizeof path, "%s/wear.csv", b);
+  write_text(path, "part,part_kind,surface,along_mm,angle_deg,area_m2,onsets,impact_J,tangential_J,impact_W_m2,"
+                   "tangential_W_m2\nshaft,shaft,side,10,0,1e-5,1,1,1,5,5\ndisc0,disc,rim,20,0,1e-5,1,1,1,5,5\n");
+  free(csv);
+  bm_error err = {0};
+  CHECK(bm_pictures_plots_as(a, BM_PLOT_PNG, &err) == BM_OK);
+  CHECK(bm_pictures_plots_as(b, BM_PLOT_PNG, &err) == BM_OK);
+  snprintf(path, sizeof path, "%s/wear.png", b);
+  printf("  no pin rows: wear.png %d (want 0)\n", exists(path));
+  CHECK(!exists(path));
+  snprintf(path, sizeof path, "%s/wear_impact.png", b);
+  CHECK(!exists(path));
+  /* where a point lands depends only on the frame: -180..180 deg x 0..6 mm */
+  const double xe[2] = {-180, 180}, ye[2] = {0, 6};
+  const bm_map_def md = {.nx = 1, .ny = 1, .x_edges = xe, .y_edges = ye, .free_aspect = 1, .height_px = 560};
+  double top[3], bottom[3], x, y;
+  bm_plot_colormap(1.0, top);
+  bm_plot_colormap(0.0, bottom);
+  picture p;
+  snprintf(path, sizeof path, "%s/wear.png", a);
+  if (picture_read(path, &p)) {
+    bm_plot_map_pixel(&md, 60, 3.5, &x, &y);
+    check_colour_at("tangential, hot bin (60 deg, 3.5 mm)", &p, x, y, top);
+    bm_plot_map_pixel(&md, -30, 0.5, &x, &y);
+    check_colour_at("tangential, the impact's bin (-30 deg, 0.5 mm)", &p, x, y, bottom);
+    bm_plot_map_pixel(&md, 175, 5.5, &x, &y);
+    check_colour_at("tangential, 180 deg bin at the right edge", &p, x, y, bottom);
+    bm_plot_map_pixel(&md, 60, 2.5, &x, &y);
+    check_colour_at("tangential, below the hot bin", &p, x, y, bottom);
+    cairo_surface_destroy(p.sf);
+  } else {
+    CHECK(0);
+  }
+  snprintf(path, sizeof path, "%s/wear_impact.png", a);
+  if (picture_read(path, &p)) {
+    bm_plot_map_pixel(&md, -30, 0.5, &x, &y);
+    check_colour_at("impact, hot bin (-30 deg, 0.5 mm)", &p, x, y, top);
+    bm_plot_map_pixel(&md, 60, 3.5, &x, &y);
+    check_colour_at("impact, the tangential's bin", &p, x, y, bottom);
+    cairo_surface_destroy(p.sf);
+  } else {
+    CHECK(0);
+  }
+  if (!check_failures && !getenv("BM_KEEP_PICTURES")) {
+    const char *const names[] = {"wear.csv", "wear.png", "wear_impact.png"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
+      snprintf(path, sizeof path, "%s/%s", a, names[i]);
+      remove(path);
+      snprintf(path, sizeof path, "%s/%s", b, names[i]);
+      remove(path);
+    }
+    rmdir(a);
+    rmdir(b);
+  }
+}
+
 /* output.picture_formats: a list of png, svg, pdf as BM_PLOT_* bits, [png]
  * by default, written to the effective configuration so that the run's
  * pictures (bm_pictures_formats) and a reload read it back; a bad or empty
@@ -864,6 +952,7 @@ int main(void) {
   test_cells();
   test_formats();
   test_run_plots();
+  test_wear_map();
   test_formats_key();
   /* Keep the pictures of a failed run (or with BM_KEEP_PICTURES set) to look at. */
   if (!check_failures && !getenv("BM_KEEP_PICTURES")) {

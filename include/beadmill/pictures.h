@@ -24,6 +24,12 @@
  *   field_map_speed.png, field_map_solid.png  field.csv averaged over the
  *                    angle on the (axial, r) plane: bead speed (weighted by
  *                    bead samples) and solid fraction
+ *   wear.png, wear_impact.png  wear.csv's pin side bins, the mean over the
+ *                    pins of the tangential (sliding) and the impact power
+ *                    per area, W/m2, by the distance from the pin's root
+ *                    (mm, up) and the angle from its leading face (deg,
+ *                    -180..180 across, the leading face dashed in the
+ *                    middle); none without pin rows (a disc mill, no mill)
  * Each in the formats asked (NAME.png, NAME.svg, NAME.pdf). Whole files
  * (tmp + rename). */
 #ifndef BEADMILL_PICTURES_H

@@ -153,7 +153,8 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
                             const double *value, bm_error *err);
 
 /* A map of cells coloured by value: nx x ny cells between the edges given,
- * in axis units (e.g. mm), x across and y up, on equal scales. */
+ * in axis units (e.g. mm), x across and y up, on equal scales unless
+ * free_aspect. */
 typedef struct bm_map_def {
   const char *title, *x_label, *y_label;
   const char *value_label;    /* colour bar label */
@@ -162,6 +163,11 @@ typedef struct bm_map_def {
   const double *y_edges;      /* ny + 1, rising */
   double value_min, value_max;/* colour range; value_min >= value_max = from the data */
   int width_px, height_px;    /* 0 = 960 wide, and as high as equal scales need */
+  int free_aspect;            /* 1: x and y on their own scales (e.g. deg across, mm up), the
+                                 frame as high as height_px, or 640 px in all when 0 */
+  int n_x_marks;              /* dashed lines up the frame at x = x_marks[k], axis units, */
+  const double *x_marks;      /* labelled x_mark_labels[k] above the frame's top edge */
+  const char *const *x_mark_labels; /* NULL or an entry NULL = unlabelled */
 } bm_map_def;
 
 /* Cell (i, j) (i across, j up) filled with the colour of value[j nx + i]

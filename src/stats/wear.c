@@ -180,7 +180,8 @@ int bm_wear_flush(bm_wear *w, int block) {
     if (block >= w->cap_blocks) {
       int cap = w->cap_blocks ? w->cap_blocks : 16;
       while (cap <= block) cap *= 2;
-      int64_t *q = realloc(w->blocks, sizeof(int64_t) * n * (size_t)cap);
+      /* at least one cell: realloc to 0 bytes (no parts) would free the blocks */
+      int64_t *q = realloc(w->blocks, sizeof(int64_t) * (n ? n : 1) * (size_t)cap);
       if (!q) return -1;
       w->blocks = q;
       w->cap_blocks = cap;

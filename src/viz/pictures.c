@@ -649,10 +649,220 @@ done:
   return rc;
 }
 
+/* wear.csv's pin side bins, one row each (the part's number among the pins). */
+typedef struct wear_row {
+  int pin;
+  double along_mm, angle_deg, area_m2, w_m2[2]; /* tangential, impact */
+} wear_row;
+
+#define WEAR_MAX_ALONG 64
+#define WEAR_MAX_AROUND 64
+
+/* The pins' rows of dir/wear.csv (and their tips' power and area summed in
+ * tip[0..2]: tangential W, impact W, m2); their count, 0 without a pin or a
+ * file, -1 out of memory. Its own reader: the part, kind and surface columns
+ * are names, which table_read cannot keep. */
+static int wear_read(const char *dir, wear_row **out, double tip[3]) {
+  char path[4200], line[1024], last[64] = "";
+  snprintf(path, sizeof path, "%s/wear.csv", dir);
+  *out = NULL;
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  const char *want[7] = {"part", "part_kind", "surface", "along_mm", "angle_deg", "area_m2", "tangential_W_m2"};
+  int col[8], n = 0, cap = 0, pins = -1;
+  for (int k = 0; k < 8; ++k) col[k] = -1;
+  if (fgets(line, sizeof line, f)) {
+    line[strcspn(line, "\r\n")] = '\0';
+    int c = 0;
+    for (char *s = strtok(line, ","); s; s = strtok(NULL, ","), ++c) {
+      for (int k = 0; k < 7; ++k)
+        if (!strcmp(s, want[k])) col[k] = c;
+      if (!strcmp(s, "impact_W_m2")) col[7] = c;
+    }
+  }
+  for (int k = 0; k < 8; ++k)
+    if (col[k] < 0) goto done; /* not a wear file we know */
+  while (fgets(line, sizeof line, f)) {
+    line[strcspn(line, "\r\n")] = '\0';
+    char *cell[32] = {0};
+    int nc = 0;
+    for (char *s = line, *e; nc < 32; s = e + 1) {
+      cell[nc++] = s;
+      if (!(e = strchr(s, ','))) break;
+      *e = '\0';
+    }
+    int short_row = 0;
+    for (int k = 0; k < 8; ++k) short_row |= col[k] >= nc;
+    if (short_row || strcmp(cell[col[1]], "pin")) continue;
+    if (strcmp(cell[col[0]], last)) ++pins, snprintf(last, sizeof last, "%s", cell[col[0]]);
+    const double area = strtod(cell[col[5]], NULL), t = strtod(cell[col[6]], NULL), i = strtod(cell[col[7]], NULL);
+    if (!strcmp(cell[col[2]], "tip")) {
+      if (isfinite(t) && isfinite(i) && area > 0) tip[0] += t * area, tip[1] += i * area, tip[2] += area;
+      continue;
+    }
+    if (strcmp(cell[col[2]], "side")) continue;
+    if (n == cap) {
+      cap = cap ? 2 * cap : 256;
+      wear_row *q = realloc(*out, sizeof *q * (size_t)cap);
+      if (!q) {
+        n = -1;
+        goto done;
+      }
+      *out = q;
+    }
+    (*out)[n++] = (wear_row){pins, strtod(cell[col[3]], NULL), strtod(cell[col[4]], NULL), area, {t, i}};
+  }
+done:
+  fclose(f);
+  if (n <= 0) free(*out), *out = NULL;
+  return n;
+}
+
+/* wear.png and wear_impact.png: the pins' tangential and impact power per
+ * area, averaged over all pins (power over area, bin by bin: the pins are
+ * alike and a mean reads at a glance), by the distance from the pin's root
+ * up and the angle from its leading face across, the leading face in the
+ * middle (-180..180, the 180 deg bin split over both edges). No pin rows:
+ * no picture (a disc mill, no mill). */
+static bm_error_code plot_wear(const char *dir, int formats, bm_error *err) {
+  wear_row *r;
+  double tip[3] = {0, 0, 0};
+  const int n = wear_read(dir, &r, tip);
+  if (n < 0) return bm_error_set(err, BM_ERR_MEMORY, "out of memory (wear map)");
+  if (n == 0) return BM_OK;
+  /* each pin's bins by rank along it (its root half a bin below the first
+   * centre); the angles shared by all */
+  int n_pins = r[n - 1].pin + 1, n_along = 0, n_around = 0;
+  double around[WEAR_MAX_AROUND], len_mm = 0.0;
+  bm_error_code rc = BM_OK;
+  double *p = calloc((size_t)2 * WEAR_MAX_ALONG * WEAR_MAX_AROUND, sizeof *p),
+         *a = calloc((size_t)WEAR_MAX_ALONG * WEAR_MAX_AROUND, sizeof *a);
+  int *rank = calloc((size_t)n, sizeof *rank);
+  if (!p || !a || !rank) {
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory (wear map)");
+    goto freed;
+  }
+  for (int k = 0; k < n; ++k) {
+    int j = 0;
+    while (j < n_around && around[j] != r[k].angle_deg) ++j;
+    if (j == n_around) {
+      if (n_around == WEAR_MAX_AROUND || !isfinite(r[k].angle_deg)) goto freed; /* not a map we know */
+      around[n_around++] = r[k].angle_deg;
+    }
+  }
+  for (int k = 1; k < n_around; ++k) /* sorted, so the bins go round in order */
+    for (int j = k; j > 0 && around[j - 1] > around[j]; --j) {
+      const double x = around[j];
+      around[j] = around[j - 1], around[j - 1] = x;
+    }
+  for (int pin = 0, k0 = 0; pin < n_pins; ++pin) {
+    int k1 = k0;
+    while (k1 < n && r[k1].pin == pin) ++k1;
+    double along[WEAR_MAX_ALONG];
+    int m = 0;
+    for (int k = k0; k < k1; ++k) {
+      int i = 0;
+      while (i < m && along[i] != r[k].along_mm) ++i;
+      if (i == m) {
+        if (m == WEAR_MAX_ALONG) goto freed;
+        along[m++] = r[k].along_mm;
+      }
+    }
+    for (int k = k0; k < k1; ++k) {
+      int below = 0;
+      for (int i = 0; i < m; ++i) below += along[i] < r[k].along_mm;
+      rank[k] = below;
+    }
+    if (m > n_along) n_along = m;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < m; ++i) lo = fmin(lo, along[i]), hi = fmax(hi, along[i]);
+    if (m > 0) len_mm += m > 1 ? (hi - lo) * m / (m - 1) : 2.0 * lo; /* a lone bin: from the axis */
+    k0 = k1;
+  }
+  len_mm /= n_pins;
+  if (!(len_mm > 0) || n_along < 1 || n_around < 1) goto freed;
+  for (int k = 0; k < n; ++k) {
+    int j = 0;
+    while (around[j] != r[k].angle_deg) ++j;
+    const int c = rank[k] * n_around + j;
+    if (!(r[k].area_m2 > 0)) continue;
+    for (int q = 0; q < 2; ++q)
+      if (isfinite(r[k].w_m2[q])) p[2 * c + q] += r[k].w_m2[q] * r[k].area_m2;
+    a[c] += r[k].area_m2;
+  }
+  /* across: the bins centred on the angles put into -180..180; the one at
+   * 180 (when there is one) shown at both edges */
+  const double span = 360.0 / n_around;
+  double xe[WEAR_MAX_AROUND + 2], ye[WEAR_MAX_ALONG + 1];
+  int col_bin[WEAR_MAX_AROUND + 1], nx = 0;
+  xe[0] = -180.0;
+  for (int s = 0; s <= n_around; ++s) { /* by angle from -180 up */
+    const double lo = -180.0 + s * span - 0.5 * span, hi = lo + span;
+    const double c = fmod(lo + 0.5 * span + 360.0, 360.0);
+    int j = 0;
+    while (j < n_around && fabs(around[j] - c) > 1e-6 * span) ++j;
+    if (j == n_around) continue;
+    col_bin[nx] = j;
+    xe[nx + 1] = fmin(hi, 180.0);
+    if (lo < -180.0) xe[nx] = -180.0;
+    else xe[nx] = lo;
+    ++nx;
+  }
+  if (nx < 1) goto freed;
+  xe[0] = fmax(xe[0], -180.0);
+  for (int i = 0; i <= n_along; ++i) ye[i] = len_mm * i / n_along;
+  double *v = calloc((size_t)2 * nx * n_along, sizeof *v);
+  if (!v) {
+    rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory (wear map)");
+    goto freed;
+  }
+  double hi[2] = {0.0, 0.0};
+  for (int i = 0; i < n_along; ++i)
+    for (int x = 0; x < nx; ++x)
+      for (int q = 0; q < 2; ++q) {
+        const int c = i * n_around + col_bin[x];
+        const double w = a[c] > 0 ? p[2 * c + q] / a[c] : NAN;
+        v[q * nx * n_along + i * nx + x] = w;
+        if (isfinite(w)) hi[q] = fmax(hi[q], w);
+      }
+  const double mark[1] = {0.0};
+  const char *const mark_label[1] = {"leading face"};
+  static const char *const what[2] = {"tangential (sliding)", "impact"};
+  static const char *const stem[2] = {"wear.png", "wear_impact.png"};
+  for (int q = 0; q < 2 && !rc; ++q) {
+    char title[200], path[4200];
+    if (tip[2] > 0)
+      snprintf(title, sizeof title, "pins' %s power per area, mean of %d pins (flat tip: %.3g W/m2)", what[q], n_pins,
+               tip[q] / tip[2]);
+    else
+      snprintf(title, sizeof title, "pins' %s power per area, mean of %d pins", what[q], n_pins);
+    char value_label[96];
+    snprintf(value_label, sizeof value_label, "%s power per area, W/m2", what[q]);
+    bm_map_def d = {.title = title,
+                    .x_label = "angle around the pin from its leading face, deg (90: towards the back lid)",
+                    .y_label = "along the pin from its root, mm",
+                    .value_label = value_label,
+                    .nx = nx, .ny = n_along, .x_edges = xe, .y_edges = ye,
+                    .value_min = 0.0, .value_max = hi[q] > 0 ? hi[q] : 1.0,
+                    .free_aspect = 1, .height_px = 560,
+                    .n_x_marks = 1, .x_marks = mark, .x_mark_labels = mark_label};
+    snprintf(path, sizeof path, "%s/%s", dir, stem[q]);
+    rc = cells_out(path, formats, &d, v + q * nx * n_along, err);
+  }
+  free(v);
+freed:
+  free(p);
+  free(a);
+  free(rank);
+  free(r);
+  return rc;
+}
+
 bm_error_code bm_pictures_plots_as(const char *dir, int formats, bm_error *err) {
   bm_error_code rc = plot_profiles(dir, formats, err);
   if (!rc) rc = plot_timeseries(dir, formats, err);
   if (!rc) rc = plot_spectra(dir, formats, err);
   if (!rc) rc = plot_field_map(dir, formats, err);
+  if (!rc) rc = plot_wear(dir, formats, err);
   return rc;
 }

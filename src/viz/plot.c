@@ -1041,7 +1041,7 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
 typedef struct map_layout {
   double sc;
   int W, H;
-  double x0, y0, k; /* the frame's top-left corner, px; px per axis unit (both axes) */
+  double x0, y0, k, ky; /* the frame's top-left corner, px; px per axis unit across, and up */
   double xlo, ylo, xhi, yhi;
 } map_layout;
 
@@ -1053,10 +1053,17 @@ static void map_layout_of(const bm_map_def *def, map_layout *M) {
   M->ylo = def->y_edges[0], M->yhi = def->y_edges[def->ny];
   const double dx = M->xhi - M->xlo, dy = M->yhi - M->ylo;
   double aw = W - left - right, k = aw / dx;
-  if (def->height_px > 0) k = fmin(k, (def->height_px - top - bottom) / dy); /* equal scales */
+  double ky = k;
+  if (def->free_aspect) /* each axis fills its side of the frame */
+    ky = ((def->height_px > 0 ? def->height_px : 640) - top - bottom) / dy;
+  else if (def->height_px > 0)
+    ky = k = fmin(k, (def->height_px - top - bottom) / dy); /* equal scales */
   M->k = k;
+  M->ky = ky;
   M->W = W;
-  M->H = def->height_px > 0 ? def->height_px : (int)ceil(top + bottom + dy * k);
+  M->H = def->height_px > 0 ? def->height_px
+       : def->free_aspect   ? 640
+                            : (int)ceil(top + bottom + dy * ky);
   M->x0 = left;
   M->y0 = top;
 }
@@ -1082,7 +1089,7 @@ void bm_plot_map_pixel(const bm_map_def *def, double x, double y, double *x_px, 
   map_layout M = {0};
   if (map_def_ok(def)) map_layout_of(def, &M);
   if (x_px) *x_px = M.x0 + (x - M.xlo) * M.k;
-  if (y_px) *y_px = M.y0 + (M.yhi - y) * M.k;
+  if (y_px) *y_px = M.y0 + (M.yhi - y) * M.ky;
 }
 
 #ifdef BM_HAVE_CAIRO
@@ -1115,14 +1122,14 @@ bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const doubl
   }
   map_layout M;
   map_layout_of(def, &M);
-  if (!(M.k > 0) || M.H > BM_PLOT_MAX_PX)
+  if (!(M.k > 0) || !(M.ky > 0) || M.H > BM_PLOT_MAX_PX)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: no room for %d x %d cells", path, def->nx,
                         def->ny);
   canvas cv;
   bm_error_code rc = canvas_open(&cv, path, M.W, M.H, err);
   cairo_t *cr = cv.cr;
   if (rc) return rc;
-  const double sc = M.sc, fw = (M.xhi - M.xlo) * M.k, fh = (M.yhi - M.ylo) * M.k;
+  const double sc = M.sc, fw = (M.xhi - M.xlo) * M.k, fh = (M.yhi - M.ylo) * M.ky;
   /* cells edge to edge, without antialiasing, so no seam shows between them */
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   for (int j = 0; j < def->ny; ++j)
@@ -1131,12 +1138,29 @@ bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const doubl
       const double q = value[j * def->nx + i];
       if (isfinite(q)) bm_plot_colormap((q - lo) / (hi - lo), c);
       const double xa = M.x0 + (def->x_edges[i] - M.xlo) * M.k, xb = M.x0 + (def->x_edges[i + 1] - M.xlo) * M.k;
-      const double ya = M.y0 + (M.yhi - def->y_edges[j + 1]) * M.k, yb = M.y0 + (M.yhi - def->y_edges[j]) * M.k;
+      const double ya = M.y0 + (M.yhi - def->y_edges[j + 1]) * M.ky, yb = M.y0 + (M.yhi - def->y_edges[j]) * M.ky;
       cairo_rectangle(cr, xa, ya, xb - xa, yb - ya);
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
       cairo_fill(cr);
     }
   cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  /* the marks: white under black dashes, so they show on dark and light cells */
+  font(cr, 12 * sc, 0);
+  for (int k = 0; k < def->n_x_marks && def->x_marks; ++k) {
+    const double x = def->x_marks[k];
+    if (!(x >= M.xlo && x <= M.xhi)) continue;
+    const double p = M.x0 + (x - M.xlo) * M.k, dash[2] = {6 * sc, 4 * sc};
+    cairo_set_line_width(cr, 1.5 * sc);
+    for (int pass = 0; pass < 2; ++pass) {
+      cairo_set_source_rgb(cr, pass ? 0 : 1, pass ? 0 : 1, pass ? 0 : 1);
+      cairo_set_dash(cr, dash, pass ? 2 : 0, 0);
+      cairo_move_to(cr, p, M.y0);
+      cairo_line_to(cr, p, M.y0 + fh);
+      cairo_stroke(cr);
+    }
+    cairo_set_dash(cr, NULL, 0, 0);
+    if (def->x_mark_labels && def->x_mark_labels[k]) text_at(cr, def->x_mark_labels[k], p, M.y0 - 3 * sc, 0.5, 1, 0);
+  }
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 1.0 * sc);
   cairo_rectangle(cr, M.x0, M.y0, fw, fh);
@@ -1153,7 +1177,7 @@ bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const doubl
     text_at(cr, tx.t[i].label, p, M.y0 + fh + 9 * sc, 0.5, 0, 0);
   }
   for (int i = 0; i < ty.n; ++i) {
-    const double p = M.y0 + (M.yhi - ty.t[i].pos) * M.k;
+    const double p = M.y0 + (M.yhi - ty.t[i].pos) * M.ky;
     cairo_move_to(cr, M.x0, p);
     cairo_line_to(cr, M.x0 - 6 * sc, p);
     cairo_stroke(cr);

@@ -133,6 +133,10 @@ static const caption run_pictures[] = {
                     "(the seed's Fig. 3c/d)"},
     {"side_section", "Side section: the beads near the upright plane through the axis"},
     {"field_map", "Field map: binned fields of the chamber"},
+    {"wear", "Where the pins wear: tangential (sliding) power per unit area, by position along the pin "
+             "and angle from its leading face (the mean of the pins)"},
+    {"wear_impact", "Where the pins are hit: impact power per unit area, by position along the pin and "
+                    "angle from its leading face (the mean of the pins)"},
     {"profile_bottom", "Mean bead speed along the wall, bottom line from the front to the back lid "
                        "(the seed's Fig. 4)"},
     {"profile_front", "Mean bead speed at the front lid along a radius (the seed's Fig. 4)"},
