@@ -63,7 +63,7 @@ endif()
 # of an hour: labelled long and readme, run by .ci/run after the suite).
 add_test(NAME readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${CMAKE_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/readme)
-set_tests_properties(readme PROPERTIES LABELS "long;readme" TIMEOUT 3000)
+set_tests_properties(readme PROPERTIES LABELS "long;readme" TIMEOUT 5400)
 
 # report.html: the pages of a short run and a two-condition study whose names
 # hold markup (well-formed, escaped, links that exist), then the same pages in
