@@ -145,7 +145,8 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   if (!bad && h.wear_cells) {
     const size_t c = (size_t)h.wear_cells;
     bad = fwrite(wear->window, sizeof(int64_t), c, f) != c ||
-          fwrite(wear->blocks, sizeof(int64_t), c * (size_t)h.wear_blocks, f) != c * (size_t)h.wear_blocks;
+          (h.wear_blocks > 0 && /* no blocks yet: no array (fwrite of NULL is undefined) */
+           fwrite(wear->blocks, sizeof(int64_t), c * (size_t)h.wear_blocks, f) != c * (size_t)h.wear_blocks);
   }
   if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
   return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;

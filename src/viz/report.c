@@ -700,7 +700,8 @@ static char *read_text(const char *path) {
  * folder name: no path, so the link stays in the study). */
 static void condition_cell(FILE *f, const char *dir, const char *name) {
   char page[NAME_MAX_LEN + 16];
-  snprintf(page, sizeof page, "%s/report.html", name);
+  /* a longer name is no folder of ours (and is not linked): cut, never overrun */
+  snprintf(page, sizeof page, "%.*s/report.html", NAME_MAX_LEN, name);
   const int linkable = *name && !strchr(name, '/') && strcmp(name, ".") && strcmp(name, "..") &&
                        strlen(name) < NAME_MAX_LEN && file_exists(dir, page);
   if (linkable) {
