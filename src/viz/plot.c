@@ -357,6 +357,31 @@ static void grow(double *lo, double *hi, double q) {
   if (q > *hi) *hi = q;
 }
 
+/* A colour scale's range: [given_lo, given_hi] when that is a finite, non-empty
+ * range; else the finite values' min..max, widened by 5 % of |value| (or by 1 at
+ * 0) when they are all equal, and 0..1 when there is none. */
+static void colour_range(double given_lo, double given_hi, const double *value, int n, double *lo_out,
+                         double *hi_out) {
+  double lo = given_lo, hi = given_hi;
+  if (!(isfinite(lo) && isfinite(hi) && lo < hi)) {
+    lo = DBL_MAX;
+    hi = -DBL_MAX;
+    for (int i = 0; i < n; ++i)
+      if (isfinite(value[i])) grow(&lo, &hi, value[i]);
+    if (lo > hi) {
+      lo = 0;
+      hi = 1;
+    } else if (lo == hi) {
+      const double d = lo != 0 ? 0.05 * fabs(lo) : 1.0;
+      lo -= d;
+      hi += d;
+    }
+  }
+  *lo_out = lo;
+  *hi_out = hi;
+}
+
+
 /* The x where the error bar of point k sits: mid-bin for steps. */
 static double err_x(const bm_series *s, int k, const bm_plot_def *def) {
   if (!def->steps || k + 1 >= s->n || !point_ok(s->x[k + 1], s->y[k + 1], def->log_x, def->log_y))
@@ -935,21 +960,8 @@ bm_error_code bm_plot_beads(const char *path, const bm_view_def *def, int n, con
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: bead view: size %d x %d px out of range",
                         path, def->width_px, def->height_px);
 
-  double lo = def->value_min, hi = def->value_max;
-  if (!(isfinite(lo) && isfinite(hi) && lo < hi)) {
-    lo = DBL_MAX;
-    hi = -DBL_MAX;
-    for (int i = 0; i < n; ++i)
-      if (isfinite(value[i])) grow(&lo, &hi, value[i]);
-    if (lo > hi) {
-      lo = 0;
-      hi = 1;
-    } else if (lo == hi) {
-      double d = lo != 0 ? 0.05 * fabs(lo) : 1.0;
-      lo -= d;
-      hi += d;
-    }
-  }
+  double lo, hi;
+  colour_range(def->value_min, def->value_max, value, n, &lo, &hi);
 
   draw_order *order = NULL;
   if (n > 0) {
@@ -1105,21 +1117,8 @@ bm_error_code bm_plot_cells(const char *path, const bm_map_def *def, const doubl
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s: map: size %d x %d px out of range", path,
                         def->width_px, def->height_px);
   const int n = def->nx * def->ny;
-  double lo = def->value_min, hi = def->value_max;
-  if (!(isfinite(lo) && isfinite(hi) && lo < hi)) { /* from the data, as the bead views */
-    lo = DBL_MAX;
-    hi = -DBL_MAX;
-    for (int i = 0; i < n; ++i)
-      if (isfinite(value[i])) grow(&lo, &hi, value[i]);
-    if (lo > hi) {
-      lo = 0;
-      hi = 1;
-    } else if (lo == hi) {
-      const double d = lo != 0 ? 0.05 * fabs(lo) : 1.0;
-      lo -= d;
-      hi += d;
-    }
-  }
+  double lo, hi;
+  colour_range(def->value_min, def->value_max, value, n, &lo, &hi);
   map_layout M;
   map_layout_of(def, &M);
   if (!(M.k > 0) || !(M.ky > 0) || M.H > BM_PLOT_MAX_PX)
