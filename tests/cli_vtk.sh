@@ -8,9 +8,10 @@
 #    "beads", the arrays and their components, material_names (FieldData)
 #    = the case's materials, rows in id order (the id array is 0 .. n-1), row
 #    k's position and velocity = trajectory.csv's bead of id k at the same
-#    time (to Float32 rounding; velocities to 2^-16, as they are rounded to
-#    16 significant bits, like angular velocity, force and impact energy: their low 8 mantissa
-#    bits are 0, the positions' are not), the vertex cells, velocity the active
+#    time (to 2^-18 for positions and 2^-14 for velocities: they are rounded
+#    to 18 and 14 significant bits, angular velocity, force and impact
+#    energy to 14 too; the dropped mantissa bits are 0 and the lowest kept
+#    one is used), the vertex cells, velocity the active
 #    vectors and no active scalars,
 #    and at the last frame the coordination numbers add up to 2 bead-bead +
 #    bead-wall contacts of summary.json; agitator and chamber surfaces.
@@ -96,8 +97,10 @@ check(len(frames) >= 3 and len(surfaces) == len(frames), '%d bead frames, %d agi
 want_arrays = ['velocity', 'angular_velocity', 'radius', 'id', 'material', 'coordination', 'force',
                'impact_energy']
 want_comps = {'velocity': 3, 'angular_velocity': 3, 'force': 3}
-# Float32 rounding (2^-24 relative) of a value the CSV gives to 10 digits;
-# the vectors are rounded on to 16 significant bits (2^-16 relative)
+# Float32 rounding (2^-24 relative) of a value the CSV gives to 10 digits,
+# then rounded on (beadmill/vtk.h): positions to 18 significant bits, the
+# vectors to 14 (2^-bits relative)
+POSITION_BITS, VECTOR_BITS = 18, 14
 def f32_close(a, b, rel=2.0 ** -24):
     return abs(a - b) <= (rel + 5e-10) * abs(b) + 1e-300
 compared = 0
@@ -116,13 +119,16 @@ for t, file in frames:
           '%s: material_names %s = the case\'s materials %s, indices in range' % (file, got, materials))
     a = {k: vtk_to_numpy(pts.GetArray(k)).astype(float) for k in names}
     x = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
-    low8 = lambda arr: int(np.bitwise_or.reduce(vtk_to_numpy(arr).astype(np.float32).view(np.uint32).ravel() & 255))
+    low = lambda arr: int(np.bitwise_or.reduce(vtk_to_numpy(arr).astype(np.float32).view(np.uint32).ravel() & 0x7fffff))
     conn = vtk_to_numpy(pd.GetVerts().GetConnectivityArray())
     offs = vtk_to_numpy(pd.GetVerts().GetOffsetsArray())
-    check([low8(pts.GetArray(k)) for k in ('velocity', 'angular_velocity', 'force', 'impact_energy')] == [0, 0, 0, 0] and
-          low8(pd.GetPoints().GetData()) == 255 and np.array_equal(conn, np.arange(n)) and
+    # kept bits: the lowest one used somewhere, none below it
+    kept = lambda m, bits: m & ((1 << (24 - bits)) - 1) == 0 and (m >> (24 - bits)) & 1 == 1
+    check(all(kept(low(pts.GetArray(k)), VECTOR_BITS) for k in ('velocity', 'angular_velocity', 'force')) and
+          low(pts.GetArray('impact_energy')) & ((1 << (24 - VECTOR_BITS)) - 1) == 0 and
+          kept(low(pd.GetPoints().GetData()), POSITION_BITS) and np.array_equal(conn, np.arange(n)) and
           np.array_equal(offs, np.arange(n + 1)),
-          '%s: velocity, angular_velocity, force, impact_energy at 16 significant bits (low 8 bits 0), points full Float32; vertices 0 .. n-1' % file)
+          '%s: velocity, angular_velocity, force, impact_energy at %d significant bits, points at %d; vertices 0 .. n-1' % (file, VECTOR_BITS, POSITION_BITS))
     active = (pts.GetScalars(), pts.GetVectors().GetName() if pts.GetVectors() else None)
     # the run's beads are 3 mm: Glyph's scale factor 2 on radius gives the diameter
     check(active == (None, 'velocity') and np.all(np.abs(2 * a['radius'] - 3e-3) <= 3e-3 * 2.0 ** -23) and
@@ -139,8 +145,8 @@ for t, file in frames:
             if r is None:
                 bad += 1
                 continue
-            bad += not all(f32_close(x[k][c], float(r[q])) for c, q in enumerate(('x_m', 'y_m', 'z_m')))
-            bad += not all(f32_close(a['velocity'][k][c], float(r[q]), 2.0 ** -16 + 2.0 ** -24) for c, q in enumerate(('vx_m_s', 'vy_m_s', 'vz_m_s')))
+            bad += not all(f32_close(x[k][c], float(r[q]), 2.0 ** -POSITION_BITS + 2.0 ** -24) for c, q in enumerate(('x_m', 'y_m', 'z_m')))
+            bad += not all(f32_close(a['velocity'][k][c], float(r[q]), 2.0 ** -VECTOR_BITS + 2.0 ** -24) for c, q in enumerate(('vx_m_s', 'vy_m_s', 'vz_m_s')))
         compared += 1
         check(bad == 0 and len(rows) == n, '%s: positions and velocities of %d beads = trajectory.csv at t = %.6g s (%d off)' % (file, len(rows), t, bad))
 check(compared >= 2, '%d frames compared with trajectory.csv' % compared)

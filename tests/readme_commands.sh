@@ -96,4 +96,12 @@ done
 ls runs/geometry/*.stl > /dev/null 2>&1 || fail "runs/geometry: no STL files"
 [ "$(tail -n +2 runs/quick-study/study.csv | wc -l)" -eq 3 ] || fail "runs/quick-study/study.csv: not 3 conditions"
 [ -e "$HOME/.local/include/beadmill/run.h" ] || fail "cmake --install: no headers under \$HOME/.local"
+# The default run's folder at most half of the 96,846,544 bytes the same case
+# wrote before its frames and checkpoint were compressed (afd42f6, 32 frames;
+# docs/outputs.md), with those 32 frames (beads and agitator, 64 data sets).
+size=$(du -sb runs/minizeta | cut -f1)
+sets=$(grep -c '<DataSet' runs/minizeta/beads.pvd)
+echo "readme: runs/minizeta: $size bytes, $sets data sets in beads.pvd"
+[ "$sets" -eq 64 ] || fail "runs/minizeta/beads.pvd: $sets data sets, not the 64 the size was measured with"
+[ "$size" -le 48423272 ] || fail "runs/minizeta: $size bytes, more than half of 96,846,544"
 echo "readme: every README command worked, in order, in a clean copy"

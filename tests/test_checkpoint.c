@@ -1,12 +1,49 @@
 /* A run stopped at a checkpoint and restarted continues bit for bit: same
  * positions, velocities, spins and contact records as the run that never
- * stopped. A damaged checkpoint is refused (truncated; two beads with one id). */
+ * stopped. A damaged checkpoint is refused (truncated; one bit changed
+ * anywhere; two beads with one id; not gzip). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "check.h"
 #include "scene.h"
+
+/* A file's bytes (malloc'd), their count in *n; NULL when unreadable. */
+static unsigned char *read_bytes(const char *path, long *n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  *n = ftell(f);
+  rewind(f);
+  unsigned char *b = malloc(*n > 0 ? (size_t)*n : 1);
+  if (b && fread(b, 1, (size_t)*n, f) != (size_t)*n) {
+    free(b);
+    b = NULL;
+  }
+  fclose(f);
+  return b;
+}
+
+/* A checkpoint's content (gunzipped, malloc'd in *out); its size, or -1. */
+static long read_content(const char *path, unsigned char **out) {
+  gzFile gz = gzopen(path, "rb");
+  size_t cap = 1 << 20, n = 0;
+  unsigned char *b = malloc(cap);
+  int got = 0;
+  while (gz && b && (got = gzread(gz, b + n, (unsigned)(cap - n))) > 0) {
+    n += (size_t)got;
+    if (n == cap) {
+      unsigned char *nb = realloc(b, cap *= 2);
+      if (!nb) break;
+      b = nb;
+    }
+  }
+  if (gz) gzclose(gz);
+  *out = b;
+  return gz && b && got == 0 ? (long)n : -1;
+}
 
 /* A squeezed lattice bed in a box: every neighbour pair touches from the
  * start, and random velocities load the tangential springs. */
@@ -104,15 +141,10 @@ int main(void) {
 
   /* two beads with the same id (each id in range): refused, as the id ->
    * index map and the id-ordered ParaView frames need each id once */
-  FILE *g = fopen(path, "rb");
-  CHECK(g != NULL);
-  if (g) {
-    fseek(g, 0, SEEK_END);
-    const long size = ftell(g);
-    rewind(g);
-    unsigned char *file = malloc((size_t)size);
-    CHECK(fread(file, 1, (size_t)size, g) == (size_t)size);
-    fclose(g);
+  unsigned char *file = NULL;
+  const long size = read_content(path, &file);
+  CHECK(size > 0);
+  if (size > 0) {
     const size_t id_bytes = sizeof(int32_t) * (size_t)n_ids;
     long at = -1;
     for (long o = 0; o + (long)id_bytes <= size && at < 0; ++o)
@@ -122,33 +154,68 @@ int main(void) {
       memcpy(file + at + sizeof(int32_t), ids, sizeof(int32_t)); /* bead 1 gets bead 0's id */
       char dup[sizeof path + 8];
       snprintf(dup, sizeof dup, "%s.dup", path);
-      FILE *h = fopen(dup, "wb");
-      CHECK(h && fwrite(file, 1, (size_t)size, h) == (size_t)size);
-      if (h) fclose(h);
+      gzFile h = gzopen(dup, "wb1");
+      CHECK(h && gzfwrite(file, 1, (size_t)size, h) == (size_t)size && gzclose(h) == Z_OK);
       bm_sim *c = bm_sim_create_from_checkpoint(&def, dup, &err);
       CHECK(c == NULL);
       CHECK(err.code == BM_ERR_IO && strstr(err.message, "bead ids") != NULL);
       printf("  duplicate id: %s\n", err.message);
       bm_sim_free(c);
+      /* the same content unzipped (what a beadmill before format 07 read):
+       * refused, saying it is not gzip */
+      FILE *raw = fopen(dup, "wb");
+      CHECK(raw && fwrite(file, 1, (size_t)size, raw) == (size_t)size && fclose(raw) == 0);
+      c = bm_sim_create_from_checkpoint(&def, dup, &err);
+      CHECK(c == NULL && err.code == BM_ERR_IO && strstr(err.message, "not a gzip file"));
+      printf("  unzipped: %s\n", err.message);
+      bm_sim_free(c);
       remove(dup);
     }
-    free(file);
   }
+  free(file);
   free(ids);
 
-  /* truncate the file: refused with a message naming it */
-  FILE *f = fopen(path, "r+b");
-  CHECK(f != NULL);
-  if (f) {
-    fseek(f, 0, SEEK_END);
-    long size = ftell(f);
-    fclose(f);
-    CHECK(truncate(path, size / 2) == 0);
-    bm_sim *c = bm_sim_create_from_checkpoint(&def, path, &err);
-    CHECK(c == NULL);
-    CHECK(err.code == BM_ERR_IO && strstr(err.message, path) != NULL);
-    printf("  damaged: %s\n", err.message);
+  /* one bit changed at 12 places from the gzip header's end to the
+   * trailer's length: each refused, naming the file (inflate or the CRC-32),
+   * or, where deflate has bits that do not change what it inflates to,
+   * accepted with the content unchanged */
+  unsigned char *orig = NULL;
+  const long content = read_content(path, &orig);
+  long fsize = 0;
+  unsigned char *gzbytes = read_bytes(path, &fsize);
+  CHECK(gzbytes && orig && fsize > 100);
+  int refused = 0, same = 0;
+  for (int k = 0; gzbytes && orig && k < 12; ++k) {
+    const long at = 10 + (fsize - 11) * k / 11;
+    char bad[sizeof path + 8];
+    snprintf(bad, sizeof bad, "%s.bad", path);
+    gzbytes[at] ^= 0x04;
+    FILE *h = fopen(bad, "wb");
+    CHECK(h && fwrite(gzbytes, 1, (size_t)fsize, h) == (size_t)fsize && fclose(h) == 0);
+    gzbytes[at] ^= 0x04;
+    bm_sim *c = bm_sim_create_from_checkpoint(&def, bad, &err);
+    if (!c && err.code == BM_ERR_IO && strstr(err.message, bad)) ++refused;
+    if (c) {
+      unsigned char *got = NULL;
+      const long ng = read_content(bad, &got);
+      same += ng == content && !memcmp(got, orig, (size_t)ng);
+      free(got);
+    }
+    printf("  byte %ld of %ld changed: %s\n", at, fsize, c ? "accepted" : err.message);
+    bm_sim_free(c);
+    remove(bad);
   }
+  printf("  %d refused, %d accepted with the same content, of 12\n", refused, same);
+  CHECK(refused + same == 12 && refused >= 6);
+  free(gzbytes);
+  free(orig);
+
+  /* truncate the file: refused with a message naming it */
+  CHECK(truncate(path, fsize / 2) == 0);
+  bm_sim *c = bm_sim_create_from_checkpoint(&def, path, &err);
+  CHECK(c == NULL);
+  CHECK(err.code == BM_ERR_IO && strstr(err.message, path) != NULL);
+  printf("  damaged: %s\n", err.message);
   remove(path);
   return check_summary("test_checkpoint");
 }

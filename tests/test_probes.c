@@ -6,6 +6,7 @@
 #define _GNU_SOURCE
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #include "check.h"
 #include "scene.h"
@@ -139,7 +140,7 @@ int main(void) {
   snprintf(path, sizeof path, "%s/field.csv", dir);
   remove(path);
   /* probes.bin: a fresh set of probes that loads it has the same sums, spread
-   * included (a restart goes on bit for bit); an older format is named */
+   * included (a restart goes on bit for bit); damaged or older files refused */
   printf("probes.bin\n");
   snprintf(path, sizeof path, "%s/probes.bin", dir);
   CHECK(bm_probes_save(p, path, &err) == BM_OK);
@@ -148,10 +149,52 @@ int main(void) {
   if (q) {
     const bm_probe_bin a0 = bm_probes_box(p, 0), a1 = bm_probes_box(q, 0);
     CHECK(a1.speed_sd_m_s == a0.speed_sd_m_s && a1.bead_samples == a0.bead_samples && bm_probes_samples(q) == 2);
-    FILE *bin = fopen(path, "r+b");
-    CHECK(bin && fseek(bin, 7, SEEK_SET) == 0 && fputc('1', bin) == '1' && fclose(bin) == 0);
-    CHECK(bm_probes_load(q, path, &err) == BM_ERR_SETUP && strstr(err.message, "older beadmill"));
-    printf("  %s\n", err.message);
+    FILE *bin = fopen(path, "rb");
+    static unsigned char file[1 << 16];
+    const size_t size = bin ? fread(file, 1, sizeof file, bin) : 0;
+    if (bin) fclose(bin);
+    CHECK(size > 100 && size < sizeof file);
+    /* a bit changed at 16 places: each load is refused, or (deflate has bits
+     * that do not change what it inflates to) gives the same sums, saved
+     * again byte for byte */
+    char again[sizeof path + 8];
+    snprintf(again, sizeof again, "%s.again", path);
+    int refused = 0, same = 0;
+    for (int k = 0; k < 16; ++k) {
+      const size_t at = 10 + (size - 11) * (size_t)k / 15; /* after the gzip header, to the last */
+      file[at] ^= 0x10;
+      bin = fopen(path, "wb");
+      CHECK(bin && fwrite(file, 1, size, bin) == size && fclose(bin) == 0);
+      file[at] ^= 0x10;
+      const bm_error_code rc = bm_probes_load(q, path, &err);
+      if (rc != BM_OK && strstr(err.message, path)) {
+        ++refused;
+        printf("  byte %zu of %zu changed: %s\n", at, size, err.message);
+      } else if (rc == BM_OK && bm_probes_save(q, again, &err) == BM_OK) {
+        static unsigned char file2[1 << 16];
+        FILE *g = fopen(again, "rb");
+        const size_t n2 = g ? fread(file2, 1, sizeof file2, g) : 0;
+        if (g) fclose(g);
+        same += n2 == size && !memcmp(file, file2, size);
+        printf("  byte %zu of %zu changed: loaded, %s\n", at, size,
+               n2 == size && !memcmp(file, file2, size) ? "the same sums" : "OTHER SUMS");
+      }
+    }
+    remove(again);
+    printf("  %d refused, %d the same, of 16\n", refused, same);
+    CHECK(refused + same == 16 && refused >= 8);
+    /* the file as an older beadmill wrote it (not gzip): refused, saying so */
+    bin = fopen(path, "wb");
+    CHECK(bin && fwrite(file, 1, size, bin) == size && fclose(bin) == 0);
+    gzFile gz = gzopen(path, "rb");
+    static unsigned char raw[1 << 18];
+    const int got = gz ? gzread(gz, raw, sizeof raw) : -1;
+    if (gz) gzclose(gz);
+    CHECK(got > 100);
+    bin = fopen(path, "wb");
+    CHECK(bin && got > 0 && fwrite(raw, 1, (size_t)got, bin) == (size_t)got && fclose(bin) == 0);
+    CHECK(bm_probes_load(q, path, &err) == BM_ERR_IO && strstr(err.message, "not a gzip file"));
+    printf("  not gzip: %s\n", err.message);
     bm_probes_free(q);
   }
   remove(path);

@@ -9,9 +9,11 @@
  * with zlib (Python's zlib module) to the size the header gives, checks that
  * the blocks tile the appended data, and prints sums and entries of every
  * array, which are compared here with what was written, and the arrays'
- * types and the active point arrays. Velocity, angular velocity and force
- * must be the input rounded to 16 significant bits (computed here another
- * way, with edge cases: ties, a carry), within 2^-16, low 8 bits 0. Frames of 8,192
+ * types and the active point arrays. Positions must be the input rounded to
+ * BM_VTK_POSITION_BITS significant bits, and velocity, angular velocity,
+ * force and impact energy to BM_VTK_VECTOR_BITS (computed here another way,
+ * with edge cases: ties, a carry), within 2^-bits, the low 24 - bits
+ * mantissa bits 0. Frames of 8,192
  * beads (every array a whole number of blocks: the header's last size 0)
  * and 70,000 (partial last blocks) test the block boundaries. Also: errors
  * (a missing directory gives BM_ERR_IO naming the path and leaves nothing;
@@ -127,8 +129,8 @@ static const char *const script[] = {
     "    if code == 'f':\n",
     "        low = 0\n",
     "        for w in struct.unpack('<%dI' % len(vals), blk):\n",
-    "            low |= w & 255\n",
-    "        out(key + '.low8', low)\n",
+    "            low |= w & 0x7fffff\n",
+    "        out(key + '.mantissa_or', low)\n",
     "    if vals:\n",
     "        out(key + '.first', vals[0])\n",
     "        out(key + '.last', vals[-1])\n",
@@ -328,32 +330,35 @@ static void check_f32(const char *key, const double *d, size_t n, int ncomp, dou
 }
 
 /* The header's rule, done another way: the Float32 value's significand
- * (frexp: [0.5, 1)) rounded to 16 bits by nearbyint (ties to even). */
-static double round16(double x) {
+ * (frexp: [0.5, 1)) rounded to `bits` bits by nearbyint (ties to even). */
+static double round_bits(double x, int bits) {
   int e;
   double m = frexp((float)x, &e);
-  return ldexp(nearbyint(ldexp(m, 16)), e - 16);
+  return ldexp(nearbyint(ldexp(m, bits)), e - bits);
 }
 
-/* A vector array stored at 16 significant bits: every value the file holds
- * is round16 of the input (count, sums, the first 8, the last), no stored
- * value has any of the low 8 mantissa bits set, and each is within 2^-16
- * of the Float32 input (2^-16 + 2^-24 of the double). */
-static void check_round16(const char *key, const double *d, size_t n, int ncomp) {
+/* An array stored at `bits` significant bits: every value the file holds is
+ * round_bits of the input (count, sums, the first 8, the last), no stored
+ * value has any of the low 24 - bits mantissa bits set (and, for large
+ * arrays, some value has the lowest kept bit set: no more was dropped), and
+ * each is within 2^-bits of the Float32 input. */
+static void check_rounded(const char *key, const double *d, size_t n, int ncomp, int bits) {
   double *v = calloc(n ? n : 1, sizeof *v), worst = 0.0;
   for (size_t k = 0; k < n; ++k) {
-    v[k] = round16(d[k]);
+    v[k] = round_bits(d[k], bits);
     double f = (float)d[k];
     if (f != 0.0) worst = fmax(worst, fabs(v[k] - f) / fabs(f));
   }
   check_array(key, v, n, ncomp);
   char k2[128];
-  snprintf(k2, sizeof k2, "%s.low8", key);
-  check_close(k2, num(k2), 0.0, 0.0);
-  printf("  %-32s rounded to 16 bits: max rel. change %.3g (2^-16 = %.3g)\n", key, worst,
-         ldexp(1.0, -16));
-  CHECK(worst <= ldexp(1.0, -16));
-  if (n >= 1000) CHECK(worst > ldexp(1.0, -17)); /* it did round */
+  snprintf(k2, sizeof k2, "%s.mantissa_or", key);
+  const unsigned long low = (unsigned long)num(k2), dropped = (1ul << (24 - bits)) - 1ul;
+  CHECK((low & dropped) == 0);
+  if (n >= 1000) CHECK((low >> (24 - bits)) & 1ul);
+  printf("  %-32s rounded to %d bits: max rel. change %.3g (2^-%d = %.3g)\n", key, bits, worst,
+         bits, ldexp(1.0, -bits));
+  CHECK(worst <= ldexp(1.0, -bits));
+  if (n >= 1000) CHECK(worst > ldexp(1.0, -bits - 1)); /* it did round */
   free(v);
 }
 
@@ -439,7 +444,7 @@ static void check_frame(const char *label, const frame *f) {
   snprintf(key, sizeof key, "%s:NumberOfPolys", label);
   check_close(key, num(key), 0.0, 0.0);
   snprintf(key, sizeof key, "%s:Points", label);
-  check_f32(key, f->x, 3 * n, 3, 1.0);
+  check_rounded(key, f->x, 3 * n, 3, BM_VTK_POSITION_BITS);
   double *r = ramp(n, 0.0, 1.0);
   snprintf(key, sizeof key, "%s:Verts.connectivity", label);
   check_array(key, r, n, 1);
@@ -448,13 +453,10 @@ static void check_frame(const char *label, const frame *f) {
   snprintf(key, sizeof key, "%s:Verts.offsets", label);
   check_array(key, r, n, 1);
   free(r);
-  /* positions keep every Float32 bit */
-  snprintf(key, sizeof key, "%s:Points.low8", label);
-  if (n >= 1000) CHECK(num(key) == 255);
   snprintf(key, sizeof key, "%s:velocity", label);
-  check_round16(key, f->v, 3 * n, 3);
+  check_rounded(key, f->v, 3 * n, 3, BM_VTK_VECTOR_BITS);
   snprintf(key, sizeof key, "%s:angular_velocity", label);
-  check_round16(key, f->w, 3 * n, 3);
+  check_rounded(key, f->w, 3 * n, 3, BM_VTK_VECTOR_BITS);
   snprintf(key, sizeof key, "%s:radius", label);
   check_f32(key, f->r, n, 1, 1.0);
   double *id = as_dbl_i32(f->id, n);
@@ -480,9 +482,9 @@ static void check_frame(const char *label, const frame *f) {
   }
   if (f->b.impact_energy) {
     snprintf(key, sizeof key, "%s:impact_energy", label);
-    check_round16(key, f->e, n, 1);
+    check_rounded(key, f->e, n, 1, BM_VTK_VECTOR_BITS);
     snprintf(key, sizeof key, "%s:force", label);
-    check_round16(key, f->f, 3 * n, 3);
+    check_rounded(key, f->f, 3 * n, 3, BM_VTK_VECTOR_BITS);
     double *c = as_dbl_i32(f->coord, n);
     snprintf(key, sizeof key, "%s:coordination", label);
     check_array(key, c, n, 1);
@@ -584,13 +586,15 @@ int main(void) {
   /* Velocities at the rounding's edges (the file's first 8 are checked one
    * by one): ties go to even, just above a tie rounds up, a carry into the
    * exponent, a negative tie, zero, a large value. */
-  const double edge[8] = {1.0 + 0x1p-16, 1.0 + 3 * 0x1p-16, 1.0 + 0x1p-16 + 0x1p-23,
-                          2.0 - 0x1p-17, -(1.0 + 3 * 0x1p-16), 0.0, 1e30, 0.1};
-  const double edge_want[8] = {1.0, 1.0 + 0x1p-14, 1.0 + 0x1p-15, 2.0, -(1.0 + 0x1p-14),
-                               0.0, -1.0, -1.0};
+  const int vb = BM_VTK_VECTOR_BITS;
+  const double edge[8] = {1.0 + ldexp(1, -vb), 1.0 + 3 * ldexp(1, -vb),
+                          1.0 + ldexp(1, -vb) + 0x1p-23, 2.0 - ldexp(1, -vb - 1),
+                          -(1.0 + 3 * ldexp(1, -vb)), 0.0, 1e30, 0.1};
+  const double edge_want[8] = {1.0, 1.0 + ldexp(1, 2 - vb), 1.0 + ldexp(1, 1 - vb), 2.0,
+                               -(1.0 + ldexp(1, 2 - vb)), 0.0, -1.0, -1.0};
   for (int k = 0; k < 8; ++k) {
     f.v[k] = edge[k];
-    if (edge_want[k] != -1.0) CHECK(round16(edge[k]) == edge_want[k]); /* the test's rule */
+    if (edge_want[k] != -1.0) CHECK(round_bits(edge[k], vb) == edge_want[k]); /* the test's rule */
   }
   path_of(path, sizeof path, "full.vtp");
   CHECK(bm_vtk_write_beads(path, &full.b, &err) == BM_OK);

@@ -16,15 +16,15 @@
  * stream (compress2 at level 6). VTK's XML readers (ParaView) read it as it
  * is; the XML head before the appended data is plain XML, but the file as a
  * whole is not (it holds raw bytes). Sizes: a MiniZeta frame of 28,648
- * beads is about 1.33 MB (47 bytes a bead with every array below; the
+ * beads is about 1.2 MB (43 bytes a bead with every array below; the
  * base64 frames before were 2.6 MB with fewer arrays).
  *
- * Types: real values are Float32 (positions too: 4e-9 m resolution at 4 cm
- * is plenty for viewing); the bead frames' velocity, angular_velocity,
- * force and impact_energy are Float32 rounded to 16 significant bits (to nearest, ties to
- * even, on the Float32 bits: the low 8 mantissa bits are 0, the relative
- * error at most 2^-16, about 1.5e-5), as random low bits do not compress
- * and frames are for viewing: exact values are in the checkpoint and
+ * Types: real values are Float32. A bead frame's positions are rounded to
+ * BM_VTK_POSITION_BITS significant bits and its velocity, angular_velocity,
+ * force and impact_energy to BM_VTK_VECTOR_BITS (to nearest, ties to even,
+ * on the Float32 bits: the low mantissa bits are 0), as random low bits do
+ * not compress and frames are for viewing and post-processing at the scale
+ * of a bead: exact values are in the checkpoint and
  * trajectory.csv. Ids, material indices, coordination numbers and
  * part numbers Int32; the bead frames' vertex cells Int32 (VTK converts them
  * to vtkIdType on reading), the surfaces' cells Int64.
@@ -55,6 +55,16 @@ BM_API_BEGIN
 
 /* Uncompressed bytes per compressed block (VTK's default). */
 #define BM_VTK_BLOCK_BYTES 32768
+
+/* Significant bits kept of a bead frame's Float32 positions: a relative
+ * error of at most 2^-18 (0.3 um at 8 cm from the origin, 1.5e-4 of a 2 mm
+ * bead). */
+#define BM_VTK_POSITION_BITS 18
+
+/* Significant bits kept of a bead frame's velocity, angular_velocity, force
+ * and impact_energy: a relative error of at most 2^-14 (6.1e-5; 0.3 mm/s at
+ * 5 m/s). */
+#define BM_VTK_VECTOR_BITS 14
 
 /* One frame of beads as VTK PolyData (.vtp): points at the centres (m), one
  * vertex cell per bead (Verts, so ParaView shows the points without a

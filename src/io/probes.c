@@ -12,6 +12,7 @@
 #include "beadmill/geometry.h"
 #include "beadmill/vtk.h"
 #include "core/error.h"
+#include "core/gzfile.h"
 #include "core/json.h"
 #include "core/wholefile.h"
 #include "core/vec.h"
@@ -486,22 +487,22 @@ static int sums_layout(const bm_probes *p, void **ptr, size_t *bytes) {
   return k;
 }
 
-/* 02: the bins hold the spread of |v| too */
-static const char probes_magic[8] = {'B', 'M', 'P', 'R', 'O', 'B', '0', '2'};
+/* 02: the bins hold the spread of |v| too; 03: gzip (core/gzfile.h) */
+static const char probes_magic[8] = {'B', 'M', 'P', 'R', 'O', 'B', '0', '3'};
 
 bm_error_code bm_probes_save(const bm_probes *p, const char *path, bm_error *err) {
   void *ptr[2 + BM_MAX_PROBE_LINES + 8];
   size_t bytes[2 + BM_MAX_PROBE_LINES + 8], total = 0;
   const int n = sums_layout(p, ptr, bytes);
   for (int k = 0; k < n; ++k) total += bytes[k];
-  bm_whole_file wf;
-  FILE *f = bm_whole_open(&wf, path, "wb", err);
+  bm_gz_writer wf;
+  gzFile f = bm_gz_create(&wf, path, err);
   if (!f) return BM_ERR_IO;
   const uint64_t head[2] = {(uint64_t)total, (uint64_t)p->samples};
-  int bad = fwrite(probes_magic, sizeof probes_magic, 1, f) != 1 || fwrite(head, sizeof head, 1, f) != 1 ||
-            fwrite(&p->time, sizeof p->time, 1, f) != 1;
-  for (int k = 0; k < n && !bad; ++k) bad = bytes[k] && fwrite(ptr[k], bytes[k], 1, f) != 1;
-  return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;
+  int bad = gzfwrite(probes_magic, sizeof probes_magic, 1, f) != 1 || gzfwrite(head, sizeof head, 1, f) != 1 ||
+            gzfwrite(&p->time, sizeof p->time, 1, f) != 1;
+  for (int k = 0; k < n && !bad; ++k) bad = bytes[k] && gzfwrite(ptr[k], bytes[k], 1, f) != 1;
+  return bm_gz_commit(&wf, bad, err) ? BM_ERR_IO : BM_OK;
 }
 
 bm_error_code bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
@@ -509,30 +510,27 @@ bm_error_code bm_probes_load(bm_probes *p, const char *path, bm_error *err) {
   size_t bytes[2 + BM_MAX_PROBE_LINES + 8], total = 0;
   const int n = sums_layout(p, ptr, bytes);
   for (int k = 0; k < n; ++k) total += bytes[k];
-  FILE *f = fopen(path, "rb");
-  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+  gzFile f = bm_gz_open(path, err);
+  if (!f) return BM_ERR_IO;
   char magic[8];
   uint64_t head[2];
   double time;
   char *buf = malloc(total ? total : 1);
-  int bad = !buf || fread(magic, sizeof magic, 1, f) != 1 || memcmp(magic, probes_magic, 6) ||
-            fread(head, sizeof head, 1, f) != 1 || fread(&time, sizeof time, 1, f) != 1;
-  if (!bad && memcmp(magic, probes_magic, sizeof magic) && !(magic[6] == '0' && magic[7] < probes_magic[7]))
-    bad = 1; /* a format this build does not know */
-  if (!bad && !memcmp(magic, probes_magic, 7) && magic[7] < probes_magic[7]) {
-    fclose(f);
+  int bad = !buf || gzfread(magic, sizeof magic, 1, f) != 1 || gzfread(head, sizeof head, 1, f) != 1 ||
+            gzfread(&time, sizeof time, 1, f) != 1;
+  if (!bad && memcmp(magic, probes_magic, sizeof magic)) {
+    gzclose(f);
     free(buf);
-    return bm_error_set(err, BM_ERR_SETUP, "%s: probes format %.2s, from an older beadmill (this one reads "
-                        "%.2s, with the speed spread)",
-                        path, magic + 6, probes_magic + 6);
+    return bm_error_set(err, BM_ERR_SETUP, "%s: not a probes file of this beadmill (format %.2s "
+                        "expected)", path, probes_magic + 6);
   }
   if (!bad && head[0] != total) {
-    fclose(f);
+    gzclose(f);
     free(buf);
     return bm_error_set(err, BM_ERR_SETUP, "%s: written for other probes or beads", path);
   }
-  if (!bad && total) bad = fread(buf, total, 1, f) != 1;
-  fclose(f);
+  if (!bad && total) bad = gzfread(buf, total, 1, f) != 1;
+  bad = bm_gz_close_checked(f) || bad;
   if (bad) {
     free(buf);
     return bm_error_set(err, BM_ERR_IO, "%s: truncated or not a probes file", path);

@@ -44,7 +44,7 @@ typedef struct vt_array {
   const int32_t *i;
   const uint8_t *u8;
   double a, scale;
-  int round16; /* Float32 rounded to 16 significant bits (see f32_round16) */
+  int bits; /* Float32 rounded to this many significant bits (f32_round); 0: all 24 */
 } vt_array;
 
 static double vt_value(const vt_array *arr, size_t k) {
@@ -64,14 +64,17 @@ static void le_bytes(uint64_t u, int size, unsigned char *out) {
   for (int b = 0; b < size; ++b) out[b] = (unsigned char)(u >> (8 * b));
 }
 
-/* A Float32's bits rounded to 16 significant bits, to nearest (ties to
- * even): the low 8 mantissa bits become 0, which zlib then squeezes out; the
- * relative error is at most 2^-16. A carry into the exponent is the right
- * result (the next power of two); Inf and NaN are kept as they are. */
-static uint32_t f32_round16(uint32_t u) {
+/* A Float32's bits rounded to `bits` significant bits (1 .. 23), to nearest
+ * (ties to even): the low 24 - bits mantissa bits become 0, which zlib then
+ * squeezes out; the relative error is at most 2^-bits. A carry into the
+ * exponent is the right result (the next power of two); Inf and NaN are kept
+ * as they are. */
+static uint32_t f32_round(uint32_t u, int bits) {
   if ((u & 0x7f800000u) == 0x7f800000u) return u;
-  u += 0x7fu + ((u >> 8) & 1u);
-  return u & ~0xffu;
+  const int drop = 24 - bits;
+  const uint32_t half = 1u << (drop - 1);
+  u += (half - 1u) + ((u >> drop) & 1u);
+  return u & ~((half << 1) - 1u);
 }
 
 /* Value k's little-endian bytes (vt_size of the type). */
@@ -82,7 +85,7 @@ static void vt_put(const vt_array *arr, size_t k, unsigned char *out) {
     float f = (float)v;
     uint32_t u32;
     memcpy(&u32, &f, 4);
-    u = arr->round16 ? f32_round16(u32) : u32;
+    u = arr->bits ? f32_round(u32, arr->bits) : u32;
   } else if (arr->type == VT_INT32) {
     u = (uint32_t)(int32_t)v;
   } else {
@@ -302,6 +305,7 @@ bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_err
              "      <Points>\n",
              b->n, b->n);
   vt_array pts = f64_array("Points", 3, 3 * n, b->x, 1.0);
+  pts.bits = BM_VTK_POSITION_BITS;
   doc_array(&doc, 8, &pts);
   doc_printf(&doc, "      </Points>\n      <Verts>\n");
   /* Int32: n <= INT_MAX, and a quarter of Int64's bytes before zlib. */
@@ -311,11 +315,11 @@ bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_err
   doc_array(&doc, 8, &offs);
   doc_printf(&doc, "      </Verts>\n"
                    "      <PointData Vectors=\"velocity\">\n");
-  /* The vectors at 16 significant bits: random low bits, which zlib cannot
-   * compress, would make a third of the frame; positions keep full Float32. */
+  /* Rounded (BM_VTK_POSITION_BITS, BM_VTK_VECTOR_BITS): random low bits,
+   * which zlib cannot compress, would make a third of the frame. */
   vt_array vel = f64_array("velocity", 3, 3 * n, b->v, 1.0);
   vt_array omega = f64_array("angular_velocity", 3, 3 * n, b->w, 1.0);
-  vel.round16 = omega.round16 = 1;
+  vel.bits = omega.bits = BM_VTK_VECTOR_BITS;
   vt_array radius = f64_array("radius", 1, n, b->radius, 1.0);
   vt_array id = {.name = "id", .type = VT_INT32, .ncomp = 1, .n_values = n, .src = SRC_I32,
                  .i = b->id};
@@ -335,12 +339,12 @@ bm_error_code bm_vtk_write_beads(const char *path, const bm_vtk_beads *b, bm_err
   }
   if (b->force) {
     vt_array f = f64_array("force", 3, 3 * n, b->force, 1.0);
-    f.round16 = 1;
+    f.bits = BM_VTK_VECTOR_BITS;
     doc_array(&doc, 8, &f);
   }
   if (b->impact_energy) {
     vt_array e = f64_array("impact_energy", 1, n, b->impact_energy, 1.0);
-    e.round16 = 1;
+    e.bits = BM_VTK_VECTOR_BITS;
     doc_array(&doc, 8, &e);
   }
   return doc_close(&doc, "      </PointData>\n    </Piece>\n  </PolyData>\n", err);

@@ -6,17 +6,16 @@
  * forces of the last step, used by the next half kick) and the state of every
  * touching contact, and the collision statistics so far (a run that goes on
  * reports the same window as one that never stopped). */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "beadmill/checkpoint.h"
 #include "core/error.h"
-#include "core/wholefile.h"
+#include "core/gzfile.h"
 #include "sim/sim.h"
 
-static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '6'};
+static const char magic[8] = {'B', 'M', 'C', 'K', 'P', 'T', '0', '7'};
 static const char trailer[8] = {'B', 'M', 'C', 'K', 'E', 'N', 'D', '.'};
 static const uint32_t byte_order = 0x01020304u;
 
@@ -53,7 +52,7 @@ static int64_t count_touching(const bm_pairlist *l) {
 
 /* bead_partners: a bead-bead list (the partner's torque), else bead-wall (the
  * wall's power). The contacts in pair order, from the parts' streams. */
-static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
+static int write_contacts(gzFile f, const bm_pairlist *l, int bead_partners) {
   for (int part = 0; part < l->n_parts; ++part) {
     const bm_state_stream *st = &l->cur[part];
     int32_t r = 0;
@@ -74,7 +73,7 @@ static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
         c.work = cs->work;
         if (l->track) c.track = st->track[r];
         ++r;
-        if (fwrite(&c, sizeof c, 1, f) != 1) return -1;
+        if (gzfwrite(&c, sizeof c, 1, f) != 1) return -1;
       }
   }
   return 0;
@@ -82,11 +81,11 @@ static int write_contacts(FILE *f, const bm_pairlist *l, int bead_partners) {
 
 /* Per-bead values, kept in bead order, written by bead id (what the format
  * holds). 0 or -1. */
-static int write_by_id(FILE *f, const double *v, const int32_t *id, size_t n) {
+static int write_by_id(gzFile f, const double *v, const int32_t *id, size_t n) {
   double *by_id = malloc(sizeof(double) * (n ? n : 1));
   if (!by_id) return -1;
   for (size_t k = 0; k < n; ++k) by_id[id[k]] = v[k];
-  const int bad = fwrite(by_id, sizeof(double), n, f) != n;
+  const int bad = gzfwrite(by_id, sizeof(double), n, f) != n;
   free(by_id);
   return bad ? -1 : 0;
 }
@@ -95,12 +94,12 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   if (s->lists_lost) /* an older checkpoint at path stays as it was */
     return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
                         "memory ran out", path);
-  bm_whole_file wf;
+  bm_gz_writer wf;
   /* the wear sums pending into the block under way: exact, so the same later */
   bm_wear *wear = (bm_wear *)&s->wear;
   if (wear->window && bm_wear_flush(wear, s->events.n_rows / BM_MSER_BATCH))
     return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
-  FILE *f = bm_whole_open(&wf, path, "wb", err);
+  gzFile f = bm_gz_create(&wf, path, err);
   if (!f) return BM_ERR_IO;
   const bm_beads *b = &s->beads;
   const size_t n = (size_t)b->n;
@@ -125,42 +124,42 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   h.n_wall_contacts = count_touching(&s->wpairs);
   h.rebuilds = s->profile.rebuilds;
   h.agitator_angle = s->agitator_angle;
-  int bad = fwrite(&h, sizeof h, 1, f) != 1;
+  int bad = gzfwrite(&h, sizeof h, 1, f) != 1;
   /* x_build too: the next rebuilds then come at the same steps */
   const double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
-  for (int k = 0; k < 6 && !bad; ++k) bad = fwrite(vec[k], sizeof(double) * 3, n, f) != n;
+  for (int k = 0; k < 6 && !bad; ++k) bad = gzfwrite(vec[k], sizeof(double) * 3, n, f) != n;
   const double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
-  for (int k = 0; k < 3 && !bad; ++k) bad = fwrite(sc[k], sizeof(double), n, f) != n;
-  if (!bad) bad = fwrite(b->id, sizeof(int32_t), n, f) != n;
-  if (!bad) bad = fwrite(b->material, 1, n, f) != n;
+  for (int k = 0; k < 3 && !bad; ++k) bad = gzfwrite(sc[k], sizeof(double), n, f) != n;
+  if (!bad) bad = gzfwrite(b->id, sizeof(int32_t), n, f) != n;
+  if (!bad) bad = gzfwrite(b->material, 1, n, f) != n;
   if (!bad) bad = write_contacts(f, &s->pairs, 1) || write_contacts(f, &s->wpairs, 0);
-  if (!bad) bad = fwrite(&s->events.stats, sizeof s->events.stats, 1, f) != 1;
+  if (!bad) bad = gzfwrite(&s->events.stats, sizeof s->events.stats, 1, f) != 1;
   if (!bad && h.n_rows)
-    bad = fwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
+    bad = gzfwrite(s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
   if (!bad && h.n_blocks)
-    bad = fwrite(s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks, f) != (size_t)h.n_blocks;
-  if (!bad && h.has_drag) bad = fwrite(s->drag_work, sizeof(double), n, f) != n;
+    bad = gzfwrite(s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks, f) != (size_t)h.n_blocks;
+  if (!bad && h.has_drag) bad = gzfwrite(s->drag_work, sizeof(double), n, f) != n;
   if (!bad) bad = write_by_id(f, s->events.bead_events, b->id, n) ||
                   write_by_id(f, s->events.bead_energy, b->id, n);
   if (!bad && h.wear_cells) {
     const size_t c = (size_t)h.wear_cells;
-    bad = fwrite(wear->window, sizeof(int64_t), c, f) != c ||
-          (h.wear_blocks > 0 && /* no blocks yet: no array (fwrite of NULL is undefined) */
-           fwrite(wear->blocks, sizeof(int64_t), c * (size_t)h.wear_blocks, f) != c * (size_t)h.wear_blocks);
+    bad = gzfwrite(wear->window, sizeof(int64_t), c, f) != c ||
+          (h.wear_blocks > 0 && /* no blocks yet: no array (a write of NULL is undefined) */
+           gzfwrite(wear->blocks, sizeof(int64_t), c * (size_t)h.wear_blocks, f) != c * (size_t)h.wear_blocks);
   }
-  if (!bad) bad = fwrite(trailer, sizeof trailer, 1, f) != 1;
-  return bm_whole_close(&wf, bad, err) ? BM_ERR_IO : BM_OK;
+  if (!bad) bad = gzfwrite(trailer, sizeof trailer, 1, f) != 1;
+  return bm_gz_commit(&wf, bad, err) ? BM_ERR_IO : BM_OK;
 }
 
 /* The saved contacts (in pair order) into set. */
-static int read_contact_set(FILE *f, const bm_pairlist *l, bm_contact_set *set, int64_t n,
+static int read_contact_set(gzFile f, const bm_pairlist *l, bm_contact_set *set, int64_t n,
                             int bead_partners) {
   if (n < 0 || n > l->n || bm_contact_set_reserve(set, l->n_owner, (int32_t)n, 1, l->track)) return -1;
   memset(set->start, 0, sizeof(int32_t) * ((size_t)l->n_owner + 1));
   int32_t last_owner = -1, last_other = -1;
   for (int64_t k = 0; k < n; ++k) {
     ckpt_contact c;
-    if (fread(&c, sizeof c, 1, f) != 1 || c.owner < 0 || c.owner >= l->n_owner ||
+    if (gzfread(&c, sizeof c, 1, f) != 1 || c.owner < 0 || c.owner >= l->n_owner ||
         c.owner < last_owner || (c.owner == last_owner && c.other <= last_other))
       return -1;
     last_owner = c.owner;
@@ -182,7 +181,7 @@ static int read_contact_set(FILE *f, const bm_pairlist *l, bm_contact_set *set, 
   return 0;
 }
 
-static int read_contacts(FILE *f, bm_pairlist *l, int64_t n, int bead_partners, int threads) {
+static int read_contacts(gzFile f, bm_pairlist *l, int64_t n, int bead_partners, int threads) {
   bm_contact_set got = {0}, *set = &got;
   int rc = read_contact_set(f, l, set, n, bead_partners) ||
            bm_pairlist_carry(set, l, threads) != n ? -1 : 0;
@@ -191,6 +190,25 @@ static int read_contacts(FILE *f, bm_pairlist *l, int64_t n, int bead_partners, 
 }
 
 static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, bm_error *err);
+
+/* The rest of a bed's file, not needed (the old walls' contacts, the
+ * statistics), read through so that the gzip check covers the whole file. 0
+ * when it ends with the trailer and the check holds; f is closed. */
+static int skip_rest_checked(gzFile f) {
+  unsigned char buf[1 << 16], last[sizeof trailer];
+  size_t have = 0;
+  int got;
+  while ((got = gzread(f, buf, sizeof buf)) > 0) {
+    const size_t g = (size_t)got, keep = g >= sizeof last ? 0 : sizeof last - g;
+    memmove(last, last + sizeof last - keep, keep);
+    memcpy(last + keep, buf + g - (sizeof last - keep), sizeof last - keep);
+    have += g;
+  }
+  int errnum = Z_OK;
+  gzerror(f, &errnum);
+  const int ok = got == 0 && errnum == Z_OK && have >= sizeof last && !memcmp(last, trailer, sizeof last);
+  return gzclose(f) == Z_OK && ok ? 0 : -1;
+}
 
 bm_sim *bm_sim_create_from_checkpoint(const bm_sim_def *def, const char *path, bm_error *err) {
   return create(def, path, 0, err);
@@ -202,14 +220,11 @@ bm_sim *bm_sim_create_from_bed(const bm_sim_def *def, const char *path, bm_error
 
 /* other_walls: a bed of another set-up's walls (bm_sim_create_from_bed). */
 static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, bm_error *err) {
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
-    return NULL;
-  }
+  gzFile f = bm_gz_open(path, err);
+  if (!f) return NULL;
   bm_sim *s = NULL;
   ckpt_header h;
-  if (fread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, magic, sizeof magic) ||
+  if (gzfread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, magic, sizeof magic) ||
       h.byte_order != byte_order || h.n_beads < 0) {
     bm_error_set(err, BM_ERR_IO, "%s: not a beadmill checkpoint of this version and byte order", path);
     goto fail;
@@ -241,11 +256,11 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   b->n = h.n_beads;
   int bad = 0;
   double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
-  for (int k = 0; k < 6 && !bad; ++k) bad = fread(vec[k], sizeof(double) * 3, n, f) != n;
+  for (int k = 0; k < 6 && !bad; ++k) bad = gzfread(vec[k], sizeof(double) * 3, n, f) != n;
   double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
-  for (int k = 0; k < 3 && !bad; ++k) bad = fread(sc[k], sizeof(double), n, f) != n;
-  if (!bad) bad = fread(b->id, sizeof(int32_t), n, f) != n;
-  if (!bad) bad = fread(b->material, 1, n, f) != n;
+  for (int k = 0; k < 3 && !bad; ++k) bad = gzfread(sc[k], sizeof(double), n, f) != n;
+  if (!bad) bad = gzfread(b->id, sizeof(int32_t), n, f) != n;
+  if (!bad) bad = gzfread(b->material, 1, n, f) != n;
   for (size_t i = 0; i < n && !bad; ++i) bad = b->material[i] >= s->mat.n;
   if (bad) {
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead data)", path);
@@ -290,7 +305,12 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
     goto fail;
   }
   if (other_walls) { /* the walls' contacts begin now, as at a set-up's start */
-    fclose(f);
+    const int damaged = skip_rest_checked(f);
+    f = NULL;
+    if (damaged) {
+      bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (its gzip check fails)", path);
+      goto fail;
+    }
     bm_sim_start_stats(s);
     s->stats_on = 0;
     bm_sim_compute_forces(s);
@@ -307,25 +327,25 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   /* the statistics: a settled bed (step 0) starts them afresh with this
    * case's intervals; a run that goes on keeps its own */
   bm_stats st;
-  bad = fread(&st, sizeof st, 1, f) != 1 || h.n_rows < 0;
+  bad = gzfread(&st, sizeof st, 1, f) != 1 || h.n_rows < 0;
   if (!bad && h.n_rows > 0) {
     bm_stats_row *rows = realloc(s->events.rows, sizeof *rows * (size_t)h.n_rows);
     bad = !rows;
     if (rows) {
       s->events.rows = rows;
       s->events.cap_rows = h.n_rows;
-      bad = fread(rows, sizeof *rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
+      bad = gzfread(rows, sizeof *rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
     }
   }
   if (!bad && h.n_blocks < 0) bad = 1;
   if (!bad && h.n_blocks > 0) {
     bad = bm_events_reserve_blocks(&s->events, h.n_blocks) ||
-          fread(s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks, f) != (size_t)h.n_blocks;
+          gzfread(s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks, f) != (size_t)h.n_blocks;
   }
   double *drag = h.has_drag ? malloc(sizeof(double) * (n ? n : 1)) : NULL;
-  if (!bad && h.has_drag) bad = !drag || fread(drag, sizeof(double), n, f) != n;
+  if (!bad && h.has_drag) bad = !drag || gzfread(drag, sizeof(double), n, f) != n;
   double *be = malloc(sizeof(double) * (n ? n : 1)), *bi = malloc(sizeof(double) * (n ? n : 1));
-  if (!bad) bad = !be || !bi || fread(be, sizeof(double), n, f) != n || fread(bi, sizeof(double), n, f) != n;
+  if (!bad) bad = !be || !bi || gzfread(be, sizeof(double), n, f) != n || gzfread(bi, sizeof(double), n, f) != n;
   if (!bad && h.step > 0 && s->events.bead_events) /* by id in the file */
     for (size_t k = 0; k < n; ++k) {
       s->events.bead_events[k] = be[s->beads.id[k]];
@@ -336,7 +356,7 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   /* the wear sums: kept when the run goes on (the same parts: the same walls) */
   const size_t wc = (size_t)h.wear_cells, wn = wc * (size_t)(h.wear_blocks > 0 ? h.wear_blocks : 0);
   int64_t *wear = !bad && wc ? malloc(sizeof(int64_t) * (wc + wn)) : NULL;
-  if (!bad && wc) bad = !wear || fread(wear, sizeof(int64_t), wc + wn, f) != wc + wn;
+  if (!bad && wc) bad = !wear || gzfread(wear, sizeof(int64_t), wc + wn, f) != wc + wn;
   if (!bad && h.step > 0 && !other_walls && wc) {
     s->wear.auto_window = st.auto_window;
     bad = (int)wc != s->wear.n_cells || !s->wear.window ||
@@ -348,7 +368,7 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
     }
   }
   free(wear);
-  if (bad || fread(end, sizeof end, 1, f) != 1 || memcmp(end, trailer, sizeof end)) {
+  if (bad || gzfread(end, sizeof end, 1, f) != 1 || memcmp(end, trailer, sizeof end)) {
     free(drag);
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (statistics)", path);
     goto fail;
@@ -362,10 +382,15 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   } else {
     bm_sim_start_stats(s);
   }
-  fclose(f);
+  const int damaged = bm_gz_close_checked(f);
+  f = NULL;
+  if (damaged) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (its gzip check fails)", path);
+    goto fail;
+  }
   return s;
 fail:
-  fclose(f);
+  if (f) gzclose(f);
   bm_sim_free(s);
   return NULL;
 }
