@@ -146,7 +146,10 @@ typedef struct bm_energy {
 } bm_energy;
 bm_energy bm_sim_energy(const bm_sim *sim);
 
-/* Beads whose centre is behind a wall plane (lost from the domain). */
+/* Beads lost from the domain: centre behind a wall, position not finite,
+ * farther than 1e6 largest bead diameters from the origin on any axis, or
+ * outside the box of a vessel mesh. A bead that leaves thus stops the run
+ * (BM_STATUS_BEAD_ESCAPED or BM_STATUS_NON_FINITE, the detail naming it). */
 int bm_sim_lost_beads(const bm_sim *sim);
 
 /* Number of contacts touching now: bead-bead and bead-wall. */

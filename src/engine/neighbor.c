@@ -1,6 +1,7 @@
 /* Linked cells and the half Verlet list with carried contact state. */
 #include "engine/neighbor.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -292,15 +293,25 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
   for (int k = 0; k < 3; ++k)
     if (lo[k] > hi[k]) lo[k] = hi[k] = 0.0; /* no finite coordinate */
   double size = cutoff;
-  int64_t limit = 4 * (int64_t)n + 1024, total;
+  const int64_t limit = 4 * (int64_t)n + 1024;
+  /* The counts in double until they fit (the same counts and the same size
+   * as integers would give, where those do not overflow): a bead far away (a
+   * coordinate of 1e12 m) makes (hi - lo) / size overflow an int, and its
+   * cast is undefined. An extent beyond the largest double (beads at
+   * -1e308 and 1e308) counts as the largest: the size then grows to
+   * infinity and every bead shares one cell. */
+  double ext[3];
+  for (int k = 0; k < 3; ++k) ext[k] = fmin(hi[k] - lo[k], DBL_MAX);
   for (;;) {
-    total = 1;
-    for (int k = 0; k < 3; ++k) {
-      c->dim[k] = (int)floor((hi[k] - lo[k]) / size) + 1;
-      total *= c->dim[k];
-    }
-    if (total <= limit) break;
-    size *= 1.05 * cbrt((double)total / (double)limit);
+    double cells = 1.0;
+    for (int k = 0; k < 3; ++k) cells *= floor(ext[k] / size) + 1.0;
+    if (cells <= (double)limit) break;
+    size *= 1.05 * cbrt(cells / (double)limit);
+  }
+  int64_t total = 1;
+  for (int k = 0; k < 3; ++k) {
+    c->dim[k] = (int)(floor(ext[k] / size) + 1.0);
+    total *= c->dim[k];
   }
   c->size = size;
   for (int k = 0; k < 3; ++k) c->lo[k] = lo[k];

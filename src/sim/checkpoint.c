@@ -296,7 +296,12 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   /* lists for the saved order and x_build, as they were */
   s->no_sort = 1;
   s->profile.rebuilds = h.rebuilds;
-  if (bm_sim_finish_setup(s, err)) goto fail;
+  if (bm_sim_finish_setup(s, err)) {
+    char why[BM_MESSAGE_MAX];
+    snprintf(why, sizeof why, "%s", err ? err->message : "");
+    if (err) bm_error_set(err, err->code, "%s: %s", path, why);
+    goto fail;
+  }
   s->no_sort = 0;
   char end[8];
   if (read_contacts(f, &s->pairs, h.n_bead_contacts, 1, s->threads) ||

@@ -303,6 +303,57 @@ static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_
   return 0;
 }
 
+/* Whether bead i has left the run: its position is not finite, it is
+ * farther than BM_FAR_DIAMETERS largest bead diameters (dmax) from the
+ * origin on any axis, or it is outside the box of a vessel mesh
+ * (walls.meshes with inside: true; not turning) by more than its radius. A
+ * bead behind an analytic wall is found by the wall pass (it is a candidate
+ * of that wall); these are the ones no wall finds: a bead that jumps a
+ * mesh's surface in one step, or flies off where no wall bounds it. what:
+ * why, for a message (may be NULL). */
+static int bead_lost(const bm_sim *s, int i, double dmax, char *what, size_t size) {
+  const double *x = &s->beads.x[3 * i], far = BM_FAR_DIAMETERS * dmax;
+  if (!isfinite(x[0] + x[1] + x[2])) {
+    if (what) snprintf(what, size, "has a non-finite position");
+    return 1;
+  }
+  if (fabs(x[0]) > far || fabs(x[1]) > far || fabs(x[2]) > far) {
+    if (what)
+      snprintf(what, size, "is beyond %.3g m from the origin (%g bead diameters): it has left the run",
+               far, BM_FAR_DIAMETERS);
+    return 1;
+  }
+  for (int w = 0; w < s->n_walls; ++w) {
+    const bm_wall *wall = &s->walls[w];
+    if (wall->kind != BM_WALL_MESH || wall->rotating || wall->surface != 0 || !wall->mesh->beads_inside)
+      continue;
+    const double *lo = wall->mesh->lo, *hi = wall->mesh->hi, r = s->beads.radius[i];
+    int out = 0;
+    for (int k = 0; k < 3; ++k) out |= x[k] < lo[k] - r || x[k] > hi[k] + r;
+    if (out) {
+      if (what)
+        snprintf(what, size, "is outside vessel mesh %s (walls.meshes.%d): it crossed its wall",
+                 s->def.meshes[wall->mesh_index].name, wall->mesh_index);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+static double largest_diameter(const bm_beads *b) {
+  double dmax = 0.0;
+  for (int i = 0; i < b->n; ++i) dmax = fmax(dmax, 2.0 * b->radius[i]);
+  return dmax;
+}
+
+/* The lowest-index bead that has left the run (bead_lost), or -1. */
+static int find_lost_bead(const bm_sim *s, char *what, size_t size) {
+  const double dmax = largest_diameter(&s->beads);
+  for (int i = 0; i < s->beads.n; ++i)
+    if (bead_lost(s, i, dmax, what, size)) return i;
+  return -1;
+}
+
 int bm_sim_rebuild(bm_sim *s) {
   const double t0 = omp_get_wtime();
   /* The contacts to carry go to small sets first (touching pairs only,
@@ -567,6 +618,13 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   if (!rc) bm_sim_start_stats(s);
   if (!rc)
     for (int i = 0; i < s->beads.n; ++i) s->index_of_id[s->beads.id[i]] = i;
+  char what[160];
+  const int lost = rc ? -1 : find_lost_bead(s, what, sizeof what);
+  if (lost >= 0) {
+    const double *x = &s->beads.x[3 * lost];
+    rc = bm_error_set(err, BM_ERR_SETUP, "bead %d at (%.6g, %.6g, %.6g) m %s", s->beads.id[lost],
+                      x[0], x[1], x[2], what);
+  }
   if (!rc && bm_sim_rebuild(s)) rc = bm_error_set(err, BM_ERR_MEMORY, "out of memory");
   return rc;
 }
@@ -697,6 +755,18 @@ static void check_stops(bm_sim *s, int bad) {
   }
 }
 
+/* Stop the run when a bead has left it (find_lost_bead): 1 then. */
+static int stop_lost(bm_sim *s) {
+  char what[160];
+  const int i = find_lost_bead(s, what, sizeof what);
+  if (i < 0) return 0;
+  const double *x = &s->beads.x[3 * i];
+  s->status = isfinite(x[0] + x[1] + x[2]) ? BM_STATUS_BEAD_ESCAPED : BM_STATUS_NON_FINITE;
+  snprintf(s->detail, sizeof s->detail, "bead %d at (%.6g, %.6g, %.6g) m %s, in the step from t = %.9g s",
+           s->beads.id[i], x[0], x[1], x[2], what, s->time);
+  return 1;
+}
+
 bm_status bm_sim_step(bm_sim *s, int64_t n) {
   const double half_skin2 = 0.25 * s->skin * s->skin;
   for (int64_t k = 0; k < n && s->status == BM_STATUS_RUNNING; ++k) {
@@ -708,6 +778,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     double t0 = omp_get_wtime();
     double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads);
     s->profile.integrate_s += omp_get_wtime() - t0;
+    if (disp2 > half_skin2 && stop_lost(s)) break; /* before its cells are built */
     if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
       s->status = BM_STATUS_NO_MEMORY; /* cannot go on without lists */
       snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the neighbour list");
@@ -888,7 +959,12 @@ bm_energy bm_sim_energy(const bm_sim *s) {
 
 int bm_sim_lost_beads(const bm_sim *s) {
   int lost = 0;
-  for (int i = 0; i < s->beads.n; ++i)
+  const double dmax = largest_diameter(&s->beads);
+  for (int i = 0; i < s->beads.n; ++i) {
+    if (bead_lost(s, i, dmax, NULL, 0)) {
+      ++lost;
+      continue;
+    }
     for (int w = 0; w < s->n_walls; ++w) {
       double nrm[3];
       if (bm_wall_distance_at(&s->walls[w], s->wall_axis[w], &s->beads.x[3 * i], nrm) < 0.0) {
@@ -896,6 +972,7 @@ int bm_sim_lost_beads(const bm_sim *s) {
         break;
       }
     }
+  }
   return lost;
 }
 

@@ -81,6 +81,14 @@ struct bm_sim {
   bm_profile profile;
 };
 
+/* A bead farther than this many largest bead diameters from the origin, on
+ * any axis, has left the run: it stops (bead_escaped) before the cells are
+ * built for it. There a double resolves a position to 2.2e-10 diameters
+ * (1e6 x 2^-52), about 1e-6 of a typical overlap (1e-4 diameters), so a
+ * contact is still computed to six digits; farther out it would not be,
+ * and no mill is that large. */
+#define BM_FAR_DIAMETERS 1e6
+
 /* Set-up in two halves, for bm_sim_create and the checkpoint reader: the
  * definition's parts (no beads), then skin, time-step check and lists. */
 bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err);
