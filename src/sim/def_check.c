@@ -12,10 +12,27 @@
 
 static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
+bm_error_code bm_sim_def_check_steps(const bm_sim_def *d, double dt, bm_error *err) {
+  const double least = bm_sim_def_least_duration_s(d), most = bm_sim_def_max_duration_s(d);
+  const double steps = most / dt;
+  if (steps <= BM_MAX_STEPS) return BM_OK;
+  /* the key that sets the run's length first, then the step */
+  const char *key = most > least ? "run.max_duration_s" : least > d->duration_s ? "run.min_revolutions"
+                                                                                : "run.duration_s";
+  return bm_error_set(err, BM_ERR_CASE,
+                      "%s: %g s at run.dt_s = %g s%s is %.3g steps, more than the %.3g (2^53) a run "
+                      "counts exactly: give a longer run.dt_s or a shorter %s",
+                      key, most, dt, d->dt_s == BM_AUTO ? " (auto)" : "", steps, BM_MAX_STEPS, key);
+}
+
 bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err) {
   /* the case key table declares the same range (run.dt_s > 0) for file readers */
   if ((!(d->dt_s > 0.0) || !isfinite(d->dt_s)) && d->dt_s != BM_AUTO)
     return bm_error_set(err, BM_ERR_CASE, "run.dt_s: must be > 0 or auto (got %g)", d->dt_s);
+  if (d->dt_s != BM_AUTO) { /* auto: once the step is chosen (bm_sim_new_empty) */
+    bm_error_code rc = bm_sim_def_check_steps(d, d->dt_s, err);
+    if (rc) return rc;
+  }
   if (d->stats.target_rel_error < 0.0 || !(d->stats.target_rel_error < 1.0))
     return bm_error_set(err, BM_ERR_CASE, "statistics.target_rel_error: must be >= 0 and < 1 (got %g)",
                         d->stats.target_rel_error);

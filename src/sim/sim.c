@@ -559,7 +559,9 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   s->mesh_reach = mesh_reach(def);
   if (def->dt_s == BM_AUTO) {
     s->def.dt_s = bm_sim_def_auto_dt(def, &s->auto_impact_speed, err);
-    if (!(s->def.dt_s > 0.0)) {
+    if (!(s->def.dt_s > 0.0) || bm_sim_def_check_steps(def, s->def.dt_s, err)) {
+      if (s->def.dt_s <= 0.0) /* not a step: never advised (bm_sim_def_auto_dt) */
+        bm_error_set(err, BM_ERR_TIMESTEP, "run.dt_s: auto finds no step > 0 (%g s)", s->def.dt_s);
       free(s);
       return NULL;
     }

@@ -89,6 +89,15 @@ struct bm_sim {
  * and no mill is that large. */
 #define BM_FAR_DIAMETERS 1e6
 
+/* The most steps a run may take: the step counter is an int64_t, and the
+ * step counts of a run (run.c) are computed in double, exact up to 2^53. */
+#define BM_MAX_STEPS 9007199254740992.0
+
+/* Whether the run's longest duration (bm_sim_def_max_duration_s) over dt
+ * stays within BM_MAX_STEPS; the error names the key that sets the length
+ * and run.dt_s. */
+bm_error_code bm_sim_def_check_steps(const bm_sim_def *d, double dt, bm_error *err);
+
 /* Set-up in two halves, for bm_sim_create and the checkpoint reader: the
  * definition's parts (no beads), then skin, time-step check and lists. */
 bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err);
