@@ -190,12 +190,16 @@ static void print_setup(const bm_sim *sim) {
   bm_timestep_report ts = bm_sim_timestep(sim);
   fprintf(stderr, "beadmill: %d beads, %d walls, dt %.3g s, %d threads\n", bm_sim_bead_count(sim),
           bm_sim_wall_count(sim), bm_sim_dt(sim), bm_sim_threads(sim));
-  fprintf(stderr, "beadmill: time step: %.1f steps per contact at the fastest expected impact "
-          "(%.3g m/s, contact %.3g s); Rayleigh time %.3g s\n", ts.steps_per_contact,
-          ts.impact_speed_m_s, ts.contact_time_s, ts.rayleigh_time_s);
+  if (isinf(ts.contact_time_s))
+    fprintf(stderr, "beadmill: time step: no contact can happen (fewer than two beads, no walls)\n");
+  else
+    fprintf(stderr, "beadmill: time step: %.1f steps per contact at the fastest expected impact "
+            "(%.3g m/s, contact %.3g s); Rayleigh time %.3g s\n", ts.steps_per_contact,
+            ts.impact_speed_m_s, ts.contact_time_s, ts.rayleigh_time_s);
   if (ts.warning)
-    fprintf(stderr, "beadmill: warning: fewer than 10 steps per contact: forces and restitution "
-            "are resolved coarsely; consider run.dt_s <= %.2g\n", ts.contact_time_s / 10.0);
+    fprintf(stderr, "beadmill: warning: fewer than %d steps per contact (measured to keep the "
+            "restitution within 0.01 of the case's smallest, for this contact law): the rebounds "
+            "are off by more; consider run.dt_s <= %.2g\n", ts.steps_needed, ts.advised_dt_s);
 }
 
 /* What check says of each mesh wall: its make-up, and what is wrong with it. */

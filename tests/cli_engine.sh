@@ -37,5 +37,37 @@ TWO=$'run: {duration_s: 1e-4, dt_s: 1e-8, gravity_m_s2: [0, 0, 0]}\nbeads:\n  li
 expect_error too_many_steps "$TWO" "run.duration_s: 0.0001 s at run.dt_s = 1e-23 s is 1e+19 steps" --set run.dt_s=1e-23
 expect_error too_many_steps_file "${TWO/dt_s: 1e-8/dt_s: 1e-20}" "too_many_steps_file.yaml:1: run.duration_s"
 
+# 4. listed beads that overlap each other or a wall: refused, naming both and by how much
+expect_error list_overlap "${TWO/0.0021, 0, 0/0.0019, 0, 0}" "beads.list.0: the bead overlaps beads.list.1 by 0.0001 m (0.1 of the smaller radius)"
+FLOOR=$'walls:\n  planes:\n    - {name: floor, point_m: [0, 0, -0.0009], normal: [0, 0, 1]}'
+expect_error wall_overlap "$TWO"$'\n'"$FLOOR" "beads.list.0: the bead overlaps wall floor by 0.0001 m (0.1 of its radius)"
+expect_error wall_overlap_second "$TWO"$'\n'"${FLOOR/-0.0009/-0.00099}" "beads.list.0: the bead overlaps wall floor by 1e-05 m"
+# touching, not overlapping: accepted (a bead on the floor, two beads side by side)
+expect_ok list_touching "${TWO/0.0021, 0, 0/0.002, 0, 0}"$'\n'"${FLOOR/-0.0009/-0.001}" "is ready to run"
+
+# 3. the time-step check: only contacts that can happen, a wall's impact at the bead's
+# speed plus the wall's, a warning from the measured steps per contact, no advice <= 0
+SLURRY1=$'run: {duration_s: 1e-3, dt_s: 1e-4, gravity_m_s2: [0, 0, 0]}\nslurry: {enabled: true, field: still}\nbeads:\n  list:\n    - {position_m: [0, 0, 0], diameter_mm: 2}'
+expect_ok one_bead_slurry "$SLURRY1" "no contact can happen"
+E01=$'run: {duration_s: 1e-4, dt_s: 5.9e-7, gravity_m_s2: [0, 0, 0]}\ninteractions: {default: {restitution: 0.1}}\nbeads:\n  list:\n    - {position_m: [0, 0, 0], velocity_m_s: [1, 0, 0], diameter_mm: 2}\n    - {position_m: [0.003, 0, 0], velocity_m_s: [-1, 0, 0], diameter_mm: 2}'
+expect_ok warn_e01 "$E01" "warning: fewer than 40 steps per contact"
+expect_ok wall_speed $'run: {duration_s: 1e-4, dt_s: 1e-8, gravity_m_s2: [0, 0, 0]}\nbeads:\n  list:\n    - {position_m: [0, 0, 0.01], velocity_m_s: [0, 0, -1], diameter_mm: 2}\nwalls:\n  planes:\n    - {name: floor, point_m: [0, 0, 0], normal: [0, 0, 1]}' "at the fastest expected impact (1 m/s"
+expect_ok mill_tip $'run: {duration_s: 1e-4, dt_s: 1e-7}\nchamber: {enabled: true}\nbeads:\n  list:\n    - {position_m: [0.02, 0, 0.04], diameter_mm: 2}' "at the fastest expected impact (4.65 m/s"
+expect_error no_step "${TWO/velocity_m_s: \[1, 0, 0\]/velocity_m_s: [1e200, 0, 0]}" "run.dt_s: no step resolves the shortest contact"
+printf -v out '%s' "$("$BM" check "$W/no_step.yaml" 2>&1)"
+checks=$((checks+1))
+if grep -qF "<= 0" <<<"$out"; then echo "  FAILED: no_step advises run.dt_s <= 0: $out"; fails=$((fails+1)); else echo "  ok: no advice <= 0"; fi
+
+# 5. a wall's material: named when several are listed (it fell back to the first), or rigid
+MATS=$'materials:\n  zirconia: {density_kg_m3: 6000}\n  steel: {density_kg_m3: 7900}'
+expect_error plane_unnamed "$TWO"$'\n'"$MATS"$'\n'"${FLOOR/-0.0009/-0.002}" "plane_unnamed.yaml:11: walls.planes.0.material: not given, and the case lists 2 materials (zirconia, steel)"
+expect_error chamber_unnamed $'materials:\n  zirconia: {}\n  steel: {}\nchamber:\n  diameter_mm: 85\nagitator:\n  material: steel' "chamber_unnamed.yaml:4: chamber.material: not given, and the case lists 2 materials"
+expect_error bead_rigid "${TWO/diameter_mm: 2\}/diameter_mm: 2, material: rigid\}}" "beads.list.0.material: rigid is a wall's material, not a bead's"
+expect_error named_rigid $'materials:\n  rigid: {density_kg_m3: 6000}' "named_rigid.yaml:2: materials.rigid: the name rigid is kept for rigid walls"
+expect_ok plane_rigid "$TWO"$'\n'"$MATS"$'\n'"${FLOOR/-0.0009\]/-0.002], material: rigid}"$'\ninteractions:\n  zirconia-rigid: {restitution: 0.5}' "is ready to run"
+expect_ok plane_steel "$TWO"$'\n'"$MATS"$'\n'"${FLOOR/-0.0009\]/-0.002], material: steel}" "is ready to run"
+# one material: an unnamed wall is of it, as before
+expect_ok plane_one_material "$TWO"$'\n'"${FLOOR/-0.0009/-0.002}" "is ready to run"
+
 echo "cli_engine: $checks checks, $fails failed"
 [ $fails -eq 0 ]

@@ -291,6 +291,11 @@ typedef struct bm_sim_def {
 
   int n_beads;               /* explicit beads (not owned: the caller keeps them) */
   const bm_bead_def *beads;
+  int refuse_list_overlaps;  /* 1: bm_sim_create refuses explicit beads that overlap each
+                                other, a filled bead or a wall (BM_ERR_CASE naming
+                                beads.list.K and by how much); a case file's definition has
+                                it (a listed bead 0.1 mm into a wall is launched at tens of
+                                m/s); default 0: code may start beads in contact */
   bm_fill_def fill;
   bm_mill_def mill;
   bm_slurry_def slurry;

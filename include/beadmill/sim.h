@@ -36,14 +36,25 @@ typedef enum bm_status {
 
 const char *bm_status_name(bm_status status); /* "finished", "bead_escaped", ... */
 
-/* Time-step check made at creation. */
+/* Time-step check made at creation: the elastic durations of the contacts
+ * that can happen (bead pairs when there are two beads or more, beads on
+ * each wall) at the fastest expected impact: contact.impact_speed_m_s when
+ * given, else twice the fastest bead (pairs) or the fastest bead plus the
+ * wall's own speed (walls), or a fall across the beads, at least 0.1 m/s.
+ * Fewer than BM_TIMESTEP_MIN_STEPS steps on the shortest is refused
+ * (BM_ERR_TIMESTEP); fewer than steps_needed warns. */
+#define BM_TIMESTEP_MIN_STEPS 5.0
 typedef struct bm_timestep_report {
   double impact_speed_m_s;     /* speed used for the check */
   double contact_time_s;       /* shortest contact duration at that speed */
   double steps_per_contact;    /* contact_time_s / dt_s */
   double rayleigh_time_s;      /* Rayleigh wave time of the smallest bead */
-  int warning;                 /* 1 when steps_per_contact < 10 */
+  int warning;                 /* 1 when steps_per_contact < steps_needed */
   int auto_dt;                 /* 1: run.dt_s was auto, dt chosen by bm_sim_def_auto_dt */
+  int steps_needed;            /* bm_auto_steps_per_contact of the model and the smallest e:
+                                  the fewest that keep e within 0.01 */
+  double advised_dt_s;         /* contact_time_s / steps_needed, two significant digits
+                                  rounded down (> 0; NAN when no step resolves it) */
 } bm_timestep_report;
 
 /* The steps per contact that run.dt_s: auto takes for a contact law and

@@ -48,7 +48,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
     const int thread = omp_get_thread_num(), nt = omp_get_num_threads();
     const bm_contact_life life = bm_contact_pass_life(pass, thread);
     bm_contact_batch *bt = &batch[thread];
-    const bm_pair_props(*const pair)[BM_MAX_MATERIALS] = pass->mat->pair; /* once, not per contact */
+    const bm_pair_props(*const pair)[BM_MAX_MATERIALS + 1] = pass->mat->pair; /* once, not per contact */
     for (int part = thread; part < l->n_parts; part += nt) {
       const bm_state_stream *rd = &l->cur[part];
       bm_state_stream *wr = &l->next[part];

@@ -111,10 +111,12 @@ bm_tangential_mindlin_kt(const bm_pair_props *pp, double sq) {
 }
 
 /* Normal stiffness of the linear model for a pair: given, or such that the
- * peak overlap of a head-on impact at v_ref equals Hertz's, N/m. */
+ * peak overlap of a head-on impact at v_ref equals Hertz's, N/m. A given k_n
+ * is two equal bodies' springs in series (each 2 k_n); against a rigid wall
+ * the bead's alone is left: 2 k_n. The derived one has it from Y*. */
 static inline double bm_linear_kn(const bm_contact_law *law, const bm_pair_props *pp,
                                   double r_star, double m_star) {
-  if (law->linear_kn > 0.0) return law->linear_kn;
+  if (law->linear_kn > 0.0) return pp->rigid ? 2.0 * law->linear_kn : law->linear_kn;
   double v2 = law->v_ref * law->v_ref;
   double dmax = pow(15.0 * m_star * v2 / (16.0 * pp->y_star * sqrt(r_star)), 0.4);
   return m_star * v2 / (dmax * dmax);

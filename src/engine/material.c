@@ -70,6 +70,10 @@ int bm_materials_find(const bm_materials *m, const char *name) {
   return -1;
 }
 
+int bm_materials_find_wall(const bm_materials *m, const char *name) {
+  return strcmp(name, BM_RIGID_NAME) == 0 ? BM_RIGID : bm_materials_find(m, name);
+}
+
 static const bm_interaction_def *find_interaction(const bm_sim_def *def, const char *a,
                                                   const char *b) {
   for (int k = 0; k < def->n_interactions; ++k) {
@@ -89,6 +93,9 @@ bm_error_code bm_materials_init(bm_materials *m, const bm_sim_def *def, bm_error
   m->n = def->n_materials;
   for (int i = 0; i < m->n; ++i) {
     const bm_material_def *d = &def->materials[i];
+    if (strcmp(d->name, BM_RIGID_NAME) == 0)
+      return bm_error_set(err, BM_ERR_CASE, "materials.%s: the name is kept for rigid walls (a wall's "
+                          "material: rigid); give the material another name", d->name);
     if (!(d->density_kg_m3 > 0) || !(d->youngs_modulus_pa > 0) ||
         !(d->poisson_ratio > -1.0 && d->poisson_ratio < 0.5))
       return bm_error_set(err, BM_ERR_CASE,
@@ -101,8 +108,12 @@ bm_error_code bm_materials_init(bm_materials *m, const bm_sim_def *def, bm_error
   if (!model)
     return bm_error_set(err, BM_ERR_CASE, "contact.model: unknown model %d", (int)def->contact_model);
   const double p = model->damping_p, q = model->damping_q;
+  /* the rigid wall: 1/E = 0 in the sums below */
+  m->def[BM_RIGID] = (bm_material_def){.name = BM_RIGID_NAME, .density_kg_m3 = INFINITY,
+                                       .youngs_modulus_pa = INFINITY, .poisson_ratio = 0.0};
   for (int i = 0; i < m->n; ++i)
-    for (int j = i; j < m->n; ++j) {
+    for (int j = i; j <= m->n; ++j) {
+      if (j == m->n) j = BM_RIGID; /* the last: each material against a rigid wall */
       const bm_material_def *a = &m->def[i], *b = &m->def[j];
       const bm_interaction_def *it = find_interaction(def, a->name, b->name);
       if (!(it->restitution > 0.0 && it->restitution <= 1.0) || !(it->friction >= 0.0) ||
@@ -112,19 +123,23 @@ bm_error_code bm_materials_init(bm_materials *m, const bm_sim_def *def, bm_error
                             "rolling_friction >= 0", a->name, b->name);
       bm_pair_props pp;
       double na = a->poisson_ratio, nb = b->poisson_ratio;
-      pp.y_star = 1.0 / ((1 - na * na) / a->youngs_modulus_pa + (1 - nb * nb) / b->youngs_modulus_pa);
+      const int rigid = j == BM_RIGID;
+      pp.y_star = 1.0 / ((1 - na * na) / a->youngs_modulus_pa +
+                         (rigid ? 0.0 : (1 - nb * nb) / b->youngs_modulus_pa));
       pp.g_star = 1.0 / (2 * (2 - na) * (1 + na) / a->youngs_modulus_pa +
-                         2 * (2 - nb) * (1 + nb) / b->youngs_modulus_pa);
+                         (rigid ? 0.0 : 2 * (2 - nb) * (1 + nb) / b->youngs_modulus_pa));
+      pp.rigid = rigid;
       pp.restitution = it->restitution;
       pp.friction = it->friction;
       pp.rolling_friction = it->rolling_friction;
       /* Same restitution in every pair is common: reuse the solve. */
       int reused = 0;
       for (int k = 0; k <= i && !reused; ++k)
-        for (int l = k; l < m->n && !reused; ++l) {
-          if (k == i && l >= j) break;
-          if (m->pair[k][l].restitution == pp.restitution) {
-            pp.damping = m->pair[k][l].damping;
+        for (int l = k; l <= m->n && !reused; ++l) {
+          const int ll = l == m->n ? BM_RIGID : l; /* solved before (i, j) */
+          if (k == i && ll >= j) break;
+          if (m->pair[k][ll].restitution == pp.restitution) {
+            pp.damping = m->pair[k][ll].damping;
             reused = 1;
           }
         }

@@ -16,20 +16,30 @@ typedef struct bm_pair_props {
   double restitution;
   double friction;
   double rolling_friction;
+  int rigid;          /* 1: b is BM_RIGID (bm_linear_kn doubles a given k_n) */
 } bm_pair_props;
 
+/* The material index of a rigid wall ("rigid" in a wall's material key):
+ * infinite stiffness, so the bead's own stiffness alone is in series, and
+ * its restitution and friction are the interaction "A-rigid"'s (or the
+ * default's). The slot after the listed materials' room; never a bead's. */
+#define BM_RIGID BM_MAX_MATERIALS
+#define BM_RIGID_NAME "rigid"
+
 typedef struct bm_materials {
-  int n;
-  bm_material_def def[BM_MAX_MATERIALS];
-  bm_pair_props pair[BM_MAX_MATERIALS][BM_MAX_MATERIALS];
+  int n;              /* listed materials (0 .. n-1); BM_RIGID is there besides */
+  bm_material_def def[BM_MAX_MATERIALS + 1];
+  bm_pair_props pair[BM_MAX_MATERIALS + 1][BM_MAX_MATERIALS + 1];
 } bm_materials;
 
 /* Build the table from the definition; the contact model decides the damping
  * equation. Returns BM_OK or an error naming the material or pair. */
 bm_error_code bm_materials_init(bm_materials *m, const bm_sim_def *def, bm_error *err);
 
-/* Index of a material by name, or -1. */
+/* Index of a listed material by name, or -1 (a bead's material). */
 int bm_materials_find(const bm_materials *m, const char *name);
+/* The same, or BM_RIGID for "rigid" (a wall's material). */
+int bm_materials_find_wall(const bm_materials *m, const char *name);
 
 /* The dimensionless damping A for which the contact equation
  *   x'' = -x^p - A x^q x',  x(0) = 0, x'(0) = 1,

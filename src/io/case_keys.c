@@ -78,8 +78,9 @@ static const field plane_items[] = {
     {.key = "normal", .type = F_VEC3, .unit = "-", .def_text = "required",
      .doc = "normal, any length > 0; beads live on the side it points to",
      AT_ITEM(bm_plane_def, normal), .flags = REQUIRED | NONZERO},
-    {.key = "material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
-     .doc = "wall material", AT_ITEM(bm_plane_def, material)},
+    {.key = "material", .type = F_MATERIAL, .unit = "-", .def_text = "the only material (required when several are listed)",
+     .doc = "wall material: a listed one, or rigid (infinitely stiff: the bead's stiffness alone)",
+     AT_ITEM(bm_plane_def, material), .flags = WALL},
 };
 
 static const field mesh_items[] = {
@@ -89,8 +90,9 @@ static const field mesh_items[] = {
     {.key = "name", .type = F_NAME, .unit = "-", .def_text = "required",
      .doc = "part name, unique among the walls; used in messages and outputs",
      AT_ITEM(bm_mesh_def, name), .flags = REQUIRED},
-    {.key = "material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
-     .doc = "wall material", AT_ITEM(bm_mesh_def, material)},
+    {.key = "material", .type = F_MATERIAL, .unit = "-", .def_text = "the only material (required when several are listed)",
+     .doc = "wall material: a listed one, or rigid (infinitely stiff: the bead's stiffness alone)",
+     AT_ITEM(bm_mesh_def, material), .flags = WALL},
     {.key = "unit", .type = F_ENUM, .unit = "-", .doc = "the file's unit of length",
      AT_ITEM(bm_mesh_def, unit), CHOICES(mesh_unit_names)},
     {.key = "rotation_deg", .type = F_VEC3, .unit = "deg",
@@ -272,8 +274,9 @@ const field bm_case_keys[N_TOP] = {
      .doc = "axis direction, front lid to back lid, any length > 0; angles go from e1 (+y made "
             "perpendicular to it, +z when it is along y) towards e2 = axis x e1",
      AT_SIM(mill.axis), .flags = NONZERO},
-    {.key = "chamber.material", .type = F_MATERIAL, .unit = "-", .def_text = "the first material",
-     .doc = "material of the chamber wall and lids", AT_SIM(mill.chamber_material)},
+    {.key = "chamber.material", .type = F_MATERIAL, .unit = "-", .def_text = "the only material (required when several are listed)",
+     .doc = "material of the chamber wall and lids: a listed one, or rigid",
+     AT_SIM(mill.chamber_material), .flags = WALL},
     {.key = "chamber.walls", .type = F_ENUM, .unit = "-",
      .doc = "analytic: the cylinder wall and the two lids are walls; none: they are not (meshes "
             "bound the beads), while the chamber's sizes still set the frame, the slurry's flow "
@@ -286,9 +289,9 @@ const field bm_case_keys[N_TOP] = {
     {.key = "agitator.ramp_s", .type = F_NUMBER, .unit = "s",
      .doc = "linear ramp-up from rest to agitator.speed_rpm; 0 = full speed at once",
      AT_SIM(mill.ramp_s), GE(0)},
-    {.key = "agitator.material", .type = F_MATERIAL, .unit = "-",
-     .def_text = "the first material", .doc = "material of the shaft, pins and discs",
-     AT_SIM(mill.agitator_material)},
+    {.key = "agitator.material", .type = F_MATERIAL, .unit = "-", .def_text = "the only material (required when several are listed)",
+     .doc = "material of the shaft, pins and discs: a listed one, or rigid",
+     AT_SIM(mill.agitator_material), .flags = WALL},
     {.key = "agitator.walls", .type = F_ENUM, .unit = "-",
      .doc = "analytic: the shaft, pins and discs are walls; none: they are not (turning meshes "
             "stand in for them), while their sizes still set the slurry's flow",

@@ -225,8 +225,12 @@ static int read_field(ctx *x, const field *f, const entry *e, const char *path, 
   case F_NAME:
   case F_MATERIAL:
     if (!s) return bm_case_fail(x, at, path, "expected a name (got %s)", kind_name(v));
-    if (f->type == F_MATERIAL && find_material(x->sim, s) < 0)
+    if (f->type == F_MATERIAL && find_material(x->sim, s) < 0 &&
+        !((f->flags & WALL) && strcmp(s, "rigid") == 0)) {
+      if (strcmp(s, "rigid") == 0)
+        return bm_case_fail(x, at, path, "rigid is a wall's material, not a bead's");
       return unknown_material(x, at, path, s);
+    }
     if (strlen(s) >= BM_NAME_MAX)
       return bm_case_fail(x, at, path, "too long (at most %d characters)", BM_NAME_MAX - 1);
     for (const char *c = s; *c; ++c)
@@ -310,6 +314,9 @@ static int read_materials(ctx *x, const field *f, const entry *e) {
       snprintf(path, sizeof path, "%s.%s", f->key, me->key);
       if (!valid_material_name(me->key))
         return bm_case_fail(x, me->at, path, "material names may contain only letters, digits and '_'");
+      if (strcmp(me->key, "rigid") == 0)
+        return bm_case_fail(x, me->at, path, "the name rigid is kept for rigid walls (a wall's "
+                            "material: rigid); give the material another name");
       if (strlen(me->key) >= BM_NAME_MAX)
         return bm_case_fail(x, me->at, path, "material name too long (at most %d characters)",
                             BM_NAME_MAX - 1);
@@ -358,9 +365,18 @@ static int read_interactions(ctx *x, const field *f, const entry *e) {
     char a[PATH_MAX_LEN], b[PATH_MAX_LEN];
     snprintf(a, sizeof a, "%.*s", (int)(dash - ie->key), ie->key);
     snprintf(b, sizeof b, "%s", dash + 1);
+    /* a bead's material against another's, or against a rigid wall ("A-rigid") */
     int ia = find_material(s, a), ib = find_material(s, b);
+    if (ia < 0 && strcmp(a, "rigid") == 0 && ib >= 0) {
+      snprintf(a, sizeof a, "%s", s->materials[ib].name);
+      snprintf(b, sizeof b, "rigid");
+      ia = ib;
+      ib = -2;
+    } else if (ib < 0 && strcmp(b, "rigid") == 0 && ia >= 0) {
+      ib = -2;
+    }
     if (ia < 0) return unknown_material(x, ie->at, path, a);
-    if (ib < 0) return unknown_material(x, ie->at, path, b);
+    if (ib == -1) return unknown_material(x, ie->at, path, b);
     for (int k = 0; k < n; ++k) {
       const bm_interaction_def *o = &s->interactions[k];
       if ((strcmp(o->a, a) == 0 && strcmp(o->b, b) == 0) ||
@@ -374,7 +390,8 @@ static int read_interactions(ctx *x, const field *f, const entry *e) {
       return bm_case_fail(x, ie->at, path, "too many interactions (at most %d)", BM_MAX_INTERACTIONS);
     bm_interaction_def d = s->default_interaction;
     memcpy(d.a, s->materials[ia].name, sizeof d.a);
-    memcpy(d.b, s->materials[ib].name, sizeof d.b);
+    if (ib >= 0) memcpy(d.b, s->materials[ib].name, sizeof d.b);
+    else snprintf(d.b, sizeof d.b, "rigid");
     if (read_item(x, f->items, f->n_items, ie, path, &d)) return -1;
     where[n] = ie->at;
     keys[n] = ie->key;
@@ -610,6 +627,42 @@ static int validate(ctx *x, const node *root) {
   return check_across(x);
 }
 
+/* With several materials listed, every wall names its own (the reader fills
+ * in the first one, which used to stand for it unsaid): a missing key is an
+ * error at the wall's section or list item. */
+static int check_wall_materials(ctx *x) {
+  const bm_sim_def *s = x->sim;
+  if (s->n_materials < 2) return 0;
+  char names[BM_MESSAGE_MAX / 2] = "";
+  for (int i = 0, k = 0; i < s->n_materials && (size_t)k < sizeof names; ++i)
+    k += snprintf(names + k, sizeof names - (size_t)k, "%s%s", i ? ", " : "", s->materials[i].name);
+  const struct { const char *key, *section; int used; } parts[] = {
+      {"chamber.material", "chamber", s->mill.enabled && !s->mill.chamber_meshed},
+      {"agitator.material", "agitator", s->mill.enabled && !s->mill.agitator_meshed}};
+  for (int k = 0; k < 2; ++k) {
+    if (!parts[k].used || x->found[bm_case_key_index(parts[k].key)]) continue;
+    const entry *se = section_entry(x, parts[k].section);
+    loc at = se ? se->at : (loc){NULL, 0};
+    return bm_case_fail(x, at, parts[k].key, "not given, and the case lists %d materials (%s): name the "
+                        "%s's material (one of them, or rigid)", s->n_materials, names, parts[k].section);
+  }
+  const char *lists[] = {"walls.planes", "walls.meshes"};
+  for (int k = 0; k < 2; ++k) {
+    const int li = bm_case_key_index(lists[k]);
+    const node *v = li >= 0 ? container(x->found[li]) : NULL;
+    if (!v || v->kind != N_SEQ) continue;
+    for (int i = 0; i < v->n; ++i) {
+      const node *it = v->items[i].val;
+      if (!it || it->kind != N_MAP || bm_case_map_find(it, "material")) continue;
+      char path[PATH_MAX_LEN];
+      snprintf(path, sizeof path, "%s.%d.material", lists[k], i);
+      return bm_case_fail(x, v->items[i].at, path, "not given, and the case lists %d materials (%s): "
+                          "name the wall's material (one of them, or rigid)", s->n_materials, names);
+    }
+  }
+  return 0;
+}
+
 static int check_across(ctx *x) {
   bm_sim_def *s = x->sim;
   const entry *chamber = section_entry(x, "chamber"), *agitator = section_entry(x, "agitator");
@@ -650,6 +703,7 @@ static int check_across(ctx *x) {
                    axis[k], lo, hi);
     }
   }
+  if (check_wall_materials(x)) return -1;
   bm_output_def *out = x->out;
   /* output.interval_s is the statistics' sample interval: one default for both */
   s->stats.sample_interval_s = out->interval_s;
@@ -657,6 +711,7 @@ static int check_across(ctx *x) {
   if (out->trajectory_interval_s == 0) out->trajectory_interval_s = out->interval_s;
   if (out->vtk_interval_s == 0) out->vtk_interval_s = s->duration_s / 10;
   s->record_contacts = out->contacts ? 1 : 0;
+  s->refuse_list_overlaps = 1; /* beads.list is placed by hand: an overlap is a mistake */
   return 0;
 }
 

@@ -96,7 +96,8 @@ _Static_assert(sizeof(bm_mesh_part) == sizeof(int) && sizeof(bm_mesh_unit) == si
 
 typedef enum target { T_SIM, T_OUT, T_ITEM } target;
 typedef enum bound_kind { B_NONE, B_INCL, B_EXCL } bound_kind;
-enum { REQUIRED = 1, NONZERO = 2, AUTO = 4 /* F_NUMBER: "auto" stores BM_AUTO */ };
+enum { REQUIRED = 1, NONZERO = 2, AUTO = 4 /* F_NUMBER: "auto" stores BM_AUTO */,
+       WALL = 8 /* F_MATERIAL: a wall's: "rigid" too, and named when several are listed */ };
 
 typedef struct ctx ctx;
 

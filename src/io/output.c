@@ -98,6 +98,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_num(f, "impact_speed_m_s", ts.impact_speed_m_s);
   key_num(f, "contact_time_s", ts.contact_time_s);
   key_num(f, "steps_per_contact", ts.steps_per_contact);
+  key_int(f, "steps_per_contact_needed", ts.steps_needed);
   key_num(f, "rayleigh_time_s", ts.rayleigh_time_s);
   const bm_slurry_def *sl = &bm_sim_definition(s)->slurry;
   key_bool(f, "slurry_enabled", sl->enabled);

@@ -1,6 +1,7 @@
 /* The simulation object: creation and checks, the step pipeline, accessors. */
 #include "sim/sim.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,24 +87,41 @@ const char *bm_status_name(bm_status status) {
   return status_names[status];
 }
 
-/* Material index by name; "" means the first material. */
+/* A bead's material index by name; "" means the first material. */
 static int material_index(const bm_sim *s, const char *name, const char *what, bm_error *err) {
   if (name[0] == '\0') return 0;
   int m = bm_materials_find(&s->mat, name);
+  if (m < 0)
+    bm_error_set(err, BM_ERR_CASE, "%s: unknown material '%s'%s", what, name,
+                 strcmp(name, BM_RIGID_NAME) ? "" : " (rigid is for walls only)");
+  return m;
+}
+
+/* A wall's material index by name: a listed material or BM_RIGID; "" only
+ * when one material is listed (it is then that one). */
+static int wall_material_index(const bm_sim *s, const char *name, const char *what, bm_error *err) {
+  if (name[0] == '\0' && s->mat.n > 1) {
+    bm_error_set(err, BM_ERR_CASE, "%s: not given, and %d materials are listed: name the wall's "
+                 "material (one of them, or rigid)", what, s->mat.n);
+    return -1;
+  }
+  if (name[0] == '\0') return 0;
+  int m = bm_materials_find_wall(&s->mat, name);
   if (m < 0) bm_error_set(err, BM_ERR_CASE, "%s: unknown material '%s'", what, name);
   return m;
 }
 
 static double bead_speed(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-/* Fastest expected impact when the case gives none: twice the fastest initial
- * bead (head-on), or the speed of a fall across the beads' extent. */
-static double estimate_impact_speed(const bm_sim *s) {
+/* The fastest bead (its centre plus its rim's turning speed), m/s, and the
+ * speed of a fall across the beads' extent, m/s. */
+static void bead_speeds_now(const bm_sim *s, double *vmax, double *fall) {
   const bm_beads *b = &s->beads;
-  double vmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  *vmax = 0.0;
   for (int i = 0; i < b->n; ++i) {
     double v = bead_speed(&b->v[3 * i]) + b->radius[i] * bead_speed(&b->w[3 * i]);
-    if (v > vmax) vmax = v;
+    if (v > *vmax) *vmax = v;
     for (int k = 0; k < 3; ++k) {
       if (b->x[3 * i + k] < lo[k]) lo[k] = b->x[3 * i + k];
       if (b->x[3 * i + k] > hi[k]) hi[k] = b->x[3 * i + k];
@@ -112,52 +130,113 @@ static double estimate_impact_speed(const bm_sim *s) {
   double extent = 0.0;
   for (int k = 0; k < 3; ++k)
     if (b->n && hi[k] - lo[k] > extent) extent = hi[k] - lo[k];
-  double g = bead_speed(s->gravity);
+  *fall = sqrt(2.0 * bead_speed(s->gravity) * extent);
+}
+
+/* Fastest expected impact when the case gives none: twice the fastest initial
+ * bead (head-on), or the speed of a fall across the beads' extent, at least
+ * 0.1 m/s. The linear law's reference speed (its derived stiffness), so
+ * results depend on it: the bead pairs' check speed. */
+static double estimate_impact_speed(const bm_sim *s) {
+  double vmax, fall;
+  bead_speeds_now(s, &vmax, &fall);
   double v = 2.0 * vmax;
-  double fall = sqrt(2.0 * g * extent);
   if (fall > v) v = fall;
   return v > 0.1 ? v : 0.1;
 }
 
+/* The fastest surface speed of wall w: an agitator part's at the agitator's
+ * full speed (its farthest point from the axis), 0 for a still wall. */
+static double wall_speed(const bm_sim *s, const bm_wall *w) {
+  if (!w->rotating) return 0.0;
+  const double omega = fabs(s->def.mill.speed_rpm) * 2.0 * BM_PI / 60.0;
+  if (w->kind == BM_WALL_MESH) return omega * w->rho_hi;
+  /* a pin reaches out to t1 from the axis; the shaft and a disc to their radius */
+  return omega * (w->swept ? w->t1 : w->radius);
+}
+
+static double smallest_restitution(const bm_sim_def *d);
+
+/* The time-step check. The contacts that can happen: bead pairs (two beads
+ * at least; the smallest bead of each material present against the smallest
+ * of each) and each bead material against each wall. Their elastic
+ * durations at the fastest expected impact: contact.impact_speed_m_s (or
+ * auto's speed) for every contact when given; else, for a pair, twice the
+ * fastest bead or a fall across the beads (estimate_impact_speed), for a
+ * wall the fastest bead plus the wall's own speed (wall_speed), or the fall,
+ * at least 0.1 m/s. Fewer than BM_TIMESTEP_MIN_STEPS steps on the shortest:
+ * refused (unstable); fewer than bm_auto_steps_per_contact(model, the
+ * smallest e): a warning, the restitution is then off by more than 0.01. */
 static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
   bm_timestep_report *ts = &s->timestep;
   const bm_beads *b = &s->beads;
-  ts->impact_speed_m_s = s->auto_impact_speed > 0   ? s->auto_impact_speed
-                         : s->def.impact_speed_m_s > 0 ? s->def.impact_speed_m_s
-                                                       : estimate_impact_speed(s);
+  const double given = s->auto_impact_speed > 0   ? s->auto_impact_speed
+                       : s->def.impact_speed_m_s > 0 ? s->def.impact_speed_m_s
+                                                     : 0.0;
+  const double v_pair = given > 0.0 ? given : estimate_impact_speed(s);
+  double vmax, fall;
+  bead_speeds_now(s, &vmax, &fall);
   ts->auto_dt = s->auto_impact_speed > 0;
-  s->law.v_ref = ts->impact_speed_m_s;
+  s->law.v_ref = v_pair;
+  ts->impact_speed_m_s = v_pair;
   ts->contact_time_s = INFINITY;
   ts->rayleigh_time_s = INFINITY;
-  /* the smallest bead of each material, against itself and every wall material */
+  ts->steps_per_contact = INFINITY;
+  ts->steps_needed = bm_auto_steps_per_contact(s->def.contact_model, smallest_restitution(&s->def));
+  ts->advised_dt_s = INFINITY;
+  ts->warning = 0;
+  /* the smallest bead of each material */
+  int imin[BM_MAX_MATERIALS], count[BM_MAX_MATERIALS];
+  for (int m = 0; m < s->mat.n; ++m) imin[m] = -1, count[m] = 0;
+  for (int i = 0; i < b->n; ++i) {
+    const int m = b->material[i];
+    count[m]++;
+    if (imin[m] < 0 || b->radius[i] < b->radius[imin[m]]) imin[m] = i;
+  }
   for (int m = 0; m < s->mat.n; ++m) {
-    int imin = -1;
-    for (int i = 0; i < b->n; ++i)
-      if (b->material[i] == m && (imin < 0 || b->radius[i] < b->radius[imin])) imin = i;
-    if (imin < 0) continue;
-    double r = b->radius[imin], mass = 1.0 / b->inv_mass[imin];
-    double tc = bm_contact_duration(&s->law, &s->mat.pair[m][m], 0.5 * r, 0.5 * mass, ts->impact_speed_m_s);
-    if (tc < ts->contact_time_s) ts->contact_time_s = tc;
+    if (imin[m] < 0) continue;
+    const double r = b->radius[imin[m]], mass = 1.0 / b->inv_mass[imin[m]];
+    for (int n = m; n < s->mat.n; ++n) {
+      if (imin[n] < 0 || (n == m && count[m] < 2)) continue;
+      const double rn = b->radius[imin[n]], mn = 1.0 / b->inv_mass[imin[n]];
+      const double tc = bm_contact_duration(&s->law, &s->mat.pair[m][n], r * rn / (r + rn),
+                                            mass * mn / (mass + mn), v_pair);
+      if (!(tc >= ts->contact_time_s)) ts->contact_time_s = tc, ts->impact_speed_m_s = v_pair;
+    }
     for (int w = 0; w < s->n_walls; ++w) {
-      tc = bm_contact_duration(&s->law, &s->mat.pair[m][s->walls[w].material], r, mass,
-                               ts->impact_speed_m_s);
-      if (tc < ts->contact_time_s) ts->contact_time_s = tc;
+      const double vw = given > 0.0 ? given : fmax(fmax(vmax + wall_speed(s, &s->walls[w]), fall), 0.1);
+      const double tc = bm_contact_duration(&s->law, &s->mat.pair[m][s->walls[w].material], r, mass, vw);
+      if (!(tc >= ts->contact_time_s)) ts->contact_time_s = tc, ts->impact_speed_m_s = vw;
     }
     const bm_material_def *md = &s->mat.def[m];
     double shear = md->youngs_modulus_pa / (2.0 * (1.0 + md->poisson_ratio));
     double tr = BM_PI * r * sqrt(md->density_kg_m3 / shear) / (0.1631 * md->poisson_ratio + 0.8766);
     if (tr < ts->rayleigh_time_s) ts->rayleigh_time_s = tr;
   }
-  if (!isfinite(ts->contact_time_s)) return BM_OK; /* no beads */
+  if (ts->contact_time_s == INFINITY) return BM_OK; /* no contact can happen */
   ts->steps_per_contact = ts->contact_time_s / s->dt;
-  ts->warning = ts->steps_per_contact < 10.0;
-  if (ts->steps_per_contact < 5.0)
+  /* two significant digits, rounded down, as run.dt_s: auto's: the advice holds */
+  const double dt = ts->contact_time_s / ts->steps_needed;
+  if (dt > 0.0 && isfinite(dt)) {
+    const double scale = pow(10.0, floor(log10(dt)) - 1.0);
+    ts->advised_dt_s = floor(dt / scale * (1.0 + 1e-12)) * scale;
+    if (!(ts->advised_dt_s > 0.0)) ts->advised_dt_s = dt;
+  } else {
+    ts->advised_dt_s = NAN; /* no step resolves it */
+  }
+  ts->warning = !(ts->steps_per_contact >= ts->steps_needed);
+  if (!(ts->advised_dt_s > 0.0))
+    return bm_error_set(err, BM_ERR_TIMESTEP,
+                        "run.dt_s: no step resolves the shortest contact (%.3g s at the fastest "
+                        "expected impact, %.3g m/s): check the beads' velocities and "
+                        "contact.impact_speed_m_s", ts->contact_time_s, ts->impact_speed_m_s);
+  if (!(ts->steps_per_contact >= BM_TIMESTEP_MIN_STEPS))
     return bm_error_set(err, BM_ERR_TIMESTEP,
                         "run.dt_s: %g s resolves the shortest contact (%.3g s at the fastest "
-                        "expected impact, %.3g m/s) with only %.2f steps; at least 5 are needed "
-                        "for a stable run and 10 for accuracy: use run.dt_s <= %.2g",
+                        "expected impact, %.3g m/s) with only %.2f steps; at least %g are needed "
+                        "for a stable run and %d for the restitution within 0.01: use run.dt_s <= %.2g",
                         s->dt, ts->contact_time_s, ts->impact_speed_m_s, ts->steps_per_contact,
-                        ts->contact_time_s / 10.0);
+                        BM_TIMESTEP_MIN_STEPS, ts->steps_needed, ts->advised_dt_s);
   return BM_OK;
 }
 
@@ -193,14 +272,17 @@ static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
     }
     char what[64];
     snprintf(what, sizeof what, "walls.planes.%d.material", w);
-    wall->material = material_index(s, pd->material, what, err);
+    wall->material = wall_material_index(s, pd->material, what, err);
     if (wall->material < 0) return BM_ERR_CASE;
   }
   const bm_mill_def *m = &s->def.mill;
   if (m->enabled) {
-    int cm = material_index(s, m->chamber_material, "chamber.material", err);
+    /* a meshed part's material is its meshes' */
+    int cm = m->chamber_meshed && !m->chamber_material[0]
+                 ? 0 : wall_material_index(s, m->chamber_material, "chamber.material", err);
     if (cm < 0) return BM_ERR_CASE;
-    int am = material_index(s, m->agitator_material, "agitator.material", err);
+    int am = m->agitator_meshed && !m->agitator_material[0]
+                 ? 0 : wall_material_index(s, m->agitator_material, "agitator.material", err);
     if (am < 0) return BM_ERR_CASE;
     bm_error_code rc = bm_walls_add_mill(m, cm, am, s->walls, &s->n_walls, &s->frame, err);
     if (rc) return rc;
@@ -211,7 +293,7 @@ static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
     const bm_mesh_def *md = &s->def.meshes[k];
     char what[64];
     snprintf(what, sizeof what, "walls.meshes.%d.material", k);
-    const int mat = material_index(s, md->material, what, err);
+    const int mat = wall_material_index(s, md->material, what, err);
     if (mat < 0) return BM_ERR_CASE;
     bm_error_code rc = bm_walls_add_mesh(md, k, mat, reach, m->enabled ? &s->frame : NULL, m, &s->meshes[k],
                                          s->walls, &s->n_walls, err);
@@ -303,20 +385,15 @@ static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_
   return 0;
 }
 
-/* Whether bead i has left the run: its position is not finite, it is
- * farther than BM_FAR_DIAMETERS largest bead diameters (dmax) from the
- * origin on any axis, or it is outside the box of a vessel mesh
- * (walls.meshes with inside: true; not turning) by more than its radius. A
- * bead behind an analytic wall is found by the wall pass (it is a candidate
- * of that wall); these are the ones no wall finds: a bead that jumps a
- * mesh's surface in one step, or flies off where no wall bounds it. what:
- * why, for a message (may be NULL). */
-static int bead_lost(const bm_sim *s, int i, double dmax, char *what, size_t size) {
+/* Whether bead i, at a finite position, has left the run where no wall
+ * finds it: farther than BM_FAR_DIAMETERS largest bead diameters (dmax) from
+ * the origin on any axis, or outside the box of a vessel mesh (walls.meshes
+ * with inside: true; not turning) by more than its radius (a bead that
+ * jumped the mesh's surface in one step). A bead behind an analytic wall is
+ * found by the wall pass (it is a candidate of that wall). what: why, for a
+ * message (may be NULL). */
+static int bead_far(const bm_sim *s, int i, double dmax, char *what, size_t size) {
   const double *x = &s->beads.x[3 * i], far = BM_FAR_DIAMETERS * dmax;
-  if (!isfinite(x[0] + x[1] + x[2])) {
-    if (what) snprintf(what, size, "has a non-finite position");
-    return 1;
-  }
   if (fabs(x[0]) > far || fabs(x[1]) > far || fabs(x[2]) > far) {
     if (what)
       snprintf(what, size, "is beyond %.3g m from the origin (%g bead diameters): it has left the run",
@@ -340,17 +417,34 @@ static int bead_lost(const bm_sim *s, int i, double dmax, char *what, size_t siz
   return 0;
 }
 
+/* bead_far, or a position that is not finite. In a step the latter is left
+ * to the integrator's check (the cells take it), which names the first bead
+ * whose position or velocity is not finite. */
+static int bead_lost(const bm_sim *s, int i, double dmax, char *what, size_t size) {
+  const double *x = &s->beads.x[3 * i];
+  if (!isfinite(x[0] + x[1] + x[2])) {
+    if (what) snprintf(what, size, "has a non-finite position");
+    return 1;
+  }
+  return bead_far(s, i, dmax, what, size);
+}
+
 static double largest_diameter(const bm_beads *b) {
   double dmax = 0.0;
   for (int i = 0; i < b->n; ++i) dmax = fmax(dmax, 2.0 * b->radius[i]);
   return dmax;
 }
 
-/* The lowest-index bead that has left the run (bead_lost), or -1. */
-static int find_lost_bead(const bm_sim *s, char *what, size_t size) {
+/* The lowest-index bead that has left the run (bead_lost; in_step: finite
+ * positions only, bead_far), or -1. */
+static int find_lost_bead(const bm_sim *s, int in_step, char *what, size_t size) {
   const double dmax = largest_diameter(&s->beads);
-  for (int i = 0; i < s->beads.n; ++i)
-    if (bead_lost(s, i, dmax, what, size)) return i;
+  for (int i = 0; i < s->beads.n; ++i) {
+    const double *x = &s->beads.x[3 * i];
+    if (in_step ? isfinite(x[0] + x[1] + x[2]) && bead_far(s, i, dmax, what, size)
+                : bead_lost(s, i, dmax, what, size))
+      return i;
+  }
   return -1;
 }
 
@@ -468,6 +562,56 @@ static bm_error_code check_initial_overlaps(bm_sim *s, bm_error *err) {
                       s->overlap_value, s->def.max_overlap_fraction);
 }
 
+/* Listed beads (beads.list) must not overlap each other, a filled bead or a
+ * wall: a case that places one 0.1 mm into a wall launches it at tens of
+ * m/s. The tolerance, BM_LIST_OVERLAP_TOL of the smaller radius, is far
+ * above the round-off of decimal positions (a double's 1e-16 of the
+ * coordinate) and far below any overlap that matters (a Hertz force at
+ * 1e-9 of the radius is 3e-14 of the force at 1e-3). The first listed bead
+ * (lowest id) with an overlap, and its largest, are named. */
+static bm_error_code check_listed_overlaps(const bm_sim *s, bm_error *err) {
+  const bm_beads *b = &s->beads;
+  const int n_list = s->def.n_beads;
+  int who = INT_MAX, other = -1, wall = -1;
+  double worst = 0.0;
+  for (int i = 0; i < b->n && n_list > 0; ++i) {
+    for (int32_t p = s->pairs.start[i]; p < s->pairs.start[i + 1]; ++p) {
+      const int j = s->pairs.other[p];
+      if (b->id[i] >= n_list && b->id[j] >= n_list) continue;
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) d2 += (b->x[3 * j + k] - b->x[3 * i + k]) * (b->x[3 * j + k] - b->x[3 * i + k]);
+      const double overlap = b->radius[i] + b->radius[j] - sqrt(d2);
+      if (!(overlap > BM_LIST_OVERLAP_TOL * fmin(b->radius[i], b->radius[j]))) continue;
+      /* named by the listed one of lower id */
+      int a = b->id[i], c = b->id[j];
+      if (a >= n_list || (c < n_list && c < a)) { const int t = a; a = c; c = t; }
+      if (a < who || (a == who && overlap > worst)) who = a, other = c, wall = -1, worst = overlap;
+    }
+    if (b->id[i] >= n_list) continue;
+    for (int32_t p = s->wpairs.start[i]; p < s->wpairs.start[i + 1]; ++p) {
+      const int w = s->wpairs.other[p];
+      double nrm[3];
+      const double overlap = b->radius[i] - bm_wall_distance_at(&s->walls[w], s->wall_axis[w], &b->x[3 * i], nrm);
+      if (!(overlap > BM_LIST_OVERLAP_TOL * b->radius[i])) continue;
+      if (b->id[i] < who || (b->id[i] == who && overlap > worst)) who = b->id[i], other = -1, wall = w, worst = overlap;
+    }
+  }
+  if (who == INT_MAX) return BM_OK;
+  const double r = b->radius[s->index_of_id[who]];
+  if (wall >= 0)
+    return bm_error_set(err, BM_ERR_CASE,
+                        "beads.list.%d: the bead overlaps wall %s by %.3g m (%.3g of its radius): "
+                        "listed beads must not overlap a wall", who, s->walls[wall].name, worst, worst / r);
+  if (other < n_list)
+    return bm_error_set(err, BM_ERR_CASE,
+                        "beads.list.%d: the bead overlaps beads.list.%d by %.3g m (%.3g of the smaller "
+                        "radius): listed beads must not overlap", who, other, worst,
+                        worst / fmin(r, b->radius[s->index_of_id[other]]));
+  return bm_error_set(err, BM_ERR_CASE,
+                      "beads.list.%d: the bead overlaps filled bead %d by %.3g m: listed beads must "
+                      "not overlap", who, other, worst);
+}
+
 /* The agitator's fastest surface: pin tips, disc rims or the shaft, m/s. */
 static double tip_speed(const bm_mill_def *m) {
   if (!m->enabled) return 0.0;
@@ -559,9 +703,11 @@ bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err) {
   s->mesh_reach = mesh_reach(def);
   if (def->dt_s == BM_AUTO) {
     s->def.dt_s = bm_sim_def_auto_dt(def, &s->auto_impact_speed, err);
+    if (!(s->def.dt_s > 0.0) && err && err->code == BM_OK) /* no set-up error: no step */
+      bm_error_set(err, BM_ERR_TIMESTEP, "run.dt_s: auto finds no step > 0 at the fastest "
+                   "expected impact, %g m/s: check the beads' velocities and "
+                   "contact.impact_speed_m_s", s->auto_impact_speed);
     if (!(s->def.dt_s > 0.0) || bm_sim_def_check_steps(def, s->def.dt_s, err)) {
-      if (s->def.dt_s <= 0.0) /* not a step: never advised (bm_sim_def_auto_dt) */
-        bm_error_set(err, BM_ERR_TIMESTEP, "run.dt_s: auto finds no step > 0 (%g s)", s->def.dt_s);
       free(s);
       return NULL;
     }
@@ -621,7 +767,7 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   if (!rc)
     for (int i = 0; i < s->beads.n; ++i) s->index_of_id[s->beads.id[i]] = i;
   char what[160];
-  const int lost = rc ? -1 : find_lost_bead(s, what, sizeof what);
+  const int lost = rc ? -1 : find_lost_bead(s, 0, what, sizeof what);
   if (lost >= 0) {
     const double *x = &s->beads.x[3 * lost];
     rc = bm_error_set(err, BM_ERR_SETUP, "bead %d at (%.6g, %.6g, %.6g) m %s", s->beads.id[lost],
@@ -637,6 +783,7 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
   bm_error_code rc = setup_beads(s, def, err);
   s->agitator_omega = bm_sim_agitator_speed_at(s, 0.0);
   if (!rc) rc = bm_sim_finish_setup(s, err);
+  if (!rc && def->refuse_list_overlaps) rc = check_listed_overlaps(s, err);
   if (!rc) {
     s->stats_on = 0; /* contacts present at the start are not collisions */
     bm_sim_compute_forces(s);
@@ -760,10 +907,10 @@ static void check_stops(bm_sim *s, int bad) {
 /* Stop the run when a bead has left it (find_lost_bead): 1 then. */
 static int stop_lost(bm_sim *s) {
   char what[160];
-  const int i = find_lost_bead(s, what, sizeof what);
+  const int i = find_lost_bead(s, 1, what, sizeof what);
   if (i < 0) return 0;
   const double *x = &s->beads.x[3 * i];
-  s->status = isfinite(x[0] + x[1] + x[2]) ? BM_STATUS_BEAD_ESCAPED : BM_STATUS_NON_FINITE;
+  s->status = BM_STATUS_BEAD_ESCAPED;
   snprintf(s->detail, sizeof s->detail, "bead %d at (%.6g, %.6g, %.6g) m %s, in the step from t = %.9g s",
            s->beads.id[i], x[0], x[1], x[2], what, s->time);
   return 1;
@@ -1053,8 +1200,8 @@ static void set_dt(bm_sim *s, double dt) {
 static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, double dt_run) {
   s->mat = *stiff;
   for (int i = 0; i < s->mat.n; ++i)
-    for (int j = 0; j < s->mat.n; ++j) {
-      bm_pair_props *pp = &s->mat.pair[i][j];
+    for (int j = 0; j <= s->mat.n; ++j) { /* the last: against a rigid wall */
+      bm_pair_props *pp = &s->mat.pair[i][j < s->mat.n ? j : BM_RIGID];
       pp->y_star *= f;
       pp->g_star *= f;
       pp->gn_scale *= sqrt(f);

@@ -98,6 +98,10 @@ struct bm_sim {
  * and run.dt_s. */
 bm_error_code bm_sim_def_check_steps(const bm_sim_def *d, double dt, bm_error *err);
 
+/* Listed beads (beads.list) may overlap each other or a wall by at most
+ * this fraction of the smaller radius: round-off (bm_sim_create). */
+#define BM_LIST_OVERLAP_TOL 1e-9
+
 /* Set-up in two halves, for bm_sim_create and the checkpoint reader: the
  * definition's parts (no beads), then skin, time-step check and lists. */
 bm_sim *bm_sim_new_empty(const bm_sim_def *def, bm_error *err);
