@@ -69,5 +69,38 @@ expect_ok plane_steel "$TWO"$'\n'"$MATS"$'\n'"${FLOOR/-0.0009\]/-0.002], materia
 # one material: an unnamed wall is of it, as before
 expect_ok plane_one_material "$TWO"$'\n'"${FLOOR/-0.0009/-0.002}" "is ready to run"
 
+# 6. contacts.csv: the centre-of-mass impact energy beside the seed's, on a known head-on
+# pair (2 m/s, two 2 mm zirconia beads) and a bead on a floor (1 m/s), e = 0.9, no friction
+printf '%s\n' 'run: {duration_s: 1e-4, dt_s: 1e-8, gravity_m_s2: [0, 0, 0]}' \
+  'interactions: {default: {restitution: 0.9, friction: 0}}' 'output: {contacts: true}' \
+  'beads: {list: [{position_m: [0, 0, 0], velocity_m_s: [1, 0, 0], diameter_mm: 2},' \
+  '               {position_m: [0.0021, 0, 0], velocity_m_s: [-1, 0, 0], diameter_mm: 2}]}' > "$W/pair.yaml"
+printf '%s\n' 'run: {duration_s: 1e-4, dt_s: 1e-8, gravity_m_s2: [0, 0, 0]}' \
+  'interactions: {default: {restitution: 0.9, friction: 0}}' 'output: {contacts: true}' \
+  'beads: {list: [{position_m: [0, 0, 0.00102], velocity_m_s: [0, 0, -1], diameter_mm: 2}]}' \
+  'walls: {planes: [{name: floor, point_m: [0, 0, 0], normal: [0, 0, 1]}]}' > "$W/floor.yaml"
+for c in pair floor; do "$BM" run "$W/$c.yaml" --out "$W/out_$c" --quiet 2>/dev/null; done
+checks=$((checks+1))
+if python3 - "$W/out_pair/contacts.csv" "$W/out_floor/contacts.csv" <<'PY'
+import csv, math, sys
+m = 6000 * 4 / 3 * math.pi * 1e-3 ** 3  # a 2 mm zirconia bead, kg
+ok = True
+for path, v, mu, m_seed in ((sys.argv[1], 2.0, m / 2, m), (sys.argv[2], 1.0, m, m)):
+    rows = list(csv.DictReader(open(path)))
+    assert len(rows) == 1, (path, len(rows))
+    r = rows[0]
+    com, seed, diss = float(r["impact_energy_com_J"]), float(r["impact_energy_J"]), float(r["dissipated_J"])
+    e = -float(r["vn_end_m_s"]) / float(r["vn_begin_m_s"])  # vn > 0 approaching
+    want_com, want_seed = 0.5 * mu * v * v, 0.5 * m_seed * v * v
+    share = diss / com
+    print(f"  {r['kind']}: impact_energy_com_J {com:.6g} (1/2 mu v^2 = {want_com:.6g}), impact_energy_J "
+          f"{seed:.6g} ({want_seed:.6g}), dissipated/com {share:.6f}, 1 - e^2 {1 - e * e:.6f} (e = {e:.6f})")
+    # the file holds 6 significant digits: a relative rounding of at most 5e-6
+    ok &= abs(com / want_com - 1) < 5e-6 and abs(seed / want_seed - 1) < 5e-6
+    ok &= abs(share - (1 - e * e)) < 2e-5 and abs(e - 0.9) < 0.01
+sys.exit(0 if ok else 1)
+PY
+then echo "  ok: contacts.csv impact energies"; else echo "  FAILED: contacts.csv impact energies"; fails=$((fails+1)); fi
+
 echo "cli_engine: $checks checks, $fails failed"
 [ $fails -eq 0 ]

@@ -234,7 +234,7 @@ void bm_output_trajectory_frame(FILE *f, const bm_sim *s) {
 void bm_output_contacts_header(FILE *f) {
   fputs("bead,partner_bead,partner_wall,t_begin_s,t_end_s,max_overlap_m,max_normal_force_N,"
         "vn_begin_m_s,vt_begin_m_s,vn_end_m_s,vt_end_m_s,kind,x_m,y_m,z_m,mass_kg,"
-        "partner_mass_kg,v_begin_m_s,duration_s,impact_energy_J,dissipated_J\n", f);
+        "partner_mass_kg,v_begin_m_s,duration_s,impact_energy_J,impact_energy_com_J,dissipated_J\n", f);
 }
 
 void bm_output_contacts(FILE *f, const bm_sim *s, const bm_contact_record *r, size_t n) {
@@ -242,14 +242,22 @@ void bm_output_contacts(FILE *f, const bm_sim *s, const bm_contact_record *r, si
     const bm_contact_record *c = &r[k];
     if (c->b >= 0) fprintf(f, "%d,%d,,", c->a, c->b);
     else fprintf(f, "%d,,%s,", c->a, bm_sim_wall_name(s, -1 - c->b));
+    /* impact_energy_J: the seed's Eq. 9, 1/2 m v^2 with m the bead's mass on a wall and
+     * 2 m1 m2 / (m1 + m2) for a pair (the bead's own mass for equal beads), as E_w counts
+     * it; impact_energy_com_J: the kinetic energy of the relative motion, 1/2 mu v^2 with
+     * the reduced mass mu (m1 m2 / (m1 + m2); the bead's mass on a wall), the most a
+     * contact can take out of the centres' motion: dissipated_J over it is the loss's
+     * share for pairs and walls alike (1 - e^2 head-on). Half the first for a pair. */
     const double m = c->mass_b_kg > 0.0 ? 2.0 * c->mass_a_kg * c->mass_b_kg / (c->mass_a_kg + c->mass_b_kg)
                                          : c->mass_a_kg;
-    fprintf(f, "%.10g,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%.7g,%.7g,%.7g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+    const double mu = c->mass_b_kg > 0.0 ? c->mass_a_kg * c->mass_b_kg / (c->mass_a_kg + c->mass_b_kg)
+                                          : c->mass_a_kg;
+    fprintf(f, "%.10g,%.10g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%.7g,%.7g,%.7g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
             c->t_begin_s, c->t_end_s, c->max_overlap_m, c->max_normal_force_n, c->vn_begin_m_s,
             c->vt_begin_m_s, c->vn_end_m_s, c->vt_end_m_s, bm_event_kind_name((bm_event_kind)c->kind),
             c->x_begin_m[0], c->x_begin_m[1], c->x_begin_m[2], c->mass_a_kg, c->mass_b_kg,
             c->v_begin_m_s, c->t_end_s - c->t_begin_s, 0.5 * m * c->v_begin_m_s * c->v_begin_m_s,
-            c->dissipated_j);
+            0.5 * mu * c->v_begin_m_s * c->v_begin_m_s, c->dissipated_j);
   }
 }
 
