@@ -41,7 +41,7 @@ static const char full_case[] =
     "      point_m: [0, 0, 0]\n"                                                /* 28 */
     "      normal: [0, 0, 1]\n"                                                 /* 29 */
     "      material: steel\n"                                                   /* 30 */
-    "    - {name: lid, point_m: [0, 0, 0.05], normal: [0, 0, -2]}\n"            /* 31 */
+    "    - {name: lid, point_m: [0, 0, 0.05], normal: [0, 0, -2], material: zirconia}\n" /* 31 */
     "beads:\n"                                                                  /* 32 */
     "  material: zirconia\n"                                                    /* 33 */
     "  diameter_mm: 1.5\n"                                                      /* 34 */
@@ -286,7 +286,7 @@ static void test_full_case(void) {
   check_str("planes[1].name", d->planes[1].name, "lid");
   check_vec("planes[1].point_m", d->planes[1].point_m, 0, 0, 0.05);
   check_vec("planes[1].normal", d->planes[1].normal, 0, 0, -2);
-  check_str("planes[1].material (first material)", d->planes[1].material, "zirconia");
+  check_str("planes[1].material (given: two materials)", d->planes[1].material, "zirconia");
 
   check_str("fill.material", d->fill.material, "zirconia");
   CHECK_REL(d->fill.diameter_m, 1.5e-3, 1e-15); /* mm -> m */
@@ -684,7 +684,7 @@ static void test_overrides(void) {
       "walls.planes.0.normal=[0, 0, 3]",
       "beads.list.1.velocity_m_s=[1,0,0]",
       "beads.list.2={position_m: [0, 0, 0.01]}",
-      "walls.planes.2={name: side, point_m: [0.01, 0, 0], normal: [-1, 0, 0]}",
+      "walls.planes.2={name: side, point_m: [0.01, 0, 0], normal: [-1, 0, 0], material: steel}",
       "run.seed=7",
       "run.seed=8", /* the later one wins */
       " beads.diameter_mm = 2.5",
@@ -952,10 +952,10 @@ static void test_help(void) {
       "  chamber.length_mm  (number, mm)  default 80  range > 0\n",
       "  chamber.origin_m  (3 numbers, m)  default [0, 0, 0]\n",
       "  chamber.axis  (3 numbers)  default [1, 0, 0]\n",
-      "  chamber.material  (material name)  default the first material\n",
+      "  chamber.material  (material name)  default the only material (required when several are listed)\n",
       "\nagitator:\n  agitator.speed_rpm  (number, rpm)  default 1200  range [0, 1e+05]\n",
       "  agitator.ramp_s  (number, s)  default 0  range >= 0\n",
-      "  agitator.material  (material name)  default the first material\n",
+      "  agitator.material  (material name)  default the only material (required when several are listed)\n",
       "  agitator.shaft_diameter_mm  (number, mm)  default 50  range > 0\n",
       "  agitator.shaft_start_mm  (number, mm)  default 13  range >= 0\n",
       "  agitator.shaft_end_mm  (number, mm)  default 80\n",
@@ -1123,8 +1123,8 @@ static void test_mill_defaults(void) {
   }
   bm_case_free(c);
 
-  c = load_ok("mill: an agitator section alone turns it on; materials default to the first",
-              "materials:\n  steel: {}\n  zirconia: {}\nagitator: {speed_rpm: 600}\n", NULL, 0);
+  c = load_ok("mill: an agitator section alone turns it on; the walls' material defaults to the only one",
+              "materials:\n  steel: {}\nagitator: {speed_rpm: 600}\n", NULL, 0);
   if (c) {
     const bm_mill_def *m = &bm_case_sim_def(c)->mill;
     check_int("mill.enabled", m->enabled, 1);
