@@ -1,6 +1,7 @@
 /* A bead that leaves the run stops it with a status naming the bead, and never
  * crashes the cell build (issue 19): a bead thrown at 1e13 m/s, with and
- * without walls; one pushed through a floor plane in one step; a position
+ * without walls; one pushed through a floor plane, or out of a vessel mesh,
+ * in one step; a position
  * of 1e12 m or a non-finite one read from a checkpoint. The cell grid itself
  * takes beads 1e12 m and 1e308 m apart. */
 #define _POSIX_C_SOURCE 200809L
@@ -9,6 +10,7 @@
 
 #include "beadmill/checkpoint.h"
 #include "check.h"
+#include "cube.h"
 #include "engine/neighbor.h"
 #include "scene.h"
 #include "sim/sim.h"
@@ -86,6 +88,42 @@ int main(void) {
     CHECK(run_steps(s, "through the floor") == BM_STATUS_BEAD_ESCAPED);
     CHECK(strstr(bm_sim_status_detail(s), "bead 0 ") != NULL);
     bm_sim_free(s);
+  }
+  /* a vessel mesh (a closed 10 mm box, beads inside): a bead that jumps its
+   * wall in one step (2 cm) is no candidate of any surface; it stops the run */
+  {
+    char dir[] = "/tmp/bm_escape_XXXXXX";
+    CHECK(mkdtemp(dir) != NULL);
+    char stl[256];
+    snprintf(stl, sizeof stl, "%s/box.stl", dir);
+    FILE *f = fopen(stl, "w");
+    fprintf(f, "solid box\n");
+    for (int t = 0; t < 12; ++t) { /* mm */
+      fprintf(f, " facet normal 0 0 0\n  outer loop\n");
+      for (int p = 0; p < 3; ++p)
+        fprintf(f, "   vertex %g %g %g\n", 10 * cube[t][p][0], 10 * cube[t][p][1], 10 * cube[t][p][2]);
+      fprintf(f, "  endloop\n endfacet\n");
+    }
+    fprintf(f, "endsolid box\n");
+    fclose(f);
+    for (int k = 0; k < 2; ++k) {
+      bm_bead_def beads[2];
+      bm_sim_def d = two_beads(beads, 1.0);
+      for (int i = 0; i < 2; ++i) beads[i].position_m[0] += 0.004, beads[i].position_m[1] = beads[i].position_m[2] = 0.005;
+      if (k) beads[0].velocity_m_s[0] = 0.0, beads[0].velocity_m_s[1] = -2e6; /* 2 cm a step, -y */
+      d.n_meshes = 1;
+      d.meshes[0] = (bm_mesh_def){.feature_angle_deg = 30.0, .inside = 1};
+      snprintf(d.meshes[0].file, sizeof d.meshes[0].file, "%s", stl);
+      snprintf(d.meshes[0].name, sizeof d.meshes[0].name, "vessel");
+      bm_sim *s = scene_create(&d);
+      const bm_status st = run_steps(s, k ? "2e6 m/s out of a vessel mesh" : "1 m/s in a vessel mesh");
+      CHECK(st == (k ? BM_STATUS_BEAD_ESCAPED : BM_STATUS_RUNNING));
+      if (k) CHECK(strstr(bm_sim_status_detail(s), "bead 0 ") && strstr(bm_sim_status_detail(s), "vessel"));
+      CHECK(bm_sim_lost_beads(s) == k);
+      bm_sim_free(s);
+    }
+    unlink(stl);
+    rmdir(dir);
   }
   /* a checkpoint holding a bead at 1e12 m, then one at NaN */
   {
