@@ -97,7 +97,8 @@ static const char usage_end[] =
     "  beadmill correlate kinetics/fit/fits.json runs/n600 runs/n1200 runs/n2400\n"
     "  beadmill predict kinetics/model/model.json runs/n1800 --times 0:60:61\n"
     "\n"
-    "Exit status: 0 finished, 1 the run stopped early (see summary.json status),\n"
+    "Exit status: 0 finished, 1 the run stopped early or an output could not be written (see\n"
+    "summary.json status),\n"
     "2 bad input (nothing written), 130 interrupted (Ctrl-C; results so far are kept).\n";
 
 static bm_sim *volatile g_sim = NULL;
@@ -383,6 +384,10 @@ static int cmd_run(int argc, char **argv) {
             "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, res.probes ? ", probe_*.csv, probes.json, field.*" : "",
             out->pictures && bm_plot_available() ? ", *.png" : "", out->vtk ? ", beads.pvd + vtk/" : "",
             out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
+  } else if (res.status == BM_STATUS_OUTPUT_FAILED) {
+    fprintf(stderr, "beadmill: error: the run went to its end, but %s; summary.json says \"output_failed\" "
+            "(if it could be written); what was written is in %s/\n", res.detail, o.out_dir);
+    rc = 1;
   } else {
     fprintf(stderr, "beadmill: stopped: %s: %s\nbeadmill: results so far in %s/\n",
             bm_status_name(res.status), res.detail, o.out_dir);

@@ -46,7 +46,7 @@ else echo "  FAILED: existing output (rc $rc): $out"; fails=$((fails+1)); fi
 printf 'run: {duration_s: -1}\n' > "$W/bad.yaml"
 out=$("$BM" run "$W/bad.yaml" --out "$W/out" --force --quiet 2>&1); rc=$?
 checks=$((checks+1))
-if [ $rc -eq 2 ] && [ "$(md5sum "$W/out/summary.json")" = "$before" ] && [ ! -e "$W/out/config.yaml.tmp" ]; then
+if [ $rc -eq 2 ] && [ "$(md5sum "$W/out/summary.json")" = "$before" ] && ! ls "$W/out" | grep -q '\.tmp$'; then
   echo "  ok: bad case with --force leaves the old result: $out"
 else echo "  FAILED: bad case with --force (rc $rc): $out"; fails=$((fails+1)); fi
 "$BM" run "$W/ok.yaml" --out "$W/out" --quiet --force 2>/dev/null; rc=$?

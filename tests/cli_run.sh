@@ -117,7 +117,7 @@ check "grep -q '\"beads\": 51' '$W/e/summary.json' && grep -q '\"steps\": 1000' 
 "$BM" run "$W/case.yaml" --out "$W/h2" --threads 1 --quiet --restart "$W/h1"
 last() { awk -F, '$1 == "0.004"' "$1"; }
 check "[ -n \"\$(last '$W/a/trajectory.csv')\" ] && cmp -s <(last '$W/a/trajectory.csv') <(last '$W/h2/trajectory.csv')" "restart: final frame identical to the uninterrupted run"
-check "cmp -s <(awk -F, 'NR > 1 && \$5 > 0.002' '$W/a/contacts.csv') <(tail -n +2 '$W/h2/contacts.csv')" "restart: contacts finished after the checkpoint identical"
+check "cmp -s '$W/a/trajectory.csv' '$W/h2/trajectory.csv' && cmp -s '$W/a/contacts.csv' '$W/h2/contacts.csv'" "restart: trajectory.csv and contacts.csv identical to the uninterrupted run's (the checkpoint's rows, then the rest)"
 check "grep -q '\"steps\": 4000' '$W/h2/summary.json'" "restart: step count continues"
 check "cmp -s '$W/a/timeseries.csv' '$W/h2/timeseries.csv' && cmp -s '$W/a/spectra.csv' '$W/h2/spectra.csv'" "restart: time series and spectra identical to the uninterrupted run"
 check "cmp -s <(grep -e E_w -e torque -e power -e collisions '$W/a/summary.json') <(grep -e E_w -e torque -e power -e collisions '$W/h2/summary.json')" "restart: E_w, torque, power, collision rates identical"

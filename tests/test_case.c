@@ -8,6 +8,7 @@
 #include "beadmill/case.h"
 #include "beadmill/sim.h"
 #include "check.h"
+#include "core/wholefile.h"
 
 /* Line numbers matter: the error tests below rely on them. */
 static const char full_case[] =
@@ -782,7 +783,7 @@ static void round_trip(const char *text, const char *const *sets, int n_sets, co
   check_int("bm_case_write_effective", rc, 0);
   if (rc) fprintf(stderr, "  %s\n", err.message);
   char tmp[512];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  bm_whole_tmp_path(path, tmp, sizeof tmp);
   check_int("temporary file left behind", file_exists(tmp), 0);
   bm_case *b = bm_case_load(path, NULL, 0, &err);
   CHECK(b != NULL);

@@ -13,6 +13,7 @@
 #include "beadmill/beadmill.h"
 #include "beadmill/geometry.h"
 #include "check.h"
+#include "core/wholefile.h"
 #include "mill/geometry.h"
 
 #define PI 3.14159265358979323846
@@ -804,7 +805,10 @@ static void test_files(void) {
   CHECK(bm_surface_write_stl(&s, stl, "mini zeta", &err) == 0);
   CHECK(bm_surface_write_vtp(&s, vtp, &err) == 0);
   printf("  wrote %d triangles twice in %.3f s\n", s.n_triangles, now_s() - t0);
-  CHECK(!file_exists("test_geometry_mill.stl.tmp") && !file_exists("test_geometry_mill.vtp.tmp"));
+  char tmp_stl[300], tmp_vtp[300];
+  bm_whole_tmp_path(stl, tmp_stl, sizeof tmp_stl);
+  bm_whole_tmp_path(vtp, tmp_vtp, sizeof tmp_vtp);
+  CHECK(!file_exists(tmp_stl) && !file_exists(tmp_vtp));
 
   /* STL: facets, vertices, every coordinate back exactly */
   long len = 0;
@@ -880,7 +884,9 @@ static void test_files(void) {
   printf("  unwritable: %s\n", err.message);
   err.code = BM_OK;
   CHECK(bm_surface_write_vtp(&s, "no_such_dir/x.vtp", &err) == BM_ERR_IO && err.code == BM_ERR_IO);
-  CHECK(!file_exists("no_such_dir/x.stl.tmp"));
+  char tmp_x[300];
+  bm_whole_tmp_path("no_such_dir/x.stl", tmp_x, sizeof tmp_x);
+  CHECK(!file_exists(tmp_x));
   bm_surface_free(&s);
 }
 

@@ -13,6 +13,7 @@
 #include "beadmill/pictures.h"
 #include "beadmill/plot.h"
 #include "check.h"
+#include "core/wholefile.h"
 
 /* fontconfig (under cairo's toy text) loses a few hundred bytes of its own
  * for good; LeakSanitizer, in the sanitizer build, reads this hook and skips
@@ -28,6 +29,13 @@ static const char *in_dir(const char *name) {
   char *b = buf[k++ % 8];
   snprintf(b, sizeof buf[0], "%s/%s", dir, name);
   return b;
+}
+
+/* The temporary name this process's whole-file writer uses for path. */
+static const char *tmp_of(const char *path) {
+  static char buf[400];
+  bm_whole_tmp_path(path, buf, sizeof buf);
+  return buf;
 }
 
 /* Small LCG (Knuth's 64-bit constants): the test's own stream in [0, 1). */
@@ -169,7 +177,7 @@ static void test_lines(void) {
   int rc = bm_plot_lines(path, &def, s, 2, &err);
   printf("  log-log plot: rc %d (%s)\n", rc, rc ? err.message : "ok");
   CHECK(rc == BM_OK);
-  CHECK(!exists(in_dir("spectra.png.tmp")));
+  CHECK(!exists(tmp_of(in_dir("spectra.png"))));
   picture p;
   int ok = picture_read(path, &p);
   CHECK(ok);
@@ -295,7 +303,7 @@ static void test_beads(void) {
   int rc = bm_plot_beads(path, &def, N, u, v, depth, radius, value, &err);
   printf("  2000 beads: rc %d (%s)\n", rc, rc ? err.message : "ok");
   CHECK(rc == BM_OK);
-  CHECK(!exists(in_dir("view.png.tmp")));
+  CHECK(!exists(tmp_of(in_dir("view.png"))));
   picture p;
   int ok = picture_read(path, &p);
   CHECK(ok);
@@ -369,7 +377,7 @@ static void test_beads(void) {
   char missing[300];
   snprintf(missing, sizeof missing, "%s/no_such_dir/view.png", dir);
   char missing_tmp[310];
-  snprintf(missing_tmp, sizeof missing_tmp, "%s.tmp", missing);
+  bm_whole_tmp_path(missing, missing_tmp, sizeof missing_tmp);
   memset(&err, 0, sizeof err);
   rc = bm_plot_beads(missing, &one, 1, &bu, &bv, &bdepth, &br, &bval, &err);
   printf("  missing directory: rc %d, want %d: %s\n", rc, BM_ERR_IO, err.message);
@@ -521,7 +529,7 @@ static void test_cells(void) {
   int rc = bm_plot_cells(path, &d, val, &err);
   printf("  rc %d (%s)\n", rc, rc ? err.message : "ok");
   CHECK(rc == BM_OK);
-  CHECK(!exists(in_dir("cells.png.tmp")));
+  CHECK(!exists(tmp_of(in_dir("cells.png"))));
   picture p;
   if (!picture_read(path, &p)) {
     CHECK(0);
@@ -651,9 +659,9 @@ static void test_formats(void) {
     else rc1 = bm_plot_beads(svg, &vd, 2, bu, bv, NULL, br, bval, &err),
          rc2 = bm_plot_beads(pdf, &vd, 2, bu, bv, NULL, br, bval, &err);
     CHECK(rc1 == BM_OK && rc2 == BM_OK);
-    snprintf(tmp, sizeof tmp, "%s.tmp", svg);
+    bm_whole_tmp_path(svg, tmp, sizeof tmp);
     CHECK(!exists(tmp));
-    snprintf(tmp, sizeof tmp, "%s.tmp", pdf);
+    bm_whole_tmp_path(pdf, tmp, sizeof tmp);
     CHECK(!exists(tmp));
     long n = 0;
     char *b = slurp(svg, &n);

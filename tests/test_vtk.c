@@ -33,6 +33,7 @@
 #include "beadmill/geometry.h"
 #include "beadmill/vtk.h"
 #include "check.h"
+#include "core/wholefile.h"
 
 #define PI 3.14159265358979323846
 
@@ -507,7 +508,7 @@ static void test_errors(void) {
   frame f = make_frame(10, 1);
   char path[128], tmp[160];
   snprintf(path, sizeof path, "%s/no_such_dir/beads.vtp", dir);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  bm_whole_tmp_path(path, tmp, sizeof tmp);
   bm_error err = {0};
   int rc = bm_vtk_write_beads(path, &f.b, &err);
   printf("errors: missing directory: %s\n", err.message);
@@ -534,7 +535,7 @@ static void test_errors(void) {
 
   /* Bad arguments: refused before anything is created. */
   path_of(path, sizeof path, "bad.vtp");
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  bm_whole_tmp_path(path, tmp, sizeof tmp);
   err = (bm_error){0};
   CHECK(bm_vtk_write_beads(path, NULL, &err) == BM_ERR_ARGUMENT && strstr(err.message, path));
   bm_vtk_beads nb = f.b;
@@ -672,7 +673,7 @@ int main(void) {
   for (int i = 0; i < 7; ++i) {
     char tmp[160];
     path_of(path, sizeof path, written[i]);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    bm_whole_tmp_path(path, tmp, sizeof tmp);
     CHECK(exists(path) && !exists(tmp));
   }
 

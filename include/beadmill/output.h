@@ -35,6 +35,8 @@ typedef struct bm_run_info {
   int status_unsteady;     /* 1: the run reached run.max_duration_s unsteady (status "unsteady") */
   const char *stop;        /* why the stepping ended: "duration", "target_rel_error",
                               "max_duration", or NULL (a stop of the simulation) */
+  const char *output_failed; /* NULL; else why an output could not be written: the status is
+                              then "output_failed" and this its status_detail */
 } bm_run_info;
 
 /* summary.json, one key per line (timing keys: wall_time_s, bead_steps_per_s

@@ -30,8 +30,10 @@ typedef enum bm_status {
   BM_STATUS_OVERLAP_TOO_LARGE,
   BM_STATUS_NON_FINITE,       /* a position or velocity is NaN or infinite */
   BM_STATUS_NO_MEMORY,        /* "out_of_memory": a neighbour list or a contact's state found no room */
-  BM_STATUS_UNSTEADY          /* a run (bm_run_case) with statistics.target_rel_error reached
+  BM_STATUS_UNSTEADY,         /* a run (bm_run_case) with statistics.target_rel_error reached
                                  run.max_duration_s without a steady E_w that precise */
+  BM_STATUS_OUTPUT_FAILED     /* a run (bm_run_case) went to its end but an output file could
+                                 not be written (disk full...): the detail names it */
 } bm_status;
 
 const char *bm_status_name(bm_status status); /* "finished", "bead_escaped", ... */

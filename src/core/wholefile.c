@@ -1,31 +1,42 @@
-/* Whole files: PATH.tmp renamed into place; their output folders. */
+/* Whole files: PATH.PID.tmp renamed into place; their output folders. */
+/* getpid: POSIX, beyond C11 */
+#define _POSIX_C_SOURCE 200809L
 #include "core/wholefile.h"
 
 #include <errno.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "core/dirs.h"
 #include "core/error.h"
 
+void bm_whole_tmp_path(const char *path, char *tmp, size_t size) {
+  snprintf(tmp, size, "%s.%ld.tmp", path, (long)getpid());
+}
+
 FILE *bm_whole_open(bm_whole_file *w, const char *path, const char *mode, bm_error *err) {
   snprintf(w->path, sizeof w->path, "%s", path);
-  snprintf(w->tmp, sizeof w->tmp, "%s.tmp", path);
+  bm_whole_tmp_path(path, w->tmp, sizeof w->tmp);
   w->f = fopen(w->tmp, mode);
   if (!w->f) bm_error_set(err, BM_ERR_IO, "%s: cannot write: %s", w->tmp, strerror(errno));
   return w->f;
 }
 
 bm_error_code bm_whole_close(bm_whole_file *w, int failed, bm_error *err) {
-  const int bad = failed | ferror(w->f) | fclose(w->f);
+  const int bad_stream = ferror(w->f);
+  errno = 0;
+  const int bad_close = fclose(w->f); /* flushes what is buffered: a full disk shows here */
+  const int e = bad_close ? errno : 0;
   w->f = NULL;
-  if (bad) {
+  if (failed | bad_stream | bad_close) {
     remove(w->tmp);
-    return bm_error_set(err, BM_ERR_IO, "%s: write failed", w->tmp);
+    return bm_error_set(err, BM_ERR_IO, "%s: write failed%s%s (%s removed; nothing replaced)", w->path,
+                        e ? ": " : "", e ? strerror(e) : "", w->tmp);
   }
   if (rename(w->tmp, w->path)) {
-    const int e = errno;
+    const int er = errno;
     remove(w->tmp);
-    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", w->path, strerror(e));
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot rename into place: %s", w->path, strerror(er));
   }
   return BM_OK;
 }

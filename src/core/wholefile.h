@@ -1,5 +1,5 @@
 /* Internal: files that appear whole or not at all, and the folders they go
- * into. A file is written to PATH.tmp and renamed to PATH when complete, so a
+ * into. A file is written to PATH.PID.tmp and renamed to PATH when complete, so a
  * reader never sees half a file and an old result is replaced only by a
  * whole new one. */
 #ifndef BM_WHOLEFILE_H
@@ -15,7 +15,11 @@ typedef struct bm_whole_file {
   char tmp[4300];
 } bm_whole_file;
 
-/* Open PATH.tmp with fopen mode ("w", "wb"); the stream, or NULL with err
+/* The temporary name of path for this process: PATH.PID.tmp (unique to the
+ * process, so that two runs writing one file never write one temporary file). */
+void bm_whole_tmp_path(const char *path, char *tmp, size_t size);
+
+/* Open PATH.PID.tmp (bm_whole_tmp_path) with fopen mode ("w", "wb"); the stream, or NULL with err
  * (BM_ERR_IO) naming the file. */
 FILE *bm_whole_open(bm_whole_file *w, const char *path, const char *mode, bm_error *err);
 

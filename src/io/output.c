@@ -70,9 +70,10 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   bm_profile pr = bm_sim_profile(s);
   int64_t bb, bw;
   bm_sim_contact_counts(s, &bb, &bw);
+  if (info->output_failed && (st == BM_STATUS_FINISHED || st == BM_STATUS_UNSTEADY)) st = BM_STATUS_OUTPUT_FAILED;
   fprintf(f, "{\n  \"status\": ");
   bm_json_string(f, bm_status_name(st));
-  key_str(f, "status_detail", bm_sim_status_detail(s));
+  key_str(f, "status_detail", st == BM_STATUS_OUTPUT_FAILED ? info->output_failed : bm_sim_status_detail(s));
   key_str(f, "beadmill_version", bm_version());
   key_str(f, "git_hash", bm_git_hash());
   key_str(f, "case", info->case_path ? info->case_path : "");
@@ -107,8 +108,10 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
     key_str(f, "slurry_field", bm_flow_field_name(sl->field));
     key_str(f, "slurry_drag_law", bm_drag_law_name(sl->drag_law));
     key_num(f, "drag_work_J", bm_sim_drag_work(s));
-    /* the mean rate over the stepped time of this run */
-    key_num(f, "drag_power_W", info->steps_run > 0 ? bm_sim_drag_work(s) / ((double)info->steps_run * bm_sim_dt(s)) : 0.0);
+    /* the mean rate over the stepped time, restarts included (the work is the
+     * whole run's: a restart's checkpoint holds it) */
+    const int64_t steps = bm_sim_steps(s);
+    key_num(f, "drag_power_W", steps > 0 ? bm_sim_drag_work(s) / ((double)steps * bm_sim_dt(s)) : 0.0);
   }
   bm_collision_summary cs;
   bm_sim_collision_summary(s, &cs);

@@ -1,8 +1,11 @@
 /* Settled beds: a filled mill settles once per set-up, and every later run
  * of that set-up, at any agitator speed, starts from the saved bed. */
-/* clock_gettime, nanosleep: POSIX, beyond C11 */
-#define _POSIX_C_SOURCE 200809L
+/* clock_gettime, nanosleep, kill, gethostname: POSIX (XSI), beyond C11 */
+#define _XOPEN_SOURCE 700
+#include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <stdlib.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -13,6 +16,7 @@
 #include "beadmill/checkpoint.h"
 #include "beadmill/run.h"
 #include "core/dirs.h"
+#include "core/error.h"
 
 static double wall_s(void) {
   struct timespec ts;
@@ -81,6 +85,46 @@ static void tell(bm_run_callback cb, void *user, bm_run_stage stage, const bm_be
   cb(&e, user);
 }
 
+static void tell_warning(bm_run_callback cb, void *user, const char *message) {
+  if (!cb) return;
+  const bm_run_event e = {.stage = BM_RUN_WARNING, .message = message};
+  cb(&e, user);
+}
+
+/* The bed's set-up key as its file holds it: the low 32 bits, never 0 (0
+ * marks a file without one). */
+static uint32_t file_key(uint64_t key) {
+  const uint32_t k = (uint32_t)key;
+  return k ? k : 1u;
+}
+
+/* The settling process's note in a lock file: "PID HOST". */
+static void lock_note(char *buf, size_t size) {
+  char host[256] = "";
+  if (gethostname(host, sizeof host - 1)) host[0] = '\0';
+  host[sizeof host - 1] = '\0';
+  snprintf(buf, size, "%ld %s\n", (long)getpid(), host[0] ? host : "-");
+}
+
+/* Who holds the lock: 1 a process of this host that is running (pid), 0
+ * one that is not (its lock may be taken), -1 unknown (another host, or no
+ * note yet). */
+static int lock_holder(const char *lock, long *pid) {
+  char text[300] = "", host[256] = "", mine[300];
+  *pid = 0;
+  FILE *f = fopen(lock, "r");
+  if (!f) return -1;
+  const int got = fscanf(f, "%ld %255s", pid, host);
+  fclose(f);
+  if (got != 2 || *pid <= 0) return -1;
+  lock_note(mine, sizeof mine);
+  snprintf(text, sizeof text, "%ld %s\n", *pid, host);
+  const char *sp = strchr(mine, ' ');
+  if (!sp || strcmp(strchr(text, ' '), sp)) return -1; /* another host: its pids mean nothing here */
+  if (kill((pid_t)*pid, 0) == 0 || errno == EPERM) return 1;
+  return 0;
+}
+
 bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_callback cb, void *user,
                               bm_bed_report *bed, bm_error *err) {
   memset(bed, 0, sizeof *bed);
@@ -103,19 +147,39 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
   int locked = 0;
   if (stat(bed->path, &st) && !bm_dir_make(dir)) {
     const double waited0 = wall_s();
+    int told = 0;
     for (;;) {
       const int fd = open(lock, O_CREAT | O_EXCL | O_WRONLY, 0644);
       if (fd >= 0) {
-        char pid[32];
-        const int len = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
-        if (write(fd, pid, (size_t)len) != len) { /* the lock works without its note */ }
+        char note[300];
+        lock_note(note, sizeof note);
+        const int len = (int)strlen(note);
+        if (write(fd, note, (size_t)len) != len) { /* the lock works without its note */ }
         close(fd);
         locked = 1;
         break;
       }
       if (!stat(bed->path, &st)) break; /* settled by the other process meanwhile */
+      long pid;
+      const int holder = lock_holder(lock, &pid);
+      char msg[BM_PATH_MAX + 160];
+      if (holder == 0) { /* a process that died settling: its lock is taken at once */
+        snprintf(msg, sizeof msg, "%.4000s: left by pid %ld, which is not running: taken", lock, pid);
+        tell_warning(cb, user, msg);
+        remove(lock);
+        continue;
+      }
+      if (!told) {
+        if (holder == 1)
+          snprintf(msg, sizeof msg, "waiting for pid %ld, which is settling this bed (%.4000s)", pid, lock);
+        else
+          snprintf(msg, sizeof msg, "waiting for the process that holds %.4000s (another host's, or just "
+                   "started), which is settling this bed; remove the file if none is", lock);
+        tell_warning(cb, user, msg);
+        told = 1;
+      }
       /* a lock older than a day, or after a day of waiting, is a crashed
-       * process's: settle anyway */
+       * process's (of another host): settle anyway */
       struct stat ls;
       if (stat(lock, &ls) || time(NULL) - ls.st_mtime > 86400 || wall_s() - waited0 > 86400) {
         remove(lock);
@@ -128,7 +192,18 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
   if (!stat(bed->path, &st)) {
     if (locked) remove(lock);
     locked = 0;
-    bm_sim *sim = bm_sim_create_from_checkpoint(def, bed->path, err);
+    /* the bed must be this set-up's: a file copied or renamed under its name
+     * is another's (another bead count, seed, mill) */
+    uint32_t key = 0;
+    bm_sim *sim = NULL;
+    const int read = bm_checkpoint_setup_key(bed->path, &key, err) == BM_OK;
+    if (read && key != file_key(bed_key(def))) {
+      bm_error_set(err, BM_ERR_SETUP, "%s: %s", bed->path,
+                   key ? "a bed of another set-up (its set-up key differs)"
+                       : "a bed without its set-up's key (written by an older beadmill)");
+    } else if (read) {
+      sim = bm_sim_create_from_checkpoint(def, bed->path, err);
+    }
     if (sim) {
       bed->reused = 1;
       bed->beads = bm_sim_bead_count(sim);
@@ -157,7 +232,7 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
    * alike, and each goes on from the file, whichever rename came last */
   char mine[BM_PATH_MAX + 32];
   snprintf(mine, sizeof mine, "%s.%ld", bed->path, (long)getpid());
-  bed->saved = !bm_dir_make(dir) && !bm_sim_write_checkpoint(sim, mine, &werr) && !rename(mine, bed->path);
+  bed->saved = !bm_dir_make(dir) && !bm_sim_write_bed(sim, mine, file_key(bed_key(def)), &werr) && !rename(mine, bed->path);
   if (!bed->saved) remove(mine);
   if (locked) remove(lock);
   tell(cb, user, BM_RUN_SETTLED, bed);

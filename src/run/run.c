@@ -1,15 +1,18 @@
 /* A case run into an output folder: the output schedule (progress,
  * trajectory frames, probe samples after the warm-up, ParaView frames,
  * checkpoints), the restart, and the files written at the end. */
-/* clock_gettime: POSIX, beyond C11 */
-#define _POSIX_C_SOURCE 200809L
+/* clock_gettime, fcntl locks, pread, realpath: POSIX (XSI), beyond C11 */
+#define _XOPEN_SOURCE 700
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "beadmill/checkpoint.h"
 #include "beadmill/geometry.h"
@@ -22,7 +25,10 @@
 #include "beadmill/vtk.h"
 #include "core/dirs.h"
 #include "core/error.h"
+#include "core/json.h"
 #include "core/wholefile.h"
+
+#define PATH_MAX_REAL 4096 /* realpath's buffer (PATH_MAX on Linux) */
 
 size_t bm_run_result_size(void) { return sizeof(bm_run_result); }
 
@@ -195,12 +201,29 @@ static bm_error_code vtk_chamber(const bm_sim *sim, const char *out_dir, bm_erro
   return rc ? err->code : BM_OK;
 }
 
+/* A stream's place at the last checkpoint: the file it was being written
+ * to (its name in the folder) and how many bytes it held, so that a restart
+ * goes on from exactly there (checkpoint.json). */
+typedef struct stream_mark {
+  char file[256];
+  long long bytes; /* -1: none */
+} stream_mark;
+
+/* What checkpoint.json beside a checkpoint tells about the run that wrote
+ * it, read when a run goes on from it. */
+typedef struct ckpt_note {
+  double wall_total_s;       /* stepping wall time so far; 0 when unknown */
+  bm_bed_report bed;         /* the settled bed it started from (bed.used) */
+  stream_mark traj, cont;    /* trajectory.csv, contacts.csv */
+} ckpt_note;
+
 /* Everything a run holds open, freed in one place. */
 typedef struct run_state {
   const bm_run_def *def;
   bm_run_result *res;
   bm_sim *sim;
   bm_stream traj, cont;
+  int traj_continued;          /* trajectory.csv goes on from the run restarted from */
   bm_probes *probes;
   vtk_frames frames;
   double last_progress;
@@ -208,33 +231,109 @@ typedef struct run_state {
   int checked;
   int unsteady; /* reached the longest run without E_w steady at the target */
   double wall_before; /* stepping wall time of the runs restarted from, s */
+  ckpt_note before;   /* checkpoint.json of the checkpoint restarted from */
+  stream_mark traj_end, cont_end; /* the streams' whole files at the end */
+  char restart_dir[BM_PATH_MAX]; /* the folder of that checkpoint */
+  int restart_here;   /* 1: it is the output folder itself (a study's resume) */
+  char note[BM_MESSAGE_MAX]; /* a warning found before the run started, told after */
+  int lock_fd;        /* the output folder's lock, held for the run's life; -1: none */
+  int made_dir;       /* 1: this run created the output folder */
+  int wrote;          /* 1: this run has written into the folder */
+  int n_failed;       /* outputs that could not be written */
+  char failed[BM_MESSAGE_MAX]; /* the first of them: why */
 } run_state;
 
-/* checkpoint.json beside a checkpoint: its step and the run's stepping wall
- * time so far, so that a run that goes on reports its whole time. */
-static void write_wall(const char *ckpt_dir, const bm_sim *sim, double wall_total) {
+/* A stream's mark now: flushed, so the bytes counted are in the file. */
+static void stream_mark_now(const bm_stream *st, stream_mark *m) {
+  m->bytes = -1;
+  m->file[0] = '\0';
+  if (!st->f) return;
+  fflush(st->f);
+  const long at = ftell(st->f);
+  const char *slash = strrchr(st->file->tmp, '/');
+  snprintf(m->file, sizeof m->file, "%.200s", slash ? slash + 1 : st->file->tmp);
+  m->bytes = at;
+}
+
+static void json_mark(FILE *f, const char *name, const stream_mark *m) {
+  if (m->bytes < 0) return;
+  fprintf(f, ", \"%s_file\": ", name);
+  bm_json_string(f, m->file);
+  fprintf(f, ", \"%s_bytes\": %lld", name, m->bytes);
+}
+
+/* checkpoint.json beside a checkpoint: its step, the run's stepping wall
+ * time so far (a run that goes on reports its whole time), the settled bed
+ * the run started from, and where its streams stood (final: closed under
+ * their own names). */
+static void write_note(run_state *r, const char *ckpt_dir, double wall_total, int final) {
+  const bm_sim *sim = r->sim;
   char path[BM_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/checkpoint.json", ckpt_dir);
   bm_whole_file wf;
   FILE *f = bm_whole_open(&wf, path, "w", NULL);
   if (!f) return;
-  fprintf(f, "{\"step\": %lld, \"simulated_time_s\": %.17g, \"wall_time_total_s\": %.6f}\n",
+  fprintf(f, "{\"step\": %lld, \"simulated_time_s\": %.17g, \"wall_time_total_s\": %.6f",
           (long long)bm_sim_steps(sim), bm_sim_time(sim), wall_total);
+  const bm_bed_report *bed = &r->res->bed;
+  if (bed->used) {
+    fputs(", \"settled_bed\": ", f);
+    bm_json_string(f, bed->path);
+    fprintf(f, ", \"settled_bed_reused\": %s, \"settle_time_s\": %.17g, \"settle_wall_time_s\": %.6f",
+            bed->reused ? "true" : "false", bed->settle.settle_time_s, bed->settle_wall_s);
+  }
+  stream_mark t, c;
+  if (final) { /* closed and renamed: the whole file under its name */
+    t = r->traj_end;
+    c = r->cont_end;
+  } else {
+    stream_mark_now(&r->traj, &t);
+    stream_mark_now(&r->cont, &c);
+  }
+  json_mark(f, "trajectory", &t);
+  json_mark(f, "contacts", &c);
+  fputs("}\n", f);
   bm_whole_close(&wf, ferror(f), NULL);
 }
 
-static double read_wall(const char *ckpt_path, int64_t step) {
+/* checkpoint.json beside ckpt_path, when it belongs to that checkpoint
+ * (the same step); else a note that knows nothing. */
+static void read_note(const char *ckpt_path, int64_t step, ckpt_note *n) {
+  memset(n, 0, sizeof *n);
+  n->traj.bytes = n->cont.bytes = -1;
   char path[BM_PATH_MAX + 32];
   const char *slash = strrchr(ckpt_path, '/');
   snprintf(path, sizeof path, "%.*s%scheckpoint.json", slash ? (int)(slash - ckpt_path) : 0, ckpt_path,
            slash ? "/" : "");
-  FILE *f = fopen(path, "r");
-  if (!f) return 0.0;
-  long long st = -1;
-  double t, w = 0.0;
-  const int ok = fscanf(f, "{\"step\": %lld, \"simulated_time_s\": %lf, \"wall_time_total_s\": %lf", &st, &t, &w) == 3;
-  fclose(f);
-  return ok && st == step && w > 0.0 ? w : 0.0;
+  struct stat st;
+  if (stat(path, &st)) return;
+  bm_json j;
+  bm_error e;
+  if (bm_json_load(&j, path, &e)) return;
+  yaml_node_t *m = bm_json_root(&j);
+  double x;
+  if (!bm_json_num(&j, m, "step", &x, &e) && x == (double)step) {
+    if (!bm_json_num(&j, m, "wall_time_total_s", &x, &e) && x > 0.0) n->wall_total_s = x;
+    if (bm_json_get(&j, m, "settled_bed") &&
+        !bm_json_str(&j, m, "settled_bed", n->bed.path, sizeof n->bed.path, &e)) {
+      n->bed.used = 1;
+      bm_json_bool(&j, m, "settled_bed_reused", &n->bed.reused, &e);
+      if (!bm_json_num(&j, m, "settle_time_s", &x, &e)) n->bed.settle.settle_time_s = x;
+      if (!bm_json_num(&j, m, "settle_wall_time_s", &x, &e)) n->bed.settle_wall_s = x;
+    }
+    stream_mark *marks[2] = {&n->traj, &n->cont};
+    const char *names[2] = {"trajectory", "contacts"};
+    for (int k = 0; k < 2; ++k) {
+      char key[64];
+      snprintf(key, sizeof key, "%s_file", names[k]);
+      if (!bm_json_get(&j, m, key) || bm_json_str(&j, m, key, marks[k]->file, sizeof marks[k]->file, &e) ||
+          strchr(marks[k]->file, '/'))
+        continue;
+      snprintf(key, sizeof key, "%s_bytes", names[k]);
+      if (!bm_json_num(&j, m, key, &x, &e) && x >= 0.0 && x < 9e18) marks[k]->bytes = (long long)x;
+    }
+  }
+  bm_json_free(&j);
 }
 
 static void tell(run_state *r, bm_run_stage stage, const char *message) {
@@ -255,6 +354,270 @@ static void warn(run_state *r, const char *before, const bm_error *err, const ch
   tell(r, BM_RUN_WARNING, msg);
 }
 
+/* ------------------------------------------------------- the output folder */
+
+#define LOCK_FILE "beadmill.lock"
+
+/* Whether dir holds files besides a lock file (a killed run's stays, unheld). */
+static int holds_files(const char *dir) {
+  DIR *d = opendir(dir);
+  if (!d) return 0;
+  struct dirent *e;
+  int any = 0;
+  while (!any && (e = readdir(d)))
+    any = strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && strcmp(e->d_name, LOCK_FILE);
+  closedir(d);
+  return any;
+}
+
+/* Whether a folder that holds files holds a beadmill run's (what --force
+ * may clear), or is empty. */
+static int run_folder(const char *dir) {
+  if (!holds_files(dir)) return 1;
+  const char *marks[] = {"config.yaml", "summary.json", "checkpoint.bin", "checkpoint.json", LOCK_FILE};
+  char path[BM_PATH_MAX + 32];
+  struct stat st;
+  for (int k = 0; k < 5; ++k) {
+    snprintf(path, sizeof path, "%s/%s", dir, marks[k]);
+    if (!stat(path, &st)) return 1;
+  }
+  return 0;
+}
+
+/* The output folder locked for the run's life: DIR/beadmill.lock under an
+ * fcntl write lock, holding the pid. The system drops the lock when the
+ * process ends, however it ends, so a killed run's file does not block the
+ * next run; a second run while one is running is refused at once. */
+static bm_error_code lock_folder(run_state *r, bm_error *err) {
+  const char *dir = r->def->out_dir;
+  struct stat st;
+  r->made_dir = stat(dir, &st) != 0;
+  if (bm_dir_make(dir)) return bm_error_set(err, BM_ERR_IO, "cannot create %s: %s", dir, strerror(errno));
+  char path[BM_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/" LOCK_FILE, dir);
+  for (int tries = 0; tries < 100; ++tries) {
+    const int fd = open(path, O_RDWR | O_CREAT, 0644);
+    if (fd < 0) return bm_error_set(err, BM_ERR_IO, "%s: cannot create the folder's lock: %s", path, strerror(errno));
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl)) {
+      const int e = errno;
+      char text[32] = "";
+      const ssize_t got = pread(fd, text, sizeof text - 1, 0);
+      close(fd);
+      if (e != EACCES && e != EAGAIN) return bm_error_set(err, BM_ERR_IO, "%s: cannot lock: %s", path, strerror(e));
+      const long pid = got > 0 ? strtol(text, NULL, 10) : 0;
+      char who[48] = "pid not yet written";
+      if (pid > 0) snprintf(who, sizeof who, "pid %ld", pid);
+      return bm_error_set(err, BM_ERR_ARGUMENT, "%s is in use by another beadmill run (%s, holding %s): "
+                          "wait for it to end or choose another --out (nothing was written)", dir, who, path);
+    }
+    /* the run that held it may have removed the file just before: the lock
+     * must be on the file that is in the folder now */
+    struct stat a, b;
+    if (fstat(fd, &a) || stat(path, &b) || a.st_ino != b.st_ino || a.st_dev != b.st_dev) {
+      close(fd);
+      continue;
+    }
+    char text[32];
+    const int len = snprintf(text, sizeof text, "%ld\n", (long)getpid());
+    if (ftruncate(fd, 0) || pwrite(fd, text, (size_t)len, 0) != len) { /* the lock works without its note */ }
+    r->lock_fd = fd;
+    return BM_OK;
+  }
+  return bm_error_set(err, BM_ERR_IO, "%s: cannot lock (its lock file keeps being replaced)", dir);
+}
+
+/* The lock let go; a folder this run made and left empty (it stopped on its
+ * input) is removed, so that nothing was written. */
+static void unlock_folder(run_state *r) {
+  if (r->lock_fd < 0) return;
+  char path[BM_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/" LOCK_FILE, r->def->out_dir);
+  remove(path);
+  close(r->lock_fd);
+  r->lock_fd = -1;
+  if (r->made_dir) rmdir(r->def->out_dir); /* fails, as it should, unless empty */
+}
+
+/* The file name (no folder) of an open stream's temporary file. */
+static const char *stream_tmp_name(const bm_stream *st) {
+  if (!st->f) return NULL;
+  const char *slash = strrchr(st->file->tmp, '/');
+  return slash ? slash + 1 : st->file->tmp;
+}
+
+static int same_name(const char *a, const char *b) { return a && b && !strcmp(a, b); }
+
+/* A forced run's folder cleared of the run that was there, before this run
+ * writes its first file, so that the folder never holds two runs' files:
+ * summary.json and config.yaml first (what says which run is there and
+ * that it finished), then every other file and vtk/. Kept: the lock, this
+ * run's open streams, and, when the run goes on from this folder's own
+ * checkpoint (a study's resume), that checkpoint with its checkpoint.json and
+ * probes.bin: the same run's, replaced by its next checkpoint. Subfolders
+ * other than vtk/ are no run's and stay. */
+static bm_error_code clear_folder(run_state *r, bm_error *err) {
+  const char *dir = r->def->out_dir;
+  char path[BM_PATH_MAX + 300];
+  const char *first[] = {"summary.json", "config.yaml", "report.html"};
+  for (int k = 0; k < 3; ++k) {
+    snprintf(path, sizeof path, "%s/%s", dir, first[k]);
+    if (remove(path) && errno != ENOENT) return bm_error_set(err, BM_ERR_IO, "%s: cannot remove the old run's file: %s", path, strerror(errno));
+  }
+  for (int pass = 0; pass < 2; ++pass) { /* vtk/'s files, then the folder's */
+    char here[BM_PATH_MAX + 8];
+    snprintf(here, sizeof here, pass ? "%s" : "%s/vtk", dir);
+    DIR *d = opendir(here);
+    if (!d) continue;
+    struct dirent *e;
+    bm_error_code rc = BM_OK;
+    while (!rc && (e = readdir(d))) {
+      const char *n = e->d_name;
+      if (!strcmp(n, ".") || !strcmp(n, "..")) continue;
+      if (pass && (!strcmp(n, LOCK_FILE) || same_name(n, stream_tmp_name(&r->traj)) ||
+                   same_name(n, stream_tmp_name(&r->cont))))
+        continue;
+      if (pass && r->restart_here &&
+          (!strcmp(n, "checkpoint.bin") || !strcmp(n, "checkpoint.json") || !strcmp(n, "probes.bin")))
+        continue;
+      snprintf(path, sizeof path, "%s/%s", here, n);
+      struct stat st;
+      if (lstat(path, &st)) continue;
+      if (S_ISDIR(st.st_mode)) {
+        if (pass && !strcmp(n, "vtk") && rmdir(path) && errno != ENOENT)
+          rc = bm_error_set(err, BM_ERR_IO, "%s: cannot remove the old run's folder: %s", path, strerror(errno));
+        continue;
+      }
+      if (remove(path) && errno != ENOENT)
+        rc = bm_error_set(err, BM_ERR_IO, "%s: cannot remove the old run's file: %s", path, strerror(errno));
+    }
+    closedir(d);
+    if (rc) return rc;
+  }
+  return BM_OK;
+}
+
+/* ------------------------------------------------------------ the restart */
+
+/* A key that made the beads a checkpoint holds: a restart goes on with them
+ * and cannot change it. */
+static bm_error_code fixed_key(const char *key, const char *was, const char *now, const char *cfg,
+                               bm_error *err) {
+  return bm_error_set(err, BM_ERR_ARGUMENT,
+                      "--restart: %s is %s in the run restarted from (%s), %s here: a restart goes "
+                      "on with the checkpoint's beads and cannot change it; leave it as it was, or "
+                      "start a new run (nothing was written)", key, was, cfg, now);
+}
+
+static bm_error_code fixed_num(const char *key, double was, double now, double scale, const char *cfg,
+                               bm_error *err) {
+  if (was == now || (isnan(was) && isnan(now))) return BM_OK;
+  char a[40], b[40];
+  snprintf(a, sizeof a, "%.9g", was * scale);
+  snprintf(b, sizeof b, "%.9g", now * scale);
+  return fixed_key(key, a, b, cfg, err);
+}
+
+static bm_error_code fixed_vec(const char *key, const double *was, const double *now, const char *cfg,
+                               bm_error *err) {
+  if (was[0] == now[0] && was[1] == now[1] && was[2] == now[2]) return BM_OK;
+  char a[80], b[80];
+  snprintf(a, sizeof a, "[%.9g, %.9g, %.9g]", was[0], was[1], was[2]);
+  snprintf(b, sizeof b, "[%.9g, %.9g, %.9g]", now[0], now[1], now[2]);
+  return fixed_key(key, a, b, cfg, err);
+}
+
+static bm_error_code fixed_str(const char *key, const char *was, const char *now, const char *cfg,
+                               bm_error *err) {
+  if (!strcmp(was, now)) return BM_OK;
+  char a[BM_NAME_MAX + 4], b[BM_NAME_MAX + 4];
+  snprintf(a, sizeof a, "'%s'", was);
+  snprintf(b, sizeof b, "'%s'", now);
+  return fixed_key(key, a, b, cfg, err);
+}
+
+/* The keys that made the beads (beads.*, run.seed, the materials' names and
+ * densities) compared with config.yaml beside the checkpoint: a changed one
+ * is refused, naming it, rather than recorded in config.yaml and not run.
+ * Without that config.yaml nothing can be compared: note says so. */
+static bm_error_code check_restart_keys(const bm_sim_def *now, run_state *r, bm_error *err) {
+  char cfg[BM_PATH_MAX + 32];
+  snprintf(cfg, sizeof cfg, "%s/config.yaml", r->restart_dir);
+  struct stat st;
+  if (stat(cfg, &st)) {
+    snprintf(r->note, sizeof r->note, "%.800s: not found: the keys a restart cannot change (beads.*, run.seed, "
+             "materials) are not checked against the run restarted from", cfg);
+    return BM_OK;
+  }
+  bm_error lerr;
+  bm_case *c = bm_case_load(cfg, NULL, 0, &lerr);
+  if (!c) {
+    snprintf(r->note, sizeof r->note, "the keys a restart cannot change are not checked: %.*s", 400, lerr.message);
+    return BM_OK;
+  }
+  const bm_sim_def *was = bm_case_sim_def(c);
+  const bm_fill_def *fw = &was->fill, *fn = &now->fill;
+  bm_error_code rc = BM_OK;
+  char key[128];
+  if (was->seed != now->seed) {
+    char a[32], b[32];
+    snprintf(a, sizeof a, "%llu", (unsigned long long)was->seed);
+    snprintf(b, sizeof b, "%llu", (unsigned long long)now->seed);
+    rc = fixed_key("run.seed", a, b, cfg, err);
+  }
+  if (!rc) rc = fixed_num("beads.count", fw->count, fn->count, 1.0, cfg, err);
+  if (!rc) rc = fixed_num("beads.diameter_mm", fw->diameter_m, fn->diameter_m, 1e3, cfg, err);
+  if (!rc) rc = fixed_num("beads.bulk_volume_cm3", fw->bulk_volume_m3, fn->bulk_volume_m3, 1e6, cfg, err);
+  if (!rc) rc = fixed_num("beads.packing_fraction", fw->packing_fraction, fn->packing_fraction, 1.0, cfg, err);
+  if (!rc) rc = fixed_str("beads.material", fw->material, fn->material, cfg, err);
+  if (!rc) rc = fixed_str("beads.region", bm_fill_region_name(fw->region), bm_fill_region_name(fn->region), cfg, err);
+  if (!rc) rc = fixed_vec("beads.box_min_m", fw->box_min_m, fn->box_min_m, cfg, err);
+  if (!rc) rc = fixed_vec("beads.box_max_m", fw->box_max_m, fn->box_max_m, cfg, err);
+  if (!rc) rc = fixed_num("beads.speed_m_s", fw->speed_m_s, fn->speed_m_s, 1.0, cfg, err);
+  if (!rc && fw->n_sizes != fn->n_sizes) rc = fixed_num("beads.sizes (entries)", fw->n_sizes, fn->n_sizes, 1.0, cfg, err);
+  for (int k = 0; !rc && k < fn->n_sizes; ++k) {
+    snprintf(key, sizeof key, "beads.sizes.%d.diameter_mm", k);
+    rc = fixed_num(key, fw->sizes[k].diameter_m, fn->sizes[k].diameter_m, 1e3, cfg, err);
+    snprintf(key, sizeof key, "beads.sizes.%d.fraction", k);
+    if (!rc) rc = fixed_num(key, fw->sizes[k].fraction, fn->sizes[k].fraction, 1.0, cfg, err);
+  }
+  if (!rc && was->n_beads != now->n_beads) rc = fixed_num("beads.list (beads)", was->n_beads, now->n_beads, 1.0, cfg, err);
+  for (int k = 0; !rc && k < now->n_beads; ++k) {
+    const bm_bead_def *bw = &was->beads[k], *bn = &now->beads[k];
+    snprintf(key, sizeof key, "beads.list.%d.position_m", k);
+    rc = fixed_vec(key, bw->position_m, bn->position_m, cfg, err);
+    snprintf(key, sizeof key, "beads.list.%d.velocity_m_s", k);
+    if (!rc) rc = fixed_vec(key, bw->velocity_m_s, bn->velocity_m_s, cfg, err);
+    snprintf(key, sizeof key, "beads.list.%d.angular_velocity_rad_s", k);
+    if (!rc) rc = fixed_vec(key, bw->angular_velocity_rad_s, bn->angular_velocity_rad_s, cfg, err);
+    snprintf(key, sizeof key, "beads.list.%d.diameter_mm", k);
+    if (!rc) rc = fixed_num(key, bw->diameter_m, bn->diameter_m, 1e3, cfg, err);
+    snprintf(key, sizeof key, "beads.list.%d.material", k);
+    if (!rc) rc = fixed_str(key, bw->material, bn->material, cfg, err);
+  }
+  if (!rc && was->n_materials != now->n_materials)
+    rc = fixed_num("materials (entries)", was->n_materials, now->n_materials, 1.0, cfg, err);
+  for (int k = 0; !rc && k < now->n_materials; ++k) {
+    snprintf(key, sizeof key, "materials (the %d. name)", k + 1);
+    rc = fixed_str(key, was->materials[k].name, now->materials[k].name, cfg, err);
+    snprintf(key, sizeof key, "materials.%.*s.density_kg_m3", BM_NAME_MAX, now->materials[k].name);
+    if (!rc) rc = fixed_num(key, was->materials[k].density_kg_m3, now->materials[k].density_kg_m3, 1.0, cfg, err);
+  }
+  bm_case_free(c);
+  return rc;
+}
+
+/* An output that could not be written: told at once, and the first kept
+ * for the run's status ("output_failed", with the file named), so that the
+ * status and the files agree; the other outputs are still written. */
+static void output_failed(run_state *r, const bm_error *err) {
+  if (!r->n_failed++) snprintf(r->failed, sizeof r->failed, "%s", err->message);
+  tell(r, BM_RUN_WARNING, err->message);
+}
+
 /* The simulation to run: from the restart's checkpoint, or from the start
  * (the settled bed of a filled mill). Errors name the case file. */
 static bm_error_code open_sim(const bm_case *c, run_state *r, bm_error *err) {
@@ -268,8 +631,19 @@ static bm_error_code open_sim(const bm_case *c, run_state *r, bm_error *err) {
     else
       snprintf(res->restart_path, sizeof res->restart_path, "%s", def->restart);
     res->restarted = 1;
+    const char *slash = strrchr(res->restart_path, '/');
+    snprintf(r->restart_dir, sizeof r->restart_dir, "%.*s", slash ? (int)(slash - res->restart_path) : 1,
+             slash ? res->restart_path : ".");
+    char here[PATH_MAX_REAL], there[PATH_MAX_REAL];
+    r->restart_here = realpath(r->restart_dir, there) && realpath(def->out_dir, here) && !strcmp(here, there);
+    if (check_restart_keys(sd, r, err)) return err->code;
     r->sim = bm_sim_create_from_checkpoint(sd, res->restart_path, err);
-    if (r->sim) r->wall_before = read_wall(res->restart_path, bm_sim_steps(r->sim));
+    if (r->sim) {
+      /* the run goes on as the one restarted from: its wall time, its bed */
+      read_note(res->restart_path, bm_sim_steps(r->sim), &r->before);
+      r->wall_before = r->before.wall_total_s;
+      if (r->before.bed.used) res->bed = r->before.bed;
+    }
   } else if (def->bed) {
     r->sim = bm_sim_create_from_bed(sd, def->bed, err);
     if (r->sim) {
@@ -299,25 +673,77 @@ static bm_error_code open_sim(const bm_case *c, run_state *r, bm_error *err) {
   return BM_OK;
 }
 
+/* A restarted run's stream begins with the one of the run restarted from,
+ * up to the bytes its checkpoint.json counted at the checkpoint: the file
+ * then equals a run's that never stopped, whatever the killed run wrote
+ * after its checkpoint. 1 when it does; 0 with why (the stream is left
+ * empty, to start afresh). */
+static int continue_stream(run_state *r, bm_stream *st, const stream_mark *m, char *why, size_t size) {
+  if (!r->res->restarted) return 0;
+  if (m->bytes < 0) {
+    snprintf(why, size, "%.900s/checkpoint.json does not say where it stood at the checkpoint", r->restart_dir);
+    return 0;
+  }
+  char path[BM_PATH_MAX + 300];
+  snprintf(path, sizeof path, "%s/%s", r->restart_dir, m->file);
+  FILE *in = fopen(path, "rb");
+  if (!in) {
+    snprintf(why, size, "%.900s: cannot read: %s", path, strerror(errno));
+    return 0;
+  }
+  char buf[65536];
+  long long left = m->bytes;
+  while (left > 0) {
+    const size_t want = left < (long long)sizeof buf ? (size_t)left : sizeof buf;
+    const size_t got = fread(buf, 1, want, in);
+    if (got && fwrite(buf, 1, got, st->f) != got) break;
+    left -= (long long)got;
+    if (got < want) break;
+  }
+  fclose(in);
+  if (left == 0 && !ferror(st->f)) return 1;
+  snprintf(why, size, "%.600s holds fewer than the %lld bytes of the checkpoint (or %.300s cannot be written)",
+           path, m->bytes, st->file->tmp);
+  /* start afresh: nothing of the copy stays */
+  fflush(st->f);
+  if (ftruncate(fileno(st->f), 0)) { /* an error shows at the close */ }
+  rewind(st->f);
+  return 0;
+}
+
 /* The files opened or written before the first step. */
 static bm_error_code open_outputs(const bm_case *c, run_state *r, bm_error *err) {
   const char *dir = r->def->out_dir;
   const bm_output_def *out = bm_case_output(c);
   char path[BM_PATH_MAX + 32];
-  if (bm_dir_make(dir)) return bm_error_set(err, BM_ERR_IO, "cannot create %s: %s", dir, strerror(errno));
-  snprintf(path, sizeof path, "%s/config.yaml", dir);
-  if (bm_case_write_effective(c, path, err)) return err->code;
+  char why[2][BM_MESSAGE_MAX];
+  why[0][0] = why[1][0] = '\0';
+  /* the streams first: a restart's begin with the run restarted from's, which
+   * may be in this folder (a study's resume), before it is cleared */
   if (out->trajectory) {
     snprintf(path, sizeof path, "%s/trajectory.csv", dir);
     if (bm_stream_open(&r->traj, path, err)) return err->code;
-    bm_output_trajectory_header(r->traj.f);
+    r->traj_continued = continue_stream(r, &r->traj, &r->before.traj, why[0], sizeof why[0]);
+    if (!r->traj_continued) bm_output_trajectory_header(r->traj.f);
   }
   if (out->contacts) {
     snprintf(path, sizeof path, "%s/contacts.csv", dir);
     if (bm_stream_open(&r->cont, path, err)) return err->code;
-    bm_output_contacts_header(r->cont.f);
+    if (!continue_stream(r, &r->cont, &r->before.cont, why[1], sizeof why[1])) bm_output_contacts_header(r->cont.f);
   }
+  if (r->def->force && clear_folder(r, err)) return err->code;
+  snprintf(path, sizeof path, "%s/config.yaml", dir);
+  if (bm_case_write_effective(c, path, err)) return err->code;
   tell(r, BM_RUN_STARTED, NULL);
+  if (r->note[0]) tell(r, BM_RUN_WARNING, r->note);
+  const char *names[2] = {"trajectory.csv", "contacts.csv"};
+  for (int k = 0; k < 2; ++k)
+    if (why[k][0]) {
+      char msg[2 * BM_MESSAGE_MAX];
+      snprintf(msg, sizeof msg, "%s begins at the restart (t = %.9g s), not with the run restarted from: %s",
+               names[k], bm_sim_time(r->sim), why[k]);
+      tell(r, BM_RUN_WARNING, msg);
+    }
   if (out->pictures && !bm_plot_available()) tell(r, BM_RUN_WARNING, BM_PLOT_UNAVAILABLE);
   if (out->probes) {
     bm_error perr;
@@ -373,7 +799,8 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   bm_probes *probes = r->probes;
   const double t0 = wall_s();
   r->last_progress = t0;
-  if (traj) bm_output_trajectory_frame(traj->f, sim);
+  /* a restart's trajectory.csv holds this frame already when it was due */
+  if (traj && !r->traj_continued) bm_output_trajectory_frame(traj->f, sim);
   if (out->vtk && vtk_frame(sim, dir, &r->frames, err)) return err->code;
   bm_error werr;
   /* a run that goes on from a checkpoint at a check where it stopped (its
@@ -416,12 +843,12 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
     if (probes && s % every_probe == 0 && bm_sim_time(sim) > warmup + 0.5 * dt)
       bm_probes_sample(probes, sim, every_probe * dt);
     if (out->vtk && s % every_vtk == 0 && s < total && !stop && vtk_frame(sim, dir, &r->frames, &werr))
-      warn(r, "", &werr, "");
+      output_failed(r, &werr);
     if (every_ckpt && s % every_ckpt == 0 && s < total && !stop &&
         (bm_sim_write_checkpoint(sim, ckpt_path, &werr) || (probes && bm_probes_save(probes, probes_path, &werr))))
       warn(r, "", &werr, "");
     else if (every_ckpt && s % every_ckpt == 0 && s < total && !stop)
-      write_wall(dir, sim, r->wall_before + wall_s() - t0);
+      write_note(r, dir, r->wall_before + wall_s() - t0, 0);
     if (stop) {
       r->res->stop = "target_rel_error";
       break;
@@ -444,38 +871,76 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   return BM_OK;
 }
 
-/* The files written when the stepping is over. */
-static bm_error_code close_outputs(const bm_case *c, run_state *r, bm_error *err) {
-  bm_sim *sim = r->sim;
-  const bm_output_def *out = bm_case_output(c);
-  const char *dir = r->def->out_dir;
+/* summary.json, saying "output_failed" when an output could not be written. */
+static bm_error_code write_summary(const bm_case *c, run_state *r, bm_error *err) {
   const bm_bed_report *bed = &r->res->bed;
   char path[BM_PATH_MAX + 32];
-  if (bm_stream_close(&r->traj, err) || bm_stream_close(&r->cont, err)) return err->code;
-  snprintf(path, sizeof path, "%s/checkpoint.bin", dir);
-  if (bm_sim_write_checkpoint(sim, path, err)) return err->code;
-  write_wall(dir, sim, r->res->wall_time_total_s);
-  snprintf(path, sizeof path, "%s/probes.bin", dir);
-  if (r->probes && bm_probes_save(r->probes, path, err)) return err->code;
   bm_run_info info = {.case_path = bm_case_source(c), .wall_time_s = r->res->wall_time_s,
                       .wall_time_total_s = r->res->wall_time_total_s,
                       .steps_run = r->res->steps_run, .requested_s = bm_case_sim_def(c)->duration_s,
                       .bed_path = bed->used ? bed->path : NULL, .bed_reused = bed->reused,
                       .settle_s = bed->used && !bed->reused ? bed->settle.settle_time_s : 0.0,
                       .settle_wall_s = bed->settle_wall_s, .status_unsteady = r->unsteady,
-                      .stop = r->res->stop};
+                      .stop = r->res->stop, .output_failed = r->n_failed ? r->failed : NULL};
+  snprintf(path, sizeof path, "%s/summary.json", r->def->out_dir);
+  return bm_output_write_summary(r->sim, &info, path, err);
+}
+
+/* The files written when the stepping is over. One that cannot be written
+ * does not stop the others: the run's status says "output_failed" and
+ * names the first (summary.json is written again when it failed after
+ * summary.json was written). */
+static void close_outputs(const bm_case *c, run_state *r) {
+  bm_sim *sim = r->sim;
+  const bm_output_def *out = bm_case_output(c);
+  const char *dir = r->def->out_dir;
+  char path[BM_PATH_MAX + 32];
+  bm_error e;
+  /* the streams' whole files, as checkpoint.json names them for a restart */
+  stream_mark_now(&r->traj, &r->traj_end);
+  stream_mark_now(&r->cont, &r->cont_end);
+  if (r->traj.f) snprintf(r->traj_end.file, sizeof r->traj_end.file, "trajectory.csv");
+  if (r->cont.f) snprintf(r->cont_end.file, sizeof r->cont_end.file, "contacts.csv");
+  if (bm_stream_close(&r->traj, &e)) {
+    output_failed(r, &e);
+    r->traj_end.bytes = -1;
+  }
+  if (bm_stream_close(&r->cont, &e)) {
+    output_failed(r, &e);
+    r->cont_end.bytes = -1;
+  }
+  snprintf(path, sizeof path, "%s/checkpoint.bin", dir);
+  if (bm_sim_write_checkpoint(sim, path, &e)) output_failed(r, &e);
+  else write_note(r, dir, r->res->wall_time_total_s, 1);
+  snprintf(path, sizeof path, "%s/probes.bin", dir);
+  if (r->probes && bm_probes_save(r->probes, path, &e)) output_failed(r, &e);
   snprintf(path, sizeof path, "%s/timeseries.csv", dir);
-  if (bm_output_write_timeseries(sim, path, err)) return err->code;
+  if (bm_output_write_timeseries(sim, path, &e)) output_failed(r, &e);
   snprintf(path, sizeof path, "%s/spectra.csv", dir);
-  if (bm_output_write_spectra(sim, path, err)) return err->code;
-  if (bm_sim_write_wear(sim, dir, err)) return err->code;
-  snprintf(path, sizeof path, "%s/summary.json", dir);
-  if (bm_output_write_summary(sim, &info, path, err)) return err->code;
-  if (out->vtk && vtk_frame(sim, dir, &r->frames, err)) return err->code;
-  if (r->probes && bm_probes_write(r->probes, dir, err)) return err->code;
-  if (out->pictures && (bm_pictures_views(sim, dir, err) || bm_pictures_plots(dir, err))) return err->code;
+  if (bm_output_write_spectra(sim, path, &e)) output_failed(r, &e);
+  if (bm_sim_write_wear(sim, dir, &e)) output_failed(r, &e);
+  if (write_summary(c, r, &e)) output_failed(r, &e);
+  const int failed_before = r->n_failed;
+  if (out->vtk && vtk_frame(sim, dir, &r->frames, &e)) output_failed(r, &e);
+  if (r->probes && bm_probes_write(r->probes, dir, &e)) output_failed(r, &e);
+  if (out->pictures && bm_pictures_views(sim, dir, &e)) output_failed(r, &e);
+  if (out->pictures && bm_pictures_plots(dir, &e)) output_failed(r, &e);
+  if (r->n_failed > failed_before && write_summary(c, r, &e)) output_failed(r, &e);
   /* last: the page links to whatever the run wrote */
-  return bm_report_run(dir, err);
+  if (bm_report_run(dir, &e)) {
+    output_failed(r, &e);
+    if (write_summary(c, r, &e)) output_failed(r, &e);
+  }
+}
+
+/* A stream given up (the run stopped on an error before its end): its
+ * temporary file removed, not renamed into place as if whole. */
+static void stream_discard(bm_stream *st) {
+  if (!st->f) return;
+  bm_whole_close(st->file, 1, NULL);
+  free(st->file);
+  st->file = NULL;
+  st->f = NULL;
 }
 
 bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result *res, bm_error *err) {
@@ -484,24 +949,39 @@ bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result
   if (!def->out_dir || !def->out_dir[0])
     return bm_error_set(err, BM_ERR_ARGUMENT, "bm_run_case: no output folder given");
   /* everything that can fail on input fails before anything is written */
-  if (bm_dir_has_files(def->out_dir) && !def->force)
+  if (holds_files(def->out_dir) && !def->force)
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s already holds files; use --force to reuse it or --out "
                         "to choose another folder (nothing was written)", def->out_dir);
-  run_state r = {.def = def, .res = res};
-  bm_error_code rc = open_sim(c, &r, err);
+  if (def->force && !run_folder(def->out_dir))
+    return bm_error_set(err, BM_ERR_ARGUMENT, "%s holds files but no beadmill run (no config.yaml, summary.json "
+                        "or checkpoint.bin): --force clears a run's folder only; choose another --out "
+                        "(nothing was written)", def->out_dir);
+  run_state r = {.def = def, .res = res, .lock_fd = -1};
+  bm_error_code rc = lock_folder(&r, err);
+  /* a run into the folder may have come and gone since the first look */
+  if (!rc && holds_files(def->out_dir) && !def->force)
+    rc = bm_error_set(err, BM_ERR_ARGUMENT, "%s already holds files; use --force to reuse it or --out "
+                      "to choose another folder (nothing was written)", def->out_dir);
+  if (!rc) rc = open_sim(c, &r, err);
   if (!rc) rc = open_outputs(c, &r, err);
   if (!rc) rc = step_all(c, &r, err);
-  if (!rc) rc = close_outputs(c, &r, err);
+  if (!rc) close_outputs(c, &r);
   if (r.sim) {
     res->status = bm_sim_status(r.sim);
     if (res->status == BM_STATUS_RUNNING) res->status = r.unsteady ? BM_STATUS_UNSTEADY : BM_STATUS_FINISHED;
     snprintf(res->detail, sizeof res->detail, "%s", bm_sim_status_detail(r.sim));
+    if (!rc && r.n_failed) {
+      res->status = BM_STATUS_OUTPUT_FAILED;
+      snprintf(res->detail, sizeof res->detail, "%d output%s not written, the first: %.200s", r.n_failed,
+               r.n_failed > 1 ? "s" : "", r.failed);
+    }
     res->time_s = bm_sim_time(r.sim);
     bm_sim_collision_summary(r.sim, &res->summary);
   }
   res->probes = r.probes != NULL;
-  if (r.traj.f) bm_stream_close(&r.traj, NULL);
-  if (r.cont.f) bm_stream_close(&r.cont, NULL);
+  stream_discard(&r.traj);
+  stream_discard(&r.cont);
+  unlock_folder(&r);
   bm_probes_free(r.probes);
   free(r.frames.times);
   free(r.frames.parts);

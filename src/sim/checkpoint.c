@@ -29,7 +29,7 @@ typedef struct ckpt_header {
   int32_t n_blocks; /* the auto window's spectra blocks */
   int32_t wear_blocks; /* the wear map's blocks (auto window); its cells: wear_cells */
   int32_t wear_cells;
-  int32_t unused;
+  uint32_t setup_key; /* a settled bed's: the low 32 bits of its set-up's key; 0: none */
   double dt, time;
   int64_t step;
   int64_t n_bead_contacts, n_wall_contacts;
@@ -90,7 +90,29 @@ static int write_by_id(gzFile f, const double *v, const int32_t *id, size_t n) {
   return bad ? -1 : 0;
 }
 
+static bm_error_code write_checkpoint(const bm_sim *s, const char *path, uint32_t setup_key, bm_error *err);
+
 bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_error *err) {
+  return write_checkpoint(s, path, 0, err);
+}
+
+bm_error_code bm_sim_write_bed(const bm_sim *s, const char *path, uint32_t setup_key, bm_error *err) {
+  return write_checkpoint(s, path, setup_key, err);
+}
+
+bm_error_code bm_checkpoint_setup_key(const char *path, uint32_t *setup_key, bm_error *err) {
+  gzFile f = bm_gz_open(path, err);
+  if (!f) return BM_ERR_IO;
+  ckpt_header h;
+  const int ok = gzfread(&h, sizeof h, 1, f) == 1 && !memcmp(h.magic, magic, sizeof magic) &&
+                 h.byte_order == byte_order;
+  gzclose(f);
+  if (!ok) return bm_error_set(err, BM_ERR_IO, "%s: not a beadmill checkpoint of this version and byte order", path);
+  *setup_key = h.setup_key;
+  return BM_OK;
+}
+
+static bm_error_code write_checkpoint(const bm_sim *s, const char *path, uint32_t setup_key, bm_error *err) {
   if (s->lists_lost) /* an older checkpoint at path stays as it was */
     return bm_error_set(err, BM_ERR_MEMORY, "%s: not written: the contact state was lost when "
                         "memory ran out", path);
@@ -124,6 +146,7 @@ bm_error_code bm_sim_write_checkpoint(const bm_sim *s, const char *path, bm_erro
   h.n_wall_contacts = count_touching(&s->wpairs);
   h.rebuilds = s->profile.rebuilds;
   h.agitator_angle = s->agitator_angle;
+  h.setup_key = setup_key;
   int bad = gzfwrite(&h, sizeof h, 1, f) != 1;
   /* x_build too: the next rebuilds then come at the same steps */
   const double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};

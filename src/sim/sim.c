@@ -78,7 +78,8 @@ double bm_stats_def_sample_interval_s(const bm_sim_def *d) {
 }
 
 static const char *status_names[] = {"running", "finished", "interrupted", "bead_escaped",
-                                     "overlap_too_large", "non_finite", "out_of_memory", "unsteady"};
+                                     "overlap_too_large", "non_finite", "out_of_memory", "unsteady",
+                                     "output_failed"};
 
 const char *bm_status_name(bm_status status) {
   if ((int)status < 0 || (size_t)status >= sizeof status_names / sizeof status_names[0])

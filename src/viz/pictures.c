@@ -859,10 +859,18 @@ freed:
 }
 
 bm_error_code bm_pictures_plots_as(const char *dir, int formats, bm_error *err) {
-  bm_error_code rc = plot_profiles(dir, formats, err);
-  if (!rc) rc = plot_timeseries(dir, formats, err);
-  if (!rc) rc = plot_spectra(dir, formats, err);
-  if (!rc) rc = plot_field_map(dir, formats, err);
-  if (!rc) rc = plot_wear(dir, formats, err);
+  /* each is tried: one that cannot be written (a full disk) costs no other;
+   * the first error comes back */
+  bm_error_code (*const plots[])(const char *, int, bm_error *) = {plot_profiles, plot_timeseries, plot_spectra,
+                                                                   plot_field_map, plot_wear};
+  bm_error_code rc = BM_OK;
+  for (size_t k = 0; k < sizeof plots / sizeof plots[0]; ++k) {
+    bm_error e;
+    const bm_error_code got = plots[k](dir, formats, &e);
+    if (got && !rc) {
+      rc = got;
+      if (err) *err = e;
+    }
+  }
   return rc;
 }
