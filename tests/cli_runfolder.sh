@@ -61,6 +61,10 @@ run --out "$W/resumed" --restart "$W/killed" 2>/dev/null
 for f in trajectory.csv contacts.csv timeseries.csv spectra.csv; do
   check "cmp -s '$W/ref/$f' '$W/resumed/$f'" "killed at a checkpoint (t = $ck s) and restarted: $f as the straight run's, byte for byte"
 done
+cp -r "$W/killed" "$W/self" # the same, going on in its own folder (as a study resumes)
+run --out "$W/self" --restart "$W/self" --force 2>/dev/null
+check "cmp -s '$W/ref/trajectory.csv' '$W/self/trajectory.csv' && cmp -s '$W/ref/contacts.csv' '$W/self/contacts.csv' && cmp -s '$W/ref/timeseries.csv' '$W/self/timeseries.csv' && ! ls '$W/self' | grep -q -e '\.tmp\$' -e '\.prev\$'" \
+      "restarted in its own folder (--restart DIR --out DIR --force): the same files, no temporary file left: $(ls "$W/self" | tr '\n' ' ')"
 check "[ \$(ls '$W/killed' | grep -c '\\.tmp\$') -ge 1 ]" "(the killed run left streams past its checkpoint: $(ls "$W/killed" | grep '\.tmp$' | tr '\n' ' '))"
 
 # 4. two runs racing for one folder: the second is refused at once, naming the folder and the pid
@@ -84,7 +88,8 @@ check "[ \$((rc1 + rc2)) -eq 2 ] && [ \$rc1 -eq 0 -o \$rc2 -eq 0 ] && cmp -s '$W
 cp -r "$W/ref" "$W/f"
 "$BM" "${box[@]}" --out "$W/f" --force --set run.duration_s=10 --set output.trajectory=false 2>/dev/null &
 pid=$!
-await "$W/f/checkpoint.json"; sleep 0.1
+# until the new run has written its config.yaml and gone on a little
+for _ in $(seq 400); do grep -qs 'duration_s: 10 ' "$W/f/config.yaml" && break; sleep 0.05; done; sleep 0.1
 kill -9 $pid; wait $pid 2>/dev/null
 check "[ ! -e '$W/f/summary.json' ] && [ ! -e '$W/f/trajectory.csv' ] && [ ! -e '$W/f/timeseries.csv' ] && grep -q 'duration_s: 10 ' '$W/f/config.yaml'" \
       "a forced run killed early leaves no file of the run before it: $(ls "$W/f" | tr '\n' ' ')"

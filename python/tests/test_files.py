@@ -95,7 +95,12 @@ def test_summary_flags_are_booleans_and_keys_have_units(run_dir):
     assert not old, old
     assert len(s["chamber_force_lab_N"]) == 3
     with open(os.path.join(run_dir, "checkpoint.json"), encoding="utf-8") as f:
-        assert set(json.load(f)) == {"step", "simulated_time_s", "wall_time_total_s"}
+        keys = set(json.load(f))
+    # always these; the settled bed and the streams' places when the run has them
+    base = {"step", "simulated_time_s", "wall_time_total_s"}
+    optional = {"settled_bed", "settled_bed_reused", "settle_time_s", "settle_wall_time_s", "trajectory_file",
+                "trajectory_bytes", "contacts_file", "contacts_bytes", "previous"}
+    assert base <= keys <= base | optional, keys
 
 
 def test_every_summary_key_is_documented(run_dir):

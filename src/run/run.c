@@ -209,6 +209,13 @@ typedef struct stream_mark {
   long long bytes; /* -1: none */
 } stream_mark;
 
+/* One checkpoint's entry in checkpoint.json. */
+typedef struct note_entry {
+  int64_t step; /* -1: none */
+  double time_s, wall_total_s;
+  stream_mark traj, cont;
+} note_entry;
+
 /* What checkpoint.json beside a checkpoint tells about the run that wrote
  * it, read when a run goes on from it. */
 typedef struct ckpt_note {
@@ -233,6 +240,7 @@ typedef struct run_state {
   double wall_before; /* stepping wall time of the runs restarted from, s */
   ckpt_note before;   /* checkpoint.json of the checkpoint restarted from */
   stream_mark traj_end, cont_end; /* the streams' whole files at the end */
+  note_entry last;    /* the last checkpoint's entry, "previous" in the next checkpoint.json */
   char restart_dir[BM_PATH_MAX]; /* the folder of that checkpoint */
   int restart_here;   /* 1: it is the output folder itself (a study's resume) */
   char note[BM_MESSAGE_MAX]; /* a warning found before the run started, told after */
@@ -262,42 +270,89 @@ static void json_mark(FILE *f, const char *name, const stream_mark *m) {
   fprintf(f, ", \"%s_bytes\": %lld", name, m->bytes);
 }
 
-/* checkpoint.json beside a checkpoint: its step, the run's stepping wall
- * time so far (a run that goes on reports its whole time), the settled bed
- * the run started from, and where its streams stood (final: closed under
- * their own names). */
-static void write_note(run_state *r, const char *ckpt_dir, double wall_total, int final) {
-  const bm_sim *sim = r->sim;
-  char path[BM_PATH_MAX + 32];
-  snprintf(path, sizeof path, "%s/checkpoint.json", ckpt_dir);
-  bm_whole_file wf;
-  FILE *f = bm_whole_open(&wf, path, "w", NULL);
-  if (!f) return;
-  fprintf(f, "{\"step\": %lld, \"simulated_time_s\": %.17g, \"wall_time_total_s\": %.6f",
-          (long long)bm_sim_steps(sim), bm_sim_time(sim), wall_total);
-  const bm_bed_report *bed = &r->res->bed;
-  if (bed->used) {
-    fputs(", \"settled_bed\": ", f);
-    bm_json_string(f, bed->path);
-    fprintf(f, ", \"settled_bed_reused\": %s, \"settle_time_s\": %.17g, \"settle_wall_time_s\": %.6f",
-            bed->reused ? "true" : "false", bed->settle.settle_time_s, bed->settle_wall_s);
-  }
-  stream_mark t, c;
-  if (final) { /* closed and renamed: the whole file under its name */
-    t = r->traj_end;
-    c = r->cont_end;
-  } else {
-    stream_mark_now(&r->traj, &t);
-    stream_mark_now(&r->cont, &c);
-  }
-  json_mark(f, "trajectory", &t);
-  json_mark(f, "contacts", &c);
-  fputs("}\n", f);
-  bm_whole_close(&wf, ferror(f), NULL);
+static void json_entry(FILE *f, const note_entry *n) {
+  fprintf(f, "\"step\": %lld, \"simulated_time_s\": %.17g, \"wall_time_total_s\": %.6f", (long long)n->step,
+          n->time_s, n->wall_total_s);
+  json_mark(f, "trajectory", &n->traj);
+  json_mark(f, "contacts", &n->cont);
 }
 
-/* checkpoint.json beside ckpt_path, when it belongs to that checkpoint
- * (the same step); else a note that knows nothing. */
+/* The run's state now for checkpoint.json (final: the streams closed under
+ * their own names). */
+static note_entry note_now(run_state *r, double wall_total, int final) {
+  note_entry n = {.step = bm_sim_steps(r->sim), .time_s = bm_sim_time(r->sim), .wall_total_s = wall_total};
+  if (final) {
+    n.traj = r->traj_end;
+    n.cont = r->cont_end;
+  } else {
+    stream_mark_now(&r->traj, &n.traj);
+    stream_mark_now(&r->cont, &n.cont);
+  }
+  return n;
+}
+
+/* checkpoint.json, written just BEFORE the checkpoint it describes: its
+ * step, the run's stepping wall time so far (a run that goes on reports its
+ * whole time), the settled bed the run started from, where the streams
+ * stand, and under "previous" the same for the checkpoint before, which is
+ * the one on disk if the run is killed (or the disk is full) before the new
+ * checkpoint is in place. */
+static void write_note(run_state *r, const char *ckpt_dir, double wall_total, int final) {
+  char path[BM_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/checkpoint.json", ckpt_dir);
+  const note_entry now = note_now(r, wall_total, final);
+  if (final) { /* the whole files hold what the earlier marks counted */
+    if (r->last.traj.bytes >= 0) snprintf(r->last.traj.file, sizeof r->last.traj.file, "%s", now.traj.file);
+    if (r->last.cont.bytes >= 0) snprintf(r->last.cont.file, sizeof r->last.cont.file, "%s", now.cont.file);
+    if (now.traj.bytes < 0) r->last.traj.bytes = -1;
+    if (now.cont.bytes < 0) r->last.cont.bytes = -1;
+  }
+  bm_whole_file wf;
+  FILE *f = bm_whole_open(&wf, path, "w", NULL);
+  if (f) {
+    fputc('{', f);
+    json_entry(f, &now);
+    const bm_bed_report *bed = &r->res->bed;
+    if (bed->used) {
+      fputs(", \"settled_bed\": ", f);
+      bm_json_string(f, bed->path);
+      fprintf(f, ", \"settled_bed_reused\": %s, \"settle_time_s\": %.17g, \"settle_wall_time_s\": %.6f",
+              bed->reused ? "true" : "false", bed->settle.settle_time_s, bed->settle_wall_s);
+    }
+    if (r->last.step >= 0 && r->last.step != now.step) {
+      fputs(", \"previous\": {", f);
+      json_entry(f, &r->last);
+      fputc('}', f);
+    }
+    fputs("}\n", f);
+    bm_whole_close(&wf, ferror(f), NULL);
+  }
+  r->last = now;
+}
+
+/* One entry of checkpoint.json (the top, or "previous"), when it is the
+ * checkpoint's (the same step): 1, with its wall time and marks. */
+static int read_entry(bm_json *j, yaml_node_t *m, int64_t step, ckpt_note *n) {
+  bm_error e;
+  double x;
+  if (!m || bm_json_num(j, m, "step", &x, &e) || x != (double)step) return 0;
+  if (!bm_json_num(j, m, "wall_time_total_s", &x, &e) && x > 0.0) n->wall_total_s = x;
+  stream_mark *marks[2] = {&n->traj, &n->cont};
+  const char *names[2] = {"trajectory", "contacts"};
+  for (int k = 0; k < 2; ++k) {
+    char key[64];
+    snprintf(key, sizeof key, "%s_file", names[k]);
+    if (!bm_json_get(j, m, key) || bm_json_str(j, m, key, marks[k]->file, sizeof marks[k]->file, &e) ||
+        strchr(marks[k]->file, '/'))
+      continue;
+    snprintf(key, sizeof key, "%s_bytes", names[k]);
+    if (!bm_json_num(j, m, key, &x, &e) && x >= 0.0 && x < 9e18) marks[k]->bytes = (long long)x;
+  }
+  return 1;
+}
+
+/* checkpoint.json beside ckpt_path, its entry of that checkpoint's step;
+ * else a note that knows nothing. */
 static void read_note(const char *ckpt_path, int64_t step, ckpt_note *n) {
   memset(n, 0, sizeof *n);
   n->traj.bytes = n->cont.bytes = -1;
@@ -311,26 +366,14 @@ static void read_note(const char *ckpt_path, int64_t step, ckpt_note *n) {
   bm_error e;
   if (bm_json_load(&j, path, &e)) return;
   yaml_node_t *m = bm_json_root(&j);
-  double x;
-  if (!bm_json_num(&j, m, "step", &x, &e) && x == (double)step) {
-    if (!bm_json_num(&j, m, "wall_time_total_s", &x, &e) && x > 0.0) n->wall_total_s = x;
+  if (read_entry(&j, m, step, n) || read_entry(&j, bm_json_get(&j, m, "previous"), step, n)) {
+    double x;
     if (bm_json_get(&j, m, "settled_bed") &&
         !bm_json_str(&j, m, "settled_bed", n->bed.path, sizeof n->bed.path, &e)) {
       n->bed.used = 1;
       bm_json_bool(&j, m, "settled_bed_reused", &n->bed.reused, &e);
       if (!bm_json_num(&j, m, "settle_time_s", &x, &e)) n->bed.settle.settle_time_s = x;
       if (!bm_json_num(&j, m, "settle_wall_time_s", &x, &e)) n->bed.settle_wall_s = x;
-    }
-    stream_mark *marks[2] = {&n->traj, &n->cont};
-    const char *names[2] = {"trajectory", "contacts"};
-    for (int k = 0; k < 2; ++k) {
-      char key[64];
-      snprintf(key, sizeof key, "%s_file", names[k]);
-      if (!bm_json_get(&j, m, key) || bm_json_str(&j, m, key, marks[k]->file, sizeof marks[k]->file, &e) ||
-          strchr(marks[k]->file, '/'))
-        continue;
-      snprintf(key, sizeof key, "%s_bytes", names[k]);
-      if (!bm_json_num(&j, m, key, &x, &e) && x >= 0.0 && x < 9e18) marks[k]->bytes = (long long)x;
     }
   }
   bm_json_free(&j);
@@ -711,6 +754,20 @@ static int continue_stream(run_state *r, bm_stream *st, const stream_mark *m, ch
   return 0;
 }
 
+/* A killed run's stream in this folder under the very temporary name this
+ * run's stream will take (the same pid again: a container's first
+ * processes) is moved aside first, or opening the new one would empty it. */
+static void keep_source(run_state *r, const char *path, stream_mark *m) {
+  if (!r->restart_here || m->bytes < 0) return;
+  char tmp[BM_PATH_MAX + 64], from[BM_PATH_MAX + 300], to[BM_PATH_MAX + 310];
+  bm_whole_tmp_path(path, tmp, sizeof tmp);
+  const char *slash = strrchr(tmp, '/');
+  if (strcmp(slash ? slash + 1 : tmp, m->file)) return;
+  snprintf(from, sizeof from, "%s/%s", r->restart_dir, m->file);
+  snprintf(to, sizeof to, "%s.prev", from);
+  if (!rename(from, to)) snprintf(m->file + strlen(m->file), sizeof m->file - strlen(m->file), ".prev");
+}
+
 /* The files opened or written before the first step. */
 static bm_error_code open_outputs(const bm_case *c, run_state *r, bm_error *err) {
   const char *dir = r->def->out_dir;
@@ -722,12 +779,14 @@ static bm_error_code open_outputs(const bm_case *c, run_state *r, bm_error *err)
    * may be in this folder (a study's resume), before it is cleared */
   if (out->trajectory) {
     snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    keep_source(r, path, &r->before.traj);
     if (bm_stream_open(&r->traj, path, err)) return err->code;
     r->traj_continued = continue_stream(r, &r->traj, &r->before.traj, why[0], sizeof why[0]);
     if (!r->traj_continued) bm_output_trajectory_header(r->traj.f);
   }
   if (out->contacts) {
     snprintf(path, sizeof path, "%s/contacts.csv", dir);
+    keep_source(r, path, &r->before.cont);
     if (bm_stream_open(&r->cont, path, err)) return err->code;
     if (!continue_stream(r, &r->cont, &r->before.cont, why[1], sizeof why[1])) bm_output_contacts_header(r->cont.f);
   }
@@ -740,7 +799,7 @@ static bm_error_code open_outputs(const bm_case *c, run_state *r, bm_error *err)
   for (int k = 0; k < 2; ++k)
     if (why[k][0]) {
       char msg[2 * BM_MESSAGE_MAX];
-      snprintf(msg, sizeof msg, "%s begins at the restart (t = %.9g s), not with the run restarted from: %s",
+      snprintf(msg, sizeof msg, "%s begins at the restart (t = %.9g s), not with the run restarted from: %.900s",
                names[k], bm_sim_time(r->sim), why[k]);
       tell(r, BM_RUN_WARNING, msg);
     }
@@ -801,6 +860,9 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   r->last_progress = t0;
   /* a restart's trajectory.csv holds this frame already when it was due */
   if (traj && !r->traj_continued) bm_output_trajectory_frame(traj->f, sim);
+  /* where the streams stand at the first step: the checkpoint restarted from,
+   * in this run's files ("previous" of the first checkpoint.json) */
+  r->last = note_now(r, r->wall_before, 0);
   if (out->vtk && vtk_frame(sim, dir, &r->frames, err)) return err->code;
   bm_error werr;
   /* a run that goes on from a checkpoint at a check where it stopped (its
@@ -844,11 +906,11 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
       bm_probes_sample(probes, sim, every_probe * dt);
     if (out->vtk && s % every_vtk == 0 && s < total && !stop && vtk_frame(sim, dir, &r->frames, &werr))
       output_failed(r, &werr);
-    if (every_ckpt && s % every_ckpt == 0 && s < total && !stop &&
-        (bm_sim_write_checkpoint(sim, ckpt_path, &werr) || (probes && bm_probes_save(probes, probes_path, &werr))))
-      warn(r, "", &werr, "");
-    else if (every_ckpt && s % every_ckpt == 0 && s < total && !stop)
+    if (every_ckpt && s % every_ckpt == 0 && s < total && !stop) {
       write_note(r, dir, r->wall_before + wall_s() - t0, 0);
+      if (bm_sim_write_checkpoint(sim, ckpt_path, &werr) || (probes && bm_probes_save(probes, probes_path, &werr)))
+        warn(r, "", &werr, "");
+    }
     if (stop) {
       r->res->stop = "target_rel_error";
       break;
@@ -910,8 +972,8 @@ static void close_outputs(const bm_case *c, run_state *r) {
     r->cont_end.bytes = -1;
   }
   snprintf(path, sizeof path, "%s/checkpoint.bin", dir);
+  write_note(r, dir, r->res->wall_time_total_s, 1);
   if (bm_sim_write_checkpoint(sim, path, &e)) output_failed(r, &e);
-  else write_note(r, dir, r->res->wall_time_total_s, 1);
   snprintf(path, sizeof path, "%s/probes.bin", dir);
   if (r->probes && bm_probes_save(r->probes, path, &e)) output_failed(r, &e);
   snprintf(path, sizeof path, "%s/timeseries.csv", dir);
@@ -956,7 +1018,7 @@ bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result
     return bm_error_set(err, BM_ERR_ARGUMENT, "%s holds files but no beadmill run (no config.yaml, summary.json "
                         "or checkpoint.bin): --force clears a run's folder only; choose another --out "
                         "(nothing was written)", def->out_dir);
-  run_state r = {.def = def, .res = res, .lock_fd = -1};
+  run_state r = {.def = def, .res = res, .lock_fd = -1, .last = {.step = -1}};
   bm_error_code rc = lock_folder(&r, err);
   /* a run into the folder may have come and gone since the first look */
   if (!rc && holds_files(def->out_dir) && !def->force)
