@@ -10,7 +10,12 @@ int bm_cli_fail(const bm_error *err) {
 }
 
 void bm_cli_print_bed_event(const bm_run_event *e, int quiet) {
+  if (e->stage == BM_RUN_WARNING) { /* waiting for another process's bed, or taking a dead one's lock */
+    fprintf(stderr, "beadmill: warning: %s\n", e->message);
+    return;
+  }
   const bm_bed_report *bed = e->bed;
+  if (!bed) return;
   if (e->stage == BM_RUN_SETTLING) {
     if (bed->warning[0]) fprintf(stderr, "beadmill: warning: %s; settling anew\n", bed->warning);
     if (!quiet) fprintf(stderr, "beadmill: settling %d beads with the agitator at rest...\n", bed->beads);

@@ -7,7 +7,8 @@
 /* Print "beadmill: error: MESSAGE" and return 2 (the bad-input exit status). */
 int bm_cli_fail(const bm_error *err);
 
-/* Print what a run says of its settled bed (BM_RUN_SETTLING, BM_RUN_SETTLED);
+/* Print what a run says of its settled bed (BM_RUN_SETTLING, BM_RUN_SETTLED,
+ * and BM_RUN_WARNING while it waits for another process settling it);
  * warnings even when quiet. */
 void bm_cli_print_bed_event(const bm_run_event *e, int quiet);
 

@@ -89,7 +89,9 @@ typedef struct bm_run_def {
                                of another set-up of the same beads to start from (the same
                                beads in other walls: meshes against analytic walls), its wall
                                contacts dropped (bm_sim_create_from_bed) */
-  int force;                /* 1: reuse an output folder that holds files; 0: refuse it */
+  int force;                /* 1: reuse a run's output folder that holds files, clearing the old
+                               run's files before the first is written (a folder holding files
+                               but no run is refused); 0: refuse a folder that holds files */
   int resume;               /* with restart: a checkpoint where the run had ended (at its
                                longest, or at its target error) writes the results without a
                                step, instead of being refused (a study going on after a kill
@@ -131,9 +133,15 @@ typedef struct bm_run_result {
  * checkpoint.json: its step and the run's wall time so far), and as
  * the case's output section asks: trajectory.csv, contacts.csv, probes
  * (probe_*.csv, field.csv, field.vts), ParaView frames (beads.pvd, vtk/) and
- * pictures (PNG). Input errors (a folder that holds files without
- * def->force, a bad restart, a checkpoint at or past run.duration_s, a
- * set-up the simulation refuses) come back before anything is written.
+ * pictures (PNG). The folder is locked for the run's life (beadmill.lock,
+ * an fcntl lock holding the pid). Input errors (a folder that holds files
+ * without def->force, a folder another run holds, a bad restart or one
+ * that changes a key that made the checkpoint's beads, a checkpoint at or
+ * past run.duration_s, a set-up the simulation refuses) come back before
+ * anything is written. A restart's trajectory.csv and contacts.csv begin
+ * with the rows of the run restarted from up to its checkpoint. An output
+ * that cannot be written after the stepping does not stop the others:
+ * res->status is then BM_STATUS_OUTPUT_FAILED, res->detail names it.
  * BM_OK when the run went to its end or stopped on its own (res->status
  * says which: a stop is a result, not an error); an error code with err
  * otherwise. */
@@ -143,7 +151,10 @@ bm_error_code bm_run_case(const bm_case *c, const bm_run_def *def, bm_run_result
 /* The simulation a run of def starts from: with a filled mill, the settled
  * bed of its set-up in beds_dir (read when saved before, else settled now
  * and saved), else simply created; bed says which, and callback (may be
- * NULL) hears BM_RUN_SETTLING and BM_RUN_SETTLED. NULL with err. */
+ * NULL) hears BM_RUN_SETTLING and BM_RUN_SETTLED, and BM_RUN_WARNING (sim
+ * NULL) when it waits for another process settling the bed or takes a dead
+ * one's lock. A saved bed of another set-up (its key in the file differs)
+ * or a damaged one is settled anew, bed->warning saying why. NULL with err. */
 bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *beds_dir, bm_run_callback callback,
                               void *user, bm_bed_report *bed, bm_error *err);
 

@@ -63,8 +63,9 @@ static void list_dir(const char *dir, listing *l) {
   int cap = 0;
   for (struct dirent *e; (e = readdir(d));) {
     const size_t len = strlen(e->d_name);
+    /* not the run's results: temporary files, and the running run's lock */
     if (e->d_name[0] == '.' || len >= NAME_MAX_LEN || !strcmp(e->d_name, "report.html") ||
-        (len > 4 && !strcmp(e->d_name + len - 4, ".tmp")))
+        !strcmp(e->d_name, "beadmill.lock") || (len > 4 && !strcmp(e->d_name + len - 4, ".tmp")))
       continue;
     if (l->n == cap) {
       cap = cap ? 2 * cap : 64;
