@@ -71,7 +71,9 @@ static const char usage_end[] =
     "                   removed first; a folder a run is running in is refused)\n"
     "  --restart P      Go on from P/checkpoint.bin (or the file P), written at the end of\n"
     "                   every run, on Ctrl-C, and every output.checkpoint_interval_s; the\n"
-    "                   run continues bit for bit up to run.duration_s (raise it with --set)\n"
+    "                   run continues bit for bit up to run.duration_s (raise it with --set);\n"
+    "                   the keys that made its beads (beads.*, run.seed, densities) cannot\n"
+    "                   change\n"
     "  --beds DIR       Where settled beds are kept (default: beside the output folder,\n"
     "                   e.g. runs/beds): a filled mill settles once with the agitator at\n"
     "                   rest, and every later run of the same geometry and fill (at any\n"
@@ -98,9 +100,9 @@ static const char usage_end[] =
     "  beadmill correlate kinetics/fit/fits.json runs/n600 runs/n1200 runs/n2400\n"
     "  beadmill predict kinetics/model/model.json runs/n1800 --times 0:60:61\n"
     "\n"
-    "Exit status: 0 finished, 1 the run stopped early or an output could not be written (see\n"
-    "summary.json status),\n"
-    "2 bad input (nothing written), 130 interrupted (Ctrl-C; results so far are kept).\n";
+    "Exit status: 0 finished, 1 the run stopped early or an output could not be written\n"
+    "(see summary.json status), 2 bad input (nothing written), 130 interrupted (Ctrl-C;\n"
+    "results so far are kept).\n";
 
 static bm_sim *volatile g_sim = NULL;
 
