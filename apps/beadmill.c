@@ -67,10 +67,13 @@ static const char usage_end[] =
     "  --threads N      OpenMP threads (same as --set run.threads=N); results do not\n"
     "                   depend on it, only the speed does\n"
     "  --out DIR        Output folder; refused when it holds files, unless --force\n"
-    "  --force          Reuse an existing output folder (its files are replaced)\n"
+    "  --force          Reuse an existing run's output folder (the old run's files are\n"
+    "                   removed first; a folder a run is running in is refused)\n"
     "  --restart P      Go on from P/checkpoint.bin (or the file P), written at the end of\n"
     "                   every run, on Ctrl-C, and every output.checkpoint_interval_s; the\n"
-    "                   run continues bit for bit up to run.duration_s (raise it with --set)\n"
+    "                   run continues bit for bit up to run.duration_s (raise it with --set);\n"
+    "                   the keys that made its beads (beads.*, run.seed, densities) cannot\n"
+    "                   change\n"
     "  --beds DIR       Where settled beds are kept (default: beside the output folder,\n"
     "                   e.g. runs/beds): a filled mill settles once with the agitator at\n"
     "                   rest, and every later run of the same geometry and fill (at any\n"
@@ -97,8 +100,9 @@ static const char usage_end[] =
     "  beadmill correlate kinetics/fit/fits.json runs/n600 runs/n1200 runs/n2400\n"
     "  beadmill predict kinetics/model/model.json runs/n1800 --times 0:60:61\n"
     "\n"
-    "Exit status: 0 finished, 1 the run stopped early (see summary.json status),\n"
-    "2 bad input (nothing written), 130 interrupted (Ctrl-C; results so far are kept).\n";
+    "Exit status: 0 finished, 1 the run stopped early or an output could not be written\n"
+    "(see summary.json status), 2 bad input (nothing written), 130 interrupted (Ctrl-C;\n"
+    "results so far are kept).\n";
 
 static bm_sim *volatile g_sim = NULL;
 
@@ -387,6 +391,10 @@ static int cmd_run(int argc, char **argv) {
             "config.yaml, checkpoint.bin%s%s%s%s%s)\n", o.out_dir, res.probes ? ", probe_*.csv, probes.json, field.*" : "",
             out->pictures && bm_plot_available() ? ", *.png" : "", out->vtk ? ", beads.pvd + vtk/" : "",
             out->trajectory ? ", trajectory.csv" : "", out->contacts ? ", contacts.csv" : "");
+  } else if (res.status == BM_STATUS_OUTPUT_FAILED) {
+    fprintf(stderr, "beadmill: error: the run went to its end, but %s; summary.json says \"output_failed\" "
+            "(if it could be written); what was written is in %s/\n", res.detail, o.out_dir);
+    rc = 1;
   } else {
     fprintf(stderr, "beadmill: stopped: %s: %s\nbeadmill: results so far in %s/\n",
             bm_status_name(res.status), res.detail, o.out_dir);
