@@ -315,6 +315,7 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
     s->stats_on = 0;
     bm_sim_compute_forces(s);
     s->stats_on = 1;
+    bm_sim_clear_drag_work(s);
     if (s->escaped_bead >= 0) {
       bm_error_set(err, BM_ERR_SETUP, "%s: bead %d lies behind wall %s of this case", path,
                    s->beads.id[s->escaped_bead], s->walls[s->escaped_wall].name);

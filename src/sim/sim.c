@@ -581,6 +581,7 @@ bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err) {
     s->stats_on = 0; /* contacts present at the start are not collisions */
     bm_sim_compute_forces(s);
     s->stats_on = 1;
+    bm_sim_clear_drag_work(s);
     rc = check_initial_overlaps(s, err);
     if (!rc && s->escaped_bead >= 0)
       rc = bm_error_set(err, BM_ERR_SETUP, "beads: bead %d at (%.6g, %.6g, %.6g) m starts behind wall %s",
@@ -921,6 +922,10 @@ const bm_contact_record *bm_sim_take_contact_records(bm_sim *s, size_t *count) {
 }
 
 double bm_sim_agitator_angle(const bm_sim *s) { return s->agitator_angle; }
+
+void bm_sim_clear_drag_work(bm_sim *s) {
+  if (s->drag_work) memset(s->drag_work, 0, sizeof(double) * (size_t)s->beads.n);
+}
 
 double bm_sim_drag_work(const bm_sim *s) {
   double w = 0.0;

@@ -95,6 +95,9 @@ void bm_sim_start_stats(bm_sim *s);
 
 /* Compute all forces for the current positions and velocities. */
 void bm_sim_compute_forces(bm_sim *s);
+/* The drag work back to 0: a set-up's force pass (at creation, on a settled
+ * bed) is no step, so its F_d.v dt is no work done. */
+void bm_sim_clear_drag_work(bm_sim *s);
 /* Rebuild neighbour and wall lists now. 0 or -1 (no memory). */
 int bm_sim_rebuild(bm_sim *s);
 
