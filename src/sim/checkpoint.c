@@ -224,9 +224,22 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   if (!f) return NULL;
   bm_sim *s = NULL;
   ckpt_header h;
-  if (gzfread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, magic, sizeof magic) ||
-      h.byte_order != byte_order || h.n_beads < 0) {
-    bm_error_set(err, BM_ERR_IO, "%s: not a beadmill checkpoint of this version and byte order", path);
+  if (gzfread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, magic, 6)) {
+    bm_error_set(err, BM_ERR_IO, "%s: not a beadmill checkpoint", path);
+    goto fail;
+  }
+  if (memcmp(h.magic, magic, sizeof magic)) { /* say which format, so the user knows why */
+    bm_error_set(err, BM_ERR_IO, "%s: a checkpoint of format %.2s; this beadmill reads version %.2s "
+                 "only: rerun from the start (or with the beadmill that wrote it)", path, h.magic + 6, magic + 6);
+    goto fail;
+  }
+  if (h.byte_order != byte_order) {
+    bm_error_set(err, BM_ERR_IO, "%s: written on a machine of %s byte order; rerun from the start",
+                 path, h.byte_order == 0x04030201u ? "the other" : "another");
+    goto fail;
+  }
+  if (h.n_beads < 0) {
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (header)", path);
     goto fail;
   }
   if (h.stats_bytes != (int32_t)sizeof(bm_stats) || h.row_bytes != (int32_t)sizeof(bm_stats_row)) {
