@@ -17,9 +17,12 @@
 static inline double spring_term(double x, double p) { return p == 1.0 ? x : x * sqrt(x); }
 static inline double damp_term(double x, double q) { return q == 0.0 ? 1.0 : sqrt(sqrt(x)); }
 
-/* Acceleration of the scaled equation, clamped so the contact never pulls. */
+/* Acceleration of the scaled equation, clamped so the contact never pulls.
+ * At x = 0 moving in (the start) the contact is on: the linear model's
+ * dashpot A u acts from the first instant (taking 0 there cost RK4's first
+ * stage h A / 6 of rebound speed, e 1.7e-5 low at e = 0.5). */
 static inline double accel(double x, double u, double a, double p, double q) {
-  if (x <= 0.0) return 0.0;
+  if (x < 0.0 || (x == 0.0 && u <= 0.0)) return 0.0;
   double f = spring_term(x, p) + a * damp_term(x, q) * u;
   return f > 0.0 ? -f : 0.0;
 }
