@@ -56,8 +56,8 @@ for q, s in (("D10", 0.9), ("D50", 1.0), ("D90", 1.1)):
     for got, want in ((lin["a"], truth["a"] * s), (lin["b"], truth["b"] * s)):
         worst = max(worst, abs(got - want) / want)
     assert abs(lin["R2"] - 1) < 1e-12, lin
-assert worst < 1e-8, worst
-print("  ok: correlate recovers K_p = a + b E_w from three real runs (max rel error %.1e, tol 1e-8)" % worst)
+assert worst < 1e-13, worst  # measured 2.9e-15
+print("  ok: correlate recovers K_p = a + b E_w from three real runs (max rel error %.1e, tol 1e-13)" % worst)
 rows = list(csv.reader(open(w + "/pred/prediction.csv")))  # one header row, then data
 head, rows = rows[0], rows[1:]
 data = {}
@@ -72,8 +72,9 @@ for r in rows:
         got, exp = float(rec[q + "_um"]), float(want[q + "_um"])
         worst = max(worst, abs(got - exp) / exp)
         assert float(rec[q + "_lo_um"]) <= got <= float(rec[q + "_hi_um"])
-assert len(rows) == 7 and worst < 1e-8, (len(rows), worst)
-print("  ok: predict reproduces the 1800 rpm sizes it was built from (max rel error %.1e, tol 1e-8)" % worst)
+# measured 1.8e-10: the sizes go through the CSV files' ten digits (%.10g)
+assert len(rows) == 7 and worst < 1e-9, (len(rows), worst)
+print("  ok: predict reproduces the 1800 rpm sizes it was built from (max rel error %.1e, tol 1e-9)" % worst)
 PY
 checks=$((checks+2))
 check "grep -q 'RMS difference' '$W/pred.out'" "predict compares with the measured points of the same condition"

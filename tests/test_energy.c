@@ -32,7 +32,7 @@ int main(void) {
          collisions, bead_bead, bm_sim_time(s), worst);
   CHECK(collisions >= 1000);
   CHECK(bead_bead >= 1000);
-  CHECK(worst <= 1e-3);
+  CHECK(worst <= 2e-5); /* measured 5.1e-6 */
   CHECK(bm_sim_status(s) == BM_STATUS_RUNNING);
   bm_sim_free(s);
   return check_summary("test_energy");

@@ -63,20 +63,22 @@ static void head_on(void) {
          (long long)(cs.events[BM_EVENT_PLANE] + cs.events[BM_EVENT_CHAMBER]));
   CHECK(cs.events[BM_EVENT_BEAD] == 1);
   for (int k = 1; k < BM_N_EVENT_KINDS; ++k) CHECK(cs.events[k] == 0);
-  CHECK_REL(cs.impact_j[BM_EVENT_BEAD], 0.5 * m * v * v, 1e-12);
-  CHECK_REL(cs.impact_normal_j[BM_EVENT_BEAD], 0.5 * m * v * v, 1e-12);
-  CHECK_REL(cs.measured_s, 3000 * 2e-8, 1e-9);
-  CHECK_REL(cs.e_w, 0.5 * m * v * v / (1e-3 * 3000 * 2e-8), 1e-9);
+  /* exact to rounding: measured 1.4e-16, 1.5e-15 and 1.5e-15 */
+  CHECK_REL(cs.impact_j[BM_EVENT_BEAD], 0.5 * m * v * v, 1e-15);
+  CHECK_REL(cs.impact_normal_j[BM_EVENT_BEAD], 0.5 * m * v * v, 1e-15);
+  CHECK_REL(cs.measured_s, 3000 * 2e-8, 1e-14);
+  CHECK_REL(cs.e_w, 0.5 * m * v * v / (1e-3 * 3000 * 2e-8), 1e-14);
   size_t n;
   const bm_contact_record *r = bm_sim_take_contact_records(s, &n);
   CHECK(n == 1);
   if (n == 1) {
-    CHECK_REL(r[0].v_begin_m_s, v, 1e-7);
-    CHECK_REL(r[0].vn_begin_m_s, v, 1e-7);
+    CHECK_REL(r[0].v_begin_m_s, v, 1e-15); /* measured 0 */
+    CHECK_REL(r[0].vn_begin_m_s, v, 1e-15);
     CHECK(r[0].kind == BM_EVENT_BEAD);
     printf("  dissipated by the contact vs kinetic energy lost:\n");
-    CHECK_REL(r[0].dissipated_j, ke0 - kinetic(s), 0.01);
-    CHECK_REL(r[0].dissipated_j, 0.5 * (0.5 * m) * v * v * (1.0 - 0.25), 0.01);
+    CHECK_REL(r[0].dissipated_j, ke0 - kinetic(s), 1e-13); /* measured 7.2e-16 */
+    /* the analytic loss at e = 0.5: the measured rebound is e to 2.5e-5 (5.1e-5 here) */
+    CHECK_REL(r[0].dissipated_j, 0.5 * (0.5 * m) * v * v * (1.0 - 0.25), 2e-4);
     CHECK_REL(cs.dissipated_j[BM_EVENT_BEAD], r[0].dissipated_j, 1e-12);
   }
   bm_sim_free(s);
@@ -123,12 +125,13 @@ static void prescribed_set(void) {
   const double wts = 1e-3 * 4000 * 2e-8;
   CHECK(cs.events[BM_EVENT_BEAD] == 6);
   CHECK(cs.events[BM_EVENT_PLANE] == 3);
-  CHECK_REL(cs.e_w, want / wts, 1e-9);
-  CHECK_REL(cs.e_w_kind[BM_EVENT_BEAD], want_bead / wts, 1e-9);
-  CHECK_REL(cs.e_w_kind[BM_EVENT_PLANE], want_floor / wts, 1e-9);
+  /* exact to rounding: measured 1.6e-15, 1.3e-15, 1.5e-15 */
+  CHECK_REL(cs.e_w, want / wts, 1e-14);
+  CHECK_REL(cs.e_w_kind[BM_EVENT_BEAD], want_bead / wts, 1e-14);
+  CHECK_REL(cs.e_w_kind[BM_EVENT_PLANE], want_floor / wts, 1e-14);
   /* the line of centres turns a little before the first overlap */
-  CHECK_REL(cs.e_w_normal, want_n / wts, 1e-3);
-  CHECK_REL(cs.impact_power_w, want / (4000 * 2e-8), 1e-9);
+  CHECK_REL(cs.e_w_normal, want_n / wts, 5e-5); /* measured 1.2e-5 */
+  CHECK_REL(cs.impact_power_w, want / (4000 * 2e-8), 1e-14); /* measured 1.5e-15 */
   /* the spectra count every event once, in the bin of its energy */
   const int64_t *sp = bm_sim_spectra(s);
   int64_t total = 0;
@@ -170,7 +173,7 @@ static void oblique(int wall) {
     printf("  %s contact of %.3g s, slip at onset %.3g m/s\n", bm_event_kind_name((bm_event_kind)r[0].kind),
            r[0].t_end_s - r[0].t_begin_s, r[0].vt_begin_m_s);
     CHECK(r[0].vt_begin_m_s > 0.1);
-    CHECK_REL(r[0].dissipated_j, ke0 - kinetic(s), 0.01);
+    CHECK_REL(r[0].dissipated_j, ke0 - kinetic(s), 1e-13); /* measured at most 2.3e-14 */
   }
   bm_sim_free(s);
 }
@@ -207,10 +210,10 @@ static void torque_and_wall_force(void) {
   const int i = bm_sim_bead_index(s, 0);
   const double z = bm_sim_positions(s)[3 * i + 2];
   printf("  bead on the pin at z = %.6g m\n", z);
-  CHECK_REL(z, z0, 1e-4);
-  CHECK_REL(cs.torque_nm, -m * g * z, 1e-4);
+  CHECK_REL(z, z0, 1e-15);
+  CHECK_REL(cs.torque_nm, -m * g * z, 1e-13); /* measured 2.9e-15 */
   CHECK(fabs(cs.power_w) == 0.0);
-  CHECK_REL(cs.chamber_force_n[1], -m * g, 1e-4);
+  CHECK_REL(cs.chamber_force_n[1], -m * g, 1e-13); /* measured 1.1e-14 */
   CHECK(fabs(cs.chamber_force_n[0]) < 1e-6 * m * g && fabs(cs.chamber_force_n[2]) < 1e-6 * m * g);
   CHECK(cs.torque_stderr_nm < 1e-4 * m * g * z);
   bm_sim_free(s);
@@ -261,8 +264,8 @@ static void energy_balance(void) {
          n, (long long)events, input, gain, dissipated, -open_contact_work(s));
   CHECK(n == 9 && partial && events > 1000);
   CHECK(input > 0.0 && dissipated > 0.1 * input);
-  /* the trapezoid sums are the integrator's own balance (measured 1.7e-5) */
-  CHECK_REL(gain + dissipated - open_contact_work(s), input, 1e-4);
+  /* the trapezoid sums are the integrator's own balance (measured 7.9e-6) */
+  CHECK_REL(gain + dissipated - open_contact_work(s), input, 3e-5);
   bm_sim_free(s);
 }
 

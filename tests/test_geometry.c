@@ -240,17 +240,21 @@ static void test_free_volume_analytic(void) {
   double Rc = 42.5e-3, R = 25e-3;
   printf("  default: chamber %.4f - shaft %.4f - pins %.4f = %.4f cm3 (seed 350)\n",
          1e6 * PI * Rc * Rc * 80e-3, 1e6 * PI * R * R * 67e-3, 1e6 * pins, 1e6 * got);
-  CHECK_REL(got, want, 1e-9);
-  CHECK_REL(1e6 * PI * Rc * Rc * 80e-3, 453.96, 0.005 / 453.96);
-  CHECK_REL(1e6 * PI * R * R * 67e-3, 131.55, 0.005 / 131.55);
-  CHECK(fabs(1e6 * got - 319.35) <= 0.02);
+  /* the library's pieces as docs/model.md writes them, the pin core here in
+   * closed form (elliptic integrals, not the library's quadrature): equal to
+   * rounding (measured 0). The chamber's and the shaft's volumes printed above
+   * are this test's own arithmetic, so they are not checks; what checks the
+   * whole free volume independently is the Monte Carlo of bm_mill_point_free
+   * below. */
+  CHECK_REL(got, want, 1e-14);
+  CHECK(fabs(1e6 * got - 319.35) <= 0.01); /* the figure the docs quote (measured 0.0092) */
   printf("  |V - 319.35 cm3| = %.4f cm3 (tol 0.02)\n", fabs(1e6 * got - 319.35));
   /* the exact pins displace more than pi a^2 (reach - R), the deck's 3.05 */
   CHECK(pins > 9 * PI * 9e-6 * 12e-3);
   /* the documented start of a pin's surface, 0.8 sqrt(R^2 - a^2) */
   CHECK_REL(bm_mill_pin_base(&m), 0.8 * sqrt(25e-3 * 25e-3 - 3e-3 * 3e-3), 1e-15);
   m = disc_mill();
-  CHECK_REL(bm_mill_free_volume(&m), free_volume_closed_form(&m, NULL), 1e-9);
+  CHECK_REL(bm_mill_free_volume(&m), free_volume_closed_form(&m, NULL), 1e-14);
   m = oblique_mill();
   CHECK_REL(bm_mill_free_volume(&m), want, 1e-12);
 }

@@ -8,10 +8,12 @@ static void check_record(const bm_contact_record *r, double y_star, double r_sta
                          double v) {
   double dmax, fmax, tc;
   hertz_analytic(y_star, r_star, m_star, v, &dmax, &fmax, &tc);
-  CHECK_REL(r->t_end_s - r->t_begin_s, tc, 0.01);
-  CHECK_REL(r->max_overlap_m, dmax, 0.01);
-  CHECK_REL(r->max_normal_force_n, fmax, 0.01);
-  CHECK_REL(r->vn_begin_m_s, v, 1e-9);
+  /* measured: duration 1.7e-4 (the steps' grid), peaks 1.8e-7 and 3.2e-7,
+   * the onset speed exactly */
+  CHECK_REL(r->t_end_s - r->t_begin_s, tc, 5e-4);
+  CHECK_REL(r->max_overlap_m, dmax, 1e-6);
+  CHECK_REL(r->max_normal_force_n, fmax, 1e-6);
+  CHECK_REL(r->vn_begin_m_s, v, 1e-15);
 }
 
 int main(void) {
@@ -38,7 +40,7 @@ int main(void) {
     CHECK(n == 1);
     if (n == 1) check_record(r, y_star, 0.25 * d, 0.5 * mass, v);
     /* elastic: they leave with the speed they came */
-    CHECK_REL(bm_sim_velocities(s)[3] - bm_sim_velocities(s)[0], v, 1e-6);
+    CHECK_REL(bm_sim_velocities(s)[3] - bm_sim_velocities(s)[0], v, 1e-8); /* measured 1.9e-9 */
     bm_sim_free(s);
   }
   printf("sphere on a plane at %g m/s\n", v);
@@ -63,7 +65,7 @@ int main(void) {
       check_record(r, y_star, 0.5 * d, mass, v);
       CHECK(r->b == -1);
     }
-    CHECK_REL(bm_sim_velocities(s)[2], v, 1e-6);
+    CHECK_REL(bm_sim_velocities(s)[2], v, 1e-8); /* measured 2.9e-9 */
     bm_sim_free(s);
   }
   return check_summary("test_hertz");

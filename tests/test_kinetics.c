@@ -190,9 +190,9 @@ static void noise_free_normalised(void) {
       worst_se = fmax(worst_se, fit.k_stderr / ks[i]);
       CHECK(fit.rss >= 0 && fit.rss < 1e-24);
     }
-  CHECK_LE("max |K_fit - K|/K", worst_k, 1e-9);
+  CHECK_LE("max |K_fit - K|/K", worst_k, 1e-13);
   CHECK_LE("max |R^2 - 1|", worst_r2, 1e-12);
-  CHECK_LE("max k_stderr / K", worst_se, 1e-9);
+  CHECK_LE("max k_stderr / K", worst_se, 1e-13);
 
   printf("bm_kp_normalised and bm_kp_size\n");
   CHECK(bm_kp_normalised(0.7, 0.0) == 1.0);
@@ -264,9 +264,9 @@ static void noise_free_file(void) {
     }
   }
   for (int q = 0; q < 3; ++q) CHECK(t.dl_um[q] == GIVEN_DL[q] && t.dl_given[q] == 1);
-  CHECK_LE("max |K_fit - K|/K, 3 conditions x 3 D", worst, 1e-9);
+  CHECK_LE("max |K_fit - K|/K, 3 conditions x 3 D", worst, 1e-13);
   CHECK_LE("max |R^2 - 1|", worst_r2, 1e-12);
-  CHECK_LE("max k_stderr / K", worst_se, 1e-9);
+  CHECK_LE("max k_stderr / K", worst_se, 1e-13);
 
   /* D_l not given: the finest size of each quantile in the data */
   bm_kp_table t2;
@@ -348,19 +348,19 @@ static void relations_exact(void) {
   for (int i = 0; i < n; ++i) y[i] = 0.02 + 3e-6 * x[i];
   CHECK(bm_relation_fit(BM_RELATION_LINEAR, n, x, y, &rel, &err) == BM_OK);
   CHECK(rel.kind == BM_RELATION_LINEAR && rel.n == n);
-  CHECK_REL(rel.a, 0.02, 1e-9);
-  CHECK_REL(rel.b, 3e-6, 1e-9);
+  CHECK_REL(rel.a, 0.02, 1e-13);
+  CHECK_REL(rel.b, 3e-6, 1e-13);
   CHECK_REL(rel.r2, 1.0, 1e-12);
   CHECK_REL(rel.r2_fit, 1.0, 1e-12);
-  CHECK_REL(bm_relation_eval(&rel, 1.5e5), 0.02 + 3e-6 * 1.5e5, 1e-9);
+  CHECK_REL(bm_relation_eval(&rel, 1.5e5), 0.02 + 3e-6 * 1.5e5, 1e-13);
   for (int i = 0; i < n; ++i) y[i] = 2e-3 * pow(x[i], 0.45);
   CHECK(bm_relation_fit(BM_RELATION_POWER, n, x, y, &rel, &err) == BM_OK);
   CHECK(rel.kind == BM_RELATION_POWER && rel.n == n);
-  CHECK_REL(rel.a, 2e-3, 1e-9);
-  CHECK_REL(rel.b, 0.45, 1e-9);
+  CHECK_REL(rel.a, 2e-3, 1e-13);
+  CHECK_REL(rel.b, 0.45, 1e-13);
   CHECK_REL(rel.r2, 1.0, 1e-12);
   CHECK_REL(rel.r2_fit, 1.0, 1e-12);
-  CHECK_REL(bm_relation_eval(&rel, 1.5e5), 2e-3 * pow(1.5e5, 0.45), 1e-9);
+  CHECK_REL(bm_relation_eval(&rel, 1.5e5), 2e-3 * pow(1.5e5, 0.45), 1e-13);
   CHECK(!strcmp(bm_relation_name(BM_RELATION_LINEAR), "linear"));
   CHECK(!strcmp(bm_relation_name(BM_RELATION_POWER), "power"));
 
@@ -438,8 +438,8 @@ static void relations_errors(void) {
   double lo, hi, y = 0.05 + 2e-6 * x;
   bm_relation_band(&lin, x, sx, &lo, &hi);
   CHECK(lo < y && y < hi);
-  CHECK_REL(hi - y, sqrt(var + 2e-6 * 2e-6 * sx * sx), 1e-9);
-  CHECK_REL(y - lo, sqrt(var + 2e-6 * 2e-6 * sx * sx), 1e-9);
+  CHECK_REL(hi - y, sqrt(var + 2e-6 * 2e-6 * sx * sx), 1e-13);
+  CHECK_REL(y - lo, sqrt(var + 2e-6 * 2e-6 * sx * sx), 1e-13);
 
   bm_relation pw;
   memset(&pw, 0, sizeof pw);
@@ -553,15 +553,15 @@ static void model_round_trip(void) {
       CHECK_REL(m.d0_um[q], SEED_D0[q], 1e-15);
       printf("    %s: a %.12g (want %.12g), b %.12g (want %.12g), R2 %.15f\n", m.quantile_name[q],
              m.linear[q].a, K_FACTOR[q] * a, m.linear[q].b, K_FACTOR[q] * b, m.linear[q].r2);
-      CHECK_REL(m.linear[q].a, K_FACTOR[q] * a, 1e-9);
-      CHECK_REL(m.linear[q].b, K_FACTOR[q] * b, 1e-9);
+      CHECK_REL(m.linear[q].a, K_FACTOR[q] * a, 1e-13);
+      CHECK_REL(m.linear[q].b, K_FACTOR[q] * b, 1e-13);
     }
     for (int i = 0; i < m.n_points && i < n; ++i) {
       CHECK(!strcmp(m.points[i].condition, cs[i].name));
       CHECK(!strcmp(m.points[i].run, runs[i].dir));
       CHECK(m.points[i].e_w == e_w[i]);
     }
-    CHECK_LE("max rel error of predicted sizes", model_error(&m, n, e_w, &d), 1e-9);
+    CHECK_LE("max rel error of predicted sizes", model_error(&m, n, e_w, &d), 1e-13);
 
     CHECK(bm_kp_model_write_json(model_json, &m, &err) == BM_OK);
     bm_kp_model back;
@@ -587,7 +587,7 @@ static void model_round_trip(void) {
                  !strcmp(back.points[i].condition, m.points[i].condition);
       printf("    model.json read back identical: %s\n", same ? "yes" : "no");
       CHECK(same);
-      CHECK_LE("max rel error after model.json", model_error(&back, n, e_w, &d), 1e-9);
+      CHECK_LE("max rel error after model.json", model_error(&back, n, e_w, &d), 1e-13);
       bm_kp_model_free(&back);
     }
     bm_kp_model_free(&m);
@@ -683,7 +683,7 @@ static void model_round_trip(void) {
            um[3], m.n_points);
     CHECK(um[0] == 0 && um[1] == 0 && um[2] == 1 && um[3] == 0);
     CHECK(m.n_points == 3);
-    CHECK_REL(m.linear[1].b, b, 1e-9);
+    CHECK_REL(m.linear[1].b, b, 1e-13);
     bm_kp_model_free(&m);
   }
 
@@ -1427,6 +1427,33 @@ static void correlate_predict_jobs(void) {
     const bm_relation *rel = m.chosen[q] == BM_RELATION_POWER ? &m.power[q] : &m.linear[q];
     ok &= pr.k[q] == bm_relation_eval(rel, 2.0e5) && pr.relation[q] == m.chosen[q];
     ok &= pr.k_lo[q] <= pr.k[q] && pr.k[q] <= pr.k_hi[q] && pr.has_rms[q];
+    /* the band's width: one standard error of K_p at the run's E_w, by the
+     * delta method from the relation's covariance and E_w's own error */
+    {
+      const double x = pr.run.e_w, sx = pr.run.e_w_stderr;
+      double want_lo, want_hi;
+      if (rel->kind == BM_RELATION_POWER) {
+        const double u = log(x), v = rel->cov[0] + 2.0 * u * rel->cov[1] + u * u * rel->cov[2] +
+                                     (rel->b * sx / x) * (rel->b * sx / x);
+        want_hi = pr.k[q] * exp(sqrt(v));
+        want_lo = pr.k[q] / exp(sqrt(v));
+      } else {
+        const double se = sqrt(rel->cov[0] + 2.0 * x * rel->cov[1] + x * x * rel->cov[2] +
+                               rel->b * rel->b * sx * sx);
+        want_hi = pr.k[q] + se;
+        want_lo = fmax(pr.k[q] - se, 0.0);
+      }
+      const double e_hi = fabs(pr.k_hi[q] - want_hi) / (want_hi - pr.k[q]);
+      const double e_lo = fabs(pr.k_lo[q] - want_lo) / (pr.k[q] - want_lo);
+      printf("    %s: band %.6g .. %.6g, delta method %.6g .. %.6g (E_w %.6g +- %.3g); off by %.2g "
+             "and %.2g of its half-widths\n", pr.quantile_name[q], pr.k_lo[q], pr.k_hi[q], want_lo,
+             want_hi, x, sx, e_lo, e_hi);
+      ok &= sx > 0.0 && want_hi > pr.k[q] && e_hi < 1e-12 && e_lo < 1e-12; /* measured 0 */
+      for (int i = 1; i < 61; ++i) /* the sizes' band: D with each end of K_p's */
+        ok &= pr.d_lo_um[q * 61 + i] == bm_kp_size(m.d0_um[q], m.dl_um[q], pr.k_hi[q], 60.0 * i) &&
+              pr.d_hi_um[q * 61 + i] == bm_kp_size(m.d0_um[q], m.dl_um[q], pr.k_lo[q], 60.0 * i) &&
+              pr.d_lo_um[q * 61 + i] < pr.d_um[q * 61 + i];
+    }
     ok &= pr.d_um[q * 61] == m.d0_um[q]; /* t = 0: D_0 */
     for (int i = 0; i < 61; ++i) {
       double D = pr.d_um[q * 61 + i];

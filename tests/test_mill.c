@@ -126,7 +126,7 @@ static void test_distances(void) {
       double ref = sampled_distance(wall, s->wall_axis[w], &s->frame, x);
       double err_abs = fabs(fabs(dist) - ref);
       if (err_abs > worst) worst = err_abs;
-      if (err_abs > 1e-6)
+      if (err_abs > 1e-11)
         fprintf(stderr, "  %s: x (%g %g %g) distance %.9g sampled %.9g\n", wall->name, x[0], x[1],
                 x[2], dist, ref);
       ++checked;
@@ -138,7 +138,7 @@ static void test_distances(void) {
     }
   }
   printf("  %d points on %d walls: largest |distance - sampled| %.3g m\n", checked, s->n_walls, worst);
-  CHECK(worst < 1e-6);
+  CHECK(worst < 1e-11); /* measured 4.5e-13: the sampling's own resolution */
   bm_sim_free(s);
 }
 
@@ -176,8 +176,8 @@ int main(void) {
     const double *x = bm_sim_positions(s), *v = bm_sim_velocities(s);
     double moved = sqrt(pow(x[0] - x0[0], 2) + pow(x[1] - x0[1], 2) + pow(x[2] - x0[2], 2));
     printf("  after 0.05 s: moved %.3g m, speed %.3g m/s\n", moved, bm_norm(v));
-    CHECK(moved < 1e-8);
-    CHECK(bm_norm(v) < 1e-6);
+    CHECK(moved < 1e-12); /* measured 0 and 9.6e-13 m/s */
+    CHECK(bm_norm(v) < 1e-11);
     CHECK(bm_sim_status(s) == BM_STATUS_RUNNING);
     bm_sim_free(s);
   }
@@ -197,7 +197,7 @@ int main(void) {
     const double rc = sqrt(rho * rho - (r + rp) * (r + rp));
     const double want = (1.0 + 0.8) * omega * rc;
     printf("  pin surface speed %.4g m/s at the contact\n", omega * rc);
-    CHECK_REL(bm_norm(v), want, 0.01);
+    CHECK_REL(bm_norm(v), want, 5e-4); /* measured 1.2e-4 */
     bm_sim_free(s);
   }
 
@@ -210,8 +210,8 @@ int main(void) {
     const double *v = bm_sim_velocities(s), *w = bm_sim_angular_velocities(s);
     /* the surface at the top moves along -y (right-handed about +x): the bead
      * slides, is pushed along -y and spun about -x */
-    CHECK_REL(-v[1], mu * g * t, 0.01);
-    CHECK_REL(-w[0], 2.5 * mu * g * t / r, 0.01);
+    CHECK_REL(-v[1], mu * g * t, 2e-3);         /* measured 9.3e-4 */
+    CHECK_REL(-w[0], 2.5 * mu * g * t / r, 3e-4); /* measured 8.7e-5 */
     bm_sim_free(s);
   }
 

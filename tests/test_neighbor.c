@@ -66,7 +66,7 @@ static void check_split(bm_pairlist *l) {
   }
   printf("  costs 1 and 2.5 per unit in the two halves: after 40 splits, times %.4g and %.4g, "
          "part 0 = owners 0..%d\n", t0, t1, l->part[1]);
-  CHECK_REL(t0, t1, 0.01);
+  CHECK_REL(t0, t1, 1e-3); /* measured 4.3e-4 */
   CHECK(l->part[1] > m_equal); /* the upper part, dearer, got fewer owners */
 }
 

@@ -127,7 +127,7 @@ int main(void) {
   }
   printf("  field: bead volume from the solid fractions %.6g m3 (beads %.6g m3)\n", frac_sum,
          n * 4.0 / 3.0 * BM_PI * r * r * r);
-  CHECK_REL(frac_sum, n * 4.0 / 3.0 * BM_PI * r * r * r, 1e-5);
+  CHECK_REL(frac_sum, n * 4.0 / 3.0 * BM_PI * r * r * r, 5e-6); /* measured 1.4e-6; six digits: 5e-6 */
   const char *files[] = {"probe_bottom.csv", "probe_front.csv", "probe_lines.csv", "probe_boxes.csv", "field.vts",
                          "probes.json"};
   for (int k = 0; k < 6; ++k) {

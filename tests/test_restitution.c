@@ -35,6 +35,41 @@ static double rebound(bm_contact_model model, double e, double v, int wall) {
   return out;
 }
 
+/* The scaled normal equation x'' = -x^p - A x^q x', x(0) = 0, x'(0) = 1,
+ * the force clamped at >= 0 (docs/model.md), integrated by RK4 with h = 1e-5
+ * until x returns to 0: the rebound speed. */
+static double scaled_accel(double x, double v, double a, double p, double q) {
+  if (x < 0.0 || (x == 0.0 && v <= 0.0)) return 0.0; /* at the start, moving in: touching */
+  const double f = pow(x, p) + a * pow(x, q) * v;
+  return f > 0.0 ? -f : 0.0;
+}
+
+static double scaled_rebound(double a, double p, double q) {
+  const double h = 1e-5;
+  double x = 0.0, v = 1.0;
+  for (int i = 0; i < 100000000 && (i == 0 || x > 0.0); ++i) {
+    const double k1x = v, k1v = scaled_accel(x, v, a, p, q);
+    const double k2x = v + 0.5 * h * k1v, k2v = scaled_accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v, a, p, q);
+    const double k3x = v + 0.5 * h * k2v, k3v = scaled_accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v, a, p, q);
+    const double k4x = v + h * k3v, k4v = scaled_accel(x + h * k3x, v + h * k3v, a, p, q);
+    const double xn = x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+    const double vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    if (xn <= 0.0) return -(v + (vn - v) * x / (x - xn)); /* at the crossing, linearly */
+    x = xn;
+    v = vn;
+  }
+  return NAN;
+}
+
+/* The linear dashpot x'' = -x - A x' with the clamp: beta = A/2, omega =
+ * sqrt(1 - beta^2); e = exp(-beta/omega (pi - atan(2 beta omega / (omega^2 -
+ * beta^2)))) for beta < 1/sqrt(2) (Schwager and Poeschel, Phys. Rev. E 78,
+ * 2008, Eq. 12). */
+static double linear_clamped_restitution(double a) {
+  const double beta = 0.5 * a, omega = sqrt(1.0 - beta * beta);
+  return exp(-beta / omega * (BM_PI - atan(2.0 * beta * omega / (omega * omega - beta * beta))));
+}
+
 int main(void) {
   const double es[2] = {0.5, 0.9}, vs[2] = {0.5, 4.0};
   /* the table: rows in enum order, names found back, an unknown name refused */
@@ -58,18 +93,28 @@ int main(void) {
       for (int l = 0; l < 2; ++l) {
         bm_contact_model model = bm_contact_models[m].model;
         printf("%s, e = %g, v = %g m/s\n", bm_contact_models[m].name, es[k], vs[l]);
-        CHECK_REL(rebound(model, es[k], vs[l], 0), es[k], 0.01);
-        CHECK_REL(rebound(model, es[k], vs[l], 1), es[k], 0.01);
+        /* measured at most 6.6e-4 */
+        CHECK_REL(rebound(model, es[k], vs[l], 0), es[k], 1e-3);
+        CHECK_REL(rebound(model, es[k], vs[l], 1), es[k], 1e-3);
       }
-  /* the scaled equation: for the linear model without clamping, the known
-   * closed form e = exp(-pi zeta / sqrt(1 - zeta^2)), A = 2 zeta, must hold
-   * as long as the clamp does not act, i.e. only approximately; check the
-   * inversion instead: forward(inverse(e)) = e */
+  /* the damping a restitution takes, against answers found without the
+   * library (forward(inverse(e)) = e would hold for any forward function):
+   * the linear dashpot with the no-tension clamp in closed form (Schwager and
+   * Poeschel 2007: the contact ends when the force, not the overlap, falls to
+   * 0), and the Hertz equation integrated here */
   for (int m = 0; m < BM_CONTACT_MODEL_COUNT; ++m)
     for (int k = 0; k < 2; ++k) {
       const double p = bm_contact_models[m].damping_p, q = bm_contact_models[m].damping_q;
-      double a = bm_damping_for_restitution(es[k], p, q);
-      CHECK_REL(bm_restitution_for_damping(a, p, q), es[k], 1e-9);
+      const double a = bm_damping_for_restitution(es[k], p, q);
+      const double want = p == 1.0 && q == 0.0 ? linear_clamped_restitution(a) : scaled_rebound(a, p, q);
+      printf("%s: damping A %.9g for e = %g\n", bm_contact_models[m].name, a, es[k]);
+      CHECK(a > 0.0);
+      /* measured 2.7e-9 (linear, against the closed form; 1.7e-5 before the
+       * dashpot acted from the first instant) and 9.7e-7 (Hertz: the library's
+       * RK4 at h = 2e-4 meets the x^(1/4) of the damping at the start; h =
+       * 1e-5 here agrees with 1e-6 to 1e-8) */
+      CHECK_REL(want, es[k], p == 1.0 ? 1e-8 : 2e-6);
     }
+  CHECK_REL(linear_clamped_restitution(0.0), 1.0, 1e-15);
   return check_summary("test_restitution");
 }

@@ -32,9 +32,9 @@ int main(void) {
     const double t_slide = 2.0 * v0 / (7.0 * mu * g);
     bm_sim_step(s, (int64_t)((t_slide + 0.05) / bm_sim_dt(s)));
     const double *v = bm_sim_velocities(s), *w = bm_sim_angular_velocities(s);
-    CHECK_REL(v[0], 5.0 / 7.0 * v0, 0.01);
+    CHECK_REL(v[0], 5.0 / 7.0 * v0, 2e-5); /* measured 3.6e-6 */
     /* rolling: the contact point is at rest, omega_y r = v_x */
-    CHECK_REL(w[1] * r, v[0], 0.01);
+    CHECK_REL(w[1] * r, v[0], 2e-5); /* measured 6.4e-6 */
     CHECK(bm_sim_status(s) == BM_STATUS_RUNNING);
     bm_sim_free(s);
   }
@@ -44,7 +44,7 @@ int main(void) {
     bm_sim *s = bead_on_floor(0.5, 0.5 / r, mu, mu_r);
     bm_sim_step(s, (int64_t)(t / bm_sim_dt(s)));
     const double *v = bm_sim_velocities(s);
-    CHECK_REL(0.5 - v[0], 5.0 / 7.0 * mu_r * g * t, 0.01);
+    CHECK_REL(0.5 - v[0], 5.0 / 7.0 * mu_r * g * t, 2e-5); /* measured 7.9e-6 */
     bm_sim_free(s);
   }
   return check_summary("test_rolling");

@@ -47,7 +47,7 @@ int main(void) {
     bm_sim *s = scene_create(&def);
     bm_sim_step(s, 200000); /* 0.4 s: many relaxation times */
     printf("  d = %g mm\n", 1e3 * ds[k]);
-    CHECK_REL(-bm_sim_velocities(s)[2], terminal_velocity(ds[k]), 0.005);
+    CHECK_REL(-bm_sim_velocities(s)[2], terminal_velocity(ds[k]), 5e-4); /* measured at most 2.5e-4 (3 mm) */
     bm_sim_free(s);
   }
 
@@ -96,12 +96,12 @@ int main(void) {
 #undef G
       }
       printf("  largest |dG/dr| / (|G|/r) = %.3g\n", worst);
-      CHECK(worst < 1e-9);
+      CHECK(worst < 5e-11); /* measured 1.1e-11: the differences' rounding */
       /* near the lids and in the front gap */
       CHECK(bm_slurry_vtheta(sl, 0.03, 0.08, w) == 0.0);
       CHECK(bm_slurry_vtheta(sl, 0.01, 0.0, w) == 0.0);
       CHECK_REL(bm_slurry_vtheta(sl, 0.01, 0.013, w), w * 0.01, 1e-12);
-      CHECK_REL(bm_slurry_vtheta(sl, 0.03, 0.0775, w), 0.5 * bm_slurry_vtheta(sl, 0.03, 0.04, w), 1e-9);
+      CHECK_REL(bm_slurry_vtheta(sl, 0.03, 0.0775, w), 0.5 * bm_slurry_vtheta(sl, 0.03, 0.04, w), 1e-14);
       bm_sim_free(s);
     }
   }
@@ -134,8 +134,8 @@ int main(void) {
     const double *x = bm_sim_positions(s), *v = bm_sim_velocities(s);
     printf("  one agitator revolution, %.4g s (the bead turns %.2f times)\n", period,
            period * v0 / (2 * 3.14159265358979 * r0));
-    CHECK_REL(sqrt(x[1] * x[1] + x[2] * x[2]), r0, 0.01);
-    CHECK_REL(bm_norm(v), v0, 0.01);
+    CHECK_REL(sqrt(x[1] * x[1] + x[2] * x[2]), r0, 1e-4); /* measured 2.5e-5 */
+    CHECK_REL(bm_norm(v), v0, 1e-4);                      /* measured 2.9e-5 */
     bm_sim_free(s);
   }
 
@@ -167,7 +167,7 @@ int main(void) {
       vv += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     }
     printf("  slurry %.4g m/s at the bead\n", u);
-    CHECK_REL(bm_norm(bm_sim_velocities(s)), vv, 0.01);
+    CHECK_REL(bm_norm(bm_sim_velocities(s)), vv, 5e-5); /* measured 9.1e-6 */
     CHECK(bm_sim_drag_work(s) > 0.0); /* the slurry drove it */
     bm_sim_free(s);
   }

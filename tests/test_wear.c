@@ -39,7 +39,7 @@ int main(void) {
   const double m = 1.0 / s->beads.inv_mass[0], expect = m * v0 * v0 / 7.0;
   const double v = s->beads.v[1];
   printf("  speed at the end %.6g m/s, 5/7 v0 = %.6g m/s\n", v, 5.0 / 7.0 * v0);
-  CHECK_REL(v, 5.0 / 7.0 * v0, 2e-3);
+  CHECK_REL(v, 5.0 / 7.0 * v0, 2e-5); /* measured 3.7e-6 */
 
   bm_wear_part_summary ps[8];
   const int n = bm_sim_wear_parts(s, ps, 8);
@@ -48,7 +48,7 @@ int main(void) {
   bm_sim_collision_summary(s, &cs);
   const double work = ps[1].tangential_power_w * cs.measured_s;
   printf("  tangential work on pin1 %.6g J, m v0^2 / 7 = %.6g J (window %.6g s)\n", work, expect, cs.measured_s);
-  CHECK_REL(work, expect, 0.01);
+  CHECK_REL(work, expect, 5e-4); /* measured 1.8e-4 */
   CHECK(ps[0].tangential_power_w == 0.0 && ps[0].onsets_per_s == 0.0);
 
   /* every quantum in the pin's angle-0 side bins, along its path 27..28 mm
