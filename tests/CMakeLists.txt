@@ -47,6 +47,11 @@ add_test(NAME layers_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layer
 add_test(NAME layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(layers_self_test layers PROPERTIES LABELS unit TIMEOUT 60)
 
+# The PNG decoder the CLI tests look at pictures with (tests/png_check.py)
+# refuses a blank, a tiny and a non-PNG picture.
+add_test(NAME png_check_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/png_check.py --self-test)
+set_tests_properties(png_check_self_test PROPERTIES LABELS unit TIMEOUT 60)
+
 # The documentation's links resolve, nothing points outside the repository, and
 # the README stays short.
 add_test(NAME docs_links COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_links.py ${CMAKE_SOURCE_DIR})
@@ -64,6 +69,12 @@ endif()
 add_test(NAME readme COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${CMAKE_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/readme)
 set_tests_properties(readme PROPERTIES LABELS "long;readme" TIMEOUT 5400)
+
+# The split of the suite: `ctest -LE long` (the README's test command) leaves
+# out the readme test, and only it (the others run in seconds to minutes).
+add_test(NAME labels_long COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${CMAKE_BINARY_DIR} -N -L long)
+set_tests_properties(labels_long PROPERTIES LABELS unit TIMEOUT 60
+                     PASS_REGULAR_EXPRESSION "Test +#[0-9]+: readme[\r\n]+[\r\n]*Total Tests: 1[\r\n]")
 
 # report.html: the pages of a short run and a two-condition study whose names
 # hold markup (well-formed, escaped, links that exist), then the same pages in

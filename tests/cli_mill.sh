@@ -55,9 +55,12 @@ print("  ok: beads.pvd lists %d datasets whose heads parse; a frame of %d beads 
 PY
 checks=$((checks+1))
 if [ $PICTURES = 1 ]; then
+  mkdir "$W/drawn" && cp "$W/runs/b/front_view.png" "$W/runs/b/spectra.png" "$W/drawn/"
   rm "$W/runs/b/front_view.png" "$W/runs/b/spectra.png" "$W/runs/b/report.html"
   "$BM" plot "$W/runs/b" 2> "$W/plot.err"
   check "[ -s '$W/runs/b/front_view.png' ] && [ -s '$W/runs/b/spectra.png' ] && grep -q 'front_view.png' '$W/runs/b/report.html'" "beadmill plot remakes the pictures and report.html"
+  # what plot draws from the run's files is what the run drew
+  check "python3 '$SRC/tests/png_check.py' --same '$W/drawn/front_view.png' '$W/runs/b/front_view.png' && python3 '$SRC/tests/png_check.py' --same '$W/drawn/spectra.png' '$W/runs/b/spectra.png'" "beadmill plot remakes the run's pictures pixel for pixel"
   "$BM" plot "$W/runs/b" --format svg,pdf 2> "$W/plot.err"
   check "head -c 400 '$W/runs/b/front_view.svg' | grep -q '<svg' && head -c 5 '$W/runs/b/ew.pdf' | grep -q '%PDF' && grep -q 'front_view.svg' '$W/runs/b/report.html'" "beadmill plot --format svg,pdf writes SVG and PDF, and the page links them"
   check "! '$BM' plot '$W/runs/b' --format gif 2> '$W/plot.err' && grep -q 'png, svg, pdf' '$W/plot.err'" "beadmill plot --format gif is refused, naming the formats"
