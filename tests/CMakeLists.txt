@@ -8,7 +8,7 @@
 set(BM_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
                 "OMP_WAIT_POLICY=PASSIVE" "OMP_NUM_THREADS=1")
 set(BM_TESTS_TWO_THREADS test_checkpoint test_events test_integrate test_mesh_contact test_mill_threads test_threads cli_bench
-    cli_run)
+    cli_mill_threads cli_run)
 file(GLOB BM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${BM_TESTS})
   get_filename_component(name ${src} NAME_WE)
