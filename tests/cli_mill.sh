@@ -97,7 +97,14 @@ s = json.load(open(sys.argv[1]))
 assert s["slurry_enabled"] is True and s["slurry_field"] == "couette" and s["slurry_drag_law"] == "seed", s
 assert s["slurry_density_kg_m3"] == 1029 and abs(s["slurry_viscosity_pa_s"] - 1.1e-3) < 1e-15
 assert math.isfinite(s["drag_power_W"]) and s["drag_work_J"] != 0
-print("  ok: wet summary: drag power %.4g W" % s["drag_power_W"])
+# the drag power is the drag work over the run's time, and the time series'
+# rows add up to the same work (their six digits)
+assert abs(s["drag_power_W"] * s["simulated_time_s"] - s["drag_work_J"]) <= 1e-9 * abs(s["drag_work_J"]), s
+import csv, os
+rows = list(csv.DictReader(open(os.path.dirname(sys.argv[1]) + "/timeseries.csv")))
+parts = [float(r["drag_power_W"]) * float(r["duration_s"]) for r in rows]
+assert abs(sum(parts) - s["drag_work_J"]) <= 1e-5 * sum(abs(p) for p in parts), (sum(parts), s["drag_work_J"])
+print("  ok: wet summary: drag power %.4g W = drag work / time = the rows' sum (%d rows)" % (s["drag_power_W"], len(rows)))
 PY
 checks=$((checks+1))
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/dry" "${small[@]}" --set slurry.enabled=false --quiet 2>/dev/null

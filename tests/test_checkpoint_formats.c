@@ -120,6 +120,12 @@ int main(void) {
   char older[32];
   snprintf(older, sizeof older, "format %.2s", (const char *)c + 6);
   refused(&def, path, c, n, 1, "an older format", older);
+  { /* the settled beds' loader reads the same format: refused alike */
+    bm_sim *bed = bm_sim_create_from_bed(&def, path, &err);
+    printf("  an older format as a bed: %s\n", bed ? "ACCEPTED" : err.message);
+    CHECK(bed == NULL && strstr(err.message, older) != NULL);
+    bm_sim_free(bed);
+  }
 
   memcpy(c, b, (size_t)n);
   for (int k = 0; k < HEADER_INTS; ++k) swap4(c + OFF_BYTE_ORDER + 4 * k);
