@@ -4,6 +4,8 @@
  *   drag law written out in this file (docs/model.md, "Slurry"; not the
  *   library's), and the drag work the run reports is the kinetic energy it
  *   lost, 1/2 m (v0^2 - v^2), and the integral of F_d . v of the law.
+ * - A bead at rest in the Couette slurry: the drag work is the kinetic
+ *   energy it gains.
  * - The energy balance of a wet mill: with the agitator turning, the work it
  *   puts in equals the beads' gain in kinetic, gravitational and buoyancy
  *   potential energy, plus what the contacts dissipated (ended and open), less
@@ -105,6 +107,36 @@ static void single_bead(void) {
   bm_sim_free(s);
 }
 
+/* A bead at rest between shaft and wall, no gravity, no pins: the Couette
+ * slurry drives it; the only force is the drag, so its work is the kinetic
+ * energy gained, and at the start the power is F_d . v = 0 (v = 0). */
+static void couette_bead(void) {
+  printf("a 2 mm bead at rest in the Couette slurry at 1200 rpm, no gravity\n");
+  bm_sim_def def = bm_sim_def_default();
+  def.mill.enabled = 1;
+  def.mill.n_pin_rows = 0;
+  def.slurry.enabled = 1;
+  def.slurry.buoyancy = 0;
+  def.gravity_m_s2[2] = 0.0;
+  def.threads = 1;
+  def.dt_s = 1e-6;
+  bm_bead_def bead = {.position_m = {0.04, 0.03375, 0}, .diameter_m = 2e-3};
+  def.beads = &bead;
+  def.n_beads = 1;
+  bm_sim *s = scene_create(&def);
+  CHECK(bm_sim_drag_work(s) == 0.0);
+  bm_sim_step(s, 3000);
+  const double *v = bm_sim_velocities(s);
+  const double ke = 0.5 * bm_sim_bead_mass(s, 0) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  printf("  speed %.6g m/s: drag work %.9g J, kinetic energy gained %.9g J\n", bm_norm(v),
+         bm_sim_drag_work(s), ke);
+  CHECK(bm_norm(v) > 0.05); /* driven */
+  /* measured 3.0e-5: the work's half steps at the ends, where the speed
+   * changes fastest (the scheme's O(dt) lag, as for the bead above) */
+  CHECK_REL(bm_sim_drag_work(s), ke, 1e-4);
+  bm_sim_free(s);
+}
+
 static double open_contact_work(const bm_sim *s) {
   double w = 0.0;
   for (int k = 0; k < 2; ++k) {
@@ -182,6 +214,7 @@ static void mill_balance(void) {
 
 int main(void) {
   single_bead();
+  couette_bead();
   mill_balance();
   return check_summary("test_drag_energy");
 }
