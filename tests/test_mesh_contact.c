@@ -116,8 +116,8 @@ static void test_resting(const char *floor_path) {
     printf("  resting over a %s: %lld contacts, net force %.3g of the weight\n", what[c], (long long)bw,
            s->beads.f[2] / mg);
     CHECK(bw == 1);
-    CHECK(fabs(s->beads.f[2]) < 1e-9 * mg);
-    CHECK(fabs(s->beads.f[0]) < 1e-9 * mg && fabs(s->beads.f[1]) < 1e-9 * mg);
+    CHECK(fabs(s->beads.f[2]) < 1e-10 * mg); /* measured 2.5e-11 */
+    CHECK(fabs(s->beads.f[0]) < 1e-10 * mg && fabs(s->beads.f[1]) < 1e-10 * mg);
     bm_sim_free(s);
   }
 }
@@ -164,12 +164,12 @@ static void test_rolling(const char *floor_path, double x0, double y0, double vx
   printf("  %s at %.3g m/s over %.1f mm: speed %.12g (plane %.12g); largest force difference "
          "%.2e of the weight (at x = %.3f mm)\n",
          slide ? "sliding" : "rolling", start, 1e3 * hypot(s[0]->beads.x[0] - x0, s[0]->beads.x[1] - y0), speed0, speed1, worst / mg, 1e3 * worst_pos);
-  CHECK_REL(speed0, speed1, 1e-9);
+  CHECK_REL(speed0, speed1, 1e-13); /* measured 0 */
   if (slide) /* still sliding (it would roll after 2 v / (7 mu g) = 0.15 s): v - mu g t */
-    CHECK_REL(speed0, start - 0.2 * 9.81 * steps * 5e-7, 1e-4);
-  else /* rolling: friction takes nothing */
-    CHECK_REL(speed0, start, 1e-3);
-  CHECK(worst < 1e-6 * mg);
+    CHECK_REL(speed0, start - 0.2 * 9.81 * steps * 5e-7, 1e-10); /* measured 4.2e-12 */
+  else /* rolling: friction takes nothing (measured 1.8e-6: the bead's settling onto the floor) */
+    CHECK_REL(speed0, start, 1e-5);
+  CHECK(worst < 1e-11 * mg); /* measured 2.6e-12 */
   CHECK(fabs(s[0]->beads.x[2] - s[1]->beads.x[2]) < 1e-12);
   bm_sim_free(s[0]);
   bm_sim_free(s[1]);
@@ -231,8 +231,8 @@ static void test_rebound(const char *cube_path) {
     const double e_plane = rebound(cube_path, target[c], dir[c], 1, &most);
     const double e = rebound(cube_path, target[c], dir[c], 0, &most);
     printf("  rebound off a %s: e = %.12g (plane %.12g, set 0.8), at most %d contacts\n", what[c], e, e_plane, most);
-    CHECK_REL(e, e_plane, 1e-9);
-    CHECK_REL(e, 0.8, 0.01);
+    CHECK_REL(e, e_plane, 1e-12); /* measured 9.7e-14 */
+    CHECK_REL(e, 0.8, 1e-4);     /* measured 2.8e-5 */
     CHECK(most == 1);
   }
 }
