@@ -55,9 +55,12 @@ print("  ok: beads.pvd lists %d datasets whose heads parse; a frame of %d beads 
 PY
 checks=$((checks+1))
 if [ $PICTURES = 1 ]; then
+  mkdir "$W/drawn" && cp "$W/runs/b/front_view.png" "$W/runs/b/spectra.png" "$W/drawn/"
   rm "$W/runs/b/front_view.png" "$W/runs/b/spectra.png" "$W/runs/b/report.html"
   "$BM" plot "$W/runs/b" 2> "$W/plot.err"
   check "[ -s '$W/runs/b/front_view.png' ] && [ -s '$W/runs/b/spectra.png' ] && grep -q 'front_view.png' '$W/runs/b/report.html'" "beadmill plot remakes the pictures and report.html"
+  # what plot draws from the run's files is what the run drew
+  check "python3 '$SRC/tests/png_check.py' --same '$W/drawn/front_view.png' '$W/runs/b/front_view.png' && python3 '$SRC/tests/png_check.py' --same '$W/drawn/spectra.png' '$W/runs/b/spectra.png'" "beadmill plot remakes the run's pictures pixel for pixel"
   "$BM" plot "$W/runs/b" --format svg,pdf 2> "$W/plot.err"
   check "head -c 400 '$W/runs/b/front_view.svg' | grep -q '<svg' && head -c 5 '$W/runs/b/ew.pdf' | grep -q '%PDF' && grep -q 'front_view.svg' '$W/runs/b/report.html'" "beadmill plot --format svg,pdf writes SVG and PDF, and the page links them"
   check "! '$BM' plot '$W/runs/b' --format gif 2> '$W/plot.err' && grep -q 'png, svg, pdf' '$W/plot.err'" "beadmill plot --format gif is refused, naming the formats"
@@ -94,7 +97,14 @@ s = json.load(open(sys.argv[1]))
 assert s["slurry_enabled"] is True and s["slurry_field"] == "couette" and s["slurry_drag_law"] == "seed", s
 assert s["slurry_density_kg_m3"] == 1029 and abs(s["slurry_viscosity_pa_s"] - 1.1e-3) < 1e-15
 assert math.isfinite(s["drag_power_W"]) and s["drag_work_J"] != 0
-print("  ok: wet summary: drag power %.4g W" % s["drag_power_W"])
+# the drag power is the drag work over the run's time, and the time series'
+# rows add up to the same work (their six digits)
+assert abs(s["drag_power_W"] * s["simulated_time_s"] - s["drag_work_J"]) <= 1e-9 * abs(s["drag_work_J"]), s
+import csv, os
+rows = list(csv.DictReader(open(os.path.dirname(sys.argv[1]) + "/timeseries.csv")))
+parts = [float(r["drag_power_W"]) * float(r["duration_s"]) for r in rows]
+assert abs(sum(parts) - s["drag_work_J"]) <= 1e-5 * sum(abs(p) for p in parts), (sum(parts), s["drag_work_J"])
+print("  ok: wet summary: drag power %.4g W = drag work / time = the rows' sum (%d rows)" % (s["drag_power_W"], len(rows)))
 PY
 checks=$((checks+1))
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/runs/dry" "${small[@]}" --set slurry.enabled=false --quiet 2>/dev/null
