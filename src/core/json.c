@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "core/yaml_depth.h"
 
 void bm_json_string(FILE *f, const char *s) {
   fputc('"', f);
@@ -23,19 +24,70 @@ void bm_json_number(FILE *f, double x, int digits) {
   else fputs("null", f);
 }
 
+/* The deepest nesting a beadmill JSON file may have (they nest a few levels);
+ * deeper is refused before libyaml loads it (core/yaml_depth.h). */
+enum { JSON_MAX_DEPTH = 64 };
+
+/* The whole file in memory (*text, *len); BM_OK or an error naming it. */
+static int read_all(const char *path, char **text, size_t *len, bm_error *err) {
+  *text = NULL;
+  *len = 0;
+  FILE *f = fopen(path, "rb");
+  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+  size_t cap = 0, n = 0;
+  char *buf = NULL;
+  for (;;) {
+    if (n == cap) {
+      size_t ncap = cap ? 2 * cap : 65536;
+      char *b = realloc(buf, ncap);
+      if (!b) {
+        free(buf);
+        fclose(f);
+        return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
+      }
+      buf = b;
+      cap = ncap;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  int bad = ferror(f);
+  fclose(f);
+  if (bad) {
+    free(buf);
+    return bm_error_set(err, BM_ERR_IO, "%s: cannot read", path);
+  }
+  *text = buf;
+  *len = n;
+  return BM_OK;
+}
+
 int bm_json_load(bm_json *j, const char *path, bm_error *err) {
   memset(j, 0, sizeof *j);
   snprintf(j->path, sizeof j->path, "%s", path);
-  FILE *f = fopen(path, "rb");
-  if (!f) return bm_error_set(err, BM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
-  yaml_parser_t p;
-  if (!yaml_parser_initialize(&p)) {
-    fclose(f);
+  char *text;
+  size_t len;
+  int rc = read_all(path, &text, &len, err);
+  if (rc) return rc;
+  bm_yaml_depth dc;
+  if (bm_yaml_depth_check(text, len, JSON_MAX_DEPTH, &dc)) {
+    free(text);
     return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
   }
-  yaml_parser_set_input_file(&p, f);
+  if (dc.too_deep) {
+    free(text);
+    return bm_error_set(err, BM_ERR_DATA, "%s:%d: not valid JSON: nesting deeper than %d levels", path,
+                        dc.line, JSON_MAX_DEPTH);
+  }
+  yaml_parser_t p;
+  if (!yaml_parser_initialize(&p)) {
+    free(text);
+    return bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
+  }
+  yaml_parser_set_input_string(&p, (const unsigned char *)text, len);
   int ok = yaml_parser_load(&p, &j->doc);
-  int rc = BM_OK;
+  rc = BM_OK;
   if (!ok) {
     if (p.error == YAML_READER_ERROR) /* bad bytes: the reader knows the offset, not the line */
       rc = bm_error_set(err, BM_ERR_DATA, "%s: byte %lu: not valid JSON: %s", path,
@@ -50,7 +102,7 @@ int bm_json_load(bm_json *j, const char *path, bm_error *err) {
     j->loaded = 1;
   }
   yaml_parser_delete(&p);
-  fclose(f);
+  free(text);
   return rc;
 }
 
@@ -123,7 +175,7 @@ int bm_json_node_num(bm_json *j, yaml_node_t *v, const char *what, double *x, bm
 }
 
 int bm_json_int(bm_json *j, yaml_node_t *map, const char *key, int *x, bm_error *err) {
-  double d;
+  double d = 0; /* set by bm_json_num on success; GCC -O3 cannot see that */
   int rc = bm_json_num(j, map, key, &d, err);
   if (rc) return rc;
   if (!(d == floor(d) && fabs(d) < 2e9))

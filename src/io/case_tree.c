@@ -9,6 +9,8 @@
 #include <string.h>
 #include <yaml.h>
 
+#include "core/yaml_depth.h"
+
 const char bm_case_set_src[] = "--set";
 
 /* "FILE:LINE: PATH: msg", or "--set PATH: msg" for an override. */
@@ -319,6 +321,17 @@ int bm_case_parse_yaml(ctx *x, const char *text, size_t len, const char *src, in
   yaml_document_t doc;
   int rc = 0;
   *out = NULL;
+  /* The depth limit acts before libyaml loads the document, whose time grows
+   * with the square of the depth (core/yaml_depth.h). */
+  bm_yaml_depth dc;
+  if (bm_yaml_depth_check(text, len, MAX_DEPTH, &dc)) return bm_case_fail_memory(x);
+  if (dc.too_deep) {
+    char path[PATH_MAX_LEN + sizeof dc.path + 2];
+    snprintf(path, sizeof path, "%s%s%s", path0 ? path0 : "", path0 && path0[0] && dc.path[0] ? "." : "",
+             dc.path);
+    loc at = {is_set ? bm_case_set_src : src, is_set ? 0 : dc.line};
+    return bm_case_fail(x, at, path, "nesting deeper than %d levels", MAX_DEPTH);
+  }
   if (!yaml_parser_initialize(&p)) return bm_case_fail_memory(x);
   yaml_parser_set_input_string(&p, (const unsigned char *)text, len);
   if (!yaml_parser_load(&p, &doc)) {
