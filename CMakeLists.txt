@@ -52,6 +52,16 @@ set(BM_OPT -ffp-contract=off -fno-math-errno)
 if(BM_WERROR)
   list(APPEND BM_WARN -Werror)
 endif()
+# libFuzzer harnesses (fuzz/): clang only; the whole library is built with
+# coverage for the fuzzer and with ASan and UBSan
+option(BM_FUZZ "build the libFuzzer harnesses of fuzz/ (needs clang)" OFF)
+if(BM_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BM_FUZZ needs clang: CC=clang cmake -S . -B build-fuzz -DBM_FUZZ=ON")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(BM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -179,3 +189,4 @@ install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/LICENSE ${CMAKE_
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(fuzz)
