@@ -225,11 +225,19 @@ static void print_meshes(const bm_sim *sim) {
   }
 }
 
+/* A long fill's progress, as plain lines (bm_fill_set_progress). */
+static void fill_progress(int placed, int count, long long attempts, long long max_attempts, void *user) {
+  (void)user;
+  fprintf(stderr, "beadmill: filling: %d of %d beads placed (%lld attempts of %lld allowed)\n", placed,
+          count, attempts, max_attempts);
+}
+
 static int cmd_check(int argc, char **argv) {
   options o;
   bm_case *c = load_case(argc, argv, &o);
   if (!c) return 2;
   bm_error err;
+  if (!o.quiet) bm_fill_set_progress(fill_progress, NULL, 1.0);
   bm_sim *sim = bm_sim_create(bm_case_sim_def(c), &err);
   if (!sim) {
     bm_case_free(c);
@@ -343,6 +351,7 @@ static int cmd_run(int argc, char **argv) {
     o.out_dir = out_default;
   }
   progress_state ps = {.quiet = o.quiet};
+  if (!o.quiet) bm_fill_set_progress(fill_progress, NULL, 1.0);
   bm_run_def rd = bm_run_def_default();
   rd.out_dir = o.out_dir;
   rd.restart = o.restart;

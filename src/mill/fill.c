@@ -1,9 +1,78 @@
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "mill/fill.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
+
+#include "beadmill/sim.h"
 
 #include "core/error.h"
+
+/* The solid fractions a random fill cannot pass, of the box's volume.
+ * Random sequential addition of equal spheres jams at 0.383 (Torquato, Uche
+ * and Stillinger, Phys. Rev. E 74, 061308, 2006) in a box many beads wide;
+ * this fill, with its 1000 attempts per bead, reached 0.34 of a box 20 x 20
+ * x 30 beads (examples/box.yaml: 7,886 beads of 2 mm in 96 cm^3) and 0.33 of
+ * one 10 beads wide: the walls lower it. In a box narrower than 10 beads the
+ * walls can order the beads (a tube one bead wide holds a row, 0.39), so
+ * there the bound is random close packing, 0.64, which no random fill
+ * reaches. Known before a bead is placed, so refused at once. */
+#define FILL_RSA_JAMMING 0.383
+#define FILL_RCP 0.64
+#define FILL_WIDE_BEADS 10.0
+
+static bm_error_code check_fraction(const bm_beads *b, const bm_fill_def *fill, bm_error *err) {
+  const double d = fill->diameter_m, pi = 3.14159265358979323846;
+  double vol = 1.0, narrow = INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    const double side = fill->box_max_m[k] - fill->box_min_m[k];
+    vol *= side;
+    if (side < narrow) narrow = side;
+  }
+  /* beads already in the box (the list, larger size classes) fill it too */
+  double solid = fill->count * pi / 6.0 * d * d * d;
+  int before = 0;
+  for (int i = 0; i < b->n; ++i) {
+    int in = 1;
+    for (int k = 0; k < 3; ++k)
+      in &= b->x[3 * i + k] >= fill->box_min_m[k] && b->x[3 * i + k] <= fill->box_max_m[k];
+    if (!in) continue;
+    ++before;
+    solid += 4.0 / 3.0 * pi * b->radius[i] * b->radius[i] * b->radius[i];
+  }
+  const double frac = solid / vol;
+  const int wide = narrow >= FILL_WIDE_BEADS * d;
+  const double limit = wide ? FILL_RSA_JAMMING : FILL_RCP;
+  if (frac <= limit) return BM_OK;
+  char also[64] = "";
+  if (before) snprintf(also, sizeof also, " and the %d already there", before);
+  return bm_error_set(err, BM_ERR_SETUP,
+                      "beads.count: %d beads of %g mm%s are a solid fraction of %.3f of the box "
+                      "(beads.box_min_m/box_max_m, %.4g cm^3), above %.3f, %s: lower beads.count "
+                      "or enlarge the box",
+                      fill->count, 1e3 * d, also, frac, 1e6 * vol, limit,
+                      wide ? "where a random fill jams (random sequential addition; this fill "
+                             "reaches about 0.34)"
+                           : "random close packing (the box is under 10 beads wide)");
+}
+
+static bm_fill_progress_fn progress_fn;
+static void *progress_user;
+static double progress_every_s = 1.0;
+
+void bm_fill_set_progress(bm_fill_progress_fn fn, void *user, double every_s) {
+  progress_fn = fn;
+  progress_user = user;
+  progress_every_s = every_s > 0.0 ? every_s : 1.0;
+}
+
+static double wall_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, double density,
                           const bm_wall *walls, int n_walls, bm_rng *rng, bm_error *err) {
@@ -17,6 +86,7 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
                           "beads.box_min_m/box_max_m: the box is smaller than one bead of "
                           "%g mm along axis %c", 1e3 * fill->diameter_m, "xyz"[k]);
   }
+  if (check_fraction(b, fill, err)) return BM_ERR_SETUP;
   double rmax = r;
   for (int i = 0; i < b->n; ++i)
     if (b->radius[i] > rmax) rmax = b->radius[i];
@@ -56,9 +126,33 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
     head[id] = i;
   }
   const int64_t max_attempts = 1000 * (int64_t)fill->count + 100000;
-  int placed = 0;
+  int placed = 0, stalled = 0;
   int64_t attempts = 0;
+  /* A fill that cannot finish stops early. The chance that an attempt
+   * places a bead only falls as beads are placed (the room left shrinks), so
+   * at most p * R more fit in the R attempts left, p the chance now; the
+   * rate over the last window overestimates p, and with four standard
+   * deviations added it is an upper bound but by chance. When even that
+   * cannot place the rest, the fill would end as it does at max_attempts,
+   * but after all of them (minutes for 100,000 beads); one that can finish
+   * draws the same numbers as before. */
+  enum { WINDOW = 20000 };
+  int placed_at_window = 0;
+  double next_progress = progress_fn ? wall_s() + progress_every_s : 0.0;
   while (placed < fill->count && attempts < max_attempts) {
+    if (attempts > 0 && attempts % WINDOW == 0) {
+      if (progress_fn && wall_s() >= next_progress) {
+        progress_fn(placed, fill->count, (long long)attempts, (long long)max_attempts, progress_user);
+        next_progress = wall_s() + progress_every_s;
+      }
+      const double acc = placed - placed_at_window;
+      const double p_up = (acc + 4.0 * sqrt(acc) + 4.0) / WINDOW;
+      if (placed + p_up * (double)(max_attempts - attempts) < fill->count) {
+        stalled = 1;
+        break;
+      }
+      placed_at_window = placed;
+    }
     ++attempts;
     double x[3];
     for (int k = 0; k < 3; ++k) x[k] = lo[k] + (hi[k] - lo[k]) * bm_rng_uniform(rng);
@@ -99,11 +193,19 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
     double vol = 1.0;
     for (int k = 0; k < 3; ++k) vol *= fill->box_max_m[k] - fill->box_min_m[k];
     double frac = fill->count * (4.0 / 3.0) * 3.14159265358979 * r * r * r / vol;
+    char why[160];
+    if (stalled)
+      snprintf(why, sizeof why, " (stopped after %lld attempts: at their last rate the other %d "
+               "cannot be placed in the %lld allowed)", (long long)attempts, fill->count - placed,
+               (long long)max_attempts);
+    else
+      snprintf(why, sizeof why, " (in %lld attempts)", (long long)attempts);
     return bm_error_set(err, BM_ERR_SETUP,
-                        "beads.count: placed only %d of %d beads of %g mm in the box (solid "
-                        "fraction asked %.3f; a random fill jams near 0.38): enlarge "
+                        "beads.count: placed only %d of %d beads of %g mm in the box%s (solid "
+                        "fraction asked %.3f; a random fill jams near 0.38, this one reaches "
+                        "about 0.34, less where walls take room): enlarge "
                         "beads.box_min_m/box_max_m or lower beads.count",
-                        placed, fill->count, 1e3 * fill->diameter_m, frac);
+                        placed, fill->count, 1e3 * fill->diameter_m, why, frac);
   }
   return BM_OK;
 }
