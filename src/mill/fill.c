@@ -86,6 +86,9 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
                           "beads.box_min_m/box_max_m: the box is smaller than one bead of "
                           "%g mm along axis %c", 1e3 * fill->diameter_m, "xyz"[k]);
   }
+  if (fill->count > BM_FILL_MAX_BEADS)
+    return bm_error_set(err, BM_ERR_SETUP, "beads.count: more than %d beads of %g mm, the most a fill places",
+                        BM_FILL_MAX_BEADS, 1e3 * fill->diameter_m);
   if (check_fraction(b, fill, err)) return BM_ERR_SETUP;
   double rmax = r;
   for (int i = 0; i < b->n; ++i)
@@ -212,12 +215,20 @@ bm_error_code bm_fill_box(bm_beads *b, const bm_fill_def *fill, int material, do
 
 static double sphere_volume(double d) { return 3.14159265358979323846 / 6.0 * d * d * d; }
 
+/* A count from a volume, as an int: at most BM_FILL_MAX_BEADS + 1 (a bulk
+ * volume of tiny beads gives more than an int holds; the fills refuse it). */
+static int count_of(double n) {
+  if (!(n > 0.0)) return 0;
+  if (n > BM_FILL_MAX_BEADS) return BM_FILL_MAX_BEADS + 1;
+  return (int)floor(n + 0.5);
+}
+
 int bm_fill_classes(const bm_fill_def *fill, double diameter[BM_MAX_SIZES], int count[BM_MAX_SIZES]) {
   if (fill->n_sizes <= 0) {
     diameter[0] = fill->diameter_m;
     count[0] = fill->count > 0 ? fill->count
                : fill->bulk_volume_m3 > 0.0 && fill->diameter_m > 0.0
-                   ? (int)floor(fill->bulk_volume_m3 * fill->packing_fraction / sphere_volume(fill->diameter_m) + 0.5)
+                   ? count_of(fill->bulk_volume_m3 * fill->packing_fraction / sphere_volume(fill->diameter_m))
                    : 0;
     return 1;
   }
@@ -229,9 +240,8 @@ int bm_fill_classes(const bm_fill_def *fill, double diameter[BM_MAX_SIZES], int 
   for (int k = 0; k < fill->n_sizes; ++k) {
     const double d = fill->sizes[k].diameter_m, share = fill->sizes[k].fraction / fsum;
     diameter[k] = d;
-    count[k] = fill->count > 0
-                   ? (int)floor(fill->count * (share / sphere_volume(d)) / nsum + 0.5)
-                   : (int)floor(fill->bulk_volume_m3 * fill->packing_fraction * share / sphere_volume(d) + 0.5);
+    count[k] = fill->count > 0 ? count_of(fill->count * (share / sphere_volume(d)) / nsum)
+                               : count_of(fill->bulk_volume_m3 * fill->packing_fraction * share / sphere_volume(d));
   }
   return fill->n_sizes;
 }
@@ -269,11 +279,21 @@ bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, d
     if (cd[k] > d) d = cd[k];
   }
   if (count <= 0) return BM_OK;
+  if (count > BM_FILL_MAX_BEADS)
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "beads.bulk_volume_cm3/beads.count: more than %d beads of %g mm, the most a "
+                        "fill places", BM_FILL_MAX_BEADS, 1e3 * d);
   const double r = 0.5 * d;
   /* nearly touching: a dense start leaves little to fall, so settling is short */
   const double nn = 1.02 * d, cube = nn * sqrt(2.0), jitter = 0.25 * (nn - d), clear = r + 0.02 * d;
   const double rc = 0.5 * mill->chamber_diameter_m, len = mill->chamber_length_m;
   const double basis[4][3] = {{0, 0, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}, {0.5, 0.5, 0}};
+  /* the lattice's size, before it is an int: beads far smaller than the
+   * chamber would give more sites than memory holds */
+  if (!(len / cube < 1e5 && 2.0 * rc / cube < 1e5 && (len / cube) * (2.0 * rc / cube) * (2.0 * rc / cube) < 1e9))
+    return bm_error_set(err, BM_ERR_SETUP,
+                        "beads.diameter_mm: beads of %g mm are too small for the filling lattice of "
+                        "a chamber %g mm long and %g mm across", 1e3 * d, 1e3 * len, 2e3 * rc);
   const int nt = (int)(len / cube) + 2, np = (int)(2.0 * rc / cube) + 2;
   const int64_t max_sites = 4LL * nt * np * np;
   site *sites = malloc(sizeof *sites * (size_t)max_sites);

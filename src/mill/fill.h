@@ -25,6 +25,11 @@ bm_error_code bm_fill_mill(bm_beads *b, const bm_fill_def *fill, int material, d
                            const bm_mill_def *mill, const double gravity[3], bm_rng *rng,
                            bm_error *err);
 
+/* The most beads one fill places (100 million: tens of GB); a bulk volume
+ * that gives more is refused by the fills, and the counts below stop at one
+ * more, so that they and their sum stay ints. */
+#define BM_FILL_MAX_BEADS 100000000
+
 /* The size classes of a fill: diameters and bead counts (one class without
  * sizes: fill->count, or round(V_bulk phi / V_bead); with sizes, the volume
  * shares split the bulk volume, or the count by number). Returns the number
