@@ -110,16 +110,38 @@ static bm_error_code plot_group(const char *path, const bm_size_data *d, const b
   return rc;
 }
 
-/* K_p vs speed, one series per bead diameter (Fig. 7). */
+/* Conditions in order of bead diameter group, then speed, then index. */
+typedef struct by_speed {
+  int group;
+  double speed;
+  int c;
+} by_speed;
+
+static int by_speed_order(const void *pa, const void *pb) {
+  const by_speed *a = pa, *b = pb;
+  if (a->group != b->group) return a->group < b->group ? -1 : 1;
+  if (a->speed != b->speed) return a->speed < b->speed ? -1 : 1;
+  return (a->c > b->c) - (a->c < b->c);
+}
+
+/* K_p vs speed, one series per bead diameter (Fig. 7), the points of each
+ * by speed so that the line runs left to right, one per speed (the first
+ * condition of a speed). Memory linear in the conditions: one array of each
+ * kind, the diameters' series sharing it (each diameter had arrays for every
+ * condition before, 3 n^2 numbers: 96 MB for 2,000 conditions, 9.6 GB for
+ * 20,000). */
 static bm_error_code plot_kp_speed(const char *path, const bm_kp_table *t, int q, bm_error *err) {
   int n = t->n_conditions;
-  double *diam = malloc(sizeof(double) * (size_t)n);
-  double *buf = malloc(sizeof(double) * 3 * (size_t)n * (size_t)n);
-  bm_series *s = calloc((size_t)n, sizeof *s);
-  char(*names)[32] = calloc((size_t)n, sizeof *names);
+  const size_t nn = (size_t)(n > 0 ? n : 1);
+  double *diam = malloc(sizeof(double) * nn);
+  double *buf = malloc(sizeof(double) * 3 * nn);
+  by_speed *order = malloc(sizeof *order * nn);
+  int *group_of = malloc(sizeof(int) * nn);
+  bm_series *s = calloc(nn, sizeof *s);
+  char(*names)[32] = calloc(nn, sizeof *names);
   int nd = 0;
   bm_error_code rc;
-  if (!diam || !buf || !s || !names) {
+  if (!diam || !buf || !order || !group_of || !s || !names) {
     rc = bm_error_set(err, BM_ERR_MEMORY, "%s: out of memory", path);
     goto done;
   }
@@ -127,29 +149,25 @@ static bm_error_code plot_kp_speed(const char *path, const bm_kp_table *t, int q
     int k = 0;
     while (k < nd && fabs(diam[k] - t->conditions[c].bead_diameter_m) > 1e-9) ++k;
     if (k == nd) diam[nd++] = t->conditions[c].bead_diameter_m;
+    group_of[c] = k;
   }
-  double *p = buf;
-  for (int k = 0; k < nd; ++k) {
-    double *x = p, *y = p + n, *e = p + 2 * n;
-    int m = 0;
-    /* by speed, so the line runs left to right */
-    for (;;) {
-      int best = -1;
-      for (int c = 0; c < n; ++c) {
-        const bm_kp_condition *kc = &t->conditions[c];
-        if (fabs(kc->bead_diameter_m - diam[k]) > 1e-9) continue;
-        if (m && kc->speed_rpm <= x[m - 1]) continue;
-        if (best < 0 || kc->speed_rpm < t->conditions[best].speed_rpm) best = c;
-      }
-      if (best < 0) break;
-      x[m] = t->conditions[best].speed_rpm;
-      y[m] = t->conditions[best].fit[q].k;
-      e[m] = t->conditions[best].fit[q].k_stderr;
+  for (int c = 0; c < n; ++c)
+    order[c] = (by_speed){.group = group_of[c], .speed = t->conditions[c].speed_rpm, .c = c};
+  qsort(order, (size_t)n, sizeof *order, by_speed_order);
+  double *x = buf, *y = buf + n, *e = buf + 2 * (size_t)n;
+  int m = 0;
+  for (int k = 0, i = 0; k < nd; ++k) {
+    const int first = m;
+    for (; i < n && order[i].group == k; ++i) {
+      if (m > first && order[i].speed <= x[m - 1]) continue;
+      const bm_kp_condition *kc = &t->conditions[order[i].c];
+      x[m] = kc->speed_rpm;
+      y[m] = kc->fit[q].k;
+      e[m] = kc->fit[q].k_stderr;
       ++m;
     }
-    p += 3 * n; /* each diameter its own arrays */
     snprintf(names[k], sizeof names[k], "d_B = %g mm", diam[k] * 1e3);
-    s[k] = (bm_series){.name = names[k], .n = m, .x = x, .y = y, .y_err = e};
+    s[k] = (bm_series){.name = names[k], .n = m - first, .x = x + first, .y = y + first, .y_err = e + first};
   }
   char title[96], yl[64];
   snprintf(title, sizeof title, "grinding rate constant of %s vs agitator speed",
@@ -160,6 +178,8 @@ static bm_error_code plot_kp_speed(const char *path, const bm_kp_table *t, int q
 done:
   free(diam);
   free(buf);
+  free(order);
+  free(group_of);
   free(s);
   free(names);
   return rc;
@@ -220,6 +240,22 @@ static bm_error_code fit_pictures(const char *out_dir, const bm_size_data *d,
   return rc;
 }
 
+/* A failure after files were written: the message says which the folder
+ * holds from this fit (each whole: files are written to a temporary name
+ * and renamed), so that nothing half-done passes for a result. */
+static void say_left(bm_error *err, const char *out_dir, int csv, int json, int n_pictures) {
+  if (!err || !csv) return;
+  size_t k = strlen(err->message);
+  if (k >= sizeof err->message - 1) return;
+  if (!json)
+    snprintf(err->message + k, sizeof err->message - k,
+             " (%s holds fits.csv of this fit, whole; fits.json and the pictures were not written)", out_dir);
+  else
+    snprintf(err->message + k, sizeof err->message - k,
+             " (%s holds fits.csv and fits.json of this fit, whole, and %d picture%s; the other "
+             "pictures were not drawn)", out_dir, n_pictures, n_pictures == 1 ? "" : "s");
+}
+
 bm_error_code bm_kinetics_fit(const bm_fit_options *o, const char *out_dir, bm_fit_result *res,
                               bm_error *err) {
   memset(res, 0, sizeof *res);
@@ -232,9 +268,11 @@ bm_error_code bm_kinetics_fit(const bm_fit_options *o, const char *out_dir, bm_f
   /* The folder only now: bad data leave none behind. */
   if (!rc) rc = bm_whole_dir_prepare(out_dir, o->force, err);
   char path[4300];
+  int csv = 0;
   if (!rc) {
     bm_kin_path(path, sizeof path, out_dir, "fits.csv");
     rc = bm_kp_table_write_csv(path, &res->table, err);
+    csv = !rc;
   }
   if (!rc) {
     bm_kin_path(path, sizeof path, out_dir, "fits.json");
@@ -244,6 +282,7 @@ bm_error_code bm_kinetics_fit(const bm_fit_options *o, const char *out_dir, bm_f
     res->tables_written = 1;
     rc = fit_pictures(out_dir, &d, &res->table, res, err);
   }
+  if (rc) say_left(err, out_dir, csv, res->tables_written, res->n_pictures);
   bm_size_data_free(&d);
   return rc;
 }
