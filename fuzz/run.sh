@@ -28,8 +28,10 @@ one() {
   local work="$B/fuzz/work/$n" crashes="$B/fuzz/crashes/$n"
   mkdir -p "$work" "$crashes"
   cp -n "$SRC/fuzz/corpus/$n"/* "$work/" 2>/dev/null
+  local t0=$(date +%s)
   "$exe" "$work" -max_total_time="$SECONDS_EACH" -max_len="${MAXLEN[$n]:-16384}" -timeout=20 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$crashes/" > "$B/fuzz/logs/$n.log" 2>&1
+  echo $(( $(date +%s) - t0 )) > "$B/fuzz/logs/$n.seconds"
 }
 
 status=0
@@ -46,9 +48,9 @@ for n in "${NAMES[@]}"; do
   [ -f "$log" ] || continue
   execs=$(awk '/stat::number_of_executed_units:/ {print $2}' "$log")
   rate=$(awk '/stat::average_exec_per_sec:/ {print $2}' "$log")
-  secs=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | awk '{print $5}')
-  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | awk '{print $2}')
-  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | awk '{print $2}')
+  secs=$(cat "$B/fuzz/logs/$n.seconds" 2>/dev/null)
+  cov=$(grep -ao '^#[0-9].* cov: [0-9]*' "$log" | tail -1 | awk '{print $NF}')
+  ft=$(grep -ao '^#[0-9].* ft: [0-9]*' "$log" | tail -1 | awk '{print $NF}')
   found=$(find "$B/fuzz/crashes/$n" -type f | wc -l)
   [ "$found" -eq 0 ] || status=1
   printf '%-11s %8s %12s %8s %8s %8s %s\n' "$n" "${secs:-?}" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$found"
