@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "beadmill/kinetics.h"
+#include "beadmill/plot.h"
 #include "check.h"
 
 static char dir[64];
@@ -108,13 +109,18 @@ int main(void) {
   } else if (asan) {
     printf("  (AddressSanitizer build: the address-space peaks are not compared)\n");
   }
-  /* 2. a fit whose last picture cannot be written (a folder in its place)
-   * fails saying what it left */
-  {
+  /* 2. a fit that fails after writing says what it left: its fits.json
+   * blocked (a folder in its place), then, where pictures are drawn, its
+   * last picture */
+  for (int which = 0; which < 2; ++which) {
+    if (which == 1 && !bm_plot_available()) {
+      printf("built without cairo: no pictures to block\n");
+      break;
+    }
     char out[128], block[192];
-    snprintf(out, sizeof out, "%s/blocked", dir);
+    snprintf(out, sizeof out, "%s/blocked%d", dir, which);
     mkdir(out, 0755);
-    snprintf(block, sizeof block, "%s/kp_vs_speed_D50.png", out);
+    snprintf(block, sizeof block, "%s/%s", out, which ? "kp_vs_speed_D50.png" : "fits.json");
     mkdir(block, 0755);
     bm_fit_options o = bm_fit_options_default();
     o.data_path = write_data(20);
@@ -122,11 +128,15 @@ int main(void) {
     bm_fit_result res;
     bm_error err = {0};
     bm_error_code rc = bm_kinetics_fit(&o, out, &res, &err);
-    printf("blocked picture: %d: %s\n", rc, err.message);
+    printf("blocked %s: %d: %s\n", which ? "picture" : "fits.json", rc, err.message);
     CHECK(rc != BM_OK);
     char want[256];
-    snprintf(want, sizeof want, "(%s holds fits.csv and fits.json of this fit, whole, and 1 picture; the "
-             "other pictures were not drawn)", out);
+    if (which)
+      snprintf(want, sizeof want, "(%s holds fits.csv and fits.json of this fit, whole, and 1 picture; the "
+               "other pictures were not drawn)", out);
+    else
+      snprintf(want, sizeof want, "(%s holds fits.csv of this fit, whole; fits.json and the pictures were "
+               "not written)", out);
     CHECK(strstr(err.message, want) != NULL);
     bm_fit_result_free(&res);
     rmdir(block);
