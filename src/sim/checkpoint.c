@@ -191,6 +191,25 @@ static int read_contacts(gzFile f, bm_pairlist *l, int64_t n, int bead_partners,
 
 static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, bm_error *err);
 
+/* count items of size bytes from f into *buf (realloc'd), the buffer grown
+ * (doubling from 1 MB) as the items arrive: a damaged header's count cannot
+ * ask for more memory than the file holds, twice that at most (fuzz_checkpoint
+ * found a 160 kB file asking 2.5 GB). 0, or -1 when the file ends first or
+ * memory runs out (*buf then holds what was read, for its owner to free). */
+static int read_grown(gzFile f, void **buf, size_t size, size_t count) {
+  size_t have = 0;
+  while (have < count) {
+    size_t want = have ? have : ((size_t)1 << 20) / size + 1;
+    if (want > count - have) want = count - have;
+    void *nb = realloc(*buf, size * (have + want));
+    if (!nb) return -1;
+    *buf = nb;
+    if (gzfread((char *)nb + size * have, size, want, f) != want) return -1;
+    have += want;
+  }
+  return 0;
+}
+
 /* The rest of a bed's file, not needed (the old walls' contacts, the
  * statistics), read through so that the gzip check covers the whole file. 0
  * when it ends with the trailer and the check holds; f is closed. */
@@ -249,14 +268,25 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   }
   bm_beads *b = &s->beads;
   const size_t n = (size_t)h.n_beads;
+  /* the positions first, read as they come: the beads' arrays are reserved
+   * only for as many beads as the file holds positions of */
+  double *x0 = NULL;
+  if (read_grown(f, (void **)&x0, sizeof(double) * 3, n)) {
+    free(x0);
+    bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead data)", path);
+    goto fail;
+  }
   if (bm_beads_reserve(b, h.n_beads > 0 ? h.n_beads : 1)) {
+    free(x0);
     bm_error_set(err, BM_ERR_MEMORY, "out of memory reading %s", path);
     goto fail;
   }
   b->n = h.n_beads;
+  if (n) memcpy(b->x, x0, sizeof(double) * 3 * n);
+  free(x0);
   int bad = 0;
   double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
-  for (int k = 0; k < 6 && !bad; ++k) bad = gzfread(vec[k], sizeof(double) * 3, n, f) != n;
+  for (int k = 1; k < 6 && !bad; ++k) bad = gzfread(vec[k], sizeof(double) * 3, n, f) != n;
   double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
   for (int k = 0; k < 3 && !bad; ++k) bad = gzfread(sc[k], sizeof(double), n, f) != n;
   if (!bad) bad = gzfread(b->id, sizeof(int32_t), n, f) != n;
@@ -329,19 +359,15 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   bm_stats st;
   bad = gzfread(&st, sizeof st, 1, f) != 1 || h.n_rows < 0;
   if (!bad && h.n_rows > 0) {
-    bm_stats_row *rows = realloc(s->events.rows, sizeof *rows * (size_t)h.n_rows);
-    bad = !rows;
-    if (rows) {
-      s->events.rows = rows;
-      s->events.cap_rows = h.n_rows;
-      bad = gzfread(rows, sizeof *rows, (size_t)h.n_rows, f) != (size_t)h.n_rows;
-    }
+    bad = read_grown(f, (void **)&s->events.rows, sizeof *s->events.rows, (size_t)h.n_rows);
+    if (!bad) s->events.cap_rows = h.n_rows;
   }
   if (!bad && h.n_blocks < 0) bad = 1;
   if (!bad && h.n_blocks > 0) {
-    bad = bm_events_reserve_blocks(&s->events, h.n_blocks) ||
-          gzfread(s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks, f) != (size_t)h.n_blocks;
+    bad = read_grown(f, (void **)&s->events.blocks, sizeof *s->events.blocks, (size_t)h.n_blocks);
+    if (!bad) s->events.cap_blocks = h.n_blocks;
   }
+  if (!bad && (h.wear_cells < 0 || h.wear_blocks < 0)) bad = 1;
   double *drag = h.has_drag ? malloc(sizeof(double) * (n ? n : 1)) : NULL;
   if (!bad && h.has_drag) bad = !drag || gzfread(drag, sizeof(double), n, f) != n;
   double *be = malloc(sizeof(double) * (n ? n : 1)), *bi = malloc(sizeof(double) * (n ? n : 1));
@@ -355,8 +381,8 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
   free(bi);
   /* the wear sums: kept when the run goes on (the same parts: the same walls) */
   const size_t wc = (size_t)h.wear_cells, wn = wc * (size_t)(h.wear_blocks > 0 ? h.wear_blocks : 0);
-  int64_t *wear = !bad && wc ? malloc(sizeof(int64_t) * (wc + wn)) : NULL;
-  if (!bad && wc) bad = !wear || gzfread(wear, sizeof(int64_t), wc + wn, f) != wc + wn;
+  int64_t *wear = NULL;
+  if (!bad && wc) bad = read_grown(f, (void **)&wear, sizeof(int64_t), wc + wn);
   if (!bad && h.step > 0 && !other_walls && wc) {
     s->wear.auto_window = st.auto_window;
     bad = (int)wc != s->wear.n_cells || !s->wear.window ||
