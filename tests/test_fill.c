@@ -2,7 +2,7 @@
  * the keys, the solid fraction asked and the limit; one that comes near its
  * limit stops once the rest cannot be placed in the attempts allowed, and a
  * long fill reports its progress. Before, a fill of 20,000 beads at 0.87
- * tried its 2e7 attempts (13 s) and one of 100,000 at 0.35 its 1e8 (2 min),
+ * tried its 2e7 attempts (5 to 13 s) and one of 100,000 at 0.35 its 1e8 (2 min),
  * both in silence. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>

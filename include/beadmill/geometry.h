@@ -1,6 +1,7 @@
 /* beadmill mill geometry: the frame of a bm_mill_def, a triangle surface of
  * the chamber and the agitator (for ParaView, for STL-based codes such as
- * LIGGGHTS), the free volume and a point-in-bead-space test.
+ * LIGGGHTS), the free volume, a point-in-bead-space test and the progress of
+ * long fills.
  *
  * Units: metres, cubic metres, radians. Nothing here looks at
  * bm_mill_def.enabled: the geometry of the definition is described whether or
@@ -178,6 +179,16 @@ bm_error_code bm_surface_write_stl(const bm_surface *s, const char *path, const 
  * (connectivity and offsets, Int32) and the cell-data array "part" (Int32),
  * the active scalars, so ParaView colours by part. Written like the STL. */
 bm_error_code bm_surface_write_vtp(const bm_surface *s, const char *path, bm_error *err);
+
+/* Progress of a long fill inside bm_sim_create (a random box fill of
+ * 100,000 beads near its limit takes minutes): fn, when set, is called about
+ * every every_s of wall time (<= 0: 1 s), the first after that, with the beads
+ * placed of the count asked (one size class at a time) and the attempts made
+ * of those allowed. NULL (the default): none. Process-wide: set it before
+ * creating simulations; it calls from the thread that creates them. */
+typedef void (*bm_fill_progress_fn)(int placed, int count, long long attempts, long long max_attempts,
+                                    void *user);
+void bm_fill_set_progress(bm_fill_progress_fn fn, void *user, double every_s);
 
 BM_API_END
 #ifdef __cplusplus

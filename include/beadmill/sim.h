@@ -89,16 +89,6 @@ bm_error_code bm_sim_def_check(const bm_sim_def *d, bm_error *err);
 bm_sim *bm_sim_create(const bm_sim_def *def, bm_error *err);
 void bm_sim_free(bm_sim *sim); /* releases everything; NULL is fine */
 
-/* Progress of a long fill inside bm_sim_create (a random box fill of
- * 100,000 beads near its limit takes minutes): fn, when set, is called about
- * every every_s of wall time (<= 0: 1 s), the first after that, with the beads
- * placed of the count asked (one size class at a time) and the attempts made
- * of those allowed. NULL (the default): none. Process-wide: set it before
- * creating simulations; it calls from the thread that creates them. */
-typedef void (*bm_fill_progress_fn)(int placed, int count, long long attempts, long long max_attempts,
-                                    void *user);
-void bm_fill_set_progress(bm_fill_progress_fn fn, void *user, double every_s);
-
 /* Advance by n steps, or fewer if the run stops; returns the status. */
 bm_status bm_sim_step(bm_sim *sim, int64_t n);
 /* Ask a running bm_sim_step to stop after the current step (signal-safe). */

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "beadmill/sim.h"
+#include "beadmill/geometry.h"
 
 #include "core/error.h"
 
