@@ -292,7 +292,9 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
     }
   for (int k = 0; k < 3; ++k)
     if (lo[k] > hi[k]) lo[k] = hi[k] = 0.0; /* no finite coordinate */
-  double size = cutoff;
+  /* a cutoff of 0 or NaN (no caller passes one) would keep the loop below
+   * going forever: the smallest size instead, which the loop then grows */
+  double size = cutoff > 0.0 ? cutoff : DBL_MIN;
   const int64_t limit = 4 * (int64_t)n + 1024;
   /* The counts in double until they fit (the same counts and the same size
    * as integers would give, where those do not overflow): a bead far away (a

@@ -6,6 +6,7 @@
  * forces of the last step, used by the next half kick) and the state of every
  * touching contact, and the collision statistics so far (a run that goes on
  * reports the same window as one that never stopped). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -332,6 +333,17 @@ static bm_sim *create(const bm_sim_def *def, const char *path, int other_walls, 
     bm_error_set(err, BM_ERR_IO, "%s: truncated or damaged (bead data)", path);
     goto fail;
   }
+  /* a bead's size and inverse mass and inertia: positive and finite, or the
+   * cell grid and the time-step check have nothing to go on (a fuzzed file
+   * with a radius of 0 or NaN kept the grid's sizing loop going forever) */
+  for (size_t i = 0; i < n; ++i)
+    if (!(b->radius[i] > 0.0 && isfinite(b->radius[i])) || !(b->inv_mass[i] > 0.0 && isfinite(b->inv_mass[i])) ||
+        !(b->inv_inertia[i] > 0.0 && isfinite(b->inv_inertia[i]))) {
+      bm_error_set(err, BM_ERR_IO, "%s: damaged (bead data: the bead in row %zu has radius %g m, inverse "
+                   "mass %g 1/kg, inverse inertia %g; each must be positive and finite)", path, i,
+                   b->radius[i], b->inv_mass[i], b->inv_inertia[i]);
+      goto fail;
+    }
   /* each of 0 .. n-1 once: the engine's id -> index map and the id-ordered
    * ParaView frames rely on it */
   unsigned char *seen = calloc(n ? n : 1, 1);
