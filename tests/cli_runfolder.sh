@@ -109,12 +109,14 @@ full_run() { # $1 folder, $2 file made unwritable
   wait $p; echo $?
 }
 run --out "$W/full_ref" --set run.duration_s=0.1 --set output.pictures=true 2>/dev/null
-rc=$(full_run "$W/full" ew.png)
+# a picture where the build draws them; report.html (written whole at the end too) where not
+if "$BM" --version | grep -q 'pictures: none'; then victim=report.html; other=timeseries.csv; else victim=ew.png; other=spectra.png; fi
+rc=$(full_run "$W/full" $victim)
 st=$(python3 -c "import json; s=json.load(open('$W/full/summary.json')); print(s['status'], '|', s['status_detail'])" 2>&1)
-check "[ $rc -eq 1 ] && grep -q 'ew.png: write failed' '$W/full.err' && [[ '$st' == 'output_failed | '*ew.png* ]]" \
-      "an unwritable ew.png: exit 1, summary.json says output_failed naming it (rc $rc, status: $st)"
-check "[ ! -e '$W/full/ew.png' ] && cmp -s '$W/full/timeseries.csv' '$W/full_ref/timeseries.csv' && cmp -s '$W/full/trajectory.csv' '$W/full_ref/trajectory.csv' && cmp -s '$W/full/spectra.png' '$W/full_ref/spectra.png'" \
-      "no half ew.png; the other outputs whole, as a run without the fault writes them"
+check "[ $rc -eq 1 ] && grep -q '$victim: write failed' '$W/full.err' && [[ '$st' == 'output_failed | '*$victim* ]]" \
+      "an unwritable $victim: exit 1, summary.json says output_failed naming it (rc $rc, status: $st)"
+check "[ ! -e '$W/full/$victim' ] && cmp -s '$W/full/timeseries.csv' '$W/full_ref/timeseries.csv' && cmp -s '$W/full/trajectory.csv' '$W/full_ref/trajectory.csv' && cmp -s '$W/full/$other' '$W/full_ref/$other'" \
+      "no half $victim; the other outputs whole, as a run without the fault writes them"
 rc=$(full_run "$W/full2" summary.json)
 check "[ $rc -eq 1 ] && grep -q 'summary.json: write failed' '$W/full2.err' && [ ! -e '$W/full2/summary.json' ] && cmp -s '$W/full2/timeseries.csv' '$W/full_ref/timeseries.csv'" \
       "an unwritable summary.json: exit 1 naming it, no summary.json, the rest whole (rc $rc: $(grep -m1 summary.json "$W/full2.err" | head -c 160))"
