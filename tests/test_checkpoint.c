@@ -8,6 +8,7 @@
 #include <zlib.h>
 
 #include "check.h"
+#include "gunzip.h"
 #include "scene.h"
 
 /* A file's bytes (malloc'd), their count in *n; NULL when unreadable. */
@@ -24,25 +25,6 @@ static unsigned char *read_bytes(const char *path, long *n) {
   }
   fclose(f);
   return b;
-}
-
-/* A checkpoint's content (gunzipped, malloc'd in *out); its size, or -1. */
-static long read_content(const char *path, unsigned char **out) {
-  gzFile gz = gzopen(path, "rb");
-  size_t cap = 1 << 20, n = 0;
-  unsigned char *b = malloc(cap);
-  int got = 0;
-  while (gz && b && (got = gzread(gz, b + n, (unsigned)(cap - n))) > 0) {
-    n += (size_t)got;
-    if (n == cap) {
-      unsigned char *nb = realloc(b, cap *= 2);
-      if (!nb) break;
-      b = nb;
-    }
-  }
-  if (gz) gzclose(gz);
-  *out = b;
-  return gz && b && got == 0 ? (long)n : -1;
 }
 
 /* A squeezed lattice bed in a box: every neighbour pair touches from the
@@ -142,7 +124,7 @@ int main(void) {
   /* two beads with the same id (each id in range): refused, as the id ->
    * index map and the id-ordered ParaView frames need each id once */
   unsigned char *file = NULL;
-  const long size = read_content(path, &file);
+  const long size = test_gunzip(path, &file);
   CHECK(size > 0);
   if (size > 0) {
     const size_t id_bytes = sizeof(int32_t) * (size_t)n_ids;
@@ -180,7 +162,7 @@ int main(void) {
    * or, where deflate has bits that do not change what it inflates to,
    * accepted with the content unchanged */
   unsigned char *orig = NULL;
-  const long content = read_content(path, &orig);
+  const long content = test_gunzip(path, &orig);
   long fsize = 0;
   unsigned char *gzbytes = read_bytes(path, &fsize);
   CHECK(gzbytes && orig && fsize > 100);
@@ -197,7 +179,7 @@ int main(void) {
     if (!c && err.code == BM_ERR_IO && strstr(err.message, bad)) ++refused;
     if (c) {
       unsigned char *got = NULL;
-      const long ng = read_content(bad, &got);
+      const long ng = test_gunzip(bad, &got);
       same += ng == content && !memcmp(got, orig, (size_t)ng);
       free(got);
     }

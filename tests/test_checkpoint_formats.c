@@ -15,28 +15,11 @@
 #include <zlib.h>
 
 #include "check.h"
+#include "gunzip.h"
 #include "scene.h"
 
 /* The header's fields the test changes (src/sim/checkpoint.c, ckpt_header). */
 enum { OFF_MAGIC = 0, OFF_BYTE_ORDER = 8, OFF_N_BEADS = 12, OFF_STATS_BYTES = 32, HEADER_INTS = 13 };
-
-static long gunzip(const char *path, unsigned char **out) {
-  gzFile gz = gzopen(path, "rb");
-  size_t cap = 1 << 20, n = 0;
-  unsigned char *b = malloc(cap);
-  int got = 0;
-  while (gz && b && (got = gzread(gz, b + n, (unsigned)(cap - n))) > 0) {
-    n += (size_t)got;
-    if (n == cap) {
-      unsigned char *nb = realloc(b, cap *= 2);
-      if (!nb) break;
-      b = nb;
-    }
-  }
-  if (gz) gzclose(gz);
-  *out = b;
-  return gz && b && got == 0 ? (long)n : -1;
-}
 
 static int write_file(const char *path, const unsigned char *b, long n, int gzipped) {
   if (gzipped) {
@@ -91,7 +74,7 @@ int main(void) {
   bm_error err;
   CHECK(bm_sim_write_checkpoint(a, path, &err) == BM_OK);
   unsigned char *b = NULL;
-  const long n = gunzip(path, &b);
+  const long n = test_gunzip(path, &b);
   CHECK(n > 64 && memcmp(b, "BMCKPT", 6) == 0);
   printf("  checkpoint %.8s, %ld bytes of content\n", (const char *)b, n);
   unsigned char *c = malloc((size_t)n);
