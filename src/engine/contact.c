@@ -42,6 +42,8 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
   bm_pairlist *l = pass->pairs;
   const int track = l->track;
   const double frac = pass->max_overlap_fraction;
+  /* one listed material: every bead's (the kernel then has its props once) */
+  const bm_pair_props *uniform = pass->mat->n == 1 ? &pass->mat->pair[0][0] : NULL;
   int worst = INT_MAX, lost = 0;
 #pragma omp parallel num_threads(pass->threads) reduction(min : worst) reduction(| : lost)
   {
@@ -104,6 +106,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
                 col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
               }
               col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
+              if (uniform) continue;
               const bm_pair_props *pp = &pair[b->material[i]][b->material[j]];
               col[BM_BC_YSTAR * cap + k] = pp->y_star;
               col[BM_BC_GSTAR * cap + k] = pp->g_star;
@@ -130,7 +133,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
             }
           }
         }
-        bm_contact_batch_eval(pass->law, n_jobs, bt->cap, bt->col);
+        bm_contact_batch_eval(pass->law, uniform, n_jobs, bt->cap, bt->col);
         /* in pair order: the states, the owners' sums (on top of the body
          * forces), onsets */
         const double *col = bt->col;

@@ -10,8 +10,15 @@
 #define COL(c) (col + (size_t)(c) * (size_t)cap)
 
 static inline __attribute__((always_inline)) void
-batch_loop(bm_contact_model model, const bm_contact_law *law_in, int n, int32_t cap, double *restrict col) {
+batch_loop(bm_contact_model model, const bm_pair_props *uniform, const bm_contact_law *law_in, int n,
+           int32_t cap, double *restrict col) {
   const bm_contact_law law = *law_in;
+  /* as a bead pair's props are read from columns (rigid is for walls only) */
+  const bm_pair_props pu = uniform ? (bm_pair_props){.y_star = uniform->y_star, .g_star = uniform->g_star,
+                                                     .damping = uniform->damping, .gn_scale = uniform->gn_scale,
+                                                     .gt_scale = uniform->gt_scale, .friction = uniform->friction,
+                                                     .rolling_friction = uniform->rolling_friction}
+                                   : (bm_pair_props){0};
   /* columns never overlap: no dependence between contacts */
 #pragma GCC ivdep
   for (int k = 0; k < n; ++k) {
@@ -31,10 +38,11 @@ batch_loop(bm_contact_model model, const bm_contact_law *law_in, int n, int32_t 
     for (int m = 0; m < 3; ++m) wrel[m] = wi[m] - wj[m];
     const double r_star = ri * rj / rsum;
     const double m_star = 1.0 / (COL(BM_BC_IMI)[k] + COL(BM_BC_IMJ)[k]);
-    const bm_pair_props pp = {.y_star = COL(BM_BC_YSTAR)[k], .g_star = COL(BM_BC_GSTAR)[k],
-                              .damping = COL(BM_BC_DAMP)[k], .gn_scale = COL(BM_BC_GN)[k],
-                              .gt_scale = COL(BM_BC_GT)[k], .friction = COL(BM_BC_MU)[k],
-                              .rolling_friction = COL(BM_BC_MUR)[k]};
+    const bm_pair_props pp = uniform ? pu
+                                     : (bm_pair_props){.y_star = COL(BM_BC_YSTAR)[k], .g_star = COL(BM_BC_GSTAR)[k],
+                                                       .damping = COL(BM_BC_DAMP)[k], .gn_scale = COL(BM_BC_GN)[k],
+                                                       .gt_scale = COL(BM_BC_GT)[k], .friction = COL(BM_BC_MU)[k],
+                                                       .rolling_friction = COL(BM_BC_MUR)[k]};
     const int was = COL(BM_BC_WAS)[k] != 0.0;
     double shear[3] = {COL(BM_BC_S0)[k], COL(BM_BC_S1)[k], COL(BM_BC_S2)[k]};
     const double fj_old[3] = {COL(BM_BC_FJ0)[k], COL(BM_BC_FJ1)[k], COL(BM_BC_FJ2)[k]};
@@ -69,11 +77,18 @@ batch_loop(bm_contact_model model, const bm_contact_law *law_in, int n, int32_t 
   }
 }
 
-BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, int n, int32_t cap, double *col) {
-  /* one copy of the loop per model, each with its model a constant */
+BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform, int n,
+                                            int32_t cap, double *col) {
+  /* one copy of the loop per model and material case, each a constant */
   switch (law->model) {
-    case BM_CONTACT_HERTZ_MINDLIN: batch_loop(BM_CONTACT_HERTZ_MINDLIN, law, n, cap, col); break;
+    case BM_CONTACT_HERTZ_MINDLIN:
+      if (uniform) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, law, n, cap, col);
+      else batch_loop(BM_CONTACT_HERTZ_MINDLIN, NULL, law, n, cap, col);
+      break;
     case BM_CONTACT_LINEAR:
-    default: batch_loop(BM_CONTACT_LINEAR, law, n, cap, col); break;
+    default:
+      if (uniform) batch_loop(BM_CONTACT_LINEAR, uniform, law, n, cap, col);
+      else batch_loop(BM_CONTACT_LINEAR, NULL, law, n, cap, col);
+      break;
   }
 }

@@ -26,19 +26,22 @@ enum {
   BM_BC_TI0, BM_BC_TI1, BM_BC_TI2,      /* owner's torque: in old, out new, N m */
   BM_BC_TJ0, BM_BC_TJ1, BM_BC_TJ2,      /* partner's torque: in old, out new, N m */
   BM_BC_WORK,                           /* work since onset: in old, out new, J */
-  BM_BC_YSTAR, BM_BC_GSTAR, BM_BC_GN, BM_BC_GT, BM_BC_DAMP, BM_BC_MU, BM_BC_MUR, /* bm_pair_props */
+  BM_BC_YSTAR, BM_BC_GSTAR, BM_BC_GN, BM_BC_GT, BM_BC_DAMP, BM_BC_MU, BM_BC_MUR, /* bm_pair_props,
+                                           unless one pair's props hold for all */
   BM_BC_NN0, BM_BC_NN1, BM_BC_NN2,      /* out: unit normal i to j */
   BM_BC_FN, BM_BC_VN, BM_BC_VT2,        /* out: bm_contact_out's */
   BM_BC_DELTA, BM_BC_LA, BM_BC_MSTAR,   /* out: overlap, owner's lever arm, m* */
   BM_BC_COLUMNS
 };
 
-/* The kernel on contacts 0..n-1 of columns col (column c at col + c cap).
+/* The kernel on contacts 0..n-1 of columns col (column c at col + c cap),
+ * the pair props of every contact *uniform, or (NULL) each its own columns'.
  * Hidden by name: GCC 12 gives a target_clones function's dispatcher default
  * visibility whatever the shared library's preset. */
 #if defined(__GNUC__)
 __attribute__((visibility("hidden")))
 #endif
-void bm_contact_batch_eval(const bm_contact_law *law, int n, int32_t cap, double *col);
+void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform, int n, int32_t cap,
+                           double *col);
 
 #endif
