@@ -197,18 +197,19 @@ int bm_cmd_bench(int argc, char **argv) {
            rate, n, steps, wall, 1e9 * wall * bm_sim_threads(sim) / ((double)n * (double)steps));
     printf("phases:");
     for (int k = 0; k < BM_BENCH_PHASES; ++k) printf(" %s %.1f%%", bm_bench_phase_names[k], 100.0 * ph[k] / wall);
-    printf(" other %.1f%%; %lld rebuilds (every %.1f steps)\n", 100.0 * other / wall, rebuilds,
-           rebuilds ? (double)steps / (double)rebuilds : INFINITY);
+    printf(" other %.1f%%; %lld rebuilds (every %.1f steps) and %lld of the wall list alone\n",
+           100.0 * other / wall, rebuilds, rebuilds ? (double)steps / (double)rebuilds : INFINITY,
+           (long long)br.wall_rebuilds);
     printf("per bead: %.3g bead-bead and %.3g bead-wall contacts, %.3g bead-bead pairs and %.3g "
            "wall candidates listed\n", 2.0 * (double)bb / n, (double)bw / n, 2.0 * (double)pb / n,
            (double)pw / n);
     printf("peak memory %.1f MB, %.0f bytes per bead\n", peak / 1e6, peak / n);
     printf("bench: case=%s beads=%d diameter_mm=%g wet=%d threads=%d steps=%lld wall_s=%.4f "
            "bead_steps_per_s=%.6g body_s=%.4f neighbour_s=%.4f contact_s=%.4f walls_s=%.4f integrate_s=%.4f "
-           "statistics_s=%.4f other_s=%.4f rebuilds=%lld contacts_per_bead=%.4g pairs_per_bead=%.4g "
+           "statistics_s=%.4f other_s=%.4f rebuilds=%lld wall_rebuilds=%lld contacts_per_bead=%.4g pairs_per_bead=%.4g "
            "peak_bytes_per_bead=%.0f\n",
            case_path, n, def->fill.diameter_m * 1e3, def->slurry.enabled, bm_sim_threads(sim), steps,
-           wall, rate, ph[0], ph[1], ph[2], ph[3], ph[4], ph[5], other, rebuilds,
+           wall, rate, ph[0], ph[1], ph[2], ph[3], ph[4], ph[5], other, rebuilds, (long long)br.wall_rebuilds,
            (2.0 * (double)bb + (double)bw) / n, 2.0 * (double)pb / n, peak / n);
   }
   bm_sim_free(sim);

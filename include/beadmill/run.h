@@ -186,6 +186,7 @@ typedef struct bm_bench_result {
   double wall_s[BM_BENCH_MAX_COUNTS];                  /* timed wall-clock time per count, s */
   double phase_s[BM_BENCH_MAX_COUNTS][BM_BENCH_PHASES]; /* the profile's phases per count, s */
   int64_t rebuilds;                                     /* neighbour-list rebuilds while timed */
+  int64_t wall_rebuilds;                                /* of the wall list alone (bm_profile) */
   bm_status status;   /* BM_STATUS_RUNNING when every step ran */
 } bm_bench_result;
 

@@ -278,7 +278,8 @@ typedef struct bm_profile {
   double wall_s;
   double integrate_s;
   double statistics_s;
-  int64_t rebuilds;
+  int64_t rebuilds;      /* of every list (the beads' and the walls') */
+  int64_t wall_rebuilds; /* of the wall list alone: the pins turned farther than the beads moved */
 } bm_profile;
 bm_profile bm_sim_profile(const bm_sim *sim);
 

@@ -260,17 +260,29 @@ bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, doub
   return BM_OK;
 }
 
-int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double x[3], double reach) {
+int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double state[3], const double x[3],
+                      double reach, double sweep) {
   double nrm[3];
   if (!w->swept) return bm_wall_distance(w, x, nrm) < reach;
-  /* a pin sweeps the ring |axial - a| < pin radius, radius from the axis < tip */
+  /* first the ring the pin sweeps (|axial - a| < pin radius, radius from
+   * the axis < tip), which most beads are outside: cheaper than the distance */
   const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
   const double t = bm_dot(d, f->axis);
   const double a = bm_dot((const double[3]){w->point[0] - f->origin[0], w->point[1] - f->origin[1],
                                             w->point[2] - f->origin[2]},
                           f->axis);
   const double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
-  return fabs(t - a) < w->radius + reach && bm_norm(rv) < w->t1 + reach;
+  if (!(fabs(t - a) < w->radius + reach + sweep && bm_norm(rv) < w->t1 + reach + sweep)) return 0;
+  return bm_wall_distance_at(w, state, x, nrm) < reach + sweep;
+}
+
+double bm_wall_sweep_radius(const bm_wall *w, const bm_frame *f) {
+  if (!w->swept || w->kind == BM_WALL_MESH) return 0.0;
+  /* the pin's base point off the axis, then along the pin, then its radius */
+  const double d[3] = {w->point[0] - f->origin[0], w->point[1] - f->origin[1], w->point[2] - f->origin[2]};
+  const double t = bm_dot(d, f->axis);
+  const double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
+  return bm_norm(rv) + fmax(fabs(w->t0), fabs(w->t1)) + w->radius;
 }
 
 /* The one definition of the mill's frame is bm_mill_frame (geometry), so that
@@ -346,7 +358,8 @@ agitator:
 }
 
 int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame *frame,
-                              const bm_beads *b, double skin, const bm_contact_set *old,
+                              const double (*state)[3], const bm_beads *b, double skin,
+                              double sweep, const bm_pairlist *keep, const bm_contact_set *old,
                               bm_pairlist *out, int track, int threads) {
   const int n = b->n;
   if (bm_pairlist_reserve(out, n, 0)) return -1;
@@ -366,12 +379,24 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
       mine = bm_chunk_room(mine, &cap, used, n_walls);
       if (!mine) break;
       int32_t got = 0;
-      for (int w = 0; w < n_walls; ++w) {
-        if (walls[w].kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
-          got += mesh_candidates(&walls[w], w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
-          w += walls[w].mesh->n_surface - 1;
-        } else if (bm_wall_candidate(&walls[w], frame, &b->x[3 * i], b->radius[i] + skin)) {
-          mine[used + got++] = w;
+      if (keep) { /* in wall order: the kept ones, the swept ones anew */
+        int32_t q = keep->start[i];
+        const int32_t q1 = keep->start[i + 1];
+        for (int w = 0; w < n_walls; ++w) {
+          const int swept = walls[w].swept && walls[w].kind != BM_WALL_MESH;
+          while (q < q1 && keep->other[q] < w) ++q;
+          if (swept ? bm_wall_candidate(&walls[w], frame, state[w], &b->x[3 * i], b->radius[i] + skin, sweep)
+                    : q < q1 && keep->other[q] == w)
+            mine[used + got++] = w;
+        }
+      } else {
+        for (int w = 0; w < n_walls; ++w) {
+          if (walls[w].kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
+            got += mesh_candidates(&walls[w], w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
+            w += walls[w].mesh->n_surface - 1;
+          } else if (bm_wall_candidate(&walls[w], frame, state[w], &b->x[3 * i], b->radius[i] + skin, sweep)) {
+            mine[used + got++] = w;
+          }
         }
       }
       start[i + 1] = got;

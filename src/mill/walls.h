@@ -190,19 +190,32 @@ bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, doub
                                 const bm_frame *frame, const bm_mill_def *mill, bm_mesh_wall *mw,
                                 bm_wall *walls, int *n, bm_error *err);
 
-/* Whether bead centre x (radius r) may touch wall w before the next rebuild:
- * the distance, or for a swept wall the distance to the ring it sweeps. */
-int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double x[3], double reach);
+/* Whether bead centre x may touch wall w before the next rebuild: its
+ * distance is below reach (the bead's radius and the skin); for a swept wall
+ * (a pin) at its position now (state, bm_wall_state), below reach + sweep,
+ * the most its surface may move before the next rebuild of the list. */
+int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double state[3], const double x[3],
+                      double reach, double sweep);
+
+/* How far from the mill's axis a swept wall's farthest point lies, m (0 for
+ * other walls): turned by an angle a, no point of it moves farther than this
+ * times a. */
+double bm_wall_sweep_radius(const bm_wall *w, const bm_frame *f);
 
 /* The walls of a mill: chamber wall, front and back lid, shaft, pins, discs,
  * appended to walls (n in, n out). Returns BM_OK or an error naming the key. */
 bm_error_code bm_walls_add_mill(const bm_mill_def *m, int chamber_material, int agitator_material,
                                 bm_wall *walls, int *n, bm_frame *frame, bm_error *err);
 
-/* Candidate walls of each bead (bm_wall_candidate with reach r + skin).
- * Contact state carried from old. 0 or -1 (no memory). */
+/* Candidate walls of each bead (bm_wall_candidate with reach r + skin, the
+ * swept walls at state, each wall's bm_wall_state now, and sweep). keep: NULL,
+ * or a list of the same beads whose candidates of the walls that are not
+ * analytic swept walls (static walls, meshes) are kept as they are, only
+ * the swept walls' found anew (they move; the beads' part of the skin is
+ * the same list's). Contact state carried from old. 0 or -1 (no memory). */
 int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame *frame,
-                              const bm_beads *b, double skin, const bm_contact_set *old,
+                              const double (*state)[3], const bm_beads *b, double skin,
+                              double sweep, const bm_pairlist *keep, const bm_contact_set *old,
                               bm_pairlist *out, int track, int threads);
 
 /* The mesh queries' memos (bm_mesh_memo) of a candidate list: one per run

@@ -41,7 +41,7 @@ bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result
     return bm_error_set(err, BM_ERR_ARGUMENT, "bench: at most %d thread counts", BM_BENCH_MAX_COUNTS);
   bm_status st = def->warmup_steps > 0 ? bm_sim_step(sim, def->warmup_steps) : bm_sim_status(sim);
   const int64_t block = n_counts > 1 && def->block > 0 ? def->block : def->steps;
-  const int64_t rebuilds0 = bm_sim_profile(sim).rebuilds;
+  const int64_t rebuilds0 = bm_sim_profile(sim).rebuilds, wall_rebuilds0 = bm_sim_profile(sim).wall_rebuilds;
   for (int64_t done = 0; done < def->steps && st == BM_STATUS_RUNNING; done += block) {
     const int64_t m = def->steps - done < block ? def->steps - done : block;
     for (int c = 0; c < n_counts && st == BM_STATUS_RUNNING; ++c) {
@@ -55,6 +55,7 @@ bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result
     }
   }
   res->rebuilds = bm_sim_profile(sim).rebuilds - rebuilds0;
+  res->wall_rebuilds = bm_sim_profile(sim).wall_rebuilds - wall_rebuilds0;
   res->status = st;
   return BM_OK;
 }

@@ -463,14 +463,46 @@ int bm_sim_rebuild(bm_sim *s) {
     return -1;
   if (bm_neighbor_build_beads(&s->beads, s->skin, &s->cells, old_b, &s->pairs, s->records,
                               s->threads) ||
-      bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, &s->beads, s->skin, old_w,
-                                &s->wpairs, s->records, s->threads) ||
+      bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, (const double(*)[3])s->wall_axis,
+                                &s->beads, s->skin, s->wall_sweep, NULL, old_w, &s->wpairs,
+                                s->records, s->threads) ||
       (s->n_meshes && bm_walls_memo_layout(s->walls, &s->wpairs, &s->mesh_memos)))
     return -1;
+  s->wall_list_angle = s->agitator_angle;
   if (!s->no_sort) {
     if (s->beads.n > 0) memcpy(s->beads.x_build, s->beads.x, sizeof(double) * 3 * (size_t)s->beads.n);
     s->profile.rebuilds++;
   }
+  s->profile.neighbor_s += omp_get_wtime() - t0;
+  return 0;
+}
+
+/* Whether the pins turned so far since the wall list was built that it
+ * must be rebuilt (bm_wall_candidate). */
+static int walls_moved(const bm_sim *s) {
+  return s->wall_sweep_radius * fabs(s->agitator_angle - s->wall_list_angle) > s->wall_sweep;
+}
+
+/* The wall list anew for the pins only (the beads' lists and their skin
+ * stay): results do not change, as every wall contact is in either list.
+ * A bead moved at most half the skin since the bead list was built and half
+ * since, so up to the skin since this list: the pins' reach covers that and
+ * their own sweep. 0, or -1 when out of memory. */
+static int rebuild_walls(bm_sim *s) {
+  const double t0 = omp_get_wtime();
+  const bm_pairlist *l = &s->wpairs;
+  if (bm_pairlist_reserve(&s->wkeep, l->n_owner, l->n)) return -1;
+  memcpy(s->wkeep.start, l->start, sizeof(int32_t) * ((size_t)l->n_owner + 1));
+  memcpy(s->wkeep.other, l->other, sizeof(int32_t) * (size_t)l->n);
+  s->wkeep.n = l->n;
+  if (bm_pairlist_compact(&s->wpairs, &s->carry[1], s->threads) ||
+      bm_walls_build_candidates(s->walls, s->n_walls, &s->frame, (const double(*)[3])s->wall_axis,
+                                &s->beads, s->skin, s->wall_sweep, &s->wkeep, &s->carry[1],
+                                &s->wpairs, s->records, s->threads) ||
+      (s->n_meshes && bm_walls_memo_layout(s->walls, &s->wpairs, &s->mesh_memos)))
+    return -1;
+  s->wall_list_angle = s->agitator_angle;
+  s->profile.wall_rebuilds++;
   s->profile.neighbor_s += omp_get_wtime() - t0;
   return 0;
 }
@@ -746,6 +778,11 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   for (int i = 0; i < s->beads.n; ++i)
     if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
   s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
+  /* the pins may move as far as the beads between rebuilds of the wall list */
+  s->wall_sweep = s->skin;
+  s->wall_sweep_radius = 0.0;
+  for (int w = 0; w < s->n_walls; ++w)
+    s->wall_sweep_radius = fmax(s->wall_sweep_radius, bm_wall_sweep_radius(&s->walls[w], &s->frame));
   bm_error_code rc = check_timestep(s, err);
   double rmax = 0.0;
   for (int i = 0; i < s->beads.n; ++i) rmax = fmax(rmax, s->beads.radius[i]);
@@ -809,6 +846,7 @@ void bm_sim_free(bm_sim *s) {
   bm_beads_free(&s->beads);
   bm_pairlist_free(&s->pairs);
   bm_pairlist_free(&s->wpairs);
+  bm_pairlist_free(&s->wkeep);
   for (int k = 0; k < 2; ++k) {
     bm_contact_set_free(&s->carry[k]);
     bm_contact_set_free(&s->remap[k]);
@@ -945,6 +983,12 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       s->agitator_angle += s->dt * bm_sim_agitator_speed_at(s, 0.5 * (t_old + s->time));
       s->agitator_omega = bm_sim_agitator_speed_at(s, s->time);
       bm_sim_update_walls(s);
+      if (walls_moved(s) && rebuild_walls(s)) {
+        s->status = BM_STATUS_NO_MEMORY;
+        snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the wall list");
+        s->lists_lost = 1;
+        break;
+      }
     }
     bm_sim_compute_forces(s);
     if (s->pairs.state_lost || s->wpairs.state_lost) {

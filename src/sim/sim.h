@@ -45,6 +45,14 @@ struct bm_sim {
   bm_cells cells;
   bm_pairlist pairs;     /* bead-bead */
   bm_pairlist wpairs;    /* bead-wall candidates */
+  /* The swept walls' (pins') candidates are those near the pin where it is,
+   * not on the whole ring it sweeps: the candidates are found anew (walls
+   * only) when the pins have turned so far that a point of them moved by
+   * wall_sweep since the list was built (bm_wall_candidate). */
+  double wall_sweep;        /* m: the pins' share of the wall list's skin */
+  double wall_sweep_radius; /* m: the farthest of the swept walls' points from the axis (0: none) */
+  double wall_list_angle;   /* rad: the agitator's angle when the wall list was built */
+  bm_pairlist wkeep;        /* scratch: the wall list before a walls-only rebuild */
   bm_contact_set carry[2]; /* scratch: the touching contacts (bead-bead, bead-wall)
                               carried across a rebuild */
   bm_contact_set remap[2]; /* scratch: the same, renumbered when the beads are sorted */
