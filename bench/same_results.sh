@@ -61,7 +61,7 @@ for c in "${cases[@]}"; do
   for f in "$W/old/$c"/* "$W/old/$c.out"; do
     [ -f "$f" ] || continue
     n=${f#"$W/old/"}
-    case $(basename "$n") in summary.json|config.yaml) continue ;; esac  # they hold timings and versions
+    case $(basename "$n") in summary.json|config.yaml|report.html|checkpoint.json) continue ;; esac  # they hold timings and versions
     files=$((files + 1))
     [ -f "$W/$NN/$n" ] || { echo "missing: $n"; diffs=$((diffs + 1)); continue; }
     # the VTK files name the version in a comment line, the model and the
