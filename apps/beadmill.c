@@ -319,6 +319,7 @@ static void on_run_event(const bm_run_event *e, void *user) {
   switch (e->stage) {
     case BM_RUN_SETTLING:
     case BM_RUN_SETTLED:
+    case BM_RUN_SETTLE_PROGRESS:
       bm_cli_print_bed_event(e, p->quiet);
       break;
     case BM_RUN_STARTED:

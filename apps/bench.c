@@ -24,7 +24,10 @@ const char bm_bench_usage[] =
     "      --threads 1,2: thread scaling, measured in one run: the timed steps are run\n"
     "      for each count, in turns of --block steps (default 250), so that a machine\n"
     "      whose speed drifts slows every count alike; prints each count's speed and\n"
-    "      its ratio to the first's ('bench: ... scaling=...'). --bed FILE: start from\n"
+    "      its ratio to the first's ('bench: ... scaling=...'). --bead-mm D: the charge's\n"
+    "      beads of D mm (the same volume of beads), the step scaled with D so that a\n"
+    "      contact takes as many steps (unless --set run.dt_s=...); 1 mm is about 230,000\n"
+    "      beads in the MiniZeta, 0.5 mm 1.8 million. --bed FILE: start from\n"
     "      that settled bed of another set-up with the same beads (a meshed mill timed\n"
     "      from its analytic twin's bed, bench/mesh_speed.sh).\n";
 
@@ -122,7 +125,23 @@ int bm_cmd_bench(int argc, char **argv) {
     } else case_path = a;
   }
   if (wet_set) overrides[n_over++] = wet_set;
+  /* --bead-mm: the step scaled with the diameter, so that a contact takes as
+   * many steps as in the case (a Hertz contact lasts in proportion to the
+   * diameter), unless run.dt_s is set */
+  char dt_set[64] = "";
+  int dt_given = 0;
+  for (int k = 0; k < n_over; ++k) dt_given |= !strncmp(overrides[k], "run.dt_s=", 9);
+  if (bead_set[0] && !dt_given) {
+    bm_error e0;
+    bm_case *c0 = bm_case_load(case_path, overrides, n_over, &e0);
+    if (!c0) return bm_cli_fail(&e0);
+    const double dt0 = bm_case_sim_def(c0)->dt_s, d0 = bm_case_sim_def(c0)->fill.diameter_m;
+    bm_case_free(c0);
+    const double d = atof(bead_set + strlen("beads.diameter_mm=")) * 1e-3;
+    if (dt0 > 0.0 && d0 > 0.0 && d > 0.0) snprintf(dt_set, sizeof dt_set, "run.dt_s=%.6g", dt0 * d / d0);
+  }
   if (bead_set[0]) overrides[n_over++] = bead_set;
+  if (dt_set[0]) overrides[n_over++] = dt_set;
   if (thread_set[0]) overrides[n_over++] = thread_set;
   /* No ramp, as in the LIGGGHTS deck; the run lasts the steps asked for, and
    * its statistics window is the timed part. */
@@ -207,10 +226,12 @@ int bm_cmd_bench(int argc, char **argv) {
     printf("bench: case=%s beads=%d diameter_mm=%g wet=%d threads=%d steps=%lld wall_s=%.4f "
            "bead_steps_per_s=%.6g body_s=%.4f neighbour_s=%.4f contact_s=%.4f walls_s=%.4f integrate_s=%.4f "
            "statistics_s=%.4f other_s=%.4f rebuilds=%lld wall_rebuilds=%lld contacts_per_bead=%.4g pairs_per_bead=%.4g "
+           "bead_contacts_per_bead=%.4g wall_contacts_per_bead=%.4g wall_candidates_per_bead=%.4g "
            "peak_bytes_per_bead=%.0f\n",
            case_path, n, def->fill.diameter_m * 1e3, def->slurry.enabled, bm_sim_threads(sim), steps,
            wall, rate, ph[0], ph[1], ph[2], ph[3], ph[4], ph[5], other, rebuilds, (long long)br.wall_rebuilds,
-           (2.0 * (double)bb + (double)bw) / n, 2.0 * (double)pb / n, peak / n);
+           (2.0 * (double)bb + (double)bw) / n, 2.0 * (double)pb / n, 2.0 * (double)bb / n, (double)bw / n,
+           (double)pw / n, peak / n);
   }
   bm_sim_free(sim);
   bm_case_free(c);

@@ -21,6 +21,17 @@ void bm_cli_print_bed_event(const bm_run_event *e, int quiet) {
     if (!quiet) fprintf(stderr, "beadmill: settling %d beads with the agitator at rest...\n", bed->beads);
     return;
   }
+  if (e->stage == BM_RUN_SETTLE_PROGRESS) {
+    /* when it ends is not known ahead: the beads must be still for 5 ms, after
+     * 10 ms at least; the rate says what a simulated ms costs */
+    const bm_settle_report *r = &bed->settle;
+    if (!quiet)
+      fprintf(stderr, "beadmill: settling: %.4g ms simulated (%lld steps, %.3g bead-steps/s), mean speed "
+              "%.2g m/s (still: below 0.005 for 5 ms), %.0f s wall\n", 1e3 * r->settle_time_s,
+              (long long)r->steps, r->steps * (double)bed->beads / (bed->settle_wall_s > 0.0 ? bed->settle_wall_s : 1.0),
+              r->mean_speed_m_s, bed->settle_wall_s);
+    return;
+  }
   if (bed->reused) {
     if (!quiet) fprintf(stderr, "beadmill: starting from the settled bed %s\n", bed->path);
     return;

@@ -114,7 +114,8 @@ static void on_run(const bm_run_event *e, void *user) {
   }
   if (e->stage == BM_RUN_PROGRESS && !v->quiet_progress) progress_line(v, e);
   if (e->stage == BM_RUN_WARNING) fprintf(stderr, "beadmill: warning: %s\n", e->message);
-  if ((e->stage == BM_RUN_SETTLING || e->stage == BM_RUN_SETTLED) && !v->quiet) bm_cli_print_bed_event(e, 0);
+  if ((e->stage == BM_RUN_SETTLING || e->stage == BM_RUN_SETTLE_PROGRESS || e->stage == BM_RUN_SETTLED) && !v->quiet)
+    bm_cli_print_bed_event(e, 0);
 }
 
 static int under_mpi(void) {

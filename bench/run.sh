@@ -4,8 +4,10 @@
 # process (so its peak memory is its own). Prints one table row per run.
 #   bash bench/run.sh [BUILD_DIR]        env: STEPS (10000), WARMUP (2000), BEDS (runs/beds)
 #   ONLY="2:dry:2 2:wet:2" bash bench/run.sh    # a subset: DIAMETER_MM:dry|wet:THREADS
+# Each row is appended to bench/history.csv (bench/history.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/history.sh
 BUILD=${1:-build}
 BM="$BUILD/beadmill"
 STEPS=${STEPS:-10000}
@@ -31,4 +33,5 @@ for cfg in $ONLY; do
     "$(pc "$(get body_s)")" "$(pc "$(get neighbour_s)")" "$(pc "$(get contact_s)")" "$(pc "$(get walls_s)")" \
     "$(pc "$(get integrate_s)")" "$(pc "$(get statistics_s)")" "$(get rebuilds)" \
     "$(get contacts_per_bead)" "$(get pairs_per_bead)" "$(get peak_bytes_per_bead)"
+  bench_history "minizeta $d mm $slurry ($(get beads) beads)" "$(get threads)" "$(get bead_steps_per_s)"
 done

@@ -5,8 +5,10 @@
 #   env: REPS (1): alternating pairs of runs; STEPS (10000), WARMUP (2000)
 # The LIGGGHTS deck is ../shared/bench/liggghts (run_bench.sh, summarize.py).
 # Its settled restart is made once in the work dir (about 5 minutes) and kept.
+# Each pair is appended to bench/history.csv (bench/history.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/history.sh
 W=${1:-runs/liggghts}
 BUILD=${2:-build}
 REPS=${REPS:-1}
@@ -26,4 +28,5 @@ for r in $(seq 1 "$REPS"); do
   lig=$(grep "rot_np2_1x1x2_r$r timed" "$W/liggghts_r$r.txt" | sed -n 's/.* \([0-9.e+]*\) bead-steps\/s.*/\1/p' | tail -1)
   bm=$("$BUILD/beadmill" bench --dry --threads 2 --warmup "$WARMUP" --steps "$STEPS" --quiet | sed -n 's/^bench: .* bead_steps_per_s=\([^ ]*\).*/\1/p')
   python3 -c "print('run %d: LIGGGHTS (2 ranks, grid 1x1x2) %.3g bead-steps/s, beadmill (2 threads) %.3g bead-steps/s, ratio %.2f' % ($r, $lig, $bm, $bm / $lig))"
+  bench_history "minizeta 2 mm dry (28648 beads) vs LIGGGHTS 2 ranks" 2 "$bm" "$lig" "$(python3 -c "print('%.3f' % ($bm / $lig))")"
 done

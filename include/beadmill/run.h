@@ -59,7 +59,10 @@ typedef enum bm_run_stage {
   BM_RUN_PROGRESS,  /* every output.interval_s of simulated time, at most once per
                        bm_run_def.progress_wall_s of wall time */
   BM_RUN_WARNING,   /* message: an output that failed without stopping the run */
-  BM_RUN_ENDED      /* the stepping is over (finished or stopped); final outputs follow */
+  BM_RUN_ENDED,     /* the stepping is over (finished or stopped); final outputs follow */
+  BM_RUN_SETTLE_PROGRESS /* between SETTLING and SETTLED, at most every 2 s of wall time:
+                            bed->settle holds where the settling stands, bed->settle_wall_s
+                            the wall time so far */
 } bm_run_stage;
 
 typedef struct bm_run_event {

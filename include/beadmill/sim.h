@@ -191,6 +191,14 @@ typedef struct bm_settle_report {
 bm_error_code bm_sim_settle(bm_sim *sim, double max_time_s, double still_speed_m_s,
                             bm_settle_report *report, bm_error *err);
 
+/* The same, calling progress (unless NULL) every 500 steps with where the
+ * settling stands (simulated time so far, steps, the speeds now, the step),
+ * for a progress line: a fine charge takes minutes. */
+typedef void (*bm_settle_progress)(const bm_settle_report *now, void *user);
+bm_error_code bm_sim_settle_reporting(bm_sim *sim, double max_time_s, double still_speed_m_s,
+                                      bm_settle_progress progress, void *user,
+                                      bm_settle_report *report, bm_error *err);
+
 /* Work the slurry's drag has done on the beads since the start (or the
  * restart), J: positive when the slurry drives them, negative when it brakes. */
 double bm_sim_drag_work(const bm_sim *sim);

@@ -152,14 +152,15 @@ class Simulation:
         return self._view(_library().bm_sim_radii, 1)
 
 
-_STAGES = ["settling", "settled", "started", "progress", "warning", "ended"]
+_STAGES = ["settling", "settled", "started", "progress", "warning", "ended", "settle_progress"]
 
 
 def run(case, out_dir, overrides=None, progress=None, force=False, restart=None, beds_dir=None):
     """Run a case into out_dir, as `beadmill run` does (bm_run_case); returns
     a dict: status, steps_run, time_s, wall_time_s. progress(stage, time_s,
     t_end_s, message) is called at each event (stage: "settling", "settled",
-    "started", "progress", "warning", "ended")."""
+    "started", "progress", "warning", "ended", "settle_progress": every 2 s
+    of a bed's settling)."""
     L = _library()
     c = _Case(case, overrides)
     rd = L.bm_run_def_default()

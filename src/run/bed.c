@@ -85,6 +85,25 @@ static void tell(bm_run_callback cb, void *user, bm_run_stage stage, const bm_be
   cb(&e, user);
 }
 
+/* The settling's progress, passed on as BM_RUN_SETTLE_PROGRESS at most every
+ * 2 s of wall time (the bed report then holds where it stands). */
+typedef struct settle_watch {
+  bm_run_callback cb;
+  void *user;
+  bm_bed_report *bed;
+  double t0, last;
+} settle_watch;
+
+static void settle_progress(const bm_settle_report *now, void *user) {
+  settle_watch *w = user;
+  const double t = wall_s();
+  if (!w->cb || t - w->last < 2.0) return;
+  w->last = t;
+  w->bed->settle = *now;
+  w->bed->settle_wall_s = t - w->t0;
+  tell(w->cb, w->user, BM_RUN_SETTLE_PROGRESS, w->bed);
+}
+
 static void tell_warning(bm_run_callback cb, void *user, const char *message) {
   if (!cb) return;
   const bm_run_event e = {.stage = BM_RUN_WARNING, .message = message};
@@ -220,7 +239,8 @@ bm_sim *bm_bed_create_settled(const bm_sim_def *def, const char *dir, bm_run_cal
   bed->beads = bm_sim_bead_count(sim);
   tell(cb, user, BM_RUN_SETTLING, bed);
   const double t0 = wall_s();
-  if (bm_sim_settle(sim, 0.5, 0.005, &bed->settle, err)) {
+  settle_watch watch = {.cb = cb, .user = user, .bed = bed, .t0 = t0, .last = t0};
+  if (bm_sim_settle_reporting(sim, 0.5, 0.005, settle_progress, &watch, &bed->settle, err)) {
     bm_sim_free(sim);
     if (locked) remove(lock);
     return NULL;

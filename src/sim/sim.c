@@ -1278,6 +1278,12 @@ static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, doub
 
 bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s,
                             bm_settle_report *rep, bm_error *err) {
+  return bm_sim_settle_reporting(s, max_time_s, still_speed_m_s, NULL, NULL, rep, err);
+}
+
+bm_error_code bm_sim_settle_reporting(bm_sim *s, double max_time_s, double still_speed_m_s,
+                                      bm_settle_progress progress, void *user,
+                                      bm_settle_report *rep, bm_error *err) {
   const int64_t chunk = 500;
   const double dt_run = s->dt;
   /* Settle soft: the moduli divided by 100 make contacts last 100^0.4 = 6.3
@@ -1306,6 +1312,10 @@ bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s
   while (!still && s->time < max_time_s && s->status == BM_STATUS_RUNNING) {
     bm_sim_step(s, chunk);
     bead_speeds(s, &vmax, &vmean);
+    if (progress) {
+      const bm_settle_report now = {s->time, s->step, vmax, vmean, settle_dt};
+      progress(&now, user);
+    }
     if (vmean >= still_speed_m_s) still_since = -1.0;
     else if (still_since < 0.0) still_since = s->time;
     still = still_since >= 0.0 && s->time - still_since >= hold_s && s->time >= t_min;
