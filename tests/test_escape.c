@@ -46,7 +46,7 @@ int main(void) {
       bm_beads_add(&b, x1, v, v, 1e-3, 6000, 0);
       bm_beads_add(&b, x2, v, v, 1e-3, 6000, 0);
       bm_cells c = {0};
-      CHECK(bm_cells_build(&b, 2.3e-3, &c) == 0);
+      CHECK(bm_cells_build(&b, 2.3e-3, &c, 1) == 0);
       printf("cells for a bead at %g m: %d x %d x %d of %g m\n", far[k], c.dim[0], c.dim[1], c.dim[2], c.size);
       CHECK(c.dim[0] >= 1 && c.dim[1] >= 1 && c.dim[2] >= 1);
       CHECK(c.n_cells >= 1 && c.n_cells <= 4 * 3 + 1024);

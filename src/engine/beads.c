@@ -47,27 +47,32 @@ int bm_beads_add(bm_beads *b, const double x[3], const double v[3], const double
   return i;
 }
 
-int bm_beads_permute(bm_beads *b, const int32_t *order) {
-  const size_t n = (size_t)b->n;
-  double *tmp = malloc(sizeof(double) * 3 * (n ? n : 1));
+int bm_beads_permute(bm_beads *b, const int32_t *order, int threads) {
+  const long n = b->n;
+  double *tmp = malloc(sizeof(double) * 3 * (size_t)(n ? n : 1));
   if (!tmp) return -1;
   double *vec[6] = {b->x, b->v, b->w, b->f, b->t, b->x_build};
+  /* each array gathered into tmp by threads, then copied back */
   for (int a = 0; a < 6; ++a) {
-    for (size_t k = 0; k < n; ++k)
-      for (int c = 0; c < 3; ++c) tmp[3 * k + c] = vec[a][3 * (size_t)order[k] + c];
-    memcpy(vec[a], tmp, sizeof(double) * 3 * n);
+    const double *src = vec[a];
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long k = 0; k < n; ++k)
+      for (int c = 0; c < 3; ++c) tmp[3 * k + c] = src[3 * (size_t)order[k] + c];
+    memcpy(vec[a], tmp, sizeof(double) * 3 * (size_t)n);
   }
   double *sc[3] = {b->radius, b->inv_mass, b->inv_inertia};
   for (int a = 0; a < 3; ++a) {
-    for (size_t k = 0; k < n; ++k) tmp[k] = sc[a][order[k]];
-    memcpy(sc[a], tmp, sizeof(double) * n);
+    const double *src = sc[a];
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long k = 0; k < n; ++k) tmp[k] = src[order[k]];
+    memcpy(sc[a], tmp, sizeof(double) * (size_t)n);
   }
   int32_t *ti = (int32_t *)tmp;
-  for (size_t k = 0; k < n; ++k) ti[k] = b->id[order[k]];
-  memcpy(b->id, ti, sizeof(int32_t) * n);
+  for (long k = 0; k < n; ++k) ti[k] = b->id[order[k]];
+  memcpy(b->id, ti, sizeof(int32_t) * (size_t)n);
   uint8_t *tm = (uint8_t *)tmp;
-  for (size_t k = 0; k < n; ++k) tm[k] = b->material[order[k]];
-  memcpy(b->material, tm, n);
+  for (long k = 0; k < n; ++k) tm[k] = b->material[order[k]];
+  memcpy(b->material, tm, (size_t)n);
   free(tmp);
   return 0;
 }

@@ -28,8 +28,9 @@ int bm_beads_reserve(bm_beads *b, int cap);
 /* Append one bead at rest state given; returns its index or -1 (no memory). */
 int bm_beads_add(bm_beads *b, const double x[3], const double v[3], const double w[3],
                  double radius, double density, int material);
-/* Reorder: the bead at index order[k] moves to index k. 0 or -1 (no memory). */
-int bm_beads_permute(bm_beads *b, const int32_t *order);
+/* Reorder: the bead at index order[k] moves to index k, on threads. 0 or -1
+ * (no memory). */
+int bm_beads_permute(bm_beads *b, const int32_t *order, int threads);
 void bm_beads_free(bm_beads *b);
 
 #endif

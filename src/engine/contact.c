@@ -66,37 +66,41 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
           break;
         }
         int n_jobs = 0;
+        /* restrict: the batch's stores do not touch what the scan reads, so
+         * the compiler need not load it again after each */
+        const double *restrict X = b->x, *restrict V = b->v, *restrict W = b->w;
+        const double *restrict radius = b->radius, *restrict inv_mass = b->inv_mass;
+        const int32_t *restrict start = l->start, *restrict other = l->other;
+        uint8_t *restrict touching = l->touching;
+        bm_contact_job *restrict jobs = bt->job;
+        double *restrict col = bt->col;
+        const size_t cap = (size_t)bt->cap;
         for (int i = ia; i < ib; ++i) {
-          const double *xi = &b->x[3 * i];
-          const double ri = b->radius[i];
-          for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
-            const int j = l->other[p];
-            const double *xj = &b->x[3 * j];
+          const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
+          const double ri = radius[i];
+          const int32_t p1 = start[i + 1];
+          for (int32_t p = start[i]; p < p1; ++p) {
+            const int j = other[p];
+            const double *xj = &X[3 * j];
             const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-            const double rsum = ri + b->radius[j];
+            const double rsum = ri + radius[j];
             const double dist2 = bm_dot(d, d);
-            const int was = l->touching[p];
+            const int was = touching[p];
             const int32_t old = bm_contact_life_read(was, &r);
             if (dist2 < rsum * rsum) {
               const int k = n_jobs++;
-              bm_contact_job *jb = &bt->job[k];
-              jb->i = i;
-              jb->j = j;
-              jb->p = p;
-              jb->old = old;
-              double *col = bt->col;
-              const size_t cap = (size_t)bt->cap;
+              jobs[k] = (bm_contact_job){.i = i, .j = j, .p = p, .old = old};
               for (int m = 0; m < 3; ++m) {
                 col[(BM_BC_D0 + m) * cap + k] = d[m];
-                col[(BM_BC_VI0 + m) * cap + k] = b->v[3 * i + m];
-                col[(BM_BC_VJ0 + m) * cap + k] = b->v[3 * j + m];
-                col[(BM_BC_WI0 + m) * cap + k] = b->w[3 * i + m];
-                col[(BM_BC_WJ0 + m) * cap + k] = b->w[3 * j + m];
+                col[(BM_BC_VI0 + m) * cap + k] = V[3 * i + m];
+                col[(BM_BC_VJ0 + m) * cap + k] = V[3 * j + m];
+                col[(BM_BC_WI0 + m) * cap + k] = W[3 * i + m];
+                col[(BM_BC_WJ0 + m) * cap + k] = W[3 * j + m];
               }
               col[BM_BC_RI * cap + k] = ri;
-              col[BM_BC_RJ * cap + k] = b->radius[j];
-              col[BM_BC_IMI * cap + k] = b->inv_mass[i];
-              col[BM_BC_IMJ * cap + k] = b->inv_mass[j];
+              col[BM_BC_RJ * cap + k] = radius[j];
+              col[BM_BC_IMI * cap + k] = inv_mass[i];
+              col[BM_BC_IMJ * cap + k] = inv_mass[j];
               col[BM_BC_WAS * cap + k] = was;
               const bm_contact_state *c = was ? &rd->cs[old] : NULL;
               for (int m = 0; m < 3; ++m) {
@@ -119,7 +123,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
             }
             if (!was) continue;
             /* the contact ends: the last half of its last step's work */
-            l->touching[p] = 0;
+            touching[p] = 0;
             const bm_contact_state *c = &rd->cs[old];
             const double work = bm_contact_life_end(&life, i, j, BM_EVENT_BEAD, c,
                                                     bm_contact_power(c->fj, c->ti, c->tj, 0.0,
@@ -133,16 +137,17 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
             }
           }
         }
-        bm_contact_batch_eval(pass->law, uniform, n_jobs, bt->cap, bt->col);
+        bm_contact_batch_eval(pass->law, uniform, n_jobs, bt->cap, col);
         /* in pair order: the states, the owners' sums (on top of the body
          * forces), onsets */
-        const double *col = bt->col;
-        const size_t cap = (size_t)bt->cap;
         int cur = -1;
         double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
+        double *restrict F = b->f, *restrict T = b->t;
+        bm_contact_state *restrict CS = wr->cs;
+        int32_t *restrict partner = wr->other;
         for (int k = 0; k < n_jobs; ++k) {
-          const bm_contact_job *jb = &bt->job[k];
-          bm_contact_state *c = &wr->cs[w];
+          const bm_contact_job *jb = &jobs[k];
+          bm_contact_state *c = &CS[w];
           for (int m = 0; m < 3; ++m) {
             c->shear[m] = col[(BM_BC_S0 + m) * cap + k];
             c->fj[m] = col[(BM_BC_FJ0 + m) * cap + k];
@@ -154,18 +159,18 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
           const bm_contact_out out = {.fn = col[BM_BC_FN * cap + k], .vn = col[BM_BC_VN * cap + k],
                                       .vt2 = col[BM_BC_VT2 * cap + k]};
           const int i = jb->i, j = jb->j;
-          wr->other[w] = j;
+          partner[w] = j;
           if (j >= part_end && beyond < 0) beyond = w;
           if (i != cur) {
             if (cur >= 0)
               for (int m = 0; m < 3; ++m) {
-                b->f[3 * cur + m] = fi[m];
-                b->t[3 * cur + m] = ti[m];
+                F[3 * cur + m] = fi[m];
+                T[3 * cur + m] = ti[m];
               }
             cur = i;
             for (int m = 0; m < 3; ++m) {
-              fi[m] = b->f[3 * i + m];
-              ti[m] = b->t[3 * i + m];
+              fi[m] = F[3 * i + m];
+              ti[m] = T[3 * i + m];
             }
           }
           for (int m = 0; m < 3; ++m) {
@@ -174,25 +179,25 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
           }
           bm_contact_track *tr = track ? &wr->track[w] : NULL;
           if (jb->old < 0) { /* onset: a collision event */
-            const double *vi = &b->v[3 * i], *vj = &b->v[3 * j];
+            const double *vi = &V[3 * i], *vj = &V[3 * j];
             const double dv[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
             const double v = bm_norm(dv);
             const double nn[3] = {col[BM_BC_NN0 * cap + k], col[BM_BC_NN1 * cap + k],
                                   col[BM_BC_NN2 * cap + k]};
             bm_contact_life_begin(&life, i, j, BM_EVENT_BEAD, 2.0 * col[BM_BC_MSTAR * cap + k], v, &out,
-                                  delta, &b->x[3 * i], col[BM_BC_LA * cap + k], nn, tr);
+                                  delta, &X[3 * i], col[BM_BC_LA * cap + k], nn, tr);
           } else {
             bm_contact_life_continue(tr, tr ? &rd->track[jb->old] : NULL, delta, &out);
           }
           ++w;
-          l->touching[jb->p] = 1;
-          const double rmin = b->radius[i] < b->radius[j] ? b->radius[i] : b->radius[j];
+          touching[jb->p] = 1;
+          const double rmin = radius[i] < radius[j] ? radius[i] : radius[j];
           bm_contact_life_check_overlap(delta, frac, rmin, i, &worst);
         }
         if (cur >= 0)
           for (int m = 0; m < 3; ++m) {
-            b->f[3 * cur + m] = fi[m];
-            b->t[3 * cur + m] = ti[m];
+            F[3 * cur + m] = fi[m];
+            T[3 * cur + m] = ti[m];
           }
       }
       wr->n = w;
@@ -206,15 +211,19 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
      * states past 'beyond' can have a partner in this part. */
     for (int part = thread; part < l->n_parts; part += nt) {
       const int j0 = l->part[part], j1 = l->part[part + 1];
+      double *restrict F = b->f, *restrict T = b->t;
       for (int q = 0; q <= part; ++q) {
         const bm_state_stream *st = &l->next[q];
-        for (int32_t k = q < part ? st->beyond : 0; k < st->n; ++k) {
-          const int j = st->other[k];
+        const bm_contact_state *restrict CS = st->cs;
+        const int32_t *restrict partner = st->other;
+        const int32_t n_st = st->n;
+        for (int32_t k = q < part ? st->beyond : 0; k < n_st; ++k) {
+          const int j = partner[k];
           if (j < j0 || j >= j1) continue;
-          const bm_contact_state *c = &st->cs[k];
+          const bm_contact_state *c = &CS[k];
           for (int m = 0; m < 3; ++m) {
-            b->f[3 * j + m] += c->fj[m];
-            b->t[3 * j + m] += c->tj[m];
+            F[3 * j + m] += c->fj[m];
+            T[3 * j + m] += c->tj[m];
           }
         }
       }

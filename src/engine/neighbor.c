@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/threads.h"
+
 static int grow_array(void **p, size_t elem, size_t n) {
   void *q = realloc(*p, elem * (n ? n : 1));
   if (!q) return -1;
@@ -265,7 +267,7 @@ void bm_contact_set_free(bm_contact_set *c) {
 }
 
 void bm_cells_free(bm_cells *c) {
-  free(c->cell_start); free(c->cell_beads); free(c->cell_pos); free(c->bead_cell);
+  free(c->cell_start); free(c->cell_beads); free(c->cell_pos); free(c->bead_cell); free(c->counts);
   memset(c, 0, sizeof *c);
 }
 
@@ -279,17 +281,22 @@ static inline int cell_coord(double x, double lo, double inv, int dim) {
 
 /* Grid over the beads' bounding box with cells no smaller than the cutoff;
  * cells grow when beads spread far, so memory stays O(N). */
-int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
-  int n = b->n;
+int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c, int threads) {
+  const int n = b->n;
+  if (threads < 1) threads = 1;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   if (n == 0) lo[0] = lo[1] = lo[2] = hi[0] = hi[1] = hi[2] = 0.0;
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) {
-      double x = b->x[3 * i + k];
-      if (!isfinite(x)) continue; /* a broken bead: the step that follows stops the run */
-      if (x < lo[k]) lo[k] = x;
-      if (x > hi[k]) hi[k] = x;
-    }
+  double lo0 = lo[0], lo1 = lo[1], lo2 = lo[2], hi0 = hi[0], hi1 = hi[1], hi2 = hi[2];
+  /* a broken bead (not finite) is left out: the step that follows stops the run */
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : lo0, lo1, lo2) \
+    reduction(max : hi0, hi1, hi2)
+  for (int i = 0; i < n; ++i) {
+    const double *x = &b->x[3 * i];
+    if (isfinite(x[0])) lo0 = fmin(lo0, x[0]), hi0 = fmax(hi0, x[0]);
+    if (isfinite(x[1])) lo1 = fmin(lo1, x[1]), hi1 = fmax(hi1, x[1]);
+    if (isfinite(x[2])) lo2 = fmin(lo2, x[2]), hi2 = fmax(hi2, x[2]);
+  }
+  lo[0] = lo0, lo[1] = lo1, lo[2] = lo2, hi[0] = hi0, hi[1] = hi1, hi[2] = hi2;
   for (int k = 0; k < 3; ++k)
     if (lo[k] > hi[k]) lo[k] = hi[k] = 0.0; /* no finite coordinate */
   /* a cutoff of 0 or NaN (no caller passes one) would keep the loop below
@@ -329,28 +336,66 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
       return -1;
     c->n_beads_cap = n;
   }
-  memset(c->cell_start, 0, sizeof(int32_t) * ((size_t)total + 1));
-  const double inv = 1.0 / size;
-  for (int i = 0; i < n; ++i) {
-    const int ix = cell_coord(b->x[3 * i], lo[0], inv, c->dim[0]),
-              iy = cell_coord(b->x[3 * i + 1], lo[1], inv, c->dim[1]),
-              iz = cell_coord(b->x[3 * i + 2], lo[2], inv, c->dim[2]);
-    int32_t cell = (int32_t)((iz * (int64_t)c->dim[1] + iy) * c->dim[0] + ix);
-    c->bead_cell[i] = cell;
-    c->cell_start[cell + 1]++;
+  if (threads * total > c->counts_cap) {
+    if (grow_array((void **)&c->counts, sizeof(int32_t), (size_t)(threads * total))) return -1;
+    c->counts_cap = threads * total;
   }
-  for (int64_t k = 0; k < total; ++k) c->cell_start[k + 1] += c->cell_start[k];
-  /* stable placement: ascending bead index within each cell */
-  for (int i = 0; i < n; ++i) c->cell_beads[c->cell_start[c->bead_cell[i]]++] = i;
-  for (int64_t k = total; k > 0; --k) c->cell_start[k] = c->cell_start[k - 1];
-  c->cell_start[0] = 0;
-  for (int q = 0; q < n; ++q) {
-    const int i = c->cell_beads[q];
-    double *pos = &c->cell_pos[4 * (size_t)q];
-    pos[0] = b->x[3 * i];
-    pos[1] = b->x[3 * i + 1];
-    pos[2] = b->x[3 * i + 2];
-    pos[3] = b->radius[i];
+  const double inv = 1.0 / size;
+  /* A counting sort, stable: thread t counts the beads of its range
+   * [t n / T, (t + 1) n / T) per cell; a cell's beads of range t then follow
+   * those of the ranges before it, each range's in ascending order: the
+   * order one thread gives. */
+  int32_t *restrict cs = c->cell_start, *restrict cb = c->cell_beads, *restrict bc = c->bead_cell;
+  int32_t *restrict counts = c->counts;
+  const int dx = c->dim[0], dy = c->dim[1], dz = c->dim[2];
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    /* ranges by the threads asked for: the counts hold that many */
+    for (int r = t; r < threads; r += nt) {
+      int32_t *mine = counts + (int64_t)r * total;
+      memset(mine, 0, sizeof(int32_t) * (size_t)total);
+      const int i0 = (int)((int64_t)n * r / threads), i1 = (int)((int64_t)n * (r + 1) / threads);
+      for (int i = i0; i < i1; ++i) {
+        const int ix = cell_coord(b->x[3 * i], lo[0], inv, dx), iy = cell_coord(b->x[3 * i + 1], lo[1], inv, dy),
+                  iz = cell_coord(b->x[3 * i + 2], lo[2], inv, dz);
+        const int32_t cell = (int32_t)((iz * (int64_t)dy + iy) * dx + ix);
+        bc[i] = cell;
+        mine[cell]++;
+      }
+    }
+#pragma omp barrier
+    /* each cell's total, and each range's first place in it (relative) */
+#pragma omp for schedule(static)
+    for (int64_t k = 0; k < total; ++k) {
+      int32_t sum = 0;
+      for (int r = 0; r < threads; ++r) {
+        const int32_t m = counts[(int64_t)r * total + k];
+        counts[(int64_t)r * total + k] = sum;
+        sum += m;
+      }
+      cs[k + 1] = sum;
+    }
+#pragma omp single
+    {
+      cs[0] = 0;
+      for (int64_t k = 0; k < total; ++k) cs[k + 1] += cs[k];
+    }
+    for (int r = t; r < threads; r += nt) {
+      int32_t *mine = counts + (int64_t)r * total;
+      const int i0 = (int)((int64_t)n * r / threads), i1 = (int)((int64_t)n * (r + 1) / threads);
+      for (int i = i0; i < i1; ++i) cb[cs[bc[i]] + mine[bc[i]]++] = i;
+    }
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (int q = 0; q < n; ++q) {
+      const int i = cb[q];
+      double *pos = &c->cell_pos[4 * (size_t)q];
+      pos[0] = b->x[3 * i];
+      pos[1] = b->x[3 * i + 1];
+      pos[2] = b->x[3 * i + 2];
+      pos[3] = b->radius[i];
+    }
   }
   return 0;
 }
@@ -359,7 +404,7 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c) {
  * (room for cell_bound's count), unsorted. The 3 cells along x of each of
  * the 9 rows around i are one run of cell_beads; the test is branch-free. */
 static int32_t scan_bead(const bm_beads *b, const bm_cells *c, double skin, int i,
-                         int32_t *out) {
+                         int32_t *restrict out) {
   const double xi0 = b->x[3 * i], xi1 = b->x[3 * i + 1], xi2 = b->x[3 * i + 2];
   const double ri = b->radius[i];
   int32_t cell = c->bead_cell[i];
@@ -373,9 +418,11 @@ static int32_t scan_bead(const bm_beads *b, const bm_cells *c, double skin, int 
       if (y < 0 || y >= c->dim[1]) continue;
       const int64_t row = ((int64_t)z * c->dim[1] + y) * c->dim[0];
       const int32_t q1 = c->cell_start[row + x1 + 1];
+      const int32_t *restrict cell_beads = c->cell_beads;
+      const double *restrict cell_pos = c->cell_pos;
       for (int32_t q = c->cell_start[row + x0]; q < q1; ++q) {
-        const int32_t j = c->cell_beads[q];
-        const double *pj = &c->cell_pos[4 * (size_t)q];
+        const int32_t j = cell_beads[q];
+        const double *pj = &cell_pos[4 * (size_t)q];
         const double d0 = pj[0] - xi0, d1 = pj[1] - xi1, d2 = pj[2] - xi2;
         const double cut = ri + pj[3] + skin;
         out[found] = j;
@@ -472,13 +519,19 @@ int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threa
       continue;
     }
     int32_t w = 0;
+    /* restrict: the stores below touch none of the lists read */
+    const int32_t *restrict o_start = old->start, *restrict o_other = old->other;
+    const int32_t *restrict n_start = out->start, *restrict n_other = out->other;
+    uint8_t *restrict touching = out->touching;
+    int32_t *restrict partner = st->other;
     for (int i = i0; i < i1; ++i) {
-      int32_t p = old->start[i], pe = old->start[i + 1];
-      for (int32_t q = out->start[i]; q < out->start[i + 1] && p < pe; ++q) {
-        while (p < pe && old->other[p] < out->other[q]) ++p;
-        if (p < pe && old->other[p] == out->other[q]) {
-          out->touching[q] = 1;
-          st->other[w] = old->other[p];
+      int32_t p = o_start[i];
+      const int32_t pe = o_start[i + 1], qe = n_start[i + 1];
+      for (int32_t q = n_start[i]; q < qe && p < pe; ++q) {
+        while (p < pe && o_other[p] < n_other[q]) ++p;
+        if (p < pe && o_other[p] == n_other[q]) {
+          touching[q] = 1;
+          partner[w] = o_other[p];
           set_state(old, base, p, track, &st->cs[w], track ? &st->track[w] : NULL);
           ++w;
         }
@@ -500,7 +553,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   double rmax = 0.0;
   for (int i = 0; i < n; ++i)
     if (b->radius[i] > rmax) rmax = b->radius[i];
-  if (bm_cells_build(b, 2.0 * rmax + skin, cells)) return -1;
+  if (bm_cells_build(b, 2.0 * rmax + skin, cells, threads)) return -1;
   if (bm_pairlist_reserve(out, n, 0)) return -1;
   int32_t *start = out->start;
   start[0] = 0;

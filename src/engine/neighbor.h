@@ -101,6 +101,8 @@ typedef struct bm_cells {
                           (the scan then reads memory in order) */
   int32_t *bead_cell;
   int n_beads_cap;
+  int32_t *counts;     /* scratch: each thread's count of its beads per cell */
+  int64_t counts_cap;
 } bm_cells;
 
 /* Build a new bead-bead list into out for cutoff r_i + r_j + skin, with
@@ -144,8 +146,9 @@ void bm_pairlist_swap_streams(bm_pairlist *l);
 int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threads);
 
 /* Linked cells over the beads with cells no smaller than cutoff (also the
- * bead order by cell: cell_beads). 0 or -1 (no memory). */
-int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c);
+ * bead order by cell: cell_beads, ascending within a cell), on threads: the
+ * same cells for any number. 0 or -1 (no memory). */
+int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c, int threads);
 
 /* The touching contacts of l, in pair order (what a rebuild carries), their
  * states left in l's streams (src), in parallel. 0 or -1. */

@@ -504,11 +504,14 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
       for (int blk = l->part[part] / BM_WALL_BLOCK; blk < blk_end; ++blk) {
         double torque = 0.0, force[3] = {0.0, 0.0, 0.0};
         const int i_end = (blk + 1) * BM_WALL_BLOCK < n ? (blk + 1) * BM_WALL_BLOCK : n;
+        const int32_t *restrict start = l->start;
         for (int i = blk * BM_WALL_BLOCK; i < i_end; ++i) {
+          const int32_t p0 = start[i], p1 = start[i + 1];
+          if (p0 == p1) continue; /* most beads: no wall near */
           const double ri = b->radius[i];
-          double *fi = &b->f[3 * i], *ti = &b->t[3 * i];
-          const double *vi = &b->v[3 * i], *wi = &b->w[3 * i], *xi = &b->x[3 * i];
-          for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) {
+          double *restrict fi = &b->f[3 * i], *restrict ti = &b->t[3 * i];
+          const double *restrict vi = &b->v[3 * i], *restrict wi = &b->w[3 * i], *restrict xi = &b->x[3 * i];
+          for (int32_t p = p0; p < p1; ++p) {
             const bm_wall *wall = &walls[l->other[p]];
             double nw[3];
             const double *state = &wall_axis[3 * l->other[p]];

@@ -373,11 +373,11 @@ static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_
   double rmax = 0.0;
   for (int i = 0; i < n; ++i)
     if (b->radius[i] > rmax) rmax = b->radius[i];
-  if (bm_cells_build(b, 2.0 * rmax + s->skin, &s->cells)) return -1;
+  if (bm_cells_build(b, 2.0 * rmax + s->skin, &s->cells, s->threads)) return -1;
   memcpy(s->order, s->cells.cell_beads, sizeof(int32_t) * (size_t)n);
   for (int k = 0; k < n; ++k) s->inverse[s->order[k]] = k;
   if (bm_contact_set_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
-      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order) ||
+      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order, s->threads) ||
       bm_events_permute_beads(&s->events, s->order))
     return -1;
   *old_b = &s->remap[0];
@@ -430,23 +430,31 @@ static int bead_lost(const bm_sim *s, int i, double dmax, char *what, size_t siz
   return bead_far(s, i, dmax, what, size);
 }
 
-static double largest_diameter(const bm_beads *b) {
+static double largest_diameter(const bm_beads *b, int threads) {
   double dmax = 0.0;
-  for (int i = 0; i < b->n; ++i) dmax = fmax(dmax, 2.0 * b->radius[i]);
+  const int n = b->n;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : dmax)
+  for (int i = 0; i < n; ++i) dmax = fmax(dmax, 2.0 * b->radius[i]);
   return dmax;
 }
 
 /* The lowest-index bead that has left the run (bead_lost; in_step: finite
  * positions only, bead_far), or -1. */
 static int find_lost_bead(const bm_sim *s, int in_step, char *what, size_t size) {
-  const double dmax = largest_diameter(&s->beads);
-  for (int i = 0; i < s->beads.n; ++i) {
+  const double dmax = largest_diameter(&s->beads, s->threads);
+  const int n = s->beads.n;
+  int first = INT_MAX;
+  /* on every thread (it comes with every rebuild), then the message */
+#pragma omp parallel for schedule(static) num_threads(s->threads) reduction(min : first)
+  for (int i = 0; i < n; ++i) {
     const double *x = &s->beads.x[3 * i];
-    if (in_step ? isfinite(x[0] + x[1] + x[2]) && bead_far(s, i, dmax, what, size)
-                : bead_lost(s, i, dmax, what, size))
-      return i;
+    if (i < first && (in_step ? isfinite(x[0] + x[1] + x[2]) && bead_far(s, i, dmax, NULL, 0)
+                              : bead_lost(s, i, dmax, NULL, 0)))
+      first = i;
   }
-  return -1;
+  if (first == INT_MAX) return -1;
+  if (what) (void)(in_step ? bead_far(s, first, dmax, what, size) : bead_lost(s, first, dmax, what, size));
+  return first;
 }
 
 int bm_sim_rebuild(bm_sim *s) {
@@ -1154,7 +1162,7 @@ bm_energy bm_sim_energy(const bm_sim *s) {
 
 int bm_sim_lost_beads(const bm_sim *s) {
   int lost = 0;
-  const double dmax = largest_diameter(&s->beads);
+  const double dmax = largest_diameter(&s->beads, s->threads);
   for (int i = 0; i < s->beads.n; ++i) {
     if (bead_lost(s, i, dmax, NULL, 0)) {
       ++lost;
