@@ -3,13 +3,24 @@
 #ifndef BM_INTEGRATE_H
 #define BM_INTEGRATE_H
 
+#include <stdint.h>
+
 #include "engine/beads.h"
+
+/* Which beads each thread takes: thread t the ranges part[k]..part[k + 1]
+ * for k = t, t + threads, ... (n_parts of them, covering every bead): the
+ * contact pass's split, so that a thread moves the beads whose forces it
+ * summed and their cache lines stay on its core. part NULL: equal chunks. */
+typedef struct bm_bead_split {
+  const int32_t *part;
+  int n_parts;
+} bm_bead_split;
 
 /* Half kick with the current forces, then drift by dt. Returns the largest
  * squared displacement since the last neighbour build, m^2. */
-double bm_integrate_first_half(bm_beads *b, double dt, int threads);
+double bm_integrate_first_half(bm_beads *b, double dt, int threads, bm_bead_split split);
 /* Second half kick with the new forces. Returns the lowest index of a bead
  * with a non-finite position or velocity, or -1. */
-int bm_integrate_second_half(bm_beads *b, double dt, int threads);
+int bm_integrate_second_half(bm_beads *b, double dt, int threads, bm_bead_split split);
 
 #endif

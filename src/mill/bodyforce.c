@@ -1,6 +1,8 @@
 /* Body forces: gravity, slurry, settling damping (see bodyforce.h). */
 #include "mill/bodyforce.h"
 
+#include "core/threads.h"
+
 /* The beads i0..i1-1. Specialised by the constant flags, with the arrays'
  * pointers held in registers (this file is built with -O3 and, on x86-64,
  * with an AVX-512 clone; CMakeLists.txt): the dry loop vectorises; the wet
@@ -60,6 +62,15 @@ BM_VECTOR_CLONES static void body_forces_range(const bm_bodyforce_pass *p, bm_be
 
 void bm_body_forces(bm_beads *b, const bm_bodyforce_pass *p) {
   const int n = b->n, chunk = 2048, n_chunks = (n + chunk - 1) / chunk;
+  if (p->part && p->n_parts > 0 && p->part[p->n_parts] == n) {
+    /* each thread the beads whose forces it sums next (bm_bead_split) */
+#pragma omp parallel num_threads(p->threads)
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      for (int k = t; k < p->n_parts; k += nt) body_forces_range(p, b, p->part[k], p->part[k + 1]);
+    }
+    return;
+  }
 #pragma omp parallel for schedule(static) num_threads(p->threads)
   for (int c = 0; c < n_chunks; ++c) body_forces_range(p, b, c * chunk, c + 1 < n_chunks ? (c + 1) * chunk : n);
 }

@@ -561,7 +561,9 @@ void bm_sim_compute_forces(bm_sim *s) {
       .slurry = &s->slurry,
       .wet = s->slurry.enabled && !s->agitator_hold, /* settling is dry */
       .drag_work = s->drag_work,
-      .threads = s->threads};
+      .threads = s->threads,
+      .part = s->pairs.part,
+      .n_parts = s->pairs.n_parts};
   bm_body_forces(&s->beads, &body);
   double t0 = omp_get_wtime();
   s->profile.body_s += t0 - tb;
@@ -973,7 +975,8 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       break;
     }
     double t0 = omp_get_wtime();
-    double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads);
+    const bm_bead_split split = {s->pairs.part, s->pairs.n_parts};
+    double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads, split);
     s->profile.integrate_s += omp_get_wtime() - t0;
     if (disp2 > half_skin2 && stop_lost(s)) break; /* before its cells are built */
     if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
@@ -1006,7 +1009,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       break;
     }
     t0 = omp_get_wtime();
-    int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads);
+    int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads, (bm_bead_split){s->pairs.part, s->pairs.n_parts});
     double t1 = omp_get_wtime();
     s->profile.integrate_s += t1 - t0;
     if (s->stats_on) {
