@@ -23,6 +23,34 @@ typedef struct bm_beads {
   uint8_t *material;   /* index into the material table */
 } bm_beads;
 
+/* Which beads each thread of a pass takes: thread t the ranges
+ * part[k]..part[k + 1] for k = t, t + threads, ... (n_parts of them, covering
+ * every bead): the contact pass's split, so that a thread moves the beads
+ * whose forces it summed and their cache lines stay on its core. A split
+ * that does not cover the beads (part NULL, or lists not built for them)
+ * stands for ranges of chunk beads. */
+typedef struct bm_bead_split {
+  const int32_t *part;
+  int n_parts;
+} bm_bead_split;
+
+static inline int bm_bead_split_covers(const bm_beads *b, bm_bead_split s) {
+  return s.part && s.n_parts > 0 && s.part[s.n_parts] == b->n;
+}
+/* How many ranges, and range k: *i0..*i1. */
+static inline int bm_bead_split_count(const bm_beads *b, bm_bead_split s, int chunk) {
+  return bm_bead_split_covers(b, s) ? s.n_parts : (b->n + chunk - 1) / chunk;
+}
+static inline void bm_bead_split_range(const bm_beads *b, bm_bead_split s, int chunk, int k, int *i0,
+                                       int *i1) {
+  if (bm_bead_split_covers(b, s)) {
+    *i0 = s.part[k], *i1 = s.part[k + 1];
+  } else {
+    *i0 = k * chunk;
+    *i1 = (k + 1) * chunk < b->n ? (k + 1) * chunk : b->n;
+  }
+}
+
 /* 0 on success, -1 when out of memory. */
 int bm_beads_reserve(bm_beads *b, int cap);
 /* Append one bead at rest state given; returns its index or -1 (no memory). */

@@ -59,30 +59,15 @@ BM_VECTOR_CLONES static int second_half(bm_beads *b, int i0, int i1, double dt) 
   return !isfinite(check);
 }
 
-/* How many ranges of beads: split's parts, or CHUNK-sized chunks; range k
- * is *i0..*i1. */
-static int range_count(const bm_beads *b, bm_bead_split split) {
-  return split.part && split.n_parts > 0 && split.part[split.n_parts] == b->n ? split.n_parts
-                                                                              : (b->n + CHUNK - 1) / CHUNK;
-}
-static void range_of(const bm_beads *b, bm_bead_split split, int k, int *i0, int *i1) {
-  if (split.part && split.n_parts > 0 && split.part[split.n_parts] == b->n) {
-    *i0 = split.part[k], *i1 = split.part[k + 1];
-  } else {
-    *i0 = k * CHUNK;
-    *i1 = (k + 1) * CHUNK < b->n ? (k + 1) * CHUNK : b->n;
-  }
-}
-
 double bm_integrate_first_half(bm_beads *b, double dt, int threads, bm_bead_split split) {
-  const int n_ranges = range_count(b, split);
+  const int n_ranges = bm_bead_split_count(b, split, CHUNK);
   double disp2 = 0.0;
 #pragma omp parallel num_threads(threads) reduction(max : disp2)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     for (int k = t; k < n_ranges; k += nt) {
       int i0, i1;
-      range_of(b, split, k, &i0, &i1);
+      bm_bead_split_range(b, split, CHUNK, k, &i0, &i1);
       const double d2 = first_half(b, i0, i1, dt);
       if (d2 > disp2) disp2 = d2;
     }
@@ -91,14 +76,14 @@ double bm_integrate_first_half(bm_beads *b, double dt, int threads, bm_bead_spli
 }
 
 int bm_integrate_second_half(bm_beads *b, double dt, int threads, bm_bead_split split) {
-  const int n_ranges = range_count(b, split);
+  const int n_ranges = bm_bead_split_count(b, split, CHUNK);
   int bad = INT_MAX;
 #pragma omp parallel num_threads(threads) reduction(min : bad)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     for (int k = t; k < n_ranges; k += nt) {
       int i0, i1;
-      range_of(b, split, k, &i0, &i1);
+      bm_bead_split_range(b, split, CHUNK, k, &i0, &i1);
       if (second_half(b, i0, i1, dt)) /* the range has one: find the first */
         for (int i = i0; i < i1 && i < bad; ++i) {
           const double *x = &b->x[3 * i], *v = &b->v[3 * i];

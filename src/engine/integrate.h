@@ -3,18 +3,9 @@
 #ifndef BM_INTEGRATE_H
 #define BM_INTEGRATE_H
 
-#include <stdint.h>
-
 #include "engine/beads.h"
 
-/* Which beads each thread takes: thread t the ranges part[k]..part[k + 1]
- * for k = t, t + threads, ... (n_parts of them, covering every bead): the
- * contact pass's split, so that a thread moves the beads whose forces it
- * summed and their cache lines stay on its core. part NULL: equal chunks. */
-typedef struct bm_bead_split {
-  const int32_t *part;
-  int n_parts;
-} bm_bead_split;
+/* The threads take the beads of split (bm_bead_split). */
 
 /* Half kick with the current forces, then drift by dt. Returns the largest
  * squared displacement since the last neighbour build, m^2. */

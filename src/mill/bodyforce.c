@@ -61,16 +61,14 @@ BM_VECTOR_CLONES static void body_forces_range(const bm_bodyforce_pass *p, bm_be
 }
 
 void bm_body_forces(bm_beads *b, const bm_bodyforce_pass *p) {
-  const int n = b->n, chunk = 2048, n_chunks = (n + chunk - 1) / chunk;
-  if (p->part && p->n_parts > 0 && p->part[p->n_parts] == n) {
-    /* each thread the beads whose forces it sums next (bm_bead_split) */
+  const int n_ranges = bm_bead_split_count(b, p->split, 2048);
 #pragma omp parallel num_threads(p->threads)
-    {
-      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      for (int k = t; k < p->n_parts; k += nt) body_forces_range(p, b, p->part[k], p->part[k + 1]);
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    for (int k = t; k < n_ranges; k += nt) {
+      int i0, i1;
+      bm_bead_split_range(b, p->split, 2048, k, &i0, &i1);
+      body_forces_range(p, b, i0, i1);
     }
-    return;
   }
-#pragma omp parallel for schedule(static) num_threads(p->threads)
-  for (int c = 0; c < n_chunks; ++c) body_forces_range(p, b, c * chunk, c + 1 < n_chunks ? (c + 1) * chunk : n);
 }

@@ -19,8 +19,7 @@ typedef struct bm_bodyforce_pass {
                               settling); 0: dry */
   double *drag_work;       /* per bead, J: the drag's work of this step is added (wet only) */
   int threads;             /* OpenMP threads */
-  const int32_t *part;     /* NULL, or the beads of each thread as bm_bead_split's */
-  int n_parts;
+  bm_bead_split split;     /* the beads of each thread */
 } bm_bodyforce_pass;
 
 /* Set b->f and b->t of every bead to its body forces, and add the drag's

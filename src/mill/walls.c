@@ -379,24 +379,19 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
       mine = bm_chunk_room(mine, &cap, used, n_walls);
       if (!mine) break;
       int32_t got = 0;
-      if (keep) { /* in wall order: the kept ones, the swept ones anew */
-        int32_t q = keep->start[i];
-        const int32_t q1 = keep->start[i + 1];
-        for (int w = 0; w < n_walls; ++w) {
-          const int swept = walls[w].swept && walls[w].kind != BM_WALL_MESH;
+      /* in wall order; with keep, all but the analytic swept walls as they were */
+      int32_t q = keep ? keep->start[i] : 0;
+      const int32_t q1 = keep ? keep->start[i + 1] : 0;
+      for (int w = 0; w < n_walls; ++w) {
+        const bm_wall *wall = &walls[w];
+        if (keep && !(wall->swept && wall->kind != BM_WALL_MESH)) {
           while (q < q1 && keep->other[q] < w) ++q;
-          if (swept ? bm_wall_candidate(&walls[w], frame, state[w], &b->x[3 * i], b->radius[i] + skin, sweep)
-                    : q < q1 && keep->other[q] == w)
-            mine[used + got++] = w;
-        }
-      } else {
-        for (int w = 0; w < n_walls; ++w) {
-          if (walls[w].kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
-            got += mesh_candidates(&walls[w], w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
-            w += walls[w].mesh->n_surface - 1;
-          } else if (bm_wall_candidate(&walls[w], frame, state[w], &b->x[3 * i], b->radius[i] + skin, sweep)) {
-            mine[used + got++] = w;
-          }
+          if (q < q1 && keep->other[q] == w) mine[used + got++] = w;
+        } else if (wall->kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
+          got += mesh_candidates(wall, w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
+          w += wall->mesh->n_surface - 1;
+        } else if (bm_wall_candidate(wall, frame, state[w], &b->x[3 * i], b->radius[i] + skin, sweep)) {
+          mine[used + got++] = w;
         }
       }
       start[i + 1] = got;

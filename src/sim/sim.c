@@ -562,8 +562,7 @@ void bm_sim_compute_forces(bm_sim *s) {
       .wet = s->slurry.enabled && !s->agitator_hold, /* settling is dry */
       .drag_work = s->drag_work,
       .threads = s->threads,
-      .part = s->pairs.part,
-      .n_parts = s->pairs.n_parts};
+      .split = {s->pairs.part, s->pairs.n_parts}};
   bm_body_forces(&s->beads, &body);
   double t0 = omp_get_wtime();
   s->profile.body_s += t0 - tb;
@@ -966,6 +965,9 @@ static int stop_lost(bm_sim *s) {
   return 1;
 }
 
+/* The contact pass's split of the beads, for the passes over beads. */
+static bm_bead_split bead_split(const bm_sim *s) { return (bm_bead_split){s->pairs.part, s->pairs.n_parts}; }
+
 bm_status bm_sim_step(bm_sim *s, int64_t n) {
   const double half_skin2 = 0.25 * s->skin * s->skin;
   for (int64_t k = 0; k < n && s->status == BM_STATUS_RUNNING; ++k) {
@@ -975,8 +977,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       break;
     }
     double t0 = omp_get_wtime();
-    const bm_bead_split split = {s->pairs.part, s->pairs.n_parts};
-    double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads, split);
+    double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads, bead_split(s));
     s->profile.integrate_s += omp_get_wtime() - t0;
     if (disp2 > half_skin2 && stop_lost(s)) break; /* before its cells are built */
     if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
@@ -1009,7 +1010,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       break;
     }
     t0 = omp_get_wtime();
-    int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads, (bm_bead_split){s->pairs.part, s->pairs.n_parts});
+    int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads, bead_split(s)); /* a rebuild may have split anew */
     double t1 = omp_get_wtime();
     s->profile.integrate_s += t1 - t0;
     if (s->stats_on) {
