@@ -395,7 +395,7 @@ static void count_order(void) {
       const int q = trial == 0 ? k : trial == 1 ? N - 1 - k : (7 * k) % N; /* 7 is prime to N */
       bm_events_push(&ev, trial == 0 ? 0 : q % 2, &it[q]);
     }
-    CHECK(bm_events_step(&ev, 1, 1e-6, 0.0, 0.0, (double[3]){0, 0, 0}) == 0);
+    CHECK(bm_events_step(&ev, 1, 1e-6, 0.0, 0.0, (double[3]){0, 0, 0}, 1) == 0);
     int same = 1;
     for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
       same &= ev.stats.row.dissipated_j[k] == want_diss[k] && ev.stats.row.impact_j[k] == want_imp[k];

@@ -1015,7 +1015,7 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
     s->profile.integrate_s += t1 - t0;
     if (s->stats_on) {
       bm_events_step(&s->events, s->step, s->dt, s->agitator_torque,
-                     s->agitator_torque * s->agitator_omega, s->chamber_force);
+                     s->agitator_torque * s->agitator_omega, s->chamber_force, s->threads);
       if (bm_events_row_due(&s->events, s->step)) {
         /* the row's wear into its block: sums are exact, so when is free */
         bm_wear_flush(&s->wear, s->events.n_rows / BM_MSER_BATCH);

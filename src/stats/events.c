@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/threads.h"
 #include "core/vec.h"
 
 static const char *kind_names[BM_N_EVENT_KINDS] = {"bead", "chamber", "lid", "shaft",
@@ -203,39 +204,93 @@ static void spectrum_add(bm_events *ev, int k, int q, double e) {
   }
 }
 
-/* spectra: the event is in the spectra's window; beads: in the per-bead sums'. */
-static void count_item(bm_events *ev, const bm_event_item *it, int spectra, int beads) {
+/* An onset's energies: E = 1/2 m v^2 and its normal part. */
+static inline double item_energy(const bm_event_item *it) { return 0.5 * it->mass * it->v * it->v; }
+static inline double item_energy_normal(const bm_event_item *it) { return 0.5 * it->mass * it->vn * it->vn; }
+
+/* The step's sorted items, counted in three independent parts, so that
+ * threads can share them and every sum still adds up in the items' order:
+ * the interval's sums (one pass, in order), each spectrum (integer counts),
+ * and the per-bead sums of a range of beads (each bead's in order). */
+static void count_row(bm_events *ev, const bm_event_item *it, size_t n) {
   bm_stats *st = &ev->stats;
-  const int k = it->kind;
-  if (it->end) {
-    st->row.dissipated_j[k] += it->dissipated;
-    if (spectra) spectrum_add(ev, k, BM_SPECTRUM_DISSIPATED, it->dissipated);
-    return;
+  double above[BM_N_ABOVE];
+  for (int a = 0; a < BM_N_ABOVE; ++a) above[a] = bm_above_edge(a);
+  for (size_t m = 0; m < n; ++m) {
+    const int k = it[m].kind;
+    if (it[m].end) {
+      st->row.dissipated_j[k] += it[m].dissipated;
+      continue;
+    }
+    const double e = item_energy(&it[m]), en = item_energy_normal(&it[m]);
+    if (e < st->min_energy) continue;
+    st->row.events[k]++;
+    st->row.impact_j[k] += e;
+    st->row.impact_normal_j[k] += en;
+    for (int a = 0; a < BM_N_ABOVE && e >= above[a]; ++a) st->row.impact_above_j[a] += e;
   }
-  const double e = 0.5 * it->mass * it->v * it->v, en = 0.5 * it->mass * it->vn * it->vn;
-  if (spectra) { /* every onset, those below the counting threshold too */
-    spectrum_add(ev, k, BM_SPECTRUM_IMPACT, e);
-    spectrum_add(ev, k, BM_SPECTRUM_IMPACT_NORMAL, en);
-    spectrum_add(ev, k, BM_SPECTRUM_STRESS, 12.0 / BM_PI * e);
+}
+
+/* Spectrum q of every onset (those below the counting threshold too), or of
+ * every end (dissipated). */
+static void count_spectrum(bm_events *ev, const bm_event_item *it, size_t n, int q) {
+  for (size_t m = 0; m < n; ++m) {
+    if ((q == BM_SPECTRUM_DISSIPATED) != (it[m].end != 0)) continue;
+    const double e = q == BM_SPECTRUM_DISSIPATED ? it[m].dissipated
+                     : q == BM_SPECTRUM_IMPACT_NORMAL ? item_energy_normal(&it[m])
+                     : q == BM_SPECTRUM_STRESS ? 12.0 / BM_PI * item_energy(&it[m])
+                     : item_energy(&it[m]);
+    spectrum_add(ev, it[m].kind, q, e);
   }
-  if (e < st->min_energy) return;
-  st->row.events[k]++;
-  st->row.impact_j[k] += e;
-  st->row.impact_normal_j[k] += en;
-  for (int a = 0; a < BM_N_ABOVE && e >= bm_above_edge(a); ++a) st->row.impact_above_j[a] += e;
-  if (beads && ev->bead_events) {
-    const double share = it->b >= 0 ? 0.5 : 1.0;
-    ev->bead_events[it->a] += share;
-    ev->bead_energy[it->a] += share * e;
-    if (it->b >= 0) {
-      ev->bead_events[it->b] += share;
-      ev->bead_energy[it->b] += share * e;
+}
+
+/* The counted onsets' shares of the beads lo..hi-1 (a bead-bead event counts
+ * half to each bead). */
+static void count_beads(bm_events *ev, const bm_event_item *it, size_t n, int lo, int hi) {
+  const double min_energy = ev->stats.min_energy;
+  double *restrict events = ev->bead_events, *restrict energy = ev->bead_energy;
+  for (size_t m = 0; m < n; ++m) {
+    const int a = it[m].a, b = it[m].b;
+    const int mine_a = a >= lo && a < hi, mine_b = b >= lo && b < hi;
+    if (it[m].end || !(mine_a || mine_b)) continue;
+    const double e = item_energy(&it[m]);
+    if (e < min_energy) continue;
+    const double share = b >= 0 ? 0.5 : 1.0;
+    if (mine_a) {
+      events[a] += share;
+      energy[a] += share * e;
+    }
+    if (mine_b) {
+      events[b] += share;
+      energy[b] += share * e;
     }
   }
 }
 
+/* Below this many items a step's counting is left to one thread. */
+#define PARALLEL_ITEMS 512
+
+/* The sorted items counted: spectra (in the window), the interval's sums and
+ * (beads) the per-bead sums, on threads (the same figures for any number). */
+static void count_items(bm_events *ev, const bm_event_item *it, size_t n, int spectra, int beads,
+                        int threads) {
+  beads = beads && ev->bead_events;
+  if (threads < 1 || n < PARALLEL_ITEMS) threads = 1;
+  const int nb = ev->n_beads;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    if (t == 0) count_row(ev, it, n);
+    /* thread 0, which sums the interval, starts at the spectrum after the first */
+    if (spectra)
+      for (int q = t; q < BM_N_SPECTRA; q += nt) count_spectrum(ev, it, n, (q + 1) % BM_N_SPECTRA);
+    if (beads)
+      count_beads(ev, it, n, (int)((int64_t)nb * t / nt), (int)((int64_t)nb * (t + 1) / nt));
+  }
+}
+
 int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
-                   const double chamber_force[3]) {
+                   const double chamber_force[3], int threads) {
   bm_stats *st = &e->stats;
   int rc = 0;
   size_t n = 0;
@@ -253,7 +308,7 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
     }
   }
   if (n > 0) {
-    if (grow((void **)&e->merged.e, &e->merged.cap, n, sizeof *e->merged.e)) {
+    if (grow((void **)&e->merged.e, &e->merged.cap, 2 * n, sizeof *e->merged.e)) {
       st->lost_items += (int64_t)n;
       rc = -1;
     } else {
@@ -270,7 +325,10 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
       } else {
         for (size_t k = 0; k < n; ++k) e->keys[k] = (bm_item_key){item_key(&e->merged.e[k]), (uint32_t)k};
         sort_keys(e->keys, e->keys + n, n);
-        for (size_t k = 0; k < n; ++k) count_item(e, &e->merged.e[e->keys[k].at], spectra, in_window);
+        /* in sorted order, into the second half of the merged buffer */
+        bm_event_item *sorted = e->merged.e + n;
+        for (size_t k = 0; k < n; ++k) sorted[k] = e->merged.e[e->keys[k].at];
+        count_items(e, sorted, n, spectra, in_window, threads);
       }
     }
     for (int t = 0; t < e->n_threads; ++t) e->items[t].n = 0;

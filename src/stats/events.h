@@ -2,8 +2,9 @@
  *
  * The force loops push the onsets and ends of contacts into per-thread
  * buffers; after the loops the buffers are merged and sorted by pair, and the
- * statistics are summed serially in that order, so every figure is the same
- * for any thread count. Sums over time go into sample intervals (time-series
+ * statistics are summed in that order (the threads share the spectra and the
+ * beads, each sum keeps the order), so every figure is the same for any
+ * thread count. Sums over time go into sample intervals (time-series
  * rows); the spectra count the events of the measured window. */
 #ifndef BM_EVENTS_H
 #define BM_EVENTS_H
@@ -100,10 +101,11 @@ void bm_events_reset(bm_events *e, int64_t steps_per_row, int64_t window_step, d
 int bm_events_reserve_blocks(bm_events *e, int n);
 
 /* After a step's force loops: merge and count its events (step = the step
- * just taken), and add the step's integrals of torque (N m), power (W) and
- * chamber force (N) by the trapezoid rule with the last step's values. */
+ * just taken) on threads (the same figures for any number), and add the
+ * step's integrals of torque (N m), power (W) and chamber force (N) by the
+ * trapezoid rule with the last step's values. */
 int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double power,
-                   const double chamber_force[3]);
+                   const double chamber_force[3], int threads);
 
 /* Room for the per-bead sums of n beads (zeroed). 0 or -1. */
 int bm_events_alloc_beads(bm_events *e, int n);
