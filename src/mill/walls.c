@@ -260,20 +260,40 @@ bm_error_code bm_walls_add_mesh(const bm_mesh_def *md, int k, int material, doub
   return BM_OK;
 }
 
+/* A bead's place in the frame: along the axis, and its distance from it. */
+static inline void frame_place(const bm_frame *f, const double x[3], double *along, double *off) {
+  const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
+  const double t = bm_dot(d, f->axis);
+  const double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
+  *along = t;
+  *off = bm_norm(rv);
+}
+
+/* A swept wall's place along the axis. */
+static inline double wall_along(const bm_wall *w, const bm_frame *f) {
+  return bm_dot((const double[3]){w->point[0] - f->origin[0], w->point[1] - f->origin[1],
+                                  w->point[2] - f->origin[2]},
+                f->axis);
+}
+
+/* bm_wall_candidate of a swept wall, with the bead's place (frame_place) and
+ * the wall's (wall_along): first the ring the pin sweeps (|axial - a| < pin
+ * radius, radius from the axis < tip), which most beads are outside: cheaper
+ * than the distance. */
+static inline int swept_candidate(const bm_wall *w, const double state[3], const double x[3], double along,
+                                  double off, double a, double reach, double sweep) {
+  double nrm[3];
+  if (!(fabs(along - a) < w->radius + reach + sweep && off < w->t1 + reach + sweep)) return 0;
+  return bm_wall_distance_at(w, state, x, nrm) < reach + sweep;
+}
+
 int bm_wall_candidate(const bm_wall *w, const bm_frame *f, const double state[3], const double x[3],
                       double reach, double sweep) {
   double nrm[3];
   if (!w->swept) return bm_wall_distance(w, x, nrm) < reach;
-  /* first the ring the pin sweeps (|axial - a| < pin radius, radius from
-   * the axis < tip), which most beads are outside: cheaper than the distance */
-  const double d[3] = {x[0] - f->origin[0], x[1] - f->origin[1], x[2] - f->origin[2]};
-  const double t = bm_dot(d, f->axis);
-  const double a = bm_dot((const double[3]){w->point[0] - f->origin[0], w->point[1] - f->origin[1],
-                                            w->point[2] - f->origin[2]},
-                          f->axis);
-  const double rv[3] = {d[0] - t * f->axis[0], d[1] - t * f->axis[1], d[2] - t * f->axis[2]};
-  if (!(fabs(t - a) < w->radius + reach + sweep && bm_norm(rv) < w->t1 + reach + sweep)) return 0;
-  return bm_wall_distance_at(w, state, x, nrm) < reach + sweep;
+  double along, off;
+  frame_place(f, x, &along, &off);
+  return swept_candidate(w, state, x, along, off, wall_along(w, f), reach, sweep);
 }
 
 double bm_wall_sweep_radius(const bm_wall *w, const bm_frame *f) {
@@ -370,6 +390,9 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
   int32_t **buf = calloc((size_t)(n_chunks > 0 ? n_chunks : 1), sizeof *buf);
   if (!buf) return -1;
   int failed = 0;
+  /* the swept walls' places along the axis, once */
+  double along_w[BM_MAX_WALLS];
+  for (int w = 0; w < n_walls; ++w) along_w[w] = walls[w].swept ? wall_along(&walls[w], frame) : 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(| : failed)
   for (int c = 0; c < n_chunks; ++c) {
     const int i0 = c * BM_BUILD_CHUNK, i1 = i0 + BM_BUILD_CHUNK < n ? i0 + BM_BUILD_CHUNK : n;
@@ -382,6 +405,9 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
       /* in wall order; with keep, all but the analytic swept walls as they were */
       int32_t q = keep ? keep->start[i] : 0;
       const int32_t q1 = keep ? keep->start[i + 1] : 0;
+      const double *x = &b->x[3 * i], reach = b->radius[i] + skin;
+      double along, off; /* the bead's place, once for all swept walls */
+      frame_place(frame, x, &along, &off);
       for (int w = 0; w < n_walls; ++w) {
         const bm_wall *wall = &walls[w];
         if (keep && !(wall->swept && wall->kind != BM_WALL_MESH)) {
@@ -390,7 +416,8 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
         } else if (wall->kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
           got += mesh_candidates(wall, w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
           w += wall->mesh->n_surface - 1;
-        } else if (bm_wall_candidate(wall, frame, state[w], &b->x[3 * i], b->radius[i] + skin, sweep)) {
+        } else if (wall->swept ? swept_candidate(wall, state[w], x, along, off, along_w[w], reach, sweep)
+                               : bm_wall_candidate(wall, frame, state[w], x, reach, sweep)) {
           mine[used + got++] = w;
         }
       }
