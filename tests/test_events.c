@@ -350,8 +350,8 @@ static void count_order(void) {
   /* ends (dissipated, any sign) and onsets of bead-bead and bead-wall
    * contacts, some of one bead; big and small values, so that a sum in
    * another order rounds otherwise */
-  enum { N = 40 };
-  bm_event_item it[N];
+  enum { N = 1200 }; /* above the count that the threads share */
+  static bm_event_item it[N];
   bm_rng rng;
   bm_rng_seed(&rng, 7);
   for (int k = 0; k < N; ++k) {
@@ -366,11 +366,11 @@ static void count_order(void) {
     it[k].vn = 0.5 * it[k].v;
   }
   /* the sums in key order, as the test makes them */
-  bm_event_item sorted[N];
+  static bm_event_item sorted[N];
   memcpy(sorted, it, sizeof it);
   qsort(sorted, N, sizeof *sorted, key_order);
   double want_diss[BM_N_EVENT_KINDS] = {0}, want_imp[BM_N_EVENT_KINDS] = {0}, back_diss = 0.0;
-  double want_bead[6 + 2 * N] = {0}; /* impact energy per bead: both kinds in one sum */
+  static double want_bead[6 + 2 * N]; /* impact energy per bead: both kinds in one sum */
   for (int k = 0; k < N; ++k) {
     const bm_event_item *s = &sorted[k];
     if (s->end) {
@@ -385,25 +385,39 @@ static void count_order(void) {
   for (int k = N - 1; k >= 0; --k)
     if (sorted[k].end && sorted[k].kind == BM_EVENT_BEAD) back_diss += sorted[k].dissipated;
   CHECK(back_diss != want_diss[BM_EVENT_BEAD]); /* the order shows in the bits */
-  /* pushed in three orders, by one thread and by two */
-  for (int trial = 0; trial < 3; ++trial) {
+  /* pushed in three orders, by one thread and by two, counted on 1 to 3 */
+  static int64_t spectra[BM_N_EVENT_KINDS][BM_N_SPECTRA][BM_SPECTRUM_BINS];
+  int64_t counted = 0;
+  for (int trial = 0; trial < 9; ++trial) {
+    const int order = trial / 3, threads = 1 + trial % 3;
     bm_events ev;
     CHECK(bm_events_init(&ev, 2) == 0);
     CHECK(bm_events_alloc_beads(&ev, 6 + 2 * N) == 0);
     bm_events_reset(&ev, 100, 0, 1e-6, 1e-3, 0, 0.0);
     for (int k = 0; k < N; ++k) {
-      const int q = trial == 0 ? k : trial == 1 ? N - 1 - k : (7 * k) % N; /* 7 is prime to N */
-      bm_events_push(&ev, trial == 0 ? 0 : q % 2, &it[q]);
+      const int q = order == 0 ? k : order == 1 ? N - 1 - k : (7 * k) % N; /* 7 is prime to N */
+      bm_events_push(&ev, order == 0 ? 0 : q % 2, &it[q]);
     }
-    CHECK(bm_events_step(&ev, 1, 1e-6, 0.0, 0.0, (double[3]){0, 0, 0}, 1) == 0);
+    CHECK(bm_events_step(&ev, 1, 1e-6, 0.0, 0.0, (double[3]){0, 0, 0}, threads) == 0);
     int same = 1;
     for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
       same &= ev.stats.row.dissipated_j[k] == want_diss[k] && ev.stats.row.impact_j[k] == want_imp[k];
     for (int k = 0; k < 6 + 2 * N; ++k) same &= ev.bead_energy[k] == want_bead[k];
-    printf("  pushed in order %d: sums %s those in key order\n", trial, same ? "equal" : "DIFFER FROM");
+    if (trial == 0) {
+      memcpy(spectra, ev.stats.spectra, sizeof spectra);
+      for (int k = 0; k < BM_N_EVENT_KINDS; ++k)
+        for (int q = 0; q < BM_N_SPECTRA; ++q)
+          for (int c = 0; c < BM_SPECTRUM_BINS; ++c) counted += spectra[k][q][c];
+    }
+    const int same_spectra = memcmp(spectra, ev.stats.spectra, sizeof spectra) == 0;
+    printf("  pushed in order %d, counted on %d thread(s): sums %s those in key order, spectra %s\n", order,
+           threads, same ? "equal" : "DIFFER FROM", same_spectra ? "the same" : "DIFFERENT");
     CHECK(same);
+    CHECK(same_spectra);
     bm_events_free(&ev);
   }
+  /* every onset in three spectra, every end in one */
+  CHECK(counted == 3 * (N / 2) + N / 2);
 }
 
 int main(void) {
