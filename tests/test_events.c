@@ -356,8 +356,10 @@ static void count_order(void) {
   bm_rng_seed(&rng, 7);
   for (int k = 0; k < N; ++k) {
     const int wall = k % 3 == 0;
-    it[k] = (bm_event_item){.a = (int32_t)(bm_rng_uniform(&rng) * 6), .kind = wall ? BM_EVENT_PIN : BM_EVENT_BEAD,
-                            .end = k % 2};
+    /* owners over all the beads (each thread sorts a range of them), several
+     * items each */
+    it[k] = (bm_event_item){.a = (int32_t)(bm_rng_uniform(&rng) * 300) * 8,
+                            .kind = wall ? BM_EVENT_PIN : BM_EVENT_BEAD, .end = k % 2};
     it[k].b = wall ? -1 - k : 6 + k; /* keys are unique */
     const double big = (k % 4 < 2 ? 1.0 : -1.0) * 9007199254740992.0; /* 2^53 */
     it[k].dissipated = k % 5 == 0 ? big : 1.0 + bm_rng_uniform(&rng);

@@ -41,11 +41,45 @@ int32_t *bm_chunk_room(int32_t *mine, int32_t *cap, int32_t used, int32_t need) 
   return g;
 }
 
+/* A prefix sum in place, a[k + 1] += a[k] for k = 0..n-1 in turn (a[0]
+ * stays), shared by the nt threads of a parallel region (this one t; every
+ * one calls it, and all have the sums when it returns): each thread's range
+ * is summed, then the ranges before it added. Integers: the same for any
+ * count. sums: nt + 1 shared scratch. */
+static void prefix_sum_team(int32_t *a, int64_t n, int64_t *sums, int t, int nt) {
+  const int64_t k0 = n * t / nt, k1 = n * (t + 1) / nt;
+  int32_t s = 0;
+  for (int64_t k = k0; k < k1; ++k) a[k + 1] = s += a[k + 1];
+  sums[t + 1] = s;
+#pragma omp barrier
+#pragma omp single
+  {
+    sums[0] = a[0];
+    for (int u = 0; u < nt; ++u) sums[u + 1] += sums[u];
+  }
+  const int32_t before = (int32_t)sums[t];
+  for (int64_t k = k0; k < k1; ++k) a[k + 1] += before;
+#pragma omp barrier
+}
+
+/* Below this many entries a prefix sum is left to one thread. */
+#define PREFIX_PARALLEL 65536
+
+/* prefix_sum_team on threads of its own. */
+static void prefix_sum(int32_t *a, int64_t n, int threads) {
+  if (threads <= 1 || n < PREFIX_PARALLEL) {
+    for (int64_t k = 0; k < n; ++k) a[k + 1] += a[k];
+    return;
+  }
+  int64_t sums[threads + 1];
+#pragma omp parallel num_threads(threads)
+  prefix_sum_team(a, n, sums, omp_get_thread_num(), omp_get_num_threads());
+}
+
 int bm_pairlist_gather(bm_pairlist *l, int n, int32_t **buf, int failed, int threads) {
   const int n_chunks = (n + BM_BUILD_CHUNK - 1) / BM_BUILD_CHUNK;
   int32_t *start = l->start; /* does not move: the owners are reserved */
-  if (!failed)
-    for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  if (!failed) prefix_sum(start, n, threads);
   if (failed || bm_pairlist_reserve(l, n, start[n])) {
     for (int c = 0; c < n_chunks; ++c) free(buf[c]);
     free(buf);
@@ -348,6 +382,7 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c, int threads) {
   int32_t *restrict cs = c->cell_start, *restrict cb = c->cell_beads, *restrict bc = c->bead_cell;
   int32_t *restrict counts = c->counts;
   const int dx = c->dim[0], dy = c->dim[1], dz = c->dim[2];
+  int64_t sums[threads + 1]; /* prefix_sum_team's */
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -377,10 +412,8 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c, int threads) {
       cs[k + 1] = sum;
     }
 #pragma omp single
-    {
-      cs[0] = 0;
-      for (int64_t k = 0; k < total; ++k) cs[k + 1] += cs[k];
-    }
+    cs[0] = 0;
+    prefix_sum_team(cs, total, sums, t, nt);
     for (int r = t; r < threads; r += nt) {
       int32_t *mine = counts + (int64_t)r * total;
       const int i0 = (int)((int64_t)n * r / threads), i1 = (int)((int64_t)n * (r + 1) / threads);
@@ -551,8 +584,8 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
                             const bm_contact_set *old, bm_pairlist *out, int track, int threads) {
   int n = b->n;
   double rmax = 0.0;
-  for (int i = 0; i < n; ++i)
-    if (b->radius[i] > rmax) rmax = b->radius[i];
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : rmax)
+  for (int i = 0; i < n; ++i) rmax = fmax(rmax, b->radius[i]);
   if (bm_cells_build(b, 2.0 * rmax + skin, cells, threads)) return -1;
   if (bm_pairlist_reserve(out, n, 0)) return -1;
   int32_t *start = out->start;
@@ -643,7 +676,7 @@ int bm_pairlist_compact(const bm_pairlist *l, bm_contact_set *out, int threads) 
     for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) c += l->touching[p];
     start[i + 1] = c;
   }
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  prefix_sum(start, n, threads);
   /* the streams are in pair order: their concatenation is the set */
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int part = 0; part < l->n_parts; ++part) {

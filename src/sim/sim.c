@@ -362,6 +362,15 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
   return BM_OK;
 }
 
+/* The largest bead diameter, m. */
+static double largest_diameter(const bm_beads *b, int threads) {
+  double dmax = 0.0;
+  const int n = b->n;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : dmax)
+  for (int i = 0; i < n; ++i) dmax = fmax(dmax, 2.0 * b->radius[i]);
+  return dmax;
+}
+
 /* Sort beads into cell order, so that neighbours in space are neighbours in
  * memory (cache) and the two halves of the bead range, one per thread, share
  * few pairs. The contact state moves with the beads. Deterministic: the order
@@ -370,19 +379,21 @@ static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_
   bm_beads *b = &s->beads;
   const int n = b->n;
   if (n <= 0) return 0;
-  double rmax = 0.0;
-  for (int i = 0; i < n; ++i)
-    if (b->radius[i] > rmax) rmax = b->radius[i];
+  const double rmax = 0.5 * largest_diameter(b, s->threads);
   if (bm_cells_build(b, 2.0 * rmax + s->skin, &s->cells, s->threads)) return -1;
   memcpy(s->order, s->cells.cell_beads, sizeof(int32_t) * (size_t)n);
-  for (int k = 0; k < n; ++k) s->inverse[s->order[k]] = k;
+  int32_t *restrict order = s->order, *restrict inverse = s->inverse;
+#pragma omp parallel for schedule(static) num_threads(s->threads)
+  for (int k = 0; k < n; ++k) inverse[order[k]] = k;
   if (bm_contact_set_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
       bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order, s->threads) ||
       bm_events_permute_beads(&s->events, s->order))
     return -1;
   *old_b = &s->remap[0];
   *old_w = &s->remap[1];
-  for (int k = 0; k < n; ++k) s->index_of_id[b->id[k]] = k;
+  int32_t *restrict index_of_id = s->index_of_id;
+#pragma omp parallel for schedule(static) num_threads(s->threads)
+  for (int k = 0; k < n; ++k) index_of_id[b->id[k]] = k;
   return 0;
 }
 
@@ -428,14 +439,6 @@ static int bead_lost(const bm_sim *s, int i, double dmax, char *what, size_t siz
     return 1;
   }
   return bead_far(s, i, dmax, what, size);
-}
-
-static double largest_diameter(const bm_beads *b, int threads) {
-  double dmax = 0.0;
-  const int n = b->n;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : dmax)
-  for (int i = 0; i < n; ++i) dmax = fmax(dmax, 2.0 * b->radius[i]);
-  return dmax;
 }
 
 /* The lowest-index bead that has left the run (bead_lost; in_step: finite

@@ -269,23 +269,49 @@ static void count_beads(bm_events *ev, const bm_event_item *it, size_t n, int lo
 
 /* Below this many items a step's counting is left to one thread. */
 #define PARALLEL_ITEMS 512
+#define MAX_SORT_THREADS 256
 
-/* The sorted items counted: spectra (in the window), the interval's sums and
- * (beads) the per-bead sums, on threads (the same figures for any number). */
-static void count_items(bm_events *ev, const bm_event_item *it, size_t n, int spectra, int beads,
-                        int threads) {
+/* The n merged items sorted by key into sorted (keys: scratch of 2 n) and
+ * counted: spectra (in the window), the interval's sums and (beads) the
+ * per-bead sums, on threads. Each thread sorts the items of its range of
+ * owners (a), so the ranges' sorted runs, one after the other, are the
+ * items in key order; the counting then shares them out (count_row and the
+ * others). The same figures for any number of threads. */
+static void sort_and_count(bm_events *ev, const bm_event_item *merged, bm_event_item *sorted, size_t n,
+                           bm_item_key *keys, int spectra, int beads, int threads) {
   beads = beads && ev->bead_events;
-  if (threads < 1 || n < PARALLEL_ITEMS) threads = 1;
   const int nb = ev->n_beads;
+  if (threads < 1 || n < PARALLEL_ITEMS || nb <= 0) threads = 1;
+  if (threads > MAX_SORT_THREADS) threads = MAX_SORT_THREADS;
+  size_t count[MAX_SORT_THREADS + 1];
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    if (t == 0) count_row(ev, it, n);
+    /* owners lo..hi-1 (the first and last ranges open-ended) */
+    const int lo = t == 0 ? INT32_MIN : (int)((int64_t)nb * t / nt);
+    const int hi = t == nt - 1 ? INT32_MAX : (int)((int64_t)nb * (t + 1) / nt);
+    size_t mine = 0;
+    for (size_t k = 0; k < n; ++k) mine += merged[k].a >= lo && merged[k].a < hi;
+    count[t + 1] = mine;
+#pragma omp barrier
+#pragma omp single
+    {
+      count[0] = 0;
+      for (int u = 0; u < nt; ++u) count[u + 1] += count[u];
+    }
+    const size_t at = count[t];
+    size_t m = at;
+    for (size_t k = 0; k < n; ++k)
+      if (merged[k].a >= lo && merged[k].a < hi) keys[m++] = (bm_item_key){item_key(&merged[k]), (uint32_t)k};
+    if (mine > 0) sort_keys(keys + at, keys + n + at, mine);
+    for (size_t k = at; k < at + mine; ++k) sorted[k] = merged[keys[k].at];
+#pragma omp barrier
+    if (t == 0) count_row(ev, sorted, n);
     /* thread 0, which sums the interval, starts at the spectrum after the first */
     if (spectra)
-      for (int q = t; q < BM_N_SPECTRA; q += nt) count_spectrum(ev, it, n, (q + 1) % BM_N_SPECTRA);
+      for (int q = t; q < BM_N_SPECTRA; q += nt) count_spectrum(ev, sorted, n, (q + 1) % BM_N_SPECTRA);
     if (beads)
-      count_beads(ev, it, n, (int)((int64_t)nb * t / nt), (int)((int64_t)nb * (t + 1) / nt));
+      count_beads(ev, sorted, n, (int)((int64_t)nb * t / nt), (int)((int64_t)nb * (t + 1) / nt));
   }
 }
 
@@ -323,12 +349,8 @@ int bm_events_step(bm_events *e, int64_t step, double dt, double torque, double 
         st->lost_items += (int64_t)n;
         rc = -1;
       } else {
-        for (size_t k = 0; k < n; ++k) e->keys[k] = (bm_item_key){item_key(&e->merged.e[k]), (uint32_t)k};
-        sort_keys(e->keys, e->keys + n, n);
-        /* in sorted order, into the second half of the merged buffer */
-        bm_event_item *sorted = e->merged.e + n;
-        for (size_t k = 0; k < n; ++k) sorted[k] = e->merged.e[e->keys[k].at];
-        count_items(e, sorted, n, spectra, in_window, threads);
+        /* in sorted order into the second half of the merged buffer */
+        sort_and_count(e, e->merged.e, e->merged.e + n, n, e->keys, spectra, in_window, threads);
       }
     }
     for (int t = 0; t < e->n_threads; ++t) e->items[t].n = 0;
