@@ -90,9 +90,13 @@ list(REMOVE_ITEM BM_LIB_SOURCES ${CMAKE_SOURCE_DIR}/src/run/study_mpi.c)
 # exactly what include/beadmill declares (beadmill/export.h).
 option(BM_SHARED "build the shared library too" ON)
 # The contact kernel's batch loop, the body forces' and the integrator's loops
-# vectorise only with -O3's loop passes.
+# vectorise only with -O3's loop passes; the pair, wall and mesh passes and the
+# neighbour build run 3 to 15 % faster with them (bench/RESULTS.md), the same
+# results bit for bit (-ffp-contract=off).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/engine/contact_batch.c ${CMAKE_SOURCE_DIR}/src/mill/bodyforce.c
-                            ${CMAKE_SOURCE_DIR}/src/engine/integrate.c PROPERTIES COMPILE_OPTIONS -O3)
+                            ${CMAKE_SOURCE_DIR}/src/engine/integrate.c ${CMAKE_SOURCE_DIR}/src/engine/contact.c
+                            ${CMAKE_SOURCE_DIR}/src/engine/neighbor.c ${CMAKE_SOURCE_DIR}/src/mill/walls.c
+                            ${CMAKE_SOURCE_DIR}/src/mill/mesh_wall.c ${CMAKE_SOURCE_DIR}/src/mill/stl.c PROPERTIES COMPILE_OPTIONS -O3)
 add_library(beadmill STATIC ${BM_LIB_SOURCES})
 set_target_properties(beadmill PROPERTIES EXPORT_NAME beadmill_static)
 target_include_directories(beadmill
