@@ -70,6 +70,57 @@ static void check_split(bm_pairlist *l) {
   CHECK(l->part[1] > m_equal); /* the upper part, dearer, got fewer owners */
 }
 
+/* The list's pairs as contacts (src: the pair's index), renumbered for a
+ * random order of the beads on 1 and on 3 threads: the same set, every
+ * contact where it belongs (owner the lower new index, partners ascending,
+ * the state turned where the two swapped). */
+static void check_remap(const bm_pairlist *l, bm_rng *rng) {
+  const int n = l->n_owner;
+  bm_contact_set old;
+  memset(&old, 0, sizeof old);
+  CHECK(bm_contact_set_reserve(&old, n, l->n, 0, 0) == 0);
+  old.n = l->n;
+  memcpy(old.start, l->start, sizeof(int32_t) * ((size_t)n + 1));
+  memcpy(old.other, l->other, sizeof(int32_t) * (size_t)l->n);
+  for (int32_t p = 0; p < l->n; ++p) old.src[p] = p;
+  int32_t *new_index = malloc(sizeof(int32_t) * (size_t)n), *owner = malloc(sizeof(int32_t) * (size_t)l->n);
+  for (int i = 0; i < n; ++i) new_index[i] = i;
+  for (int i = n - 1; i > 0; --i) {
+    const int k = (int)(bm_rng_uniform(rng) * (i + 1)), t = new_index[i];
+    new_index[i] = new_index[k], new_index[k] = t;
+  }
+  for (int i = 0; i < n; ++i)
+    for (int32_t p = l->start[i]; p < l->start[i + 1]; ++p) owner[p] = i;
+  bm_contact_set one, three;
+  memset(&one, 0, sizeof one);
+  memset(&three, 0, sizeof three);
+  CHECK(bm_contact_set_remap(&old, new_index, 1, &one, 1) == 0);
+  CHECK(bm_contact_set_remap(&old, new_index, 1, &three, 3) == 0);
+  const int same = one.n == three.n && !memcmp(one.start, three.start, sizeof(int32_t) * ((size_t)n + 1)) &&
+                   !memcmp(one.other, three.other, sizeof(int32_t) * (size_t)one.n) &&
+                   !memcmp(one.src, three.src, sizeof(int32_t) * (size_t)one.n);
+  int64_t wrong = 0, turned = 0;
+  for (int a = 0; a < n; ++a)
+    for (int32_t q = one.start[a]; q < one.start[a + 1]; ++q) {
+      const int b = one.other[q], s = one.src[q] >= 0 ? one.src[q] : ~one.src[q];
+      const int i = owner[s], j = l->other[s], swapped = one.src[q] < 0;
+      turned += swapped;
+      wrong += !(a < b) || (q > one.start[a] && one.other[q - 1] >= b) ||
+               new_index[swapped ? j : i] != a || new_index[swapped ? i : j] != b;
+    }
+  printf("  remap of %d contacts (%lld turned): %s on 1 and 3 threads, %lld misplaced\n", one.n,
+         (long long)turned, same ? "the same" : "DIFFERENT", (long long)wrong);
+  CHECK(one.n == l->n);
+  CHECK(same);
+  CHECK(wrong == 0);
+  CHECK(turned > 0);
+  bm_contact_set_free(&old);
+  bm_contact_set_free(&one);
+  bm_contact_set_free(&three);
+  free(new_index);
+  free(owner);
+}
+
 int main(void) {
   bm_beads b;
   memset(&b, 0, sizeof b);
@@ -122,6 +173,7 @@ int main(void) {
   CHECK(ntouch > 1000);
   CHECK(missing == 0);
   free(ref);
+  check_remap(&list, &rng);
   bm_pairlist_free(&list);
   bm_cells_free(&cells);
 

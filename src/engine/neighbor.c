@@ -618,44 +618,55 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
 }
 
 int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, int bead_partners,
-                         bm_contact_set *out) {
+                         bm_contact_set *out, int threads) {
   const int n = old->n_owner;
   if (old->cs || bm_contact_set_reserve(out, n, old->n, 0, 0)) return -1;
   out->from = old->from;
   int32_t *start = out->start;
   memset(start, 0, sizeof(int32_t) * ((size_t)n + 1));
+  const int32_t *restrict o_start = old->start, *restrict o_other = old->other, *restrict o_src = old->src;
   /* new owner of each contact: the lower of the two new indices */
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i)
-    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
+    for (int32_t p = o_start[i]; p < o_start[i + 1]; ++p) {
       int32_t a = new_index[i];
-      if (bead_partners && new_index[old->other[p]] < a) a = new_index[old->other[p]];
+      if (bead_partners && new_index[o_other[p]] < a) a = new_index[o_other[p]];
+#pragma omp atomic
       start[a + 1]++;
     }
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  prefix_sum(start, n, threads);
   out->n = old->n;
   int32_t *fill = malloc(sizeof(int32_t) * ((size_t)n + 1));
   if (!fill) return -1;
   memcpy(fill, start, sizeof(int32_t) * ((size_t)n + 1));
+  /* Each contact to a place of its new owner's, taken in any order: the
+   * partners are sorted below, and an owner's are distinct, so the set comes
+   * out the same for any number of threads. */
+  int32_t *restrict o_out = out->other, *restrict s_out = out->src;
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i)
-    for (int32_t p = old->start[i]; p < old->start[i + 1]; ++p) {
-      int32_t a = new_index[i], b = bead_partners ? new_index[old->other[p]] : old->other[p];
-      int32_t src = old->src[p];
+    for (int32_t p = o_start[i]; p < o_start[i + 1]; ++p) {
+      int32_t a = new_index[i], b = bead_partners ? new_index[o_other[p]] : o_other[p];
+      int32_t src = o_src[p];
       if (bead_partners && b < a) {
         /* the state is the owner's relative to its partner: swapping them turns it */
         int32_t t = a; a = b; b = t;
         src = ~src;
       }
-      int32_t q = fill[a]++;
-      out->other[q] = b;
-      out->src[q] = src;
+      int32_t q;
+#pragma omp atomic capture
+      q = fill[a]++;
+      o_out[q] = b;
+      s_out[q] = src;
     }
   free(fill);
   /* partners ascending within each owner, as bm_pairlist_carry needs */
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i)
     for (int32_t q = start[i] + 1; q < start[i + 1]; ++q)
-      for (int32_t m = q; m > start[i] && out->other[m - 1] > out->other[m]; --m) {
-        int32_t to = out->other[m]; out->other[m] = out->other[m - 1]; out->other[m - 1] = to;
-        int32_t ts = out->src[m]; out->src[m] = out->src[m - 1]; out->src[m - 1] = ts;
+      for (int32_t m = q; m > start[i] && o_out[m - 1] > o_out[m]; --m) {
+        int32_t to = o_out[m]; o_out[m] = o_out[m - 1]; o_out[m - 1] = to;
+        int32_t ts = s_out[m]; s_out[m] = s_out[m - 1]; s_out[m - 1] = ts;
       }
   return 0;
 }

@@ -157,9 +157,9 @@ int bm_pairlist_compact(const bm_pairlist *l, bm_contact_set *out, int threads);
 /* The contacts of old (states by src), renumbered for beads moved from
  * index i to new_index[i]: owners and (bead_partners) partners renumbered,
  * owner the lower index again (the state turned when the two swap),
- * partners ascending. 0 or -1. */
+ * partners ascending; on threads (the same set for any number). 0 or -1. */
 int bm_contact_set_remap(const bm_contact_set *old, const int32_t *new_index, int bead_partners,
-                         bm_contact_set *out);
+                         bm_contact_set *out, int threads);
 
 /* Room for n contacts of n_owner owners: with their states when states
  * (and tracking when track), else with src. 0 or -1. */

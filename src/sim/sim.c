@@ -385,9 +385,9 @@ static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_
   int32_t *restrict order = s->order, *restrict inverse = s->inverse;
 #pragma omp parallel for schedule(static) num_threads(s->threads)
   for (int k = 0; k < n; ++k) inverse[order[k]] = k;
-  if (bm_contact_set_remap(*old_b, s->inverse, 1, &s->remap[0]) ||
-      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1]) || bm_beads_permute(b, s->order, s->threads) ||
-      bm_events_permute_beads(&s->events, s->order))
+  if (bm_contact_set_remap(*old_b, s->inverse, 1, &s->remap[0], s->threads) ||
+      bm_contact_set_remap(*old_w, s->inverse, 0, &s->remap[1], s->threads) ||
+      bm_beads_permute(b, s->order, s->threads) || bm_events_permute_beads(&s->events, s->order, s->threads))
     return -1;
   *old_b = &s->remap[0];
   *old_w = &s->remap[1];

@@ -92,15 +92,17 @@ int bm_events_alloc_beads(bm_events *e, int n) {
   return e->bead_events && e->bead_energy ? 0 : -1;
 }
 
-int bm_events_permute_beads(bm_events *e, const int32_t *order) {
-  const size_t n = (size_t)e->n_beads;
+int bm_events_permute_beads(bm_events *e, const int32_t *order, int threads) {
+  const int64_t n = e->n_beads;
   if (!e->bead_events || n == 0) return 0;
-  double *tmp = malloc(sizeof(double) * n);
+  double *tmp = malloc(sizeof(double) * (size_t)n);
   if (!tmp) return -1;
   double *arr[2] = {e->bead_events, e->bead_energy};
   for (int a = 0; a < 2; ++a) {
-    for (size_t k = 0; k < n; ++k) tmp[k] = arr[a][order[k]];
-    memcpy(arr[a], tmp, sizeof(double) * n);
+    const double *restrict from = arr[a];
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int64_t k = 0; k < n; ++k) tmp[k] = from[order[k]];
+    memcpy(arr[a], tmp, sizeof(double) * (size_t)n);
   }
   free(tmp);
   return 0;

@@ -112,7 +112,7 @@ int bm_events_alloc_beads(bm_events *e, int n);
 
 /* The beads were reordered (bead k is the old bead order[k]): the per-bead
  * sums follow. 0 or -1 (no memory). */
-int bm_events_permute_beads(bm_events *e, const int32_t *order);
+int bm_events_permute_beads(bm_events *e, const int32_t *order, int threads);
 
 /* Whether the interval ends with this step; then close it with the state at
  * its end. */
