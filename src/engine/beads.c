@@ -1,6 +1,8 @@
 #include "engine/beads.h"
 
+#include "core/threads.h"
 #include "core/vec.h"
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -81,4 +83,12 @@ void bm_beads_free(bm_beads *b) {
   free(b->x); free(b->v); free(b->w); free(b->f); free(b->t); free(b->x_build);
   free(b->radius); free(b->inv_mass); free(b->inv_inertia); free(b->id); free(b->material);
   memset(b, 0, sizeof *b);
+}
+
+double bm_beads_largest_radius(const bm_beads *b, int threads) {
+  double rmax = 0.0;
+  const int n = b->n;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : rmax)
+  for (int i = 0; i < n; ++i) rmax = fmax(rmax, b->radius[i]);
+  return rmax;
 }

@@ -59,6 +59,8 @@ int bm_beads_add(bm_beads *b, const double x[3], const double v[3], const double
 /* Reorder: the bead at index order[k] moves to index k, on threads. 0 or -1
  * (no memory). */
 int bm_beads_permute(bm_beads *b, const int32_t *order, int threads);
+/* The largest radius of the beads (0 for none), m, on threads. */
+double bm_beads_largest_radius(const bm_beads *b, int threads);
 void bm_beads_free(bm_beads *b);
 
 #endif

@@ -583,9 +583,7 @@ int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threa
 int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
                             const bm_contact_set *old, bm_pairlist *out, int track, int threads) {
   int n = b->n;
-  double rmax = 0.0;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : rmax)
-  for (int i = 0; i < n; ++i) rmax = fmax(rmax, b->radius[i]);
+  const double rmax = bm_beads_largest_radius(b, threads);
   if (bm_cells_build(b, 2.0 * rmax + skin, cells, threads)) return -1;
   if (bm_pairlist_reserve(out, n, 0)) return -1;
   int32_t *start = out->start;

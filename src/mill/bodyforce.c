@@ -61,13 +61,14 @@ BM_VECTOR_CLONES static void body_forces_range(const bm_bodyforce_pass *p, bm_be
 }
 
 void bm_body_forces(bm_beads *b, const bm_bodyforce_pass *p) {
-  const int n_ranges = bm_bead_split_count(b, p->split, 2048);
+  const int chunk = 2048; /* beads per range without a split */
+  const int n_ranges = bm_bead_split_count(b, p->split, chunk);
 #pragma omp parallel num_threads(p->threads)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     for (int k = t; k < n_ranges; k += nt) {
       int i0, i1;
-      bm_bead_split_range(b, p->split, 2048, k, &i0, &i1);
+      bm_bead_split_range(b, p->split, chunk, k, &i0, &i1);
       body_forces_range(p, b, i0, i1);
     }
   }

@@ -414,7 +414,7 @@ int bm_walls_build_candidates(const bm_wall *walls, int n_walls, const bm_frame 
           while (q < q1 && keep->other[q] < w) ++q;
           if (q < q1 && keep->other[q] == w) mine[used + got++] = w;
         } else if (wall->kind == BM_WALL_MESH) { /* the mesh's surfaces at once */
-          got += mesh_candidates(wall, w, frame, &b->x[3 * i], b->radius[i] + skin, &mine[used + got]);
+          got += mesh_candidates(wall, w, frame, x, reach, &mine[used + got]);
           w += wall->mesh->n_surface - 1;
         } else if (wall->swept ? swept_candidate(wall, state[w], x, along, off, along_w[w], reach, sweep)
                                : bm_wall_candidate(wall, frame, state[w], x, reach, sweep)) {

@@ -362,14 +362,8 @@ static bm_error_code setup_beads(bm_sim *s, const bm_sim_def *def, bm_error *err
   return BM_OK;
 }
 
-/* The largest bead diameter, m. */
-static double largest_diameter(const bm_beads *b, int threads) {
-  double dmax = 0.0;
-  const int n = b->n;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : dmax)
-  for (int i = 0; i < n; ++i) dmax = fmax(dmax, 2.0 * b->radius[i]);
-  return dmax;
-}
+/* The contact pass's split of the beads, for the passes over beads. */
+static bm_bead_split bead_split(const bm_sim *s) { return (bm_bead_split){s->pairs.part, s->pairs.n_parts}; }
 
 /* Sort beads into cell order, so that neighbours in space are neighbours in
  * memory (cache) and the two halves of the bead range, one per thread, share
@@ -379,7 +373,7 @@ static int sort_beads(bm_sim *s, const bm_contact_set **old_b, const bm_contact_
   bm_beads *b = &s->beads;
   const int n = b->n;
   if (n <= 0) return 0;
-  const double rmax = 0.5 * largest_diameter(b, s->threads);
+  const double rmax = bm_beads_largest_radius(b, s->threads);
   if (bm_cells_build(b, 2.0 * rmax + s->skin, &s->cells, s->threads)) return -1;
   memcpy(s->order, s->cells.cell_beads, sizeof(int32_t) * (size_t)n);
   int32_t *restrict order = s->order, *restrict inverse = s->inverse;
@@ -444,7 +438,7 @@ static int bead_lost(const bm_sim *s, int i, double dmax, char *what, size_t siz
 /* The lowest-index bead that has left the run (bead_lost; in_step: finite
  * positions only, bead_far), or -1. */
 static int find_lost_bead(const bm_sim *s, int in_step, char *what, size_t size) {
-  const double dmax = largest_diameter(&s->beads, s->threads);
+  const double dmax = 2.0 * bm_beads_largest_radius(&s->beads, s->threads);
   const int n = s->beads.n;
   int first = INT_MAX;
   /* on every thread (it comes with every rebuild), then the message */
@@ -565,7 +559,7 @@ void bm_sim_compute_forces(bm_sim *s) {
       .wet = s->slurry.enabled && !s->agitator_hold, /* settling is dry */
       .drag_work = s->drag_work,
       .threads = s->threads,
-      .split = {s->pairs.part, s->pairs.n_parts}};
+      .split = bead_split(s)};
   bm_body_forces(&s->beads, &body);
   double t0 = omp_get_wtime();
   s->profile.body_s += t0 - tb;
@@ -796,8 +790,7 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   for (int w = 0; w < s->n_walls; ++w)
     s->wall_sweep_radius = fmax(s->wall_sweep_radius, bm_wall_sweep_radius(&s->walls[w], &s->frame));
   bm_error_code rc = check_timestep(s, err);
-  double rmax = 0.0;
-  for (int i = 0; i < s->beads.n; ++i) rmax = fmax(rmax, s->beads.radius[i]);
+  const double rmax = bm_beads_largest_radius(&s->beads, s->threads);
   if (!rc && s->n_meshes > 0 && rmax + s->skin > s->mesh_reach * (1.0 + 1e-12))
     rc = bm_error_set(err, BM_ERR_SETUP, "walls.meshes: beads of radius %g m with a skin of %g m reach "
                       "beyond the %g m the meshes were binned for", rmax, s->skin, s->mesh_reach);
@@ -967,9 +960,6 @@ static int stop_lost(bm_sim *s) {
            s->beads.id[i], x[0], x[1], x[2], what, s->time);
   return 1;
 }
-
-/* The contact pass's split of the beads, for the passes over beads. */
-static bm_bead_split bead_split(const bm_sim *s) { return (bm_bead_split){s->pairs.part, s->pairs.n_parts}; }
 
 bm_status bm_sim_step(bm_sim *s, int64_t n) {
   const double half_skin2 = 0.25 * s->skin * s->skin;
@@ -1169,7 +1159,7 @@ bm_energy bm_sim_energy(const bm_sim *s) {
 
 int bm_sim_lost_beads(const bm_sim *s) {
   int lost = 0;
-  const double dmax = largest_diameter(&s->beads, s->threads);
+  const double dmax = 2.0 * bm_beads_largest_radius(&s->beads, s->threads);
   for (int i = 0; i < s->beads.n; ++i) {
     if (bead_lost(s, i, dmax, NULL, 0)) {
       ++lost;
