@@ -177,7 +177,11 @@ void bm_sim_pair_counts(const bm_sim *sim, int64_t *bead_pairs, int64_t *wall_pa
  * until they are still: the mean bead speed below still_speed_m_s at every
  * check (each 500 steps) over the last 5 ms, after at least 10 ms; or until
  * max_time_s has passed. Then the moduli come back in four steps of sqrt(10),
- * 500 steps each, so the overlaps shrink gently, and the clock starts again at
+ * 500 steps each, so the overlaps shrink gently. A charge whose finest bead d
+ * is below 1.5 mm settles with the moduli divided by 100 (1.5 mm / d)^2.5 and
+ * a step up to 10 (1.5 mm / d) run steps: the 1.5 mm bed's step (a contact
+ * lasts as d f^-0.4); its moduli come back through each power of sqrt(10)
+ * above that factor, 500 steps each (docs/model.md). Then the clock starts again at
  * t = 0 with the agitator at its speed at t = 0; records made while settling
  * are dropped. Returns BM_OK, or BM_ERR_SETUP when a bead escapes or the
  * beads are not still by max_time_s (the message says how fast they were). */

@@ -17,6 +17,7 @@
 #include "beadmill/run.h"
 #include "core/dirs.h"
 #include "core/error.h"
+#include "mill/fill.h"
 
 static double wall_s(void) {
   struct timespec ts;
@@ -63,8 +64,14 @@ static uint64_t bed_key(const bm_sim_def *d) {
   k.mill.ramp_s = 0.0;
   const unsigned char *p = (const unsigned char *)&k;
   uint64_t h = 1469598103934665603ULL;
-  /* the settling procedure's version: a changed procedure makes new beds */
-  for (const char *v = "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
+  /* the settling procedure's version: a changed procedure makes new beds
+   * (settle-4: beads finer than 1.5 mm settle softer, src/sim/sim.c) */
+  double cd[BM_MAX_SIZES];
+  int cc[BM_MAX_SIZES];
+  const int n_classes = bm_fill_classes(&d->fill, cd, cc);
+  int fine = 0;
+  for (int c = 0; c < n_classes; ++c) fine |= cc[c] > 0 && cd[c] < 1.5e-3;
+  for (const char *v = fine ? "settle-4" : "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
   for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
   /* and what the mesh files hold (a file changed under its name is another set-up) */
   for (int m = 0; m < d->n_meshes; ++m) {

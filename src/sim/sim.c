@@ -1251,8 +1251,9 @@ static void set_dt(bm_sim *s, double dt) {
 
 /* The stiff pair table with moduli times f, and the longest accurate step
  * for it: 15 steps per contact at 0.3 m/s (the speeds of settling), between
- * one and ten run steps. The restitution is kept. */
-static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, double dt_run) {
+ * one and max_steps run steps. The restitution is kept. */
+static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, double dt_run,
+                            double max_steps) {
   s->mat = *stiff;
   for (int i = 0; i < s->mat.n; ++i)
     for (int j = 0; j <= s->mat.n; ++j) { /* the last: against a rigid wall */
@@ -1262,7 +1263,7 @@ static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, doub
       pp->gn_scale *= sqrt(f);
       pp->gt_scale *= sqrt(f);
     }
-  double dt = 10.0 * dt_run;
+  double dt = max_steps * dt_run;
   for (int m = 0; m < s->mat.n; ++m) {
     double rmin = INFINITY, mass = 0.0;
     for (int i = 0; i < s->beads.n; ++i)
@@ -1281,6 +1282,25 @@ static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, doub
   set_dt(s, dt < dt_run ? dt_run : dt);
 }
 
+/* The settling's moduli factor: 0.01, and for beads finer than
+ * BM_SETTLE_FINE_M (the finest of the seed's) (d / BM_SETTLE_FINE_M)^2.5 of
+ * that. A contact lasts as d f^-0.4, so the finer beds keep the settling
+ * step of the 1.5 mm bed. Why: the settling's simulated time hardly shrinks
+ * with the bead size (the charge creeps down round the shaft for some 50 ms
+ * at 1 and 0.5 mm, 80 at 2 mm), so at a fixed softening a finer bed needs as
+ * many steps as a coarse one, each (1.5 mm / d)^3 dearer. The overlaps under
+ * the bed's weight grow as f^-2/3: 0.4 % of a diameter at the bottom of a
+ * 0.5 mm bed, against 0.06 % at 0.01. d is the finest bead's diameter; 1.5 mm
+ * and coarser beds settle as they did before there was a fine rule. */
+#define BM_SETTLE_FINE_M 1.5e-3
+static double settle_softening(const bm_sim *s, double *d_min) {
+  double rmin = INFINITY;
+  for (int i = 0; i < s->beads.n; ++i) rmin = fmin(rmin, s->beads.radius[i]);
+  *d_min = 2.0 * rmin;
+  if (!(*d_min < BM_SETTLE_FINE_M)) return 0.01;
+  return 0.01 * pow(*d_min / BM_SETTLE_FINE_M, 2.5);
+}
+
 bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s,
                             bm_settle_report *rep, bm_error *err) {
   return bm_sim_settle_reporting(s, max_time_s, still_speed_m_s, NULL, NULL, rep, err);
@@ -1296,9 +1316,14 @@ bm_error_code bm_sim_settle_reporting(bm_sim *s, double max_time_s, double still
    * at 0.3 m/s, the speeds of settling, at most 10 run steps); the
    * restitution is kept. Overlaps are 100^(2/3) = 22 times the stiff ones,
    * still below 0.1% of a diameter under a bed's weight; the moduli then come
-   * back in steps (below). A viscous drag of rate 100/s takes the energy out. */
+   * back in steps (below). A viscous drag of rate 100/s takes the energy out.
+   * Beads finer than 1.5 mm settle softer still (settle_softening), and their
+   * step may be as many more run steps as their contact is longer. */
   const bm_materials stiff = s->mat;
-  soften_contacts(s, &stiff, 0.01, dt_run);
+  double d_min;
+  const double soft = settle_softening(s, &d_min);
+  const double max_steps = soft < 0.01 ? 10.0 * BM_SETTLE_FINE_M / d_min : 10.0;
+  soften_contacts(s, &stiff, soft, dt_run, max_steps);
   const double settle_dt = s->dt;
   s->agitator_hold = 1;
   s->agitator_omega = 0.0;
@@ -1326,10 +1351,19 @@ bm_error_code bm_sim_settle_reporting(bm_sim *s, double max_time_s, double still
     still = still_since >= 0.0 && s->time - still_since >= hold_s && s->time >= t_min;
   }
   /* back to the true moduli by steps of sqrt(10), so the overlaps shrink
-   * gently and the drag takes what they release */
-  const double stages[4] = {0.0316227766, 0.1, 0.316227766, 1.0};
-  for (int k = 0; k < 4 && s->status == BM_STATUS_RUNNING; ++k) {
-    soften_contacts(s, &stiff, stages[k], dt_run);
+   * gently and the drag takes what they release: the powers 10^(-k/2) above
+   * the settling's factor (four from 0.01; seven from a 0.5 mm bed's) */
+  double stages[24];
+  int n_stages = 0;
+  for (int k = 20; k > 4; --k) {
+    const double f = pow(10.0, -0.5 * k);
+    if (f > soft * (1.0 + 1e-9)) stages[n_stages++] = f;
+  }
+  if (soft < 0.01) stages[n_stages++] = 0.01;
+  const double top[4] = {0.0316227766, 0.1, 0.316227766, 1.0};
+  for (int k = 0; k < 4; ++k) stages[n_stages++] = top[k];
+  for (int k = 0; k < n_stages && s->status == BM_STATUS_RUNNING; ++k) {
+    soften_contacts(s, &stiff, stages[k], dt_run, max_steps);
     bm_sim_step(s, chunk);
   }
   s->mat = stiff;
