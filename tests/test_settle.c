@@ -55,12 +55,12 @@ static double settle_step(double d, int *still) {
 int main(void) {
   {
     int still[4];
-    const double fine = settle_step(0.5e-3, &still[0]), finer = settle_step(0.75e-3, &still[1]);
-    const double ref = settle_step(1.5e-3, &still[2]), coarse = settle_step(3e-3, &still[3]);
+    const double d050 = settle_step(0.5e-3, &still[0]), d075 = settle_step(0.75e-3, &still[1]);
+    const double d150 = settle_step(1.5e-3, &still[2]), d300 = settle_step(3e-3, &still[3]);
     for (int k = 0; k < 4; ++k) CHECK(still[k]);
-    CHECK(fabs(fine / ref - 1.0) < 1e-9);
-    CHECK(fabs(finer / ref - 1.0) < 1e-9);
-    CHECK(fabs(coarse / ref - 2.0) < 1e-9);
+    CHECK(fabs(d050 / d150 - 1.0) < 1e-9);
+    CHECK(fabs(d075 / d150 - 1.0) < 1e-9);
+    CHECK(fabs(d300 / d150 - 2.0) < 1e-9);
   }
   bm_sim *a = small_mill(), *b = small_mill();
   CHECK(a && b);

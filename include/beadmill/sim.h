@@ -185,6 +185,8 @@ void bm_sim_pair_counts(const bm_sim *sim, int64_t *bead_pairs, int64_t *wall_pa
  * t = 0 with the agitator at its speed at t = 0; records made while settling
  * are dropped. Returns BM_OK, or BM_ERR_SETUP when a bead escapes or the
  * beads are not still by max_time_s (the message says how fast they were). */
+/* m: a charge with beads finer than this settles softer (above) */
+#define BM_SETTLE_FINE_DIAMETER_M 1.5e-3
 typedef struct bm_settle_report {
   double settle_time_s;    /* simulated */
   int64_t steps;

@@ -70,7 +70,7 @@ static uint64_t bed_key(const bm_sim_def *d) {
   int cc[BM_MAX_SIZES];
   const int n_classes = bm_fill_classes(&d->fill, cd, cc);
   int fine = 0;
-  for (int c = 0; c < n_classes; ++c) fine |= cc[c] > 0 && cd[c] < 1.5e-3;
+  for (int c = 0; c < n_classes; ++c) fine |= cc[c] > 0 && cd[c] < BM_SETTLE_FINE_DIAMETER_M;
   for (const char *v = fine ? "settle-4" : "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
   for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
   /* and what the mesh files hold (a file changed under its name is another set-up) */

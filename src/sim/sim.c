@@ -1283,8 +1283,8 @@ static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, doub
 }
 
 /* The settling's moduli factor: 0.01, and for beads finer than
- * BM_SETTLE_FINE_M (the finest of the seed's) (d / BM_SETTLE_FINE_M)^2.5 of
- * that. A contact lasts as d f^-0.4, so the finer beds keep the settling
+ * BM_SETTLE_FINE_DIAMETER_M (1.5 mm, the finest of the seed's) (d / 1.5 mm)^2.5
+ * of that. A contact lasts as d f^-0.4, so the finer beds keep the settling
  * step of the 1.5 mm bed. Why: the settling's simulated time hardly shrinks
  * with the bead size (the charge creeps down round the shaft for some 50 ms
  * at 1 and 0.5 mm, 80 at 2 mm), so at a fixed softening a finer bed needs as
@@ -1292,13 +1292,12 @@ static void soften_contacts(bm_sim *s, const bm_materials *stiff, double f, doub
  * the bed's weight grow as f^-2/3: 0.4 % of a diameter at the bottom of a
  * 0.5 mm bed, against 0.06 % at 0.01. d is the finest bead's diameter; 1.5 mm
  * and coarser beds settle as they did before there was a fine rule. */
-#define BM_SETTLE_FINE_M 1.5e-3
 static double settle_softening(const bm_sim *s, double *d_min) {
   double rmin = INFINITY;
   for (int i = 0; i < s->beads.n; ++i) rmin = fmin(rmin, s->beads.radius[i]);
   *d_min = 2.0 * rmin;
-  if (!(*d_min < BM_SETTLE_FINE_M)) return 0.01;
-  return 0.01 * pow(*d_min / BM_SETTLE_FINE_M, 2.5);
+  if (!(*d_min < BM_SETTLE_FINE_DIAMETER_M)) return 0.01;
+  return 0.01 * pow(*d_min / BM_SETTLE_FINE_DIAMETER_M, 2.5);
 }
 
 bm_error_code bm_sim_settle(bm_sim *s, double max_time_s, double still_speed_m_s,
@@ -1322,7 +1321,7 @@ bm_error_code bm_sim_settle_reporting(bm_sim *s, double max_time_s, double still
   const bm_materials stiff = s->mat;
   double d_min;
   const double soft = settle_softening(s, &d_min);
-  const double max_steps = soft < 0.01 ? 10.0 * BM_SETTLE_FINE_M / d_min : 10.0;
+  const double max_steps = soft < 0.01 ? 10.0 * BM_SETTLE_FINE_DIAMETER_M / d_min : 10.0;
   soften_contacts(s, &stiff, soft, dt_run, max_steps);
   const double settle_dt = s->dt;
   s->agitator_hold = 1;
