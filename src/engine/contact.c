@@ -75,12 +75,33 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
         bm_contact_job *restrict jobs = bt->job;
         double *restrict col = bt->col;
         const size_t cap = (size_t)bt->cap;
+        /* First the pairs that touch now or did last step, without a branch
+         * on either (which one a pair is, the predictor cannot guess): their
+         * owner and pair index, in pair order, into jobs. */
+        int32_t n_hits = 0;
         for (int i = ia; i < ib; ++i) {
           const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
           const double ri = radius[i];
           const int32_t p1 = start[i + 1];
           for (int32_t p = start[i]; p < p1; ++p) {
             const int j = other[p];
+            const double *xj = &X[3 * j];
+            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+            const double rsum = ri + radius[j];
+            jobs[n_hits].i = i;
+            jobs[n_hits].p = p;
+            n_hits += (bm_dot(d, d) < rsum * rsum) | touching[p];
+          }
+        }
+        /* Then those, in the same order: the touching ones become the batch's
+         * jobs (in place: job k <= hit h), the others end. */
+        for (int32_t h = 0; h < n_hits; ++h) {
+          const int i = jobs[h].i;
+          const int32_t p = jobs[h].p;
+          const int j = other[p];
+          const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
+          const double ri = radius[i];
+          {
             const double *xj = &X[3 * j];
             const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
             const double rsum = ri + radius[j];
