@@ -34,9 +34,13 @@ static int batch_reserve(bm_contact_batch *bt, int32_t n) {
   return 0;
 }
 
-/* Each part runs in chunks of owners: a scan finds the touching pairs and
- * ends the contacts that came apart, a batch computes the touching ones, and
- * a sequential pass sums them per owner in pair order and records onsets. */
+/* Each part runs in chunks of owners: a branch-free scan lists the pairs
+ * that touch now or touched last step (about one listed pair in ten), a pass
+ * over those fills the batch with the touching ones and ends the contacts
+ * that came apart, the kernel computes the batch, and a sequential pass sums
+ * it per owner in pair order and records onsets. The scan in two passes
+ * keeps the branch on "touching" out of the loop over every pair: its
+ * outcome follows no pattern the predictor could learn. */
 void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
   bm_beads *b = pass->beads;
   bm_pairlist *l = pass->pairs;
@@ -75,9 +79,8 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
         bm_contact_job *restrict jobs = bt->job;
         double *restrict col = bt->col;
         const size_t cap = (size_t)bt->cap;
-        /* First the pairs that touch now or did last step, without a branch
-         * on either (which one a pair is, the predictor cannot guess): their
-         * owner and pair index, in pair order, into jobs. */
+        /* First the pairs that touch now or did last step, without a branch:
+         * their owner and pair index, in pair order, into jobs. */
         int32_t n_hits = 0;
         for (int i = ia; i < ib; ++i) {
           const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
