@@ -7,7 +7,7 @@
 # neighbouring sizes (the exponent of N).
 #   bash bench/settle_times.sh [BUILD_DIR]
 #   env: SIZES ("3 2 1.5 1"; add 0.5 for the 1.8 million-bead charge, about
-#        half an hour here), THREADS (2), KEEP (a folder to keep the beds in)
+#        26 minutes here), THREADS (2), KEEP (a folder to keep the beds in)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
