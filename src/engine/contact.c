@@ -104,61 +104,59 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
           const int j = other[p];
           const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
           const double ri = radius[i];
-          {
-            const double *xj = &X[3 * j];
-            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-            const double rsum = ri + radius[j];
-            const double dist2 = bm_dot(d, d);
-            const int was = touching[p];
-            const int32_t old = bm_contact_life_read(was, &r);
-            if (dist2 < rsum * rsum) {
-              const int k = n_jobs++;
-              jobs[k] = (bm_contact_job){.i = i, .j = j, .p = p, .old = old};
-              for (int m = 0; m < 3; ++m) {
-                col[(BM_BC_D0 + m) * cap + k] = d[m];
-                col[(BM_BC_VI0 + m) * cap + k] = V[3 * i + m];
-                col[(BM_BC_VJ0 + m) * cap + k] = V[3 * j + m];
-                col[(BM_BC_WI0 + m) * cap + k] = W[3 * i + m];
-                col[(BM_BC_WJ0 + m) * cap + k] = W[3 * j + m];
-              }
-              col[BM_BC_RI * cap + k] = ri;
-              col[BM_BC_RJ * cap + k] = radius[j];
-              col[BM_BC_IMI * cap + k] = inv_mass[i];
-              col[BM_BC_IMJ * cap + k] = inv_mass[j];
-              col[BM_BC_WAS * cap + k] = was;
-              const bm_contact_state *c = was ? &rd->cs[old] : NULL;
-              for (int m = 0; m < 3; ++m) {
-                col[(BM_BC_S0 + m) * cap + k] = c ? c->shear[m] : 0.0;
-                col[(BM_BC_FJ0 + m) * cap + k] = c ? c->fj[m] : 0.0;
-                col[(BM_BC_TI0 + m) * cap + k] = c ? c->ti[m] : 0.0;
-                col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
-              }
-              col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
-              if (uniform) continue;
-              const bm_pair_props *pp = &pair[b->material[i]][b->material[j]];
-              col[BM_BC_YSTAR * cap + k] = pp->y_star;
-              col[BM_BC_GSTAR * cap + k] = pp->g_star;
-              col[BM_BC_GN * cap + k] = pp->gn_scale;
-              col[BM_BC_GT * cap + k] = pp->gt_scale;
-              col[BM_BC_DAMP * cap + k] = pp->damping;
-              col[BM_BC_MU * cap + k] = pp->friction;
-              col[BM_BC_MUR * cap + k] = pp->rolling_friction;
-              continue;
+          const double *xj = &X[3 * j];
+          const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+          const double rsum = ri + radius[j];
+          const double dist2 = bm_dot(d, d);
+          const int was = touching[p];
+          const int32_t old = bm_contact_life_read(was, &r);
+          if (dist2 < rsum * rsum) {
+            const int k = n_jobs++;
+            jobs[k] = (bm_contact_job){.i = i, .j = j, .p = p, .old = old};
+            for (int m = 0; m < 3; ++m) {
+              col[(BM_BC_D0 + m) * cap + k] = d[m];
+              col[(BM_BC_VI0 + m) * cap + k] = V[3 * i + m];
+              col[(BM_BC_VJ0 + m) * cap + k] = V[3 * j + m];
+              col[(BM_BC_WI0 + m) * cap + k] = W[3 * i + m];
+              col[(BM_BC_WJ0 + m) * cap + k] = W[3 * j + m];
             }
-            if (!was) continue;
-            /* the contact ends: the last half of its last step's work */
-            touching[p] = 0;
-            const bm_contact_state *c = &rd->cs[old];
-            const double work = bm_contact_life_end(&life, i, j, BM_EVENT_BEAD, c,
-                                                    bm_contact_power(c->fj, c->ti, c->tj, 0.0,
-                                                                     &b->v[3 * i], &b->v[3 * j],
-                                                                     &b->w[3 * i], &b->w[3 * j]));
-            if (life.records) {
-              double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
-              relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
-              bm_contact_life_record(&life, &rd->track[old], b->id[i], b->id[j], BM_EVENT_BEAD,
-                                     1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], vr, nn, work);
+            col[BM_BC_RI * cap + k] = ri;
+            col[BM_BC_RJ * cap + k] = radius[j];
+            col[BM_BC_IMI * cap + k] = inv_mass[i];
+            col[BM_BC_IMJ * cap + k] = inv_mass[j];
+            col[BM_BC_WAS * cap + k] = was;
+            const bm_contact_state *c = was ? &rd->cs[old] : NULL;
+            for (int m = 0; m < 3; ++m) {
+              col[(BM_BC_S0 + m) * cap + k] = c ? c->shear[m] : 0.0;
+              col[(BM_BC_FJ0 + m) * cap + k] = c ? c->fj[m] : 0.0;
+              col[(BM_BC_TI0 + m) * cap + k] = c ? c->ti[m] : 0.0;
+              col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
             }
+            col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
+            if (uniform) continue;
+            const bm_pair_props *pp = &pair[b->material[i]][b->material[j]];
+            col[BM_BC_YSTAR * cap + k] = pp->y_star;
+            col[BM_BC_GSTAR * cap + k] = pp->g_star;
+            col[BM_BC_GN * cap + k] = pp->gn_scale;
+            col[BM_BC_GT * cap + k] = pp->gt_scale;
+            col[BM_BC_DAMP * cap + k] = pp->damping;
+            col[BM_BC_MU * cap + k] = pp->friction;
+            col[BM_BC_MUR * cap + k] = pp->rolling_friction;
+            continue;
+          }
+          /* a hit that does not touch touched last step: it ends, with the last half
+           * of its last step's work */
+          touching[p] = 0;
+          const bm_contact_state *c = &rd->cs[old];
+          const double work = bm_contact_life_end(&life, i, j, BM_EVENT_BEAD, c,
+                                                  bm_contact_power(c->fj, c->ti, c->tj, 0.0,
+                                                                   &b->v[3 * i], &b->v[3 * j],
+                                                                   &b->w[3 * i], &b->w[3 * j]));
+          if (life.records) {
+            double dist = sqrt(dist2), nn[3] = {d[0] / dist, d[1] / dist, d[2] / dist}, vr[3];
+            relative_velocity(b, i, j, nn, ri, b->radius[j], vr);
+            bm_contact_life_record(&life, &rd->track[old], b->id[i], b->id[j], BM_EVENT_BEAD,
+                                   1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], vr, nn, work);
           }
         }
         bm_contact_batch_eval(pass->law, uniform, n_jobs, bt->cap, col);
