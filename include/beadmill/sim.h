@@ -171,6 +171,10 @@ void bm_sim_contact_counts(const bm_sim *sim, int64_t *bead_bead, int64_t *bead_
  * pairs and bead-wall candidates. */
 void bm_sim_pair_counts(const bm_sim *sim, int64_t *bead_pairs, int64_t *wall_pairs);
 
+/* m: a charge whose finest bead is finer than this settles softer, with the
+ * step of a bed of this size (bm_sim_settle, below) */
+#define BM_SETTLE_FINE_DIAMETER_M 1.5e-3
+
 /* Let the beads settle with the agitator held at rest, under gravity and a
  * viscous drag of rate 100/s (settling only), with the moduli divided by 100
  * and a step up to 10 times the run's (15 steps per contact at 0.3 m/s),
@@ -185,8 +189,6 @@ void bm_sim_pair_counts(const bm_sim *sim, int64_t *bead_pairs, int64_t *wall_pa
  * t = 0 with the agitator at its speed at t = 0; records made while settling
  * are dropped. Returns BM_OK, or BM_ERR_SETUP when a bead escapes or the
  * beads are not still by max_time_s (the message says how fast they were). */
-/* m: a charge with beads finer than this settles softer (above) */
-#define BM_SETTLE_FINE_DIAMETER_M 1.5e-3
 typedef struct bm_settle_report {
   double settle_time_s;    /* simulated */
   int64_t steps;
