@@ -332,6 +332,20 @@ static void spectrum_bins(void) {
     if (k + 1 < BM_SPECTRUM_BINS) ok &= bm_spectrum_bin(0.999999 * bm_spectrum_edge(k + 1)) == k;
   }
   CHECK(ok);
+  /* against a linear search, at and beside every edge and over 24 decades */
+  double edge[BM_SPECTRUM_BINS];
+  for (int k = 0; k < BM_SPECTRUM_BINS; ++k) edge[k] = bm_spectrum_edge(k);
+  int same = 1;
+  for (int m = 0; m <= 240000; ++m) {
+    const int k = m % BM_SPECTRUM_BINS;
+    const double e = m < BM_SPECTRUM_BINS       ? nextafter(edge[k], 0.0)
+                     : m < 2 * BM_SPECTRUM_BINS ? nextafter(edge[k], INFINITY)
+                                                : 1e-19 * pow(10.0, 24.0 * m / 240000.0);
+    int want = 0;
+    while (want + 1 < BM_SPECTRUM_BINS && edge[want + 1] <= e) ++want;
+    same &= bm_spectrum_bin(e) == want;
+  }
+  CHECK(same);
   CHECK(bm_spectrum_bin(0.0) == 0 && bm_spectrum_bin(1e-30) == 0);
   CHECK(bm_spectrum_bin(1e9) == BM_SPECTRUM_BINS - 1 && bm_spectrum_bin(INFINITY) == BM_SPECTRUM_BINS - 1);
   CHECK(bm_spectrum_bin(NAN) == 0 && bm_spectrum_bin(-1.0) == 0);

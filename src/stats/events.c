@@ -21,33 +21,46 @@ double bm_spectrum_edge(int k) {
   return BM_SPECTRUM_MIN_J * pow(10.0, (double)k / BM_SPECTRUM_PER_DECADE);
 }
 
-/* The bins' lower edges, bm_spectrum_edge(k), made once, then NaN (never <= an
- * energy, +inf included) up to a power of two: a bin is found by a bisection of fixed length, which the
- * compiler makes without branches (an energy's bin is not predictable, and a
- * mispredicted branch per halving cost more than the rest of an event's
- * bookkeeping), and not by log10 and pow per event. */
-#define EDGES 128 /* a power of two >= BM_SPECTRUM_BINS */
-static double spectrum_edges[EDGES];
+/* The bins' lower edges, bm_spectrum_edge(k), made once, then NaN (never <=
+ * an energy, +inf included) for the two past the last; and for each binary
+ * exponent E (biased, as a double stores it) the last bin whose edge is <=
+ * 2^E (0 if none). The edges are a factor 10^0.2 = 1.58 apart, so an octave
+ * [2^E, 2^(E+1)) holds at most two of them: an energy's bin is its octave's
+ * or one of the next two, found by two comparisons without a branch (a bin
+ * is not predictable), not by log10 per event nor by a bisection (seven
+ * dependent loads, which made half of the statistics phase's time). */
+static double spectrum_edges[BM_SPECTRUM_BINS + 2];
+static uint8_t octave_bin[2048];
 static pthread_once_t spectrum_edges_once = PTHREAD_ONCE_INIT;
 
 static void make_spectrum_edges(void) {
-  for (int k = 0; k < EDGES; ++k) spectrum_edges[k] = k < BM_SPECTRUM_BINS ? bm_spectrum_edge(k) : NAN;
+  for (int k = 0; k < BM_SPECTRUM_BINS + 2; ++k)
+    spectrum_edges[k] = k < BM_SPECTRUM_BINS ? bm_spectrum_edge(k) : NAN;
+  for (int be = 0; be < 2048; ++be) {
+    const double low = be == 0 ? 0.0 : be == 2047 ? INFINITY : ldexp(1.0, be - 1023);
+    int k = 0;
+    while (k + 1 < BM_SPECTRUM_BINS && spectrum_edges[k + 1] <= low) ++k;
+    octave_bin[be] = (uint8_t)k;
+  }
 }
 
 int bm_spectrum_bin(double e) {
   pthread_once(&spectrum_edges_once, make_spectrum_edges);
   if (!(e > BM_SPECTRUM_MIN_J)) return 0;
   /* the largest k with edge(k) <= e (the first bin also takes what is below) */
-  int k = 0;
-  for (int half = EDGES / 2; half > 0; half /= 2) k += (e >= spectrum_edges[k + half]) ? half : 0;
-  return k;
+  uint64_t bits;
+  memcpy(&bits, &e, sizeof bits);
+  const int k = octave_bin[(bits >> 52) & 2047u];
+  return k + (e >= spectrum_edges[k + 1]) + (e >= spectrum_edges[k + 2]);
 }
 
 int bm_events_init(bm_events *e, int n_threads) {
   memset(e, 0, sizeof *e);
-  e->items = calloc((size_t)n_threads, sizeof *e->items);
-  e->records = calloc((size_t)n_threads, sizeof *e->records);
+  e->items = aligned_alloc(64, (size_t)n_threads * sizeof *e->items);
+  e->records = aligned_alloc(64, (size_t)n_threads * sizeof *e->records);
   if (!e->items || !e->records) return -1;
+  memset(e->items, 0, (size_t)n_threads * sizeof *e->items);
+  memset(e->records, 0, (size_t)n_threads * sizeof *e->records);
   e->n_threads = n_threads;
   e->stats.steps_per_row = 1;
   return 0;

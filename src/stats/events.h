@@ -23,13 +23,16 @@ typedef struct bm_event_item {
   double dissipated; /* end: J */
 } bm_event_item;
 
+/* A thread's buffers, each on cache lines of its own (64 bytes, the array
+ * aligned to them): a push writes n, and two threads' counts on one line
+ * made every push a cache miss on the other core. */
 typedef struct bm_item_buffer {
-  bm_event_item *e;
+  _Alignas(64) bm_event_item *e;
   size_t n, cap;
 } bm_item_buffer;
 
 typedef struct bm_record_buffer {
-  bm_contact_record *r;
+  _Alignas(64) bm_contact_record *r;
   size_t n, cap;
 } bm_record_buffer;
 
