@@ -253,6 +253,13 @@ typedef struct bm_probes_def {
 /* "auto" for the keys that take it (statistics.warmup_s, run.dt_s). */
 #define BM_AUTO (-1.0)
 
+/* The default Verlet skin, in smallest bead diameters. The lists are
+ * rebuilt when a bead has moved half the skin; a larger skin means more
+ * listed pairs but fewer rebuilds. In the running MiniZeta 0.3 was the
+ * fastest (2 mm beads: 13 % faster than 0.15; 3 mm: 6 %; bench/RESULTS.md,
+ * "Speed II, fifth session"). */
+#define BM_SKIN_DIAMETERS 0.3
+
 typedef struct bm_sim_def {
   double dt_s;         /* time step; default 1.1e-6 (seed Table 1); the case reader turns
                           run.dt_s: auto into a number (bm_sim_def_auto_dt) */
@@ -272,7 +279,8 @@ typedef struct bm_sim_def {
   double linear_tangential_ratio;  /* linear model k_t / k_n; default 2/7 */
   double impact_speed_m_s;         /* fastest expected impact speed, for the
                                       time-step check; 0 = estimated */
-  double skin_m;                   /* Verlet skin; 0 = 0.15 x smallest diameter */
+  double skin_m;                   /* Verlet skin; 0 = BM_SKIN_DIAMETERS x smallest
+                                      diameter */
   double max_overlap_fraction;     /* stop when an overlap exceeds this fraction
                                       of the smaller radius; default 0.2 */
 

@@ -234,7 +234,7 @@ const field bm_case_keys[N_TOP] = {
      AT_SIM(max_overlap_fraction), GT(0), LE(1)},
 
     {.key = "neighbor.skin_m", .type = F_NUMBER, .unit = "m",
-     .doc = "Verlet skin; 0 = 0.15 x smallest bead diameter", AT_SIM(skin_m), GE(0)},
+     .doc = "Verlet skin; 0 = 0.3 x smallest bead diameter", AT_SIM(skin_m), GE(0)},
 
     {.key = "materials", .type = F_MATERIALS, .unit = "-",
      .def_text = "one material \"zirconia\" with the defaults below",

@@ -73,6 +73,13 @@ static uint64_t bed_key(const bm_sim_def *d) {
   for (int c = 0; c < n_classes; ++c) fine |= cc[c] > 0 && cd[c] < BM_SETTLE_FINE_DIAMETER_M;
   for (const char *v = fine ? "settle-4" : "settle-3"; *v; ++v) h = (h ^ (unsigned char)*v) * 1099511628211ULL;
   for (size_t i = 0; i < sizeof k; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  /* the default skin in force (the lists' rebuilds, and so the bed's last
+   * bits, follow it): a changed default makes new beds */
+  if (!(d->skin_m > 0.0)) {
+    const double f = BM_SKIN_DIAMETERS;
+    const unsigned char *q = (const unsigned char *)&f;
+    for (size_t i = 0; i < sizeof f; ++i) h = (h ^ q[i]) * 1099511628211ULL;
+  }
   /* and what the mesh files hold (a file changed under its name is another set-up) */
   for (int m = 0; m < d->n_meshes; ++m) {
     FILE *f = fopen(d->meshes[m].file, "rb");

@@ -255,7 +255,7 @@ static double mesh_reach(const bm_sim_def *d) {
     const int n = bm_fill_classes(&d->fill, cd, cc);
     for (int k = 0; k < n; ++k) dmin = fmin(dmin, cd[k]), dmax = fmax(dmax, cd[k]);
   }
-  const double skin = d->skin_m > 0.0 ? d->skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
+  const double skin = d->skin_m > 0.0 ? d->skin_m : (isfinite(dmin) ? BM_SKIN_DIAMETERS * dmin : 1e-4);
   return 0.5 * dmax + skin;
 }
 
@@ -783,7 +783,7 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   double dmin = INFINITY;
   for (int i = 0; i < s->beads.n; ++i)
     if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
-  s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? 0.15 * dmin : 1e-4);
+  s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? BM_SKIN_DIAMETERS * dmin : 1e-4);
   /* the pins may move as far as the beads between rebuilds of the wall list */
   s->wall_sweep = s->skin;
   s->wall_sweep_radius = 0.0;
