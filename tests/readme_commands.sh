@@ -96,12 +96,16 @@ done
 ls runs/geometry/*.stl > /dev/null 2>&1 || fail "runs/geometry: no STL files"
 [ "$(tail -n +2 runs/quick-study/study.csv | wc -l)" -eq 3 ] || fail "runs/quick-study/study.csv: not 3 conditions"
 [ -e "$HOME/.local/include/beadmill/run.h" ] || fail "cmake --install: no headers under \$HOME/.local"
-# The default run's folder at most half of the 96,846,544 bytes the same case
-# wrote before its frames and checkpoint were compressed (afd42f6, 32 frames;
-# docs/outputs.md), with those 32 frames (beads and agitator, 64 data sets).
+# The default run's folder at most half of what the same case wrote before its
+# frames and checkpoint were compressed: 96,846,544 bytes with 32 frames at
+# afd42f6, a base64 frame 2.6 MB (docs/outputs.md). The run lasts until E_w is
+# steady, so its frame count follows the results: the reference is taken for
+# as many frames (beads and agitator: 2 data sets a frame).
 size=$(du -sb runs/minizeta | cut -f1)
 sets=$(grep -c '<DataSet' runs/minizeta/beads.pvd)
-echo "readme: runs/minizeta: $size bytes, $sets data sets in beads.pvd"
-[ "$sets" -eq 64 ] || fail "runs/minizeta/beads.pvd: $sets data sets, not the 64 the size was measured with"
-[ "$size" -le 48423272 ] || fail "runs/minizeta: $size bytes, more than half of 96,846,544"
+frames=$((sets / 2))
+ref=$((96846544 + (frames - 32) * 2600000))
+echo "readme: runs/minizeta: $size bytes, $sets data sets in beads.pvd; the old format's $ref bytes for $frames frames"
+[ "$frames" -ge 8 ] && [ $((sets % 2)) -eq 0 ] || fail "runs/minizeta/beads.pvd: $sets data sets, not 2 for each of 8 frames or more"
+[ "$size" -le $((ref / 2)) ] || fail "runs/minizeta: $size bytes, more than half of the $ref the old format took for $frames frames"
 echo "readme: every README command worked, in order, in a clean copy"

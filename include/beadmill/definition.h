@@ -256,8 +256,8 @@ typedef struct bm_probes_def {
 /* The default Verlet skin, in smallest bead diameters. The lists are
  * rebuilt when a bead has moved half the skin; a larger skin means more
  * listed pairs but fewer rebuilds. In the running MiniZeta 0.3 was the
- * fastest (2 mm beads: 13 % faster than 0.15; 3 mm: 6 %; bench/RESULTS.md,
- * "Speed II, fifth session"). */
+ * fastest (2 mm beads, dry: 11 % faster than 0.15, wet 1 to 7 %; 3 mm: 6 %;
+ * bench/RESULTS.md, "Speed II, fifth session"). */
 #define BM_SKIN_DIAMETERS 0.3
 
 typedef struct bm_sim_def {

@@ -28,7 +28,7 @@ double bm_spectrum_edge(int k) {
  * [2^E, 2^(E+1)) holds at most two of them: an energy's bin is its octave's
  * or one of the next two, found by two comparisons without a branch (a bin
  * is not predictable), not by log10 per event nor by a bisection (seven
- * dependent loads, which made half of the statistics phase's time). */
+ * dependent loads: about a third of the counting's time). */
 static double spectrum_edges[BM_SPECTRUM_BINS + 2];
 static uint8_t octave_bin[2048];
 static pthread_once_t spectrum_edges_once = PTHREAD_ONCE_INIT;
