@@ -241,6 +241,12 @@ static bm_error_code check_timestep(bm_sim *s, bm_error *err) {
   return BM_OK;
 }
 
+/* The skin: skin_m if set, else BM_SKIN_DIAMETERS smallest diameters (dmin
+ * infinite: no beads). */
+static double skin_of(double skin_m, double dmin) {
+  return skin_m > 0.0 ? skin_m : (isfinite(dmin) ? BM_SKIN_DIAMETERS * dmin : 1e-4);
+}
+
 /* The reach of the mesh walls' grids: the largest bead radius plus the
  * skin, both as the definition will give them (bm_sim_finish_setup). */
 static double mesh_reach(const bm_sim_def *d) {
@@ -255,8 +261,7 @@ static double mesh_reach(const bm_sim_def *d) {
     const int n = bm_fill_classes(&d->fill, cd, cc);
     for (int k = 0; k < n; ++k) dmin = fmin(dmin, cd[k]), dmax = fmax(dmax, cd[k]);
   }
-  const double skin = d->skin_m > 0.0 ? d->skin_m : (isfinite(dmin) ? BM_SKIN_DIAMETERS * dmin : 1e-4);
-  return 0.5 * dmax + skin;
+  return 0.5 * dmax + skin_of(d->skin_m, dmin);
 }
 
 static bm_error_code setup_walls(bm_sim *s, bm_error *err) {
@@ -783,7 +788,7 @@ bm_error_code bm_sim_finish_setup(bm_sim *s, bm_error *err) {
   double dmin = INFINITY;
   for (int i = 0; i < s->beads.n; ++i)
     if (2.0 * s->beads.radius[i] < dmin) dmin = 2.0 * s->beads.radius[i];
-  s->skin = s->def.skin_m > 0.0 ? s->def.skin_m : (isfinite(dmin) ? BM_SKIN_DIAMETERS * dmin : 1e-4);
+  s->skin = skin_of(s->def.skin_m, dmin);
   /* the pins may move as far as the beads between rebuilds of the wall list */
   s->wall_sweep = s->skin;
   s->wall_sweep_radius = 0.0;
