@@ -15,7 +15,7 @@
 const char bm_bench_usage[] =
     "  beadmill bench [CASE.yaml] [--dry|--wet] [--bead-mm D] [--threads N|N,M,...]\n"
     "                 [--block N] [--warmup N] [--steps N] [--set KEY=VALUE]... [--beds DIR]\n"
-    "                 [--bed FILE]\n"
+    "                 [--bed FILE] [--against VARIANT]\n"
     "      Speed of a case (default examples/minizeta.yaml): from its settled bed (made\n"
     "      once, kept in DIR, default runs/beds), the agitator started from rest, N warm-up\n"
     "      steps (default 2000), then N timed steps (default 10000). Prints bead-steps/s,\n"
@@ -29,7 +29,12 @@ const char bm_bench_usage[] =
     "      contact takes as many steps (unless --set run.dt_s=...); 1 mm is about 230,000\n"
     "      beads in the MiniZeta, 0.5 mm 1.8 million. --bed FILE: start from\n"
     "      that settled bed of another set-up with the same beads (a meshed mill timed\n"
-    "      from its analytic twin's bed, bench/mesh_speed.sh).\n";
+    "      from its analytic twin's bed, bench/mesh_speed.sh).\n"
+    "      --against VARIANT (for developers, with --threads N,N): the first count's\n"
+    "      turns run an older variant of one pass, the second's the default, with the\n"
+    "      same results; the second's ratio is the default's speed-up. VARIANT:\n"
+    "      scalar-scan (the pair search without AVX-512), any-radius (the pair loop's\n"
+    "      path for beads of several radii, on beads of one).\n";
 
 static void on_bed_event(const bm_run_event *e, void *quiet) {
   bm_cli_print_bed_event(e, *(const int *)quiet);
@@ -57,18 +62,24 @@ static int parse_thread_list(const char *s, int counts[8]) {
 
 /* Scaling: a line per count and the 'bench:' line. */
 static void print_scaling(const bm_bench_result *r, const char *case_path, const bm_sim_def *def,
-                          const int *counts, int n_counts, long long steps, long long block) {
+                          const int *counts, int n_counts, long long steps, long long block,
+                          const char *against) {
   const int n = r->beads;
   const double rate0 = (double)n * (double)steps / r->wall_s[0];
   for (int c = 0; c < n_counts; ++c) {
     const double rate = (double)n * (double)steps / r->wall_s[c];
-    printf("%d thread%s: %.4g bead-steps/s, %.3f times %d thread%s; phases (s):", counts[c],
-           counts[c] == 1 ? " " : "s", rate, rate / rate0, counts[0], counts[0] == 1 ? "" : "s");
+    if (against)
+      printf("%d thread%s, %s: %.4g bead-steps/s, %.3f times the %s; phases (s):", counts[c],
+             counts[c] == 1 ? "" : "s", c == 0 ? against : "default", rate, rate / rate0, against);
+    else
+      printf("%d thread%s: %.4g bead-steps/s, %.3f times %d thread%s; phases (s):", counts[c],
+             counts[c] == 1 ? " " : "s", rate, rate / rate0, counts[0], counts[0] == 1 ? "" : "s");
     for (int k = 0; k < BM_BENCH_PHASES; ++k) printf(" %s %.3f", bm_bench_phase_names[k], r->phase_s[c][k]);
     printf("\n");
   }
   printf("bench: case=%s beads=%d diameter_mm=%g wet=%d steps=%lld block=%lld", case_path, n,
          def->fill.diameter_m * 1e3, def->slurry.enabled, steps, block);
+  if (against) printf(" against=%s", against);
   for (int c = 0; c < n_counts; ++c)
     printf(" threads=%d wall_s=%.4f bead_steps_per_s=%.6g scaling=%.4f", counts[c], r->wall_s[c],
            (double)n * (double)steps / r->wall_s[c], (double)n * (double)steps / r->wall_s[c] / rate0);
@@ -92,6 +103,8 @@ int bm_cmd_bench(int argc, char **argv) {
   int counts[8], n_counts = 0;
   const char *thread_list = "";
   const char *wet_set = NULL;
+  int against = BM_BENCH_AGAINST_NONE;
+  const char *against_name = NULL;
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i];
     int has = i + 1 < argc;
@@ -118,12 +131,20 @@ int bm_cmd_bench(int argc, char **argv) {
       overrides[n_over++] = argv[++i];
     } else if (!strcmp(a, "--beds") && has) beds = argv[++i];
     else if (!strcmp(a, "--bed") && has) bed_file = argv[++i];
-    else if (a[0] == '-') {
+    else if (!strcmp(a, "--against") && has) {
+      const char *v = argv[++i];
+      against_name = v;
+      if (!strcmp(v, "scalar-scan")) against = BM_BENCH_AGAINST_SCALAR_SCAN;
+      else if (!strcmp(v, "any-radius")) against = BM_BENCH_AGAINST_ANY_RADIUS;
+      else return bench_error("--against: scalar-scan or any-radius");
+    } else if (a[0] == '-') {
       char msg[300];
       snprintf(msg, sizeof msg, "unknown option or missing value: %s", a);
       return bench_error(msg);
     } else case_path = a;
   }
+  if (against && n_counts != 2)
+    return bench_error("--against: with two thread counts (--threads 2,2): the first runs the older variant");
   if (wet_set) overrides[n_over++] = wet_set;
   /* --bead-mm: the step scaled with the diameter, so that a contact takes as
    * many steps as in the case (a Hertz contact lasts in proportion to the
@@ -182,6 +203,7 @@ int bm_cmd_bench(int argc, char **argv) {
   bd.warmup_steps = warmup;
   bd.steps = steps;
   bd.block = block;
+  bd.against = against;
   bd.n_counts = n_counts > 1 ? n_counts : 0;
   for (int k = 0; k < n_counts && k < BM_BENCH_MAX_COUNTS; ++k) bd.counts[k] = counts[k];
   bm_bench_result br;
@@ -194,7 +216,7 @@ int bm_cmd_bench(int argc, char **argv) {
     rc = 1;
   }
   if (n_counts > 1) {
-    if (rc == 0) print_scaling(&br, case_path, def, counts, n_counts, steps, block);
+    if (rc == 0) print_scaling(&br, case_path, def, counts, n_counts, steps, block, against_name);
     bm_sim_free(sim);
     bm_case_free(c);
     return rc;

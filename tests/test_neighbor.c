@@ -156,6 +156,24 @@ int main(void) {
     }
   CHECK(bad_order == 0);
   free(ref);
+  /* the scalar scan lists the same pairs in the same order as the vector
+   * one the machine runs (where it has one) */
+  const int vector = bm_neighbor_scan_vector();
+  CHECK(bm_neighbor_scan_scalar(1) == 0);
+  bm_cells cells_s;
+  memset(&cells_s, 0, sizeof cells_s);
+  bm_pairlist scalar;
+  memset(&scalar, 0, sizeof scalar);
+  CHECK(bm_neighbor_build_beads(&b, skin, &cells_s, NULL, &scalar, 0, 2) == 0);
+  CHECK(bm_neighbor_scan_scalar(0) == vector);
+  int differ = scalar.n != list.n;
+  for (int i = 0; i <= n && !differ; ++i) differ = scalar.start[i] != list.start[i];
+  for (int64_t q = 0; q < list.n && !differ; ++q) differ = scalar.other[q] != list.other[q];
+  printf("  scan: %s; the scalar scan's list the same: %s\n", vector ? "AVX-512" : "scalar",
+         differ ? "no" : "yes");
+  CHECK(!differ);
+  bm_pairlist_free(&scalar);
+  bm_cells_free(&cells_s);
   check_split(&list);
 
   /* move every bead by just under half the skin: the old list still holds

@@ -8,7 +8,10 @@
 #include <omp.h>
 
 #include "check.h"
+#include "engine/contact.h"
+#include "engine/neighbor.h"
 #include "scene.h"
+#include "sim/sim.h"
 
 static bm_sim *run_n(int threads, int count, int switching, size_t *collisions);
 static bm_sim *run(int threads, size_t *collisions) { return run_n(threads, 2000, 0, collisions); }
@@ -73,6 +76,21 @@ int main(void) {
   bm_collision_summary sd;
   bm_sim_collision_summary(d, &sd);
   CHECK(memcmp(&sa, &sd, sizeof sa) == 0);
+  /* these beads have one radius: the pair loop's path for several radii and
+   * the scalar pair search give the same bits as the default paths */
+  CHECK(a->pairs.radius_all == 1e-3);
+  bm_contact_any_radius(1);
+  bm_neighbor_scan_scalar(1);
+  size_t cg = 0;
+  bm_sim *h = run(2, &cg);
+  bm_contact_any_radius(0);
+  bm_neighbor_scan_scalar(0);
+  printf("  general pair loop and scalar search: %zu collisions\n", cg);
+  CHECK(cg == ca);
+  CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(h), bytes) == 0);
+  CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(h), bytes) == 0);
+  CHECK(memcmp(bm_sim_angular_velocities(a), bm_sim_angular_velocities(h), bytes) == 0);
+  bm_sim_free(h);
   /* made for 3 threads, run on 3, 1 and 2 in turn */
   size_t cs = 0;
   bm_sim *sw = run_n(3, 2000, 1, &cs);

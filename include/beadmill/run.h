@@ -179,7 +179,17 @@ typedef struct bm_bench_def {
   int n_counts;         /* default 1: counts[0] = the sim's thread count */
   int counts[BM_BENCH_MAX_COUNTS];
   int64_t block;        /* default 250 */
+  /* For developers: with two counts, the first's turns run an older variant
+   * of one pass, the second's the default (the same results), so that the
+   * second's ratio is the variant's speed-up, measured in one run. */
+  int against;          /* BM_BENCH_AGAINST_*; default none */
 } bm_bench_def;
+
+enum {
+  BM_BENCH_AGAINST_NONE = 0,
+  BM_BENCH_AGAINST_SCALAR_SCAN, /* the pair search's scalar scan, not its AVX-512 one */
+  BM_BENCH_AGAINST_ANY_RADIUS   /* the pair loop's path for beads of several radii */
+};
 
 /* bm_bench_def with every default (n_counts 0: the sim's own thread count). */
 bm_bench_def bm_bench_def_default(void);

@@ -41,6 +41,10 @@ static int batch_reserve(bm_contact_batch *bt, int32_t n) {
  * it per owner in pair order and records onsets. The scan in two passes
  * keeps the branch on "touching" out of the loop over every pair: its
  * outcome follows no pattern the predictor could learn. */
+static int any_radius = 0; /* bm_contact_any_radius */
+
+void bm_contact_any_radius(int any) { any_radius = any; }
+
 void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
   bm_beads *b = pass->beads;
   bm_pairlist *l = pass->pairs;
@@ -82,18 +86,33 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
         /* First the pairs that touch now or did last step, without a branch:
          * their owner and pair index, in pair order, into jobs. */
         int32_t n_hits = 0;
-        for (int i = ia; i < ib; ++i) {
-          const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
-          const double ri = radius[i];
-          const int32_t p1 = start[i + 1];
-          for (int32_t p = start[i]; p < p1; ++p) {
-            const int j = other[p];
-            const double *xj = &X[3 * j];
-            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-            const double rsum = ri + radius[j];
-            jobs[n_hits].i = i;
-            jobs[n_hits].p = p;
-            n_hits += (bm_dot(d, d) < rsum * rsum) | touching[p];
+        if (l->radius_all > 0.0 && !any_radius) { /* one radius: the same sum for every pair */
+          const double rsum = l->radius_all + l->radius_all, rsum2 = rsum * rsum;
+          for (int i = ia; i < ib; ++i) {
+            const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
+            const int32_t p1 = start[i + 1];
+            for (int32_t p = start[i]; p < p1; ++p) {
+              const double *xj = &X[3 * other[p]];
+              const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+              jobs[n_hits].i = i;
+              jobs[n_hits].p = p;
+              n_hits += (bm_dot(d, d) < rsum2) | touching[p];
+            }
+          }
+        } else {
+          for (int i = ia; i < ib; ++i) {
+            const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
+            const double ri = radius[i];
+            const int32_t p1 = start[i + 1];
+            for (int32_t p = start[i]; p < p1; ++p) {
+              const int j = other[p];
+              const double *xj = &X[3 * j];
+              const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+              const double rsum = ri + radius[j];
+              jobs[n_hits].i = i;
+              jobs[n_hits].p = p;
+              n_hits += (bm_dot(d, d) < rsum * rsum) | touching[p];
+            }
           }
         }
         /* Then those, in the same order: the touching ones become the batch's

@@ -8,6 +8,17 @@
 
 #include "core/threads.h"
 
+/* The pair scan's AVX-512 variant (scan_rows_avx512), picked at run time. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define BM_SCAN_AVX512 1
+#else
+#define BM_SCAN_AVX512 0
+#endif
+
+/* Room past a scan's hits: a vector store writes eight entries. */
+#define BM_SCAN_SLACK 8
+
 static int grow_array(void **p, size_t elem, size_t n) {
   void *q = realloc(*p, elem * (n ? n : 1));
   if (!q) return -1;
@@ -301,7 +312,7 @@ void bm_contact_set_free(bm_contact_set *c) {
 }
 
 void bm_cells_free(bm_cells *c) {
-  free(c->cell_start); free(c->cell_beads); free(c->cell_pos); free(c->bead_cell); free(c->counts);
+  free(c->cell_start); free(c->cell_beads); free(c->cell_x); free(c->cell_y); free(c->cell_z); free(c->cell_r); free(c->bead_cell); free(c->counts);
   memset(c, 0, sizeof *c);
 }
 
@@ -365,7 +376,10 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c, int threads) {
   }
   if (n > c->n_beads_cap) {
     if (grow_array((void **)&c->cell_beads, sizeof(int32_t), (size_t)n) ||
-        grow_array((void **)&c->cell_pos, 4 * sizeof(double), (size_t)n) ||
+        grow_array((void **)&c->cell_x, sizeof(double), (size_t)n) ||
+        grow_array((void **)&c->cell_y, sizeof(double), (size_t)n) ||
+        grow_array((void **)&c->cell_z, sizeof(double), (size_t)n) ||
+        grow_array((void **)&c->cell_r, sizeof(double), (size_t)n) ||
         grow_array((void **)&c->bead_cell, sizeof(int32_t), (size_t)n))
       return -1;
     c->n_beads_cap = n;
@@ -423,65 +437,110 @@ int bm_cells_build(const bm_beads *b, double cutoff, bm_cells *c, int threads) {
 #pragma omp for schedule(static)
     for (int q = 0; q < n; ++q) {
       const int i = cb[q];
-      double *pos = &c->cell_pos[4 * (size_t)q];
-      pos[0] = b->x[3 * i];
-      pos[1] = b->x[3 * i + 1];
-      pos[2] = b->x[3 * i + 2];
-      pos[3] = b->radius[i];
+      c->cell_x[q] = b->x[3 * i];
+      c->cell_y[q] = b->x[3 * i + 1];
+      c->cell_z[q] = b->x[3 * i + 2];
+      c->cell_r[q] = b->radius[i];
     }
   }
   return 0;
 }
 
-/* The partners j > i of bead i within cutoff r_i + r_j + skin, into out
- * (room for cell_bound's count), unsorted. The 3 cells along x of each of
- * the 9 rows around i are one run of cell_beads; the test is branch-free. */
-static int32_t scan_bead(const bm_beads *b, const bm_cells *c, double skin, int i,
-                         int32_t *restrict out) {
-  const double xi0 = b->x[3 * i], xi1 = b->x[3 * i + 1], xi2 = b->x[3 * i + 2];
-  const double ri = b->radius[i];
-  int32_t cell = c->bead_cell[i];
-  int ix = (int)(cell % c->dim[0]), iy = (int)((cell / c->dim[0]) % c->dim[1]),
-      iz = (int)(cell / ((int64_t)c->dim[0] * c->dim[1]));
+/* The runs of cell_beads around a bead: the 3 cells along x of each of the
+ * up to 9 rows (y, z) around its cell are one run each. */
+typedef struct bead_rows {
+  int n;
+  int32_t q0[9], q1[9];
+  int32_t total; /* the beads in them: a bound on the bead's partners */
+} bead_rows;
+
+static void rows_around(const bm_cells *c, int i, bead_rows *rw) {
+  const int32_t cell = c->bead_cell[i];
+  const int ix = (int)(cell % c->dim[0]), iy = (int)((cell / c->dim[0]) % c->dim[1]),
+            iz = (int)(cell / ((int64_t)c->dim[0] * c->dim[1]));
   const int x0 = ix > 0 ? ix - 1 : 0, x1 = ix + 1 < c->dim[0] ? ix + 1 : c->dim[0] - 1;
-  int32_t found = 0;
+  rw->n = 0;
+  rw->total = 0;
   for (int z = iz - 1; z <= iz + 1; ++z) {
     if (z < 0 || z >= c->dim[2]) continue;
     for (int y = iy - 1; y <= iy + 1; ++y) {
       if (y < 0 || y >= c->dim[1]) continue;
       const int64_t row = ((int64_t)z * c->dim[1] + y) * c->dim[0];
-      const int32_t q1 = c->cell_start[row + x1 + 1];
-      const int32_t *restrict cell_beads = c->cell_beads;
-      const double *restrict cell_pos = c->cell_pos;
-      for (int32_t q = c->cell_start[row + x0]; q < q1; ++q) {
-        const int32_t j = cell_beads[q];
-        const double *pj = &cell_pos[4 * (size_t)q];
-        const double d0 = pj[0] - xi0, d1 = pj[1] - xi1, d2 = pj[2] - xi2;
-        const double cut = ri + pj[3] + skin;
-        out[found] = j;
-        found += (j > i) & (d0 * d0 + d1 * d1 + d2 * d2 < cut * cut);
-      }
+      const int32_t q0 = c->cell_start[row + x0], q1 = c->cell_start[row + x1 + 1];
+      rw->q0[rw->n] = q0;
+      rw->q1[rw->n++] = q1;
+      rw->total += q1 - q0;
     }
   }
+}
+
+/* The partners j > i of bead i within cutoff r_i + r_j + skin among the runs
+ * rw, into out (room for rw->total + BM_SCAN_SLACK), unsorted; branch-free.
+ * The test's arithmetic is the same in every variant: the same pairs. */
+static int32_t scan_rows(const bm_cells *c, const bead_rows *rw, const double xi[3], double ri,
+                         double skin, int i, int32_t *restrict out) {
+  const int32_t *restrict cell_beads = c->cell_beads;
+  const double *restrict cx = c->cell_x, *restrict cy = c->cell_y, *restrict cz = c->cell_z,
+               *restrict cr = c->cell_r;
+  int32_t found = 0;
+  for (int k = 0; k < rw->n; ++k)
+    for (int32_t q = rw->q0[k]; q < rw->q1[k]; ++q) {
+      const int32_t j = cell_beads[q];
+      const double d0 = cx[q] - xi[0], d1 = cy[q] - xi[1], d2 = cz[q] - xi[2];
+      const double cut = ri + cr[q] + skin;
+      out[found] = j;
+      found += (j > i) & (d0 * d0 + d1 * d1 + d2 * d2 < cut * cut);
+    }
   return found;
 }
 
-/* The beads in the 27 cells around bead i: a bound on its partners. */
-static int32_t cell_bound(const bm_cells *c, int i) {
-  int32_t cell = c->bead_cell[i];
-  int ix = (int)(cell % c->dim[0]), iy = (int)((cell / c->dim[0]) % c->dim[1]),
-      iz = (int)(cell / ((int64_t)c->dim[0] * c->dim[1]));
-  int32_t total = 0;
-  for (int z = iz - 1; z <= iz + 1; ++z) {
-    if (z < 0 || z >= c->dim[2]) continue;
-    for (int y = iy - 1; y <= iy + 1; ++y) {
-      if (y < 0 || y >= c->dim[1]) continue;
-      int64_t row = ((int64_t)z * c->dim[1] + y) * c->dim[0];
-      int x0 = ix > 0 ? ix - 1 : 0, x1 = ix + 1 < c->dim[0] ? ix + 1 : c->dim[0] - 1;
-      total += c->cell_start[row + x1 + 1] - c->cell_start[row + x0];
+#if BM_SCAN_AVX512
+/* scan_rows eight entries at a time: the same sums in the same order (no
+ * fused multiply-add), the hits packed with a compress; each store writes
+ * eight entries, hence the slack. */
+__attribute__((target("avx512f,avx512vl"))) static int32_t
+scan_rows_avx512(const bm_cells *c, const bead_rows *rw, const double xi[3], double ri, double skin,
+                 int i, int32_t *restrict out) {
+  const __m512d x0 = _mm512_set1_pd(xi[0]), x1 = _mm512_set1_pd(xi[1]), x2 = _mm512_set1_pd(xi[2]);
+  const __m512d vri = _mm512_set1_pd(ri), vskin = _mm512_set1_pd(skin);
+  const __m256i vi = _mm256_set1_epi32(i);
+  int32_t found = 0;
+  for (int k = 0; k < rw->n; ++k)
+    for (int32_t q = rw->q0[k]; q < rw->q1[k]; q += 8) {
+      const int32_t left = rw->q1[k] - q;
+      const __mmask8 lanes = left >= 8 ? (__mmask8)0xFF : (__mmask8)((1u << left) - 1u);
+      const __m512d d0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(lanes, c->cell_x + q), x0);
+      const __m512d d1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(lanes, c->cell_y + q), x1);
+      const __m512d d2 = _mm512_sub_pd(_mm512_maskz_loadu_pd(lanes, c->cell_z + q), x2);
+      const __m512d cut = _mm512_add_pd(_mm512_add_pd(vri, _mm512_maskz_loadu_pd(lanes, c->cell_r + q)), vskin);
+      const __m512d dd = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)),
+                                       _mm512_mul_pd(d2, d2));
+      const __m256i j = _mm256_maskz_loadu_epi32(lanes, c->cell_beads + q);
+      const __mmask8 hit = _mm512_mask_cmp_pd_mask(lanes, dd, _mm512_mul_pd(cut, cut), _CMP_LT_OQ) &
+                           _mm256_cmpgt_epi32_mask(j, vi);
+      _mm256_storeu_si256((__m256i *)(out + found), _mm256_maskz_compress_epi32(hit, j));
+      found += __builtin_popcount(hit);
     }
-  }
-  return total;
+  return found;
+}
+
+#endif
+
+static int scan_scalar_only = 0; /* bm_neighbor_scan_scalar */
+
+int bm_neighbor_scan_scalar(int scalar_only) {
+  scan_scalar_only = scalar_only;
+  return bm_neighbor_scan_vector();
+}
+
+int bm_neighbor_scan_vector(void) {
+#if BM_SCAN_AVX512
+  if (scan_scalar_only) return 0;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+#else
+  return 0;
+#endif
 }
 
 static void sort_segment(int32_t *a, int32_t n) {
@@ -593,6 +652,8 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   int32_t **buf = calloc((size_t)(n_chunks > 0 ? n_chunks : 1), sizeof *buf);
   if (!buf) return -1;
   int failed = 0;
+  const int vector = bm_neighbor_scan_vector();
+  (void)vector;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(| : failed)
   for (int c = 0; c < n_chunks; ++c) {
     const int i0 = c * BM_BUILD_CHUNK, i1 = i0 + BM_BUILD_CHUNK < n ? i0 + BM_BUILD_CHUNK : n;
@@ -600,9 +661,17 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     int32_t *mine = malloc(sizeof(int32_t) * (size_t)cap);
     for (int i = i0; i < i1 && mine; ++i) {
       /* a bead's partners are among the beads of the 27 cells around it */
-      mine = bm_chunk_room(mine, &cap, used, cell_bound(cells, i));
+      bead_rows rw;
+      rows_around(cells, i, &rw);
+      mine = bm_chunk_room(mine, &cap, used, rw.total + BM_SCAN_SLACK);
       if (!mine) break;
-      int32_t got = scan_bead(b, cells, skin, i, mine + used);
+      const double *xi = &b->x[3 * i];
+#if BM_SCAN_AVX512
+      const int32_t got = vector ? scan_rows_avx512(cells, &rw, xi, b->radius[i], skin, i, mine + used)
+                                 : scan_rows(cells, &rw, xi, b->radius[i], skin, i, mine + used);
+#else
+      const int32_t got = scan_rows(cells, &rw, xi, b->radius[i], skin, i, mine + used);
+#endif
       sort_segment(mine + used, got);
       start[i + 1] = got;
       used += got;
@@ -611,6 +680,9 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     if (!mine) failed = 1;
   }
   if (bm_pairlist_gather(out, n, buf, failed, threads)) return -1;
+  out->radius_all = n > 0 ? b->radius[0] : 0.0;
+  for (int i = 1; i < n && out->radius_all > 0.0; ++i)
+    if (b->radius[i] != out->radius_all) out->radius_all = 0.0;
   if (bm_pairlist_set_parts(out, threads, 1, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }

@@ -71,6 +71,8 @@ typedef struct bm_pairlist {
   double *part_time;      /* per part: seconds its force passes took since the split; the
                              next split moves work from the slower parts (bm_pairlist_set_parts) */
   int state_lost;         /* a stream could not grow (no memory): the physics is broken */
+  double radius_all;      /* bead-bead lists: the radius of every bead when all have one
+                             (the pair loop then needs no partner's radius), else 0; m */
 } bm_pairlist;
 
 /* Touching contacts by owner and then partner: what a rebuild carries over,
@@ -97,13 +99,24 @@ typedef struct bm_cells {
   int64_t n_cells, cap_cells;
   int32_t *cell_start; /* n_cells + 1 */
   int32_t *cell_beads; /* bead indices sorted by cell, ascending within a cell */
-  double *cell_pos;    /* 4 per entry of cell_beads: that bead's x, y, z and radius, m
-                          (the scan then reads memory in order) */
+  double *cell_x, *cell_y, *cell_z, *cell_r; /* per entry of cell_beads: that bead's
+                          x, y, z and radius, m (the scan reads them in order, a
+                          vector of entries at a time) */
   int32_t *bead_cell;
   int n_beads_cap;
   int32_t *counts;     /* scratch: each thread's count of its beads per cell */
   int64_t counts_cap;
 } bm_cells;
+
+/* Whether the pair scan of bm_neighbor_build_beads runs its AVX-512 variant
+ * (on x86-64 where the machine has AVX-512F and VL): 1 or 0. Both find the
+ * same pairs. */
+int bm_neighbor_scan_vector(void);
+
+/* For tests: the scalar scan even where the vector one would run (1), or
+ * the choice back to the machine (0). Not while a build runs. Returns
+ * bm_neighbor_scan_vector() after. */
+int bm_neighbor_scan_scalar(int scalar_only);
 
 /* Build a new bead-bead list into out for cutoff r_i + r_j + skin, with
  * threads parts, carrying the state of the contacts in old (may be NULL).

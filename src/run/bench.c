@@ -7,6 +7,8 @@
 
 #include "beadmill/run.h"
 #include "core/error.h"
+#include "engine/contact.h"
+#include "engine/neighbor.h"
 
 const char *const bm_bench_phase_names[BM_BENCH_PHASES] = {"body+slurry", "neighbour", "contact",
                                                            "walls", "integrate", "statistics"};
@@ -31,6 +33,12 @@ static void add_phases(const bm_profile *p0, const bm_profile *p1, double out[BM
   out[5] += p1->statistics_s - p0->statistics_s;
 }
 
+/* The older variant of def->against on (older) or off. */
+static void set_against(int against, int older) {
+  if (against == BM_BENCH_AGAINST_SCALAR_SCAN) bm_neighbor_scan_scalar(older);
+  if (against == BM_BENCH_AGAINST_ANY_RADIUS) bm_contact_any_radius(older);
+}
+
 bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result *res, bm_error *err) {
   memset(res, 0, sizeof *res);
   res->beads = bm_sim_bead_count(sim);
@@ -46,6 +54,7 @@ bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result
     const int64_t m = def->steps - done < block ? def->steps - done : block;
     for (int c = 0; c < n_counts && st == BM_STATUS_RUNNING; ++c) {
       if (n_counts > 1 && bm_sim_set_threads(sim, counts[c], err)) return err->code;
+      if (n_counts > 1) set_against(def->against, c == 0);
       const bm_profile p0 = bm_sim_profile(sim);
       const double t0 = wall_s();
       st = bm_sim_step(sim, m);
@@ -54,6 +63,7 @@ bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result
       add_phases(&p0, &p1, res->phase_s[c]);
     }
   }
+  set_against(def->against, 0);
   res->rebuilds = bm_sim_profile(sim).rebuilds - rebuilds0;
   res->wall_rebuilds = bm_sim_profile(sim).wall_rebuilds - wall_rebuilds0;
   res->status = st;
