@@ -34,7 +34,8 @@ const char bm_bench_usage[] =
     "      turns run an older variant of one pass, the second's the default, with the\n"
     "      same results; the second's ratio is the default's speed-up. VARIANT:\n"
     "      scalar-scan (the pair search without AVX-512), any-radius (the pair loop's\n"
-    "      path for beads of several radii, on beads of one).\n";
+    "      path for beads of several radii, on beads of one), split-kicks (a step's\n"
+    "      two half kicks in passes of their own, not joined to the next step's).\n";
 
 static void on_bed_event(const bm_run_event *e, void *quiet) {
   bm_cli_print_bed_event(e, *(const int *)quiet);
@@ -136,7 +137,8 @@ int bm_cmd_bench(int argc, char **argv) {
       against_name = v;
       if (!strcmp(v, "scalar-scan")) against = BM_BENCH_AGAINST_SCALAR_SCAN;
       else if (!strcmp(v, "any-radius")) against = BM_BENCH_AGAINST_ANY_RADIUS;
-      else return bench_error("--against: scalar-scan or any-radius");
+      else if (!strcmp(v, "split-kicks")) against = BM_BENCH_AGAINST_SPLIT_KICKS;
+      else return bench_error("--against: scalar-scan, any-radius or split-kicks");
     } else if (a[0] == '-') {
       char msg[300];
       snprintf(msg, sizeof msg, "unknown option or missing value: %s", a);

@@ -9,6 +9,7 @@
 
 #include "check.h"
 #include "engine/contact.h"
+#include "engine/integrate.h"
 #include "engine/neighbor.h"
 #include "scene.h"
 #include "sim/sim.h"
@@ -76,16 +77,19 @@ int main(void) {
   bm_collision_summary sd;
   bm_sim_collision_summary(d, &sd);
   CHECK(memcmp(&sa, &sd, sizeof sa) == 0);
-  /* these beads have one radius: the pair loop's path for several radii and
-   * the scalar pair search give the same bits as the default paths */
+  /* these beads have one radius: the pair loop's path for several radii,
+   * the scalar pair search and the half kicks in passes of their own give
+   * the same bits as the default paths */
   CHECK(a->pairs.radius_all == 1e-3);
   bm_contact_any_radius(1);
   bm_neighbor_scan_scalar(1);
+  bm_integrate_split_kicks(1);
   size_t cg = 0;
   bm_sim *h = run(2, &cg);
   bm_contact_any_radius(0);
   bm_neighbor_scan_scalar(0);
-  printf("  general pair loop and scalar search: %zu collisions\n", cg);
+  bm_integrate_split_kicks(0);
+  printf("  general pair loop, scalar search, split kicks: %zu collisions\n", cg);
   CHECK(cg == ca);
   CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(h), bytes) == 0);
   CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(h), bytes) == 0);

@@ -86,33 +86,29 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
         /* First the pairs that touch now or did last step, without a branch:
          * their owner and pair index, in pair order, into jobs. */
         int32_t n_hits = 0;
+        /* one loop over the chunk's pairs, not one per owner: a bead has about
+         * ten, and the end of each short loop would be a mispredicted branch */
+        const int32_t *restrict owner = l->owner;
+        const int32_t p_end = start[ib];
         if (l->radius_all > 0.0 && !any_radius) { /* one radius: the same sum for every pair */
           const double rsum = l->radius_all + l->radius_all, rsum2 = rsum * rsum;
-          for (int i = ia; i < ib; ++i) {
-            const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
-            const int32_t p1 = start[i + 1];
-            for (int32_t p = start[i]; p < p1; ++p) {
-              const double *xj = &X[3 * other[p]];
-              const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-              jobs[n_hits].i = i;
-              jobs[n_hits].p = p;
-              n_hits += (bm_dot(d, d) < rsum2) | touching[p];
-            }
+          for (int32_t p = start[ia]; p < p_end; ++p) {
+            const int i = owner[p];
+            const double *xi = &X[3 * i], *xj = &X[3 * other[p]];
+            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+            jobs[n_hits].i = i;
+            jobs[n_hits].p = p;
+            n_hits += (bm_dot(d, d) < rsum2) | touching[p];
           }
         } else {
-          for (int i = ia; i < ib; ++i) {
-            const double xi[3] = {X[3 * i], X[3 * i + 1], X[3 * i + 2]};
-            const double ri = radius[i];
-            const int32_t p1 = start[i + 1];
-            for (int32_t p = start[i]; p < p1; ++p) {
-              const int j = other[p];
-              const double *xj = &X[3 * j];
-              const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-              const double rsum = ri + radius[j];
-              jobs[n_hits].i = i;
-              jobs[n_hits].p = p;
-              n_hits += (bm_dot(d, d) < rsum * rsum) | touching[p];
-            }
+          for (int32_t p = start[ia]; p < p_end; ++p) {
+            const int i = owner[p], j = other[p];
+            const double *xi = &X[3 * i], *xj = &X[3 * j];
+            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+            const double rsum = radius[i] + radius[j];
+            jobs[n_hits].i = i;
+            jobs[n_hits].p = p;
+            n_hits += (bm_dot(d, d) < rsum * rsum) | touching[p];
           }
         }
         /* Then those, in the same order: the touching ones become the batch's

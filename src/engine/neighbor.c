@@ -37,6 +37,7 @@ int bm_pairlist_reserve(bm_pairlist *l, int n_owner, int32_t n) {
   if (n > l->cap || !l->other) {
     int32_t cap = n > l->cap ? n + n / 8 + 64 : l->cap;
     if (grow_array((void **)&l->other, sizeof(int32_t), (size_t)cap) ||
+        grow_array((void **)&l->owner, sizeof(int32_t), (size_t)cap) ||
         grow_array((void **)&l->touching, 1, (size_t)cap))
       return -1;
     l->cap = cap;
@@ -270,7 +271,7 @@ void bm_pairlist_swap_streams(bm_pairlist *l) {
 
 void bm_pairlist_free(bm_pairlist *l) {
   free_streams(l);
-  free(l->start); free(l->other); free(l->touching);
+  free(l->start); free(l->other); free(l->touching); free(l->owner);
   memset(l, 0, sizeof *l);
 }
 
@@ -680,6 +681,11 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     if (!mine) failed = 1;
   }
   if (bm_pairlist_gather(out, n, buf, failed, threads)) return -1;
+  int32_t *restrict owner = out->owner;
+  const int32_t *restrict st = out->start;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i)
+    for (int32_t p = st[i]; p < st[i + 1]; ++p) owner[p] = i;
   out->radius_all = n > 0 ? b->radius[0] : 0.0;
   for (int i = 1; i < n && out->radius_all > 0.0; ++i)
     if (b->radius[i] != out->radius_all) out->radius_all = 0.0;

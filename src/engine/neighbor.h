@@ -62,6 +62,9 @@ typedef struct bm_pairlist {
   int32_t *start;         /* n_owner + 1 offsets: pairs of owner i are start[i]..start[i+1] */
   int32_t *other;         /* partner bead (> owner) or wall index, ascending per owner */
   uint8_t *touching;      /* 1 while in contact (overlap > 0): the pair has a state */
+  int32_t *owner;         /* bead-bead lists: each pair's owner (the pair loop runs over
+                             the pairs in one loop, not one per owner); the wall list
+                             leaves it unset */
   int track;              /* the streams keep a bm_contact_track per contact */
   int n_parts;
   int32_t *part;          /* n_parts + 1 owner boundaries */

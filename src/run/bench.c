@@ -8,6 +8,7 @@
 #include "beadmill/run.h"
 #include "core/error.h"
 #include "engine/contact.h"
+#include "engine/integrate.h"
 #include "engine/neighbor.h"
 
 const char *const bm_bench_phase_names[BM_BENCH_PHASES] = {"body+slurry", "neighbour", "contact",
@@ -37,6 +38,7 @@ static void add_phases(const bm_profile *p0, const bm_profile *p1, double out[BM
 static void set_against(int against, int older) {
   if (against == BM_BENCH_AGAINST_SCALAR_SCAN) bm_neighbor_scan_scalar(older);
   if (against == BM_BENCH_AGAINST_ANY_RADIUS) bm_contact_any_radius(older);
+  if (against == BM_BENCH_AGAINST_SPLIT_KICKS) bm_integrate_split_kicks(older);
 }
 
 bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result *res, bm_error *err) {

@@ -968,17 +968,22 @@ static int stop_lost(bm_sim *s) {
 
 bm_status bm_sim_step(bm_sim *s, int64_t n) {
   const double half_skin2 = 0.25 * s->skin * s->skin;
+  /* ahead: this step's first half was done with the last step's second
+   * (bm_integrate_between), with over_ahead its result */
+  int ahead = 0, over_ahead = 0;
   for (int64_t k = 0; k < n && s->status == BM_STATUS_RUNNING; ++k) {
-    if (s->interrupt) {
+    if (s->interrupt && !ahead) { /* a step begun goes to its end */
       s->status = BM_STATUS_INTERRUPTED;
       snprintf(s->detail, sizeof s->detail, "interrupted at t = %.9g s", s->time);
       break;
     }
     double t0 = omp_get_wtime();
-    double disp2 = bm_integrate_first_half(&s->beads, s->dt, s->threads, bead_split(s));
+    /* a bead moved more than half the skin: the lists anew */
+    const int moved = ahead ? over_ahead : bm_integrate_first_half(&s->beads, s->dt, half_skin2, s->threads, bead_split(s));
+    ahead = 0;
     s->profile.integrate_s += omp_get_wtime() - t0;
-    if (disp2 > half_skin2 && stop_lost(s)) break; /* before its cells are built */
-    if (disp2 > half_skin2 && bm_sim_rebuild(s)) {
+    if (moved && stop_lost(s)) break; /* before its cells are built */
+    if (moved && bm_sim_rebuild(s)) {
       s->status = BM_STATUS_NO_MEMORY; /* cannot go on without lists */
       snprintf(s->detail, sizeof s->detail, "out of memory rebuilding the neighbour list");
       s->lists_lost = 1; /* the list was being rebuilt in place: no checkpoint from it */
@@ -1008,7 +1013,18 @@ bm_status bm_sim_step(bm_sim *s, int64_t n) {
       break;
     }
     t0 = omp_get_wtime();
-    int bad = bm_integrate_second_half(&s->beads, s->dt, s->threads, bead_split(s)); /* a rebuild may have split anew */
+    /* The next step's first half with this one's second, in one pass over
+     * the beads, where nothing reads the state between them: not on the
+     * call's last step (the caller reads it), nor where this step stops the
+     * run (a bead escaped or overlapping too far, an interrupt) or closes a
+     * statistics row (the kinetic energy), nor where a checkpoint may follow. */
+    const int fuse = !bm_integrate_kicks_split() && k + 1 < n && !s->interrupt && s->escaped_bead < 0 &&
+                     s->overlap_bead < 0 && !(s->stats_on && bm_events_row_due(&s->events, s->step));
+    /* bead_split(s) now: a rebuild may have split anew */
+    const int bad = fuse ? bm_integrate_between(&s->beads, s->dt, half_skin2, s->threads, bead_split(s), &over_ahead)
+                         : bm_integrate_second_half(&s->beads, s->dt, s->threads, bead_split(s));
+    ahead = fuse && bad < 0;
+    if (fuse && bad >= 0) s->lists_lost = 1; /* some beads half a step on: no checkpoint from it */
     double t1 = omp_get_wtime();
     s->profile.integrate_s += t1 - t0;
     if (s->stats_on) {

@@ -37,8 +37,10 @@ struct bm_sim {
   int agitator_hold;           /* 1: held at rest (settling) */
   double settle_damping;       /* 1/s: a drag -m v rate on every bead while settling, else 0 */
   bm_slurry slurry;            /* off while settling */
-  int lists_lost;              /* a rebuild failed half-way, or a contact found no room for
-                                  its state: the contact state is gone */
+  int lists_lost;              /* no checkpoint from this state: a rebuild failed half-way,
+                                  or a contact found no room for its state (the contact
+                                  state is gone), or a non-finite bead stopped a step whose
+                                  kicks were joined (bm_integrate_between) */
   bm_contact_batch *batch;     /* per thread: the contact loop's scratch */
   double *drag_work;           /* per bead: work the slurry's drag did on it, J (wet runs) */
 
