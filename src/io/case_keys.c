@@ -23,6 +23,9 @@
   .tgt = T_SIM, .offset = offsetof(bm_sim_def, array),                                  \
   .count_offset = offsetof(bm_sim_def, count), .item_size = sizeof(type), .max_items = (max)
 #define MM .div = 1000 /* a length given in mm, stored in m */
+/* a constant's text for a key's doc: the doc then cannot differ from the code */
+#define TEXT_OF(c) TEXT_OF_(c)
+#define TEXT_OF_(c) #c
 
 /* The one table of names of each enum of the definition, by value: the case
  * file's words, and those of the effective configuration and summary.json.
@@ -234,7 +237,7 @@ const field bm_case_keys[N_TOP] = {
      AT_SIM(max_overlap_fraction), GT(0), LE(1)},
 
     {.key = "neighbor.skin_m", .type = F_NUMBER, .unit = "m",
-     .doc = "Verlet skin; 0 = 0.3 x smallest bead diameter", AT_SIM(skin_m), GE(0)},
+     .doc = "Verlet skin; 0 = " TEXT_OF(BM_SKIN_DIAMETERS) " x smallest bead diameter", AT_SIM(skin_m), GE(0)},
 
     {.key = "materials", .type = F_MATERIALS, .unit = "-",
      .def_text = "one material \"zirconia\" with the defaults below",
