@@ -34,7 +34,7 @@ const char bm_bench_usage[] =
     "      turns run an older variant of one pass, the second's the default, with the\n"
     "      same results; the second's ratio is the default's speed-up. VARIANT:\n"
     "      scalar-scan (the pair search without AVX-512), any-radius (the pair loop's\n"
-    "      path for beads of several radii, on beads of one), split-kicks (a step's\n"
+    "      path for beads of several sizes, on beads of one), split-kicks (a step's\n"
     "      two half kicks in passes of their own, not joined to the next step's).\n";
 
 static void on_bed_event(const bm_run_event *e, void *quiet) {

@@ -52,6 +52,9 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
   const double frac = pass->max_overlap_fraction;
   /* one listed material: every bead's (the kernel then has its props once) */
   const bm_pair_props *uniform = pass->mat->n == 1 ? &pass->mat->pair[0][0] : NULL;
+  /* and every bead of one radius and mass: the kernel has those once too */
+  const double same_kind[2] = {l->radius_all, l->inv_mass_all};
+  const double *same = uniform && !any_radius && l->radius_all > 0.0 && l->inv_mass_all > 0.0 ? same_kind : NULL;
   int worst = INT_MAX, lost = 0;
 #pragma omp parallel num_threads(pass->threads) reduction(min : worst) reduction(| : lost)
   {
@@ -135,10 +138,12 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
               col[(BM_BC_WI0 + m) * cap + k] = W[3 * i + m];
               col[(BM_BC_WJ0 + m) * cap + k] = W[3 * j + m];
             }
-            col[BM_BC_RI * cap + k] = ri;
-            col[BM_BC_RJ * cap + k] = radius[j];
-            col[BM_BC_IMI * cap + k] = inv_mass[i];
-            col[BM_BC_IMJ * cap + k] = inv_mass[j];
+            if (!same) {
+              col[BM_BC_RI * cap + k] = ri;
+              col[BM_BC_RJ * cap + k] = radius[j];
+              col[BM_BC_IMI * cap + k] = inv_mass[i];
+              col[BM_BC_IMJ * cap + k] = inv_mass[j];
+            }
             col[BM_BC_WAS * cap + k] = was;
             const bm_contact_state *c = was ? &rd->cs[old] : NULL;
             for (int m = 0; m < 3; ++m) {
@@ -174,7 +179,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
                                    1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], vr, nn, work);
           }
         }
-        bm_contact_batch_eval(pass->law, uniform, n_jobs, bt->cap, col);
+        bm_contact_batch_eval(pass->law, uniform, same, n_jobs, bt->cap, col);
         /* in pair order: the states, the owners' sums (on top of the body
          * forces), onsets */
         int cur = -1;

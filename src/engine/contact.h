@@ -62,9 +62,9 @@ typedef struct bm_contact_batch {
  * (pass->threads of them). */
 void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch);
 
-/* For benchmarks and tests: bm_contact_beads' loop for beads of several radii
- * even where every bead has one (1), or the choice back to the list (0).
- * Both give the same results. Not while a pass runs. */
+/* For benchmarks and tests: bm_contact_beads' loop and kernel for beads of
+ * several radii and masses even where every bead has one (1), or the choice
+ * back to the list (0). Both give the same results. Not while a pass runs. */
 void bm_contact_any_radius(int any);
 
 #endif

@@ -10,8 +10,8 @@
 #define COL(c) (col + (size_t)(c) * (size_t)cap)
 
 static inline __attribute__((always_inline)) void
-batch_loop(bm_contact_model model, const bm_pair_props *uniform, const bm_contact_law *law_in, int n,
-           int32_t cap, double *restrict col) {
+batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *same,
+           const bm_contact_law *law_in, int n, int32_t cap, double *restrict col) {
   const bm_contact_law law = *law_in;
   /* as a bead pair's props are read from columns (rigid is for walls only) */
   const bm_pair_props pu = uniform ? (bm_pair_props){.y_star = uniform->y_star, .g_star = uniform->g_star,
@@ -23,7 +23,7 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const bm_contac
 #pragma GCC ivdep
   for (int k = 0; k < n; ++k) {
     const double d[3] = {COL(BM_BC_D0)[k], COL(BM_BC_D1)[k], COL(BM_BC_D2)[k]};
-    const double ri = COL(BM_BC_RI)[k], rj = COL(BM_BC_RJ)[k], rsum = ri + rj;
+    const double ri = same ? same[0] : COL(BM_BC_RI)[k], rj = same ? same[0] : COL(BM_BC_RJ)[k], rsum = ri + rj;
     const double dist2 = bm_dot(d, d);
     const double dist = sqrt(dist2), inv = 1.0 / dist;
     const double nn[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
@@ -37,7 +37,7 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const bm_contac
     bm_relative_velocity(vi, vj, wi, wj, nn, la, lb, vrel);
     for (int m = 0; m < 3; ++m) wrel[m] = wi[m] - wj[m];
     const double r_star = ri * rj / rsum;
-    const double m_star = 1.0 / (COL(BM_BC_IMI)[k] + COL(BM_BC_IMJ)[k]);
+    const double m_star = same ? 1.0 / (same[1] + same[1]) : 1.0 / (COL(BM_BC_IMI)[k] + COL(BM_BC_IMJ)[k]);
     const bm_pair_props pp = uniform ? pu
                                      : (bm_pair_props){.y_star = COL(BM_BC_YSTAR)[k], .g_star = COL(BM_BC_GSTAR)[k],
                                                        .damping = COL(BM_BC_DAMP)[k], .gn_scale = COL(BM_BC_GN)[k],
@@ -77,18 +77,20 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const bm_contac
   }
 }
 
-BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform, int n,
-                                            int32_t cap, double *col) {
+BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform,
+                                            const double same[2], int n, int32_t cap, double *col) {
   /* one copy of the loop per model and material case, each a constant */
   switch (law->model) {
     case BM_CONTACT_HERTZ_MINDLIN:
-      if (uniform) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, law, n, cap, col);
-      else batch_loop(BM_CONTACT_HERTZ_MINDLIN, NULL, law, n, cap, col);
+      if (uniform && same) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, same, law, n, cap, col);
+      else if (uniform) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, NULL, law, n, cap, col);
+      else batch_loop(BM_CONTACT_HERTZ_MINDLIN, NULL, NULL, law, n, cap, col);
       break;
     case BM_CONTACT_LINEAR:
     default:
-      if (uniform) batch_loop(BM_CONTACT_LINEAR, uniform, law, n, cap, col);
-      else batch_loop(BM_CONTACT_LINEAR, NULL, law, n, cap, col);
+      if (uniform && same) batch_loop(BM_CONTACT_LINEAR, uniform, same, law, n, cap, col);
+      else if (uniform) batch_loop(BM_CONTACT_LINEAR, uniform, NULL, law, n, cap, col);
+      else batch_loop(BM_CONTACT_LINEAR, NULL, NULL, law, n, cap, col);
       break;
   }
 }

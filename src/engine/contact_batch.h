@@ -35,13 +35,15 @@ enum {
 };
 
 /* The kernel on contacts 0..n-1 of columns col (column c at col + c cap),
- * the pair props of every contact *uniform, or (NULL) each its own columns'.
+ * the pair props of every contact *uniform, or (NULL) each its own columns';
+ * with uniform, same: NULL, or every bead's radius (m) and inverse mass
+ * (1/kg), whose columns are then not read.
  * Hidden by name: GCC 12 gives a target_clones function's dispatcher default
  * visibility whatever the shared library's preset. */
 #if defined(__GNUC__)
 __attribute__((visibility("hidden")))
 #endif
-void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform, int n, int32_t cap,
-                           double *col);
+void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform, const double same[2],
+                           int n, int32_t cap, double *col);
 
 #endif

@@ -687,8 +687,11 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   for (int i = 0; i < n; ++i)
     for (int32_t p = st[i]; p < st[i + 1]; ++p) owner[p] = i;
   out->radius_all = n > 0 ? b->radius[0] : 0.0;
+  out->inv_mass_all = n > 0 ? b->inv_mass[0] : 0.0;
   for (int i = 1; i < n && out->radius_all > 0.0; ++i)
     if (b->radius[i] != out->radius_all) out->radius_all = 0.0;
+  for (int i = 1; i < n && out->inv_mass_all > 0.0; ++i)
+    if (b->inv_mass[i] != out->inv_mass_all) out->inv_mass_all = 0.0;
   if (bm_pairlist_set_parts(out, threads, 1, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }

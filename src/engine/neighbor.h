@@ -76,6 +76,7 @@ typedef struct bm_pairlist {
   int state_lost;         /* a stream could not grow (no memory): the physics is broken */
   double radius_all;      /* bead-bead lists: the radius of every bead when all have one
                              (the pair loop then needs no partner's radius), else 0; m */
+  double inv_mass_all;    /* the same for the inverse mass, 1/kg */
 } bm_pairlist;
 
 /* Touching contacts by owner and then partner: what a rebuild carries over,
