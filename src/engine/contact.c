@@ -34,6 +34,33 @@ static int batch_reserve(bm_contact_batch *bt, int32_t n) {
   return 0;
 }
 
+static int any_radius = 0; /* bm_contact_any_radius */
+
+void bm_contact_any_radius(int any) { any_radius = any; }
+
+/* The pairs p0..p1-1 that touch now or did last step, without a branch:
+ * their owner and pair index, in pair order, into jobs; how many. One loop
+ * over the pairs, not one per owner: a bead has about ten, and the end of
+ * each short loop would be a mispredicted branch. one (a constant at each
+ * call): every bead has radius r_all, and no partner's radius is read. */
+static inline __attribute__((always_inline)) int32_t
+scan_hits(int one, double r_all, const double *restrict X, const double *restrict radius,
+          const int32_t *restrict owner, const int32_t *restrict other, const uint8_t *restrict touching,
+          int32_t p0, int32_t p1, bm_contact_job *restrict jobs) {
+  const double rsum_all = r_all + r_all, rsum2_all = rsum_all * rsum_all;
+  int32_t n_hits = 0;
+  for (int32_t p = p0; p < p1; ++p) {
+    const int i = owner[p], j = other[p];
+    const double *xi = &X[3 * i], *xj = &X[3 * j];
+    const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+    const double rsum = one ? rsum_all : radius[i] + radius[j];
+    jobs[n_hits].i = i;
+    jobs[n_hits].p = p;
+    n_hits += (bm_dot(d, d) < (one ? rsum2_all : rsum * rsum)) | touching[p];
+  }
+  return n_hits;
+}
+
 /* Each part runs in chunks of owners: a branch-free scan lists the pairs
  * that touch now or touched last step (about one listed pair in ten), a pass
  * over those fills the batch with the touching ones and ends the contacts
@@ -41,10 +68,6 @@ static int batch_reserve(bm_contact_batch *bt, int32_t n) {
  * it per owner in pair order and records onsets. The scan in two passes
  * keeps the branch on "touching" out of the loop over every pair: its
  * outcome follows no pattern the predictor could learn. */
-static int any_radius = 0; /* bm_contact_any_radius */
-
-void bm_contact_any_radius(int any) { any_radius = any; }
-
 void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
   bm_beads *b = pass->beads;
   bm_pairlist *l = pass->pairs;
@@ -54,7 +77,8 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
   const bm_pair_props *uniform = pass->mat->n == 1 ? &pass->mat->pair[0][0] : NULL;
   /* and every bead of one radius and mass: the kernel has those once too */
   const double same_kind[2] = {l->radius_all, l->inv_mass_all};
-  const double *same = uniform && !any_radius && l->radius_all > 0.0 && l->inv_mass_all > 0.0 ? same_kind : NULL;
+  const int one_radius = l->radius_all > 0.0 && !any_radius;
+  const double *same = uniform && one_radius && l->inv_mass_all > 0.0 ? same_kind : NULL;
   int worst = INT_MAX, lost = 0;
 #pragma omp parallel num_threads(pass->threads) reduction(min : worst) reduction(| : lost)
   {
@@ -86,34 +110,10 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
         bm_contact_job *restrict jobs = bt->job;
         double *restrict col = bt->col;
         const size_t cap = (size_t)bt->cap;
-        /* First the pairs that touch now or did last step, without a branch:
-         * their owner and pair index, in pair order, into jobs. */
-        int32_t n_hits = 0;
-        /* one loop over the chunk's pairs, not one per owner: a bead has about
-         * ten, and the end of each short loop would be a mispredicted branch */
-        const int32_t *restrict owner = l->owner;
-        const int32_t p_end = start[ib];
-        if (l->radius_all > 0.0 && !any_radius) { /* one radius: the same sum for every pair */
-          const double rsum = l->radius_all + l->radius_all, rsum2 = rsum * rsum;
-          for (int32_t p = start[ia]; p < p_end; ++p) {
-            const int i = owner[p];
-            const double *xi = &X[3 * i], *xj = &X[3 * other[p]];
-            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-            jobs[n_hits].i = i;
-            jobs[n_hits].p = p;
-            n_hits += (bm_dot(d, d) < rsum2) | touching[p];
-          }
-        } else {
-          for (int32_t p = start[ia]; p < p_end; ++p) {
-            const int i = owner[p], j = other[p];
-            const double *xi = &X[3 * i], *xj = &X[3 * j];
-            const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-            const double rsum = radius[i] + radius[j];
-            jobs[n_hits].i = i;
-            jobs[n_hits].p = p;
-            n_hits += (bm_dot(d, d) < rsum * rsum) | touching[p];
-          }
-        }
+        /* First the pairs that touch now or did last step (scan_hits) */
+        const int32_t n_hits =
+            one_radius ? scan_hits(1, l->radius_all, X, radius, l->owner, other, touching, start[ia], start[ib], jobs)
+                       : scan_hits(0, 0.0, X, radius, l->owner, other, touching, start[ia], start[ib], jobs);
         /* Then those, in the same order: the touching ones become the batch's
          * jobs (in place: job k <= hit h), the others end. */
         for (int32_t h = 0; h < n_hits; ++h) {

@@ -71,6 +71,16 @@ BM_VECTOR_CLONES static int second_half(bm_beads *b, int i0, int i1, double dt) 
   return bad;
 }
 
+/* The first of beads i0..i1-1 with a non-finite position or velocity, or
+ * i1 (second_half says whether there is one; this finds it). */
+static int first_not_finite(const bm_beads *b, int i0, int i1) {
+  for (int i = i0; i < i1; ++i) {
+    const double *x = &b->x[3 * i], *v = &b->v[3 * i];
+    if (!isfinite(x[0] + x[1] + x[2] + v[0] + v[1] + v[2])) return i;
+  }
+  return i1;
+}
+
 /* Beads per piece of a range in both_halves: the piece's arrays stay in the
  * first-level cache between the two kicks. */
 #define PIECE 128
@@ -84,10 +94,8 @@ static int both_halves(bm_beads *b, int i0, int i1, double dt, double limit2, in
   for (int p0 = i0; p0 < i1; p0 += PIECE) {
     const int p1 = p0 + PIECE < i1 ? p0 + PIECE : i1;
     if (second_half(b, p0, p1, dt)) {
-      for (int i = p0; i < p1; ++i) {
-        const double *x = &b->x[3 * i], *v = &b->v[3 * i];
-        if (!isfinite(x[0] + x[1] + x[2] + v[0] + v[1] + v[2])) return i;
-      }
+      const int i = first_not_finite(b, p0, p1);
+      if (i < p1) return i;
     }
     *over |= first_half(b, p0, p1, dt, limit2);
   }
@@ -118,11 +126,10 @@ int bm_integrate_second_half(bm_beads *b, double dt, int threads, bm_bead_split 
     for (int k = t; k < n_ranges; k += nt) {
       int i0, i1;
       bm_bead_split_range(b, split, CHUNK, k, &i0, &i1);
-      if (second_half(b, i0, i1, dt)) /* the range has one: find the first */
-        for (int i = i0; i < i1 && i < bad; ++i) {
-          const double *x = &b->x[3 * i], *v = &b->v[3 * i];
-          if (!isfinite(x[0] + x[1] + x[2] + v[0] + v[1] + v[2])) bad = i;
-        }
+      if (second_half(b, i0, i1, dt)) { /* the range has one: find the first */
+        const int i = first_not_finite(b, i0, i1);
+        if (i < i1 && i < bad) bad = i;
+      }
     }
   }
   return bad == INT_MAX ? -1 : bad;

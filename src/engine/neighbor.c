@@ -8,7 +8,7 @@
 
 #include "core/threads.h"
 
-/* The pair scan's AVX-512 variant (scan_rows_avx512), picked at run time. */
+/* The pair scan's AVX-512 variant (scan_rows_vector), picked at run time. */
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define BM_SCAN_AVX512 1
@@ -475,6 +475,10 @@ static void rows_around(const bm_cells *c, int i, bead_rows *rw) {
   }
 }
 
+/* A scan of a bead's runs (scan_rows and its vector variant). */
+typedef int32_t scan_fn(const bm_cells *c, const bead_rows *rw, const double xi[3], double ri, double skin,
+                        int i, int32_t *restrict out);
+
 /* The partners j > i of bead i within cutoff r_i + r_j + skin among the runs
  * rw, into out (room for rw->total + BM_SCAN_SLACK), unsorted; branch-free.
  * The test's arithmetic is the same in every variant: the same pairs. */
@@ -500,7 +504,7 @@ static int32_t scan_rows(const bm_cells *c, const bead_rows *rw, const double xi
  * fused multiply-add), the hits packed with a compress; each store writes
  * eight entries, hence the slack. */
 __attribute__((target("avx512f,avx512vl"))) static int32_t
-scan_rows_avx512(const bm_cells *c, const bead_rows *rw, const double xi[3], double ri, double skin,
+scan_rows_vector(const bm_cells *c, const bead_rows *rw, const double xi[3], double ri, double skin,
                  int i, int32_t *restrict out) {
   const __m512d x0 = _mm512_set1_pd(xi[0]), x1 = _mm512_set1_pd(xi[1]), x2 = _mm512_set1_pd(xi[2]);
   const __m512d vri = _mm512_set1_pd(ri), vskin = _mm512_set1_pd(skin);
@@ -525,6 +529,8 @@ scan_rows_avx512(const bm_cells *c, const bead_rows *rw, const double xi[3], dou
   return found;
 }
 
+#else
+#define scan_rows_vector scan_rows /* never chosen: bm_neighbor_scan_vector is 0 */
 #endif
 
 static int scan_scalar_only = 0; /* bm_neighbor_scan_scalar */
@@ -653,8 +659,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   int32_t **buf = calloc((size_t)(n_chunks > 0 ? n_chunks : 1), sizeof *buf);
   if (!buf) return -1;
   int failed = 0;
-  const int vector = bm_neighbor_scan_vector();
-  (void)vector;
+  scan_fn *const scan = bm_neighbor_scan_vector() ? scan_rows_vector : scan_rows;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(| : failed)
   for (int c = 0; c < n_chunks; ++c) {
     const int i0 = c * BM_BUILD_CHUNK, i1 = i0 + BM_BUILD_CHUNK < n ? i0 + BM_BUILD_CHUNK : n;
@@ -666,13 +671,7 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
       rows_around(cells, i, &rw);
       mine = bm_chunk_room(mine, &cap, used, rw.total + BM_SCAN_SLACK);
       if (!mine) break;
-      const double *xi = &b->x[3 * i];
-#if BM_SCAN_AVX512
-      const int32_t got = vector ? scan_rows_avx512(cells, &rw, xi, b->radius[i], skin, i, mine + used)
-                                 : scan_rows(cells, &rw, xi, b->radius[i], skin, i, mine + used);
-#else
-      const int32_t got = scan_rows(cells, &rw, xi, b->radius[i], skin, i, mine + used);
-#endif
+      const int32_t got = scan(cells, &rw, &b->x[3 * i], b->radius[i], skin, i, mine + used);
       sort_segment(mine + used, got);
       start[i + 1] = got;
       used += got;
@@ -688,10 +687,10 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
     for (int32_t p = st[i]; p < st[i + 1]; ++p) owner[p] = i;
   out->radius_all = n > 0 ? b->radius[0] : 0.0;
   out->inv_mass_all = n > 0 ? b->inv_mass[0] : 0.0;
-  for (int i = 1; i < n && out->radius_all > 0.0; ++i)
+  for (int i = 1; i < n && (out->radius_all > 0.0 || out->inv_mass_all > 0.0); ++i) {
     if (b->radius[i] != out->radius_all) out->radius_all = 0.0;
-  for (int i = 1; i < n && out->inv_mass_all > 0.0; ++i)
     if (b->inv_mass[i] != out->inv_mass_all) out->inv_mass_all = 0.0;
+  }
   if (bm_pairlist_set_parts(out, threads, 1, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }
