@@ -138,8 +138,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
             jobs[k] = (bm_contact_job){.i = i, .j = j, .p = p, .old = old};
             for (int m = 0; m < 3; ++m) {
               col[(BM_BC_D0 + m) * cap + k] = d[m];
-              col[(BM_BC_VI0 + m) * cap + k] = V[3 * i + m];
-              col[(BM_BC_VJ0 + m) * cap + k] = V[3 * j + m];
+              col[(BM_BC_DV0 + m) * cap + k] = V[3 * i + m] - V[3 * j + m];
               col[(BM_BC_WI0 + m) * cap + k] = W[3 * i + m];
               col[(BM_BC_WJ0 + m) * cap + k] = W[3 * j + m];
             }

@@ -31,12 +31,11 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *s
     const double nn[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
     const double delta = rsum - dist;
     const double la = ri - 0.5 * delta, lb = rj - 0.5 * delta;
-    const double vi[3] = {COL(BM_BC_VI0)[k], COL(BM_BC_VI1)[k], COL(BM_BC_VI2)[k]};
-    const double vj[3] = {COL(BM_BC_VJ0)[k], COL(BM_BC_VJ1)[k], COL(BM_BC_VJ2)[k]};
+    const double dv[3] = {COL(BM_BC_DV0)[k], COL(BM_BC_DV1)[k], COL(BM_BC_DV2)[k]};
     const double wi[3] = {COL(BM_BC_WI0)[k], COL(BM_BC_WI1)[k], COL(BM_BC_WI2)[k]};
     const double wj[3] = {COL(BM_BC_WJ0)[k], COL(BM_BC_WJ1)[k], COL(BM_BC_WJ2)[k]};
     double vrel[3], wrel[3];
-    bm_relative_velocity(vi, vj, wi, wj, nn, la, lb, vrel);
+    bm_relative_velocity_dv(dv, wi, wj, nn, la, lb, vrel);
     for (int m = 0; m < 3; ++m) wrel[m] = wi[m] - wj[m];
     const double r_star = ri * rj / rsum;
     const double m_star = same ? 1.0 / (same[1] + same[1]) : 1.0 / (COL(BM_BC_IMI)[k] + COL(BM_BC_IMJ)[k]);
@@ -53,7 +52,7 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *s
     const double work_old = ST(BM_ST_WORK)[k];
     bm_contact_out out;
     bm_contact_eval_as(model, &law, &pp, r_star, m_star, delta, nn, vrel, wrel, shear, &out);
-    const double p_old = bm_contact_power(fj_old, ti_old, tj_old, 0.0, vi, vj, wi, wj);
+    const double p_old = bm_contact_power_dv(fj_old, ti_old, tj_old, 0.0, dv, wi, wj);
     double nxft[3], ti[3], tj[3], fj[3];
     bm_cross(nn, out.ft, nxft);
     for (int m = 0; m < 3; ++m) {
@@ -61,7 +60,7 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *s
       fj[m] = -out.f[m];
       tj[m] = lb * nxft[m] - out.mr[m];
     }
-    const double p_new = bm_contact_power(fj, ti, tj, 0.0, vi, vj, wi, wj);
+    const double p_new = bm_contact_power_dv(fj, ti, tj, 0.0, dv, wi, wj);
     ST(BM_ST_WORK)[k] = bm_contact_life_work(was, work_old, p_old, p_new, law.dt);
     for (int m = 0; m < 3; ++m) {
       ST(BM_ST_S0 + m)[k] = shear[m];

@@ -21,7 +21,7 @@ enum {
   BM_BC_D0, BM_BC_D1, BM_BC_D2,        /* centre of j minus centre of i, m */
   BM_BC_RI, BM_BC_RJ,                   /* radii, m */
   BM_BC_IMI, BM_BC_IMJ,                 /* inverse masses, 1/kg */
-  BM_BC_VI0, BM_BC_VI1, BM_BC_VI2, BM_BC_VJ0, BM_BC_VJ1, BM_BC_VJ2, /* m/s */
+  BM_BC_DV0, BM_BC_DV1, BM_BC_DV2,     /* velocity of i minus j's, m/s */
   BM_BC_WI0, BM_BC_WI1, BM_BC_WI2, BM_BC_WJ0, BM_BC_WJ1, BM_BC_WJ2, /* rad/s */
   BM_BC_WAS,                            /* 1: touching last step too, 0: new */
   BM_BC_YSTAR, BM_BC_GSTAR, BM_BC_GN, BM_BC_GT, BM_BC_DAMP, BM_BC_MU, BM_BC_MUR, /* bm_pair_props,

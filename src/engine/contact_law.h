@@ -243,15 +243,23 @@ bm_rolling_torque(const bm_pair_props *pp, double r_star, double fn, const doubl
   }
 }
 
-/* Velocity of a's contact point relative to b's: centres' velocities va, vb,
- * spins wa, wb, unit normal n from a to b, lever arms la, lb. */
-static inline void bm_relative_velocity(const double va[3], const double vb[3], const double wa[3],
-                                        const double wb[3], const double n[3], double la,
-                                        double lb, double vrel[3]) {
+/* Velocity of a's contact point relative to b's: centres' velocities va, vb
+ * (or their difference dv = va - vb, the same arithmetic), spins wa, wb, unit
+ * normal n from a to b, lever arms la, lb. */
+static inline __attribute__((always_inline)) void
+bm_relative_velocity_dv(const double dv[3], const double wa[3], const double wb[3], const double n[3],
+                        double la, double lb, double vrel[3]) {
   double wn_a[3], wn_b[3];
   bm_cross(wa, n, wn_a);
   bm_cross(wb, n, wn_b);
-  for (int k = 0; k < 3; ++k) vrel[k] = va[k] - vb[k] + la * wn_a[k] + lb * wn_b[k];
+  for (int k = 0; k < 3; ++k) vrel[k] = dv[k] + la * wn_a[k] + lb * wn_b[k];
+}
+
+static inline void bm_relative_velocity(const double va[3], const double vb[3], const double wa[3],
+                                        const double wb[3], const double n[3], double la,
+                                        double lb, double vrel[3]) {
+  const double dv[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
+  bm_relative_velocity_dv(dv, wa, wb, n, la, lb, vrel);
 }
 
 /* Spring-dashpot-slider contact of model: the sub-models composed. n: unit

@@ -55,17 +55,27 @@ static inline void bm_track_continue(bm_contact_track *tr, double delta, const b
  * wall's own motion, F.v_wall + M.omega). A contact's work over a step is
  * the trapezoid (h/2) (P_old + P_new), both at the half-step velocities and
  * each with the forces, lever arms and wall motion of its own step: that is
- * velocity Verlet's own energy balance, exact for an isolated pair. */
+ * velocity Verlet's own energy balance, exact for an isolated pair.
+ * bm_contact_power_dv: a bead pair's, from the centres' relative velocity
+ * dv = v_a - v_b (the same arithmetic). */
+static inline __attribute__((always_inline)) double
+bm_contact_power_dv(const double fj[3], const double ti[3], const double tj[3], double pw,
+                    const double dv[3], const double wa[3], const double wb[3]) {
+  double p = ti[0] * wa[0] + ti[1] * wa[1] + ti[2] * wa[2] - pw;
+  p -= fj[0] * dv[0] + fj[1] * dv[1] + fj[2] * dv[2];
+  p += tj[0] * wb[0] + tj[1] * wb[1] + tj[2] * wb[2];
+  return p;
+}
+
 static inline double bm_contact_power(const double fj[3], const double ti[3], const double *tj,
                                       double pw, const double va[3], const double *vb,
                                       const double wa[3], const double *wb) {
-  double p = ti[0] * wa[0] + ti[1] * wa[1] + ti[2] * wa[2] - pw;
   if (vb) {
-    p -= fj[0] * (va[0] - vb[0]) + fj[1] * (va[1] - vb[1]) + fj[2] * (va[2] - vb[2]);
-    p += tj[0] * wb[0] + tj[1] * wb[1] + tj[2] * wb[2];
-  } else {
-    p -= fj[0] * va[0] + fj[1] * va[1] + fj[2] * va[2];
+    const double dv[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
+    return bm_contact_power_dv(fj, ti, tj, pw, dv, wa, wb);
   }
+  double p = ti[0] * wa[0] + ti[1] * wa[1] + ti[2] * wa[2] - pw;
+  p -= fj[0] * va[0] + fj[1] * va[1] + fj[2] * va[2];
   return p;
 }
 
