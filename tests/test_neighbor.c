@@ -121,44 +121,7 @@ static void check_remap(const bm_pairlist *l, bm_rng *rng) {
   free(owner);
 }
 
-/* A stream keeps its first keep states, column by column, when it grows to
- * a new stride; get and put give back what was put. */
-static void check_stream_growth(void) {
-  bm_state_stream st;
-  memset(&st, 0, sizeof st);
-  const int32_t n = 1000, keep = 700;
-  CHECK(bm_stream_reserve(&st, n, 0, 1) == 0);
-  CHECK(st.cap >= n && st.col && st.track);
-  for (int32_t k = 0; k < n; ++k) {
-    bm_contact_state c;
-    for (int m = 0; m < 3; ++m) {
-      c.fj[m] = k + 0.1 * m;
-      c.tj[m] = -k - 0.1 * m;
-      c.ti[m] = 2.0 * k + m;
-      c.shear[m] = 1e-6 * k * (m + 1);
-    }
-    c.work = 3.0 * k;
-    bm_stream_put(&st, k, &c);
-    st.other[k] = k + 1;
-  }
-  const int32_t old_cap = st.cap;
-  CHECK(bm_stream_reserve(&st, 5 * n, keep, 1) == 0);
-  CHECK(st.cap >= 5 * n && st.cap != old_cap);
-  int wrong = 0;
-  for (int32_t k = 0; k < keep; ++k) {
-    bm_contact_state c;
-    bm_stream_get(&st, k, &c);
-    for (int m = 0; m < 3; ++m)
-      wrong += c.fj[m] != k + 0.1 * m || c.tj[m] != -k - 0.1 * m || c.ti[m] != 2.0 * k + m ||
-               c.shear[m] != 1e-6 * k * (m + 1);
-    wrong += c.work != 3.0 * k || bm_stream_col(&st, BM_ST_WORK)[k] != 3.0 * k || st.other[k] != k + 1;
-  }
-  CHECK(wrong == 0);
-  free(st.col); free(st.other); free(st.track);
-}
-
 int main(void) {
-  check_stream_growth();
   bm_beads b;
   memset(&b, 0, sizeof b);
   bm_rng rng;

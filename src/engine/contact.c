@@ -92,11 +92,11 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
       const double t_part = omp_get_wtime();
       int32_t r = 0, w = 0, beyond = -1;
       const int part_end = l->part[part + 1];
-      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, 0, track)) lost = 1;
+      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
       for (int ia = l->part[part]; ia < l->part[part + 1] && !lost; ia += BM_CONTACT_CHUNK) {
         const int ib = ia + BM_CONTACT_CHUNK < l->part[part + 1] ? ia + BM_CONTACT_CHUNK : l->part[part + 1];
         if (batch_reserve(bt, l->start[ib] - l->start[ia]) ||
-            bm_stream_reserve(wr, w + l->start[ib] - l->start[ia], w, track)) {
+            bm_stream_reserve(wr, w + l->start[ib] - l->start[ia], track)) {
           lost = 1; /* no memory: broken physics */
           break;
         }

@@ -108,24 +108,17 @@ int bm_pairlist_gather(bm_pairlist *l, int n, int32_t **buf, int failed, int thr
   return 0;
 }
 
-int bm_stream_reserve(bm_state_stream *st, int32_t n, int32_t keep, int track) {
+int bm_stream_reserve(bm_state_stream *st, int32_t n, int track) {
   if (n > st->cap || !st->col || (track && !st->track)) {
     int32_t cap = n > st->cap ? n + n / 16 + 64 : st->cap;
-    if (cap != st->cap || !st->col) {
-      /* no copy at the peak: the states to keep grown in place where the
-       * allocator can, then their columns moved out to the new stride, the
-       * last first; none to keep, the old block freed first */
-      const int32_t old_cap = st->col ? st->cap : 0;
-      if (keep <= 0) {
-        free(st->col);
-        st->col = malloc(sizeof(double) * BM_ST_COLUMNS * (size_t)cap);
-        if (!st->col) return -1;
-      } else if (grow_array((void **)&st->col, sizeof(double) * BM_ST_COLUMNS, (size_t)cap)) {
-        return -1;
-      }
-      for (int c = BM_ST_COLUMNS - 1; c > 0 && keep > 0; --c)
-        memmove(st->col + (size_t)c * (size_t)cap, st->col + (size_t)c * (size_t)old_cap,
-                sizeof(double) * (size_t)keep);
+    if (cap != st->cap || !st->col) { /* the columns at their new stride */
+      double *col = malloc(sizeof(double) * BM_ST_COLUMNS * (size_t)cap);
+      if (!col) return -1;
+      if (st->col)
+        for (int c = 0; c < BM_ST_COLUMNS; ++c)
+          memcpy(col + (size_t)c * (size_t)cap, bm_stream_col(st, c), sizeof(double) * (size_t)st->cap);
+      free(st->col);
+      st->col = col;
     }
     if (grow_array((void **)&st->other, sizeof(int32_t), (size_t)cap)) return -1;
     if (track && grow_array((void **)&st->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
@@ -238,7 +231,7 @@ int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block) {
   int32_t total = 0;
   for (int p = 0; p < l->n_parts; ++p) total += l->cur[p].n;
   bm_state_stream all = {0};
-  if (!counts.start || bm_stream_reserve(&all, total, 0, track)) goto lost;
+  if (!counts.start || bm_stream_reserve(&all, total, track)) goto lost;
   counts.start[0] = 0;
   for (int i = 0; i < n; ++i) {
     int32_t c = 0;
@@ -260,7 +253,7 @@ int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block) {
   for (int p = 0; p < n_parts; ++p) {
     bm_state_stream *st = &l->cur[p];
     const int32_t a = counts.start[l->part[p]], m = counts.start[l->part[p + 1]] - a;
-    if (bm_stream_reserve(st, m, 0, track)) goto lost;
+    if (bm_stream_reserve(st, m, track)) goto lost;
     memcpy(st->other, all.other + a, sizeof(int32_t) * (size_t)m);
     for (int c = 0; c < BM_ST_COLUMNS; ++c)
       memcpy(bm_stream_col(st, c), bm_stream_col(&all, c) + a, sizeof(double) * (size_t)m);
@@ -631,7 +624,7 @@ int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threa
     st->n = 0;
     if (!use) continue;
     const int i0 = out->part[part], i1 = out->part[part + 1];
-    if (bm_stream_reserve(st, old->start[i1] - old->start[i0], 0, track)) {
+    if (bm_stream_reserve(st, old->start[i1] - old->start[i0], track)) {
       failed = 1;
       continue;
     }

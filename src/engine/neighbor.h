@@ -195,10 +195,9 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
  * then lost: state_lost is set). */
 int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block);
 
-/* Room for n states in a stream, tracks too when track; its first keep
- * states are kept (the others' values are lost when it grows; tracks and
- * partners are all kept). 0 or -1. */
-int bm_stream_reserve(bm_state_stream *st, int32_t n, int32_t keep, int track);
+/* Room for n states in a stream, tracks too when track; the states it holds
+ * are kept. 0 or -1. */
+int bm_stream_reserve(bm_state_stream *st, int32_t n, int track);
 
 /* A force pass is done: the streams it wrote become the current ones. */
 void bm_pairlist_swap_streams(bm_pairlist *l);

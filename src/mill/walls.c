@@ -519,7 +519,7 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
       bm_state_stream *wr = &l->next[part];
       const double t_part = omp_get_wtime();
       int32_t rk = 0, w = 0;
-      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, 0, track)) lost = 1;
+      if (bm_stream_reserve(wr, rd->n + rd->n / 16 + 16, track)) lost = 1;
       /* a part is whole blocks, the last one short at the end; an empty part
        * (it may sit at the end, past the last block's start) has none */
       const int blk_end = l->part[part] < l->part[part + 1] ? (l->part[part + 1] + BM_WALL_BLOCK - 1) / BM_WALL_BLOCK : 0;
@@ -586,7 +586,7 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
                                        1.0 / b->inv_mass[i], 0.0, vrel, nn, work);
               continue;
             }
-            if (w == wr->cap && bm_stream_reserve(wr, w + 1, w, track)) { /* no memory: broken physics */
+            if (w == wr->cap && bm_stream_reserve(wr, w + 1, track)) { /* no memory: broken physics */
               lost = 1;
               l->touching[p] = 0;
               continue;
