@@ -142,7 +142,7 @@ static double open_contact_work(const bm_sim *s) {
   for (int k = 0; k < 2; ++k) {
     const bm_pairlist *l = k ? &s->wpairs : &s->pairs;
     for (int part = 0; part < l->n_parts; ++part)
-      for (int32_t q = 0; q < l->cur[part].n; ++q) w += bm_stream_col(&l->cur[part], BM_ST_WORK)[q];
+      for (int32_t q = 0; q < l->cur[part].n; ++q) w += l->cur[part].cs[q].work;
   }
   return w;
 }

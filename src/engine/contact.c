@@ -110,11 +110,6 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
         bm_contact_job *restrict jobs = bt->job;
         double *restrict col = bt->col;
         const size_t cap = (size_t)bt->cap;
-        /* the states: the old ones read in order, the new ones written in
-         * order from w on (the kernel works on them there) */
-        const double *restrict RS = rd->col;
-        const size_t rcap = (size_t)rd->cap, wcap = (size_t)wr->cap;
-        double *restrict WS = wr->col + w;
         /* First the pairs that touch now or did last step (scan_hits) */
         const int32_t n_hits =
             one_radius ? scan_hits(1, l->radius_all, X, radius, l->owner, other, touching, start[ia], start[ib], jobs)
@@ -149,11 +144,14 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
               col[BM_BC_IMJ * cap + k] = inv_mass[j];
             }
             col[BM_BC_WAS * cap + k] = was;
-            /* the old state where the kernel writes the new one */
-            if (was)
-              for (int c = 0; c < BM_ST_COLUMNS; ++c) WS[c * wcap + k] = RS[c * rcap + old];
-            else
-              for (int c = 0; c < BM_ST_COLUMNS; ++c) WS[c * wcap + k] = 0.0;
+            const bm_contact_state *c = was ? &rd->cs[old] : NULL;
+            for (int m = 0; m < 3; ++m) {
+              col[(BM_BC_S0 + m) * cap + k] = c ? c->shear[m] : 0.0;
+              col[(BM_BC_FJ0 + m) * cap + k] = c ? c->fj[m] : 0.0;
+              col[(BM_BC_TI0 + m) * cap + k] = c ? c->ti[m] : 0.0;
+              col[(BM_BC_TJ0 + m) * cap + k] = c ? c->tj[m] : 0.0;
+            }
+            col[BM_BC_WORK * cap + k] = c ? c->work : 0.0;
             if (uniform) continue;
             const bm_pair_props *pp = &pair[b->material[i]][b->material[j]];
             col[BM_BC_YSTAR * cap + k] = pp->y_star;
@@ -168,8 +166,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
           /* a hit that does not touch touched last step: it ends, with the last half
            * of its last step's work */
           touching[p] = 0;
-          bm_contact_state cst, *c = &cst;
-          bm_stream_get(rd, old, c);
+          const bm_contact_state *c = &rd->cs[old];
           const double work = bm_contact_life_end(&life, i, j, BM_EVENT_BEAD, c,
                                                   bm_contact_power(c->fj, c->ti, c->tj, 0.0,
                                                                    &b->v[3 * i], &b->v[3 * j],
@@ -181,15 +178,24 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
                                    1.0 / b->inv_mass[i], 1.0 / b->inv_mass[j], vr, nn, work);
           }
         }
-        bm_contact_batch_eval(pass->law, uniform, same, n_jobs, bt->cap, col, WS, (int32_t)wcap);
+        bm_contact_batch_eval(pass->law, uniform, same, n_jobs, bt->cap, col);
         /* in pair order: the states, the owners' sums (on top of the body
          * forces), onsets */
         int cur = -1;
         double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
         double *restrict F = b->f, *restrict T = b->t;
+        bm_contact_state *restrict CS = wr->cs;
         int32_t *restrict partner = wr->other;
         for (int k = 0; k < n_jobs; ++k) {
           const bm_contact_job *jb = &jobs[k];
+          bm_contact_state *c = &CS[w];
+          for (int m = 0; m < 3; ++m) {
+            c->shear[m] = col[(BM_BC_S0 + m) * cap + k];
+            c->fj[m] = col[(BM_BC_FJ0 + m) * cap + k];
+            c->ti[m] = col[(BM_BC_TI0 + m) * cap + k];
+            c->tj[m] = col[(BM_BC_TJ0 + m) * cap + k];
+          }
+          c->work = col[BM_BC_WORK * cap + k];
           const double delta = col[BM_BC_DELTA * cap + k];
           const bm_contact_out out = {.fn = col[BM_BC_FN * cap + k], .vn = col[BM_BC_VN * cap + k],
                                       .vt2 = col[BM_BC_VT2 * cap + k]};
@@ -209,8 +215,8 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
             }
           }
           for (int m = 0; m < 3; ++m) {
-            fi[m] += -WS[(BM_ST_FJ0 + m) * wcap + k];
-            ti[m] += WS[(BM_ST_TI0 + m) * wcap + k];
+            fi[m] += -c->fj[m];
+            ti[m] += c->ti[m];
           }
           bm_contact_track *tr = track ? &wr->track[w] : NULL;
           if (jb->old < 0) { /* onset: a collision event */
@@ -249,16 +255,16 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
       double *restrict F = b->f, *restrict T = b->t;
       for (int q = 0; q <= part; ++q) {
         const bm_state_stream *st = &l->next[q];
-        const double *restrict FJ = st->col, *restrict TJ = st->col + (size_t)BM_ST_TJ0 * (size_t)st->cap;
-        const size_t scap = (size_t)st->cap;
+        const bm_contact_state *restrict CS = st->cs;
         const int32_t *restrict partner = st->other;
         const int32_t n_st = st->n;
         for (int32_t k = q < part ? st->beyond : 0; k < n_st; ++k) {
           const int j = partner[k];
           if (j < j0 || j >= j1) continue;
+          const bm_contact_state *c = &CS[k];
           for (int m = 0; m < 3; ++m) {
-            F[3 * j + m] += FJ[(size_t)m * scap + k];
-            T[3 * j + m] += TJ[(size_t)m * scap + k];
+            F[3 * j + m] += c->fj[m];
+            T[3 * j + m] += c->tj[m];
           }
         }
       }

@@ -8,12 +8,10 @@
 #include <stddef.h>
 
 #define COL(c) (col + (size_t)(c) * (size_t)cap)
-#define ST(c) (st + (size_t)(c) * (size_t)st_cap)
 
 static inline __attribute__((always_inline)) void
 batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *same,
-           const bm_contact_law *law_in, int n, int32_t cap, double *restrict col, double *restrict st,
-           int32_t st_cap) {
+           const bm_contact_law *law_in, int n, int32_t cap, double *restrict col) {
   const bm_contact_law law = *law_in;
   /* as a bead pair's props are read from columns (rigid is for walls only) */
   const bm_pair_props pu = uniform ? (bm_pair_props){.y_star = uniform->y_star, .g_star = uniform->g_star,
@@ -45,11 +43,11 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *s
                                                        .gt_scale = COL(BM_BC_GT)[k], .friction = COL(BM_BC_MU)[k],
                                                        .rolling_friction = COL(BM_BC_MUR)[k]};
     const int was = COL(BM_BC_WAS)[k] != 0.0;
-    double shear[3] = {ST(BM_ST_S0)[k], ST(BM_ST_S1)[k], ST(BM_ST_S2)[k]};
-    const double fj_old[3] = {ST(BM_ST_FJ0)[k], ST(BM_ST_FJ1)[k], ST(BM_ST_FJ2)[k]};
-    const double ti_old[3] = {ST(BM_ST_TI0)[k], ST(BM_ST_TI1)[k], ST(BM_ST_TI2)[k]};
-    const double tj_old[3] = {ST(BM_ST_TJ0)[k], ST(BM_ST_TJ1)[k], ST(BM_ST_TJ2)[k]};
-    const double work_old = ST(BM_ST_WORK)[k];
+    double shear[3] = {COL(BM_BC_S0)[k], COL(BM_BC_S1)[k], COL(BM_BC_S2)[k]};
+    const double fj_old[3] = {COL(BM_BC_FJ0)[k], COL(BM_BC_FJ1)[k], COL(BM_BC_FJ2)[k]};
+    const double ti_old[3] = {COL(BM_BC_TI0)[k], COL(BM_BC_TI1)[k], COL(BM_BC_TI2)[k]};
+    const double tj_old[3] = {COL(BM_BC_TJ0)[k], COL(BM_BC_TJ1)[k], COL(BM_BC_TJ2)[k]};
+    const double work_old = COL(BM_BC_WORK)[k];
     bm_contact_out out;
     bm_contact_eval_as(model, &law, &pp, r_star, m_star, delta, nn, vrel, wrel, shear, &out);
     const double p_old = bm_contact_power_dv(fj_old, ti_old, tj_old, 0.0, dv, wi, wj);
@@ -61,12 +59,12 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *s
       tj[m] = lb * nxft[m] - out.mr[m];
     }
     const double p_new = bm_contact_power_dv(fj, ti, tj, 0.0, dv, wi, wj);
-    ST(BM_ST_WORK)[k] = bm_contact_life_work(was, work_old, p_old, p_new, law.dt);
+    COL(BM_BC_WORK)[k] = bm_contact_life_work(was, work_old, p_old, p_new, law.dt);
     for (int m = 0; m < 3; ++m) {
-      ST(BM_ST_S0 + m)[k] = shear[m];
-      ST(BM_ST_FJ0 + m)[k] = fj[m];
-      ST(BM_ST_TI0 + m)[k] = ti[m];
-      ST(BM_ST_TJ0 + m)[k] = tj[m];
+      COL(BM_BC_S0 + m)[k] = shear[m];
+      COL(BM_BC_FJ0 + m)[k] = fj[m];
+      COL(BM_BC_TI0 + m)[k] = ti[m];
+      COL(BM_BC_TJ0 + m)[k] = tj[m];
       COL(BM_BC_NN0 + m)[k] = nn[m];
     }
     COL(BM_BC_FN)[k] = out.fn;
@@ -79,20 +77,19 @@ batch_loop(bm_contact_model model, const bm_pair_props *uniform, const double *s
 }
 
 BM_VECTOR_CLONES void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform,
-                                            const double same[2], int n, int32_t cap, double *col,
-                                            double *st, int32_t st_cap) {
+                                            const double same[2], int n, int32_t cap, double *col) {
   /* one copy of the loop per model and material case, each a constant */
   switch (law->model) {
     case BM_CONTACT_HERTZ_MINDLIN:
-      if (uniform && same) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, same, law, n, cap, col, st, st_cap);
-      else if (uniform) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, NULL, law, n, cap, col, st, st_cap);
-      else batch_loop(BM_CONTACT_HERTZ_MINDLIN, NULL, NULL, law, n, cap, col, st, st_cap);
+      if (uniform && same) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, same, law, n, cap, col);
+      else if (uniform) batch_loop(BM_CONTACT_HERTZ_MINDLIN, uniform, NULL, law, n, cap, col);
+      else batch_loop(BM_CONTACT_HERTZ_MINDLIN, NULL, NULL, law, n, cap, col);
       break;
     case BM_CONTACT_LINEAR:
     default:
-      if (uniform && same) batch_loop(BM_CONTACT_LINEAR, uniform, same, law, n, cap, col, st, st_cap);
-      else if (uniform) batch_loop(BM_CONTACT_LINEAR, uniform, NULL, law, n, cap, col, st, st_cap);
-      else batch_loop(BM_CONTACT_LINEAR, NULL, NULL, law, n, cap, col, st, st_cap);
+      if (uniform && same) batch_loop(BM_CONTACT_LINEAR, uniform, same, law, n, cap, col);
+      else if (uniform) batch_loop(BM_CONTACT_LINEAR, uniform, NULL, law, n, cap, col);
+      else batch_loop(BM_CONTACT_LINEAR, NULL, NULL, law, n, cap, col);
       break;
   }
 }

@@ -10,13 +10,10 @@
 
 #include "engine/contact_law.h"
 #include "engine/contact_life.h"
-#include "engine/neighbor.h"
 
 /* Columns of a batch: what the scan fills in (the pair's geometry, the two
- * beads' motion, the pair's material), then what the kernel gives back.
- * Each column holds cap values. The contacts' states are not among them: the
- * kernel reads and writes those in the part's next stream (neighbor.h's
- * BM_ST_ columns), where the scan put the old ones. */
+ * beads' motion, the old state, the pair's material), then what the kernel
+ * gives back. Each column holds cap values. */
 enum {
   BM_BC_D0, BM_BC_D1, BM_BC_D2,        /* centre of j minus centre of i, m */
   BM_BC_RI, BM_BC_RJ,                   /* radii, m */
@@ -24,6 +21,11 @@ enum {
   BM_BC_DV0, BM_BC_DV1, BM_BC_DV2,     /* velocity of i minus j's, m/s */
   BM_BC_WI0, BM_BC_WI1, BM_BC_WI2, BM_BC_WJ0, BM_BC_WJ1, BM_BC_WJ2, /* rad/s */
   BM_BC_WAS,                            /* 1: touching last step too, 0: new */
+  BM_BC_S0, BM_BC_S1, BM_BC_S2,         /* spring: in old, out new, m */
+  BM_BC_FJ0, BM_BC_FJ1, BM_BC_FJ2,      /* partner's force: in old, out new, N */
+  BM_BC_TI0, BM_BC_TI1, BM_BC_TI2,      /* owner's torque: in old, out new, N m */
+  BM_BC_TJ0, BM_BC_TJ1, BM_BC_TJ2,      /* partner's torque: in old, out new, N m */
+  BM_BC_WORK,                           /* work since onset: in old, out new, J */
   BM_BC_YSTAR, BM_BC_GSTAR, BM_BC_GN, BM_BC_GT, BM_BC_DAMP, BM_BC_MU, BM_BC_MUR, /* bm_pair_props,
                                            unless one pair's props hold for all */
   BM_BC_NN0, BM_BC_NN1, BM_BC_NN2,      /* out: unit normal i to j */
@@ -35,15 +37,13 @@ enum {
 /* The kernel on contacts 0..n-1 of columns col (column c at col + c cap),
  * the pair props of every contact *uniform, or (NULL) each its own columns';
  * with uniform, same: NULL, or every bead's radius (m) and inverse mass
- * (1/kg), whose columns are then not read. Contact k's state is in the
- * state columns st (BM_ST_ column c at st + c st_cap): the old one in (zero
- * for a new contact), the new one out.
+ * (1/kg), whose columns are then not read.
  * Hidden by name: GCC 12 gives a target_clones function's dispatcher default
  * visibility whatever the shared library's preset. */
 #if defined(__GNUC__)
 __attribute__((visibility("hidden")))
 #endif
 void bm_contact_batch_eval(const bm_contact_law *law, const bm_pair_props *uniform, const double same[2],
-                           int n, int32_t cap, double *col, double *st, int32_t st_cap);
+                           int n, int32_t cap, double *col);
 
 #endif

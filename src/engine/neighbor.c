@@ -109,18 +109,11 @@ int bm_pairlist_gather(bm_pairlist *l, int n, int32_t **buf, int failed, int thr
 }
 
 int bm_stream_reserve(bm_state_stream *st, int32_t n, int track) {
-  if (n > st->cap || !st->col || (track && !st->track)) {
+  if (n > st->cap || !st->cs || (track && !st->track)) {
     int32_t cap = n > st->cap ? n + n / 16 + 64 : st->cap;
-    if (cap != st->cap || !st->col) { /* the columns at their new stride */
-      double *col = malloc(sizeof(double) * BM_ST_COLUMNS * (size_t)cap);
-      if (!col) return -1;
-      if (st->col)
-        for (int c = 0; c < BM_ST_COLUMNS; ++c)
-          memcpy(col + (size_t)c * (size_t)cap, bm_stream_col(st, c), sizeof(double) * (size_t)st->cap);
-      free(st->col);
-      st->col = col;
-    }
-    if (grow_array((void **)&st->other, sizeof(int32_t), (size_t)cap)) return -1;
+    if (grow_array((void **)&st->cs, sizeof(bm_contact_state), (size_t)cap) ||
+        grow_array((void **)&st->other, sizeof(int32_t), (size_t)cap))
+      return -1;
     if (track && grow_array((void **)&st->track, sizeof(bm_contact_track), (size_t)cap)) return -1;
     st->cap = cap;
   }
@@ -129,8 +122,8 @@ int bm_stream_reserve(bm_state_stream *st, int32_t n, int track) {
 
 static void free_streams(bm_pairlist *l) {
   for (int p = 0; p < l->n_parts; ++p) {
-    free(l->cur[p].col); free(l->cur[p].other); free(l->cur[p].track);
-    free(l->next[p].col); free(l->next[p].other); free(l->next[p].track);
+    free(l->cur[p].cs); free(l->cur[p].other); free(l->cur[p].track);
+    free(l->next[p].cs); free(l->next[p].other); free(l->next[p].track);
   }
   free(l->cur); free(l->next); free(l->part); free(l->part_share); free(l->part_time);
   l->cur = l->next = NULL;
@@ -243,8 +236,7 @@ int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block) {
     const bm_state_stream *st = &l->cur[p];
     if (st->n == 0) continue; /* a stream never filled has no arrays */
     memcpy(all.other + at, st->other, sizeof(int32_t) * (size_t)st->n);
-    for (int c = 0; c < BM_ST_COLUMNS; ++c)
-      memcpy(bm_stream_col(&all, c) + at, bm_stream_col(st, c), sizeof(double) * (size_t)st->n);
+    memcpy(all.cs + at, st->cs, sizeof(bm_contact_state) * (size_t)st->n);
     if (track) memcpy(all.track + at, st->track, sizeof(bm_contact_track) * (size_t)st->n);
     at += st->n;
     l->cur[p].n = 0;
@@ -255,17 +247,16 @@ int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block) {
     const int32_t a = counts.start[l->part[p]], m = counts.start[l->part[p + 1]] - a;
     if (bm_stream_reserve(st, m, track)) goto lost;
     memcpy(st->other, all.other + a, sizeof(int32_t) * (size_t)m);
-    for (int c = 0; c < BM_ST_COLUMNS; ++c)
-      memcpy(bm_stream_col(st, c), bm_stream_col(&all, c) + a, sizeof(double) * (size_t)m);
+    memcpy(st->cs, all.cs + a, sizeof(bm_contact_state) * (size_t)m);
     if (track) memcpy(st->track, all.track + a, sizeof(bm_contact_track) * (size_t)m);
     st->n = m;
   }
   free(counts.start);
-  free(all.other); free(all.col); free(all.track);
+  free(all.other); free(all.cs); free(all.track);
   return 0;
 lost:
   free(counts.start);
-  free(all.other); free(all.col); free(all.track);
+  free(all.other); free(all.cs); free(all.track);
   l->state_lost = 1;
   return -1;
 }
@@ -568,12 +559,12 @@ static void sort_segment(int32_t *a, int32_t n) {
 }
 
 /* The state of contact k of set (turned when its owner and partner were
- * swapped) into state w of dst_st, and its track when track. base: where
- * each of from's current streams starts in their concatenation. */
+ * swapped), and its track when track. base: where each of from's current
+ * streams starts in their concatenation. */
 static void set_state(const bm_contact_set *set, const int32_t *base, int32_t k, int track,
-                      bm_state_stream *dst_st, int32_t w, bm_contact_track *dtr) {
+                      bm_contact_state *dst, bm_contact_track *dtr) {
   if (set->cs) {
-    bm_stream_put(dst_st, w, &set->cs[k]);
+    *dst = set->cs[k];
     if (track) {
       if (set->track) *dtr = set->track[k];
       else memset(dtr, 0, sizeof *dtr);
@@ -586,17 +577,15 @@ static void set_state(const bm_contact_set *set, const int32_t *base, int32_t k,
   int p = 0;
   while (g >= base[p + 1]) ++p;
   const bm_state_stream *st = &set->from->cur[p];
-  bm_contact_state c, t;
-  bm_stream_get(st, g - base[p], &c);
-  t = c;
+  const bm_contact_state *c = &st->cs[g - base[p]];
+  *dst = *c;
   if (turned)
     for (int m = 0; m < 3; ++m) {
-      t.shear[m] = -c.shear[m];
-      t.fj[m] = -c.fj[m];
-      t.ti[m] = c.tj[m];
-      t.tj[m] = c.ti[m];
+      dst->shear[m] = -c->shear[m];
+      dst->fj[m] = -c->fj[m];
+      dst->ti[m] = c->tj[m];
+      dst->tj[m] = c->ti[m];
     }
-  bm_stream_put(dst_st, w, &t);
   if (track) {
     if (st->track) *dtr = st->track[g - base[p]];
     else memset(dtr, 0, sizeof *dtr);
@@ -642,7 +631,7 @@ int64_t bm_pairlist_carry(const bm_contact_set *old, bm_pairlist *out, int threa
         if (p < pe && o_other[p] == n_other[q]) {
           touching[q] = 1;
           partner[w] = o_other[p];
-          set_state(old, base, p, track, st, w, track ? &st->track[w] : NULL);
+          set_state(old, base, p, track, &st->cs[w], track ? &st->track[w] : NULL);
           ++w;
         }
       }

@@ -7,7 +7,6 @@
 #ifndef BM_NEIGHBOR_H
 #define BM_NEIGHBOR_H
 
-#include <stddef.h>
 #include <stdint.h>
 
 #include "engine/beads.h"
@@ -24,8 +23,8 @@ typedef struct bm_contact_track {
 
 /* The state a touching contact carries from step to step: its spring, and
  * the forces of the last step (the partner's share, and the contact's work
- * by the trapezoid rule, src/contact.h). One contact's, as a value: the
- * streams keep it in columns (bm_state_stream). */
+ * by the trapezoid rule, src/contact.h). 104 bytes; the partner's share
+ * comes first, for the pass that sums the shares. */
 typedef struct bm_contact_state {
   double fj[3];      /* force on the partner (bead or wall), N: minus the owner's */
   union {
@@ -37,19 +36,6 @@ typedef struct bm_contact_state {
   double work;       /* work of the contact forces on the relative motion since onset, J */
 } bm_contact_state;
 
-/* The columns of a state stream, one array per quantity of bm_contact_state:
- * the contact kernel reads and writes them in place, eight contacts at a
- * time, and the pass that sums the partners' shares reads only theirs. */
-enum {
-  BM_ST_FJ0, BM_ST_FJ1, BM_ST_FJ2, /* fj */
-  BM_ST_TJ0, BM_ST_TJ1, BM_ST_TJ2, /* tj; a wall's pw in BM_ST_PW */
-  BM_ST_TI0, BM_ST_TI1, BM_ST_TI2, /* ti */
-  BM_ST_S0, BM_ST_S1, BM_ST_S2,    /* shear */
-  BM_ST_WORK,
-  BM_ST_COLUMNS
-};
-#define BM_ST_PW BM_ST_TJ0
-
 /* The states of the touching contacts of one part of the owners, in pair
  * order, so a step reads them and writes the next step's in one sweep. The
  * partners are apart from the states: the pass that sums the partners'
@@ -57,44 +43,13 @@ enum {
  * another thread's core costs its writer a cache miss). */
 typedef struct bm_state_stream {
   int32_t *other;          /* the partner: bead index (> owner) or wall index */
-  double *col;             /* BM_ST_COLUMNS columns of cap values: column c at col + c cap */
+  bm_contact_state *cs;
   bm_contact_track *track; /* when tracking */
   int32_t n, cap;
   int32_t beyond;          /* written by a force pass: the first state whose partner
                               lies past the part's owners (where the later parts'
                               sums start reading), n if none */
 } bm_state_stream;
-
-/* Column c of a stream. */
-static inline double *bm_stream_col(const bm_state_stream *st, int c) {
-  return st->col + (size_t)c * (size_t)st->cap;
-}
-
-/* State k of a stream, as a value (a wall's: tj[1] and tj[2] as kept). */
-static inline void bm_stream_get(const bm_state_stream *st, int32_t k, bm_contact_state *c) {
-  const double *col = st->col + k;
-  const size_t cap = (size_t)st->cap;
-  for (int m = 0; m < 3; ++m) {
-    c->fj[m] = col[(BM_ST_FJ0 + m) * cap];
-    c->tj[m] = col[(BM_ST_TJ0 + m) * cap];
-    c->ti[m] = col[(BM_ST_TI0 + m) * cap];
-    c->shear[m] = col[(BM_ST_S0 + m) * cap];
-  }
-  c->work = col[BM_ST_WORK * cap];
-}
-
-/* State k of a stream set to c. */
-static inline void bm_stream_put(bm_state_stream *st, int32_t k, const bm_contact_state *c) {
-  double *col = st->col + k;
-  const size_t cap = (size_t)st->cap;
-  for (int m = 0; m < 3; ++m) {
-    col[(BM_ST_FJ0 + m) * cap] = c->fj[m];
-    col[(BM_ST_TJ0 + m) * cap] = c->tj[m];
-    col[(BM_ST_TI0 + m) * cap] = c->ti[m];
-    col[(BM_ST_S0 + m) * cap] = c->shear[m];
-  }
-  col[BM_ST_WORK * cap] = c->work;
-}
 
 /* A half list with a skin. Only the touching pairs (about one in eight)
  * have a state; it lives in per-part streams, not per pair, which keeps it
@@ -195,8 +150,7 @@ int bm_pairlist_set_parts(bm_pairlist *l, int n_parts, int block, int track,
  * then lost: state_lost is set). */
 int bm_pairlist_resplit(bm_pairlist *l, int n_parts, int block);
 
-/* Room for n states in a stream, tracks too when track; the states it holds
- * are kept. 0 or -1. */
+/* Room for n states in a stream, tracks too when track. 0 or -1. */
 int bm_stream_reserve(bm_state_stream *st, int32_t n, int track);
 
 /* A force pass is done: the streams it wrote become the current ones. */

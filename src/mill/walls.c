@@ -550,9 +550,7 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
             if (delta <= 0.0 && wall->kind == BM_WALL_MESH) /* ended: the normal for its record */
               bm_wall_mesh_distance(wall, state, xi, nw);
             const int32_t ko = bm_contact_life_read(was, &rk);
-            bm_contact_state old_state;
-            if (was) bm_stream_get(rd, ko, &old_state);
-            const bm_contact_state *old = was ? &old_state : NULL;
+            const bm_contact_state *old = was ? &rd->cs[ko] : NULL;
             const bm_contact_track *old_track = was && track ? &rd->track[ko] : NULL;
             const double lever = ri - delta > 0.0 ? ri - delta : 0.0;
             /* velocity of the bead's contact point relative to the wall's, whose own
@@ -593,7 +591,7 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
             }
             const bm_pair_props *pp = &pass->mat->pair[b->material[i]][wall->material];
             bm_contact_out out;
-            bm_contact_state cst = {.fj = {0.0}}, *c = &cst; /* into the stream at the end */
+            bm_contact_state *c = &wr->cs[w];
             wr->other[w] = l->other[p];
             for (int k = 0; k < 3; ++k) c->shear[k] = was ? old->shear[k] : 0.0;
             bm_contact_eval(pass->law, pp, ri, 1.0 / b->inv_mass[i], delta, nn, vrel, wrel, c->shear, &out);
@@ -642,7 +640,6 @@ void bm_walls_forces(const bm_contact_pass *pass, const bm_wall_pass *wp) {
             } else {
               bm_contact_life_continue(tr, old_track, delta, &out);
             }
-            bm_stream_put(wr, w, c);
             ++w;
             l->touching[p] = 1;
             bm_contact_life_check_overlap(delta, frac, ri, i, &worst);

@@ -922,7 +922,7 @@ void bm_sim_start_stats(bm_sim *s) {
   for (int k = 0; k < 2; ++k) {
     bm_pairlist *l = k ? &s->wpairs : &s->pairs;
     for (int part = 0; part < l->n_parts; ++part)
-      if (l->cur[part].n) memset(bm_stream_col(&l->cur[part], BM_ST_WORK), 0, sizeof(double) * (size_t)l->cur[part].n);
+      for (int32_t q = 0; q < l->cur[part].n; ++q) l->cur[part].cs[q].work = 0.0;
   }
 }
 
