@@ -78,6 +78,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
   /* and every bead of one radius and mass: the kernel has those once too */
   const double same_kind[2] = {l->radius_all, l->inv_mass_all};
   const int one_radius = l->radius_all > 0.0 && !any_radius;
+  const double rsum_all = l->radius_all + l->radius_all; /* with one_radius: every pair's */
   const double *same = uniform && one_radius && l->inv_mass_all > 0.0 ? same_kind : NULL;
   int worst = INT_MAX, lost = 0;
 #pragma omp parallel num_threads(pass->threads) reduction(min : worst) reduction(| : lost)
@@ -124,7 +125,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
           const double ri = radius[i];
           const double *xj = &X[3 * j];
           const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-          const double rsum = ri + radius[j];
+          const double rsum = one_radius ? rsum_all : ri + radius[j];
           const double dist2 = bm_dot(d, d);
           const int was = touching[p];
           const int32_t old = bm_contact_life_read(was, &r);
@@ -232,7 +233,7 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
           }
           ++w;
           touching[jb->p] = 1;
-          const double rmin = radius[i] < radius[j] ? radius[i] : radius[j];
+          const double rmin = one_radius ? l->radius_all : radius[i] < radius[j] ? radius[i] : radius[j];
           bm_contact_life_check_overlap(delta, frac, rmin, i, &worst);
         }
         if (cur >= 0)

@@ -682,15 +682,20 @@ int bm_neighbor_build_beads(const bm_beads *b, double skin, bm_cells *cells,
   if (bm_pairlist_gather(out, n, buf, failed, threads)) return -1;
   int32_t *restrict owner = out->owner;
   const int32_t *restrict st = out->start;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i)
+  /* each pair's owner, and in the same pass (not a serial one) whether all
+   * beads have one radius and one mass: their least equals their largest */
+  double r_lo = HUGE_VAL, r_hi = -HUGE_VAL, m_lo = HUGE_VAL, m_hi = -HUGE_VAL;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : r_lo, m_lo) reduction(max : r_hi, m_hi)
+  for (int i = 0; i < n; ++i) {
     for (int32_t p = st[i]; p < st[i + 1]; ++p) owner[p] = i;
-  out->radius_all = n > 0 ? b->radius[0] : 0.0;
-  out->inv_mass_all = n > 0 ? b->inv_mass[0] : 0.0;
-  for (int i = 1; i < n && (out->radius_all > 0.0 || out->inv_mass_all > 0.0); ++i) {
-    if (b->radius[i] != out->radius_all) out->radius_all = 0.0;
-    if (b->inv_mass[i] != out->inv_mass_all) out->inv_mass_all = 0.0;
+    const double r = b->radius[i], m = b->inv_mass[i];
+    r_lo = r < r_lo ? r : r_lo;
+    r_hi = r > r_hi ? r : r_hi;
+    m_lo = m < m_lo ? m : m_lo;
+    m_hi = m > m_hi ? m : m_hi;
   }
+  out->radius_all = n > 0 && r_lo == r_hi ? r_lo : 0.0;
+  out->inv_mass_all = n > 0 && m_lo == m_hi ? m_lo : 0.0;
   if (bm_pairlist_set_parts(out, threads, 1, track, old)) return -1;
   return bm_pairlist_carry(old, out, threads) < 0 ? -1 : 0;
 }
