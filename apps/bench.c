@@ -35,7 +35,8 @@ const char bm_bench_usage[] =
     "      same results; the second's ratio is the default's speed-up. VARIANT:\n"
     "      scalar-scan (the pair search without AVX-512), any-radius (the pair loop's\n"
     "      path for beads of several sizes, on beads of one), split-kicks (a step's\n"
-    "      two half kicks in passes of their own, not joined to the next step's).\n";
+    "      two half kicks in passes of their own, not joined to the next step's),\n"
+    "      no-prefetch (the pair loop without its prefetch of the partners' motion).\n";
 
 static void on_bed_event(const bm_run_event *e, void *quiet) {
   bm_cli_print_bed_event(e, *(const int *)quiet);
@@ -138,7 +139,8 @@ int bm_cmd_bench(int argc, char **argv) {
       if (!strcmp(v, "scalar-scan")) against = BM_BENCH_AGAINST_SCALAR_SCAN;
       else if (!strcmp(v, "any-radius")) against = BM_BENCH_AGAINST_ANY_RADIUS;
       else if (!strcmp(v, "split-kicks")) against = BM_BENCH_AGAINST_SPLIT_KICKS;
-      else return bench_error("--against: scalar-scan, any-radius or split-kicks");
+      else if (!strcmp(v, "no-prefetch")) against = BM_BENCH_AGAINST_NO_PREFETCH;
+      else return bench_error("--against: scalar-scan, any-radius, split-kicks or no-prefetch");
     } else if (a[0] == '-') {
       char msg[300];
       snprintf(msg, sizeof msg, "unknown option or missing value: %s", a);

@@ -78,18 +78,20 @@ int main(void) {
   bm_sim_collision_summary(d, &sd);
   CHECK(memcmp(&sa, &sd, sizeof sa) == 0);
   /* these beads have one radius: the pair loop's path for several radii,
-   * the scalar pair search and the half kicks in passes of their own give
-   * the same bits as the default paths */
+   * the scalar pair search, the half kicks in passes of their own and the
+   * pair loop without its prefetch give the same bits as the default paths */
   CHECK(a->pairs.radius_all == 1e-3);
   bm_contact_any_radius(1);
   bm_neighbor_scan_scalar(1);
   bm_integrate_split_kicks(1);
+  bm_contact_no_prefetch(1);
   size_t cg = 0;
   bm_sim *h = run(2, &cg);
   bm_contact_any_radius(0);
   bm_neighbor_scan_scalar(0);
   bm_integrate_split_kicks(0);
-  printf("  general pair loop, scalar search, split kicks: %zu collisions\n", cg);
+  bm_contact_no_prefetch(0);
+  printf("  general pair loop, scalar search, split kicks, no prefetch: %zu collisions\n", cg);
   CHECK(cg == ca);
   CHECK(memcmp(bm_sim_positions(a), bm_sim_positions(h), bytes) == 0);
   CHECK(memcmp(bm_sim_velocities(a), bm_sim_velocities(h), bytes) == 0);

@@ -189,7 +189,8 @@ enum {
   BM_BENCH_AGAINST_NONE = 0,
   BM_BENCH_AGAINST_SCALAR_SCAN, /* the pair search's scalar scan, not its AVX-512 one */
   BM_BENCH_AGAINST_ANY_RADIUS,  /* the pair loop's path for beads of several radii */
-  BM_BENCH_AGAINST_SPLIT_KICKS  /* the two half kicks of a step in passes of their own */
+  BM_BENCH_AGAINST_SPLIT_KICKS, /* the two half kicks of a step in passes of their own */
+  BM_BENCH_AGAINST_NO_PREFETCH  /* the pair loop without its prefetch of the partners' motion */
 };
 
 /* bm_bench_def with every default (n_counts 0: the sim's own thread count). */

@@ -38,6 +38,15 @@ static int any_radius = 0; /* bm_contact_any_radius */
 
 void bm_contact_any_radius(int any) { any_radius = any; }
 
+/* How many hits ahead the pair loop asks for the partner's motion: the
+ * partner is a neighbour in space, not in memory, and in a bed too large for
+ * the caches its velocity and spin are a miss the hardware cannot foresee.
+ * 0: no prefetch (bm_contact_no_prefetch). */
+enum { PREFETCH_HITS = 8 };
+static int prefetch_hits = PREFETCH_HITS;
+
+void bm_contact_no_prefetch(int none) { prefetch_hits = none ? 0 : PREFETCH_HITS; }
+
 /* The pairs p0..p1-1 that touch now or did last step, without a branch:
  * their owner and pair index, in pair order, into jobs; how many. One loop
  * over the pairs, not one per owner: a bead has about ten, and the end of
@@ -117,7 +126,13 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch) {
                        : scan_hits(0, 0.0, X, radius, l->owner, other, touching, start[ia], start[ib], jobs);
         /* Then those, in the same order: the touching ones become the batch's
          * jobs (in place: job k <= hit h), the others end. */
+        const int32_t ahead = prefetch_hits;
         for (int32_t h = 0; h < n_hits; ++h) {
+          if (ahead && h + ahead < n_hits) {
+            const int jp = other[jobs[h + ahead].p];
+            __builtin_prefetch(&V[3 * jp]);
+            __builtin_prefetch(&W[3 * jp]);
+          }
           const int i = jobs[h].i;
           const int32_t p = jobs[h].p;
           const int j = other[p];

@@ -67,4 +67,9 @@ void bm_contact_beads(const bm_contact_pass *pass, bm_contact_batch *batch);
  * back to the list (0). Both give the same results. Not while a pass runs. */
 void bm_contact_any_radius(int any);
 
+/* For benchmarks and tests: the pair loop without its prefetch of the
+ * partners' motion (1), or with it (0, the default). Same results. Not while
+ * a pass runs. */
+void bm_contact_no_prefetch(int none);
+
 #endif

@@ -39,6 +39,7 @@ static void set_against(int against, int older) {
   if (against == BM_BENCH_AGAINST_SCALAR_SCAN) bm_neighbor_scan_scalar(older);
   if (against == BM_BENCH_AGAINST_ANY_RADIUS) bm_contact_any_radius(older);
   if (against == BM_BENCH_AGAINST_SPLIT_KICKS) bm_integrate_split_kicks(older);
+  if (against == BM_BENCH_AGAINST_NO_PREFETCH) bm_contact_no_prefetch(older);
 }
 
 bm_error_code bm_bench_run(bm_sim *sim, const bm_bench_def *def, bm_bench_result *res, bm_error *err) {
