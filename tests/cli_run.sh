@@ -2,7 +2,9 @@
 # beadmill run end to end: the output files, repeatability (same case and
 # thread count: byte-identical summaries less the timings), and 1 vs 2
 # threads: identical trajectories to the last printed digit; the collision
-# statistics agree with the contact records and survive a restart.
+# statistics agree with the contact records and survive a restart; output
+# intervals far beyond the run (1e300 s, whose steps no int64 holds) mean
+# "once", as one of 1 s does, and the run still takes every step.
 set -euo pipefail
 BM=$1; SRC=$2
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
@@ -137,6 +139,13 @@ sleep 1
 kill -INT $pid
 wait $pid && rc=0 || rc=$?
 check "[ $rc -eq 130 ] && python3 -c \"import json,sys; a=json.load(open('$W/int/summary.json')); b=json.load(open('$W/int2/summary.json')); sys.exit(0 if b['steps'] > a['steps'] else 1)\"" "an interrupted run restarts and goes on"
+
+for iv in 1 1e300; do
+  "$BM" run "$W/case.yaml" --out "$W/iv$iv" --quiet --threads 1 --set output.trajectory=false \
+    --set output.contacts=false --set output.pictures=false --set output.interval_s=$iv \
+    --set output.vtk_interval_s=$iv --set output.checkpoint_interval_s=$iv --set statistics.warmup_s=0
+done
+check "python3 -c \"import json,sys; a=json.load(open('$W/iv1/summary.json')); b=json.load(open('$W/iv1e300/summary.json')); sys.exit(0 if a['steps'] == b['steps'] == 4000 else 1)\" && cmp -s '$W/iv1/timeseries.csv' '$W/iv1e300/timeseries.csv' && [ \"\$(ls '$W/iv1e300/vtk' | grep -c beads_)\" = \"\$(ls '$W/iv1/vtk' | grep -c beads_)\" ]" "intervals of 1e300 s: every step run, the same rows and frames as intervals of 1 s"
 
 echo "cli_run: $((checks-fails)) passed, $fails failed"
 [ $fails -eq 0 ]

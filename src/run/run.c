@@ -26,6 +26,7 @@
 #include "core/dirs.h"
 #include "core/error.h"
 #include "core/json.h"
+#include "core/steps.h"
 #include "core/wholefile.h"
 
 #define PATH_MAX_REAL 4096 /* realpath's buffer (PATH_MAX on Linux) */
@@ -43,6 +44,10 @@ static double wall_s(void) {
 }
 
 /* The first multiple of every after s, or limit if that comes first. */
+/* An output interval of seconds s in steps of dt: at least 1 (an interval
+ * of 1e300 s: never again, not a cast beyond int64's range). */
+static int64_t every_steps(double s, double dt) { return bm_steps_bounded(fmax(1.0, round(s / dt))); }
+
 static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
   int64_t n = (s / every + 1) * every;
   return n < limit ? n : limit;
@@ -834,17 +839,16 @@ static bm_error_code step_all(const bm_case *c, run_state *r, bm_error *err) {
   const int64_t step0 = bm_sim_steps(sim);
   const double target = def->stats.target_rel_error;
   const int auto_warmup = isnan(bm_stats_def_warmup_s(def));
-  const int64_t total = step0 + (int64_t)ceil((bm_sim_def_max_duration_s(def) - bm_sim_time(sim)) / dt - 1e-9);
-  const int64_t least = step0 + (int64_t)ceil((bm_sim_def_least_duration_s(def) - bm_sim_time(sim)) / dt - 1e-9);
+  const int64_t total = step0 + bm_steps_bounded(ceil((bm_sim_def_max_duration_s(def) - bm_sim_time(sim)) / dt - 1e-9));
+  const int64_t least = step0 + bm_steps_bounded(ceil((bm_sim_def_least_duration_s(def) - bm_sim_time(sim)) / dt - 1e-9));
   /* E_w is checked at the end of every block of BM_MSER_BATCH sample intervals */
-  const int64_t per_row = (int64_t)fmax(1.0, (double)llround(bm_stats_def_sample_interval_s(def) / dt));
+  const int64_t per_row = every_steps(bm_stats_def_sample_interval_s(def), dt);
   const int64_t every_check = target > 0.0 || auto_warmup ? BM_MSER_BATCH * per_row : 0;
-  const int64_t every_progress = out->interval_s > 0 ? (int64_t)fmax(1.0, round(out->interval_s / dt)) : total;
-  const int64_t every_frame = (int64_t)fmax(1.0, round(out->trajectory_interval_s / dt));
-  const int64_t every_ckpt = out->checkpoint_interval_s > 0
-                                 ? (int64_t)fmax(1.0, round(out->checkpoint_interval_s / dt)) : 0;
-  const int64_t every_probe = (int64_t)fmax(1.0, round(out->interval_s / 10.0 / dt));
-  const int64_t every_vtk = (int64_t)fmax(1.0, round(out->vtk_interval_s / dt));
+  const int64_t every_progress = out->interval_s > 0 ? every_steps(out->interval_s, dt) : total;
+  const int64_t every_frame = every_steps(out->trajectory_interval_s, dt);
+  const int64_t every_ckpt = out->checkpoint_interval_s > 0 ? every_steps(out->checkpoint_interval_s, dt) : 0;
+  const int64_t every_probe = every_steps(out->interval_s / 10.0, dt);
+  const int64_t every_vtk = every_steps(out->vtk_interval_s, dt);
   bm_collision_summary cs0;
   bm_sim_collision_summary(sim, &cs0);
   /* probes sample after the warm-up: a given one, or from the check that first

@@ -13,6 +13,7 @@
 #include "mill/fill.h"
 #include "engine/integrate.h"
 #include "core/rng.h"
+#include "core/steps.h"
 #include "core/threads.h"
 
 bm_sim_def bm_sim_def_default(void) {
@@ -904,11 +905,11 @@ static double sample_mass(const bm_sim *s) {
 
 void bm_sim_start_stats(bm_sim *s) {
   const double interval = bm_stats_def_sample_interval_s(&s->def);
-  int64_t per_row = (int64_t)llround(interval / s->dt);
+  int64_t per_row = bm_steps_bounded(round(interval / s->dt));
   if (per_row < 1) per_row = 1;
   const double warmup = bm_stats_def_warmup_s(&s->def);
   const int auto_window = isnan(warmup);
-  int64_t rows = auto_window ? 0 : (int64_t)ceil(warmup / s->dt / (double)per_row - 1e-9);
+  int64_t rows = auto_window ? 0 : bm_steps_bounded(ceil(warmup / s->dt / (double)per_row - 1e-9));
   if (rows < 0) rows = 0;
   bm_events_reset(&s->events, per_row, s->step + rows * per_row, s->dt, sample_mass(s), auto_window,
                   s->def.stats.min_impact_energy_j);
