@@ -63,8 +63,10 @@ if(BM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(BM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow is not in GCC's "undefined": a double past an integer's range
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # Version and git hash stamped into every output.
