@@ -13,7 +13,7 @@ small=(--quiet --set statistics.target_rel_error=0 --set beads.bulk_volume_cm3=1
        --set agitator.pin_reach_mm=41 --set run.duration_s=0.002 --set statistics.warmup_s=0.0005
        --set output.pictures=false --set output.vtk=false)
 # a build without OpenMP runs one thread whatever it is asked (the same
-# results; its summary says 2, the count asked, today)
+# results), and its summary says 1
 OPENMP=0; "$BM" --version | grep -q '^threads: OpenMP' && OPENMP=1
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/t1/run" --threads 1 "${small[@]}" 2> "$W/t1.err" || { cat "$W/t1.err"; exit 1; }
 "$BM" run "$SRC/examples/minizeta.yaml" --out "$W/t2/run" --threads 2 "${small[@]}" 2> "$W/t2.err" || { cat "$W/t2.err"; exit 1; }
@@ -29,7 +29,7 @@ assert content(a + "/run/checkpoint.bin") == content(b + "/run/checkpoint.bin"),
 for f in ("timeseries.csv", "spectra.csv", "wear.csv", "wear_parts.csv", "probe_bottom.csv", "field.csv"):
     assert open(a + "/run/" + f).read() == open(b + "/run/" + f).read(), f + " differs"
 sa, sb = (json.load(open(d + "/run/summary.json")) for d in (a, b))
-assert sa["threads"] == 1 and sb["threads"] in ((2,) if sys.argv[3] == "1" else (1, 2)), (sa["threads"], sb["threads"])
+assert sa["threads"] == 1 and sb["threads"] == (2 if sys.argv[3] == "1" else 1), (sa["threads"], sb["threads"])
 timing = ("wall", "_s_wall", "threads", "bead_steps_per_s", "profile", "time_", "speed")
 keys = [k for k in sa if not any(t in k for t in timing)]
 same_file = lambda x, y: isinstance(x, str) and "/" in x and x.rsplit("/", 1)[1] == str(y).rsplit("/", 1)[1]

@@ -20,4 +20,14 @@ static inline double omp_get_wtime(void) {
 }
 #endif
 
+/* The threads that run when asked threads: without OpenMP, one. */
+static inline int bm_threads_running(int asked) {
+#ifdef _OPENMP
+  return asked;
+#else
+  (void)asked;
+  return 1;
+#endif
+}
+
 #endif

@@ -11,6 +11,7 @@
 #include "beadmill/geometry.h"
 #include "core/error.h"
 #include "core/json.h"
+#include "core/threads.h"
 #include "core/wholefile.h"
 
 bm_error_code bm_stream_open(bm_stream *s, const char *path, bm_error *err) {
@@ -82,7 +83,7 @@ bm_error_code bm_output_write_summary(const bm_sim *s, const bm_run_info *info, 
   key_num(f, "dt_s", bm_sim_dt(s));
   key_num(f, "simulated_time_s", bm_sim_time(s));
   key_num(f, "requested_time_s", info->requested_s);
-  key_int(f, "threads", bm_sim_threads(s));
+  key_int(f, "threads", bm_threads_running(bm_sim_threads(s))); /* not the count asked */
   key_int(f, "lost_beads", bm_sim_lost_beads(s));
   const bm_mill_def *mill = &bm_sim_definition(s)->mill;
   if (mill->enabled) {
