@@ -43,11 +43,11 @@ static double wall_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The first multiple of every after s, or limit if that comes first. */
 /* An output interval of seconds s in steps of dt: at least 1 (an interval
  * of 1e300 s: never again, not a cast beyond int64's range). */
 static int64_t every_steps(double s, double dt) { return bm_steps_bounded(fmax(1.0, round(s / dt))); }
 
+/* The first multiple of every after s, or limit if that comes first. */
 static int64_t next_multiple(int64_t s, int64_t every, int64_t limit) {
   int64_t n = (s / every + 1) * every;
   return n < limit ? n : limit;
